@@ -1,0 +1,34 @@
+# Set-up is automatic: every target that needs the project creates .venv and installs it.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+
+.PHONY: all test run regenerate build bench clean
+
+all: test
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -e ".[dev]"
+	touch $(STAMP)
+
+build: $(STAMP)
+	$(PY) -m generated build
+
+test: build
+	$(PY) -m pytest -q
+
+run: build
+	$(VENV)/bin/ilc models
+
+regenerate: $(STAMP)
+	$(PY) -m symbolic regenerate
+
+bench: build
+	$(VENV)/bin/ilc bench
+
+clean:
+	-test -x $(PY) && $(PY) -m generated clean
+	rm -rf build *.egg-info .pytest_cache
+	find . -name __pycache__ -type d -prune -not -path "./$(VENV)/*" -exec rm -rf {} +

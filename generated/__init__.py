@@ -1,0 +1,55 @@
+"""Generated, compiled dynamics: ``from generated import compass_gait``.
+
+Each model is a :class:`~generated._model.Model` built from ``manifest.json``; its functions
+take numpy arrays and the model's parameters as keywords::
+
+    from generated import compass_gait
+    dx = compass_gait.dynamics([0.2, -0.4, -0.8, 2.1], [0.0, 0.0], slope=-0.05)
+
+Nothing here imports SymPy: the C sources are committed, and compiled on first use into a
+cache (see :mod:`generated._build`).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from ._build import BuildError, CompilerMissing
+from ._model import Model, ModelFunction, ParameterInfo, StaleGeneratedCode
+
+HERE = Path(__file__).resolve().parent
+MANIFEST_PATH = HERE / "manifest.json"
+_models: dict = {}
+
+
+def manifest() -> dict:
+    with open(MANIFEST_PATH) as fh:
+        return json.load(fh)
+
+
+MODEL_NAMES = tuple(manifest()["models"])
+
+
+def get(name: str) -> Model:
+    """The generated model ``name`` (one shared instance per process)."""
+    if name not in _models:
+        entries = manifest()["models"]
+        if name not in entries:
+            raise ValueError(f"unknown model {name!r}; generated models: {', '.join(entries)}")
+        _models[name] = Model(name, entries[name], HERE)
+    return _models[name]
+
+
+def __getattr__(name: str):
+    if name in MODEL_NAMES:
+        return get(name)
+    raise AttributeError(f"module 'generated' has no attribute {name!r}; models: {', '.join(MODEL_NAMES)}")
+
+
+def __dir__():
+    return sorted(list(globals()) + list(MODEL_NAMES))
+
+
+__all__ = ["get", "manifest", "Model", "ModelFunction", "ParameterInfo", "MODEL_NAMES", "BuildError",
+           "CompilerMissing", "StaleGeneratedCode"]

@@ -1,0 +1,152 @@
+"""Evaluation back ends for one generated function: compiled C (ctypes) or CasADi's VM.
+
+Both take flat float64 inputs (one array per function input, parameters last) and return
+flat column-major outputs, so the public wrapper in :mod:`generated._model` is shared and
+the two back ends give the same numbers. The C back end calls the generated code through
+CasADi's C API (``f(arg, res, iw, w, mem)``) on preallocated buffers: no ``DM`` conversions.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import threading
+from typing import List, Sequence
+
+import numpy as np
+
+_P = ctypes.c_void_p
+_I = ctypes.c_longlong
+
+
+def _ptr(a: np.ndarray) -> int:
+    return a.ctypes.data
+
+
+class CLibrary:
+    """A loaded model library plus the generic loops of ``_support.c``."""
+
+    def __init__(self, path, key: str):
+        self.path = str(path)
+        self.lib = ctypes.CDLL(self.path)
+        self.lib.ilc_build_key.restype = ctypes.c_char_p
+        found = self.lib.ilc_build_key().decode()
+        if found != key:
+            raise OSError(f"library {path} was built for key {found[:12]}, expected {key[:12]}")
+        self.lib.ilc_batch.restype = ctypes.c_int
+        self.lib.ilc_batch.argtypes = [_P, _I, ctypes.c_int, _P, _P, ctypes.c_int, _P, _P, _P, _P, _P, _P]
+        self.lib.ilc_rollout.restype = ctypes.c_int
+        self.lib.ilc_rollout.argtypes = [_P, _I, _I, _P, _P, _I, _P, _P, _P, _P, _P, _P, _P]
+
+    def function(self, name: str, in_sizes: Sequence[int], out_sizes: Sequence[int]) -> "CFunction":
+        return CFunction(self, name, in_sizes, out_sizes)
+
+
+class CFunction:
+    backend = "c"
+
+    def __init__(self, library: CLibrary, name: str, in_sizes: Sequence[int], out_sizes: Sequence[int]):
+        lib = library.lib
+        self._library, self.name = library, name
+        f = getattr(lib, name)
+        f.restype = ctypes.c_int  # no argtypes: all arguments are passed as ready ctypes objects
+        self._f = f
+        self._fptr = ctypes.cast(f, _P).value
+        sizes = [_I() for _ in range(4)]
+        getattr(lib, name + "_work")(*[ctypes.byref(s) for s in sizes])
+        sz_arg, sz_res, sz_iw, sz_w = (max(int(s.value), 1) for s in sizes)
+        self._in_sizes, self._out_sizes = list(in_sizes), list(out_sizes)
+        self._in = [np.zeros(n) for n in in_sizes]
+        self._out = [np.zeros(n) for n in out_sizes]
+        self._iw = np.zeros(sz_iw, dtype=np.int64)
+        self._w = np.zeros(sz_w)
+        self._arg = (_P * max(sz_arg, len(in_sizes)))(*[_ptr(b) for b in self._in])
+        self._res = (_P * max(sz_res, len(out_sizes)))(*[_ptr(b) for b in self._out])
+        self._iw_p, self._w_p = _P(_ptr(self._iw)), _P(_ptr(self._w))
+        # Scratch pointer arrays for the batch loop, which rewrites them per item.
+        self._barg = (_P * max(sz_arg, len(in_sizes)))()
+        self._bres = (_P * max(sz_res, len(out_sizes)))()
+        self._lock = threading.Lock()
+        self._last_params = None
+
+    def single(self, inputs: Sequence[np.ndarray]) -> List[np.ndarray]:
+        """Inputs are flat float arrays (parameters last); returns copies of the outputs."""
+        *args, params = inputs
+        with self._lock:
+            for buf, a in zip(self._in, args):
+                buf[...] = a
+            if params is not self._last_params:  # parameter vectors are immutable (see Model)
+                self._in[-1][...] = params
+                self._last_params = params
+            if self._f(self._arg, self._res, self._iw_p, self._w_p, 0):
+                raise RuntimeError(f"generated function {self.name} reported an error")
+            return [o.copy() for o in self._out]
+
+    def batch(self, inputs: Sequence[np.ndarray], batched: Sequence[bool], n: int) -> List[np.ndarray]:
+        """Inputs are ``(n, size)`` where ``batched`` else ``(size,)``; outputs ``(n, size)``."""
+        ins = [np.ascontiguousarray(a, dtype=float) for a in inputs]
+        outs = [np.empty((n, s)) for s in self._out_sizes]
+        in_base = (_P * len(ins))(*[_ptr(a) for a in ins])
+        in_stride = (_I * len(ins))(*[s if b else 0 for s, b in zip(self._in_sizes, batched)])
+        out_base = (_P * len(outs))(*[_ptr(o) for o in outs])
+        out_stride = (_I * len(outs))(*self._out_sizes)
+        with self._lock:
+            rc = self._library.lib.ilc_batch(self._fptr, n, len(ins), in_base, in_stride, len(outs), out_base,
+                                             out_stride, self._barg, self._bres, self._iw_p.value,
+                                             self._w_p.value)
+        if rc:
+            raise RuntimeError(f"generated function {self.name} reported an error")
+        return outs
+
+    def rollout(self, x0: np.ndarray, u: np.ndarray, u_stride: int, h: float, params: np.ndarray,
+                n_steps: int) -> np.ndarray:
+        """``n_steps`` chained calls ``x <- f(x, u_k, h, params)`` in one C loop (``rk4_step``)."""
+        nx = x0.size
+        traj = np.empty((n_steps + 1, nx))
+        x0 = np.ascontiguousarray(x0, dtype=float)
+        u = np.ascontiguousarray(u, dtype=float)
+        h_arr = np.array([h], dtype=float)
+        params = np.ascontiguousarray(params, dtype=float)
+        with self._lock:
+            rc = self._library.lib.ilc_rollout(self._fptr, n_steps, nx, _ptr(x0), _ptr(u), u_stride, _ptr(h_arr),
+                                               _ptr(params), _ptr(traj), self._barg, self._bres, self._iw_p.value,
+                                               self._w_p.value)
+        if rc:
+            raise RuntimeError(f"generated function {self.name} reported an error")
+        return traj
+
+
+class CasadiFunction:
+    """The same function evaluated by CasADi's virtual machine (no compiler needed)."""
+
+    backend = "casadi"
+
+    def __init__(self, function, in_sizes: Sequence[int], out_sizes: Sequence[int]):
+        import casadi as ca
+
+        self._ca = ca
+        self._f = function
+        self.name = function.name()
+        self._in_sizes, self._out_sizes = list(in_sizes), list(out_sizes)
+
+    @staticmethod
+    def _flat(dm) -> np.ndarray:
+        return np.asarray(dm, dtype=float).ravel(order="F")
+
+    def single(self, inputs: Sequence[np.ndarray]) -> List[np.ndarray]:
+        out = self._f.call([self._ca.DM(np.asarray(a, dtype=float).reshape(-1)) for a in inputs])
+        return [self._flat(o) for o in out]
+
+    def batch(self, inputs: Sequence[np.ndarray], batched: Sequence[bool], n: int) -> List[np.ndarray]:
+        mapped = self._f.map(n)
+        args = [self._ca.DM(np.asarray(a, dtype=float).T if b else np.asarray(a, dtype=float).reshape(-1))
+                for a, b in zip(inputs, batched)]
+        out = mapped.call(args)
+        # Output j of item i occupies columns [i c, (i + 1) c) of an r x (c n) block.
+        return [np.asarray(o, dtype=float).T.reshape(n, s) for o, s in zip(out, self._out_sizes)]
+
+    def rollout(self, x0, u, u_stride, h, params, n_steps) -> np.ndarray:
+        nu = self._in_sizes[1]
+        u = np.asarray(u, dtype=float).reshape(-1, nu) if u_stride else np.tile(np.asarray(u, float), (n_steps, 1))
+        acc = self._f.mapaccum(n_steps)
+        states = acc.call([self._ca.DM(x0), self._ca.DM(u[:n_steps].T), self._ca.DM(h), self._ca.DM(params)])[0]
+        return np.vstack([np.asarray(x0, float)[None, :], np.asarray(states, dtype=float).T])

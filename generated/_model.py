@@ -1,0 +1,298 @@
+"""Numpy-in, numpy-out access to one generated model.
+
+``Model`` reads its entry of ``manifest.json``; the first call of any function loads the
+compiled library (building it if needed), or CasADi's evaluator when no C compiler exists.
+Every function accepts the model's parameters as keyword arguments, checked by name, range
+and finiteness. Passing ``(N, n)`` arrays instead of ``(n,)`` vectors evaluates the function
+for ``N`` items in one compiled loop.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import threading
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Dict, List, Optional, Tuple
+
+import numpy as np
+
+from . import _build
+from ._backends import CasadiFunction, CFunction, CLibrary
+
+WALKING_FUNCTIONS = ("guard", "impact", "reset_matrix")
+_warned_no_compiler = False
+_warn_lock = threading.Lock()
+
+
+class StaleGeneratedCode(RuntimeError):
+    """A committed generated file does not match the manifest (edited or half-regenerated)."""
+
+
+@dataclass(frozen=True)
+class ParameterInfo:
+    name: str
+    default: float
+    lower: float
+    upper: float
+    lower_open: bool
+    upper_open: bool
+    unit: str
+    description: str
+
+    @classmethod
+    def from_manifest(cls, d: Dict) -> "ParameterInfo":
+        lower = -math.inf if d["lower"] is None else d["lower"]
+        upper = math.inf if d["upper"] is None else d["upper"]
+        return cls(d["name"], d["default"], lower, upper, d["lower_open"], d["upper_open"], d["unit"],
+                   d["description"])
+
+    def range_text(self) -> str:
+        parts = []
+        if self.lower > -math.inf:
+            parts.append(f"{'>' if self.lower_open else '>='} {self.lower:g}")
+        if self.upper < math.inf:
+            parts.append(f"{'<' if self.upper_open else '<='} {self.upper:g}")
+        return " and ".join(parts) or "any finite value"
+
+    def check(self, model: str, value) -> float:
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(f"{model}: parameter {self.name} must be a real number, got {value!r}") from None
+        if not math.isfinite(v):
+            raise ValueError(f"{model}: parameter {self.name} must be finite, got {v}")
+        above = v > self.lower if self.lower_open else v >= self.lower
+        below = v < self.upper if self.upper_open else v <= self.upper
+        if not (above and below):
+            raise ValueError(f"{model}: parameter {self.name} = {v:g} is out of range (must be {self.range_text()})")
+        return v
+
+
+class ModelFunction:
+    """One generated function; call it with arrays and optional parameter keywords."""
+
+    def __init__(self, model: "Model", name: str, spec: Dict):
+        self.model, self.name = model, name
+        ins, outs = spec["inputs"][:-1], spec["outputs"]  # the last input is the parameter vector
+        self.arg_names = [i["name"] for i in ins]
+        self._in_sizes = [i["shape"][0] * i["shape"][1] for i in ins]
+        self._out_shapes = [tuple(o["shape"]) for o in outs]
+        self.output_names = [o["name"] for o in outs]
+        self._single_shapes = tuple((n,) for n in self._in_sizes)
+        self._single_vector_out = len(outs) == 1 and self._out_shapes[0][1] == 1 and self._out_shapes[0][0] > 1
+        self._impl = None
+        args = ", ".join(f"{n}[{s}]" for n, s in zip(self.arg_names, self._in_sizes))
+        outs_txt = ", ".join(f"{n}{list(s)}" for n, s in zip(self.output_names, self._out_shapes))
+        self.__doc__ = f"{model.name}.{name}({args}{', ' if args else ''}**params) -> {outs_txt}"
+
+    def __repr__(self):
+        return f"<generated function {self.__doc__}>"
+
+    def _backend(self):
+        if self._impl is None:
+            self._impl = self.model._make_backend(self.name, self._in_sizes + [len(self.model.parameters)],
+                                                  [r * c for r, c in self._out_shapes])
+        return self._impl
+
+    def _shape_out(self, flat: np.ndarray, shape, n: Optional[int]):
+        r, c = shape
+        if n is None:
+            if r * c == 1:
+                return float(flat[0])
+            return flat if c == 1 else flat.reshape(c, r).T
+        if r * c == 1:
+            return flat[:, 0]
+        return flat if c == 1 else flat.reshape(n, c, r).transpose(0, 2, 1)
+
+    def __call__(self, *args, **params):
+        pvec = self.model.param_vector(**params) if params else self.model._default_vec
+        if len(args) != len(self._in_sizes):
+            raise ValueError(f"{self.model.name}.{self.name} takes {len(self._in_sizes)} array argument(s) "
+                             f"({', '.join(self.arg_names) or 'none'}), got {len(args)}")
+        arrays = [np.asarray(a, dtype=float) for a in args]
+        if tuple(a.shape for a in arrays) == self._single_shapes:  # the common, fast case
+            flat = (self._impl or self._backend()).single(arrays + [pvec])
+            if self._single_vector_out:
+                return flat[0]
+            outs = [self._shape_out(f, s, None) for f, s in zip(flat, self._out_shapes)]
+            return outs[0] if len(outs) == 1 else tuple(outs)
+        return self._call_general(arrays, pvec)
+
+    def _call_general(self, arrays, pvec):
+        checked, batched, n = [], [], None
+        for arr, size, name in zip(arrays, self._in_sizes, self.arg_names):
+            if arr.shape == (size,) or (size == 1 and arr.ndim == 0):
+                checked.append(arr.reshape(size))
+                batched.append(False)
+                continue
+            if arr.ndim == 2 and arr.shape[1] == size and arr.shape[0] > 0:
+                rows = arr.shape[0]
+            elif size == 1 and arr.ndim == 1 and arr.shape[0] > 0:
+                rows, arr = arr.shape[0], arr.reshape(-1, 1)
+            else:
+                raise ValueError(f"{self.model.name}.{self.name}: argument {name!r} must have shape ({size},) "
+                                 f"or (N, {size}), got {arr.shape}")
+            if n is not None and rows != n:
+                raise ValueError(f"{self.model.name}.{self.name}: batched arguments disagree in length ({n} vs {rows})")
+            n = rows
+            checked.append(arr)
+            batched.append(True)
+        impl = self._impl or self._backend()
+        if n is None:
+            flat = impl.single(checked + [pvec])
+        else:
+            flat = impl.batch(checked + [pvec], batched + [False], n)
+        outs = [self._shape_out(f, s, n) for f, s in zip(flat, self._out_shapes)]
+        return outs[0] if len(outs) == 1 else tuple(outs)
+
+
+class Model:
+    """A generated model: its parameters, state layout and compiled functions."""
+
+    def __init__(self, name: str, entry: Dict, directory: Path):
+        self.name, self._entry, self._dir = name, entry, Path(directory)
+        self.description = entry["description"]
+        self.coordinates: Tuple[str, ...] = tuple(entry["coordinates"])
+        self.state_names: Tuple[str, ...] = tuple(entry["state"])
+        self.input_names: Tuple[str, ...] = tuple(entry["inputs"])
+        self.is_walker: bool = entry["walking"]
+        self.parameters: Tuple[ParameterInfo, ...] = tuple(ParameterInfo.from_manifest(p) for p in entry["parameters"])
+        self._param_index = {p.name: i for i, p in enumerate(self.parameters)}
+        self._default_vec = np.array([p.default for p in self.parameters])
+        self._default_vec.setflags(write=False)
+        self.function_names: Tuple[str, ...] = tuple(entry["functions"])
+        self._lock = threading.Lock()
+        self._library = None
+        self.backend: Optional[str] = None  # "c" or "casadi" once loaded
+        for fname, spec in entry["functions"].items():
+            setattr(self, fname, ModelFunction(self, fname, spec))
+
+    def __repr__(self):
+        return f"<generated model {self.name}: {self.description}>"
+
+    def __getattr__(self, item):
+        if item in WALKING_FUNCTIONS:
+            raise AttributeError(f"model {self.name!r} declares no contacts, so it has no {item}()")
+        raise AttributeError(f"model {self.name!r} has no function {item!r}; it has: {', '.join(self.function_names)}")
+
+    @property
+    def n_q(self) -> int:
+        return len(self.coordinates)
+
+    @property
+    def n_x(self) -> int:
+        return len(self.state_names)
+
+    @property
+    def n_u(self) -> int:
+        return len(self.input_names)
+
+    @property
+    def defaults(self) -> Dict[str, float]:
+        return {p.name: p.default for p in self.parameters}
+
+    def params(self, **overrides) -> Dict[str, float]:
+        """All parameters, defaults overridden by ``overrides`` (validated)."""
+        vec = self.param_vector(**overrides)
+        return {p.name: float(v) for p, v in zip(self.parameters, vec)}
+
+    def param_vector(self, **overrides) -> np.ndarray:
+        """The parameter vector in manifest order; raises ``ValueError`` on bad names or values."""
+        if not overrides:
+            return self._default_vec
+        vec = self._default_vec.copy()
+        for key, value in overrides.items():
+            i = self._param_index.get(key)
+            if i is None:
+                raise ValueError(f"{self.name}: unknown parameter {key!r}; known: "
+                                 f"{', '.join(p.name for p in self.parameters)}")
+            vec[i] = self.parameters[i].check(self.name, value)
+        return vec
+
+    # -- loading -------------------------------------------------------------------------
+    def _verified(self, file_key: str, sha_key: str) -> Path:
+        path = self._dir / self._entry[file_key]
+        want = self._entry[sha_key]
+        try:
+            got = hashlib.sha256(path.read_bytes()).hexdigest()
+        except OSError as exc:
+            raise StaleGeneratedCode(f"{path} is missing ({exc}); run `make regenerate`") from None
+        if got != want:
+            raise StaleGeneratedCode(f"{path} does not match manifest.json (edited, or regenerated only in part); "
+                                     "run `make regenerate`")
+        return path
+
+    def _load_library(self) -> Optional[CLibrary]:
+        global _warned_no_compiler
+        c_path = self._verified("c_source", "c_sha256")
+        try:
+            lib, key = _build.ensure_library(self.name, c_path)
+        except _build.CompilerMissing as exc:
+            with _warn_lock:
+                if not _warned_no_compiler:
+                    warnings.warn(f"{exc}: generated models fall back to CasADi's own evaluator (same numbers, "
+                                  "much slower). Install a C compiler (e.g. gcc) or set CC.", RuntimeWarning,
+                                  stacklevel=4)
+                    _warned_no_compiler = True
+            return None
+        try:
+            return CLibrary(lib, key)
+        except (OSError, AttributeError):
+            # Corrupt or stale file that still passed the digest check: rebuild once.
+            lib, key = _build.ensure_library(self.name, c_path, force=True)
+            return CLibrary(lib, key)
+
+    def casadi_function(self, fname: str):
+        """The CasADi ``Function`` behind ``fname``, deserialised from ``<model>.casadi``."""
+        import casadi as ca
+
+        if fname not in self.function_names:
+            raise ValueError(f"model {self.name!r} has no function {fname!r}")
+        text = self._verified("serialized", "serialized_sha256").read_text()
+        for line in text.splitlines():
+            name, _, payload = line.partition("\t")
+            if name == fname:
+                return ca.Function.deserialize(payload)
+        raise StaleGeneratedCode(f"{self.name}.casadi lacks {fname}; run `make regenerate`")
+
+    def _make_backend(self, fname: str, in_sizes: List[int], out_sizes: List[int]):
+        with self._lock:
+            if self.backend is None:
+                self._library = self._load_library()
+                self.backend = "c" if self._library is not None else "casadi"
+            if self._library is not None:
+                return CFunction(self._library, fname, in_sizes, out_sizes)
+            return CasadiFunction(self.casadi_function(fname), in_sizes, out_sizes)
+
+    def load(self) -> str:
+        """Load (and if needed compile) the library now; returns the back end in use."""
+        self.dynamics._backend()
+        return self.backend
+
+    # -- rollouts ------------------------------------------------------------------------
+    def rollout(self, x0, u, h: float, n_steps: int, **params) -> np.ndarray:
+        """``n_steps`` fixed RK4 steps of size ``h`` in one compiled call.
+
+        ``u`` is one input vector held throughout, or an ``(n_steps, n_u)`` array with one
+        input per step. Returns the ``(n_steps + 1, n_x)`` trajectory including ``x0``.
+        """
+        if not isinstance(n_steps, (int, np.integer)) or isinstance(n_steps, bool) or n_steps < 1:
+            raise ValueError(f"{self.name}.rollout: n_steps must be a positive integer, got {n_steps!r}")
+        x0 = np.asarray(x0, dtype=float)
+        if x0.shape != (self.n_x,):
+            raise ValueError(f"{self.name}.rollout: x0 must have shape ({self.n_x},), got {x0.shape}")
+        u = np.asarray(u, dtype=float)
+        if u.shape == (self.n_u,):
+            stride = 0
+        elif u.shape == (n_steps, self.n_u):
+            stride = self.n_u
+        else:
+            raise ValueError(f"{self.name}.rollout: u must have shape ({self.n_u},) or ({n_steps}, {self.n_u}), "
+                             f"got {u.shape}")
+        h = float(h)
+        if not (math.isfinite(h) and h > 0):
+            raise ValueError(f"{self.name}.rollout: step h must be positive and finite, got {h}")
+        return self.rk4_step._backend().rollout(x0, u, stride, h, self.param_vector(**params), int(n_steps))

@@ -1,0 +1,66 @@
+"""Hand-written numpy compass-gait dynamics: the code a user would otherwise write.
+
+It transcribes the thesis equations directly (with ``l = a + b``): ``M`` of eq. 3.12, the
+Coriolis term ``C(q, dq) dq`` of eq. 3.14 (a valid factorisation, REFERENCE.md fact 2) and
+``G`` of eq. 3.28 for a slope ``gamma``. It serves two purposes: the speed baseline of
+``ilc bench`` and an independent check of the generated code in the tests. Every function
+is vectorised: ``x`` may be ``(4,)`` or ``(N, 4)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+THESIS_PARAMS = {"m": 5.0, "m_h": 10.0, "a": 0.5, "b": 0.5, "g": 9.81, "slope": 0.0}
+
+
+def mass_matrix(q, m, m_h, a, b, **_):
+    """Eq. 3.12."""
+    q = np.asarray(q, dtype=float)
+    l, c2 = a + b, np.cos(q[..., 1])
+    m11 = m_h * l**2 + m * (l**2 + a**2 + b**2 - 2 * b * l * c2)
+    m12 = m * (b**2 - b * l * c2)
+    m22 = np.full_like(c2, m * b**2)
+    return np.stack([np.stack([m11, m12], -1), np.stack([m12, m22], -1)], -2)
+
+
+def coriolis_matrix_thesis(q, dq, m, a, b, **_):
+    """Eq. 3.14 exactly as printed (not the Christoffel matrix, but ``C dq`` is right)."""
+    q, dq = np.asarray(q, dtype=float), np.asarray(dq, dtype=float)
+    k = m * b * (a + b) * np.sin(q[..., 1])
+    z = np.zeros_like(k)
+    return np.stack([np.stack([2 * k * dq[..., 1], k * dq[..., 1]], -1), np.stack([-k * dq[..., 0], z], -1)], -2)
+
+
+def gravity(q, m, m_h, a, b, g, slope=0.0, **_):
+    """Eq. 3.28 (eq. 3.15 when ``slope = 0``)."""
+    q = np.asarray(q, dtype=float)
+    l = a + b
+    s1, s12 = np.sin(q[..., 0] + slope), np.sin(q[..., 0] + q[..., 1] + slope)
+    return np.stack([-(m * (a + l) + m_h * l) * g * s1 + m * g * b * s12, m * g * b * s12], -1)
+
+
+def dynamics(x, u, m, m_h, a, b, g, slope=0.0, **_):
+    """``dx`` of eq. 3.18, with the 2x2 solve written out (vectorised over leading axes)."""
+    x, u = np.asarray(x, dtype=float), np.asarray(u, dtype=float)
+    q1, q2, dq1, dq2 = x[..., 0], x[..., 1], x[..., 2], x[..., 3]
+    l = a + b
+    c2, s2 = np.cos(q2), np.sin(q2)
+    m11 = m_h * l**2 + m * (l**2 + a**2 + b**2 - 2 * b * l * c2)
+    m12 = m * (b**2 - b * l * c2)
+    m22 = m * b**2
+    k = m * b * l * s2
+    s1, s12 = np.sin(q1 + slope), np.sin(q1 + q2 + slope)
+    r1 = u[..., 0] - k * (2 * dq1 * dq2 + dq2**2) + (m * (a + l) + m_h * l) * g * s1 - m * g * b * s12
+    r2 = u[..., 1] + k * dq1**2 - m * g * b * s12
+    det = m11 * m22 - m12 * m12
+    return np.stack([dq1, dq2, (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det], -1)
+
+
+def rk4_step(x, u, h, params):
+    """One classical Runge-Kutta step of :func:`dynamics` (the per-step Python baseline)."""
+    k1 = dynamics(x, u, **params)
+    k2 = dynamics(x + h / 2 * k1, u, **params)
+    k3 = dynamics(x + h / 2 * k2, u, **params)
+    k4 = dynamics(x + h * k3, u, **params)
+    return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)

@@ -1,0 +1,167 @@
+"""``ilc bench``: our compiled code against the baseline a user would write, in one run.
+
+Each entry is ``{"name", "ours_s", "baseline", "baseline_s", "ratio"}`` with
+``ratio = baseline_s / ours_s`` (above 1: we are faster), plus entry-specific extras. Times
+are the best of several repetitions (``time.perf_counter``), both sides measured in the same
+process and run. Entries that time one-off costs against a budget name the budget as their
+baseline. Later issues append their entries to :data:`BENCHMARKS`.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Callable, Dict, List, Optional
+
+import numpy as np
+
+from . import baselines
+
+ROOT = Path(__file__).resolve().parent.parent
+BATCH_STATES = 100_000
+ROLLOUT_STEPS = 100_000
+
+
+def _best(fn: Callable[[], object], repeats: int, number: int = 1) -> float:
+    """Best per-call time of ``fn`` over ``repeats`` rounds of ``number`` calls."""
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        best = min(best, (time.perf_counter() - t0) / number)
+    return best
+
+
+def _entry(name, ours_s, baseline, baseline_s, **extra) -> Dict:
+    ratio = None if baseline_s is None else baseline_s / ours_s
+    return {"name": name, "ours_s": ours_s, "baseline": baseline, "baseline_s": baseline_s, "ratio": ratio, **extra}
+
+
+def _random_states(n: int, seed: int = 0) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return rng.uniform([-0.4, -0.8, -2.0, -3.0], [0.4, 0.8, 2.0, 3.0], size=(n, 4))
+
+
+def _lambdified_dynamics():
+    """SymPy ``lambdify`` of the same compass-gait dynamics (explicit 2x2 solve)."""
+    import sympy as sp
+
+    from symbolic import derive
+    from symbolic.models import load
+
+    d = derive(load("compass_gait"))
+    ddq = d.mass_matrix.LUsolve(d.generalised_force)
+    dx = sp.Matrix.vstack(d.dq, ddq)
+    f = sp.lambdify([*d.x, *d.u, *d.params], list(dx), modules="numpy")
+    return f
+
+
+# -- entries ---------------------------------------------------------------------------------
+
+def bench_regenerate(quick: bool) -> List[Dict]:
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "symbolic", "regenerate", "--out", tmp], cwd=ROOT, check=True,
+                       capture_output=True)
+        regen = time.perf_counter() - t0
+        env = dict(os.environ, ILC_CACHE_DIR=str(Path(tmp) / "cache"))
+        code = ("import time, pathlib; from generated import _build, manifest; t=time.perf_counter();"
+                "[_build.ensure_library(n, pathlib.Path('generated')/e['c_source']) for n, e in "
+                "manifest()['models'].items()]; print(time.perf_counter()-t)")
+        out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, check=True, capture_output=True,
+                             text=True)
+        compile_s = float(out.stdout.strip().splitlines()[-1])
+    return [
+        _entry("regenerate", regen, "issue budget for all models", 60.0),
+        _entry("compile", compile_s, "none (one-off cost, all models, cold cache)", None),
+    ]
+
+
+def bench_dynamics(quick: bool) -> List[Dict]:
+    from generated import compass_gait as cg
+
+    p = baselines.THESIS_PARAMS
+    pv = [p[k] for k in ("m", "m_h", "a", "b", "g", "slope")]
+    x, u = np.array([0.2, -0.4, -0.8, 2.1]), np.zeros(2)
+    reps = 3 if quick else 7
+    out = []
+
+    number = 2000 if quick else 20000
+    ours = _best(lambda: cg.dynamics(x, u), reps, number)
+    lam = _lambdified_dynamics()
+    lam_single = _best(lambda: lam(*x, *u, *pv), reps, number // 4)
+    out.append(_entry("dynamics_call", ours, "sympy lambdify, one state", lam_single))
+    import casadi as ca
+
+    f_ca = cg.casadi_function("dynamics")
+    pdm = ca.DM(pv)
+    ca_single = _best(lambda: f_ca(x, u, pdm), reps, number // 4)
+    out.append(_entry("dynamics_call_casadi", ours, "casadi.Function call (DM in/out), one state", ca_single))
+
+    X = _random_states(BATCH_STATES)
+    U = np.zeros((BATCH_STATES, 2))
+    breps = 3 if quick else 10
+    ours_b = _best(lambda: cg.dynamics(X, U), breps)
+    numpy_b = _best(lambda: baselines.dynamics(X, U, **p), breps)
+    cols = [X[:, i] for i in range(4)] + [U[:, 0], U[:, 1]]
+    lam_b = _best(lambda: lam(*cols, *pv), breps)
+    rate = BATCH_STATES / ours_b
+    out.append(_entry("dynamics_batch", ours_b, f"hand-written vectorised numpy, {BATCH_STATES} states", numpy_b,
+                      states_per_s=rate))
+    out.append(_entry("dynamics_batch_lambdify", ours_b, f"sympy lambdify on numpy arrays, {BATCH_STATES} states",
+                      lam_b, states_per_s=rate))
+
+    h = 1e-4
+    ours_r = _best(lambda: cg.rollout(x, u, h, ROLLOUT_STEPS), reps) / ROLLOUT_STEPS
+    n_py = 2000 if quick else 10000
+
+    def python_loop():
+        xs = x.copy()
+        for _ in range(n_py):
+            xs = baselines.rk4_step(xs, u, h, p)
+
+    base_r = _best(python_loop, 3 if quick else 5) / n_py
+    out.append(_entry("rk4_rollout_step", ours_r, "python loop of numpy RK4 steps (per step)", base_r))
+    return out
+
+
+BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
+    "regenerate": bench_regenerate,
+    "dynamics": bench_dynamics,
+}
+
+
+def run(quick: bool = False, only: Optional[List[str]] = None, log=print) -> List[Dict]:
+    results = []
+    groups = [g for g in BENCHMARKS if not only or any(o == g or o.startswith(g) for o in only)]
+    for group in groups:
+        log(f"[bench] {group} ...")
+        for entry in BENCHMARKS[group](quick):
+            if not only or entry["name"] in only or group in only:
+                results.append(entry)
+    return results
+
+
+def _fmt_time(s: Optional[float]) -> str:
+    if s is None:
+        return "-"
+    for unit, scale in (("s", 1.0), ("ms", 1e-3), ("us", 1e-6), ("ns", 1e-9)):
+        if s >= scale:
+            return f"{s / scale:.3g} {unit}"
+    return f"{s / 1e-9:.3g} ns"
+
+
+def format_table(results: List[Dict]) -> str:
+    lines = [f"{'benchmark':<26} {'ours':>10} {'baseline':>10} {'ratio':>8}  baseline",
+             "-" * 100]
+    for r in results:
+        ratio = "-" if r["ratio"] is None else f"{r['ratio']:.1f}x"
+        extra = f"  [{r['states_per_s']:.3g} states/s]" if "states_per_s" in r else ""
+        lines.append(f"{r['name']:<26} {_fmt_time(r['ours_s']):>10} {_fmt_time(r['baseline_s']):>10} {ratio:>8}  "
+                     f"{r['baseline']}{extra}")
+    return "\n".join(lines)

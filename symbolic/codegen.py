@@ -1,0 +1,219 @@
+"""CasADi functions of a derived model, their C code and the manifest in ``generated/``.
+
+Every function takes the model's full parameter vector ``params`` as its last input, so the
+runtime can pass any parameter to any function. Outputs are densified: the runtime reads
+them as dense column-major arrays.
+
+Outputs per model (``make regenerate``):
+
+* ``<model>.c``: all functions of the model, written by CasADi's ``CodeGenerator``;
+* ``<model>.casadi``: the same functions serialised by CasADi, evaluated by CasADi's own
+  virtual machine when no C compiler is available;
+* ``manifest.json``: shapes, parameters, hashes and tool versions for every model.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Dict, List, Sequence, Tuple
+
+import casadi as ca
+import sympy as sp
+
+from .derivation import Derivation, derive
+from .mechanism import Mechanism
+from .models import MODEL_MODULES, load
+from .to_casadi import SympyToCasadi
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+# Files whose content determines the generated output of every model.
+GENERATOR_FILES = ("mechanism.py", "derivation.py", "to_casadi.py", "codegen.py")
+
+
+@dataclass
+class ModelFunctions:
+    mechanism: Mechanism
+    functions: List[ca.Function]
+
+
+def _dense(expr):
+    return ca.densify(ca.SX(expr))
+
+
+def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) -> ModelFunctions:
+    """The CasADi ``SX`` functions of one model, in a fixed order."""
+    d = derivation or derive(mechanism)
+    n, n_u, n_p = d.n, d.u.shape[0], len(mechanism.parameters)
+    q, dq = ca.SX.sym("q", n), ca.SX.sym("dq", n)
+    u, p, h = ca.SX.sym("u", n_u), ca.SX.sym("params", n_p), ca.SX.sym("h")
+    x = ca.vertcat(q, dq)
+
+    mapping = {}
+    mapping.update({s: q[i] for i, s in enumerate(d.q)})
+    mapping.update({s: dq[i] for i, s in enumerate(d.dq)})
+    mapping.update({s: u[i] for i, s in enumerate(d.u)})
+    mapping.update({s: p[i] for i, s in enumerate(d.params)})
+    conv = SympyToCasadi(mapping)
+
+    mass, cor, grav = conv(d.mass_matrix), conv(d.coriolis_matrix), conv(d.gravity_vector)
+    b_in, damp = conv(d.input_matrix), conv(d.damping_matrix)
+    ddq = ca.solve(mass, b_in @ u - cor @ dq - grav - damp @ dq)
+    dx = ca.vertcat(dq, ddq)
+
+    fns = []
+
+    def add(name, inputs, in_names, outputs, out_names):
+        fns.append(ca.Function(name, inputs + [p], [_dense(o) for o in outputs], in_names + ["params"], out_names,
+                               {"cse": True}))
+
+    add("dynamics", [x, u], ["x", "u"], [dx], ["dx"])
+    add("dynamics_jac_x", [x, u], ["x", "u"], [ca.jacobian(dx, x)], ["jac_x"])
+    add("dynamics_jac_u", [x, u], ["x", "u"], [ca.jacobian(dx, u)], ["jac_u"])
+    add("mass_matrix", [q], ["q"], [mass], ["M"])
+    add("coriolis", [q, dq], ["q", "dq"], [cor], ["C"])
+    add("gravity", [q], ["q"], [grav], ["G"])
+    add("input_matrix", [q], ["q"], [b_in], ["B"])
+    add("energy", [x], ["x"], [conv(d.kinetic_energy), conv(d.potential_energy)], ["kinetic", "potential"])
+    a_lin, b_lin = d.linearisation
+    add("linearize", [], [], [conv(a_lin), conv(b_lin)], ["A", "B"])
+
+    f = ca.Function("f", [x, u, p], [dx])
+    k1 = f(x, u, p)
+    k2 = f(x + h / 2 * k1, u, p)
+    k3 = f(x + h / 2 * k2, u, p)
+    k4 = f(x + h * k3, u, p)
+    add("rk4_step", [x, u, h], ["x", "u", "h"], [x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)], ["x_next"])
+
+    if mechanism.walking is not None:
+        reset = _reset_matrix(d, conv, q, dq)
+        relabel = ca.DM(sp.matrix2numpy(d.relabel, dtype=float))
+        add("guard", [x], ["x"], [conv(d.guard)], ["height"])
+        add("reset_matrix", [q], ["q"], [reset], ["R"])
+        add("impact", [x], ["x"], [ca.vertcat(relabel @ q, reset @ dq)], ["x_plus"])
+    return ModelFunctions(mechanism, fns)
+
+
+def _reset_matrix(d: Derivation, conv: SympyToCasadi, q, dq):
+    """``R(q-)``: post-impact velocities (new labels) per pre-impact velocity.
+
+    Solves the floating-base impulse equations ``Me (dqe+ - dqe-) = J^T F`` with the no-slip
+    constraint ``J dqe+ = 0`` on the swing foot, for ``dqe- = [dq-, 0, 0]`` (stance foot at
+    rest), then relabels.
+    """
+    n = d.n
+    me, jac = conv(d.extended_mass_matrix), conv(d.extended_foot_jacobian)
+    dqe_minus = ca.vertcat(dq, ca.SX.zeros(2))
+    kkt = ca.blockcat([[me, -jac.T], [jac, ca.SX.zeros(2, 2)]])
+    sol = ca.solve(kkt, ca.vertcat(me @ dqe_minus, ca.SX.zeros(2)))
+    relabel = ca.DM(sp.matrix2numpy(d.relabel, dtype=float))
+    dq_plus = relabel @ sol[:n]
+    return ca.jacobian(dq_plus, dq)  # dq_plus is linear in dq
+
+
+# -- files ---------------------------------------------------------------------------------
+
+def model_source_hash(name: str) -> str:
+    """SHA-256 over the model declaration and the generator modules it passes through."""
+    h = hashlib.sha256()
+    for rel in (*GENERATOR_FILES, f"models/{name}.py"):
+        h.update(rel.encode() + b"\0" + (PACKAGE_DIR / rel).read_bytes() + b"\0")
+    return h.hexdigest()
+
+
+def _shape(sp_: ca.Sparsity) -> List[int]:
+    return [int(sp_.size1()), int(sp_.size2())]
+
+
+def _function_spec(f: ca.Function) -> Dict:
+    return {
+        "inputs": [{"name": f.name_in(i), "shape": _shape(f.sparsity_in(i))} for i in range(f.n_in())],
+        "outputs": [{"name": f.name_out(i), "shape": _shape(f.sparsity_out(i))} for i in range(f.n_out())],
+    }
+
+
+def c_source(model: ModelFunctions) -> str:
+    cg = ca.CodeGenerator(f"{model.mechanism.name}.c", {"with_header": False, "casadi_int": "long long int"})
+    for f in model.functions:
+        cg.add(f)
+    banner = (f"/* {model.mechanism.name}: {model.mechanism.description}.\n"
+              f"   Generated by `make regenerate` from symbolic/models/{model.mechanism.name}.py."
+              " Do not edit. */\n")
+    return banner + cg.dump()
+
+
+def serialized_functions(model: ModelFunctions) -> str:
+    """One line per function, ``name<TAB>serialised``, for CasADi's own evaluator."""
+    return "".join(f"{f.name()}\t{f.serialize()}\n" for f in model.functions)
+
+
+def manifest_entry(model: ModelFunctions, c_text: str, serialized: str) -> Dict:
+    mech = model.mechanism
+    coords = [str(c) for c in mech.coordinates]
+    return {
+        "description": mech.description,
+        "c_source": f"{mech.name}.c",
+        "c_sha256": hashlib.sha256(c_text.encode()).hexdigest(),
+        "serialized": f"{mech.name}.casadi",
+        "serialized_sha256": hashlib.sha256(serialized.encode()).hexdigest(),
+        "model_source_sha256": model_source_hash(mech.name),
+        "sympy_version": sp.__version__,
+        "casadi_version": ca.__version__,
+        "coordinates": coords,
+        "coordinate_descriptions": list(mech.coordinate_descriptions),
+        "state": coords + ["d" + c for c in coords],
+        "inputs": list(mech.input_names),
+        "walking": mech.walking is not None,
+        "parameters": [
+            {"name": p.name, "default": p.default, "lower": p.lower, "upper": p.upper,
+             "lower_open": p.lower_open, "upper_open": p.upper_open, "unit": p.unit,
+             "description": p.description}
+            for p in mech.parameters
+        ],
+        "functions": {f.name(): _function_spec(f) for f in model.functions},
+    }
+
+
+def _write_if_changed(path: Path, text: str) -> None:
+    if path.exists() and path.read_text() == text:
+        return
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
+def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -> Dict:
+    """Derive every model and write its C source, serialised functions and the manifest."""
+    import time
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    manifest = {"format": 1, "models": {}}
+    for name in names:
+        t0 = time.perf_counter()
+        model = build_functions(load(name))
+        c_text, ser = c_source(model), serialized_functions(model)
+        _write_if_changed(out_dir / f"{name}.c", c_text)
+        _write_if_changed(out_dir / f"{name}.casadi", ser)
+        manifest["models"][name] = manifest_entry(model, c_text, ser)
+        log(f"  {name}: {len(model.functions)} functions, {len(c_text) // 1024} KiB of C, "
+            f"{time.perf_counter() - t0:.1f} s")
+    _write_if_changed(out_dir / "manifest.json", _manifest_json(manifest))
+    return manifest
+
+
+def _manifest_json(manifest: Dict) -> str:
+    """Deterministic JSON; unbounded parameter ranges (inf) are written as null."""
+
+    def clean(o):
+        if isinstance(o, float) and o in (float("inf"), float("-inf")):
+            return None
+        if isinstance(o, dict):
+            return {k: clean(v) for k, v in o.items()}
+        if isinstance(o, list):
+            return [clean(v) for v in o]
+        return o
+
+    return json.dumps(clean(manifest), indent=2, sort_keys=True, allow_nan=False) + "\n"

@@ -1,0 +1,223 @@
+"""Generic Lagrangian derivation of a declared planar :class:`~symbolic.mechanism.Mechanism`.
+
+Everything here is SymPy. The equations of motion are
+
+    M(q) ddq + C(q, dq) dq + G(q) + D dq = B(q) u,
+
+with ``M`` the Hessian of the kinetic energy in ``dq``, ``C`` built from the Christoffel
+symbols of ``M`` (so ``dM/dt - 2C`` is skew-symmetric) and ``G`` the gradient of the
+potential energy.
+
+Heel strike (walkers only) uses the floating-base impulse equations: the coordinates are
+extended with the stance-foot position ``(xs, ys)``; the swing foot makes a plastic, no-slip
+impact, so with extended inertia ``Me`` and swing-foot Jacobian ``J``
+
+    Me (dqe+ - dqe-) = J^T F,    J dqe+ = 0,    dqe- = [dq-, 0, 0].
+
+The solve itself is numerical-symbolic and happens in CasADi (see :mod:`symbolic.codegen`);
+this module supplies ``Me``, ``J`` and the relabelling.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Tuple
+
+import sympy as sp
+
+from .mechanism import Link, Mechanism, PointMass
+
+
+def _jacobian(vec, wrt) -> sp.Matrix:
+    return sp.Matrix(vec).jacobian(sp.Matrix(wrt))
+
+
+def tidy(expr: sp.Expr) -> sp.Expr:
+    """Collect ``expr`` over its sines and cosines, with factored coefficients.
+
+    This only rewrites the expression (tests check it numerically). It keeps the generated C
+    short: parameter-only coefficients are computed once, and each trigonometric term once.
+    """
+    expr = sp.expand(expr)
+    trig = sorted(expr.atoms(sp.sin, sp.cos), key=sp.default_sort_key)
+    if not trig:
+        return sp.factor(expr)
+    terms = sp.collect(expr, trig, evaluate=False)
+    return sp.Add(*[sp.factor(coeff) * term for term, coeff in sorted(terms.items(), key=lambda kv: sp.default_sort_key(kv[0]))])
+
+
+@dataclass
+class Derivation:
+    """The derived quantities of one mechanism, as SymPy matrices (lazily computed)."""
+
+    mechanism: Mechanism
+
+    # -- symbols -------------------------------------------------------------------------
+    @cached_property
+    def q(self) -> sp.Matrix:
+        return sp.Matrix(self.mechanism.coordinates)
+
+    @cached_property
+    def dq(self) -> sp.Matrix:
+        return sp.Matrix([sp.Symbol("d" + str(c), real=True) for c in self.mechanism.coordinates])
+
+    @cached_property
+    def u(self) -> sp.Matrix:
+        return sp.Matrix([sp.Symbol(n, real=True) for n in self.mechanism.input_names])
+
+    @property
+    def x(self) -> sp.Matrix:
+        return sp.Matrix.vstack(self.q, self.dq)
+
+    @property
+    def params(self) -> Tuple[sp.Symbol, ...]:
+        return self.mechanism.parameter_symbols
+
+    @property
+    def n(self) -> int:
+        return len(self.mechanism.coordinates)
+
+    # -- energies ------------------------------------------------------------------------
+    def _kinetic(self, q: sp.Matrix, dq: sp.Matrix, offset=(0, 0)) -> sp.Expr:
+        ke = sp.Integer(0)
+        for body in self.mechanism.bodies:
+            pos = body.position if isinstance(body, PointMass) else body.com
+            pos = sp.Matrix([pos[0] + offset[0], pos[1] + offset[1]])
+            vel = _jacobian(pos, q) * dq
+            ke += body.mass * (vel.T * vel)[0, 0] / 2
+            if isinstance(body, Link):
+                omega = (_jacobian([body.angle], q) * dq)[0, 0]
+                ke += body.inertia * omega**2 / 2
+        return ke
+
+    @cached_property
+    def kinetic_energy(self) -> sp.Expr:
+        return (self.dq.T * self.mass_matrix * self.dq)[0, 0] / 2
+
+    @cached_property
+    def potential_energy(self) -> sp.Expr:
+        gx, gy = self.mechanism.gravity
+        pe = sp.Integer(0)
+        for body in self.mechanism.bodies:
+            px, py = body.position if isinstance(body, PointMass) else body.com
+            pe -= body.mass * (gx * px + gy * py)
+        return tidy(sp.trigsimp(pe))
+
+    @property
+    def lagrangian(self) -> sp.Expr:
+        return self.kinetic_energy - self.potential_energy
+
+    # -- equations of motion -------------------------------------------------------------
+    @cached_property
+    def mass_matrix(self) -> sp.Matrix:
+        hess = sp.hessian(self._kinetic(self.q, self.dq), list(self.dq))
+        return hess.applyfunc(lambda e: tidy(sp.trigsimp(sp.expand(e))))
+
+    @cached_property
+    def christoffel(self):
+        """``Gamma[i][j][k] = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`` (first kind)."""
+        M, q, n = self.mass_matrix, self.q, self.n
+        dM = [M.diff(q[i]) for i in range(n)]
+        return [[[(dM[i][k, j] + dM[j][k, i] - dM[k][i, j]) / 2 for k in range(n)] for j in range(n)]
+                for i in range(n)]
+
+    @cached_property
+    def coriolis_matrix(self) -> sp.Matrix:
+        """``C[k, j] = sum_i Gamma[i][j][k] dq_i``."""
+        n, G, dq = self.n, self.christoffel, self.dq
+        return sp.Matrix(n, n, lambda k, j: tidy(sum(G[i][j][k] * dq[i] for i in range(n))))
+
+    @cached_property
+    def gravity_vector(self) -> sp.Matrix:
+        return _jacobian([self.potential_energy], self.q).T.applyfunc(tidy)
+
+    @property
+    def input_matrix(self) -> sp.Matrix:
+        return self.mechanism.input_matrix
+
+    @property
+    def damping_matrix(self) -> sp.Matrix:
+        d = self.mechanism.damping
+        return d if d is not None else sp.zeros(self.n, self.n)
+
+    @cached_property
+    def generalised_force(self) -> sp.Matrix:
+        """Right-hand side ``B u - C dq - G - D dq`` of ``M ddq = ...``."""
+        return (self.input_matrix * self.u - self.coriolis_matrix * self.dq - self.gravity_vector
+                - self.damping_matrix * self.dq)
+
+    # -- linearisation -------------------------------------------------------------------
+    @cached_property
+    def equilibrium_substitution(self) -> dict:
+        return dict(zip(self.mechanism.coordinates, self.mechanism.equilibrium))
+
+    @cached_property
+    def linear_mass_matrix(self) -> sp.Matrix:
+        """``M0 = M(q*)`` (thesis eq. 3.48 for the compass gait)."""
+        return sp.simplify(self.mass_matrix.subs(self.equilibrium_substitution))
+
+    @cached_property
+    def linear_gravity_matrix(self) -> sp.Matrix:
+        """``G0 = dG/dq (q*)`` (thesis eq. 3.49 for the compass gait)."""
+        return sp.simplify(_jacobian(self.gravity_vector, self.q).subs(self.equilibrium_substitution))
+
+    @cached_property
+    def linearisation(self) -> Tuple[sp.Matrix, sp.Matrix]:
+        """First-order Taylor expansion ``(A, B)`` about ``(q*, dq = 0, u = 0)``.
+
+        At an equilibrium ``G(q*) = 0`` and ``C dq`` is quadratic in ``dq``, so the expansion
+        reduces to ``A = [[0, I], [-M0^-1 G0, -M0^-1 D]]``, ``B = [[0], [M0^-1 B(q*)]]``.
+        """
+        n = self.n
+        m_inv = self.linear_mass_matrix.inv()
+        lower = sp.Matrix.hstack(-m_inv * self.linear_gravity_matrix, -m_inv * self.damping_matrix)
+        a = sp.Matrix.vstack(sp.Matrix.hstack(sp.zeros(n, n), sp.eye(n)), lower)
+        b_in = self.input_matrix.subs(self.equilibrium_substitution)
+        b = sp.Matrix.vstack(sp.zeros(n, b_in.shape[1]), m_inv * b_in)
+        return a.applyfunc(sp.simplify), b.applyfunc(sp.simplify)
+
+    # -- walking: guard and impact --------------------------------------------------------
+    def _require_walking(self):
+        if self.mechanism.walking is None:
+            raise ValueError(f"model {self.mechanism.name} declares no contacts (no impact, no guard)")
+        return self.mechanism.walking
+
+    @cached_property
+    def guard(self) -> sp.Expr:
+        """Height of the swing foot above the ground line."""
+        return self._require_walking().swing_foot[1]
+
+    @cached_property
+    def foot_position(self) -> sp.Matrix:
+        return sp.Matrix(self._require_walking().swing_foot)
+
+    @cached_property
+    def extended_coordinates(self) -> sp.Matrix:
+        xs, ys = sp.symbols("x_stance y_stance", real=True)
+        return sp.Matrix.vstack(self.q, sp.Matrix([xs, ys]))
+
+    @cached_property
+    def extended_mass_matrix(self) -> sp.Matrix:
+        """Inertia of the floating-base model ``[q, xs, ys]``."""
+        qe = self.extended_coordinates
+        dqe = sp.Matrix([sp.Symbol("d" + str(c), real=True) for c in qe])
+        ke = self._kinetic(qe, dqe, offset=(qe[-2], qe[-1]))
+        hess = sp.hessian(ke, list(dqe))
+        return hess.applyfunc(lambda e: sp.trigsimp(sp.expand(e)))
+
+    @cached_property
+    def extended_foot_jacobian(self) -> sp.Matrix:
+        """Jacobian of the swing-foot position in the extended coordinates."""
+        qe = self.extended_coordinates
+        foot = self.foot_position + sp.Matrix([qe[-2], qe[-1]])
+        return _jacobian(foot, qe)
+
+    @property
+    def relabel(self) -> sp.Matrix:
+        return self._require_walking().relabel
+
+
+def derive(mechanism: Mechanism) -> Derivation:
+    """Derive ``mechanism`` (lazily: each quantity is computed on first access)."""
+    return Derivation(mechanism)

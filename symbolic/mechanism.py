@@ -1,0 +1,196 @@
+"""Declarations of planar mechanisms: what a model *is*, with no derivation in it.
+
+A model module builds one :class:`Mechanism` from SymPy expressions: its generalised
+coordinates, named parameters, point masses and rigid links (positions as expressions of
+the coordinates), gravity, the input map, optional viscous damping and, for walkers, the
+stance and swing contact points plus the relabelling that swaps the legs at impact.
+
+Conventions (shared with the runtime):
+
+* Positions are written in the *ground frame*: ``x`` along the ground line in the walking
+  direction, ``y`` along its normal, the stance foot at the origin. On a slope the ground
+  frame is tilted, and gravity is declared in that frame (see :func:`slope_gravity`).
+* Angles are anticlockwise positive.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Optional, Sequence, Tuple
+
+import sympy as sp
+
+Vector2 = Tuple[sp.Expr, sp.Expr]
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A named model parameter with a default and an admissible interval.
+
+    ``lower``/``upper`` bound the value; ``lower_open``/``upper_open`` make the bound strict.
+    """
+
+    name: str
+    default: float
+    lower: float = -math.inf
+    upper: float = math.inf
+    lower_open: bool = True
+    upper_open: bool = True
+    unit: str = ""
+    description: str = ""
+
+    def __post_init__(self):
+        if not self.admits(self.default):
+            raise ValueError(f"parameter {self.name!r}: default {self.default} is outside its range")
+
+    @property
+    def symbol(self) -> sp.Symbol:
+        return sp.Symbol(self.name, real=True)
+
+    def admits(self, value: float) -> bool:
+        if not math.isfinite(value):
+            return False
+        above = value > self.lower if self.lower_open else value >= self.lower
+        below = value < self.upper if self.upper_open else value <= self.upper
+        return above and below
+
+
+def positive(name: str, default: float, unit: str = "", description: str = "") -> Parameter:
+    """A parameter that must be strictly positive (a mass, a length, gravity)."""
+    return Parameter(name, default, lower=0.0, unit=unit, description=description)
+
+
+def non_negative(name: str, default: float, unit: str = "", description: str = "") -> Parameter:
+    return Parameter(name, default, lower=0.0, lower_open=False, unit=unit, description=description)
+
+
+@dataclass(frozen=True)
+class PointMass:
+    name: str
+    mass: sp.Expr
+    position: Vector2
+
+
+@dataclass(frozen=True)
+class Link:
+    """A rigid planar body: mass at ``com``, rotational inertia ``inertia`` about the COM,
+    absolute orientation ``angle`` (its time derivative is the body's angular velocity)."""
+
+    name: str
+    mass: sp.Expr
+    inertia: sp.Expr
+    com: Vector2
+    angle: sp.Expr
+
+
+@dataclass(frozen=True)
+class Walking:
+    """Contact data of a biped: the swing foot, and the relabelling at heel strike.
+
+    The stance foot is the origin of the ground frame. At heel strike the swing foot makes a
+    plastic, no-slip impact and becomes the new stance foot; coordinates are then relabelled
+    as ``q+ = relabel @ q-`` (a constant matrix: the same configuration, in the new labels).
+    """
+
+    swing_foot: Vector2
+    relabel: sp.Matrix
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    """A planar mechanism, declared.
+
+    Parameters
+    ----------
+    name, description
+        Identifier (a valid Python name) and a one-line summary.
+    coordinates
+        Generalised coordinates ``q`` (SymPy symbols); the state is ``x = [q, dq]``.
+    parameters
+        Named parameters; the order fixes the parameter vector of the generated code.
+    bodies
+        Point masses and links.
+    gravity
+        Gravitational acceleration vector in the ground frame (may depend on parameters).
+    input_matrix
+        ``n x m`` matrix mapping inputs ``u`` to generalised forces ``tau = B(q) u``.
+    input_names
+        One name per input column.
+    equilibrium
+        ``q*`` about which :func:`symbolic.derivation.derive` linearises (``dq* = 0, u* = 0``).
+    damping
+        Optional ``n x n`` viscous damping matrix: generalised force ``-D dq``.
+    walking
+        Contact data for walkers; ``None`` for fixed-base mechanisms.
+    """
+
+    name: str
+    description: str
+    coordinates: Tuple[sp.Symbol, ...]
+    parameters: Tuple[Parameter, ...]
+    bodies: Tuple[object, ...]
+    gravity: Vector2
+    input_matrix: sp.Matrix
+    input_names: Tuple[str, ...]
+    equilibrium: Tuple[sp.Expr, ...]
+    damping: Optional[sp.Matrix] = None
+    walking: Optional[Walking] = None
+    coordinate_descriptions: Tuple[str, ...] = field(default=())
+
+    def __post_init__(self):
+        n = len(self.coordinates)
+        if not self.name.isidentifier():
+            raise ValueError(f"model name {self.name!r} is not a Python identifier")
+        names = [p.name for p in self.parameters]
+        if len(set(names)) != len(names):
+            raise ValueError(f"model {self.name}: duplicate parameter names {names}")
+        if self.input_matrix.shape[0] != n:
+            raise ValueError(f"model {self.name}: input matrix has {self.input_matrix.shape[0]} rows, expected {n}")
+        if self.input_matrix.shape[1] != len(self.input_names):
+            raise ValueError(f"model {self.name}: {self.input_matrix.shape[1]} inputs but {len(self.input_names)} names")
+        if len(self.equilibrium) != n:
+            raise ValueError(f"model {self.name}: equilibrium has {len(self.equilibrium)} entries, expected {n}")
+        if self.damping is not None and self.damping.shape != (n, n):
+            raise ValueError(f"model {self.name}: damping must be {n}x{n}")
+        if self.walking is not None and self.walking.relabel.shape != (n, n):
+            raise ValueError(f"model {self.name}: relabel matrix must be {n}x{n}")
+        known = set(self.coordinates) | {p.symbol for p in self.parameters}
+        for expr in self._all_expressions():
+            unknown = sp.sympify(expr).free_symbols - known
+            if unknown:
+                raise ValueError(f"model {self.name}: undeclared symbols {sorted(map(str, unknown))}")
+
+    def _all_expressions(self) -> Sequence[sp.Expr]:
+        out = list(self.gravity) + list(self.input_matrix) + list(self.equilibrium)
+        for body in self.bodies:
+            if isinstance(body, PointMass):
+                out += [body.mass, *body.position]
+            else:
+                out += [body.mass, body.inertia, *body.com, body.angle]
+        if self.damping is not None:
+            out += list(self.damping)
+        if self.walking is not None:
+            out += list(self.walking.swing_foot)
+        return out
+
+    @property
+    def parameter_symbols(self) -> Tuple[sp.Symbol, ...]:
+        return tuple(p.symbol for p in self.parameters)
+
+    def symbol(self, name: str) -> sp.Symbol:
+        """The SymPy symbol of parameter ``name``."""
+        for p in self.parameters:
+            if p.name == name:
+                return p.symbol
+        raise KeyError(name)
+
+
+def slope_gravity(g: sp.Expr, slope: sp.Expr) -> Vector2:
+    """Gravity in the ground frame of a slope of angle ``slope``.
+
+    With ``slope < 0`` the ground descends in the walking direction (+x), so gravity has a
+    positive x component. The potential of a mass at height ``y`` above the foot then reads
+    ``m g (y cos(slope) + x sin(slope))``, which is thesis eq. 3.27's ``cos(q1 + gamma)``.
+    """
+    return (-g * sp.sin(slope), -g * sp.cos(slope))

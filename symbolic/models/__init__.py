@@ -1,0 +1,16 @@
+"""The shipped models. Add a module here and list it in ``MODELS`` to ship a new one."""
+
+from importlib import import_module
+
+MODEL_MODULES = ("compass_gait", "pendulum", "compass_gait_torso")
+
+
+def load(name: str):
+    """The :class:`~symbolic.mechanism.Mechanism` declared by ``symbolic/models/<name>.py``."""
+    if name not in MODEL_MODULES:
+        raise ValueError(f"unknown model {name!r}; known: {', '.join(MODEL_MODULES)}")
+    return import_module(f"{__name__}.{name}").MODEL
+
+
+def all_models():
+    return [load(n) for n in MODEL_MODULES]
