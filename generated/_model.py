@@ -80,9 +80,10 @@ class ModelFunction:
         self.arg_names = [i["name"] for i in ins]
         self._in_sizes = [i["shape"][0] * i["shape"][1] for i in ins]
         self._out_shapes = [tuple(o["shape"]) for o in outs]
+        self._out_kinds = [o["kind"] for o in outs]
         self.output_names = [o["name"] for o in outs]
         self._single_shapes = tuple((n,) for n in self._in_sizes)
-        self._single_vector_out = len(outs) == 1 and self._out_shapes[0][1] == 1 and self._out_shapes[0][0] > 1
+        self._single_vector_out = self._out_kinds == ["vector"]
         self._impl = None
         args = ", ".join(f"{n}[{s}]" for n, s in zip(self.arg_names, self._in_sizes))
         outs_txt = ", ".join(f"{n}{list(s)}" for n, s in zip(self.output_names, self._out_shapes))
@@ -97,15 +98,15 @@ class ModelFunction:
                                                   [r * c for r, c in self._out_shapes])
         return self._impl
 
-    def _shape_out(self, flat: np.ndarray, shape, n: Optional[int]):
+    @staticmethod
+    def _shape_out(flat: np.ndarray, shape, kind: str, n: Optional[int]):
+        """Flat column-major output -> float, ``(r,)`` vector or ``(r, c)`` matrix (batched: leading ``n``)."""
         r, c = shape
-        if n is None:
-            if r * c == 1:
-                return float(flat[0])
-            return flat if c == 1 else flat.reshape(c, r).T
-        if r * c == 1:
-            return flat[:, 0]
-        return flat if c == 1 else flat.reshape(n, c, r).transpose(0, 2, 1)
+        if kind == "scalar":
+            return float(flat[0]) if n is None else flat[:, 0]
+        if kind == "vector":
+            return flat
+        return flat.reshape(c, r).T if n is None else flat.reshape(n, c, r).transpose(0, 2, 1)
 
     def __call__(self, *args, **params):
         pvec = self.model.param_vector(**params) if params else self.model._default_vec
@@ -117,7 +118,7 @@ class ModelFunction:
             flat = (self._impl or self._backend()).single(arrays + [pvec])
             if self._single_vector_out:
                 return flat[0]
-            outs = [self._shape_out(f, s, None) for f, s in zip(flat, self._out_shapes)]
+            outs = [self._shape_out(f, s, k, None) for f, s, k in zip(flat, self._out_shapes, self._out_kinds)]
             return outs[0] if len(outs) == 1 else tuple(outs)
         return self._call_general(arrays, pvec)
 
@@ -145,7 +146,7 @@ class ModelFunction:
             flat = impl.single(checked + [pvec])
         else:
             flat = impl.batch(checked + [pvec], batched + [False], n)
-        outs = [self._shape_out(f, s, n) for f, s in zip(flat, self._out_shapes)]
+        outs = [self._shape_out(f, s, k, n) for f, s, k in zip(flat, self._out_shapes, self._out_kinds)]
         return outs[0] if len(outs) == 1 else tuple(outs)
 
 

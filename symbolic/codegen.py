@@ -37,6 +37,7 @@ GENERATOR_FILES = ("mechanism.py", "derivation.py", "to_casadi.py", "codegen.py"
 class ModelFunctions:
     mechanism: Mechanism
     functions: List[ca.Function]
+    matrix_outputs: frozenset  # (function, output) pairs returned as 2-D arrays
 
 
 def _dense(expr):
@@ -63,22 +64,23 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
     ddq = ca.solve(mass, b_in @ u - cor @ dq - grav - damp @ dq)
     dx = ca.vertcat(dq, ddq)
 
-    fns = []
+    fns, matrices = [], set()
 
-    def add(name, inputs, in_names, outputs, out_names):
+    def add(name, inputs, in_names, outputs, out_names, matrix_outputs=()):
         fns.append(ca.Function(name, inputs + [p], [_dense(o) for o in outputs], in_names + ["params"], out_names,
                                {"cse": True}))
+        matrices.update((name, o) for o in matrix_outputs)
 
     add("dynamics", [x, u], ["x", "u"], [dx], ["dx"])
-    add("dynamics_jac_x", [x, u], ["x", "u"], [ca.jacobian(dx, x)], ["jac_x"])
-    add("dynamics_jac_u", [x, u], ["x", "u"], [ca.jacobian(dx, u)], ["jac_u"])
-    add("mass_matrix", [q], ["q"], [mass], ["M"])
-    add("coriolis", [q, dq], ["q", "dq"], [cor], ["C"])
+    add("dynamics_jac_x", [x, u], ["x", "u"], [ca.jacobian(dx, x)], ["jac_x"], ["jac_x"])
+    add("dynamics_jac_u", [x, u], ["x", "u"], [ca.jacobian(dx, u)], ["jac_u"], ["jac_u"])
+    add("mass_matrix", [q], ["q"], [mass], ["M"], ["M"])
+    add("coriolis", [q, dq], ["q", "dq"], [cor], ["C"], ["C"])
     add("gravity", [q], ["q"], [grav], ["G"])
-    add("input_matrix", [q], ["q"], [b_in], ["B"])
+    add("input_matrix", [q], ["q"], [b_in], ["B"], ["B"])
     add("energy", [x], ["x"], [conv(d.kinetic_energy), conv(d.potential_energy)], ["kinetic", "potential"])
     a_lin, b_lin = d.linearisation
-    add("linearize", [], [], [conv(a_lin), conv(b_lin)], ["A", "B"])
+    add("linearize", [], [], [conv(a_lin), conv(b_lin)], ["A", "B"], ["A", "B"])
 
     f = ca.Function("f", [x, u, p], [dx])
     k1 = f(x, u, p)
@@ -88,29 +90,23 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
     add("rk4_step", [x, u, h], ["x", "u", "h"], [x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)], ["x_next"])
 
     if mechanism.walking is not None:
-        reset = _reset_matrix(d, conv, q, dq)
+        reset = _reset_matrix(d, conv)
         relabel = ca.DM(sp.matrix2numpy(d.relabel, dtype=float))
         add("guard", [x], ["x"], [conv(d.guard)], ["height"])
-        add("reset_matrix", [q], ["q"], [reset], ["R"])
+        add("reset_matrix", [q], ["q"], [reset], ["R"], ["R"])
         add("impact", [x], ["x"], [ca.vertcat(relabel @ q, reset @ dq)], ["x_plus"])
-    return ModelFunctions(mechanism, fns)
+    return ModelFunctions(mechanism, fns, frozenset(matrices))
 
 
-def _reset_matrix(d: Derivation, conv: SympyToCasadi, q, dq):
+def _reset_matrix(d: Derivation, conv: SympyToCasadi):
     """``R(q-)``: post-impact velocities (new labels) per pre-impact velocity.
 
-    Solves the floating-base impulse equations ``Me (dqe+ - dqe-) = J^T F`` with the no-slip
-    constraint ``J dqe+ = 0`` on the swing foot, for ``dqe- = [dq-, 0, 0]`` (stance foot at
-    rest), then relabels.
+    Solves the floating-base impulse equations in their reduced, pinned-foot form (see
+    :mod:`symbolic.derivation`), then relabels.
     """
-    n = d.n
-    me, jac = conv(d.extended_mass_matrix), conv(d.extended_foot_jacobian)
-    dqe_minus = ca.vertcat(dq, ca.SX.zeros(2))
-    kkt = ca.blockcat([[me, -jac.T], [jac, ca.SX.zeros(2, 2)]])
-    sol = ca.solve(kkt, ca.vertcat(me @ dqe_minus, ca.SX.zeros(2)))
+    lhs, rhs = d.impact_matrices
     relabel = ca.DM(sp.matrix2numpy(d.relabel, dtype=float))
-    dq_plus = relabel @ sol[:n]
-    return ca.jacobian(dq_plus, dq)  # dq_plus is linear in dq
+    return relabel @ ca.solve(conv(lhs), conv(rhs))
 
 
 # -- files ---------------------------------------------------------------------------------
@@ -127,10 +123,18 @@ def _shape(sp_: ca.Sparsity) -> List[int]:
     return [int(sp_.size1()), int(sp_.size2())]
 
 
-def _function_spec(f: ca.Function) -> Dict:
+def _function_spec(f: ca.Function, matrices: frozenset) -> Dict:
+    """Shapes of inputs and outputs; ``kind`` says how the runtime returns each output."""
+
+    def kind(i):
+        if (f.name(), f.name_out(i)) in matrices:
+            return "matrix"
+        return "scalar" if f.sparsity_out(i).numel() == 1 else "vector"
+
     return {
         "inputs": [{"name": f.name_in(i), "shape": _shape(f.sparsity_in(i))} for i in range(f.n_in())],
-        "outputs": [{"name": f.name_out(i), "shape": _shape(f.sparsity_out(i))} for i in range(f.n_out())],
+        "outputs": [{"name": f.name_out(i), "shape": _shape(f.sparsity_out(i)), "kind": kind(i)}
+                    for i in range(f.n_out())],
     }
 
 
@@ -172,7 +176,7 @@ def manifest_entry(model: ModelFunctions, c_text: str, serialized: str) -> Dict:
              "description": p.description}
             for p in mech.parameters
         ],
-        "functions": {f.name(): _function_spec(f) for f in model.functions},
+        "functions": {f.name(): _function_spec(f, model.matrix_outputs) for f in model.functions},
     }
 
 

@@ -14,8 +14,15 @@ impact, so with extended inertia ``Me`` and swing-foot Jacobian ``J``
 
     Me (dqe+ - dqe-) = J^T F,    J dqe+ = 0,    dqe- = [dq-, 0, 0].
 
-The solve itself is numerical-symbolic and happens in CasADi (see :mod:`symbolic.codegen`);
-this module supplies ``Me``, ``J`` and the relabelling.
+Since the foot position is ``foot(q) + (xs, ys)``, ``J = [Jq, I]`` and the constraint gives
+the stance-foot velocity ``-Jq dq+``: ``dqe+ = T dq+`` with ``T = [I; -Jq]``. Premultiplying
+by ``T^T`` removes the impulse ``F`` (``J T = 0``) and leaves the ``n x n`` system
+
+    (T^T Me T) dq+ = T^T Me [I; 0] dq-,
+
+whose matrix is the inertia of the robot pinned at the striking foot (symmetric positive
+definite, far better conditioned than the indefinite KKT system). :attr:`Derivation.impact_matrices`
+returns both sides; CasADi solves them (see :mod:`symbolic.codegen`).
 """
 
 from __future__ import annotations
@@ -212,6 +219,15 @@ class Derivation:
         qe = self.extended_coordinates
         foot = self.foot_position + sp.Matrix([qe[-2], qe[-1]])
         return _jacobian(foot, qe)
+
+    @cached_property
+    def impact_matrices(self) -> Tuple[sp.Matrix, sp.Matrix]:
+        """``(T^T Me T, T^T Me [I; 0])``: ``dq+ = lhs^-1 rhs dq-`` in the pre-impact labels."""
+        n, me = self.n, self.extended_mass_matrix
+        t = sp.Matrix.vstack(sp.eye(n), -self.extended_foot_jacobian[:, :n])
+        lhs = (t.T * me * t).applyfunc(tidy)
+        rhs = (t.T * me[:, :n]).applyfunc(tidy)
+        return lhs, rhs
 
     @property
     def relabel(self) -> sp.Matrix:

@@ -1,0 +1,194 @@
+"""Shared fixtures: SymPy derivations, lambdified reference functions and random samples.
+
+The references here are *independent* of the generated code: SymPy expressions evaluated by
+``lambdify`` and numpy linear algebra, never CasADi.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import generated
+from symbolic import derive
+from symbolic.mechanism import Link, PointMass
+from symbolic.models import MODEL_MODULES, load
+
+ROOT = Path(__file__).resolve().parent.parent
+MODELS = MODEL_MODULES
+WALKERS = tuple(n for n in MODELS if load(n).walking is not None)
+
+
+def rel_err(a, b) -> float:
+    """Norm-wise relative error of ``a`` against the reference ``b``."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return float(np.linalg.norm(a - b) / max(np.linalg.norm(b), 1e-300))
+
+
+@functools.lru_cache(maxsize=None)
+def derivation(name):
+    return derive(load(name))
+
+
+class Reference:
+    """Lambdified SymPy quantities of one model, evaluated with numpy only."""
+
+    def __init__(self, name):
+        d = derivation(name)
+        self.d, self.name = d, name
+        self.mech = load(name)
+        q, dq, u, p = list(d.q), list(d.dq), list(d.u), list(d.params)
+        lam = lambda args, expr: sp.lambdify(args, expr, modules="numpy")
+        self._M = lam([q, p], d.mass_matrix)
+        self._C = lam([q, dq, p], d.coriolis_matrix)
+        self._G = lam([q, p], d.gravity_vector)
+        self._B = lam([q, p], d.input_matrix)
+        self._D = lam([p], d.damping_matrix)
+        self._KE = lam([q, dq, p], d.kinetic_energy)
+        self._PE = lam([q, p], d.potential_energy)
+        a_lin, b_lin = d.linearisation
+        self._A, self._Bl = lam([p], a_lin), lam([p], b_lin)
+        self.bodies = {}
+        for body in self.mech.bodies:
+            pos = body.position if isinstance(body, PointMass) else body.com
+            jac = sp.Matrix(pos).jacobian(d.q)
+            ang = sp.Matrix([body.angle]).jacobian(d.q) if isinstance(body, Link) else None
+            self.bodies[body.name] = dict(
+                mass=lam([p], body.mass), pos=lam([q, p], sp.Matrix(pos)), jac=lam([q, p], jac),
+                inertia=lam([p], body.inertia) if isinstance(body, Link) else None,
+                ang_jac=lam([q, p], ang) if ang is not None else None)
+        if self.mech.walking is not None:
+            self._guard = lam([q, p], d.guard)
+            self._foot = lam([q, p], d.foot_position)
+            qe = list(d.extended_coordinates)
+            self._Me = lam([qe, p], d.extended_mass_matrix)
+            self._J = lam([qe, p], d.extended_foot_jacobian)
+            self.relabel = np.array(d.relabel, dtype=float)
+
+    def mass_matrix(self, q, p):
+        return np.array(self._M(q, p), dtype=float)
+
+    def coriolis(self, q, dq, p):
+        return np.array(self._C(q, dq, p), dtype=float)
+
+    def gravity(self, q, p):
+        return np.array(self._G(q, p), dtype=float).ravel()
+
+    def input_matrix(self, q, p):
+        return np.array(self._B(q, p), dtype=float)
+
+    def damping(self, p):
+        return np.array(self._D(p), dtype=float)
+
+    def dynamics(self, x, u, p):
+        n = self.d.n
+        q, dq = x[:n], x[n:]
+        rhs = self.input_matrix(q, p) @ u - self.coriolis(q, dq, p) @ dq - self.gravity(q, p) - self.damping(p) @ dq
+        return np.concatenate([dq, np.linalg.solve(self.mass_matrix(q, p), rhs)])
+
+    def energy(self, x, p):
+        n = self.d.n
+        return float(self._KE(x[:n], x[n:], p)), float(self._PE(x[:n], p))
+
+    def linearize(self, p):
+        return np.array(self._A(p), dtype=float), np.array(self._Bl(p), dtype=float)
+
+    def guard(self, x, p):
+        return float(self._guard(x[: self.d.n], p))
+
+    def reset_matrix(self, q, p):
+        """Solve the floating-base impulse equations with numpy, then relabel."""
+        n = self.d.n
+        qe = np.concatenate([q, [0.0, 0.0]])
+        me, jac = np.array(self._Me(qe, p), dtype=float), np.array(self._J(qe, p), dtype=float)
+        kkt = np.block([[me, -jac.T], [jac, np.zeros((2, 2))]])
+        # Columns: unit pre-impact velocities, stance foot at rest.
+        rhs = np.vstack([me[:, :n], np.zeros((2, n))])
+        sol = np.linalg.solve(kkt, rhs)
+        return self.relabel @ sol[:n]
+
+    def impact(self, x, p):
+        n = self.d.n
+        return np.concatenate([self.relabel @ x[:n], self.reset_matrix(x[:n], p) @ x[n:]])
+
+    def body_state(self, body, q, dq, p):
+        b = self.bodies[body]
+        pos = np.array(b["pos"](q, p), dtype=float).ravel()
+        vel = np.array(b["jac"](q, p), dtype=float) @ dq
+        omega = float((np.array(b["ang_jac"](q, p), dtype=float) @ dq)[0]) if b["ang_jac"] else 0.0
+        inertia = float(b["inertia"](p)) if b["inertia"] else 0.0
+        return float(b["mass"](p)), pos, vel, inertia, omega
+
+    def angular_momentum(self, x, p, about, bodies=None):
+        """Angular momentum (z) of ``bodies`` (default: all) about the point ``about``."""
+        n = self.d.n
+        total = 0.0
+        for name in bodies or self.bodies:
+            m, pos, vel, inertia, omega = self.body_state(name, x[:n], x[n:], p)
+            r = pos - about
+            total += m * (r[0] * vel[1] - r[1] * vel[0]) + inertia * omega
+        return total
+
+    def foot(self, q, p):
+        return np.array(self._foot(q, p), dtype=float).ravel()
+
+
+@functools.lru_cache(maxsize=None)
+def reference(name) -> Reference:
+    return Reference(name)
+
+
+def model(name):
+    return generated.get(name)
+
+
+def random_params(name, rng) -> dict:
+    """Random valid parameters: defaults scaled by 0.6-1.4; slopes within +-0.15 rad."""
+    out = {}
+    for p in model(name).parameters:
+        if p.name == "slope":
+            out[p.name] = float(rng.uniform(-0.15, 0.15))
+        elif p.default == 0:
+            out[p.name] = float(rng.uniform(0.0, 1.0))
+        else:
+            out[p.name] = float(p.default * rng.uniform(0.6, 1.4))
+    return out
+
+
+def random_state(name, rng, scale=1.0) -> np.ndarray:
+    n = model(name).n_q
+    return np.concatenate([rng.uniform(-0.6, 0.6, n) * scale, rng.uniform(-2.0, 2.0, n) * scale])
+
+
+def pvec(name, params) -> np.ndarray:
+    return model(name).param_vector(**params)
+
+
+def guard_state(name, rng, q1=None) -> np.ndarray:
+    """A pre-impact state of a walker: swing foot on the ground ahead (``q2 = -2 q1``)."""
+    n = model(name).n_q
+    q1 = rng.uniform(-0.4, -0.1) if q1 is None else q1
+    q = np.zeros(n)
+    q[0], q[1] = q1, -2 * q1
+    if n > 2:
+        q[2:] = rng.uniform(-0.3, 0.3, n - 2)
+    return np.concatenate([q, rng.uniform(-2.0, 2.0, n)])
+
+
+def run_python(code: str, env_extra=None, timeout=300) -> subprocess.CompletedProcess:
+    env = dict(os.environ, **(env_extra or {}))
+    return subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20261213)
