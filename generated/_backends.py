@@ -8,6 +8,7 @@ CasADi's C API (``f(arg, res, iw, w, mem)``) on preallocated buffers: no ``DM`` 
 
 from __future__ import annotations
 
+import _ctypes
 import ctypes
 import threading
 from typing import List, Sequence
@@ -31,6 +32,8 @@ class CLibrary:
         self.lib.ilc_build_key.restype = ctypes.c_char_p
         found = self.lib.ilc_build_key().decode()
         if found != key:
+            # Unload it, or dlopen would hand back this stale image after the rebuild.
+            _ctypes.dlclose(self.lib._handle)
             raise OSError(f"library {path} was built for key {found[:12]}, expected {key[:12]}")
         self.lib.ilc_batch.restype = ctypes.c_int
         self.lib.ilc_batch.argtypes = [_P, _I, ctypes.c_int, _P, _P, ctypes.c_int, _P, _P, _P, _P, _P, _P]

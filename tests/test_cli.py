@@ -1,0 +1,61 @@
+"""The `ilc` command line, and the rule that run-time imports never pull in SymPy."""
+
+import json
+import subprocess
+import sys
+
+from conftest import ROOT, run_python
+from ilc.cli import main
+
+
+def test_runtime_does_not_import_sympy():
+    code = ("import sys; import generated, ilc, ilc.cli, ilc.baselines; from generated import compass_gait;"
+            "compass_gait.dynamics([0.2, -0.4, -0.8, 2.1], [0, 0]); import ilc.bench;"
+            "bad = [m for m in sys.modules if m == 'sympy' or m.startswith('sympy.') or m == 'symbolic'];"
+            "print(bad); assert not bad")
+    proc = run_python(code)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_models_json(capsys):
+    assert main(["models", "--json"]) == 0
+    models = {m["name"]: m for m in json.loads(capsys.readouterr().out)["models"]}
+    assert set(models) == {"compass_gait", "pendulum", "compass_gait_torso"}
+    params = {p["name"]: p for p in models["compass_gait"]["parameters"]}
+    assert params["m"]["default"] == 5.0 and params["m"]["range"] == "> 0"
+    assert models["compass_gait"]["state"] == ["q1", "q2", "dq1", "dq2"]
+    assert not models["pendulum"]["walker"]
+
+
+def test_models_table(capsys):
+    assert main(["models"]) == 0
+    out = capsys.readouterr().out
+    assert "compass_gait" in out and "m_h" in out and "Table 3-1" in out
+
+
+def test_python_dash_m_ilc():
+    proc = subprocess.run([sys.executable, "-m", "ilc", "models"], cwd=ROOT, capture_output=True, text=True)
+    assert proc.returncode == 0 and "pendulum" in proc.stdout
+
+
+def test_console_script_exists():
+    from pathlib import Path
+
+    script = Path(sys.executable).with_name("ilc")
+    proc = subprocess.run([str(script), "--help"], capture_output=True, text=True)
+    assert proc.returncode == 0 and "models" in proc.stdout and "bench" in proc.stdout
+
+
+def test_bench_json_schema(capsys):
+    """Schema only (speed is measured by `make bench`, never asserted in tests)."""
+    assert main(["bench", "--quick", "--only", "dynamics_batch", "--json"]) == 0
+    entries = json.loads(capsys.readouterr().out)["benchmarks"]
+    assert [e["name"] for e in entries] == ["dynamics_batch"]
+    e = entries[0]
+    assert set(e) >= {"name", "ours_s", "baseline", "baseline_s", "ratio"}
+    assert e["ratio"] == e["baseline_s"] / e["ours_s"] and e["states_per_s"] > 0
+
+
+def test_unknown_subcommand_is_a_usage_error():
+    proc = subprocess.run([sys.executable, "-m", "ilc", "fly"], cwd=ROOT, capture_output=True, text=True)
+    assert proc.returncode == 2 and "invalid choice" in proc.stderr
