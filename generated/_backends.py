@@ -39,6 +39,11 @@ class CLibrary:
         self.lib.ilc_batch.argtypes = [_P, _I, ctypes.c_int, _P, _P, ctypes.c_int, _P, _P, _P, _P, _P, _P]
         self.lib.ilc_rollout.restype = ctypes.c_int
         self.lib.ilc_rollout.argtypes = [_P, _I, _I, _P, _P, _I, _P, _P, _P, _P, _P, _P, _P]
+        self.lib.ilc_walk_segment.restype = ctypes.c_int
+        self.lib.ilc_walk_segment.argtypes = [_P, _P, _I, _I, _P, _P, _P, _P, ctypes.c_double, ctypes.c_double, _P, _P,
+                                              _P, _P, _P, _P, _P, _P, _P, _P, _P, _P]
+        self.lib.ilc_rollout_sens.restype = ctypes.c_int
+        self.lib.ilc_rollout_sens.argtypes = [_P, _I, _I, _I, _P, _P, _P, _P, _P, _P, _P, _P, _P, _P, _P, _P]
 
     def function(self, name: str, in_sizes: Sequence[int], out_sizes: Sequence[int]) -> "CFunction":
         return CFunction(self, name, in_sizes, out_sizes)
@@ -118,6 +123,45 @@ class CFunction:
         return traj
 
 
+    def rollout_sens(self, x0: np.ndarray, u: np.ndarray, h: float, params: np.ndarray, n_steps: int):
+        """Chained ``rk4_step_sens``: trajectory, ``dx_N/dx_0`` and ``dx_N/du`` (constant ``u``)."""
+        nx, nu = x0.size, u.size
+        traj = np.empty((n_steps + 1, nx))
+        phi, gam = np.empty(nx * nx), np.empty(nx * nu)
+        work = np.empty(2 * nx * nx + 2 * nx * nu)
+        x0, u = np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(u, dtype=float)
+        h_arr, params = np.array([h], dtype=float), np.ascontiguousarray(params, dtype=float)
+        with self._lock:
+            rc = self._library.lib.ilc_rollout_sens(self._fptr, n_steps, nx, nu, _ptr(x0), _ptr(u), _ptr(h_arr),
+                                                    _ptr(params), _ptr(traj), _ptr(phi), _ptr(gam), _ptr(work),
+                                                    self._barg, self._bres, self._iw_p.value, self._w_p.value)
+        if rc:
+            raise RuntimeError(f"generated function {self.name} reported an error")
+        return traj, phi.reshape(nx, nx).T, gam.reshape(nu, nx).T
+
+
+    def walk_segment(self, monitor: "CFunction", x0, u, h, params, n_steps, min_step, min_hip):
+        """Chained steps until a walking event (see ``ilc_walk_segment`` in ``_support.c``).
+
+        Returns ``(trajectory, monitor_values, event)`` cut at the event.
+        """
+        nx = x0.size
+        traj, mon = np.empty((n_steps + 1, nx)), np.empty((n_steps + 1, 3))
+        x0, u = np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(u, dtype=float)
+        h_arr, params = np.array([h], dtype=float), np.ascontiguousarray(params, dtype=float)
+        n_done, event = _I(), ctypes.c_int()
+        with self._lock, monitor._lock:
+            rc = self._library.lib.ilc_walk_segment(
+                self._fptr, monitor._fptr, n_steps, nx, _ptr(x0), _ptr(u), _ptr(h_arr), _ptr(params), min_step,
+                min_hip, _ptr(traj), _ptr(mon), ctypes.byref(n_done), ctypes.byref(event), self._barg, self._bres,
+                self._iw_p.value, self._w_p.value, monitor._barg, monitor._bres, monitor._iw_p.value,
+                monitor._w_p.value)
+        if rc:
+            raise RuntimeError(f"generated function {self.name} reported an error")
+        k = int(n_done.value)
+        return traj[: k + 1], mon[: k + 1], int(event.value)
+
+
 class CasadiFunction:
     """The same function evaluated by CasADi's virtual machine (no compiler needed)."""
 
@@ -153,3 +197,28 @@ class CasadiFunction:
         acc = self._f.mapaccum(n_steps)
         states = acc.call([self._ca.DM(x0), self._ca.DM(u[:n_steps].T), self._ca.DM(h), self._ca.DM(params)])[0]
         return np.vstack([np.asarray(x0, float)[None, :], np.asarray(states, dtype=float).T])
+
+    def rollout_sens(self, x0, u, h, params, n_steps):
+        nx, nu = np.size(x0), np.size(u)
+        traj = np.empty((n_steps + 1, nx))
+        traj[0] = x0
+        phi, gam = np.eye(nx), np.zeros((nx, nu))
+        for k in range(n_steps):
+            x_next, a, b = self.single([traj[k], u, np.array([h]), params])
+            a, b = a.reshape(nx, nx).T, b.reshape(nu, nx).T
+            traj[k + 1], phi, gam = x_next, a @ phi, a @ gam + b
+        return traj, phi, gam
+
+    def walk_segment(self, monitor: "CasadiFunction", x0, u, h, params, n_steps, min_step, min_hip):
+        traj = self.rollout(x0, u, 0, h, params, n_steps)
+        for k in range(1, n_steps + 1):  # same event logic as ilc_walk_segment
+            if not np.all(np.isfinite(traj[k])):
+                mon = np.array([monitor.single([row, params])[0] for row in traj[:k]] + [np.full(3, np.nan)])
+                return traj[: k + 1], mon, 4
+        mon = monitor.batch([traj, params], [True, False], n_steps + 1)[0]
+        for k in range(1, n_steps + 1):
+            g0, (g1, foot, hip) = mon[k - 1, 0], mon[k]
+            event = 1 if (g0 > 0 >= g1 and foot > min_step) else 3 if hip <= 0 else 2 if hip < min_hip else 0
+            if event:
+                return traj[: k + 1], mon[: k + 1], event
+        return traj, mon, 0

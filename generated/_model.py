@@ -280,20 +280,50 @@ class Model:
         ``u`` is one input vector held throughout, or an ``(n_steps, n_u)`` array with one
         input per step. Returns the ``(n_steps + 1, n_x)`` trajectory including ``x0``.
         """
+        x0, u, stride, h, n_steps = self._check_rollout(x0, u, h, n_steps)
+        return self.rk4_step._backend().rollout(x0, u, stride, h, self.param_vector(**params), n_steps)
+
+    def _check_rollout(self, x0, u, h, n_steps, constant_u=False):
+        name = "rollout_sens" if constant_u else "rollout"
         if not isinstance(n_steps, (int, np.integer)) or isinstance(n_steps, bool) or n_steps < 1:
-            raise ValueError(f"{self.name}.rollout: n_steps must be a positive integer, got {n_steps!r}")
+            raise ValueError(f"{self.name}.{name}: n_steps must be a positive integer, got {n_steps!r}")
         x0 = np.asarray(x0, dtype=float)
         if x0.shape != (self.n_x,):
-            raise ValueError(f"{self.name}.rollout: x0 must have shape ({self.n_x},), got {x0.shape}")
+            raise ValueError(f"{self.name}.{name}: x0 must have shape ({self.n_x},), got {x0.shape}")
         u = np.asarray(u, dtype=float)
         if u.shape == (self.n_u,):
             stride = 0
-        elif u.shape == (n_steps, self.n_u):
+        elif u.shape == (n_steps, self.n_u) and not constant_u:
             stride = self.n_u
         else:
-            raise ValueError(f"{self.name}.rollout: u must have shape ({self.n_u},) or ({n_steps}, {self.n_u}), "
-                             f"got {u.shape}")
+            allowed = f"({self.n_u},)" if constant_u else f"({self.n_u},) or ({n_steps}, {self.n_u})"
+            raise ValueError(f"{self.name}.{name}: u must have shape {allowed}, got {u.shape}")
         h = float(h)
         if not (math.isfinite(h) and h > 0):
-            raise ValueError(f"{self.name}.rollout: step h must be positive and finite, got {h}")
-        return self.rk4_step._backend().rollout(x0, u, stride, h, self.param_vector(**params), int(n_steps))
+            raise ValueError(f"{self.name}.{name}: step h must be positive and finite, got {h}")
+        return x0, u, stride, h, int(n_steps)
+
+    def rollout_sens(self, x0, u, h: float, n_steps: int, **params):
+        """Like :meth:`rollout` for a constant ``u``, also returning the sensitivities.
+
+        Returns ``(trajectory, Phi, Gamma)`` with ``Phi = dx_N/dx_0`` (``n_x x n_x``) and
+        ``Gamma = dx_N/du`` (``n_x x n_u``), chained step by step in compiled code.
+        """
+        x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, constant_u=True)
+        return self.rk4_step_sens._backend().rollout_sens(x0, u, h, self.param_vector(**params), n_steps)
+
+    def walk_segment(self, x0, u, h: float, n_steps: int, min_step: float, min_hip: float, **params):
+        """RK4 steps from ``x0`` under constant ``u`` until the first walking event (walkers only).
+
+        After every step the compiled loop evaluates ``walk_monitor`` (guard height, swing-foot
+        x, hip height) and stops at: 1 a heel strike in the last interval (guard falls from
+        above zero to at most zero with the foot more than ``min_step`` ahead), 2 the hip below
+        ``min_hip``, 3 the hip on the ground line, 4 a non-finite state; 0 means no event in
+        ``n_steps``. Returns ``(trajectory, monitor_values, event)``, both cut at the event.
+        """
+        if not self.is_walker:
+            raise AttributeError(f"model {self.name!r} declares no contacts, so it has no walk_segment()")
+        x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, constant_u=True)
+        step, monitor = self.rk4_step._backend(), self.walk_monitor._backend()
+        return step.walk_segment(monitor, x0, u, h, self.param_vector(**params), n_steps, float(min_step),
+                                 float(min_hip))

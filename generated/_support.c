@@ -1,5 +1,6 @@
 /* Loops that keep hot paths in compiled code: batched evaluation and fixed-step rollouts
    over any CasADi-generated function. Compiled together with each <model>.c. */
+#include <math.h>
 #include <string.h>
 
 typedef long long int cint; /* matches casadi_int of the generated code */
@@ -37,6 +38,86 @@ int ilc_rollout(casadi_fn step, cint n_steps, cint nx, const double* x0, const d
     arg[1] = u + k * u_stride;
     res[0] = traj + (k + 1) * nx;
     if (step(arg, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* Rollout with sensitivities for a constant input u: phi = dx_N/dx_0 (nx x nx) and
+   gam = dx_N/du (nx x nu), column-major, chained from step_sens(x, u, h, params) ->
+   (x_next, A, B). work must hold 2 nx^2 + 2 nx nu doubles. */
+int ilc_rollout_sens(casadi_fn step_sens, cint n_steps, cint nx, cint nu, const double* x0, const double* u,
+                     const double* h, const double* params, double* traj, double* phi, double* gam,
+                     double* work, const double** arg, double** res, cint* iw, double* w) {
+  double* A = work;
+  double* B = A + nx * nx;
+  double* tphi = B + nx * nu;
+  double* tgam = tphi + nx * nx;
+  memcpy(traj, x0, (size_t)nx * sizeof(double));
+  for (cint i = 0; i < nx * nx; ++i) phi[i] = (i % (nx + 1) == 0) ? 1.0 : 0.0;
+  for (cint i = 0; i < nx * nu; ++i) gam[i] = 0.0;
+  arg[1] = u;
+  arg[2] = h;
+  arg[3] = params;
+  for (cint k = 0; k < n_steps; ++k) {
+    arg[0] = traj + k * nx;
+    res[0] = traj + (k + 1) * nx;
+    res[1] = A;
+    res[2] = B;
+    if (step_sens(arg, res, iw, w, 0)) return 1;
+    for (cint j = 0; j < nx; ++j)
+      for (cint i = 0; i < nx; ++i) {
+        double s = 0.0;
+        for (cint l = 0; l < nx; ++l) s += A[i + l * nx] * phi[l + j * nx];
+        tphi[i + j * nx] = s;
+      }
+    for (cint j = 0; j < nu; ++j)
+      for (cint i = 0; i < nx; ++i) {
+        double s = B[i + j * nx];
+        for (cint l = 0; l < nx; ++l) s += A[i + l * nx] * gam[l + j * nx];
+        tgam[i + j * nx] = s;
+      }
+    memcpy(phi, tphi, (size_t)(nx * nx) * sizeof(double));
+    memcpy(gam, tgam, (size_t)(nx * nu) * sizeof(double));
+  }
+  return 0;
+}
+
+/* Walking segment: up to n_steps RK4 steps of step(x, u, h, params), stopping at the first
+   event seen by monitor(x, params) -> (guard height, swing-foot x, hip height), stored per
+   state in mon (3 per row). Events: 0 none, 1 heel strike in the last interval (guard falls
+   from > 0 to <= 0 with the foot more than min_step ahead), 2 hip below min_hip, 3 hip on
+   the ground line, 4 non-finite state. *n_done is the index of the last state written. */
+int ilc_walk_segment(casadi_fn step, casadi_fn monitor, cint n_steps, cint nx, const double* x0,
+                     const double* u, const double* h, const double* params, double min_step,
+                     double min_hip, double* traj, double* mon, cint* n_done, int* event,
+                     const double** arg, double** res, cint* iw, double* w,
+                     const double** marg, double** mres, cint* miw, double* mw) {
+  memcpy(traj, x0, (size_t)nx * sizeof(double));
+  marg[0] = traj;
+  marg[1] = params;
+  mres[0] = mon;
+  if (monitor(marg, mres, miw, mw, 0)) return 1;
+  arg[1] = u;
+  arg[2] = h;
+  arg[3] = params;
+  *event = 0;
+  *n_done = n_steps;
+  for (cint k = 0; k < n_steps; ++k) {
+    double* next = traj + (k + 1) * nx;
+    arg[0] = traj + k * nx;
+    res[0] = next;
+    if (step(arg, res, iw, w, 0)) return 1;
+    for (cint i = 0; i < nx; ++i) {
+      if (!isfinite(next[i])) { *event = 4; *n_done = k + 1; return 0; }
+    }
+    double* m = mon + 3 * (k + 1);
+    marg[0] = next;
+    mres[0] = m;
+    if (monitor(marg, mres, miw, mw, 0)) return 1;
+    if (m[-3] > 0.0 && m[0] <= 0.0 && m[1] > min_step) *event = 1;
+    else if (m[2] <= 0.0) *event = 3;
+    else if (m[2] < min_hip) *event = 2;
+    if (*event) { *n_done = k + 1; return 0; }
   }
   return 0;
 }

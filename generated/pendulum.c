@@ -22,6 +22,8 @@
 /* Add prefix to internal symbols */
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_f1 CASADI_PREFIX(f1)
+#define casadi_f10 CASADI_PREFIX(f10)
+#define casadi_f11 CASADI_PREFIX(f11)
 #define casadi_f2 CASADI_PREFIX(f2)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
@@ -1039,6 +1041,386 @@ CASADI_SYMBOL_EXPORT int rk4_step_work(casadi_int *sz_arg, casadi_int* sz_res, c
 CASADI_SYMBOL_EXPORT int rk4_step_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* rk4_step_sens:(x[2],u,h,params[4])->(x_next[2],jac_x[2x2],jac_u[2]) */
+static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=6.;
+  a02=(a01/a02);
+  a03=arg[0]? arg[0][1] : 0;
+  a04=2.;
+  a04=(a01/a04);
+  a05=arg[1]? arg[1][0] : 0;
+  a06=arg[3]? arg[3][1] : 0;
+  a07=arg[3]? arg[3][2] : 0;
+  a07=(a06*a07);
+  a08=arg[3]? arg[3][0] : 0;
+  a07=(a07*a08);
+  a09=sin(a00);
+  a09=(a07*a09);
+  a09=(a05-a09);
+  a10=arg[3]? arg[3][3] : 0;
+  a11=(a10*a03);
+  a09=(a09-a11);
+  a06=casadi_sq(a06);
+  a08=(a08*a06);
+  a09=(a09/a08);
+  a06=(a04*a09);
+  a06=(a03+a06);
+  a11=(2.*a06);
+  a11=(a03+a11);
+  a12=(a04*a03);
+  a12=(a00+a12);
+  a13=sin(a12);
+  a13=(a07*a13);
+  a13=(a05-a13);
+  a14=(a10*a06);
+  a13=(a13-a14);
+  a13=(a13/a08);
+  a14=(a04*a13);
+  a14=(a03+a14);
+  a15=(2.*a14);
+  a11=(a11+a15);
+  a06=(a04*a06);
+  a06=(a00+a06);
+  a15=sin(a06);
+  a15=(a07*a15);
+  a15=(a05-a15);
+  a16=(a10*a14);
+  a15=(a15-a16);
+  a15=(a15/a08);
+  a16=(a01*a15);
+  a16=(a03+a16);
+  a11=(a11+a16);
+  a11=(a02*a11);
+  a11=(a00+a11);
+  if (res[0]!=0) res[0][0]=a11;
+  a13=(2.*a13);
+  a09=(a09+a13);
+  a15=(2.*a15);
+  a09=(a09+a15);
+  a14=(a01*a14);
+  a14=(a00+a14);
+  a15=sin(a14);
+  a15=(a07*a15);
+  a05=(a05-a15);
+  a16=(a10*a16);
+  a05=(a05-a16);
+  a05=(a05/a08);
+  a09=(a09+a05);
+  a09=(a02*a09);
+  a03=(a03+a09);
+  if (res[0]!=0) res[0][1]=a03;
+  a03=1.;
+  a00=cos(a00);
+  a00=(a07*a00);
+  a00=(a00/a08);
+  a09=(a04*a00);
+  a05=(-a09);
+  a05=(2.*a05);
+  a16=(a10*a09);
+  a12=cos(a12);
+  a15=(a07*a12);
+  a16=(a16-a15);
+  a16=(a16/a08);
+  a15=(a04*a16);
+  a13=(2.*a15);
+  a05=(a05+a13);
+  a06=cos(a06);
+  a09=(a04*a09);
+  a09=(a03-a09);
+  a09=(a06*a09);
+  a09=(a07*a09);
+  a13=(a10*a15);
+  a09=(a09+a13);
+  a09=(a09/a08);
+  a13=(a01*a09);
+  a05=(a05-a13);
+  a05=(a02*a05);
+  a05=(a03+a05);
+  if (res[1]!=0) res[1][0]=a05;
+  a16=(2.*a16);
+  a16=(a16-a00);
+  a09=(-a09);
+  a09=(2.*a09);
+  a16=(a16+a09);
+  a13=(a10*a13);
+  a14=cos(a14);
+  a15=(a01*a15);
+  a15=(a03+a15);
+  a15=(a14*a15);
+  a15=(a07*a15);
+  a13=(a13-a15);
+  a13=(a13/a08);
+  a16=(a16+a13);
+  a16=(a02*a16);
+  if (res[1]!=0) res[1][1]=a16;
+  a16=(a10/a08);
+  a13=(a04*a16);
+  a13=(a03-a13);
+  a15=(2.*a13);
+  a15=(a03+a15);
+  a12=(a12*a04);
+  a12=(a07*a12);
+  a09=(a10*a13);
+  a12=(a12+a09);
+  a12=(a12/a08);
+  a09=(a04*a12);
+  a09=(a03-a09);
+  a00=(2.*a09);
+  a15=(a15+a00);
+  a13=(a04*a13);
+  a13=(a06*a13);
+  a13=(a07*a13);
+  a00=(a10*a09);
+  a13=(a13+a00);
+  a13=(a13/a08);
+  a00=(a01*a13);
+  a00=(a03-a00);
+  a15=(a15+a00);
+  a15=(a02*a15);
+  if (res[1]!=0) res[1][2]=a15;
+  a12=(-a12);
+  a12=(2.*a12);
+  a12=(a12-a16);
+  a13=(-a13);
+  a13=(2.*a13);
+  a12=(a12+a13);
+  a09=(a01*a09);
+  a09=(a14*a09);
+  a09=(a07*a09);
+  a00=(a10*a00);
+  a09=(a09+a00);
+  a09=(a09/a08);
+  a12=(a12-a09);
+  a12=(a02*a12);
+  a12=(a03+a12);
+  if (res[1]!=0) res[1][3]=a12;
+  a12=(a04/a08);
+  a09=(2.*a12);
+  a00=(a10*a12);
+  a00=(a03-a00);
+  a00=(a00/a08);
+  a13=(a04*a00);
+  a16=(2.*a13);
+  a09=(a09+a16);
+  a04=(a04*a12);
+  a06=(a06*a04);
+  a06=(a07*a06);
+  a06=(a03-a06);
+  a04=(a10*a13);
+  a06=(a06-a04);
+  a06=(a06/a08);
+  a04=(a01*a06);
+  a09=(a09+a04);
+  a09=(a02*a09);
+  if (res[2]!=0) res[2][0]=a09;
+  a09=(1./a08);
+  a00=(2.*a00);
+  a09=(a09+a00);
+  a06=(2.*a06);
+  a09=(a09+a06);
+  a01=(a01*a13);
+  a14=(a14*a01);
+  a07=(a07*a14);
+  a03=(a03-a07);
+  a10=(a10*a04);
+  a03=(a03-a10);
+  a03=(a03/a08);
+  a09=(a09+a03);
+  a02=(a02*a09);
+  if (res[2]!=0) res[2][1]=a02;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int rk4_step_sens(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f10(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int rk4_step_sens_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void rk4_step_sens_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void rk4_step_sens_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void rk4_step_sens_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int rk4_step_sens_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int rk4_step_sens_n_out(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_real rk4_step_sens_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* rk4_step_sens_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "h";
+    case 3: return "params";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* rk4_step_sens_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "x_next";
+    case 1: return "jac_x";
+    case 2: return "jac_u";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* rk4_step_sens_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* rk4_step_sens_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s3;
+    case 2: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int rk4_step_sens_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 3;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int rk4_step_sens_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 3*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* velocity_impulse:(x[2],u,params[4])->(x_plus[2],jac_x[2x2],jac_u[2]) */
+static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3;
+  a0=arg[0]? arg[0][0] : 0;
+  if (res[0]!=0) res[0][0]=a0;
+  a0=arg[0]? arg[0][1] : 0;
+  a1=arg[1]? arg[1][0] : 0;
+  a2=arg[2]? arg[2][0] : 0;
+  a3=arg[2]? arg[2][1] : 0;
+  a3=casadi_sq(a3);
+  a2=(a2*a3);
+  a1=(a1/a2);
+  a0=(a0+a1);
+  if (res[0]!=0) res[0][1]=a0;
+  a0=1.;
+  if (res[1]!=0) res[1][0]=a0;
+  a1=0.;
+  if (res[1]!=0) res[1][1]=a1;
+  if (res[1]!=0) res[1][2]=a1;
+  if (res[1]!=0) res[1][3]=a0;
+  if (res[2]!=0) res[2][0]=a1;
+  a2=(1./a2);
+  if (res[2]!=0) res[2][1]=a2;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int velocity_impulse(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f11(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int velocity_impulse_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void velocity_impulse_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void velocity_impulse_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void velocity_impulse_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int velocity_impulse_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int velocity_impulse_n_out(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_real velocity_impulse_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* velocity_impulse_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "params";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* velocity_impulse_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "x_plus";
+    case 1: return "jac_x";
+    case 2: return "jac_u";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* velocity_impulse_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* velocity_impulse_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s3;
+    case 2: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int velocity_impulse_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 3;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int velocity_impulse_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 3*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;

@@ -87,14 +87,36 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
     k2 = f(x + h / 2 * k1, u, p)
     k3 = f(x + h / 2 * k2, u, p)
     k4 = f(x + h * k3, u, p)
-    add("rk4_step", [x, u, h], ["x", "u", "h"], [x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)], ["x_next"])
+    x_next = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    add("rk4_step", [x, u, h], ["x", "u", "h"], [x_next], ["x_next"])
+    # One RK4 step with its sensitivities: chained by the rollout for Poincare Jacobians.
+    add("rk4_step_sens", [x, u, h], ["x", "u", "h"], [x_next, ca.jacobian(x_next, x), ca.jacobian(x_next, u)],
+        ["x_next", "jac_x", "jac_u"], ["jac_x", "jac_u"])
+
+    # An angular impulse u (N m s) through the input map: dq jumps by M^-1 B u.
+    x_imp = ca.vertcat(q, dq + ca.solve(mass, b_in @ u))
+    add("velocity_impulse", [x, u], ["x", "u"], [x_imp, ca.jacobian(x_imp, x), ca.jacobian(x_imp, u)],
+        ["x_plus", "jac_x", "jac_u"], ["jac_x", "jac_u"])
 
     if mechanism.walking is not None:
         reset = _reset_matrix(d, conv)
         relabel = ca.DM(sp.matrix2numpy(d.relabel, dtype=float))
-        add("guard", [x], ["x"], [conv(d.guard)], ["height"])
+        height = conv(d.guard)
+        x_plus = ca.vertcat(relabel @ q, reset @ dq)
+        add("guard", [x], ["x"], [height], ["height"])
+        add("guard_jac", [x], ["x"], [ca.jacobian(height, x)], ["jac_x"])
         add("reset_matrix", [q], ["q"], [reset], ["R"], ["R"])
-        add("impact", [x], ["x"], [ca.vertcat(relabel @ q, reset @ dq)], ["x_plus"])
+        add("impact", [x], ["x"], [x_plus], ["x_plus"])
+        add("impact_jac", [x], ["x"], [ca.jacobian(x_plus, x)], ["jac_x"], ["jac_x"])
+        foot, hip = conv(d.foot_position), conv(sp.Matrix(mechanism.walking.hip))
+        add("swing_foot", [q], ["q"], [foot], ["position"])
+        add("hip_position", [q], ["q"], [hip], ["position"])
+        # What the compiled walking loop watches after every RK4 step (see _support.c).
+        add("walk_monitor", [x], ["x"], [ca.vertcat(height, foot[0], hip[1])], ["guard_foot_x_hip_y"])
+        # Guard height after an RK4 step of length h, and its h-derivative: Newton on the
+        # step length locates the heel strike inside the last integration interval.
+        g_next = ca.substitute(height, x, x_next)
+        add("rk4_guard", [x, u, h], ["x", "u", "h"], [g_next, ca.jacobian(g_next, h)], ["height", "dheight_dh"])
     return ModelFunctions(mechanism, fns, frozenset(matrices))
 
 

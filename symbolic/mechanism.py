@@ -91,10 +91,12 @@ class Walking:
     The stance foot is the origin of the ground frame. At heel strike the swing foot makes a
     plastic, no-slip impact and becomes the new stance foot; coordinates are then relabelled
     as ``q+ = relabel @ q-`` (a constant matrix: the same configuration, in the new labels).
+    ``hip`` is the point whose height above the ground tells a fall (and draws stick figures).
     """
 
     swing_foot: Vector2
     relabel: sp.Matrix
+    hip: Vector2
 
 
 @dataclass(frozen=True)
@@ -171,7 +173,7 @@ class Mechanism:
         if self.damping is not None:
             out += list(self.damping)
         if self.walking is not None:
-            out += list(self.walking.swing_foot)
+            out += list(self.walking.swing_foot) + list(self.walking.hip)
         return out
 
     @property

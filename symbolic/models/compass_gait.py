@@ -45,6 +45,7 @@ MODEL = Mechanism(
     equilibrium=(-slope, sp.Integer(0)),
     walking=Walking(
         swing_foot=(hip[0] + l * down_swing[0], hip[1] + l * down_swing[1]),
+        hip=hip,
         # New stance leg = old swing leg (absolute angle q1 + q2); the inter-leg angle flips.
         relabel=sp.Matrix([[1, 1], [0, -1]]),
     ),

@@ -54,6 +54,7 @@ MODEL = Mechanism(
     equilibrium=(-slope, sp.Integer(0), sp.Integer(0)),
     walking=Walking(
         swing_foot=(hip[0] + l * down_swing[0], hip[1] + l * down_swing[1]),
+        hip=hip,
         # Legs swap as in the compass gait; the torso keeps its absolute angle q1 + q3.
         relabel=sp.Matrix([[1, 1, 0], [0, -1, 0], [0, -1, 1]]),
     ),

@@ -1,0 +1,108 @@
+"""Poincare analysis of walking: the step-to-step map, its fixed points and their multipliers.
+
+The section is the post-impact state. The map's Jacobian comes from sensitivities chained
+through the compiled rollout, with the event-time (saltation) correction and the Jacobian of
+the impact map (:class:`ilc.walking.StepSensitivity`); tests check it against central finite
+differences of the map. Because every post-impact state lies on the impact surface, one
+multiplier is always (numerically) zero.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from .step_inputs import StepInput
+from .walking import SimulationOptions, Step, WalkerFell, check_state, simulate_step
+
+
+class NoGaitError(RuntimeError):
+    """Newton found no periodic gait (the walker fell, or the iteration did not converge)."""
+
+
+def step_map(model, x, step_input: Optional[StepInput] = None, params: Optional[dict] = None,
+             options: SimulationOptions = SimulationOptions(), jacobian: bool = False):
+    """``P(x)``: the next post-impact state; with ``jacobian=True`` also ``dP/dx``."""
+    step = simulate_step(model, x, step_input, params, options, sensitivities=jacobian)
+    return (step.x_post, step.sensitivity.post_x0) if jacobian else step.x_post
+
+
+@dataclass
+class FixedPoint:
+    state: np.ndarray
+    period: float
+    step_length: float
+    residual: float
+    jacobian: np.ndarray
+    multipliers: np.ndarray
+    iterations: int
+    step: Step
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.max(np.abs(self.multipliers)) < 1.0)
+
+    @property
+    def spectral_radius(self) -> float:
+        return float(np.max(np.abs(self.multipliers)))
+
+
+def multipliers_of(jacobian: np.ndarray) -> np.ndarray:
+    """Eigenvalues sorted by decreasing modulus."""
+    eig = np.linalg.eigvals(jacobian)
+    return eig[np.argsort(-np.abs(eig), kind="stable")]
+
+
+def fixed_point(model, guess, step_input: Optional[StepInput] = None, params: Optional[dict] = None,
+                options: SimulationOptions = SimulationOptions(), tol: float = 1e-10, max_iter: int = 60,
+                max_newton_step: float = 0.05) -> FixedPoint:
+    """Newton's method on ``P(x) - x``, globalised for far guesses.
+
+    Newton steps are capped at ``max_newton_step`` (max-norm) and accepted at the largest
+    fraction ``1, 1/2, ..., 1/16`` that lowers the residual
+    without a fall; when none does, one step of the map itself is taken instead (this
+    contracts towards a stable gait, and is how a far guess reaches Newton's basin).
+    Converged when ``||P(x) - x||_inf <= tol``; otherwise raises :class:`NoGaitError`.
+    """
+    x = check_state(model, guess, "guess")
+    params = dict(params or {})
+    where = ", ".join(f"{k}={v:g}" for k, v in params.items()) or "default parameters"
+
+    def evaluate(state):
+        p, j = step_map(model, state, step_input, params, options, jacobian=True)
+        return p, j, float(np.max(np.abs(p - state)))
+
+    try:
+        px, jac, err = evaluate(x)
+    except WalkerFell as exc:
+        raise NoGaitError(f"no periodic gait near the guess ({where}): the walker {exc.fall}") from None
+    for it in range(1, max_iter + 1):
+        if err <= tol:
+            break
+        try:
+            dx = np.linalg.solve(jac - np.eye(model.n_x), x - px)
+            dx *= min(1.0, max_newton_step / np.max(np.abs(dx)))  # trust region
+        except np.linalg.LinAlgError:
+            dx = None
+        accepted = False
+        for lam in (1.0, 0.5, 0.25, 0.125, 0.0625) if dx is not None else ():
+            try:
+                trial = evaluate(x + lam * dx)
+            except WalkerFell:
+                continue
+            if trial[2] < err:
+                x, (px, jac, err), accepted = x + lam * dx, trial, True
+                break
+        if not accepted:
+            try:
+                x, (px, jac, err) = px, evaluate(px)
+            except WalkerFell as exc:
+                raise NoGaitError(f"no periodic gait near the guess ({where}): the walker {exc.fall}") from None
+    else:
+        raise NoGaitError(f"Newton's method did not converge in {max_iter} iterations ({where}); "
+                          f"residual {err:.2e}")
+    step = simulate_step(model, x, step_input, params, options, sensitivities=True)
+    return FixedPoint(x, step.t_impact, step.step_length, float(np.max(np.abs(step.x_post - x))),
+                      step.sensitivity.post_x0, multipliers_of(step.sensitivity.post_x0), it, step)

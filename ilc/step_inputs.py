@@ -1,0 +1,100 @@
+"""What drives a walker during one step: the inputs the hybrid simulator understands.
+
+Each input has a ``sample_time`` (``None``: one value held over the whole step) and gives
+the value of sample ``k`` from the state at the start of that sample. Integration between
+samples stays in compiled code; Python is visited once per sample.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, Optional
+
+import numpy as np
+
+
+class StepInput:
+    """Base class: passive (zero input, no impulse)."""
+
+    sample_time: Optional[float] = None
+
+    def __init__(self, n_u: int = 2):
+        self.n_u = n_u
+
+    def impulse(self) -> Optional[np.ndarray]:
+        """Angular impulse (N m s) applied at the start of the step, or ``None``."""
+        return None
+
+    def sample(self, k: int, t: float, x: np.ndarray) -> np.ndarray:
+        """Input held over sample ``k`` (from time ``t``, state ``x``)."""
+        return np.zeros(self.n_u)
+
+    def sample_jacobian(self, k: int, t: float, x: np.ndarray) -> Optional[np.ndarray]:
+        """``d sample / d x`` for feedback inputs (``None``: the sample does not depend on ``x``)."""
+        return None
+
+
+class Passive(StepInput):
+    """No torque at all (thesis section 3.3)."""
+
+
+class Impulse(StepInput):
+    """An angular impulse ``tau`` (N m s) at the start of the step, passive afterwards.
+
+    It changes the velocities instantly by ``M(q)^-1 B tau`` (generated ``velocity_impulse``).
+    This is our reading of the "impulsive torque" of thesis section 6.1 (REFERENCE.md).
+    """
+
+    def __init__(self, tau):
+        tau = np.asarray(tau, dtype=float)
+        super().__init__(tau.size)
+        self.tau = tau
+
+    def impulse(self):
+        return self.tau
+
+
+def _check_sample_time(ts) -> float:
+    ts = float(ts)
+    if not (math.isfinite(ts) and ts > 0):
+        raise ValueError(f"sample time must be positive and finite, got {ts}")
+    return ts
+
+
+class ZeroOrderHold(StepInput):
+    """Torque samples ``u[k]`` held over ``[k Ts, (k + 1) Ts)``.
+
+    After the last sample the input is zero (``after="zero"``) or the last sample is held
+    (``after="hold"``).
+    """
+
+    def __init__(self, samples, sample_time: float, after: str = "zero"):
+        samples = np.atleast_2d(np.asarray(samples, dtype=float))
+        super().__init__(samples.shape[1])
+        if after not in ("zero", "hold"):
+            raise ValueError(f"after must be 'zero' or 'hold', got {after!r}")
+        self.samples, self.sample_time, self.after = samples, _check_sample_time(sample_time), after
+
+    def sample(self, k, t, x):
+        if k < len(self.samples):
+            return self.samples[k]
+        return self.samples[-1] if self.after == "hold" else np.zeros(self.n_u)
+
+
+class SampledFeedback(StepInput):
+    """A feedback law ``u = law(k, t, x)`` evaluated once per sample and held (ZOH).
+
+    ``jacobian(k, t, x)`` (optional) returns ``du/dx``; it is needed only for sensitivities.
+    """
+
+    def __init__(self, law: Callable, sample_time: float, n_u: int = 2, jacobian: Optional[Callable] = None):
+        super().__init__(n_u)
+        self.law, self.jacobian, self.sample_time = law, jacobian, _check_sample_time(sample_time)
+
+    def sample(self, k, t, x):
+        return np.asarray(self.law(k, t, x), dtype=float)
+
+    def sample_jacobian(self, k, t, x):
+        if self.jacobian is None:
+            raise ValueError("sensitivities through a feedback law need its jacobian(k, t, x)")
+        return np.asarray(self.jacobian(k, t, x), dtype=float)

@@ -1,0 +1,360 @@
+"""Hybrid simulation of a walker: compiled swing phases, located heel strikes, impact maps.
+
+A step runs like this. The swing phase is integrated in segments by the generated RK4
+walking loop (``walk_segment``: one compiled call per input sample, or per ``chunk_time``
+when the input is constant). After every RK4 step that loop evaluates the guard, the
+swing-foot position and the hip height, and stops at the first event. A heel strike is an
+interval in which the guard falls from above the ground to on or below it, with the swing
+foot at least ``min_step_length`` ahead of the stance foot; Newton on the length of the last
+RK4 step (``rk4_guard`` returns the guard and its derivative) locates it to about 1e-13 s.
+The impact map is applied and the step is recorded.
+
+Why the foot must be ahead: the guard ``q2 = -2 q1`` also holds at the start of every step
+(both feet down, swing foot behind) and when the swing foot passes the stance foot at
+mid-stance (scuffing, with the foot at the stance foot, ``x = 0``). The legs are assumed to
+retract there (REFERENCE.md), so neither ends a step.
+
+Falls end a walk with a :class:`Fall` that names the step, the time in the step and the
+reason: ``hip_too_low`` (below ``min_hip_height``), ``stance_leg_horizontal`` (the hip reached
+the ground line), ``no_heel_strike`` (no strike within ``max_step_time``) or
+``non_finite_state``.
+
+Inputs per step (:mod:`ilc.step_inputs`): passive, an angular impulse at the start of the step,
+zero-order-hold torque samples, or a feedback law evaluated once per sample.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Optional, Sequence, Union
+
+import numpy as np
+
+from .step_inputs import Passive, StepInput
+
+FALL_REASONS = ("hip_too_low", "stance_leg_horizontal", "no_heel_strike", "non_finite_state")
+
+
+@dataclass(frozen=True)
+class SimulationOptions:
+    """Numerical settings of the hybrid simulator.
+
+    ``h`` is the largest RK4 step (segments are split evenly, so the actual step is at most
+    ``h``); with ``h = 1e-3`` the post-impact states of the compass gait agree with an
+    ``rtol = 1e-12`` ``solve_ivp`` reference to about 1e-11 over 20 steps.
+    ``min_hip_height`` defaults to half the hip height at the upright equilibrium.
+    """
+
+    h: float = 1e-3
+    chunk_time: float = 1.0
+    max_step_time: float = 3.0
+    min_step_length: float = 1e-3
+    min_hip_height: Optional[float] = None
+    event_tol: float = 1e-13
+    record_trajectory: bool = False
+
+    def __post_init__(self):
+        for name in ("h", "chunk_time", "max_step_time", "event_tol"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"SimulationOptions.{name} must be positive and finite, got {v!r}")
+        if self.min_step_length < 0:
+            raise ValueError("SimulationOptions.min_step_length must be >= 0")
+
+
+@dataclass
+class Fall:
+    step_index: int
+    time: float
+    reason: str
+    state: np.ndarray
+
+    def __str__(self):
+        return f"fell in step {self.step_index} at t = {self.time:.4f} s: {self.reason}"
+
+
+class WalkerFell(RuntimeError):
+    """Raised by :func:`simulate_step` when the walker falls; carries the :class:`Fall`."""
+
+    def __init__(self, fall: Fall):
+        super().__init__(str(fall))
+        self.fall = fall
+
+
+@dataclass
+class StepSensitivity:
+    """Derivatives of the step outcome, with the event-time correction (saltation).
+
+    ``post_x0 = d x_post / d x_start``; ``post_u[j] = d x_post / d u_j`` for each input sample
+    ``j`` (for a constant input, one entry); ``time_x0``, ``time_u[j]``: derivatives of the
+    impact time. ``pre_*`` are the same for the pre-impact state.
+    """
+
+    post_x0: np.ndarray
+    post_u: List[np.ndarray]
+    pre_x0: np.ndarray
+    pre_u: List[np.ndarray]
+    time_x0: np.ndarray
+    time_u: List[np.ndarray]
+
+
+@dataclass
+class Step:
+    """One completed step. Energies are in joules; ``potential`` is taken about the old
+    stance foot, so ``kinetic_pre + potential`` and ``kinetic_post + potential`` are the energy
+    just before and just after the impact (the configuration does not change at impact)."""
+
+    index: int
+    x_start: np.ndarray
+    x_pre: np.ndarray
+    x_post: np.ndarray
+    t_impact: float
+    step_length: float
+    kinetic_pre: float
+    kinetic_post: float
+    potential: float
+    inputs: np.ndarray
+    sample_time: Optional[float] = None
+    t: Optional[np.ndarray] = None
+    x: Optional[np.ndarray] = None
+    sensitivity: Optional[StepSensitivity] = None
+
+    @property
+    def energy_pre(self) -> float:
+        return self.kinetic_pre + self.potential
+
+    @property
+    def energy_post(self) -> float:
+        return self.kinetic_post + self.potential
+
+
+@dataclass
+class WalkResult:
+    steps: List[Step] = field(default_factory=list)
+    fall: Optional[Fall] = None
+
+    @property
+    def fell(self) -> bool:
+        return self.fall is not None
+
+    @property
+    def fall_reason(self) -> Optional[str]:
+        return None if self.fall is None else self.fall.reason
+
+    def post_impact_states(self) -> np.ndarray:
+        return np.array([s.x_post for s in self.steps])
+
+
+def check_state(model, x, what="state") -> np.ndarray:
+    x = np.asarray(x, dtype=float)
+    if x.shape != (model.n_x,):
+        raise ValueError(f"{what} must have {model.n_x} entries ({', '.join(model.state_names)}), got shape {x.shape}")
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"{what} is not finite: {x.tolist()}")
+    return x
+
+
+def _min_hip_height(model, params, options) -> float:
+    if options.min_hip_height is not None:
+        return options.min_hip_height
+    return 0.5 * upright_hip_height(model, params)
+
+
+def upright_hip_height(model, params) -> float:
+    """Hip height above the ground line with the stance leg vertical in the world."""
+    q = np.zeros(model.n_q)
+    q[0] = -params.get("slope", 0.0)
+    return float(model.hip_position(q, **params)[1])
+
+
+class _Chain:
+    """Accumulates sensitivities segment by segment: ``x_end = f(x_start, u_0, u_1, ...)``."""
+
+    def __init__(self, nx):
+        self.phi = np.eye(nx)
+        self.gam: Dict[int, np.ndarray] = {}
+
+    def push(self, phi_seg, gam_seg, sample):
+        self.phi = phi_seg @ self.phi
+        for j in self.gam:
+            self.gam[j] = phi_seg @ self.gam[j]
+        self.gam[sample] = self.gam.get(sample, 0) + gam_seg
+
+
+def simulate_step(model, x0, step_input: Optional[StepInput] = None, params: Optional[dict] = None,
+                  options: SimulationOptions = SimulationOptions(), step_index: int = 0,
+                  sensitivities: bool = False) -> Step:
+    """Simulate one step from ``x0`` (post-impact, in the model's coordinates).
+
+    Returns the :class:`Step`; raises :class:`WalkerFell` on a fall and ``ValueError`` on bad
+    input. With ``sensitivities=True`` the step carries a :class:`StepSensitivity`.
+    """
+    params = dict(params or {})
+    model.param_vector(**params)  # validate once, with a clear error
+    x_start = check_state(model, x0, "initial state")
+    step_input = step_input or Passive()
+    nx, nu, nq = model.n_x, model.n_u, model.n_q
+    hip_min = _min_hip_height(model, params, options)
+
+    chain = _Chain(nx) if sensitivities else None
+    x = x_start
+    tau = step_input.impulse()
+    if tau is not None:
+        tau = _check_input(model, tau, "impulse")
+        x, jx, ju = model.velocity_impulse(x, tau, **params)
+        if chain is not None:
+            chain.phi = jx
+            chain.gam[-1] = ju  # the impulse is sample -1
+    t, k = 0.0, 0
+    ts_rec: List[np.ndarray] = [np.array([0.0])]
+    xs_rec: List[np.ndarray] = [x[None, :]]
+    inputs: List[np.ndarray] = []
+    sample_time = step_input.sample_time
+    seg_t = sample_time if sample_time is not None else options.chunk_time
+    n_seg = max(1, int(math.ceil(seg_t / options.h - 1e-9)))
+    hh = seg_t / n_seg
+
+    def fall(reason, time, state):
+        raise WalkerFell(Fall(step_index, float(time), reason, np.asarray(state, dtype=float)))
+
+    falls = {2: "hip_too_low", 3: "stance_leg_horizontal", 4: "non_finite_state"}
+    while True:
+        u = _check_input(model, step_input.sample(k, t, x), f"input sample {k}")
+        du_dx = step_input.sample_jacobian(k, t, x) if chain is not None else None
+        inputs.append(u)
+        sample_id = k if sample_time is not None else 0
+        traj, mon, event = model.walk_segment(x, u, hh, n_seg, options.min_step_length, hip_min, **params)
+        if event == 1:
+            break
+        if event:
+            fall(falls[event], t + (len(traj) - 1) * hh, traj[-1])
+        if chain is not None:
+            _, phi_seg, gam_seg = model.rollout_sens(x, u, hh, n_seg, **params)
+            _push_segment(chain, phi_seg, gam_seg, sample_id, du_dx)
+        if options.record_trajectory:
+            ts_rec.append(t + hh * np.arange(1, n_seg + 1))
+            xs_rec.append(traj[1:])
+        t += seg_t
+        x = traj[-1]
+        k += 1
+        if t >= options.max_step_time - 1e-12:
+            fall("no_heel_strike", t, x)
+
+    # Heel strike inside (traj[i], traj[i + 1]]: Newton on the length s of the last RK4 step.
+    i = len(traj) - 2
+    x_i = traj[i]
+    s = _locate_strike(model, x_i, u, hh, mon[i, 0], mon[i + 1, 0], params, options.event_tol)
+    x_pre = model.rk4_step(x_i, u, s, **params)
+    t_imp = t + i * hh + s
+    x_post = model.impact(x_pre, **params)
+    ke_pre, pe = model.energy(x_pre, **params)
+    ke_post, _ = model.energy(x_post, **params)
+    step_len = float(model.swing_foot(x_pre[:nq], **params)[0])
+    rec_t = rec_x = None
+    if options.record_trajectory:
+        ts_rec.append(t + hh * np.arange(1, i + 1))
+        xs_rec.append(traj[1: i + 1])
+        ts_rec.append(np.array([t_imp]))
+        xs_rec.append(x_pre[None, :])
+        rec_t, rec_x = np.concatenate(ts_rec), np.vstack(xs_rec)
+    sens = None
+    if chain is not None:
+        if i > 0:
+            _, phi_i, gam_i = model.rollout_sens(x, u, hh, i, **params)
+        else:
+            phi_i, gam_i = np.eye(nx), np.zeros((nx, nu))
+        _, phi_s, gam_s = model.rk4_step_sens(x_i, u, s, **params)
+        _push_segment(chain, phi_s @ phi_i, phi_s @ gam_i + gam_s, sample_id, du_dx)
+        sens = _event_corrected(model, chain, x_pre, u, params)
+    return Step(step_index, x_start, x_pre, x_post, float(t_imp), step_len, float(ke_pre), float(ke_post), float(pe),
+                np.array(inputs), sample_time, rec_t, rec_x, sens)
+
+
+def _push_segment(chain: _Chain, phi_seg, gam_seg, sample_id, du_dx):
+    """Chain one segment; a feedback input ``u = law(x_seg_start)`` adds ``gam du/dx`` to ``phi``."""
+    if du_dx is not None:
+        phi_seg = phi_seg + gam_seg @ np.asarray(du_dx, dtype=float)
+    chain.push(phi_seg, gam_seg, sample_id)
+
+
+def _event_corrected(model, chain: _Chain, x_pre, u, params) -> StepSensitivity:
+    f = model.dynamics(x_pre, u, **params)
+    dg = model.guard_jac(x_pre, **params)
+    rate = float(dg @ f)
+    if abs(rate) < 1e-12:
+        raise ValueError("heel strike is tangential to the ground (guard rate ~ 0): sensitivities undefined")
+    d_impact = model.impact_jac(x_pre, **params)
+    keys = sorted(chain.gam)
+    time_x0 = -(dg @ chain.phi) / rate
+    pre_x0 = chain.phi + np.outer(f, time_x0)
+    time_u = [-(dg @ chain.gam[j]) / rate for j in keys]
+    pre_u = [chain.gam[j] + np.outer(f, tu) for j, tu in zip(keys, time_u)]
+    return StepSensitivity(d_impact @ pre_x0, [d_impact @ p for p in pre_u], pre_x0, pre_u, time_x0, time_u)
+
+
+def _locate_strike(model, x_i, u, hh, g_lo, g_hi, params, tol) -> float:
+    """Root of ``s -> guard(rk4_step(x_i, u, s))`` in ``(0, hh]``: Newton, safeguarded by bisection."""
+    lo, hi = 0.0, hh  # guard(lo) > 0 >= guard(hi)
+    s = hh * g_lo / (g_lo - g_hi)  # secant start
+    for _ in range(60):
+        val, slope = model.rk4_guard(x_i, u, s, **params)
+        if val > 0:
+            lo = s
+        else:
+            hi = s
+        if val == 0.0:
+            return s
+        step = val / slope if slope != 0 else math.inf
+        s_new = s - step
+        if not (lo < s_new < hi):
+            s_new = 0.5 * (lo + hi)
+        if abs(s_new - s) < tol or hi - lo < tol:
+            return s_new if s_new <= hh else hh
+        s = s_new
+    return s
+
+
+def _check_input(model, u, what) -> np.ndarray:
+    u = np.asarray(u, dtype=float)
+    if u.shape != (model.n_u,):
+        raise ValueError(f"{what} must have {model.n_u} entries ({', '.join(model.input_names)}), got shape {u.shape}")
+    if not np.all(np.isfinite(u)):
+        raise ValueError(f"{what} is not finite: {u.tolist()}")
+    return u
+
+
+StepInputs = Union[None, StepInput, Sequence[StepInput], Callable[[int, np.ndarray], StepInput]]
+
+
+def _input_for(inputs: StepInputs, index: int, x: np.ndarray) -> Optional[StepInput]:
+    if inputs is None or isinstance(inputs, StepInput):
+        return inputs
+    if callable(inputs):
+        return inputs(index, x)
+    return inputs[index]
+
+
+def walk(model, x0, n_steps: int, inputs: StepInputs = None, params: Optional[dict] = None,
+         options: SimulationOptions = SimulationOptions(), progress: Optional[Callable[[int], None]] = None
+         ) -> WalkResult:
+    """Walk up to ``n_steps`` steps from the post-impact state ``x0``; stops at a fall.
+
+    ``inputs`` is one :class:`StepInput` for every step, a sequence with one per step, or a
+    callable ``(step_index, x_start) -> StepInput``.
+    """
+    if isinstance(n_steps, bool) or not isinstance(n_steps, (int, np.integer)) or n_steps < 1:
+        raise ValueError(f"the number of steps must be a positive integer, got {n_steps!r}")
+    x = check_state(model, x0, "initial state")
+    result = WalkResult()
+    for k in range(int(n_steps)):
+        try:
+            step = simulate_step(model, x, _input_for(inputs, k, x), params, options, step_index=k)
+        except WalkerFell as exc:
+            result.fall = exc.fall
+            break
+        result.steps.append(step)
+        x = step.x_post
+        if progress is not None:
+            progress(k)
+    return result
