@@ -217,8 +217,9 @@ class CasadiFunction:
                 return traj[: k + 1], mon, 4
         mon = monitor.batch([traj, params], [True, False], n_steps + 1)[0]
         for k in range(1, n_steps + 1):
-            g0, (g1, foot, hip) = mon[k - 1, 0], mon[k]
-            event = 1 if (g0 > 0 >= g1 and foot > min_step) else 3 if hip <= 0 else 2 if hip < min_hip else 0
+            (g0, foot0, _), (g1, foot, hip) = mon[k - 1], mon[k]
+            strike = g0 > 0 >= g1 and foot0 > min_step and foot > min_step
+            event = 1 if strike else 3 if hip <= 0 else 2 if hip < min_hip else 0
             if event:
                 return traj[: k + 1], mon[: k + 1], event
         return traj, mon, 0

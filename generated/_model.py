@@ -317,7 +317,7 @@ class Model:
 
         After every step the compiled loop evaluates ``walk_monitor`` (guard height, swing-foot
         x, hip height) and stops at: 1 a heel strike in the last interval (guard falls from
-        above zero to at most zero with the foot more than ``min_step`` ahead), 2 the hip below
+        above zero to at most zero, the foot more than ``min_step`` ahead at both ends), 2 the hip below
         ``min_hip``, 3 the hip on the ground line, 4 a non-finite state; 0 means no event in
         ``n_steps``. Returns ``(trajectory, monitor_values, event)``, both cut at the event.
         """

@@ -85,7 +85,7 @@ int ilc_rollout_sens(casadi_fn step_sens, cint n_steps, cint nx, cint nu, const 
 /* Walking segment: up to n_steps RK4 steps of step(x, u, h, params), stopping at the first
    event seen by monitor(x, params) -> (guard height, swing-foot x, hip height), stored per
    state in mon (3 per row). Events: 0 none, 1 heel strike in the last interval (guard falls
-   from > 0 to <= 0 with the foot more than min_step ahead), 2 hip below min_hip, 3 hip on
+   from > 0 to <= 0, the foot more than min_step ahead at both ends), 2 hip below min_hip, 3 hip on
    the ground line, 4 non-finite state. *n_done is the index of the last state written. */
 int ilc_walk_segment(casadi_fn step, casadi_fn monitor, cint n_steps, cint nx, const double* x0,
                      const double* u, const double* h, const double* params, double min_step,
@@ -114,7 +114,8 @@ int ilc_walk_segment(casadi_fn step, casadi_fn monitor, cint n_steps, cint nx, c
     marg[0] = next;
     mres[0] = m;
     if (monitor(marg, mres, miw, mw, 0)) return 1;
-    if (m[-3] > 0.0 && m[0] <= 0.0 && m[1] > min_step) *event = 1;
+    /* Foot ahead at both ends: a scuffing crossing starts with the foot behind (x < 0). */
+    if (m[-3] > 0.0 && m[0] <= 0.0 && m[-2] > min_step && m[1] > min_step) *event = 1;
     else if (m[2] <= 0.0) *event = 3;
     else if (m[2] < min_hip) *event = 2;
     if (*event) { *n_done = k + 1; return 0; }

@@ -64,3 +64,35 @@ def rk4_step(x, u, h, params):
     k3 = dynamics(x + h / 2 * k2, u, **params)
     k4 = dynamics(x + h * k3, u, **params)
     return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+def reset_matrix_a19(q2, m, m_h):
+    """Reset matrix of eq. A.19 (unit legs, ``a = b = 1/2``) at the pre-impact inter-leg angle."""
+    c, c2 = np.cos(q2), np.cos(2 * q2)
+    return np.array([[-m + 2 * (m + 2 * m_h) * c, -m],
+                     [4 * (m + m_h) * (c2 - c), m * (1 - 2 * c)]]) / (4 * m_h + 3 * m - 2 * m * c2)
+
+
+def solve_ivp_step(x0, slope=0.0, method="RK45", rtol=1e-10, atol=1e-10, params=None):
+    """One passive step as a user would write it: ``solve_ivp`` on :func:`dynamics` with a
+    terminal heel-strike event (swing foot ahead, unit legs), then eqs. 3.20 and A.19."""
+    import math
+
+    from scipy.integrate import solve_ivp
+
+    p = dict(THESIS_PARAMS, slope=slope, **(params or {}))
+
+    def rhs(t, x):
+        return dynamics(x, np.zeros(2), **p)
+
+    def strike(t, x):
+        foot_x = -math.sin(x[0]) + math.sin(x[0] + x[1])
+        return math.cos(x[0]) - math.cos(x[0] + x[1]) if foot_x > 1e-3 else 1.0
+
+    strike.terminal, strike.direction = True, -1
+    sol = solve_ivp(rhs, (0.0, 3.0), np.asarray(x0, dtype=float), method=method, rtol=rtol, atol=atol, events=strike)
+    if not sol.t_events[0].size:
+        raise RuntimeError("solve_ivp baseline: no heel strike within 3 s")
+    xm = sol.y_events[0][0]
+    x_post = np.concatenate([-xm[:2], reset_matrix_a19(xm[1], p["m"], p["m_h"]) @ xm[2:]])
+    return x_post, float(sol.t_events[0][0])

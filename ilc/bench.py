@@ -130,9 +130,44 @@ def bench_dynamics(quick: bool) -> List[Dict]:
     return out
 
 
+def bench_walking(quick: bool) -> List[Dict]:
+    import math
+
+    from generated import compass_gait as cg
+
+    from .poincare import fixed_point
+    from .walking import simulate_step, walk
+
+    slope = math.radians(-3.0)
+    x0 = fixed_point(cg, np.array([0.2, -0.4, -0.8, 2.1]), params={"slope": slope}).state
+    reference = baselines.solve_ivp_step(x0, slope, "DOP853", 1e-13, 1e-13)[0]
+    ours_x = simulate_step(cg, x0, params={"slope": slope}).x_post
+    ours_err = float(np.max(np.abs(ours_x - reference)))
+    ours = _best(lambda: simulate_step(cg, x0, params={"slope": slope}), 5 if quick else 20)
+    # The loosest RK45 tolerance whose post-impact error is no worse than ours.
+    tol, err = None, None
+    for tol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13):
+        err = float(np.max(np.abs(baselines.solve_ivp_step(x0, slope, "RK45", tol, tol)[0] - reference)))
+        if err <= ours_err:
+            break
+    base = _best(lambda: baselines.solve_ivp_step(x0, slope, "RK45", tol, tol), 2 if quick else 3)
+    matched = "matched" if err <= ours_err else "closest reachable"
+    out = [_entry("passive_step", ours, f"solve_ivp RK45 + events, numpy RHS, rtol=atol={tol:g} ({matched} accuracy)",
+                  base, ours_error=ours_err, baseline_error=err)]
+    n = 200 if quick else 1000
+    t0 = time.perf_counter()
+    result = walk(cg, x0, n, params={"slope": slope})
+    ours_walk = time.perf_counter() - t0
+    assert not result.fell
+    out.append(_entry(f"walk_{n}", ours_walk, f"the passive_step baseline x {n} (extrapolated)", base * n,
+                      steps_per_s=n / ours_walk))
+    return out
+
+
 BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
     "regenerate": bench_regenerate,
     "dynamics": bench_dynamics,
+    "walking": bench_walking,
 }
 
 
@@ -162,6 +197,9 @@ def format_table(results: List[Dict]) -> str:
     for r in results:
         ratio = "-" if r["ratio"] is None else f"{r['ratio']:.1f}x"
         extra = f"  [{r['states_per_s']:.3g} states/s]" if "states_per_s" in r else ""
+        extra += f"  [{r['steps_per_s']:.0f} steps/s]" if "steps_per_s" in r else ""
+        if "ours_error" in r:
+            extra += f"  [errors: ours {r['ours_error']:.1e}, baseline {r['baseline_error']:.1e}]"
         lines.append(f"{r['name']:<26} {_fmt_time(r['ours_s']):>10} {_fmt_time(r['baseline_s']):>10} {ratio:>8}  "
                      f"{r['baseline']}{extra}")
     return "\n".join(lines)

@@ -12,8 +12,134 @@ import sys
 from typing import List, Optional
 
 
+THESIS_X0 = (0.2, -0.4, -0.8, 2.1)  # thesis section 3.3.1
+
+
 class UsageError(ValueError):
     """Bad input from the command line: reported without a traceback."""
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or value < 1 or str(value) != text.strip():
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return value
+
+
+def state_vector(text: str):
+    """``q1,q2,dq1,dq2`` -> four finite floats."""
+    import math
+
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be 4 comma-separated numbers q1,q2,dq1,dq2, got {text!r}") from None
+    if len(values) != 4:
+        raise argparse.ArgumentTypeError(f"must have 4 entries q1,q2,dq1,dq2, got {len(values)} in {text!r}")
+    if not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+    return values
+
+
+def finite_float(text: str) -> float:
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+    return value
+
+
+def _walker_params(args) -> dict:
+    import math
+
+    if not -45.0 < args.slope_deg < 45.0:
+        raise UsageError(f"--slope-deg must lie strictly between -45 and 45, got {args.slope_deg:g}")
+    params = {"slope": math.radians(args.slope_deg)}
+    if args.g is not None:
+        params["g"] = args.g
+    from generated import compass_gait
+
+    compass_gait.param_vector(**params)  # range check with a clear message
+    return params
+
+
+def _complex_pairs(values):
+    return [[float(v.real), float(v.imag)] for v in values]
+
+
+def _cmd_walk(args) -> int:
+    import numpy as np
+
+    from generated import compass_gait
+    from .walking import SimulationOptions, walk
+
+    params = _walker_params(args)
+    options = SimulationOptions(record_trajectory=args.plot_dir is not None)
+    result = walk(compass_gait, np.array(args.x0), args.steps, params=params, options=options)
+    out = {
+        "model": "compass_gait",
+        "slope_deg": args.slope_deg,
+        "params": compass_gait.params(**params),
+        "x0": list(args.x0),
+        "steps": [{"index": s.index, "post_impact": s.x_post.tolist(), "pre_impact": s.x_pre.tolist(),
+                   "t_impact": s.t_impact, "step_length": s.step_length, "energy_pre": s.energy_pre,
+                   "energy_post": s.energy_post} for s in result.steps],
+        "fell": result.fell,
+        "fall_reason": result.fall_reason,
+        "fall": None if result.fall is None else {"step": result.fall.step_index, "time": result.fall.time,
+                                                  "reason": result.fall.reason},
+    }
+    if args.plot_dir is not None and result.steps:
+        from . import plots
+
+        tag = f"slope {args.slope_deg:g} deg"
+        out["figures"] = [
+            str(plots.stick_diagram(compass_gait, result, params, f"{args.plot_dir}/walk_stick.png",
+                                    f"Passive compass gait, {tag}, {len(result.steps)} steps")),
+            str(plots.phase_portrait(result, f"{args.plot_dir}/walk_phase.png", f"One leg, {tag}")),
+        ]
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        print(f"{'step':>4} {'t_impact (s)':>12} {'length (m)':>10} {'E lost (J)':>10}  post-impact state")
+        for s in result.steps:
+            print(f"{s.index:>4} {s.t_impact:>12.6f} {s.step_length:>10.5f} {s.energy_pre - s.energy_post:>10.5f}  "
+                  + " ".join(f"{v:+.6f}" for v in s.x_post))
+        print(f"fell: {result.fall}" if result.fell else f"completed {len(result.steps)} steps without a fall")
+        for f in out.get("figures", []):
+            print(f"wrote {f}")
+    return 0
+
+
+def _cmd_fixed_point(args) -> int:
+    import numpy as np
+
+    from generated import compass_gait
+    from .poincare import NoGaitError, fixed_point
+
+    params = _walker_params(args)
+    try:
+        fp = fixed_point(compass_gait, np.array(args.guess), params=params)
+    except NoGaitError as exc:
+        raise UsageError(f"slope {args.slope_deg:g} deg: {exc}") from None
+    out = {"state": fp.state.tolist(), "period": fp.period, "step_length": fp.step_length,
+           "residual": fp.residual, "iterations": fp.iterations, "multipliers": _complex_pairs(fp.multipliers),
+           "spectral_radius": fp.spectral_radius, "stable": fp.stable, "slope_deg": args.slope_deg}
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        print(f"post-impact fixed point: {' '.join(f'{v:+.10f}' for v in fp.state)}")
+        print(f"period {fp.period:.10f} s, step length {fp.step_length:.6f} m, residual {fp.residual:.1e}")
+        print("multipliers: " + ", ".join(f"{m:.6f}" for m in fp.multipliers))
+        print(f"{'stable' if fp.stable else 'unstable'} (spectral radius {fp.spectral_radius:.6f})")
+    return 0
 
 
 def _cmd_models(args) -> int:
@@ -65,6 +191,26 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("models", help="list the generated models and their parameters")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_models)
+
+    def walker_options(p):
+        p.add_argument("--slope-deg", type=finite_float, required=True,
+                       help="ground slope in degrees; negative is downhill (the thesis slope is -3)")
+        p.add_argument("--g", type=finite_float, default=None, help="gravity (default 9.81)")
+        p.add_argument("--json", action="store_true", help="print JSON")
+
+    p = sub.add_parser("walk", help="passive walking of the compass gait (thesis chapter 3)")
+    walker_options(p)
+    p.add_argument("--steps", type=positive_int, required=True, help="number of steps")
+    p.add_argument("--x0", type=state_vector, default=list(THESIS_X0),
+                   help="post-impact initial state q1,q2,dq1,dq2 (default: the thesis' 0.2,-0.4,-0.8,2.1)")
+    p.add_argument("--plot-dir", default=None, help="write a stick diagram and a phase portrait here")
+    p.set_defaults(func=_cmd_walk)
+
+    p = sub.add_parser("fixed-point", help="periodic passive gait by Newton, with its multipliers")
+    walker_options(p)
+    p.add_argument("--guess", type=state_vector, default=list(THESIS_X0),
+                   help="initial guess q1,q2,dq1,dq2 (default: the thesis initial state)")
+    p.set_defaults(func=_cmd_fixed_point)
 
     p = sub.add_parser("bench", help="time compiled code against the baselines a user would write")
     p.add_argument("--json", action="store_true", help="print JSON: {\"benchmarks\": [...]}")

@@ -101,8 +101,8 @@ def fixed_point(model, guess, step_input: Optional[StepInput] = None, params: Op
             except WalkerFell as exc:
                 raise NoGaitError(f"no periodic gait near the guess ({where}): the walker {exc.fall}") from None
     else:
-        raise NoGaitError(f"Newton's method did not converge in {max_iter} iterations ({where}); "
-                          f"residual {err:.2e}")
+        raise NoGaitError(f"no periodic gait found near the guess ({where}): Newton's method did not converge "
+                          f"in {max_iter} iterations (residual {err:.2e})")
     step = simulate_step(model, x, step_input, params, options, sensitivities=True)
     return FixedPoint(x, step.t_impact, step.step_length, float(np.max(np.abs(step.x_post - x))),
                       step.sensitivity.post_x0, multipliers_of(step.sensitivity.post_x0), it, step)

@@ -5,14 +5,15 @@ walking loop (``walk_segment``: one compiled call per input sample, or per ``chu
 when the input is constant). After every RK4 step that loop evaluates the guard, the
 swing-foot position and the hip height, and stops at the first event. A heel strike is an
 interval in which the guard falls from above the ground to on or below it, with the swing
-foot at least ``min_step_length`` ahead of the stance foot; Newton on the length of the last
+foot more than ``min_step_length`` ahead of the stance foot at both ends; Newton on the length of the last
 RK4 step (``rk4_guard`` returns the guard and its derivative) locates it to about 1e-13 s.
 The impact map is applied and the step is recorded.
 
 Why the foot must be ahead: the guard ``q2 = -2 q1`` also holds at the start of every step
 (both feet down, swing foot behind) and when the swing foot passes the stance foot at
-mid-stance (scuffing, with the foot at the stance foot, ``x = 0``). The legs are assumed to
-retract there (REFERENCE.md), so neither ends a step.
+mid-stance (scuffing: the foot crosses the ground line exactly as it passes ``x = 0``, so the
+interval starts with the foot behind). The legs are assumed to retract there (REFERENCE.md),
+so neither ends a step.
 
 Falls end a walk with a :class:`Fall` that names the step, the time in the step and the
 reason: ``hip_too_low`` (below ``min_hip_height``), ``stance_leg_horizontal`` (the hip reached

@@ -13,6 +13,7 @@ import generated
 from generated import _build
 from generated._model import Model, StaleGeneratedCode
 from conftest import ROOT, run_python
+from ilc.walking import walk
 
 GEN = Path(generated.__file__).resolve().parent
 
@@ -103,6 +104,8 @@ with warnings.catch_warnings(record=True) as caught:
         "rollout": cg.rollout(x, [0.0, 0.0], 1e-3, 20).tolist(),
         "A": cg.linearize()[0].tolist(),
     }
+    from ilc.walking import walk
+    out["walk"] = walk(cg, x, 3, params={"slope": -0.05}).post_impact_states().tolist()
     out["backend"] = cg.backend
 out["warnings"] = [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)]
 print(json.dumps(out))
@@ -121,6 +124,8 @@ print(json.dumps(out))
         "dynamics": cg.dynamics(x, [0.1, -0.2], slope=-0.05), "batch": cg.dynamics(xs, [0.1, -0.2]),
         "mass": cg.mass_matrix(x[:2]), "energy": cg.energy(x), "impact": cg.impact(np.array([-0.2, 0.4, -0.8, 2.1])),
         "rollout": cg.rollout(x, [0.0, 0.0], 1e-3, 20), "A": cg.linearize()[0],
+        "walk": walk(cg, x, 3, params={"slope": -0.05}).post_impact_states(),
     }
     for key, value in expected.items():
-        np.testing.assert_allclose(np.array(got[key]), np.array(value), rtol=1e-13, atol=1e-13, err_msg=key)
+        tol = 1e-10 if key == "walk" else 1e-13  # three steps amplify rounding differences
+        np.testing.assert_allclose(np.array(got[key]), np.array(value), rtol=tol, atol=tol, err_msg=key)

@@ -87,26 +87,20 @@ def test_linearize_is_the_taylor_expansion_of_dynamics(rng):
     assert rel_err(cg.dynamics_jac_u(x_star, np.zeros(2), **p), b) < 1e-13
 
 
-def reset_matrix_a19(q2, m, m_h):
-    c, c2 = np.cos(q2), np.cos(2 * q2)
-    return np.array([[-m + 2 * (m + 2 * m_h) * c, -m],
-                     [4 * (m + m_h) * (c2 - c), m * (1 - 2 * c)]]) / (4 * m_h + 3 * m - 2 * m * c2)
-
-
 @pytest.mark.parametrize("q2_minus", [0.2, 0.4, 0.6, 0.8, 1.0])
 def test_reset_matrix_eq_A_19(q2_minus, rng):
     """Eq. A.19 at the pre-impact inter-leg angle, l = 1 (REFERENCE.md fact 5)."""
     for m, m_h in [(5.0, 10.0), tuple(rng.uniform(1, 12, 2))]:
         q = np.array([-q2_minus / 2, q2_minus])  # on the guard
         r = cg.reset_matrix(q, m=m, m_h=m_h, a=0.5, b=0.5)
-        np.testing.assert_allclose(r, reset_matrix_a19(q2_minus, m, m_h), rtol=0, atol=1e-14)
+        np.testing.assert_allclose(r, baselines.reset_matrix_a19(q2_minus, m, m_h), rtol=0, atol=1e-14)
 
 
 def test_impact_eq_3_25_on_the_guard():
     x = np.array([-0.25, 0.5, -1.1, 0.7])
     xp = cg.impact(x)
     np.testing.assert_allclose(xp[:2], -x[:2], atol=1e-16)
-    np.testing.assert_allclose(xp[2:], reset_matrix_a19(0.5, 5.0, 10.0) @ x[2:], atol=1e-14)
+    np.testing.assert_allclose(xp[2:], baselines.reset_matrix_a19(0.5, 5.0, 10.0) @ x[2:], atol=1e-14)
 
 
 # -- the damped pendulum, section 4.7 ----------------------------------------------------------

@@ -1,0 +1,155 @@
+"""Figures as PNG (matplotlib, Agg backend): stick diagrams, phase portraits, comparisons.
+
+Every function takes the data to draw and a path, writes one PNG and returns the path.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Dict, Optional, Sequence, Tuple
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+DPI = 110
+
+
+def _save(fig, path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def ground_to_world(points: np.ndarray, slope: float) -> np.ndarray:
+    """Ground-frame points ``(..., 2)`` to world coordinates (x right, y up)."""
+    c, s = np.cos(slope), np.sin(slope)
+    return np.stack([c * points[..., 0] - s * points[..., 1], s * points[..., 0] + c * points[..., 1]], -1)
+
+
+def stick_diagram(model, walk, params: Dict, path, title: str, snapshots_per_step: int = 6) -> Path:
+    """Snapshots of every recorded step; stance leg solid, swing leg dotted (thesis figs 3.3, 3.6)."""
+    slope = params.get("slope", 0.0)
+    fig, ax = plt.subplots(figsize=(11, 3.2))
+    origin = 0.0
+    colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(walk.steps), 1)))
+    for step, colour in zip(walk.steps, colours):
+        if step.x is None:
+            raise ValueError("stick diagrams need recorded trajectories (record_trajectory=True)")
+        idx = np.unique(np.linspace(0, len(step.x) - 1, snapshots_per_step).astype(int))
+        q = step.x[idx, : model.n_q]
+        hip = model.hip_position(q, **params)
+        foot = model.swing_foot(q, **params)
+        stance = np.zeros_like(hip)
+        off = np.array([origin, 0.0])
+        for h, f, st in zip(ground_to_world(hip + off, slope), ground_to_world(foot + off, slope),
+                            ground_to_world(stance + off, slope)):
+            ax.plot([st[0], h[0]], [st[1], h[1]], "-", color=colour, lw=1.6)
+            ax.plot([h[0], f[0]], [h[1], f[1]], ":", color=colour, lw=1.4)
+            ax.plot(h[0], h[1], "o", color=colour, ms=4)
+        origin += step.step_length
+    ends = ground_to_world(np.array([[-0.5, 0.0], [origin + 0.5, 0.0]]), slope)
+    ax.plot(ends[:, 0], ends[:, 1], "k-", lw=1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title)
+    return _save(fig, path)
+
+
+def leg_phase(walk, n_q: int = 2) -> Tuple[np.ndarray, np.ndarray]:
+    """Absolute angle and rate of the leg that is the stance leg in step 0, across all steps.
+
+    It is the stance leg (``q1``) in even steps and the swing leg (``q1 + q2``) in odd steps;
+    the velocity jumps at impacts appear as vertical segments.
+    """
+    angles, rates = [], []
+    for step in walk.steps:
+        x = step.x if step.x is not None else np.array([step.x_start, step.x_pre])
+        q, dq = x[:, :n_q], x[:, n_q:]
+        if step.index % 2 == 0:
+            angles.append(q[:, 0])
+            rates.append(dq[:, 0])
+        else:
+            angles.append(q[:, 0] + q[:, 1])
+            rates.append(dq[:, 0] + dq[:, 1])
+    return np.concatenate(angles), np.concatenate(rates)
+
+
+def phase_portrait(walk, path, title: str, n_q: int = 2) -> Path:
+    """Phase portrait of one leg over all steps (thesis figs 3.4, 3.7)."""
+    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    th, om = leg_phase(walk, n_q)
+    ax.plot(th, om, "-", lw=1.0)
+    ax.plot(th[0], om[0], "go", label="start")
+    ax.plot(th[-1], om[-1], "rs", label="end")
+    ax.set_xlabel("leg angle from ground normal (rad)")
+    ax.set_ylabel("leg angular velocity (rad/s)")
+    ax.set_title(title)
+    ax.legend(loc="best")
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def phase_family(walks: Sequence[Tuple[str, object]], path, title: str, n_q: int = 2) -> Path:
+    """Phase portraits of several walks on one axis (thesis figs 3.9, 3.10)."""
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for label, walk in walks:
+        th, om = leg_phase(walk, n_q)
+        ax.plot(th, om, "-", lw=1.0, label=label)
+    ax.set_xlabel("leg angle from ground normal (rad)")
+    ax.set_ylabel("leg angular velocity (rad/s)")
+    ax.set_title(title)
+    ax.legend(loc="best")
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def compare_trajectories(t: np.ndarray, series: Dict[str, np.ndarray], names: Sequence[str], path, title: str) -> Path:
+    """One panel per state component, one line per series (thesis fig. 3.8)."""
+    n = len(names)
+    fig, axes = plt.subplots(n, 1, figsize=(7, 1.9 * n), sharex=True)
+    for i, (ax, name) in enumerate(zip(np.atleast_1d(axes), names)):
+        for (label, x), style in zip(series.items(), ("-", "--", ":", "-.")):
+            ax.plot(t, x[:, i], style, label=label)
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[0].legend(loc="best")
+    np.atleast_1d(axes)[0].set_title(title)
+    np.atleast_1d(axes)[-1].set_xlabel("t (s)")
+    return _save(fig, path)
+
+
+def eigenvalue_map(eigs: np.ndarray, path, title: str, label: Optional[str] = None) -> Path:
+    """Eigenvalues in the complex plane with the unit circle."""
+    fig, ax = plt.subplots(figsize=(4.8, 4.8))
+    th = np.linspace(0, 2 * np.pi, 400)
+    ax.plot(np.cos(th), np.sin(th), "k-", lw=0.8, label="unit circle")
+    ax.plot(np.real(eigs), np.imag(eigs), "x", ms=9, mew=2, label=label or "eigenvalues")
+    ax.set_aspect("equal")
+    ax.set_xlabel("Re")
+    ax.set_ylabel("Im")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best")
+    ax.set_title(title)
+    return _save(fig, path)
+
+
+def series(xs: Dict[str, np.ndarray], path, title: str, xlabel: str, ylabel: str, logy: bool = False,
+           marker: str = "") -> Path:
+    """Plain line plot of named series against their index."""
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for label, y in xs.items():
+        ax.plot(np.arange(len(y)), y, marker or "-", label=label, lw=1.2)
+    if logy:
+        ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best")
+    return _save(fig, path)
