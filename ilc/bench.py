@@ -96,6 +96,8 @@ def bench_dynamics(quick: bool) -> List[Dict]:
     lam = _lambdified_dynamics()
     lam_single = _best(lambda: lam(*x, *u, *pv), reps, number // 4)
     out.append(_entry("dynamics_call", ours, "sympy lambdify, one state", lam_single))
+    np_single = _best(lambda: baselines.dynamics(x, u, **p), reps, number // 4)
+    out.append(_entry("dynamics_call_numpy", ours, "hand-written numpy, one state", np_single))
     import casadi as ca
 
     f_ca = cg.casadi_function("dynamics")

@@ -184,6 +184,25 @@ def _cmd_bench(args) -> int:
     return 0
 
 
+EXPERIMENTS = ("chapter3",)
+
+
+def _cmd_experiment(args) -> int:
+    import importlib
+
+    module = importlib.import_module(f".experiments.{args.name}", __package__)
+    records = module.run(args.plot_dir, quick=args.quick)
+    if args.json:
+        print(json.dumps({"experiment": args.name, "results": records}, indent=2))
+    else:
+        for r in records:
+            thesis = "-" if r["thesis"] is None else r["thesis"]
+            print(f"[{'ok' if r['ok'] else 'FAIL'}] {r['section']:>6}  {r['quantity']}: {r['reproduced']} "
+                  f"(thesis: {thesis})")
+        print(f"figures in {args.plot_dir}")
+    return 0 if all(r["ok"] for r in records) else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="ilc", description="Iterative learning control for walking robots.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -211,6 +230,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--guess", type=state_vector, default=list(THESIS_X0),
                    help="initial guess q1,q2,dq1,dq2 (default: the thesis initial state)")
     p.set_defaults(func=_cmd_fixed_point)
+
+    p = sub.add_parser("experiment", help="run one chapter's thesis experiments: figures and results")
+    p.add_argument("name", choices=EXPERIMENTS)
+    p.add_argument("--plot-dir", required=True, help="where the figures go (named after the thesis figures)")
+    p.add_argument("--quick", action="store_true", help="fewer steps")
+    p.add_argument("--json", action="store_true", help="print the result records as JSON")
+    p.set_defaults(func=_cmd_experiment)
 
     p = sub.add_parser("bench", help="time compiled code against the baselines a user would write")
     p.add_argument("--json", action="store_true", help="print JSON: {\"benchmarks\": [...]}")

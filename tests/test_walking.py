@@ -234,3 +234,12 @@ def test_cli_bad_input_is_a_clear_error(capsys, argv, message):
         code = exc.code
     err = capsys.readouterr().err
     assert code == 2 and message in err and "Traceback" not in err
+
+
+def test_chapter3_experiment_writes_the_thesis_figures(capsys, tmp_path):
+    code, out, _ = run_cli(capsys, ["experiment", "chapter3", "--plot-dir", str(tmp_path), "--quick", "--json"])
+    data = json.loads(out)
+    assert code == 0 and all(r["ok"] for r in data["results"])
+    for name in ("fig_3_3_stick_flat", "fig_3_4_phase_flat", "fig_3_6_stick_slope", "fig_3_7_limit_cycle_slope",
+                 "fig_3_8_linear_vs_nonlinear", "fig_3_9_phase_hip_mass", "fig_3_10_phase_leg_mass"):
+        assert (tmp_path / f"{name}.png").stat().st_size > 5000, name
