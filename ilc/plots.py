@@ -87,12 +87,16 @@ def phase_portrait(walk, path, title: str, n_q: int = 2) -> Path:
     ax.plot(th, om, "-", lw=1.0)
     ax.plot(th[0], om[0], "go", label="start")
     ax.plot(th[-1], om[-1], "rs", label="end")
+    return _save(_phase_axes(fig, ax, title), path)
+
+
+def _phase_axes(fig, ax, title):
     ax.set_xlabel("leg angle from ground normal (rad)")
     ax.set_ylabel("leg angular velocity (rad/s)")
     ax.set_title(title)
     ax.legend(loc="best")
     ax.grid(alpha=0.3)
-    return _save(fig, path)
+    return fig
 
 
 def phase_family(walks: Sequence[Tuple[str, object]], path, title: str, n_q: int = 2) -> Path:
@@ -101,12 +105,7 @@ def phase_family(walks: Sequence[Tuple[str, object]], path, title: str, n_q: int
     for label, walk in walks:
         th, om = leg_phase(walk, n_q)
         ax.plot(th, om, "-", lw=1.0, label=label)
-    ax.set_xlabel("leg angle from ground normal (rad)")
-    ax.set_ylabel("leg angular velocity (rad/s)")
-    ax.set_title(title)
-    ax.legend(loc="best")
-    ax.grid(alpha=0.3)
-    return _save(fig, path)
+    return _save(_phase_axes(fig, ax, title), path)
 
 
 def compare_trajectories(t: np.ndarray, series: Dict[str, np.ndarray], names: Sequence[str], path, title: str) -> Path:

@@ -147,13 +147,18 @@ class WalkResult:
         return np.array([s.x_post for s in self.steps])
 
 
+def check_vector(value, names, what) -> np.ndarray:
+    """``value`` as a finite float vector with one entry per name, or a ``ValueError``."""
+    v = np.asarray(value, dtype=float)
+    if v.shape != (len(names),):
+        raise ValueError(f"{what} must have {len(names)} entries ({', '.join(names)}), got shape {v.shape}")
+    if not np.all(np.isfinite(v)):
+        raise ValueError(f"{what} is not finite: {v.tolist()}")
+    return v
+
+
 def check_state(model, x, what="state") -> np.ndarray:
-    x = np.asarray(x, dtype=float)
-    if x.shape != (model.n_x,):
-        raise ValueError(f"{what} must have {model.n_x} entries ({', '.join(model.state_names)}), got shape {x.shape}")
-    if not np.all(np.isfinite(x)):
-        raise ValueError(f"{what} is not finite: {x.tolist()}")
-    return x
+    return check_vector(x, model.state_names, what)
 
 
 def _min_hip_height(model, params, options) -> float:
@@ -317,12 +322,7 @@ def _locate_strike(model, x_i, u, hh, g_lo, g_hi, params, tol) -> float:
 
 
 def _check_input(model, u, what) -> np.ndarray:
-    u = np.asarray(u, dtype=float)
-    if u.shape != (model.n_u,):
-        raise ValueError(f"{what} must have {model.n_u} entries ({', '.join(model.input_names)}), got shape {u.shape}")
-    if not np.all(np.isfinite(u)):
-        raise ValueError(f"{what} is not finite: {u.tolist()}")
-    return u
+    return check_vector(u, model.input_names, what)
 
 
 StepInputs = Union[None, StepInput, Sequence[StepInput], Callable[[int, np.ndarray], StepInput]]
