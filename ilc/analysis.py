@@ -1,0 +1,181 @@
+"""Eigen-analysis of error operators, made trustworthy for (nearly) defective matrices.
+
+Reset operators are block lower triangular with identical diagonal blocks: one eigenvalue
+repeated ``M`` times in a single Jordan chain. Computed naively, such a cluster scatters in a
+circle of radius about ``eps^(1/M)`` (1e-16^(1/40) ~ 0.4!). So:
+
+* block-triangular operators take their eigenvalues from the diagonal blocks (exact);
+* the dominant eigenvector is the null vector of ``T - lambda1 I`` by SVD, not LAPACK's ``eig``;
+* the eigenvector-matrix condition number is reported (``inf``-like for a Jordan block);
+* :func:`high_precision_eigenvalues` re-checks small cases with mpmath;
+* :func:`transient_growth` gives ``max_k ||T^k||``: a spectral radius below 1 can hide large
+  transients (Longman), which the singular-value bound ``||T||`` (Corollary 4.2) also shows.
+
+Per-sample rates (Theorem 4.1): for a single-input reset operator ``T = lambda I + N``
+(``N`` strictly lower triangular, commuting with ``lambda I``),
+``T^k = sum_r C(k, r) lambda^(k-r) N^r``, so each component converges at a rate that starts
+fast for the first sample and tends to ``|lambda|`` for all (REFERENCE.md fact 8).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import List, Optional
+
+import numpy as np
+import scipy.linalg
+from scipy.special import gammaln
+
+
+def block_lower_triangular(t: np.ndarray, block: int) -> bool:
+    n = t.shape[0]
+    if n % block:
+        return False
+    for i in range(0, n, block):
+        if np.any(t[i:i + block, i + block:] != 0):
+            return False
+    return True
+
+
+def eigenvalues(t: np.ndarray, block: Optional[int] = None) -> np.ndarray:
+    """All eigenvalues by decreasing modulus; exact from diagonal blocks when block triangular."""
+    if block is not None and block_lower_triangular(t, block):
+        eig = np.concatenate([np.linalg.eigvals(t[i:i + block, i:i + block]) for i in range(0, t.shape[0], block)])
+    else:
+        eig = np.linalg.eigvals(t)
+    return eig[np.argsort(-np.abs(eig), kind="stable")]
+
+
+def null_vector(t: np.ndarray, lam: complex) -> np.ndarray:
+    """Unit vector spanning (numerically) the null space of ``T - lam I``."""
+    _, _, vh = np.linalg.svd(t - lam * np.eye(t.shape[0]))
+    v = vh[-1].conj()
+    if np.allclose(v.imag, 0, atol=1e-12):
+        v = v.real
+    return v / np.linalg.norm(v)
+
+
+def normalise_sign(v: np.ndarray, first_input: int) -> np.ndarray:
+    """Unit 2-norm with the first input entry positive (the ``ilc analyse`` convention)."""
+    v = v / np.linalg.norm(v)
+    ref = v[first_input] if abs(v[first_input]) > 1e-14 else v[np.argmax(np.abs(v) > 1e-14)]
+    return v * (np.conj(ref) / abs(ref)) if np.iscomplexobj(v) else v * np.sign(ref)
+
+
+@dataclass
+class SpectralReport:
+    eigenvalues: np.ndarray
+    spectral_radius: float
+    sigma_max: float
+    dominant_eigenvector: np.ndarray
+    second_ratio: float  # |lambda2 / lambda1|
+    eigenvector_condition: float
+    structured: bool
+
+    def trials_to(self, tol: float) -> float:
+        """Predicted trials for the error to shrink by ``tol`` at the spectral radius."""
+        if self.spectral_radius >= 1.0:
+            return math.inf
+        return math.log(tol) / math.log(self.spectral_radius)
+
+    def trials_to_align(self, tol: float) -> float:
+        """Trials for the non-dominant modes to fall by ``tol`` relative to the dominant one."""
+        if self.second_ratio >= 1.0 or self.second_ratio == 0.0:
+            return math.inf if self.second_ratio >= 1.0 else 1.0
+        return math.log(tol) / math.log(self.second_ratio)
+
+
+def analyse(t: np.ndarray, block: int = 1, first_input: int = 0) -> SpectralReport:
+    """Spectrum, norm bound and dominant mode of an error operator.
+
+    ``block`` is the input dimension (for the block-triangular test); ``first_input`` indexes
+    the first input entry in the operator's vector (``n`` for cyclic, 0 for reset).
+    """
+    t = np.asarray(t, dtype=float)
+    structured = block_lower_triangular(t, block)
+    eig = eigenvalues(t, block)
+    rho = float(np.abs(eig[0]))
+    distinct = eig[np.abs(np.abs(eig) - rho) > 1e-9 * max(rho, 1.0)]
+    lam2 = float(np.abs(distinct[0])) if distinct.size else rho
+    _, vecs = np.linalg.eig(t)
+    cond = float(np.linalg.cond(vecs))
+    v = normalise_sign(null_vector(t, eig[0]), first_input)
+    return SpectralReport(eig, rho, float(np.linalg.norm(t, 2)), v, lam2 / rho if rho else 0.0, cond, structured)
+
+
+def high_precision_eigenvalues(t: np.ndarray, dps: int = 60) -> np.ndarray:
+    """Eigenvalues by mpmath at ``dps`` digits (small matrices only), by decreasing modulus."""
+    import mpmath
+
+    if t.shape[0] > 80:
+        raise ValueError("the mpmath check is for operators up to 80 x 80")
+    with mpmath.workdps(dps):
+        ev = mpmath.eig(mpmath.matrix(t.tolist()), left=False, right=False)
+        out = np.array([complex(e) for e in ev])
+    return out[np.argsort(-np.abs(out), kind="stable")]
+
+
+def transient_growth(t: np.ndarray, max_power: int = 5000) -> tuple:
+    """``(max_k ||T^k||_2, argmax k)`` over ``k = 1..max_power`` (stops once it decays far)."""
+    tk = np.eye(t.shape[0])
+    best, best_k = 0.0, 0
+    for k in range(1, max_power + 1):
+        tk = tk @ t
+        norm = float(np.linalg.norm(tk, 2))
+        if norm > best:
+            best, best_k = norm, k
+        if norm < 1e-3 * best or not math.isfinite(norm):
+            break
+    return best, best_k
+
+
+def jordan_evolution(t: np.ndarray, du1: np.ndarray, trials: int) -> np.ndarray:
+    """``Delta u(k) = T^(k-1) Delta u(1)``, ``k = 1..trials``, by the binomial expansion.
+
+    For a single-input reset operator ``T = lambda I + N``: exact up to rounding, with no
+    repeated matrix powers (and no spurious growth of a defective ``T``).
+    """
+    m = t.shape[0]
+    lam = t[0, 0]
+    if not (np.allclose(np.diag(t), lam) and np.allclose(np.triu(t, 1), 0)):
+        raise ValueError("the binomial expansion needs a lower-triangular T with a constant diagonal")
+    n_mat = t - lam * np.eye(m)
+    w = [np.asarray(du1, dtype=float)]
+    for _ in range(1, m):
+        w.append(n_mat @ w[-1])
+    w = np.array(w)  # (m, m): w[r] = N^r du1
+    out = np.empty((trials, m))
+    ks = np.arange(trials)  # power k - 1
+    for idx, kk in enumerate(ks):
+        r = np.arange(min(kk, m - 1) + 1)
+        if lam == 0:
+            coeff = np.where(r == kk, 1.0, 0.0)
+        else:
+            logc = gammaln(kk + 1) - gammaln(r + 1) - gammaln(kk - r + 1) + (kk - r) * math.log(abs(lam))
+            coeff = np.exp(logc) * np.sign(lam) ** (kk - r)
+        out[idx] = coeff @ w[: r.size]
+    return out
+
+
+def per_sample_rates(du: np.ndarray) -> np.ndarray:
+    """``|Delta u_i(k+1)| / |Delta u_i(k)|`` per trial and sample (nan where the error is zero)."""
+    a = np.abs(np.asarray(du, dtype=float))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = a[1:] / a[:-1]
+    r[~np.isfinite(r)] = np.nan
+    return r
+
+
+def stability_map(operator_for, kp_scales, kd_scales) -> np.ndarray:
+    """Spectral radius of ``operator_for(kp_scale, kd_scale)`` over a grid (rows: ``kd``)."""
+    out = np.empty((len(kd_scales), len(kp_scales)))
+    for i, kd in enumerate(kd_scales):
+        for j, kp in enumerate(kp_scales):
+            out[i, j] = float(np.max(np.abs(scipy.linalg.eigvals(operator_for(kp, kd)))))
+    return out
+
+
+def top(values: np.ndarray, count: int = 10) -> List[List[float]]:
+    """The ``count`` largest by modulus, as ``[re, im]`` pairs."""
+    return [[float(np.real(v)), float(np.imag(v))] for v in values[:count]]

@@ -1,0 +1,177 @@
+"""Learning runs: trials of a plant under an update law, with reset or cyclic initial states.
+
+* Reset: every trial starts from the reference's first state ``x*(1)``.
+* Cyclic (eq. 5.34): trial ``k+1`` starts where trial ``k`` ended. By default the *error* is
+  carried over, ``x(1, k+1) - x*(1) = x(M+1, k) - x*(M+1)``, which is eq. 5.34 read literally
+  and needs no periodic reference; ``transfer="state"`` carries the state itself, and a
+  callable ``transfer(x_end, k)`` maps it (an impact map, for walkers).
+
+LTI trials run as lifted matrix-vector products; any plant with ``simulate(x1, u)`` works
+(:class:`ModelPlant` runs a generated model with one compiled call per trial).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Optional, Union
+
+import numpy as np
+
+from .laws import UpdateLaw
+from .plants import LTIPlant, check_samples
+
+
+@dataclass(frozen=True)
+class Reference:
+    """Desired states ``x*(1..M+1)`` (shape ``(M+1, n)``) and inputs ``u*(1..M)`` (``(M, p)``)."""
+
+    x: np.ndarray
+    u: np.ndarray
+
+    def __post_init__(self):
+        x, u = np.atleast_2d(np.asarray(self.x, float)), np.asarray(self.u, float)
+        u = u.reshape(len(u), -1)
+        if x.shape[0] != u.shape[0] + 1:
+            raise ValueError(f"reference needs M+1 states for M inputs, got {x.shape[0]} and {u.shape[0]}")
+        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(u))):
+            raise ValueError("reference has non-finite entries")
+        object.__setattr__(self, "x", x)
+        object.__setattr__(self, "u", u)
+
+    @property
+    def samples(self) -> int:
+        return self.u.shape[0]
+
+
+@dataclass
+class LearningHistory:
+    u: np.ndarray  # (K, M, p)
+    x: np.ndarray  # (K, M+1, n)
+    e: np.ndarray  # (K, M+1, q)
+    reference: Reference
+    diverged: bool = False
+    message: str = ""
+
+    @property
+    def trials(self) -> int:
+        return self.u.shape[0]
+
+    @property
+    def input_error(self) -> np.ndarray:
+        """``Delta u = u* - u`` per trial, shape ``(K, M, p)``."""
+        return self.reference.u[None] - self.u
+
+    @property
+    def state_error(self) -> np.ndarray:
+        return self.reference.x[None] - self.x
+
+    @property
+    def rms_input_error(self) -> np.ndarray:
+        return np.sqrt(np.mean(self.input_error**2, axis=(1, 2)))
+
+    @property
+    def rms_state_error(self) -> np.ndarray:
+        return np.sqrt(np.mean(self.state_error**2, axis=(1, 2)))
+
+    @property
+    def rms_initial_state_error(self) -> np.ndarray:
+        return np.sqrt(np.mean(self.state_error[:, 0] ** 2, axis=1))
+
+    def augmented_error(self, cyclic: bool) -> np.ndarray:
+        """``[Delta x(1, k); Delta u(k)]`` (cyclic) or ``Delta u(k)`` (reset), one row per trial."""
+        du = self.input_error.reshape(self.trials, -1)
+        return np.hstack([self.state_error[:, 0], du]) if cyclic else du
+
+
+@dataclass
+class ModelPlant:
+    """A generated model as a learning plant: inputs held for ``ts`` (``substeps`` RK4 steps)."""
+
+    model: object
+    ts: float
+    substeps: int = 10
+    params: dict = field(default_factory=dict)
+    C: Optional[np.ndarray] = None
+
+    def __post_init__(self):
+        self.C = np.eye(self.model.n_x) if self.C is None else np.atleast_2d(np.asarray(self.C, float))
+
+    @property
+    def n(self):
+        return self.model.n_x
+
+    @property
+    def p(self):
+        return self.model.n_u
+
+    @property
+    def q(self):
+        return self.C.shape[0]
+
+    def simulate(self, x1, u) -> np.ndarray:
+        u = np.asarray(u, dtype=float).reshape(-1, self.p)
+        traj = self.model.rollout(x1, np.repeat(u, self.substeps, axis=0), self.ts / self.substeps,
+                                  len(u) * self.substeps, **self.params)
+        return traj[:: self.substeps]
+
+
+Transfer = Union[str, Callable[[np.ndarray, int], np.ndarray]]
+
+
+def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool = False,
+          u_first: Optional[np.ndarray] = None, transfer: Transfer = "error", divergence_bound: float = 1e6,
+          lifted_plant: Optional[LTIPlant] = None, progress: Optional[Callable[[int, float], None]] = None
+          ) -> LearningHistory:
+    """Run ``trials`` trials and return the full history (also when learning diverges).
+
+    Divergence (a non-finite value, or an RMS state or input error above
+    ``divergence_bound``) stops the run with ``diverged=True`` and a message; the history up
+    to and including that trial is kept. ``lifted_plant`` supplies the linear model a law
+    needs for non-LTI plants (norm-optimal ILC).
+    """
+    if isinstance(trials, bool) or not isinstance(trials, (int, np.integer)) or trials < 1:
+        raise ValueError(f"the number of trials must be a positive integer, got {trials!r}")
+    m = check_samples(reference.samples)
+    if reference.x.shape[1] != plant.n or reference.u.shape[1] != plant.p:
+        raise ValueError(f"reference has {reference.x.shape[1]} states and {reference.u.shape[1]} inputs; "
+                         f"the plant has {plant.n} and {plant.p}")
+    if transfer not in ("error", "state") and not callable(transfer):
+        raise ValueError(f"transfer must be 'error', 'state' or a callable, got {transfer!r}")
+    lifted_law = law.lifted(lifted_plant or plant, m)
+    u = np.zeros(m * plant.p) if u_first is None else np.asarray(u_first, dtype=float).reshape(-1).copy()
+    if u.shape != (m * plant.p,):
+        raise ValueError(f"first-trial input must have {m} x {plant.p} entries")
+    u_first = u.copy()
+    lift = plant.lifted(m) if isinstance(plant, LTIPlant) else None
+    x_star = reference.x.reshape(-1)
+    c_bar = lift.cbar if lift is not None else np.kron(np.eye(m + 1), plant.C)
+    us, xs, es = np.empty((trials, m * plant.p)), np.empty((trials, (m + 1) * plant.n)), \
+        np.empty((trials, (m + 1) * plant.q))
+    x1 = reference.x[0].copy()
+    diverged, message, done = False, "", trials
+    for k in range(trials):
+        x = lift.phi @ x1 + lift.gamma @ u if lift is not None else plant.simulate(x1, u).reshape(-1)
+        e = c_bar @ (x_star - x)
+        us[k], xs[k], es[k] = u, x, e
+        rms_x = math.sqrt(float(np.mean((x_star - x) ** 2)))
+        rms_u = math.sqrt(float(np.mean((reference.u.reshape(-1) - u) ** 2)))
+        if not (math.isfinite(rms_x) and math.isfinite(rms_u)) or max(rms_x, rms_u) > divergence_bound:
+            diverged, done = True, k + 1
+            message = (f"learning diverged at trial {k + 1}: RMS state error {rms_x:.3g}, RMS input error "
+                       f"{rms_u:.3g} (bound {divergence_bound:g})")
+            break
+        if progress is not None:
+            progress(k, rms_x)
+        u = lifted_law.update(u, e, u_first)
+        if not cyclic:
+            x1 = reference.x[0].copy()
+        elif transfer == "error":
+            x1 = reference.x[0] + (x[-plant.n:] - reference.x[-1])
+        elif transfer == "state":
+            x1 = x[-plant.n:].copy()
+        else:
+            x1 = np.asarray(transfer(x[-plant.n:], k), dtype=float)
+    n_k = done
+    return LearningHistory(us[:n_k].reshape(n_k, m, plant.p), xs[:n_k].reshape(n_k, m + 1, plant.n),
+                           es[:n_k].reshape(n_k, m + 1, plant.q), reference, diverged, message)

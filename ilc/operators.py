@@ -1,0 +1,82 @@
+"""Trial-to-trial error operators of a law on an LTI plant (thesis chapters 4 and 5).
+
+With ``Delta u = u* - u``, ``Delta x = x* - x`` and the lifted law ``u(k+1) = R u(k) + G e(k)``
+(:mod:`ilc.laws`), the errors of one trial are ``Delta X = Phi Delta x(1) + Gamma Delta u``,
+``e = Cbar Delta X``, and the next inputs' errors are
+
+    Delta u(k+1) = (R - G Cbar Gamma) Delta u(k) - G Cbar Phi Delta x(1, k).
+
+* Reset (``Delta x(1) = 0``): ``T = R - G Cbar Gamma``; for D-ILC this is eq. 4.43.
+* Cyclic (``Delta x(1, k+1) = Delta x(M+1, k)``): the augmented operator on
+  ``[Delta x(1); Delta u]`` with first block row ``[A^M, A^(M-1) B, ..., B]`` (eq. 5.5 for
+  D-ILC, 5.22 for PD-ILC; REFERENCE.md fact 11).
+
+These hold for the homogeneous part; the forgetting factor's anchor adds a constant term.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .laws import UpdateLaw
+from .plants import LTIPlant
+
+
+def input_error_operator(plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool = False) -> np.ndarray:
+    """``T`` (reset, ``Mp x Mp``) or ``T_aug`` (cyclic, ``(n + Mp)`` square)."""
+    lift, lw = plant.lifted(m), law.lifted(plant, m)
+    g_c = lw.gain @ lift.cbar
+    t_uu = lw.retain - g_c @ lift.gamma
+    if not cyclic:
+        return t_uu
+    n = plant.n
+    top = np.hstack([lift.phi[-n:], lift.gamma[-n:]])
+    return np.vstack([top, np.hstack([-g_c @ lift.phi, t_uu])])
+
+
+def output_error_matrix(plant: LTIPlant, law: UpdateLaw, m: int) -> np.ndarray:
+    """Reset output-error evolution ``e(k+1) = L_e e(k)`` on ``e(2..M+1)`` (eq. 4.20 for D-ILC).
+
+    Under reset ``e(k) = Cbar Gamma Delta u(k)`` so ``L_e = I - Cbar Gamma G`` restricted to the
+    samples the inputs reach (``e(1)`` is always zero). The thesis prints it for ``e(2..M)``.
+    """
+    lift, lw = plant.lifted(m), law.lifted(plant, m)
+    q = plant.q
+    h = (lift.cbar @ lift.gamma)[q:]  # e(2..M+1) from Delta u
+    if lw.anchor or not np.allclose(lw.retain, np.eye(len(lw.retain))):
+        raise ValueError(f"the output-error matrix needs u(k+1) = u(k) + G e(k); {law.name} also scales u(k)")
+    return np.eye(h.shape[0]) - h @ lw.gain[:, q:]
+
+
+def state_error_operator(plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool = False) -> np.ndarray:
+    """``Delta X(k+1) = L_x Delta X(k)`` on the stacked state errors ``x(1..M+1)``.
+
+    Derived here (REFERENCE.md fact 10: eqs. 5.19 and 5.33 are not used). The trial's
+    errors determine the augmented error: ``Delta x(1)`` is the first block and, for ``B`` of
+    full column rank, ``Delta u(i) = B^+ (Delta x(i+1) - A Delta x(i))``. Hence
+    ``L_x = S T P`` with ``S = [Phi, Gamma]`` (or ``Gamma`` under reset), ``T`` the operator
+    above and ``P`` that recovery map.
+    """
+    n, p = plant.n, plant.p
+    if np.linalg.matrix_rank(plant.B) < p:
+        raise ValueError("the state-error operator needs B of full column rank")
+    lift = plant.lifted(m)
+    b_pinv = np.linalg.pinv(plant.B)
+    rec_u = np.zeros((m * p, (m + 1) * n))
+    for i in range(m):
+        rec_u[i * p:(i + 1) * p, (i + 1) * n:(i + 2) * n] = b_pinv
+        rec_u[i * p:(i + 1) * p, i * n:(i + 1) * n] = -b_pinv @ plant.A
+    t = input_error_operator(plant, law, m, cyclic)
+    if not cyclic:
+        return lift.gamma @ t @ rec_u
+    rec_x = np.zeros((n, (m + 1) * n))
+    rec_x[:, :n] = np.eye(n)
+    return np.hstack([lift.phi, lift.gamma]) @ t @ np.vstack([rec_x, rec_u])
+
+
+def theorem_5_1_eigenvector(plant: LTIPlant, m: int) -> np.ndarray:
+    """Eq. 5.15: ``[(I - A)^-1 B, 1, ..., 1] v_u1`` (single input), unit 2-norm, input entries > 0."""
+    if plant.p != 1:
+        raise ValueError("the eq. 5.15 construction is for a single input")
+    v = np.concatenate([np.linalg.solve(np.eye(plant.n) - plant.A, plant.B).ravel(), np.ones(m)])
+    return v / np.linalg.norm(v)

@@ -1,0 +1,168 @@
+"""Plants for learning: discrete LTI ``(A, B, C)`` and nonlinear plants with a compiled step.
+
+A trial has ``M`` input samples ``u(1..M)`` and ``M + 1`` states ``x(1..M+1)`` with
+``x(i+1) = A x(i) + B u(i)`` and ``y(i) = C x(i)`` (thesis eqs. 2.1, 4.1, 5.1). In lifted form
+
+    X = Phi x(1) + Gamma U,    Y = Cbar X,
+
+with ``X`` the stacked states, ``U`` the stacked inputs and ``Cbar = I (x) C``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Optional, Tuple
+
+import numpy as np
+
+from .linearised import zero_order_hold
+
+
+def _matrix(value, name, rows=None, cols=None) -> np.ndarray:
+    a = np.atleast_2d(np.asarray(value, dtype=float))
+    if a.ndim != 2:
+        raise ValueError(f"{name} must be a matrix, got shape {a.shape}")
+    if (rows is not None and a.shape[0] != rows) or (cols is not None and a.shape[1] != cols):
+        raise ValueError(f"{name} must be {rows}x{cols}, got {a.shape[0]}x{a.shape[1]}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} has non-finite entries")
+    return a
+
+
+def check_samples(m) -> int:
+    if isinstance(m, bool) or not isinstance(m, (int, np.integer)) or m < 2:
+        raise ValueError(f"the number of samples per trial M must be an integer >= 2, got {m!r}")
+    return int(m)
+
+
+@dataclass(frozen=True)
+class Lifted:
+    """Lifted trial map of an LTI plant for ``M`` samples."""
+
+    phi: np.ndarray  # ((M+1) n, n)
+    gamma: np.ndarray  # ((M+1) n, M p)
+    cbar: np.ndarray  # ((M+1) q, (M+1) n)
+    samples: int
+
+
+@dataclass(frozen=True, eq=False)
+class LTIPlant:
+    """Discrete LTI plant ``x(i+1) = A x(i) + B u(i)``, ``y = C x``, sample time ``ts``."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    ts: Optional[float] = None
+    name: str = "lti"
+    state_names: Tuple[str, ...] = field(default=())
+
+    def __post_init__(self):
+        a = _matrix(self.A, "A")
+        if a.shape[0] != a.shape[1]:
+            raise ValueError(f"A must be square, got {a.shape}")
+        n = a.shape[0]
+        b = _matrix(np.reshape(self.B, (n, -1)) if np.size(self.B) % n == 0 else self.B, "B", rows=n)
+        c = _matrix(self.C, "C", cols=n)
+        object.__setattr__(self, "A", a)
+        object.__setattr__(self, "B", b)
+        object.__setattr__(self, "C", c)
+        if not self.state_names:
+            object.__setattr__(self, "state_names", tuple(f"x{i + 1}" for i in range(n)))
+        object.__setattr__(self, "_lift_cache", {})
+
+    @property
+    def n(self) -> int:
+        return self.A.shape[0]
+
+    @property
+    def p(self) -> int:
+        return self.B.shape[1]
+
+    @property
+    def q(self) -> int:
+        return self.C.shape[0]
+
+    def markov(self, count: int) -> np.ndarray:
+        """Markov parameters ``h_i = C A^(i-1) B``, ``i = 1..count`` (shape ``(count, q, p)``)."""
+        out, ak = [], np.eye(self.n)
+        for _ in range(count):
+            out.append(self.C @ ak @ self.B)
+            ak = ak @ self.A
+        return np.array(out)
+
+    def lifted_h(self, m: int) -> np.ndarray:
+        """Eq. 2.8: the lower block-triangular Toeplitz matrix of Markov parameters (``Mq x Mp``).
+
+        Row block ``i`` is the output ``y(i + 1)``, column block ``j`` the input ``u(j)``.
+        """
+        m = check_samples(m)
+        h = self.markov(m)
+        out = np.zeros((m * self.q, m * self.p))
+        for i in range(m):
+            for j in range(i + 1):
+                out[i * self.q:(i + 1) * self.q, j * self.p:(j + 1) * self.p] = h[i - j]
+        return out
+
+    def lifted(self, m: int) -> Lifted:
+        m = check_samples(m)
+        if m not in self._lift_cache:
+            self._lift_cache[m] = _lifted(self, m)
+        return self._lift_cache[m]
+
+    def simulate(self, x1, u) -> np.ndarray:
+        """States ``x(1..M+1)`` (shape ``(M+1, n)``) for inputs ``u`` (shape ``(M, p)``)."""
+        u = np.asarray(u, dtype=float).reshape(-1, self.p)
+        lift = self.lifted(len(u))
+        return (lift.phi @ np.asarray(x1, dtype=float) + lift.gamma @ u.ravel()).reshape(-1, self.n)
+
+
+def _lifted(plant: "LTIPlant", m: int) -> Lifted:
+    n, p = plant.n, plant.p
+    powers = [np.eye(n)]
+    for _ in range(m):
+        powers.append(powers[-1] @ plant.A)
+    phi = np.vstack(powers)
+    gamma = np.zeros(((m + 1) * n, m * p))
+    for i in range(1, m + 1):
+        for j in range(i):
+            gamma[i * n:(i + 1) * n, j * p:(j + 1) * p] = powers[i - 1 - j] @ plant.B
+    return Lifted(phi, gamma, np.kron(np.eye(m + 1), plant.C), m)
+
+
+def from_model(model, ts: float, params: Optional[dict] = None, c=None, input_matrix=None, name=None) -> LTIPlant:
+    """A generated model's ``linearize()``, discretised exactly by zero-order hold at ``ts``.
+
+    ``input_matrix`` replaces the continuous ``B`` (e.g. the thesis' ``[0, 1]^T`` for the pendulum).
+    """
+    ts = float(ts)
+    if not (math.isfinite(ts) and ts > 0):
+        raise ValueError(f"sample time must be positive and finite, got {ts}")
+    a, b = model.linearize(**(params or {}))
+    if input_matrix is not None:
+        b = _matrix(input_matrix, "input_matrix", rows=a.shape[0])
+    ad, bd = zero_order_hold(a, b, ts)
+    return LTIPlant(ad, bd, np.eye(a.shape[0]) if c is None else c, ts, name or model.name, model.state_names)
+
+
+def siso() -> LTIPlant:
+    """The first-order plant of thesis section 4.6: ``A = B = 0.5``, ``C = 1``."""
+    return LTIPlant([[0.5]], [[0.5]], [[1.0]], None, "siso", ("x",))
+
+
+PENDULUM_TS = 0.05  # thesis section 4.7
+
+
+def pendulum(convention: str = "thesis", params: Optional[dict] = None) -> LTIPlant:
+    """The damped pendulum of section 4.7, discretised at 0.05 s, ``C = I``.
+
+    ``convention="thesis"`` uses the input matrix ``[0, 1]^T`` that reproduces the printed
+    matrices and eigenvalues (REFERENCE.md fact 6); ``"physical"`` the torque input
+    ``[0, 1/(m L^2)]^T`` of eq. 4.62.
+    """
+    from generated import pendulum as model
+
+    if convention not in ("thesis", "physical"):
+        raise ValueError(f"convention must be 'thesis' or 'physical', got {convention!r}")
+    b = [[0.0], [1.0]] if convention == "thesis" else None
+    return from_model(model, PENDULUM_TS, params, input_matrix=b, name=f"pendulum ({convention} input)")
