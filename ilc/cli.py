@@ -11,6 +11,8 @@ import json
 import sys
 from typing import List, Optional
 
+import numpy as np
+
 
 THESIS_X0 = (0.2, -0.4, -0.8, 2.1)  # thesis section 3.3.1
 
@@ -184,7 +186,123 @@ def _cmd_bench(args) -> int:
     return 0
 
 
-EXPERIMENTS = ("chapter3",)
+EXPERIMENTS = ("chapter3", "chapter4", "chapter5")
+DEFAULT_SAMPLES = {"siso": 20, "pendulum": 40}  # sections 4.6 and 4.7 (section 5.5 uses 20)
+
+
+def gain_list(text: str):
+    """``a`` or ``a,b``: a gain row (one entry per output)."""
+    import math
+
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be comma-separated numbers, got {text!r}") from None
+    if not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+    return values
+
+
+def _ilc_setup(args):
+    """Plant, law, samples and reference from the ``analyse``/``learn`` options."""
+    from . import laws, plants
+    from .learning import Reference
+    from .references import pd_tracking_reference
+
+    if args.plant == "siso":
+        plant = plants.siso()
+    else:
+        plant = plants.pendulum(args.input_convention)
+    samples = args.samples if args.samples is not None else (20 if args.cyclic and args.plant == "pendulum"
+                                                             else DEFAULT_SAMPLES[args.plant])
+    for name in ("kp", "kd"):
+        value = getattr(args, name)
+        if value is not None and len(value) != plant.q:
+            raise UsageError(f"--{name} needs {plant.q} value(s) for plant {args.plant} (one per output), "
+                             f"got {len(value)}")
+    law = laws.make_law(args.law, kp=args.kp, kd=args.kd)
+    if args.plant == "pendulum":
+        reference = pd_tracking_reference(plant, samples)
+    else:  # section 4.6: unit step of the input, from rest
+        u = np.ones((samples, 1))
+        reference = Reference(plant.simulate(np.zeros(1), u), u)
+    return plant, law, samples, reference
+
+
+def _cmd_analyse(args) -> int:
+    from . import analysis
+    from .operators import input_error_operator, theorem_5_1_eigenvector
+
+    plant, law, samples, _ = _ilc_setup(args)
+    t = input_error_operator(plant, law, samples, cyclic=args.cyclic)
+    first_input = plant.n if args.cyclic else 0
+    rep = analysis.analyse(t, block=plant.p, first_input=first_input)
+    growth, growth_k = analysis.transient_growth(t, max_power=args.max_power)
+    out = {
+        "plant": plant.name, "law": law.name, "samples": samples, "cyclic": args.cyclic,
+        "operator_shape": list(t.shape),
+        "spectral_radius": rep.spectral_radius,
+        "eigenvalues": analysis.top(rep.eigenvalues, 10),
+        "sigma_max": rep.sigma_max,
+        "dominant_eigenvector": [float(v) for v in np.real(rep.dominant_eigenvector)],
+        "second_ratio": rep.second_ratio,
+        "trials_to_1e-10": rep.trials_to(1e-10),
+        "eigenvalues_from_diagonal_blocks": rep.structured,
+        "eigenvector_condition": rep.eigenvector_condition,
+        "transient_growth": {"max_norm": growth, "at_power": growth_k},
+    }
+    if args.cyclic and plant.p == 1:
+        v51 = theorem_5_1_eigenvector(plant, samples)
+        out["theorem_5_1_distance"] = float(min(np.linalg.norm(v51 - np.real(rep.dominant_eigenvector)),
+                                                np.linalg.norm(v51 + np.real(rep.dominant_eigenvector))))
+    if t.shape[0] <= 60:
+        hp = analysis.high_precision_eigenvalues(t)
+        out["high_precision_max_deviation"] = float(np.max(np.abs(np.abs(hp[:10]) - np.abs(rep.eigenvalues[:10]))))
+    if args.json:
+        print(json.dumps(out, indent=2, default=float))
+    else:
+        print(f"{law.name} on {plant.name}, M = {samples}, {'cyclic' if args.cyclic else 'reset'}: "
+              f"operator {t.shape[0]} x {t.shape[1]}")
+        print(f"spectral radius {rep.spectral_radius:.6f}   sigma_max {rep.sigma_max:.6f}   "
+              f"|l2/l1| {rep.second_ratio:.6f}")
+        print("largest eigenvalues: " + ", ".join(f"{complex(*e):.6f}" for e in out["eigenvalues"][:5]))
+        print(f"transient growth max ||T^k|| = {growth:.4g} at k = {growth_k}; eigenvector condition "
+              f"{rep.eigenvector_condition:.3g}")
+        if "theorem_5_1_distance" in out:
+            print(f"distance of the dominant eigenvector from eq. 5.15: {out['theorem_5_1_distance']:.3g}")
+    return 0
+
+
+def _cmd_learn(args) -> int:
+    from .learning import learn
+
+    plant, law, samples, reference = _ilc_setup(args)
+    hist = learn(plant, law, reference, args.trials, cyclic=args.cyclic, keep_every=max(1, args.trials // 500))
+    out = {"plant": plant.name, "law": law.name, "samples": samples, "cyclic": args.cyclic,
+           "trials_completed": hist.trials, "rms_input_error": hist.rms_input_error.tolist(),
+           "rms_state_error": hist.rms_state_error.tolist(),
+           "rms_initial_state_error": hist.rms_initial_state_error.tolist(),
+           "diverged": hist.diverged, "message": hist.message or None}
+    if args.plot_dir is not None:
+        from . import plots
+
+        d = args.plot_dir
+        out["figures"] = [str(plots.series({"input": hist.rms_input_error, "state": hist.rms_state_error},
+                                           f"{d}/learn_rms.png", f"RMS errors: {law.name}, {plant.name}",
+                                           "trial", "RMS error", logy=True)),
+                          str(plots.tracking(hist, f"{d}/learn_tracking.png", f"Tracking after {hist.trials} trials"))]
+    if args.json:
+        print(json.dumps(out))
+    else:
+        k = hist.trials
+        print(f"{law.name} on {plant.name}, M = {samples}, {'cyclic' if args.cyclic else 'reset'}, {k} trials")
+        for i in sorted({0, k // 10, k // 2, k - 1}):
+            print(f"  trial {i + 1:>6}: RMS input error {hist.rms_input_error[i]:.3e}, "
+                  f"RMS state error {hist.rms_state_error[i]:.3e}")
+    if hist.diverged:
+        print(f"ilc learn: {hist.message}", file=sys.stderr)
+        return 1
+    return 0
 
 
 def _cmd_experiment(args) -> int:
@@ -230,6 +348,29 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--guess", type=state_vector, default=list(THESIS_X0),
                    help="initial guess q1,q2,dq1,dq2 (default: the thesis initial state)")
     p.set_defaults(func=_cmd_fixed_point)
+
+    def ilc_options(p):
+        p.add_argument("--plant", choices=("pendulum", "siso"), required=True)
+        p.add_argument("--law", required=True, help="p, d, pd or pdm (eqs. 2.12, 4.4, 5.21, 6.4)")
+        p.add_argument("--kd", type=gain_list, default=None, help="D gain row, e.g. 0.5 or 0,0.5")
+        p.add_argument("--kp", type=gain_list, default=None, help="P gain row")
+        p.add_argument("--samples", type=positive_int, default=None,
+                       help="samples per trial M (default: siso 20, pendulum 40, cyclic pendulum 20)")
+        p.add_argument("--cyclic", action="store_true", help="no reset: errors carry over (eq. 5.34)")
+        p.add_argument("--input-convention", choices=("thesis", "physical"), default="thesis",
+                       help="pendulum input matrix [0, 1] (thesis, default) or [0, 1/(m L^2)]")
+        p.add_argument("--json", action="store_true", help="print JSON")
+
+    p = sub.add_parser("analyse", help="eigen-analysis of a law's error operator (chapters 4-5)")
+    ilc_options(p)
+    p.add_argument("--max-power", type=positive_int, default=3000, help="powers for the transient growth")
+    p.set_defaults(func=_cmd_analyse)
+
+    p = sub.add_parser("learn", help="simulate ILC trials, with reset or cyclic")
+    ilc_options(p)
+    p.add_argument("--trials", type=positive_int, required=True)
+    p.add_argument("--plot-dir", default=None, help="write RMS and tracking figures here")
+    p.set_defaults(func=_cmd_learn)
 
     p = sub.add_parser("experiment", help="run one chapter's thesis experiments: figures and results")
     p.add_argument("name", choices=EXPERIMENTS)

@@ -46,41 +46,39 @@ class Reference:
 
 @dataclass
 class LearningHistory:
-    u: np.ndarray  # (K, M, p)
-    x: np.ndarray  # (K, M+1, n)
-    e: np.ndarray  # (K, M+1, q)
+    """Per-trial RMS errors for every trial; full ``u``, ``x``, ``e`` for the kept trials.
+
+    ``kept`` lists the (0-based) trials whose arrays are stored (all by default; see
+    ``keep_every`` of :func:`learn`). The last completed trial is always kept.
+    """
+
+    u: np.ndarray  # (K_kept, M, p)
+    x: np.ndarray  # (K_kept, M+1, n)
+    e: np.ndarray  # (K_kept, M+1, q)
+    kept: np.ndarray
+    rms_input_error: np.ndarray  # (K,)
+    rms_state_error: np.ndarray  # (K,)
+    rms_initial_state_error: np.ndarray  # (K,)
     reference: Reference
     diverged: bool = False
     message: str = ""
 
     @property
     def trials(self) -> int:
-        return self.u.shape[0]
+        return self.rms_input_error.shape[0]
 
     @property
     def input_error(self) -> np.ndarray:
-        """``Delta u = u* - u`` per trial, shape ``(K, M, p)``."""
+        """``Delta u = u* - u`` for the kept trials, shape ``(K_kept, M, p)``."""
         return self.reference.u[None] - self.u
 
     @property
     def state_error(self) -> np.ndarray:
         return self.reference.x[None] - self.x
 
-    @property
-    def rms_input_error(self) -> np.ndarray:
-        return np.sqrt(np.mean(self.input_error**2, axis=(1, 2)))
-
-    @property
-    def rms_state_error(self) -> np.ndarray:
-        return np.sqrt(np.mean(self.state_error**2, axis=(1, 2)))
-
-    @property
-    def rms_initial_state_error(self) -> np.ndarray:
-        return np.sqrt(np.mean(self.state_error[:, 0] ** 2, axis=1))
-
     def augmented_error(self, cyclic: bool) -> np.ndarray:
-        """``[Delta x(1, k); Delta u(k)]`` (cyclic) or ``Delta u(k)`` (reset), one row per trial."""
-        du = self.input_error.reshape(self.trials, -1)
+        """``[Delta x(1, k); Delta u(k)]`` (cyclic) or ``Delta u(k)`` (reset), one row per kept trial."""
+        du = self.input_error.reshape(len(self.kept), -1)
         return np.hstack([self.state_error[:, 0], du]) if cyclic else du
 
 
@@ -121,17 +119,20 @@ Transfer = Union[str, Callable[[np.ndarray, int], np.ndarray]]
 
 def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool = False,
           u_first: Optional[np.ndarray] = None, transfer: Transfer = "error", divergence_bound: float = 1e6,
-          lifted_plant: Optional[LTIPlant] = None, progress: Optional[Callable[[int, float], None]] = None
-          ) -> LearningHistory:
+          lifted_plant: Optional[LTIPlant] = None, progress: Optional[Callable[[int, float], None]] = None,
+          keep_every: int = 1) -> LearningHistory:
     """Run ``trials`` trials and return the full history (also when learning diverges).
 
     Divergence (a non-finite value, or an RMS state or input error above
     ``divergence_bound``) stops the run with ``diverged=True`` and a message; the history up
     to and including that trial is kept. ``lifted_plant`` supplies the linear model a law
-    needs for non-LTI plants (norm-optimal ILC).
+    needs for non-LTI plants (norm-optimal ILC). ``keep_every`` stores the full arrays of
+    every n-th trial only (long runs); RMS histories always cover every trial.
     """
     if isinstance(trials, bool) or not isinstance(trials, (int, np.integer)) or trials < 1:
         raise ValueError(f"the number of trials must be a positive integer, got {trials!r}")
+    if isinstance(keep_every, bool) or not isinstance(keep_every, (int, np.integer)) or keep_every < 1:
+        raise ValueError(f"keep_every must be a positive integer, got {keep_every!r}")
     m = check_samples(reference.samples)
     if reference.x.shape[1] != plant.n or reference.u.shape[1] != plant.p:
         raise ValueError(f"reference has {reference.x.shape[1]} states and {reference.u.shape[1]} inputs; "
@@ -146,17 +147,25 @@ def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool
     lift = plant.lifted(m) if isinstance(plant, LTIPlant) else None
     x_star = reference.x.reshape(-1)
     c_bar = lift.cbar if lift is not None else np.kron(np.eye(m + 1), plant.C)
-    us, xs, es = np.empty((trials, m * plant.p)), np.empty((trials, (m + 1) * plant.n)), \
-        np.empty((trials, (m + 1) * plant.q))
+    kept, us, xs, es = [], [], [], []
+    rms = np.empty((trials, 3))
+    u_star = reference.u.reshape(-1)
     x1 = reference.x[0].copy()
     diverged, message, done = False, "", trials
     for k in range(trials):
         x = lift.phi @ x1 + lift.gamma @ u if lift is not None else plant.simulate(x1, u).reshape(-1)
-        e = c_bar @ (x_star - x)
-        us[k], xs[k], es[k] = u, x, e
-        rms_x = math.sqrt(float(np.mean((x_star - x) ** 2)))
-        rms_u = math.sqrt(float(np.mean((reference.u.reshape(-1) - u) ** 2)))
-        if not (math.isfinite(rms_x) and math.isfinite(rms_u)) or max(rms_x, rms_u) > divergence_bound:
+        dx = x_star - x
+        e = c_bar @ dx
+        rms_x = math.sqrt(float(dx @ dx) / dx.size)
+        rms_u = math.sqrt(float((u_star - u) @ (u_star - u)) / u.size)
+        rms[k] = rms_u, rms_x, math.sqrt(float(dx[: plant.n] @ dx[: plant.n]) / plant.n)
+        bad = not (math.isfinite(rms_x) and math.isfinite(rms_u)) or max(rms_x, rms_u) > divergence_bound
+        if k % keep_every == 0 or k == trials - 1 or bad:
+            kept.append(k)
+            us.append(u.copy())
+            xs.append(x)
+            es.append(e)
+        if bad:
             diverged, done = True, k + 1
             message = (f"learning diverged at trial {k + 1}: RMS state error {rms_x:.3g}, RMS input error "
                        f"{rms_u:.3g} (bound {divergence_bound:g})")
@@ -172,6 +181,7 @@ def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool
             x1 = x[-plant.n:].copy()
         else:
             x1 = np.asarray(transfer(x[-plant.n:], k), dtype=float)
-    n_k = done
-    return LearningHistory(us[:n_k].reshape(n_k, m, plant.p), xs[:n_k].reshape(n_k, m + 1, plant.n),
-                           es[:n_k].reshape(n_k, m + 1, plant.q), reference, diverged, message)
+    n_kept = len(kept)
+    return LearningHistory(np.array(us).reshape(n_kept, m, plant.p), np.array(xs).reshape(n_kept, m + 1, plant.n),
+                           np.array(es).reshape(n_kept, m + 1, plant.q), np.array(kept), rms[:done, 0],
+                           rms[:done, 1], rms[:done, 2], reference, diverged, message)

@@ -152,3 +152,56 @@ def series(xs: Dict[str, np.ndarray], path, title: str, xlabel: str, ylabel: str
     ax.grid(alpha=0.3)
     ax.legend(loc="best")
     return _save(fig, path)
+
+
+def tracking(history, path, title: str) -> Path:
+    """Last kept trial against the reference: input and every state (thesis figs 4.10-4.11)."""
+    ref, u, x = history.reference, history.u[-1], history.x[-1]
+    first_u, first_x = history.u[0], history.x[0]
+    n = ref.x.shape[1]
+    fig, axes = plt.subplots(n + 1, 1, figsize=(7, 2.0 * (n + 1)), sharex=True)
+    panels = [("input", ref.u[:, 0], first_u[:, 0], u[:, 0])] + [
+        (f"state {i + 1}", ref.x[:-1, i], first_x[:-1, i], x[:-1, i]) for i in range(n)]
+    for ax, (label, desired, first, last) in zip(axes, panels):
+        ax.plot(desired, "kx", label="desired")
+        ax.plot(first, ":", label="first trial")
+        ax.plot(last, "-", label=f"trial {history.trials}")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="best", fontsize=8)
+    axes[0].set_title(title)
+    axes[-1].set_xlabel("sample i")
+    return _save(fig, path)
+
+
+def component_evolution(trials: np.ndarray, values: np.ndarray, indices: Sequence[int], path, title: str,
+                        ylabel: str, logy: bool = True, hlines: Optional[Dict[str, float]] = None) -> Path:
+    """Selected components (columns of ``values``) against the trial number."""
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for i in indices:
+        y = np.abs(values[:, i]) if logy else values[:, i]
+        ax.plot(trials, y, lw=1.0, label=f"i = {i + 1}")
+    for label, level in (hlines or {}).items():
+        ax.axhline(level, color="k", ls="--", lw=0.8)
+        ax.text(trials[0], level, f" {label}", va="bottom", fontsize=8)
+    if logy:
+        ax.set_yscale("log")
+    ax.set_xlabel("trial k")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=7, ncol=2)
+    return _save(fig, path)
+
+
+def heat_map(x: np.ndarray, y: np.ndarray, z: np.ndarray, path, title: str, xlabel: str, ylabel: str,
+             level: float = 1.0) -> Path:
+    """``z`` over the grid with the ``level`` contour marked (thesis fig. 5.21)."""
+    fig, ax = plt.subplots(figsize=(6, 4.8))
+    mesh = ax.pcolormesh(x, y, np.minimum(z, 2.0), shading="auto", cmap="viridis")
+    fig.colorbar(mesh, ax=ax, label="spectral radius (clipped at 2)")
+    ax.contour(x, y, z, levels=[level], colors="w", linewidths=2)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    return _save(fig, path)
