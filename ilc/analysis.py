@@ -158,6 +158,14 @@ def jordan_evolution(t: np.ndarray, du1: np.ndarray, trials: int) -> np.ndarray:
     return out
 
 
+def scaled_norms(v: np.ndarray) -> np.ndarray:
+    """Row-wise 2-norms that do not underflow for tiny entries (errors decay to 1e-300)."""
+    v = np.atleast_2d(np.asarray(v, dtype=float))
+    scale = np.max(np.abs(v), axis=1)
+    safe = np.where(scale > 0, scale, 1.0)
+    return np.linalg.norm(v / safe[:, None], axis=1) * scale
+
+
 def per_sample_rates(du: np.ndarray) -> np.ndarray:
     """``|Delta u_i(k+1)| / |Delta u_i(k)|`` per trial and sample (nan where the error is zero)."""
     a = np.abs(np.asarray(du, dtype=float))

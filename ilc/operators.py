@@ -34,6 +34,19 @@ def input_error_operator(plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool =
     return np.vstack([top, np.hstack([-g_c @ lift.phi, t_uu])])
 
 
+def affine_term(plant: LTIPlant, law: UpdateLaw, m: int, u_star: np.ndarray, u_first: np.ndarray,
+                cyclic: bool = False) -> np.ndarray:
+    """Constant ``c`` in ``v(k+1) = T v(k) + c``: ``(I - R) u* - a u(1st trial)``.
+
+    Zero for laws with ``R = I`` and no anchor; the Q-filter and the forgetting factor make
+    the error recursion affine, so their errors settle at ``(I - T)^-1 c`` instead of zero.
+    """
+    lw = law.lifted(plant, m)
+    u_star, u_first = np.ravel(u_star), np.ravel(u_first)
+    c = (np.eye(len(lw.retain)) - lw.retain) @ u_star - lw.anchor * u_first
+    return np.concatenate([np.zeros(plant.n), c]) if cyclic else c
+
+
 def output_error_matrix(plant: LTIPlant, law: UpdateLaw, m: int) -> np.ndarray:
     """Reset output-error evolution ``e(k+1) = L_e e(k)`` on ``e(2..M+1)`` (eq. 4.20 for D-ILC).
 
