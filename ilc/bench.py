@@ -166,10 +166,78 @@ def bench_walking(quick: bool) -> List[Dict]:
     return out
 
 
+def _per_sample_learning(plant, kd, ref, trials):
+    """The straightforward baseline: a Python loop over trials and samples (D-ILC, eq. 4.4)."""
+    a, b, c = plant.A, plant.B[:, 0], plant.C
+    m = ref.samples
+    u = np.zeros(m)
+    for _ in range(trials):
+        x = ref.x[0].copy()
+        e = [c @ (ref.x[0] - x)]
+        for i in range(m):
+            x = a @ x + b * u[i]
+            e.append(c @ (ref.x[i + 1] - x))
+        for i in range(m):
+            u[i] = u[i] + kd @ (e[i + 1] - e[i])
+    return u
+
+
+def _naive_cyclic_operator(plant, kd, m):
+    """Eq. 5.5 assembled entry block by entry block with matrix powers (the straightforward way)."""
+    a, b, c = plant.A, plant.B, plant.C
+    n = plant.n
+    t = np.zeros((n + m, n + m))
+    t[:n, :n] = np.linalg.matrix_power(a, m)
+    for j in range(m):
+        t[:n, n + j:n + j + 1] = np.linalg.matrix_power(a, m - 1 - j) @ b
+    ia = np.eye(n) - a
+    for i in range(m):
+        t[n + i, :n] = kd @ c @ np.linalg.matrix_power(a, i) @ ia
+        for j in range(i):
+            t[n + i, n + j] = (kd @ c @ np.linalg.matrix_power(a, i - 1 - j) @ ia @ b)[0, 0]
+        t[n + i, n + i] = 1 - (kd @ c @ b)[0, 0]
+    return t
+
+
+def bench_ilc(quick: bool) -> List[Dict]:
+    from .analysis import analyse
+    from .laws import D
+    from .learning import learn
+    from .operators import input_error_operator
+    from .plants import LTIPlant, pendulum
+    from .references import pd_tracking_reference
+
+    plant = pendulum()
+    kd = np.array([[0.0, 0.5]])
+    ref = pd_tracking_reference(plant, 40)
+    trials = 500 if quick else 2500
+    ours = _best(lambda: learn(plant, D(kd), ref, trials), 3)
+    base = _best(lambda: _per_sample_learning(plant, kd[0], ref, trials), 1)
+    out = [_entry(f"learn_pendulum_{trials}", ours, "Python loop over trials and samples, numpy 2x2 algebra", base)]
+    m = 300 if quick else 1000
+    kd2 = np.array([[0.5, 0.5]])
+
+    def ours_td():
+        fresh = LTIPlant(plant.A, plant.B, plant.C, plant.ts)  # no cached lifting
+        return analyse(input_error_operator(fresh, D(kd2), m, cyclic=True), first_input=2)
+
+    def base_td():
+        t = _naive_cyclic_operator(plant, kd2, m)
+        eig, vec = np.linalg.eig(t)
+        return eig, vec, np.linalg.norm(t, 2)
+
+    ours_s = _best(ours_td, 1)
+    base_s = _best(base_td, 1)
+    out.append(_entry(f"analyse_T_D_M{m}", ours_s, "entry-wise build with matrix powers + numpy eig/norm "
+                      "(ours adds the SVD null vector and condition number)", base_s))
+    return out
+
+
 BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
     "regenerate": bench_regenerate,
     "dynamics": bench_dynamics,
     "walking": bench_walking,
+    "ilc": bench_ilc,
 }
 
 

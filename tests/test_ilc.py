@@ -305,3 +305,15 @@ def test_chapter_experiments_quick(capsys, tmp_path, chapter):
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and all(r["ok"] for r in data["results"]), [r for r in data["results"] if not r["ok"]]
     assert len(list(tmp_path.glob("fig_*.png"))) >= 6
+
+
+def test_benchmark_baselines_compute_the_same_thing():
+    from ilc.bench import _naive_cyclic_operator, _per_sample_learning
+
+    ref = pd_tracking_reference(PEND, 40)
+    kd = np.array([[0.0, 0.5]])
+    np.testing.assert_allclose(_per_sample_learning(PEND, kd[0], ref, 50), learn(PEND, laws.D(kd), ref, 51).u[-1, :, 0],
+                               atol=1e-12)
+    kd2 = np.array([[0.5, 0.5]])
+    np.testing.assert_allclose(_naive_cyclic_operator(PEND, kd2, 20), input_error_operator(PEND, laws.D(kd2), 20, True),
+                               atol=1e-14)
