@@ -166,11 +166,16 @@ def scaled_norms(v: np.ndarray) -> np.ndarray:
     return np.linalg.norm(v / safe[:, None], axis=1) * scale
 
 
-def per_sample_rates(du: np.ndarray) -> np.ndarray:
-    """``|Delta u_i(k+1)| / |Delta u_i(k)|`` per trial and sample (nan where the error is zero)."""
+def per_sample_rates(du: np.ndarray, trials: Optional[np.ndarray] = None) -> np.ndarray:
+    """``|Delta u_i(k+1)| / |Delta u_i(k)|`` per trial and sample (nan where the error is zero).
+
+    With ``trials`` (the trial numbers of the rows, e.g. a strided history) the ratio between
+    stored rows is turned into a per-trial rate.
+    """
     a = np.abs(np.asarray(du, dtype=float))
+    gaps = np.ones(len(a) - 1) if trials is None else np.diff(np.asarray(trials, dtype=float))
     with np.errstate(divide="ignore", invalid="ignore"):
-        r = a[1:] / a[:-1]
+        r = (a[1:] / a[:-1]) ** (1.0 / gaps[:, None])
     r[~np.isfinite(r)] = np.nan
     return r
 

@@ -81,6 +81,10 @@ def siso_study(fig_dir: Path, quick: bool) -> List[Dict]:
     short = min(2 * m, trials)
     plots.component_evolution(k[:short], du[:short], range(0, m, 2), fig_dir / "fig_4_4_short_range_siso.png",
                               "Fig. 4.4: short range (k <= 2M)", "|du(i, k)|")
+    for fig, lo, hi, label in (("4_5", 2 * m, min(trials, 400), "medium range"),
+                               ("4_6", max(0, trials - 400), trials, "long range")):
+        plots.component_evolution(k[lo:hi], du[lo:hi], range(0, m, 2), fig_dir / f"fig_{fig}_{label.replace(' ', '_')}"
+                                  "_siso.png", f"Fig. {fig.replace('_', '.')}: {label}", "|du(i, k)|")
     comp_rates = analysis.per_sample_rates(np.where(np.abs(du) > 1e-290, du, np.nan))
     plots.component_evolution(k[1:], comp_rates, range(0, m, 3), fig_dir / "fig_4_7_rates_siso.png",
                               "Fig. 4.7: per-sample convergence rates", "|du(i,k+1)| / |du(i,k)|", logy=False,
@@ -130,6 +134,18 @@ def pendulum_study(fig_dir: Path, quick: bool) -> List[Dict]:
                 plots.component_evolution(kk[1:], rates, (5, 10, 20, 30, 39), fig_dir / "fig_4_17_rates_pendulum.png",
                                           "Fig. 4.17: long-term rates (case 1)", "rate", logy=False,
                                           hlines={f"eig(T) = {lam:.4f}": lam})
+        if name != "case 1" and np.all(np.diff(hist.kept) == 1):
+            ev_fig, rate_fig = {"case 2": ("4_19", "4_20"), "case 3": (None, "4_22")}[name]
+            kk = hist.kept + 1
+            if ev_fig:
+                plots.component_evolution(kk, hist.input_error[:, :, 0], (2, 10, 20, 39),
+                                          fig_dir / f"fig_{ev_fig}_input_error_pendulum_{tag}.png",
+                                          f"Fig. {ev_fig.replace('_', '.')}: input error at selected samples, {name}",
+                                          "|du(i, k)|")
+            plots.component_evolution(kk[1:], analysis.per_sample_rates(hist.input_error[:, :, 0]), (10, 20, 39),
+                                      fig_dir / f"fig_{rate_fig}_rates_pendulum_{tag}.png",
+                                      f"Fig. {rate_fig.replace('_', '.')}: convergence rates, {name}", "rate",
+                                      logy=False, hlines={f"eig(T) = {lam:.4f}": lam})
         fig = {"case 1": "4_12", "case 2": "4_18", "case 3": "4_21"}[name]
         plots.series({"input": hist.rms_input_error, "angle+velocity": hist.rms_state_error},
                      fig_dir / f"fig_{fig}_rms_pendulum_{tag}.png", f"Fig. {fig.replace('_', '.')}: RMS errors, {name}",

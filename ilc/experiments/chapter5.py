@@ -77,6 +77,16 @@ def run(fig_dir, quick: bool = False) -> List[Dict]:
                 out.append(record(f"{name}: final RMS {what} error after {hist.trials} swings", "5.5", th,
                                   float(f"{ours:.4e}"), 1e-12, ours < 1e-12 or quick,
                                   "machine-precision level; the digits depend on the reference"))
+        if idx > 1:
+            ev_fig, rate_fig = {2: ("5_12", "5_13"), 3: ("5_17", "5_18")}[idx]
+            kk = hist.kept + 1
+            plots.component_evolution(kk, hist.input_error[:, :, 0], (0, 5, 10, 19),
+                                      fig_dir / f"fig_{ev_fig}_input_error_cyclic_case{idx}.png",
+                                      f"Fig. {ev_fig.replace('_', '.')}: input error evolution, {name}", "|du(i, k)|")
+            plots.component_evolution(kk[1:], analysis.per_sample_rates(hist.input_error[:, :, 0], kk), (0, 10, 19),
+                                      fig_dir / f"fig_{rate_fig}_rates_cyclic_case{idx}.png",
+                                      f"Fig. {rate_fig.replace('_', '.')}: convergence rates, {name}", "rate",
+                                      logy=False, hlines={f"max |eig| = {rho:.4f}": rho})
         if idx == 3:
             gap = float(np.max(np.abs(rep.dominant_eigenvector - EQ_5_37)))
             out.append(record("case 3: dominant eigenvector (eq. 5.37), max abs difference", "5.5.3", 0.0,
