@@ -186,7 +186,7 @@ def _cmd_bench(args) -> int:
     return 0
 
 
-EXPERIMENTS = ("chapter3", "chapter4", "chapter5")
+EXPERIMENTS = ("chapter3", "chapter4", "chapter5", "chapter6")
 DEFAULT_SAMPLES = {"siso": 20, "pendulum": 40}  # sections 4.6 and 4.7 (section 5.5 uses 20)
 
 
@@ -305,6 +305,47 @@ def _cmd_learn(args) -> int:
     return 0
 
 
+def _cmd_walk_learn(args) -> int:
+    from generated import compass_gait
+    from .checkpoint import CheckpointError
+    from .walk_learn import run
+
+    if args.method == "d-impulse" and args.gains != "thesis":
+        args.gains = "thesis"  # section 6.1 has one gain matrix, eq. 6.3
+    try:
+        out = run(compass_gait, args.method, args.steps, gains=args.gains, slope_deg=args.slope_deg,
+                  kd_scale=args.kd_scale, mass_error=args.mass_error, checkpoint=args.checkpoint, progress=True,
+                  keep_run=args.plot_dir is not None)
+    except CheckpointError as exc:
+        raise UsageError(str(exc)) from None
+    if args.plot_dir is not None:
+        from .experiments import chapter6
+
+        out["figures"] = chapter6.plot_walk_learn(out, args.plot_dir)
+    out.pop("_run", None)
+    out.pop("_reference", None)
+    if args.json:
+        print(json.dumps(out))
+    else:
+        rms = out["rms_state_error"]
+        print(f"{args.method}: {out['steps_completed']} steps, fell: {out['fell']}"
+              + (f" ({out.get('fall_reason')})" if out["fell"] else ""))
+        if rms:
+            print(f"RMS state error: first {rms[0]:.3e}, last {rms[-1]:.3e}")
+        if out.get("final_torque") is not None:
+            print(f"final torque (impulse, N m s): {out['final_torque']}")
+        if out.get("final_rms_input_error") is not None:
+            print(f"final RMS input error: {out['final_rms_input_error']:.3e}; learning operator spectral radius "
+                  f"{out['learning_operator_spectral_radius']:.4f}")
+        if out["fixed_point_multipliers"]:
+            print("learned gait multipliers: " + ", ".join(f"{complex(*m):.4f}" for m in out["fixed_point_multipliers"]))
+        print(f"converged: {out['converged']}")
+    if out.get("message") and "diverged" in out["message"]:
+        print(f"ilc walk-learn: {out['message']}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def _cmd_experiment(args) -> int:
     import importlib
 
@@ -371,6 +412,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trials", type=positive_int, required=True)
     p.add_argument("--plot-dir", default=None, help="write RMS and tracking figures here")
     p.set_defaults(func=_cmd_learn)
+
+    p = sub.add_parser("walk-learn", help="cyclic ILC teaches the compass gait to walk (thesis chapter 6)")
+    p.add_argument("--method", choices=("d-impulse", "pd"), required=True)
+    p.add_argument("--steps", type=positive_int, required=True)
+    p.add_argument("--gains", choices=("thesis", "designed"), default="designed",
+                   help="pd: the section 6.3 gains or gains designed on the linearised learning loop")
+    p.add_argument("--slope-deg", type=finite_float, default=None,
+                   help="d-impulse: the ground slope (default 0); pd: the slope the continuation starts "
+                        "from (default -3; 0 starts on flat ground)")
+    p.add_argument("--kd-scale", type=finite_float, default=1.0, help="scale Kd (fig. 6.5 uses 0.1)")
+    p.add_argument("--mass-error", type=finite_float, default=0.0,
+                   help="the simulated robot's masses are (1 + F) times the model's (model-free learning)")
+    p.add_argument("--checkpoint", default=None, help="save the learning state here and resume from it")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--plot-dir", default=None, help="write the chapter 6 figures of this run here")
+    p.set_defaults(func=_cmd_walk_learn)
 
     p = sub.add_parser("experiment", help="run one chapter's thesis experiments: figures and results")
     p.add_argument("name", choices=EXPERIMENTS)

@@ -205,3 +205,29 @@ def heat_map(x: np.ndarray, y: np.ndarray, z: np.ndarray, path, title: str, xlab
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     return _save(fig, path)
+
+
+def loglog(xs: Dict[str, np.ndarray], path, title: str) -> Path:
+    """RMS histories against the step number, both axes logarithmic (thesis figs 6.14, 6.17)."""
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for label, y in xs.items():
+        ax.loglog(np.arange(1, len(y) + 1), y, label=label, lw=1.2)
+    ax.set_xlabel("step k")
+    ax.set_ylabel("RMS error")
+    ax.set_title(title)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(loc="best")
+    return _save(fig, path)
+
+
+def phase_xy(x: np.ndarray, y: np.ndarray, path, title: str, xlabel: str, ylabel: str) -> Path:
+    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    ax.plot(x, y, "-")
+    ax.plot(x[0], y[0], "go", label="start")
+    ax.plot(x[-1], y[-1], "rs", label="impact")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best")
+    return _save(fig, path)

@@ -1,0 +1,171 @@
+"""Cyclic ILC teaches the compass gait to walk (thesis chapter 6)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from conftest import model
+from ilc import checkpoint as ckpt
+from ilc import walking_ilc as W
+from ilc.cli import main
+from ilc.step_inputs import ZeroOrderHold
+from ilc.walk_learn import run as walk_learn
+from ilc.walking import simulate_step
+
+cg = model("compass_gait")
+
+
+@pytest.fixture(scope="module")
+def prepared():
+    reference = W.make_reference(cg)
+    kp, kd, worst, nominal = W.design_gains(cg, reference)
+    return reference, kp, kd, nominal
+
+
+def test_impulse_dilc_converges_on_flat_ground_within_500_steps():
+    res = W.impulse_dilc(cg, 500)  # eqs. 6.1-6.3 from x0 = [0.2, -0.4, -0.8, 2.1]
+    assert not res.fell and len(res.torques) == 500
+    assert np.abs(res.torques[-1] - res.torques[-2]).max() < 1e-9  # the learned torque is constant
+    assert np.ptp(res.torques[-5:], axis=0).max() < 1e-9
+    out = walk_learn(cg, "d-impulse", 500)
+    assert out["converged"] and out["fixed_point_stable"]
+    assert max(np.hypot(*m) for m in out["fixed_point_multipliers"]) < 1
+
+
+def test_reference_gait_is_exactly_periodic(prepared):
+    reference = prepared[0]
+    controller, _ = W.reference_controller(cg)
+    step = simulate_step(cg, reference.x0, controller, {"slope": 0.0})
+    assert np.abs(step.x_post - reference.x0).max() < 1e-10
+    np.testing.assert_allclose(step.inputs, reference.u, atol=1e-12)
+    # The samples are the swing flow of the reference inputs (the last one past the impact).
+    x = W.sample_states(cg, reference.x0, reference.u, reference.sample_time, reference.samples, {"slope": 0.0})
+    np.testing.assert_allclose(x, reference.x, atol=1e-13)
+    assert reference.samples * reference.sample_time > reference.period  # the impact is inside the last sample
+
+
+def test_non_uniform_trial_length_computes_the_missing_samples(prepared):
+    reference = prepared[0]
+    trial = W.run_trial(cg, reference.x0, reference.u, reference, {"slope": 0.0})
+    assert trial.samples_before_impact == reference.samples < reference.samples + 1 == len(trial.x_samples)
+    np.testing.assert_allclose(trial.x_samples, reference.x, atol=1e-12)  # last one from the dynamics
+
+
+def test_learning_operator_matches_finite_differences(prepared):
+    reference, kp, kd, _ = prepared
+    law = W.PDModified(kp, kd).lifted(W.dims(), reference.samples)
+
+    def learning_map(z):
+        x0, u = z[:4], z[4:].reshape(-1, 2)
+        trial = W.run_trial(cg, x0, u, reference, {"slope": 0.0})
+        u_next = law.update(u.ravel(), (reference.x - trial.x_samples).ravel())
+        return np.concatenate([trial.x_post, u_next])
+
+    z0 = np.concatenate([reference.x0, reference.u.ravel()])
+    eps = 1e-6
+    fd = np.stack([(learning_map(z0 + eps * e) - learning_map(z0 - eps * e)) / (2 * eps) for e in np.eye(z0.size)], 1)
+    op = W.learning_operator(cg, reference, kp, kd)
+    assert np.abs(fd - op).max() < 1e-5 * max(1.0, np.abs(op).max())
+
+
+def test_linearised_operator_predicts_the_observed_rate(prepared):
+    reference, kp, kd, nominal = prepared
+    run = W.pd_ilc(cg, reference, 130, kp, kd, u_init=0.99 * reference.u)
+    rms = run.rms_state_error
+    observed = (rms[120] / rms[60]) ** (1 / 60)
+    assert nominal < 1 and abs(observed - nominal) < 0.02
+
+
+def test_pd_ilc_from_zero_torque_cuts_the_error_by_1e4(prepared):
+    reference, kp, kd, _ = prepared
+    out = walk_learn(cg, "pd", 1000, continuation_steps=300, prepared=(reference, kp, kd))
+    rms = out["rms_state_error"]
+    assert not out["fell"] and out["steps_completed"] == 1000
+    assert rms[0] / rms[-1] >= 1e4 and out["converged"]
+    assert max(np.hypot(*m) for m in out["fixed_point_multipliers"]) < 1  # feedforward alone: stable
+
+
+def test_model_free_learning_with_wrong_masses(prepared):
+    reference, kp, kd, _ = prepared
+    out = walk_learn(cg, "pd", 1000, continuation_steps=300, mass_error=0.15, prepared=(reference, kp, kd))
+    assert not out["fell"] and out["state_error_reduction"] >= 1e4
+
+
+def test_checkpoint_and_resume_give_identical_results(prepared, tmp_path):
+    reference, kp, kd, _ = prepared
+    kwargs = dict(continuation_steps=100, prepared=(reference, kp, kd))
+    whole = walk_learn(cg, "pd", 400, **kwargs)
+    path = tmp_path / "run.json"
+    first = walk_learn(cg, "pd", 200, checkpoint=str(path), **kwargs)  # "killed" after 200 steps
+    assert path.exists() and first["steps_completed"] == 200
+    resumed = walk_learn(cg, "pd", 400, checkpoint=str(path), **kwargs)
+    assert resumed["rms_state_error"] == whole["rms_state_error"]  # bit for bit
+    assert resumed["final_rms_input_error"] == whole["final_rms_input_error"]
+    assert resumed["fixed_point"] == whole["fixed_point"]
+
+
+def test_corrupted_checkpoint_is_refused(prepared, tmp_path):
+    reference, kp, kd, _ = prepared
+    path = tmp_path / "run.json"
+    walk_learn(cg, "pd", 50, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd))
+    text = path.read_text()
+    path.write_text(text.replace("0.", "1.", 1))
+    with pytest.raises(ckpt.CheckpointError, match="corrupt"):
+        walk_learn(cg, "pd", 60, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd))
+    path.write_text(text[: len(text) // 2])
+    with pytest.raises(ckpt.CheckpointError, match="unreadable"):
+        walk_learn(cg, "pd", 60, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd))
+    with pytest.raises(ckpt.CheckpointError, match="other settings"):
+        walk_learn(cg, "pd", 60, checkpoint=str(path.with_name("x.json")), continuation_steps=20,
+                   prepared=(reference, kp, kd))  # no file yet: fine ...
+        walk_learn(cg, "pd", 60, checkpoint=str(path.with_name("x.json")), continuation_steps=30,
+                   prepared=(reference, kp, kd))  # ... but a run with other settings may not resume it
+
+
+def test_diverging_gains_are_refused(prepared):
+    reference, kp, kd, _ = prepared
+    with pytest.raises(ValueError, match="make learning diverge"):
+        walk_learn(cg, "pd", 10, prepared=(reference, kp, 20 * kd))
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["walk-learn", "--method", "q", "--steps", "10"], "invalid choice"),
+    (["walk-learn", "--method", "pd", "--steps", "0"], "positive integer"),
+    (["walk-learn", "--method", "pd", "--steps", "20", "--kd-scale", "20"], "make learning diverge"),
+    (["walk-learn", "--method", "d-impulse", "--steps", "5", "--checkpoint", "x.json"], "--method pd"),
+])
+def test_cli_bad_input(capsys, argv, message):
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    assert code == 2 and message in capsys.readouterr().err
+
+
+def test_cli_corrupted_checkpoint(capsys, tmp_path):
+    path = tmp_path / "bad.json"
+    path.write_text("{not json")
+    code = main(["walk-learn", "--method", "pd", "--steps", "5", "--checkpoint", str(path)])
+    assert code == 2 and "unreadable" in capsys.readouterr().err
+
+
+def test_cli_walk_learn_json(capsys, tmp_path):
+    assert main(["walk-learn", "--method", "d-impulse", "--steps", "100", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert {"fell", "steps_completed", "final_torque", "rms_state_error", "converged",
+            "fixed_point_multipliers"} <= set(d) and len(d["final_torque"]) == 2
+    assert main(["walk-learn", "--method", "pd", "--steps", "60", "--json", "--plot-dir", str(tmp_path)]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert {"fell", "steps_completed", "final_rms_input_error", "rms_state_error", "converged",
+            "fixed_point_multipliers"} <= set(d) and len(d["rms_state_error"]) == 60
+    assert (tmp_path / "fig_6_14_rms_loglog.png").exists() and (tmp_path / "fig_6_6_ankle_torque.png").exists()
+
+
+def test_chapter6_experiment_quick(capsys, tmp_path):
+    code = main(["experiment", "chapter6", "--plot-dir", str(tmp_path), "--quick", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and all(r["ok"] for r in data["results"]), [r for r in data["results"] if not r["ok"]]
+    for name in ("fig_6_1_torques_flat", "fig_6_3_torques_slope", "fig_6_5_torques_slope_kd_0.1",
+                 "fig_6_14_rms_loglog", "fig_6_15_phase_0", "fig_6_17_rms_thesis_gains"):
+        assert (tmp_path / f"{name}.png").exists(), name
