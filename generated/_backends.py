@@ -75,6 +75,7 @@ class CFunction:
         self._bres = (_P * max(sz_res, len(out_sizes)))()
         self._lock = threading.Lock()
         self._last_params = None
+        self._walk_buffers = {}
 
     def single(self, inputs: Sequence[np.ndarray]) -> List[np.ndarray]:
         """Inputs are flat float arrays (parameters last); returns copies of the outputs."""
@@ -143,23 +144,33 @@ class CFunction:
     def walk_segment(self, monitor: "CFunction", x0, u, h, params, n_steps, min_step, min_hip):
         """Chained steps until a walking event (see ``ilc_walk_segment`` in ``_support.c``).
 
-        Returns ``(trajectory, monitor_values, event)`` cut at the event.
+        Returns ``(trajectory, monitor_values, event)`` cut at the event. Buffers and their
+        pointers are kept between calls: this runs once per input sample of every step.
         """
-        nx = x0.size
-        traj, mon = np.empty((n_steps + 1, nx)), np.empty((n_steps + 1, 3))
-        x0, u = np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(u, dtype=float)
-        h_arr, params = np.array([h], dtype=float), np.ascontiguousarray(params, dtype=float)
-        n_done, event = _I(), ctypes.c_int()
+        nx, nu = x0.size, u.size
+        bufs = self._walk_buffers.get(n_steps)
+        if bufs is None:
+            traj, mon = np.empty((n_steps + 1, nx)), np.empty((n_steps + 1, 3))
+            ins = [np.empty(nx), np.empty(nu), np.empty(1), np.empty(params.size)]
+            n_done, event = _I(), ctypes.c_int()
+            bufs = (traj, mon, ins, [_ptr(a) for a in ins], _ptr(traj), _ptr(mon), n_done, event,
+                    ctypes.byref(n_done), ctypes.byref(event))
+            self._walk_buffers[n_steps] = bufs
+        traj, mon, ins, in_ptrs, traj_p, mon_p, n_done, event, n_done_ref, event_ref = bufs
         with self._lock, monitor._lock:
+            ins[0][...] = x0
+            ins[1][...] = u
+            ins[2][0] = h
+            ins[3][...] = params
             rc = self._library.lib.ilc_walk_segment(
-                self._fptr, monitor._fptr, n_steps, nx, _ptr(x0), _ptr(u), _ptr(h_arr), _ptr(params), min_step,
-                min_hip, _ptr(traj), _ptr(mon), ctypes.byref(n_done), ctypes.byref(event), self._barg, self._bres,
-                self._iw_p.value, self._w_p.value, monitor._barg, monitor._bres, monitor._iw_p.value,
-                monitor._w_p.value)
+                self._fptr, monitor._fptr, n_steps, nx, *in_ptrs, min_step, min_hip, traj_p, mon_p, n_done_ref,
+                event_ref, self._barg, self._bres, self._iw_p.value, self._w_p.value, monitor._barg,
+                monitor._bres, monitor._iw_p.value, monitor._w_p.value)
+            k = int(n_done.value)
+            out = traj[: k + 1].copy(), mon[: k + 1].copy(), int(event.value)
         if rc:
             raise RuntimeError(f"generated function {self.name} reported an error")
-        k = int(n_done.value)
-        return traj[: k + 1], mon[: k + 1], int(event.value)
+        return out
 
 
 class CasadiFunction:

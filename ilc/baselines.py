@@ -96,3 +96,30 @@ def solve_ivp_step(x0, slope=0.0, method="RK45", rtol=1e-10, atol=1e-10, params=
     xm = sol.y_events[0][0]
     x_post = np.concatenate([-xm[:2], reset_matrix_a19(xm[1], p["m"], p["m_h"]) @ xm[2:]])
     return x_post, float(sol.t_events[0][0])
+
+
+def solve_ivp_zoh_step(x0, u_samples, ts, rtol=1e-10, atol=1e-10, params=None):
+    """One step under ZOH torque samples, the ``solve_ivp`` way: one integration per sample,
+    a terminal heel-strike event, then eq. A.19. Returns ``(x_post, sample_states)``."""
+    import math
+
+    from scipy.integrate import solve_ivp
+
+    p = dict(THESIS_PARAMS, **(params or {}))
+
+    def strike(t, x):
+        foot_x = -math.sin(x[0]) + math.sin(x[0] + x[1])
+        return math.cos(x[0]) - math.cos(x[0] + x[1]) if foot_x > 1e-3 else 1.0
+
+    strike.terminal, strike.direction = True, -1
+    x, samples = np.asarray(x0, dtype=float), [np.asarray(x0, dtype=float)]
+    for k in range(40):
+        u = np.asarray(u_samples[min(k, len(u_samples) - 1)], dtype=float)
+        sol = solve_ivp(lambda t, z: dynamics(z, u, **p), (0.0, ts), x, method="RK45", rtol=rtol, atol=atol,
+                        events=strike)
+        if sol.t_events[0].size:
+            xm = sol.y_events[0][0]
+            return np.concatenate([-xm[:2], reset_matrix_a19(xm[1], p["m"], p["m_h"]) @ xm[2:]]), np.array(samples)
+        x = sol.y[:, -1]
+        samples.append(x)
+    raise RuntimeError("solve_ivp baseline: no heel strike within 40 samples")

@@ -233,11 +233,49 @@ def bench_ilc(quick: bool) -> List[Dict]:
     return out
 
 
+def bench_walk_learn(quick: bool) -> List[Dict]:
+    from generated import compass_gait as cg
+
+    from . import walking_ilc as W
+    from .walk_learn import run as walk_learn
+
+    reference = W.make_reference(cg)
+    kp, kd, _, _ = W.design_gains(cg, reference)
+    law = W.PDModified(kp, kd).lifted(W.dims(), reference.samples)
+    ours_x = W.run_trial(cg, reference.x0, reference.u, reference, {"slope": 0.0}).x_post
+    exact = baselines.solve_ivp_zoh_step(reference.x0, reference.u, reference.sample_time, 1e-13, 1e-13)[0]
+    ours_err = float(np.max(np.abs(ours_x - exact)))
+
+    def baseline_steps(n):
+        x0, u = reference.x0.copy(), reference.u.copy()
+        for _ in range(n):
+            x_post, xs = baselines.solve_ivp_zoh_step(x0, u, reference.sample_time, 1e-12, 1e-12)
+            e = np.zeros_like(reference.x)
+            e[: len(xs)] = reference.x[: len(xs)] - xs[: len(reference.x)]
+            u = law.update(u.ravel(), e.ravel()).reshape(u.shape)
+            x0 = x_post
+
+    n_base = 2 if quick else 4
+    per_step = _best(lambda: baseline_steps(n_base), 1) / n_base
+    base_err = float(np.max(np.abs(baselines.solve_ivp_zoh_step(reference.x0, reference.u, reference.sample_time,
+                                                                 1e-12, 1e-12)[0] - exact)))
+    out = []
+    for n in ((500,) if quick else (500, 4000)):
+        t0 = time.perf_counter()
+        res = walk_learn(cg, "pd", n, continuation_steps=min(1000, n // 2), prepared=(reference, kp, kd))
+        ours = time.perf_counter() - t0
+        out.append(_entry(f"walk_learn_{n}", ours, f"the same learning loop with solve_ivp RK45 steps (rtol 1e-12), "
+                          f"extrapolated from {n_base} steps", per_step * n, ours_error=ours_err,
+                          baseline_error=base_err, steps_per_s=n / ours, converged=res["converged"]))
+    return out
+
+
 BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
     "regenerate": bench_regenerate,
     "dynamics": bench_dynamics,
     "walking": bench_walking,
     "ilc": bench_ilc,
+    "walk_learn": bench_walk_learn,
 }
 
 
