@@ -169,3 +169,32 @@ def test_chapter6_experiment_quick(capsys, tmp_path):
     for name in ("fig_6_1_torques_flat", "fig_6_3_torques_slope", "fig_6_5_torques_slope_kd_0.1",
                  "fig_6_14_rms_loglog", "fig_6_15_phase_0", "fig_6_17_rms_thesis_gains"):
         assert (tmp_path / f"{name}.png").exists(), name
+
+
+def test_a_killed_run_resumes_to_the_same_result(tmp_path):
+    """A real kill (SIGKILL) part-way through, then a resume from the checkpoint."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from conftest import ROOT
+
+    path = tmp_path / "ck.json"
+    cmd = [sys.executable, "-m", "ilc", "walk-learn", "--method", "pd", "--steps", "1400", "--json", "--checkpoint",
+           str(path)]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while not path.exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.01)
+    killed_early = proc.poll() is None
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert path.exists() and killed_early
+    done_before = json.loads(json.loads(path.read_text())["payload"])["state"]["k"]
+    assert 0 < done_before < 1400
+    resumed = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    whole = subprocess.run(cmd[:-2], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    a, b = json.loads(resumed.stdout), json.loads(whole.stdout)
+    assert a["rms_state_error"] == b["rms_state_error"] and a["final_rms_input_error"] == b["final_rms_input_error"]
