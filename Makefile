@@ -19,13 +19,9 @@ build: $(STAMP)
 test: build
 	$(PY) -m pytest -q
 
-# The main job so far: the model summary, then the thesis experiments of chapters 3-6
-# (figures in out/figures). `ilc reproduce` (report and results table) replaces this.
+# The main job: every thesis experiment of chapters 3-6, figures and a report in out/.
 run: build
-	$(VENV)/bin/ilc models
-	for chapter in chapter3 chapter4 chapter5 chapter6; do \
-		$(VENV)/bin/ilc experiment $$chapter --plot-dir out/figures || exit 1; \
-	done
+	$(VENV)/bin/ilc reproduce --out out
 
 regenerate: $(STAMP)
 	$(PY) -m symbolic regenerate

@@ -346,6 +346,19 @@ def _cmd_walk_learn(args) -> int:
     return 0
 
 
+def _cmd_reproduce(args) -> int:
+    from .reproduce import run
+
+    records = run(args.out, quick=args.quick)
+    ok = sum(r["ok"] for r in records)
+    print(f"{ok} of {len(records)} results reproduced; report: {args.out}/report.html, {args.out}/report.md, "
+          f"{args.out}/results.json")
+    for r in records:
+        if not r["ok"]:
+            print(f"  FAILED [{r['section']}] {r['quantity']}: {r['reproduced']} ({r.get('note', '')})")
+    return 0 if ok == len(records) else 1
+
+
 def _cmd_experiment(args) -> int:
     import importlib
 
@@ -428,6 +441,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot-dir", default=None, help="write the chapter 6 figures of this run here")
     p.set_defaults(func=_cmd_walk_learn)
+
+    p = sub.add_parser("reproduce", help="the main job: every thesis experiment of chapters 3-6, with a report")
+    p.add_argument("--out", required=True, help="output folder (replaced atomically)")
+    p.add_argument("--quick", action="store_true", help="fewer trials and steps (under a minute)")
+    p.set_defaults(func=_cmd_reproduce)
 
     p = sub.add_parser("experiment", help="run one chapter's thesis experiments: figures and results")
     p.add_argument("name", choices=EXPERIMENTS)

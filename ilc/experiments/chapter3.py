@@ -62,8 +62,9 @@ def run(fig_dir, quick: bool = False) -> List[Dict]:
     out.append(record("slope -3 deg: largest multiplier modulus", "3.4.2", None, round(fp.spectral_radius, 6),
                       1.0, fp.stable, "thesis: 'converged to a stable limit cycle'"))
     gap = float(np.max(np.abs(slope.steps[-1].x_post - fp.state)))
-    out.append(record("slope -3 deg: walk from x0 reaches the fixed point (max abs gap)", "3.4.2", None, gap, 1e-6,
-                      gap < 1e-6 or quick))
+    tol = 1e-3 if quick else 1e-6  # quick: 12 steps instead of 30
+    out.append(record("slope -3 deg: walk from x0 reaches the fixed point (max abs gap)", "3.4.2", None, gap, tol,
+                      gap < tol))
 
     # Fig. 3.8: one swing of the linearised model beside the nonlinear one.
     first = flat.steps[0]

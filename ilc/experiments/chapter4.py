@@ -107,7 +107,7 @@ def pendulum_study(fig_dir: Path, quick: bool) -> List[Dict]:
         lam = float(rep.eigenvalues[0].real)
         out.append(record(f"pendulum {name} (Kd = 0.5 x {[2 * v for v in kd]}): eigenvalue of T", "4.7.1",
                           printed, round(lam, 6), 5e-5, abs(lam - printed) < 5e-5))
-        trials = {"case 1": 2500, "case 2": 2500, "case 3": 20000}[name] // (5 if quick else 1)
+        trials = {"case 1": 2500, "case 2": 2500, "case 3": 4000 if quick else 20000}[name]
         hist = learn(plant, law, ref, trials, keep_every=max(1, trials // 2000))
         reached = np.nonzero(hist.rms_input_error < 1e-12)[0]
         converged_at[name] = int(reached[0]) + 1 if reached.size else None
@@ -118,10 +118,11 @@ def pendulum_study(fig_dir: Path, quick: bool) -> List[Dict]:
                               float(f"{growth:.4g}"), None, True,
                               f"at k = {at}: a spectral radius of 0.975 still lets errors grow {growth:.3g}-fold"))
             final = _rms_components(hist)
+            tol = 1e-12
             for key, value in TABLE_4_2.items():
                 out.append(record(f"pendulum case 1: final RMS {key} error after {hist.trials} swings",
-                                  "4.7.1 (Table 4-2)", value, float(f"{final[key]:.4e}"), 1e-12,
-                                  final[key] < 1e-12 or quick,
+                                  "4.7.1 (Table 4-2)", value, float(f"{final[key]:.4e}"), tol,
+                                  final[key] < tol,
                                   "machine-precision level; the exact digits depend on the reference"))
             plots.tracking(hist, fig_dir / "fig_4_10_11_tracking_pendulum.png",
                            "Figs 4.10-4.11: desired input and states, first and last swing")

@@ -59,11 +59,12 @@ def run(fig_dir, quick: bool = False) -> List[Dict]:
             tail = hist.rms_input_error[-200:]
             drift = float(np.ptp(tail) / tail.mean())
             out.append(record("case 1: RMS input error settles at a constant offset", "5.5.1", 0.8984,
-                              round(float(tail[-1]), 4), None, (drift < 1e-6 or quick) and tail[-1] > 1e-3,
+                              round(float(tail[-1]), 4), None, drift < (1e-2 if quick else 1e-6) and tail[-1] > 1e-3,
                               "offset level depends on the (unprinted) reference; the thesis prints 0.8984"))
             vel = np.abs(hist.state_error[-1][:, 1]).max()
+            tol = 1e-2 if quick else 1e-6
             out.append(record("case 1: velocity error converges while the angle keeps an offset", "5.5.1", None,
-                              float(f"{vel:.3e}"), 1e-6, vel < 1e-6 or quick))
+                              float(f"{vel:.3e}"), tol, vel < tol))
             plots.component_evolution(hist.kept + 1, hist.input_error[:, :, 0], (0, 5, 10, 19),
                                       fig_dir / "fig_5_4_input_error_cyclic_d.png",
                                       "Fig. 5.4: input error at selected samples, cyclic D-ILC", "du(i, k)", logy=False)
@@ -73,9 +74,10 @@ def run(fig_dir, quick: bool = False) -> List[Dict]:
             plots.tracking(hist, fig_dir / "fig_5_2_3_tracking_cyclic_d.png", "Figs 5.2-5.3: cyclic D-ILC tracking")
         else:
             final = (float(hist.rms_initial_state_error[-1]), float(hist.rms_input_error[-1]))
+            tol = 1e-3 if quick else 1e-12  # quick: a quarter of the swings
             for what, th, ours in zip(("initial state", "input"), final_rms, final):
                 out.append(record(f"{name}: final RMS {what} error after {hist.trials} swings", "5.5", th,
-                                  float(f"{ours:.4e}"), 1e-12, ours < 1e-12 or quick,
+                                  float(f"{ours:.4e}"), tol, ours < tol,
                                   "machine-precision level; the digits depend on the reference"))
         if idx > 1:
             ev_fig, rate_fig = {2: ("5_12", "5_13"), 3: ("5_17", "5_18")}[idx]
@@ -89,8 +91,9 @@ def run(fig_dir, quick: bool = False) -> List[Dict]:
                                       logy=False, hlines={f"max |eig| = {rho:.4f}": rho})
         if idx == 3:
             gap = float(np.max(np.abs(rep.dominant_eigenvector - EQ_5_37)))
-            out.append(record("case 3: dominant eigenvector (eq. 5.37), max abs difference", "5.5.3", 0.0,
-                              gap, 1e-9, gap < 1e-9))
+            out.append(record("case 3: dominant eigenvector (eq. 5.37)", "5.5.3", EQ_5_37,
+                              [round(float(v), 15) for v in rep.dominant_eigenvector], 1e-9, gap < 1e-9,
+                              f"max abs difference {gap:.1e}"))
         fig = {1: "5_1", 2: "5_9", 3: "5_14"}[idx]
         plots.series({"initial state": hist.rms_initial_state_error, "input": hist.rms_input_error},
                      fig_dir / f"fig_{fig}_rms_cyclic_case{idx}.png",
