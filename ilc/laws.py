@@ -108,26 +108,21 @@ class PD(UpdateLaw):
     """Eq. 5.21: ``Kp e(i) + Kd (e(i+1) - e(i))``."""
 
     name = "PD"
+    p_offset = 0  # the proportional term acts on e(i + p_offset)
 
     def __init__(self, kp, kd):
         self.kp, self.kd = kp, kd
 
     def terms(self, p, q):
         kd = gain_matrix(self.kd, p, q, "Kd")
-        return [(0, gain_matrix(self.kp, p, q, "Kp")), (1, kd), (0, -kd)]
+        return [(self.p_offset, gain_matrix(self.kp, p, q, "Kp")), (1, kd), (0, -kd)]
 
 
-class PDModified(UpdateLaw):
+class PDModified(PD):
     """Eq. 6.4: ``Kp e(i+1) + Kd (e(i+1) - e(i))`` (the proportional term looks one sample ahead)."""
 
     name = "PD (modified, eq. 6.4)"
-
-    def __init__(self, kp, kd):
-        self.kp, self.kd = kp, kd
-
-    def terms(self, p, q):
-        kd = gain_matrix(self.kd, p, q, "Kd")
-        return [(1, gain_matrix(self.kp, p, q, "Kp")), (1, kd), (0, -kd)]
+    p_offset = 1
 
 
 class PI(UpdateLaw):

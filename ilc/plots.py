@@ -25,6 +25,17 @@ def _save(fig, path) -> Path:
     return path
 
 
+def _finish(fig, ax, path, title: str, xlabel: str, ylabel: str, legend: bool = True) -> Path:
+    """Labels, grid and legend, then save: the common tail of the line plots."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3, which="both")
+    if legend:
+        ax.legend(loc="best", fontsize=8)
+    return _save(fig, path)
+
+
 def ground_to_world(points: np.ndarray, slope: float) -> np.ndarray:
     """Ground-frame points ``(..., 2)`` to world coordinates (x right, y up)."""
     c, s = np.cos(slope), np.sin(slope)
@@ -87,16 +98,11 @@ def phase_portrait(walk, path, title: str, n_q: int = 2) -> Path:
     ax.plot(th, om, "-", lw=1.0)
     ax.plot(th[0], om[0], "go", label="start")
     ax.plot(th[-1], om[-1], "rs", label="end")
-    return _save(_phase_axes(fig, ax, title), path)
+    return _finish_phase(fig, ax, path, title)
 
 
-def _phase_axes(fig, ax, title):
-    ax.set_xlabel("leg angle from ground normal (rad)")
-    ax.set_ylabel("leg angular velocity (rad/s)")
-    ax.set_title(title)
-    ax.legend(loc="best")
-    ax.grid(alpha=0.3)
-    return fig
+def _finish_phase(fig, ax, path, title):
+    return _finish(fig, ax, path, title, "leg angle from ground normal (rad)", "leg angular velocity (rad/s)")
 
 
 def phase_family(walks: Sequence[Tuple[str, object]], path, title: str, n_q: int = 2) -> Path:
@@ -105,7 +111,7 @@ def phase_family(walks: Sequence[Tuple[str, object]], path, title: str, n_q: int
     for label, walk in walks:
         th, om = leg_phase(walk, n_q)
         ax.plot(th, om, "-", lw=1.0, label=label)
-    return _save(_phase_axes(fig, ax, title), path)
+    return _finish_phase(fig, ax, path, title)
 
 
 def compare_trajectories(t: np.ndarray, series: Dict[str, np.ndarray], names: Sequence[str], path, title: str) -> Path:
@@ -146,12 +152,7 @@ def series(xs: Dict[str, np.ndarray], path, title: str, xlabel: str, ylabel: str
         ax.plot(np.arange(len(y)), y, marker or "-", label=label, lw=1.2)
     if logy:
         ax.set_yscale("log")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(loc="best")
-    return _save(fig, path)
+    return _finish(fig, ax, path, title, xlabel, ylabel)
 
 
 def tracking(history, path, title: str) -> Path:
@@ -212,12 +213,7 @@ def loglog(xs: Dict[str, np.ndarray], path, title: str) -> Path:
     fig, ax = plt.subplots(figsize=(6.5, 4))
     for label, y in xs.items():
         ax.loglog(np.arange(1, len(y) + 1), y, label=label, lw=1.2)
-    ax.set_xlabel("step k")
-    ax.set_ylabel("RMS error")
-    ax.set_title(title)
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(loc="best")
-    return _save(fig, path)
+    return _finish(fig, ax, path, title, "step k", "RMS error")
 
 
 def phase_xy(x: np.ndarray, y: np.ndarray, path, title: str, xlabel: str, ylabel: str) -> Path:
@@ -225,9 +221,4 @@ def phase_xy(x: np.ndarray, y: np.ndarray, path, title: str, xlabel: str, ylabel
     ax.plot(x, y, "-")
     ax.plot(x[0], y[0], "go", label="start")
     ax.plot(x[-1], y[-1], "rs", label="impact")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(loc="best")
-    return _save(fig, path)
+    return _finish(fig, ax, path, title, xlabel, ylabel)
