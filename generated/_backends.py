@@ -222,12 +222,13 @@ class CasadiFunction:
 
     def walk_segment(self, monitor: "CasadiFunction", x0, u, h, params, n_steps, min_step, min_hip):
         traj = self.rollout(x0, u, 0, h, params, n_steps)
-        for k in range(1, n_steps + 1):  # same event logic as ilc_walk_segment
-            if not np.all(np.isfinite(traj[k])):
-                mon = np.array([monitor.single([row, params])[0] for row in traj[:k]] + [np.full(3, np.nan)])
-                return traj[: k + 1], mon, 4
-        mon = monitor.batch([traj, params], [True, False], n_steps + 1)[0]
-        for k in range(1, n_steps + 1):
+        finite = np.all(np.isfinite(traj), axis=1)
+        first_bad = int(np.argmin(finite)) if not finite.all() else n_steps + 1
+        mon = np.full((n_steps + 1, 3), np.nan)
+        mon[:first_bad] = monitor.batch([traj[:first_bad], params], [True, False], first_bad)[0]
+        for k in range(1, n_steps + 1):  # in step order, as ilc_walk_segment
+            if k == first_bad:
+                return traj[: k + 1], mon[: k + 1], 4
             (g0, foot0, _), (g1, foot, hip) = mon[k - 1], mon[k]
             strike = g0 > 0 >= g1 and foot0 > min_step and foot > min_step
             event = 1 if strike else 3 if hip <= 0 else 2 if hip < min_hip else 0

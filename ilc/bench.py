@@ -279,13 +279,31 @@ BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
 }
 
 
+# Entry names (or their stems, for entries named after their size) -> the group that makes them.
+ENTRY_GROUPS = (("regenerate", "regenerate"), ("compile", "regenerate"), ("dynamics", "dynamics"),
+                ("rk4_rollout", "dynamics"), ("passive_step", "walking"), ("walk_learn", "walk_learn"),
+                ("walk_", "walking"), ("learn_pendulum", "ilc"), ("analyse_T_D", "ilc"))
+
+
+def group_of(name: str) -> str:
+    if name in BENCHMARKS:
+        return name
+    for stem, group in ENTRY_GROUPS:
+        if name.startswith(stem):
+            return group
+    raise ValueError(f"unknown benchmark {name!r}; groups: {', '.join(BENCHMARKS)}")
+
+
 def run(quick: bool = False, only: Optional[List[str]] = None, log=print) -> List[Dict]:
+    """Run the benchmark groups (all, or those that make the ``only`` entries) and return the entries."""
+    wanted = {group_of(o) for o in only} if only else set(BENCHMARKS)
     results = []
-    groups = [g for g in BENCHMARKS if not only or any(o == g or o.startswith(g) for o in only)]
-    for group in groups:
+    for group in BENCHMARKS:
+        if group not in wanted:
+            continue
         log(f"[bench] {group} ...")
         for entry in BENCHMARKS[group](quick):
-            if not only or entry["name"] in only or group in only:
+            if not only or group in only or entry["name"] in only:
                 results.append(entry)
     return results
 

@@ -76,6 +76,29 @@ def _complex_pairs(values):
     return [[float(v.real), float(v.imag)] for v in values]
 
 
+def _vector_json(v):
+    """A real vector as numbers; a complex one (complex dominant pair) as ``[re, im]`` pairs."""
+    v = np.asarray(v)
+    if np.iscomplexobj(v) and np.abs(v.imag).max() > 1e-12:
+        return _complex_pairs(v)
+    return [float(x) for x in np.real(v)]
+
+
+def _finite_or_none(o):
+    if isinstance(o, float) and not np.isfinite(o):
+        return None
+    if isinstance(o, dict):
+        return {k: _finite_or_none(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_finite_or_none(v) for v in o]
+    return o
+
+
+def dumps(obj, **kwargs) -> str:
+    """Strict JSON: non-finite numbers (an infinite trial count, a diverged error) become null."""
+    return json.dumps(_finite_or_none(obj), allow_nan=False, **kwargs)
+
+
 def _cmd_walk(args) -> int:
     import numpy as np
 
@@ -108,7 +131,7 @@ def _cmd_walk(args) -> int:
             str(plots.phase_portrait(result, f"{args.plot_dir}/walk_phase.png", f"One leg, {tag}")),
         ]
     if args.json:
-        print(json.dumps(out, indent=2))
+        print(dumps(out, indent=2))
     else:
         print(f"{'step':>4} {'t_impact (s)':>12} {'length (m)':>10} {'E lost (J)':>10}  post-impact state")
         for s in result.steps:
@@ -135,7 +158,7 @@ def _cmd_fixed_point(args) -> int:
            "residual": fp.residual, "iterations": fp.iterations, "multipliers": _complex_pairs(fp.multipliers),
            "spectral_radius": fp.spectral_radius, "stable": fp.stable, "slope_deg": args.slope_deg}
     if args.json:
-        print(json.dumps(out, indent=2))
+        print(dumps(out, indent=2))
     else:
         print(f"post-impact fixed point: {' '.join(f'{v:+.10f}' for v in fp.state)}")
         print(f"period {fp.period:.10f} s, step length {fp.step_length:.6f} m, residual {fp.residual:.1e}")
@@ -161,7 +184,7 @@ def _cmd_models(args) -> int:
                             "description": p.description} for p in model.parameters],
         })
     if args.json:
-        print(json.dumps({"models": out}, indent=2))
+        print(dumps({"models": out}, indent=2))
         return 0
     for m in out:
         print(f"{m['name']}: {m['description']}")
@@ -180,7 +203,7 @@ def _cmd_bench(args) -> int:
 
     results = bench.run(quick=args.quick, only=args.only, log=(lambda s: None) if args.json else print)
     if args.json:
-        print(json.dumps({"benchmarks": results}, indent=2))
+        print(dumps({"benchmarks": results}, indent=2))
     else:
         print(bench.format_table(results))
     return 0
@@ -244,9 +267,10 @@ def _cmd_analyse(args) -> int:
         "spectral_radius": rep.spectral_radius,
         "eigenvalues": analysis.top(rep.eigenvalues, 10),
         "sigma_max": rep.sigma_max,
-        "dominant_eigenvector": [float(v) for v in np.real(rep.dominant_eigenvector)],
+        "dominant_eigenvector": _vector_json(rep.dominant_eigenvector),
         "second_ratio": rep.second_ratio,
         "trials_to_1e-10": rep.trials_to(1e-10),
+        "trials_to_align_1e-10": rep.trials_to_align(1e-10),
         "eigenvalues_from_diagonal_blocks": rep.structured,
         "eigenvector_condition": rep.eigenvector_condition,
         "transient_growth": {"max_norm": growth, "at_power": growth_k},
@@ -255,11 +279,11 @@ def _cmd_analyse(args) -> int:
         v51 = theorem_5_1_eigenvector(plant, samples)
         out["theorem_5_1_distance"] = float(min(np.linalg.norm(v51 - np.real(rep.dominant_eigenvector)),
                                                 np.linalg.norm(v51 + np.real(rep.dominant_eigenvector))))
-    if t.shape[0] <= 60:
+    if not rep.structured and t.shape[0] <= 40:  # structured eigenvalues are exact already
         hp = analysis.high_precision_eigenvalues(t)
         out["high_precision_max_deviation"] = float(np.max(np.abs(np.abs(hp[:10]) - np.abs(rep.eigenvalues[:10]))))
     if args.json:
-        print(json.dumps(out, indent=2, default=float))
+        print(dumps(out, indent=2))
     else:
         print(f"{law.name} on {plant.name}, M = {samples}, {'cyclic' if args.cyclic else 'reset'}: "
               f"operator {t.shape[0]} x {t.shape[1]}")
@@ -292,7 +316,7 @@ def _cmd_learn(args) -> int:
                                            "trial", "RMS error", logy=True)),
                           str(plots.tracking(hist, f"{d}/learn_tracking.png", f"Tracking after {hist.trials} trials"))]
     if args.json:
-        print(json.dumps(out))
+        print(dumps(out))
     else:
         k = hist.trials
         print(f"{law.name} on {plant.name}, M = {samples}, {'cyclic' if args.cyclic else 'reset'}, {k} trials")
@@ -310,10 +334,10 @@ def _cmd_walk_learn(args) -> int:
     from .checkpoint import CheckpointError
     from .walk_learn import run
 
-    if args.method == "d-impulse" and args.gains != "thesis":
-        args.gains = "thesis"  # section 6.1 has one gain matrix, eq. 6.3
+    if args.method == "d-impulse" and args.gains is not None:
+        raise UsageError("--gains applies to --method pd (section 6.1 has one gain matrix, eq. 6.3)")
     try:
-        out = run(compass_gait, args.method, args.steps, gains=args.gains, slope_deg=args.slope_deg,
+        out = run(compass_gait, args.method, args.steps, gains=args.gains or "designed", slope_deg=args.slope_deg,
                   kd_scale=args.kd_scale, mass_error=args.mass_error, checkpoint=args.checkpoint, progress=True,
                   keep_run=args.plot_dir is not None)
     except CheckpointError as exc:
@@ -325,7 +349,7 @@ def _cmd_walk_learn(args) -> int:
     out.pop("_run", None)
     out.pop("_reference", None)
     if args.json:
-        print(json.dumps(out))
+        print(dumps(out))
     else:
         rms = out["rms_state_error"]
         print(f"{args.method}: {out['steps_completed']} steps, fell: {out['fell']}"
@@ -365,7 +389,7 @@ def _cmd_experiment(args) -> int:
     module = importlib.import_module(f".experiments.{args.name}", __package__)
     records = module.run(args.plot_dir, quick=args.quick)
     if args.json:
-        print(json.dumps({"experiment": args.name, "results": records}, indent=2))
+        print(dumps({"experiment": args.name, "results": records}, indent=2))
     else:
         for r in records:
             thesis = "-" if r["thesis"] is None else r["thesis"]
@@ -429,8 +453,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("walk-learn", help="cyclic ILC teaches the compass gait to walk (thesis chapter 6)")
     p.add_argument("--method", choices=("d-impulse", "pd"), required=True)
     p.add_argument("--steps", type=positive_int, required=True)
-    p.add_argument("--gains", choices=("thesis", "designed"), default="designed",
-                   help="pd: the section 6.3 gains or gains designed on the linearised learning loop")
+    p.add_argument("--gains", choices=("thesis", "designed"), default=None,
+                   help="pd: the section 6.3 gains or gains designed on the linearised learning loop (default)")
     p.add_argument("--slope-deg", type=finite_float, default=None,
                    help="d-impulse: the ground slope (default 0); pd: the slope the continuation starts "
                         "from (default -3; 0 starts on flat ground)")

@@ -78,9 +78,12 @@ def fixed_point(model, guess, step_input: Optional[StepInput] = None, params: Op
         px, jac, err = evaluate(x)
     except WalkerFell as exc:
         raise NoGaitError(f"no periodic gait near the guess ({where}): the walker {exc.fall}") from None
-    for it in range(1, max_iter + 1):
-        if err <= tol:
-            break
+    it = 0
+    while err > tol:
+        if it == max_iter:
+            raise NoGaitError(f"no periodic gait found near the guess ({where}): Newton's method did not converge "
+                              f"in {max_iter} iterations (residual {err:.2e})")
+        it += 1
         try:
             dx = np.linalg.solve(jac - np.eye(model.n_x), x - px)
             dx *= min(1.0, max_newton_step / np.max(np.abs(dx)))  # trust region
@@ -100,9 +103,6 @@ def fixed_point(model, guess, step_input: Optional[StepInput] = None, params: Op
                 x, (px, jac, err) = px, evaluate(px)
             except WalkerFell as exc:
                 raise NoGaitError(f"no periodic gait near the guess ({where}): the walker {exc.fall}") from None
-    else:
-        raise NoGaitError(f"no periodic gait found near the guess ({where}): Newton's method did not converge "
-                          f"in {max_iter} iterations (residual {err:.2e})")
     step = simulate_step(model, x, step_input, params, options, sensitivities=True)
     return FixedPoint(x, step.t_impact, step.step_length, float(np.max(np.abs(step.x_post - x))),
                       step.sensitivity.post_x0, multipliers_of(step.sensitivity.post_x0), it, step)

@@ -36,6 +36,9 @@ def _progress(i: int, n: int, name: str, stream=sys.stderr, done: Optional[float
 
 def run(out_dir, quick: bool = False, experiments=EXPERIMENTS, stream=sys.stderr) -> List[Dict]:
     out_dir = Path(out_dir).resolve()
+    if out_dir.exists() and any(out_dir.iterdir()) and not (out_dir / "results.json").exists():
+        raise ValueError(f"{out_dir} exists and is not an earlier report (no results.json): it would be "
+                         "replaced; choose an empty or new folder")
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.tmp-", dir=out_dir.parent))
     try:

@@ -11,8 +11,8 @@
   torque already walks, and flattens the ground linearly over the first
   ``CONTINUATION_STEPS`` steps while learning supplies the torque the lost slope provided.
   Started directly on flat ground from zero torque, every gain set we tried fell within 40
-  steps, with or without a fading PD feedback (``walking_ilc.feedback_fade``); those runs
-  are reported, not hidden.
+  steps, with or without a fading PD feedback (``walking_ilc.feedback_fade``); chapter 6's
+  experiment runs and reports both.
 
 Converged (pd): the RMS state error fell by at least 1e4 from the first step and is below
 1e-8 in the last step, without a fall. Converged (d-impulse): the torque and the post-impact
@@ -131,6 +131,9 @@ def run(model, method: str, steps: int, gains: str = "designed", slope_deg: Opti
                 "mass_error": mass_error, "continuation_steps": continuation_steps,
                 "kp": np.asarray(kp).tolist(), "kd": np.asarray(kd).tolist()}
     state = ckpt.load(checkpoint, settings) if checkpoint else None
+    if state is not None and state["k"] > steps:
+        raise ckpt.CheckpointError(f"checkpoint {checkpoint} already holds {state['k']} steps, more than "
+                                   f"--steps {steps}; ask for at least {state['k']} or use another file")
 
     def on_step(k, st):
         if checkpoint and ((k + 1) % CHECKPOINT_EVERY == 0 or k + 1 == steps):

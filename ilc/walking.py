@@ -44,7 +44,9 @@ class SimulationOptions:
     ``h`` is the largest RK4 step (segments are split evenly, so the actual step is at most
     ``h``); with ``h = 1e-3`` the post-impact states of the compass gait agree with an
     ``rtol = 1e-12`` ``solve_ivp`` reference to about 1e-11 over 20 steps.
-    ``min_hip_height`` defaults to half the hip height at the upright equilibrium.
+    ``min_hip_height`` defaults to half the hip height at the upright equilibrium (so a
+    falling walker reports ``hip_too_low`` before ``stance_leg_horizontal``, which then needs
+    ``min_hip_height=0``).
     """
 
     h: float = 1e-3

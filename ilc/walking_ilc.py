@@ -23,20 +23,14 @@ state (cyclic, eq. 5.34); the impact carries the state error into the next step.
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
-import os
-import sys
-import tempfile
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Callable, Dict, List, Optional
 
 import numpy as np
 
 from .laws import PDModified
-from .poincare import fixed_point, multipliers_of
+from .poincare import fixed_point
 from .step_inputs import Impulse, SampledFeedback, ZeroOrderHold
 from .walking import SimulationOptions, WalkerFell, simulate_step
 

@@ -217,6 +217,10 @@ def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     manifest = {"format": 1, "models": {}}
+    existing = out_dir / "manifest.json"
+    if existing.exists() and set(names) != set(MODEL_MODULES):  # a partial run keeps the other models
+        manifest["models"] = {k: v for k, v in json.loads(existing.read_text())["models"].items()
+                              if k in MODEL_MODULES}
     for name in names:
         t0 = time.perf_counter()
         model = build_functions(load(name))
@@ -226,6 +230,7 @@ def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -
         manifest["models"][name] = manifest_entry(model, c_text, ser)
         log(f"  {name}: {len(model.functions)} functions, {len(c_text) // 1024} KiB of C, "
             f"{time.perf_counter() - t0:.1f} s")
+    manifest["models"] = dict(sorted(manifest["models"].items()))
     _write_if_changed(out_dir / "manifest.json", _manifest_json(manifest))
     return manifest
 

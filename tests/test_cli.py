@@ -59,3 +59,26 @@ def test_bench_json_schema(capsys):
 def test_unknown_subcommand_is_a_usage_error():
     proc = subprocess.run([sys.executable, "-m", "ilc", "fly"], cwd=ROOT, capture_output=True, text=True)
     assert proc.returncode == 2 and "invalid choice" in proc.stderr
+
+
+def test_json_output_is_strict_even_for_infinite_values(capsys):
+    assert main(["analyse", "--plant", "siso", "--law", "p", "--kp", "0.5", "--samples", "5", "--json"]) == 0
+    text = capsys.readouterr().out
+    assert "Infinity" not in text and "NaN" not in text
+    data = json.loads(text)
+    assert data["trials_to_align_1e-10"] is None  # one repeated eigenvalue: no alignment time
+
+
+def test_complex_dominant_eigenvector_is_reported_as_unit_pairs(capsys):
+    import numpy as np
+
+    assert main(["analyse", "--plant", "pendulum", "--law", "pd", "--kp", "0.5,0.5", "--kd", "0.5,0.5",
+                 "--samples", "20", "--cyclic", "--json"]) == 0
+    v = np.array(json.loads(capsys.readouterr().out)["dominant_eigenvector"])
+    assert v.shape == (22, 2) and abs(np.linalg.norm(v) - 1) < 1e-12
+    assert v[2, 0] > 0 and abs(v[2, 1]) < 1e-12  # first input entry real and positive
+
+
+def test_bench_rejects_unknown_names(capsys):
+    assert main(["bench", "--only", "nonsense"]) == 2
+    assert "unknown benchmark" in capsys.readouterr().err

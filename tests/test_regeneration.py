@@ -54,3 +54,13 @@ def test_manifest_content(regenerated):
     assert required <= set(cg["functions"])
     assert cg["functions"]["dynamics"]["inputs"][0] == {"name": "x", "shape": [4, 1]}
     assert cg["functions"]["energy"]["outputs"][1]["name"] == "potential"
+
+
+def test_regenerating_one_model_keeps_the_others_in_the_manifest(tmp_path):
+    from symbolic.codegen import regenerate
+
+    for f in GEN.iterdir():
+        if f.suffix in (".c", ".casadi", ".json") and not f.name.startswith("_"):
+            (tmp_path / f.name).write_bytes(f.read_bytes())
+    regenerate(tmp_path, ["pendulum"], log=lambda s: None)
+    assert (tmp_path / "manifest.json").read_bytes() == (GEN / "manifest.json").read_bytes()

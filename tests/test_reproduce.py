@@ -107,3 +107,12 @@ def test_html_report_renders_in_headless_chromium(quick_run, tmp_path):
     subprocess.run(flags + [f"--user-data-dir={tmp_path / 'b'}", "--window-size=1200,3000", f"--screenshot={shot}",
                             url], capture_output=True, timeout=180)
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 50_000
+
+
+def test_reproduce_refuses_to_replace_a_folder_that_is_not_a_report(tmp_path):
+    precious = tmp_path / "thesis_notes"
+    precious.mkdir()
+    (precious / "draft.txt").write_text("keep me")
+    with pytest.raises(ValueError, match="not an earlier report"):
+        reproduce.run(precious, quick=True, experiments=("chapter3",), stream=io.StringIO())
+    assert (precious / "draft.txt").read_text() == "keep me"

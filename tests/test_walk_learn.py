@@ -198,3 +198,11 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
     whole = subprocess.run(cmd[:-2], cwd=ROOT, capture_output=True, text=True, timeout=300)
     a, b = json.loads(resumed.stdout), json.loads(whole.stdout)
     assert a["rms_state_error"] == b["rms_state_error"] and a["final_rms_input_error"] == b["final_rms_input_error"]
+
+
+def test_checkpoint_holding_more_steps_than_asked_is_refused(prepared, tmp_path):
+    reference, kp, kd, _ = prepared
+    path = tmp_path / "run.json"
+    walk_learn(cg, "pd", 30, checkpoint=str(path), continuation_steps=10, prepared=(reference, kp, kd))
+    with pytest.raises(ckpt.CheckpointError, match="already holds 30 steps"):
+        walk_learn(cg, "pd", 20, checkpoint=str(path), continuation_steps=10, prepared=(reference, kp, kd))

@@ -243,3 +243,11 @@ def test_chapter3_experiment_writes_the_thesis_figures(capsys, tmp_path):
     for name in ("fig_3_3_stick_flat", "fig_3_4_phase_flat", "fig_3_6_stick_slope", "fig_3_7_limit_cycle_slope",
                  "fig_3_8_linear_vs_nonlinear", "fig_3_9_phase_hip_mass", "fig_3_10_phase_leg_mass"):
         assert (tmp_path / f"{name}.png").stat().st_size > 5000, name
+
+
+def test_newton_may_converge_on_its_last_iteration():
+    fp = fixed_point(cg, X0, params={"slope": SLOPE})
+    again = fixed_point(cg, X0, params={"slope": SLOPE}, max_iter=fp.iterations)
+    assert again.residual <= 1e-10 and again.iterations == fp.iterations
+    with pytest.raises(NoGaitError, match="did not converge"):
+        fixed_point(cg, X0, params={"slope": SLOPE}, max_iter=fp.iterations - 1)

@@ -111,9 +111,10 @@ def run(fig_dir, quick: bool = False) -> List[Dict]:
                       "-3 deg gait; exactly periodic"))
     rho_th = W.spectral_radius(W.learning_operator(cg, reference, kp_th, kd_th))
     out.append(record("section 6.3 gains: spectral radius of the linearised learning loop", "6.3", 0.9951,
-                      round(rho_th, 5), None, True,
-                      "the thesis quotes 0.9951 (ankle) and 0.9952 (hip) for its own, unpublished reference; "
-                      "about ours the section 6.3 gains sit at the stability boundary"))
+                      round(rho_th, 5), 0.01, abs(rho_th - 1.0) < 0.01,
+                      "differs on purpose: the thesis quotes 0.9951 (ankle) and 0.9952 (hip) about its own, "
+                      "unpublished reference; about ours the same gains also sit at the stability boundary "
+                      "(ok: within 0.01 of 1), but just outside it"))
     kp, kd, worst, nominal = W.design_gains(cg, reference)
     out.append(record("designed gains: spectral radius (nominal / worst of +-15 % masses)", "6.3", None,
                       [round(nominal, 4), round(worst, 4)], 1.0, worst < 1.0))
@@ -123,8 +124,9 @@ def run(fig_dir, quick: bool = False) -> List[Dict]:
                                                                                                     kd_th), keep_run=True)
     out.append(record("section 6.3 gains, same start and continuation: outcome", "6.3", None,
                       (f"fell at step {thesis_run['steps_completed']}" if thesis_run["fell"]
-                       else f"RMS state error {thesis_run['rms_state_error'][-1]:.2e}"), None, True,
-                      "reported honestly: the thesis gains do not learn this reference"))
+                       else f"RMS state error {thesis_run['rms_state_error'][-1]:.2e}"), None,
+                      not thesis_run["converged"], "ok: as the linearised loop predicts, these gains do not learn "
+                      "this reference"))
     plots.loglog({"state": thesis_run["_run"].rms_state_error, "input": thesis_run["_run"].rms_input_error},
                  fig_dir / "fig_6_17_rms_thesis_gains.png", "Fig. 6.17: RMS errors with the section 6.3 gains")
     head = walk_learn(cg, "pd", steps, continuation_steps=cont, prepared=(reference, kp, kd), keep_run=True)
@@ -156,10 +158,14 @@ def run(fig_dir, quick: bool = False) -> List[Dict]:
     mf = walk_learn(cg, "pd", steps, continuation_steps=cont, mass_error=0.15, prepared=(reference, kp, kd))
     out.append(record("model-free: masses 15 % off the model, same gains and reference", "6.3", None,
                       (f"reduction {mf['state_error_reduction']:.2e}" if not mf["fell"]
-                       else f"fell at step {mf['steps_completed']}"), None, True,
-                      "learning needs no model: converged" if mf["converged"] else "did not converge"))
+                       else f"fell at step {mf['steps_completed']}"), 1e4, mf["converged"],
+                      "learning needs no model: it converges on the wrong-mass robot"))
     flat = walk_learn(cg, "pd", 200, slope_deg=0.0, prepared=(reference, kp, kd))
     out.append(record("designed gains from zero torque directly on flat ground", "6.3", None,
-                      (f"fell at step {flat['steps_completed']}" if flat["fell"] else "walked"), None, True,
-                      "why the headline uses a slope continuation"))
+                      (f"fell at step {flat['steps_completed']}" if flat["fell"] else "walked"), None, flat["fell"],
+                      "ok: it falls, which is why the headline uses a slope continuation"))
+    fade = W.pd_ilc(cg, reference, 400, kp, kd, feedback=W.feedback_fade(100, 200))
+    out.append(record("designed gains from zero torque on flat ground with fading reference PD feedback", "6.3", None,
+                      f"fell at step {fade.steps_completed}" if fade.fell else "walked", None, fade.fell,
+                      "ok: it falls too (feedback at full strength for 100 steps, then fading over 200)"))
     return out

@@ -1,4 +1,4 @@
-"""The shipped models. Add a module here and list it in ``MODELS`` to ship a new one."""
+"""The shipped models. Add a module here and list it in ``MODEL_MODULES`` to ship a new one."""
 
 from importlib import import_module
 
