@@ -30,6 +30,6 @@ bench: build
 	$(VENV)/bin/ilc bench
 
 clean:
-	-test -x $(PY) && $(PY) -m generated clean
+	if [ -x $(PY) ]; then $(PY) -m generated clean; fi
 	rm -rf build *.egg-info .pytest_cache
 	find . -name __pycache__ -type d -prune -not -path "./$(VENV)/*" -exec rm -rf {} +
