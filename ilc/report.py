@@ -62,7 +62,7 @@ def _figures(fig_dir: Path, chapter: str) -> List[Path]:
     number = chapter.replace("chapter", "")
     def key(p: Path):
         match = re.match(r"fig_\d+_(\d+)", p.stem)
-        return (int(match.group(1)) if match else 0, p.stem)
+        return (int(match.group(1)) if match else 10**6, p.stem)  # unnumbered (extra) figures last
     return sorted(fig_dir.glob(f"fig_{number}_*.png"), key=key)
 
 
