@@ -364,8 +364,13 @@ def _cmd_walk_learn(args) -> int:
         if out["fixed_point_multipliers"]:
             print("learned gait multipliers: " + ", ".join(f"{complex(*m):.4f}" for m in out["fixed_point_multipliers"]))
         print(f"converged: {out['converged']}")
-    if out.get("message") and "diverged" in out["message"]:
-        print(f"ilc walk-learn: {out['message']}", file=sys.stderr)
+    if out.get("learning_operator_spectral_radius", 0) > 1:
+        print(f"ilc walk-learn: warning: the linearised learning loop has spectral radius "
+              f"{out['learning_operator_spectral_radius']:.5f} > 1; learning is not expected to converge",
+              file=sys.stderr)
+    if out["fell"] or (out.get("message") and "diverged" in out["message"]):
+        print(f"ilc walk-learn: {out.get('message') or 'the walker fell: ' + str(out.get('fall_reason'))}",
+              file=sys.stderr)
         return 1
     return 0
 

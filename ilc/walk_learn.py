@@ -115,13 +115,15 @@ def run(model, method: str, steps: int, gains: str = "designed", slope_deg: Opti
         if converged:
             fp = fixed_point(model, res.post_impact[-1], Impulse(res.torques[-1]), dict(params, slope=slope))
             out.update(fixed_point_multipliers=_pairs(fp.multipliers), fixed_point=fp.state.tolist(),
-                       fixed_point_stable=fp.stable, period=fp.period)
+                       fixed_point_stable=fp.stable, period=fp.period,
+                       fixed_point_distance=float(np.max(np.abs(fp.state - res.post_impact[-1]))))
         if keep_run:
             out["_run"] = res
         return out
 
     reference, kp, kd = prepared or reference_and_gains(model, gains, kd_scale)
-    op_radius = W.spectral_radius(W.learning_operator(model, reference, kp, kd))
+    operator = W.learning_operator(model, reference, kp, kd)
+    op_radius = W.spectral_radius(operator)
     if op_radius > DIVERGENCE_RADIUS:
         raise ValueError(f"these gains make learning diverge: the linearised learning loop has spectral radius "
                          f"{op_radius:.4f} > 1 (Kd scale {kd_scale:g}); lower the gains or use --gains designed")
@@ -148,6 +150,9 @@ def run(model, method: str, steps: int, gains: str = "designed", slope_deg: Opti
            "final_rms_input_error": float(res.rms_input_error[-1]) if len(rms) else None,
            "rms_state_error": rms.tolist(), "rms_input_error": res.rms_input_error.tolist(),
            "state_error_reduction": reduction, "learning_operator_spectral_radius": op_radius,
+           "learning_operator_eigenvalues": _pairs(W.multipliers_sorted(operator)[:10]),
+           "input_block_spectral_radii": dict(zip(("ankle", "hip"), W.input_block_radii(operator, model.n_x,
+                                                                                          model.n_u))),
            "strategy": (f"slope continuation from {start:g} deg to flat over {continuation_steps} steps" if start
                         else "flat ground from the start"), "mass_error": mass_error, "kd_scale": kd_scale,
            "reference": {"period": reference.period, "samples": reference.samples,
@@ -163,7 +168,8 @@ def run(model, method: str, steps: int, gains: str = "designed", slope_deg: Opti
             fp = fixed_point(model, res.x0[-1], ZeroOrderHold(u_final, reference.sample_time, after="hold"),
                              dict(params, slope=0.0))
             out.update(fixed_point_multipliers=_pairs(fp.multipliers), fixed_point=fp.state.tolist(),
-                       fixed_point_stable=fp.stable)
+                       fixed_point_stable=fp.stable,
+                       fixed_point_distance=float(np.max(np.abs(fp.state - res.x0[-1]))))
         except NoGaitError as exc:
             out["fixed_point_error"] = str(exc)
     if keep_run:

@@ -10,15 +10,17 @@ Two schemes:
   ``u(1..M)`` at ``Ts = 0.1`` s, updated by eq. 6.4 against a periodic reference gait
   ``(x*(i), u*(i))`` (:func:`make_reference`).
 
-Non-uniform trial length (section 2.9.8.2). The reference step has ``M`` samples and its
-errors are taken at the ``M + 1`` sample instants ``0, Ts, ..., M Ts``. A step of the learner
-that strikes before ``M Ts`` has no state at the later instants: those samples are computed
-from the swing dynamics, integrated on past the guard as if the impact had not happened. Its
-torque samples after the impact never act on the robot in that step, but they are still
-updated from these computed errors, so they stay meaningful for a later, longer step. A step
-longer than ``M Ts`` holds the last sample and only its first ``M + 1`` instants are compared
-(the shorter of the two steps decides). The next trial starts from the actual post-impact
-state (cyclic, eq. 5.34); the impact carries the state error into the next step.
+Non-uniform trial length (section 2.9.8.2). The reference step has ``M`` samples (errors at
+the ``M + 1`` instants ``0, Ts, ..., M Ts``). A step of the learner in which ``K`` samples start
+before its impact is a trial of length ``K' = min(K, M)``: its states at ``0..(K'-1) Ts`` are
+measured and the state at ``K' Ts``, which lies after the impact, is the missing sample,
+computed from the swing dynamics (the last input held for one more sample, as if the impact
+had not happened). The update takes the shorter of two consecutive steps, ``L = min(K'_k,
+K'_{k-1})``, and changes ``u(1..L)`` from ``e(1..L+1)``. The torque samples after an early impact
+never act in that step and are left as they are: no error speaks about them, and a later,
+longer step will use them again. A step longer than ``M Ts`` holds the last sample. The next
+trial starts from the actual post-impact state (cyclic, eq. 5.34): the impact carries the state
+error into the next step.
 """
 
 from __future__ import annotations
@@ -173,11 +175,20 @@ def sample_states(model, x0, inputs, ts, m, params, h_max: float = 1e-3) -> np.n
 
 @dataclass
 class Trial:
-    x_samples: np.ndarray  # (M+1, 4): measured, then computed past the impact
+    """One step as a learning trial. ``x_samples`` holds the ``K' = min(K, M)`` measured sample
+    states (``K`` samples started before the impact) and one more: the state at ``K' Ts``,
+    measured if the step lasted that long, else computed from the swing dynamics."""
+
+    x_samples: np.ndarray  # (min(K, M) + 1, 4)
     u_applied: np.ndarray  # (K, 2): what acted (feedforward + feedback)
     x_post: np.ndarray
     t_impact: float
     samples_before_impact: int
+
+    @property
+    def length(self) -> int:
+        """Samples this trial can teach: ``min(K, M)``."""
+        return len(self.x_samples) - 1
 
 
 def run_trial(model, x0, u_ff: np.ndarray, reference: WalkerReference, params: dict, feedback_gain: float = 0.0,
@@ -197,18 +208,12 @@ def run_trial(model, x0, u_ff: np.ndarray, reference: WalkerReference, params: d
 
     step = simulate_step(model, x0, SampledFeedback(law, ts, model.n_u), params, options, step_index)
     applied = step.inputs
-    k_seen = len(seen)
-    xs = list(seen[: m + 1])
-    if len(xs) < m + 1:  # missing samples after an early impact: continue the swing dynamics
+    k_seen = len(seen)  # samples started before the impact
+    xs = [np.asarray(x) for x in seen[: m + 1]]
+    if k_seen <= m:  # the instant k_seen * Ts lies after the impact: compute it from the swing dynamics
         n = max(1, int(math.ceil(ts / options.h - 1e-9)))
-        x = seen[-1]
-        for k in range(k_seen - 1, m):
-            u = law(k, k * ts, x) if k >= k_seen else applied[k]
-            x = model.rollout(x, u, ts / n, n, **params)[-1]
-            if k + 1 < m + 1 and len(xs) < m + 1:
-                xs.append(x)
-        seen[:] = seen[:k_seen]
-    return Trial(np.array(xs[: m + 1]), applied, step.x_post, step.t_impact, k_seen)
+        xs.append(model.rollout(seen[-1], applied[k_seen - 1], ts / n, n, **params)[-1])
+    return Trial(np.array(xs), applied, step.x_post, step.t_impact, k_seen)
 
 
 # -- linearised learning loop ---------------------------------------------------------------------
@@ -259,6 +264,12 @@ def _assemble(parts, g):
 
 def spectral_radius(op: np.ndarray) -> float:
     return float(np.max(np.abs(np.linalg.eigvals(op))))
+
+
+def multipliers_sorted(op: np.ndarray) -> np.ndarray:
+    """Eigenvalues by decreasing modulus."""
+    eig = np.linalg.eigvals(op)
+    return eig[np.argsort(-np.abs(eig), kind="stable")]
 
 
 def design_gains(model, reference: WalkerReference, params: Optional[dict] = None, mass_margin: float = 0.15,
@@ -339,11 +350,18 @@ def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Option
     params = dict(params or {})
     params.setdefault("slope", 0.0)
     m = reference.samples
-    law = PDModified(kp, kd).lifted(dims(model.n_x, model.n_u, model.n_x), m)
+    laws_by_length = {}
+
+    def law_for(length):
+        if length not in laws_by_length:
+            laws_by_length[length] = PDModified(kp, kd).lifted(dims(model.n_x, model.n_u, model.n_x), max(length, 2))
+        return laws_by_length[length]
+
     k_fb = np.hstack([fb_gains[0] * np.eye(model.n_q), fb_gains[1] * np.eye(model.n_q)])
     if state is None:
         state = {"k": 0, "x0": (reference.x0 if x_init is None else np.asarray(x_init, float)).tolist(),
                  "u": (np.zeros((m, model.n_u)) if u_init is None else np.asarray(u_init, float)).tolist(),
+                 "n_prev": m,
                  "history": {"u": [], "x0": [], "rms_state": [], "rms_input": [], "torque": [], "alpha": []}}
     hist = state["history"]
     x0, u = np.array(state["x0"]), np.array(state["u"])
@@ -356,7 +374,8 @@ def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Option
         except WalkerFell as exc:
             fall, message = exc.fall, f"the walker fell in step {k}: {exc.fall.reason} at t = {exc.fall.time:.3f} s"
             break
-        e = reference.x - trial.x_samples
+        length = min(trial.length, state["n_prev"])  # the shorter of two consecutive steps
+        e = reference.x[: length + 1] - trial.x_samples[: length + 1]
         rms_x = float(np.sqrt(np.mean(e**2)))
         rms_u = float(np.sqrt(np.mean((reference.u - u) ** 2)))
         for key, val in (("u", u.tolist()), ("x0", x0.tolist()), ("rms_state", rms_x), ("rms_input", rms_u),
@@ -365,9 +384,11 @@ def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Option
         if not math.isfinite(rms_x) or rms_x > divergence_bound:
             message = f"learning diverged in step {k}: RMS state error {rms_x:.3g}"
             break
-        u = law.update(u.ravel(), e.ravel()).reshape(m, model.n_u)
+        if length >= 2:
+            u = u.copy()
+            u[:length] = law_for(length).update(u[:length].ravel(), e.ravel()).reshape(length, model.n_u)
         x0 = trial.x_post
-        state.update(k=k + 1, x0=x0.tolist(), u=u.tolist())
+        state.update(k=k + 1, x0=x0.tolist(), u=u.tolist(), n_prev=trial.length)
         if progress:
             progress(k, rms_x, float(np.linalg.norm(u)))
         if on_step:
@@ -377,12 +398,34 @@ def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Option
                  np.array(hist["alpha"]), fall is not None, fall, message)
 
 
-def torque_basin(model, reference: WalkerReference, kp, kd, fractions, steps: int = 300, tol: float = 1e-8,
-                 params: Optional[dict] = None) -> Dict[float, bool]:
-    """For each fraction ``f``: does learning from ``(1 - f) u*`` (feedforward only, flat ground,
-    starting at ``x*(1)``) converge to an RMS state error below ``tol`` within ``steps``?"""
-    out = {}
-    for f in fractions:
-        run = pd_ilc(model, reference, steps, kp, kd, params, u_init=(1.0 - f) * reference.u)
-        out[float(f)] = bool(not run.fell and not run.message and run.rms_state_error[-1] < tol)
+def input_block_radii(op: np.ndarray, n_x: int, p: int) -> List[float]:
+    """Spectral radius of the input-error block restricted to each input's samples (ankle, hip)."""
+    block = op[n_x:, n_x:]
+    out = []
+    for j in range(p):
+        idx = np.arange(j, block.shape[0], p)
+        out.append(spectral_radius(block[np.ix_(idx, idx)]))
     return out
+
+
+def learning_converges(model, reference: WalkerReference, kp, kd, fraction: float, steps: int = 600,
+                       tol: float = 1e-8, params: Optional[dict] = None) -> bool:
+    """Does learning from ``(1 - fraction) u*`` (feedforward only, flat ground, from ``x*(1)``)
+    reach an RMS state error below ``tol`` within ``steps``, without a fall or divergence?"""
+    run = pd_ilc(model, reference, steps, kp, kd, params, u_init=(1.0 - fraction) * reference.u)
+    return bool(not run.fell and not run.message and run.rms_state_error[-1] < tol)
+
+
+def torque_basin(model, reference: WalkerReference, kp, kd, steps: int = 600, resolution: float = 1 / 64,
+                 params: Optional[dict] = None) -> float:
+    """The largest initial torque error (fraction of ``u*``) from which learning converges, by bisection."""
+    lo, hi = 0.0, 1.0
+    if learning_converges(model, reference, kp, kd, hi, steps, params=params):
+        return hi
+    while hi - lo > resolution:
+        mid = 0.5 * (lo + hi)
+        if learning_converges(model, reference, kp, kd, mid, steps, params=params):
+            lo = mid
+        else:
+            hi = mid
+    return lo

@@ -89,10 +89,20 @@ def run(fig_dir, quick: bool = False) -> List[Dict]:
     out: List[Dict] = []
 
     # Section 6.1: impulses.
+    printed_steps = {"flat": (20, "6.1.1"), "slope": (40, "6.1.2")}
     for tag, slope, scale, f_torque, f_phase in (("flat", 0.0, 1.0, "6_1", "6_2"), ("slope", SLOPE_DEG, 1.0, "6_3", "6_4"),
                                                   ("slope_kd_0.1", SLOPE_DEG, 0.1, "6_5", None)):
         res = walk_learn(cg, "d-impulse", 500, slope_deg=slope, kd_scale=scale, keep_run=True)
         _impulse_figures(res, fig_dir, tag, f_torque, f_phase)
+        if tag in printed_steps:
+            torques = res["_run"].torques
+            final = torques[-1]
+            off = np.max(np.abs(torques - final), axis=1) > 0.01 * np.max(np.abs(final))
+            settled = int(np.nonzero(off)[0][-1]) + 2 if off.any() else 1
+            printed, sec = printed_steps[tag]
+            out.append(record(f"D-ILC impulses, {tag}: steps until the torques stay within 1 % of their final value",
+                              sec, printed, settled, None, res["converged"],
+                              "the thesis reads 'steady state' off its figure; ours is measured (1 % band)"))
         mult = res["fixed_point_multipliers"]
         radius = max(math.hypot(*m) for m in mult) if mult else None
         out.append(record(f"D-ILC impulses, {tag}: converged to a periodic gait (torque constant to 1e-9)", "6.1",
@@ -109,15 +119,27 @@ def run(fig_dir, quick: bool = False) -> List[Dict]:
     out.append(record("PD reference gait: closed-loop multiplier (Newton fixed point)", "6.3", None, round(rho_ref, 4),
                       1.0, rho_ref < 1.0, "PD (5, 1) + gravity-difference feedforward at 0.1 s, tracking the passive "
                       "-3 deg gait; exactly periodic"))
-    rho_th = W.spectral_radius(W.learning_operator(cg, reference, kp_th, kd_th))
-    out.append(record("section 6.3 gains: spectral radius of the linearised learning loop", "6.3", 0.9951,
-                      round(rho_th, 5), 0.01, abs(rho_th - 1.0) < 0.01,
-                      "differs on purpose: the thesis quotes 0.9951 (ankle) and 0.9952 (hip) about its own, "
-                      "unpublished reference; about ours the same gains also sit at the stability boundary "
-                      "(ok: within 0.01 of 1), but just outside it"))
+    op_th = W.learning_operator(cg, reference, kp_th, kd_th)
+    rho_th = W.spectral_radius(op_th)
+    ankle_th, hip_th = W.input_block_radii(op_th, cg.n_x, cg.n_u)
+    out.append(record("section 6.3 gains: spectral radius of the whole linearised learning loop", "6.3", None,
+                      round(rho_th, 5), None, rho_th > 1.0,
+                      "about our reference the full loop (state and both torques) sits just outside the unit circle, "
+                      "so these gains cannot learn it (ok: that is what the run below shows)"))
+    for joint, printed, value in (("ankle", 0.9951, ankle_th), ("hip", 0.9952, hip_th)):
+        out.append(record(f"section 6.3 gains: spectral radius of the {joint} input-error block", "6.3", printed,
+                          round(value, 5), None, value < 1.0,
+                          "differs on purpose: the thesis' value is about its own, unpublished reference gait; "
+                          "ok: below 1, as in the thesis"))
     kp, kd, worst, nominal = W.design_gains(cg, reference)
     out.append(record("designed gains: spectral radius (nominal / worst of +-15 % masses)", "6.3", None,
                       [round(nominal, 4), round(worst, 4)], 1.0, worst < 1.0))
+    op = W.learning_operator(cg, reference, kp, kd)
+    for joint, printed, value in zip(("ankle", "hip"), (1016, 1040), W.input_block_radii(op, cg.n_x, cg.n_u)):
+        five_tau = 5.0 / -math.log(value)
+        out.append(record(f"designed gains: steps for 5 time constants of the {joint} input error", "6.3", printed,
+                          round(five_tau, 1), None, five_tau < printed,
+                          "differs on purpose: the designed gains converge much faster than the section 6.3 ones"))
     steps = 1200 if quick else 4000
     cont = 300 if quick else 1000
     thesis_run = walk_learn(cg, "pd", steps // 2, gains="thesis", continuation_steps=cont, prepared=(reference, kp_th,
@@ -149,17 +171,24 @@ def run(fig_dir, quick: bool = False) -> List[Dict]:
                  fig_dir / "fig_6_predicted_vs_observed.png", "Predicted against observed convergence", "step",
                  "RMS state error", logy=True)
 
-    fractions = (0.1, 0.3, 0.5, 0.7, 0.9, 1.0) if not quick else (0.1, 0.5, 1.0)
-    basin = W.torque_basin(cg, reference, kp, kd, fractions, steps=200 if quick else 400)
-    largest = max([f for f, ok in basin.items() if ok], default=0.0)
+    largest = W.torque_basin(cg, reference, kp, kd, steps=600, resolution=1 / 8 if quick else 1 / 64)
     out.append(record("basin: largest initial torque error (fraction of u*) that still converges on flat ground",
-                      "6.3", None, largest, None, largest > 0, f"tried {list(fractions)}; start at x*(1)"))
+                      "6.3", None, largest, None, largest >= 0.5,
+                      "bisection; start at x*(1), feedforward only; converged = RMS state error < 1e-8 in 600 steps "
+                      "without a fall"))
 
-    mf = walk_learn(cg, "pd", steps, continuation_steps=cont, mass_error=0.15, prepared=(reference, kp, kd))
+    mf = walk_learn(cg, "pd", steps, continuation_steps=cont, mass_error=0.15, prepared=(reference, kp, kd),
+                    keep_run=True)
     out.append(record("model-free: masses 15 % off the model, same gains and reference", "6.3", None,
                       (f"reduction {mf['state_error_reduction']:.2e}" if not mf["fell"]
                        else f"fell at step {mf['steps_completed']}"), 1e4, mf["converged"],
                       "learning needs no model: it converges on the wrong-mass robot"))
+    mult = mf["fixed_point_multipliers"]
+    radius = max(math.hypot(*m) for m in mult) if mult else float("inf")
+    out.append(record("model-free: learned gait's largest multiplier (robot 15 % heavier)", "6.3", None,
+                      round(radius, 4), 1.0, radius < 1.0, "the wrong-mass robot's learned gait is stable too"))
+    plots.loglog({"state": mf["_run"].rms_state_error, "input": mf["_run"].rms_input_error},
+                 fig_dir / "fig_6_14b_rms_model_free.png", "Model-free learning: masses 15 % off, RMS errors")
     flat = walk_learn(cg, "pd", 200, slope_deg=0.0, prepared=(reference, kp, kd))
     out.append(record("designed gains from zero torque directly on flat ground", "6.3", None,
                       (f"fell at step {flat['steps_completed']}" if flat["fell"] else "walked"), None, flat["fell"],
