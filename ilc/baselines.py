@@ -98,9 +98,11 @@ def solve_ivp_step(x0, slope=0.0, method="RK45", rtol=1e-10, atol=1e-10, params=
     return x_post, float(sol.t_events[0][0])
 
 
-def solve_ivp_zoh_step(x0, u_samples, ts, rtol=1e-10, atol=1e-10, params=None):
+def solve_ivp_zoh_step(x0, u_samples, ts, rtol=1e-10, atol=1e-10, params=None, missing_sample=False):
     """One step under ZOH torque samples, the ``solve_ivp`` way: one integration per sample,
-    a terminal heel-strike event, then eq. A.19. Returns ``(x_post, sample_states)``."""
+    a terminal heel-strike event, then eq. A.19. Returns ``(x_post, sample_states)``: the states
+    at the sample instants before the impact, plus (``missing_sample=True``) the one after it,
+    computed by integrating the struck sample on without the event."""
     import math
 
     from scipy.integrate import solve_ivp
@@ -119,6 +121,9 @@ def solve_ivp_zoh_step(x0, u_samples, ts, rtol=1e-10, atol=1e-10, params=None):
                         events=strike)
         if sol.t_events[0].size:
             xm = sol.y_events[0][0]
+            if missing_sample:
+                on = solve_ivp(lambda t, z: dynamics(z, u, **p), (0.0, ts), x, method="RK45", rtol=rtol, atol=atol)
+                samples.append(on.y[:, -1])
             return np.concatenate([-xm[:2], reset_matrix_a19(xm[1], p["m"], p["m_h"]) @ xm[2:]]), np.array(samples)
         x = sol.y[:, -1]
         samples.append(x)

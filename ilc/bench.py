@@ -234,6 +234,8 @@ def bench_ilc(quick: bool) -> List[Dict]:
 
 
 def bench_walk_learn(quick: bool) -> List[Dict]:
+    import math
+
     from generated import compass_gait as cg
 
     from . import walking_ilc as W
@@ -241,19 +243,22 @@ def bench_walk_learn(quick: bool) -> List[Dict]:
 
     reference = W.make_reference(cg)
     kp, kd, _, _ = W.design_gains(cg, reference)
-    law = W.PDModified(kp, kd).lifted(W.dims(), reference.samples)
     ours_x = W.run_trial(cg, reference.x0, reference.u, reference, {"slope": 0.0}).x_post
     exact = baselines.solve_ivp_zoh_step(reference.x0, reference.u, reference.sample_time, 1e-13, 1e-13)[0]
     ours_err = float(np.max(np.abs(ours_x - exact)))
 
     def baseline_steps(n):
-        x0, u = reference.x0.copy(), reference.u.copy()
+        # The same algorithm, from zero torque on the -3 degree slope: trial length min(K, M),
+        # the missing sample computed, the shorter of two consecutive steps updated.
+        x0, u, n_prev = reference.x0.copy(), np.zeros_like(reference.u), reference.samples
         for _ in range(n):
-            x_post, xs = baselines.solve_ivp_zoh_step(x0, u, reference.sample_time, 1e-12, 1e-12)
-            e = np.zeros_like(reference.x)
-            e[: len(xs)] = reference.x[: len(xs)] - xs[: len(reference.x)]
-            u = law.update(u.ravel(), e.ravel()).reshape(u.shape)
-            x0 = x_post
+            x_post, xs = baselines.solve_ivp_zoh_step(x0, u, reference.sample_time, 1e-12, 1e-12,
+                                                      params={"slope": math.radians(-3.0)}, missing_sample=True)
+            length = min(len(xs) - 1, reference.samples, n_prev)
+            e = reference.x[: length + 1] - xs[: length + 1]
+            u[:length] = W.PDModified(kp, kd).lifted(W.dims(), length).update(u[:length].ravel(),
+                                                                              e.ravel()).reshape(length, 2)
+            x0, n_prev = x_post, min(len(xs) - 1, reference.samples)
 
     n_base = 2 if quick else 4
     per_step = _best(lambda: baseline_steps(n_base), 1) / n_base

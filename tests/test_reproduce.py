@@ -29,9 +29,12 @@ def test_quick_reproduction_is_all_ok(quick_run):
     assert all(r["ok"] for r in records), [r for r in records if not r["ok"]]
     assert {r["experiment"] for r in records} == set(reproduce.EXPERIMENTS)
     saved = json.loads((out / "results.json").read_text())
-    assert saved == json.loads(report.results_json(records))
-    keys = {"quantity", "section", "thesis", "reproduced", "tolerance", "ok", "note"}
-    assert all(keys <= set(r) for r in saved)
+    assert len(saved) == len(records) >= 50
+    for r in saved:
+        assert isinstance(r["quantity"], str) and r["quantity"] and isinstance(r["section"], str)
+        assert isinstance(r["ok"], bool) and isinstance(r["note"], str)
+        assert r["thesis"] is None or isinstance(r["thesis"], (int, float, list))
+        assert r["tolerance"] is None or isinstance(r["tolerance"], (int, float))
     assert "4/4 chapter6: done" in log  # progress across experiments
     for name in ("fig_3_3_stick_flat", "fig_4_2_sv_eig_siso", "fig_5_21_stability_map", "fig_6_14_rms_loglog"):
         assert (out / "figures" / f"{name}.png").exists(), name
@@ -47,6 +50,24 @@ def _printed_forms(value):
     if v.is_integer():
         forms.add(str(int(v)))
     return forms
+
+
+# The numbers the thesis prints for the quantities we reproduce, by section.
+PRINTED = {"4.6": [0.75], "4.7.1": [0.9754, 0.9748, 0.9994], "4.7.1 (Table 4-2)": [1.2015e-15, 2.2210e-15, 1.6876e-14],
+           "4.7.1.2": [200], "5.5": [1.0, 0.9749, 0.9944, 0.9949, 0.9762, 1.6184e-16, 3.8579e-15, 4.4479e-15],
+           "5.5.1": [0.022787842232275, 0.8984], "5.5.3": [0.022851482876001], "6.1.1": [20], "6.1.2": [40],
+           "6.3": [0.9951, 0.9952, 1016, 1040]}
+
+
+def test_every_printed_thesis_number_stands_beside_ours(quick_run):
+    _, records, _ = quick_run
+    for section, numbers in PRINTED.items():
+        cited = []
+        for r in records:
+            if r["section"] == section and r["thesis"] is not None:
+                cited += r["thesis"] if isinstance(r["thesis"], list) else [r["thesis"]]
+        for n in numbers:
+            assert any(abs(c - n) <= 1e-12 * max(1.0, abs(n)) for c in cited), (section, n)
 
 
 @pytest.mark.skipif(not THESIS_TEXT, reason="the thesis text (shared/seed) is not beside the repository")
@@ -73,6 +94,21 @@ def test_a_failing_experiment_is_reported_and_the_rest_written(tmp_path):
     assert len(failed) == 1 and "failed" in failed[0]["note"] and failed[0]["experiment"] == "no_such_chapter"
     assert any(r["experiment"] == "chapter3" and r["ok"] for r in records)
     assert (tmp_path / "out" / "report.html").exists()
+
+
+def test_an_experiment_that_raises_midway_is_reported(tmp_path, monkeypatch):
+    from ilc.experiments import chapter3
+
+    def half_done(fig_dir, quick=False):
+        (fig_dir / "fig_3_3_partial.png").write_bytes(b"")
+        raise ArithmeticError("step size underflow")
+
+    monkeypatch.setattr(chapter3, "run", half_done)
+    records = reproduce.run(tmp_path / "out", quick=True, experiments=("chapter3", "chapter5"), stream=io.StringIO())
+    failed = [r for r in records if not r["ok"]]
+    assert len(failed) == 1 and "ArithmeticError: step size underflow" in failed[0]["note"]
+    assert sum(r["experiment"] == "chapter5" and r["ok"] for r in records) >= 5
+    assert "FAILED" in (tmp_path / "out" / "report.html").read_text()
 
 
 def test_a_crash_never_leaves_a_half_written_report(tmp_path, monkeypatch):

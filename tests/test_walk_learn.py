@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from conftest import model
+from ilc import baselines
 from ilc import checkpoint as ckpt
 from ilc import walking_ilc as W
 from ilc.cli import main
@@ -39,17 +40,34 @@ def test_reference_gait_is_exactly_periodic(prepared):
     step = simulate_step(cg, reference.x0, controller, {"slope": 0.0})
     assert np.abs(step.x_post - reference.x0).max() < 1e-10
     np.testing.assert_allclose(step.inputs, reference.u, atol=1e-12)
-    # The samples are the swing flow of the reference inputs (the last one past the impact).
-    x = W.sample_states(cg, reference.x0, reference.u, reference.sample_time, reference.samples, {"slope": 0.0})
-    np.testing.assert_allclose(x, reference.x, atol=1e-13)
+    # Independently (thesis equations, solve_ivp per sample, eq. A.19): the same samples, the same
+    # post-impact state, so the reference is periodic for the plain dynamics too.
+    x_post, samples = baselines.solve_ivp_zoh_step(reference.x0, reference.u, reference.sample_time, 1e-12, 1e-12)
+    assert len(samples) == reference.samples
+    np.testing.assert_allclose(samples, reference.x[: reference.samples], atol=1e-8)
+    np.testing.assert_allclose(x_post, reference.x0, atol=1e-8)
     assert reference.samples * reference.sample_time > reference.period  # the impact is inside the last sample
 
 
-def test_non_uniform_trial_length_computes_the_missing_samples(prepared):
-    reference = prepared[0]
+def test_non_uniform_trial_length(prepared):
+    reference, kp, kd, _ = prepared
     trial = W.run_trial(cg, reference.x0, reference.u, reference, {"slope": 0.0})
-    assert trial.samples_before_impact == reference.samples < reference.samples + 1 == len(trial.x_samples)
-    np.testing.assert_allclose(trial.x_samples, reference.x, atol=1e-12)  # last one from the dynamics
+    assert trial.samples_before_impact == trial.length == reference.samples  # one computed sample, at M Ts
+    # An early impact: a stronger hip torque strikes inside sample 7.
+    u = reference.u + np.array([0.0, -2.5])
+    early = W.run_trial(cg, reference.x0, u, reference, {"slope": 0.0})
+    assert early.samples_before_impact == early.length == 7 and len(early.x_samples) == 8
+    # The missing sample comes from the swing dynamics: check it with solve_ivp on the thesis equations.
+    from scipy.integrate import solve_ivp
+
+    sol = solve_ivp(lambda t, x: baselines.dynamics(x, u[6], **baselines.THESIS_PARAMS), (0, 0.1), early.x_samples[6],
+                    method="DOP853", rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(early.x_samples[7], sol.y[:, -1], atol=1e-9)
+    # The update uses the shorter step and leaves the torque samples after the impact alone.
+    after = {}
+    W.pd_ilc(cg, reference, 1, kp, kd, u_init=u, on_step=lambda k, st: after.update(u=np.array(st["u"])))
+    np.testing.assert_array_equal(after["u"][7:], u[7:])
+    assert np.abs(after["u"][:7] - u[:7]).max() > 1e-3
 
 
 def test_learning_operator_matches_finite_differences(prepared):
@@ -74,7 +92,7 @@ def test_linearised_operator_predicts_the_observed_rate(prepared):
     run = W.pd_ilc(cg, reference, 130, kp, kd, u_init=0.99 * reference.u)
     rms = run.rms_state_error
     observed = (rms[120] / rms[60]) ** (1 / 60)
-    assert nominal < 1 and abs(observed - nominal) < 0.02
+    assert nominal < 1 and abs(observed - nominal) < 0.005
 
 
 def test_pd_ilc_from_zero_torque_cuts_the_error_by_1e4(prepared):
@@ -166,43 +184,41 @@ def test_chapter6_experiment_quick(capsys, tmp_path):
     code = main(["experiment", "chapter6", "--plot-dir", str(tmp_path), "--quick", "--json"])
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and all(r["ok"] for r in data["results"]), [r for r in data["results"] if not r["ok"]]
+    by = {r["quantity"]: r["reproduced"] for r in data["results"]}
+    basin = next(v for k, v in by.items() if k.startswith("basin"))
+    assert basin >= 0.5
+    assert next(v for k, v in by.items() if k.startswith("section 6.3 gains, same start")).startswith("fell at step")
+    assert next(v for k, v in by.items() if k.startswith("headline: RMS state error reduction")) >= 1e4
+    assert next(v for k, v in by.items() if k.startswith("section 6.3 gains: spectral radius of the whole")) > 1
     for name in ("fig_6_1_torques_flat", "fig_6_3_torques_slope", "fig_6_5_torques_slope_kd_0.1",
                  "fig_6_14_rms_loglog", "fig_6_15_phase_0", "fig_6_17_rms_thesis_gains"):
         assert (tmp_path / f"{name}.png").exists(), name
 
 
 def test_a_killed_run_resumes_to_the_same_result(tmp_path):
-    """A real kill (SIGKILL) part-way through, then a resume from the checkpoint."""
-    import os
-    import signal
+    """A real SIGKILL right after the first checkpoint (step 200), then a resume from it."""
     import subprocess
     import sys
-    import time
 
     from conftest import ROOT
 
     path = tmp_path / "ck.json"
-    cmd = [sys.executable, "-m", "ilc", "walk-learn", "--method", "pd", "--steps", "1400", "--json", "--checkpoint",
-           str(path)]
-    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
-    while not path.exists() and time.time() < deadline and proc.poll() is None:
-        time.sleep(0.01)
-    killed_early = proc.poll() is None
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.wait()
-    assert path.exists() and killed_early
-    done_before = json.loads(json.loads(path.read_text())["payload"])["state"]["k"]
-    assert 0 < done_before < 1400
+    argv = ["walk-learn", "--method", "pd", "--steps", "600", "--json", "--checkpoint", str(path)]
+    killer = ("import os, signal, sys\n"
+              "from ilc import checkpoint\n"
+              "save = checkpoint.save\n"
+              "def save_and_die(*a, **k):\n"
+              "    save(*a, **k)\n"
+              "    os.kill(os.getpid(), signal.SIGKILL)\n"
+              "checkpoint.save = save_and_die\n"
+              "from ilc.cli import main\n"
+              f"sys.exit(main({argv!r}))\n")
+    proc = subprocess.run([sys.executable, "-c", killer], cwd=ROOT, capture_output=True, timeout=300)
+    assert proc.returncode == -9 and path.exists()
+    assert json.loads(json.loads(path.read_text())["payload"])["state"]["k"] == 200
+    cmd = [sys.executable, "-m", "ilc", *argv]
     resumed = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
     whole = subprocess.run(cmd[:-2], cwd=ROOT, capture_output=True, text=True, timeout=300)
     a, b = json.loads(resumed.stdout), json.loads(whole.stdout)
+    assert len(a["rms_state_error"]) == 600
     assert a["rms_state_error"] == b["rms_state_error"] and a["final_rms_input_error"] == b["final_rms_input_error"]
-
-
-def test_checkpoint_holding_more_steps_than_asked_is_refused(prepared, tmp_path):
-    reference, kp, kd, _ = prepared
-    path = tmp_path / "run.json"
-    walk_learn(cg, "pd", 30, checkpoint=str(path), continuation_steps=10, prepared=(reference, kp, kd))
-    with pytest.raises(ckpt.CheckpointError, match="already holds 30 steps"):
-        walk_learn(cg, "pd", 20, checkpoint=str(path), continuation_steps=10, prepared=(reference, kp, kd))

@@ -150,7 +150,9 @@ def test_falls_mid_walk_report_the_step_index():
 @pytest.mark.parametrize("slope", [math.radians(-5), math.radians(-1), math.radians(2)])
 def test_walker_works_on_any_slope(slope):
     result = walk(cg, X0, 3, params={"slope": slope})
-    assert len(result.steps) + (1 if result.fell else 0) >= 1
+    assert len(result.steps) == 3 or result.fall.reason in ("hip_too_low", "no_heel_strike")
+    if slope < 0:
+        assert len(result.steps) == 3 and not result.fell  # downhill from the thesis state: it walks
     for s in result.steps:
         assert abs(cg.guard(s.x_pre, slope=slope)) < 1e-12
 
