@@ -94,11 +94,11 @@ def analyse(t: np.ndarray, block: int = 1, first_input: int = 0) -> SpectralRepo
     """
     t = np.asarray(t, dtype=float)
     structured = block_lower_triangular(t, block)
-    eig = eigenvalues(t, block)
+    vals, vecs = np.linalg.eig(t)  # one decomposition: eigenvalues and the condition estimate
+    eig = eigenvalues(t, block) if structured else vals[np.argsort(-np.abs(vals), kind="stable")]
     rho = float(np.abs(eig[0]))
     distinct = eig[np.abs(np.abs(eig) - rho) > 1e-9 * max(rho, 1.0)]
     lam2 = float(np.abs(distinct[0])) if distinct.size else rho
-    _, vecs = np.linalg.eig(t)
     cond = float(np.linalg.cond(vecs))
     v = normalise_sign(null_vector(t, eig[0]), first_input)
     return SpectralReport(eig, rho, float(np.linalg.norm(t, 2)), v, lam2 / rho if rho else 0.0, cond, structured)
