@@ -21,11 +21,25 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import List, Optional
+from typing import Callable, List, Optional
 
 import numpy as np
 import scipy.linalg
 from scipy.special import gammaln
+
+from .errors import InputError
+
+
+# Entries beyond this overflow in products and squared norms; LAPACK then fails obscurely.
+MAX_OPERATOR_ENTRY = 1e150
+
+
+def check_finite_operator(t: np.ndarray) -> None:
+    """Refuse an operator that is not finite, or so large that its products overflow."""
+    largest = float(np.max(np.abs(t))) if t.size else 0.0
+    if not math.isfinite(largest) or largest > MAX_OPERATOR_ENTRY:
+        raise InputError(f"the error operator is not finite (largest entry {largest:.3g}); "
+                         "are the gains too large?")
 
 
 def block_lower_triangular(t: np.ndarray, block: int) -> bool:
@@ -93,6 +107,7 @@ def analyse(t: np.ndarray, block: int = 1, first_input: int = 0) -> SpectralRepo
     the first input entry in the operator's vector (``n`` for cyclic, 0 for reset).
     """
     t = np.asarray(t, dtype=float)
+    check_finite_operator(t)
     structured = block_lower_triangular(t, block)
     vals, vecs = np.linalg.eig(t)  # one decomposition: eigenvalues and the condition estimate
     eig = eigenvalues(t, block) if structured else vals[np.argsort(-np.abs(vals), kind="stable")]
@@ -116,13 +131,57 @@ def high_precision_eigenvalues(t: np.ndarray, dps: int = 60) -> np.ndarray:
     return out[np.argsort(-np.abs(out), kind="stable")]
 
 
-def transient_growth(t: np.ndarray, max_power: int = 5000) -> tuple:
-    """``(max_k ||T^k||_2, argmax k)`` over ``k = 1..max_power`` (stops once it decays far)."""
-    tk = np.eye(t.shape[0])
+# Below this many flops (n^3 per power) every power is taken exactly; above, powers are sampled.
+_EVERY_POWER_FLOPS = 2e11
+
+
+def transient_growth_method(n: int, max_power: int) -> str:
+    """The method :func:`transient_growth` uses for an ``n x n`` operator: ``"every power"``
+    (exact 2-norms of ``T^1..T^max_power``) or ``"sampled powers"`` (every power up to 16, then
+    16 powers per octave, 2-norms by ARPACK)."""
+    return "every power" if float(n) ** 3 * max_power <= _EVERY_POWER_FLOPS else "sampled powers"
+
+
+def _spectral_norm(a: np.ndarray) -> float:
+    if a.shape[0] <= 200:
+        return float(np.linalg.norm(a, 2))
+    from scipy.sparse.linalg import svds
+
+    v0 = np.ones(min(a.shape)) / math.sqrt(min(a.shape))  # deterministic start
+    return float(svds(a, k=1, v0=v0, return_singular_vectors=False, tol=1e-10)[0])
+
+
+def transient_growth(t: np.ndarray, max_power: int = 5000,
+                     progress: Optional[Callable[[int, int], None]] = None) -> tuple:
+    """``(max_k ||T^k||_2, argmax k)`` over ``k = 1..max_power`` (stops once it decays far).
+
+    Small operators take every power (:func:`transient_growth_method`). Large ones would cost
+    ``max_power`` dense products and SVDs (minutes at ``M = 1500``), so there the maximum is
+    taken over a sampled set: every power up to 16, then 16 evenly spaced powers per octave
+    (``T^(k + d) = T^k T^d`` with ``d = 2^j / 16``), about ``16 log2(max_power)`` products.
+    ``progress(done, total)`` is called after each power evaluated.
+    """
+    t = np.asarray(t, dtype=float)
+    check_finite_operator(t)
+    n = t.shape[0]
+    if transient_growth_method(n, max_power) == "every power":
+        powers = list(range(1, max_power + 1))
+    else:
+        powers, k = list(range(1, min(16, max_power) + 1)), 16
+        while k < max_power:
+            d = max(1, k // 16)
+            powers += [p for p in range(k + d, min(2 * k, max_power) + 1, d)]
+            k *= 2
     best, best_k = 0.0, 0
-    for k in range(1, max_power + 1):
-        tk = tk @ t
-        norm = float(np.linalg.norm(tk, 2))
+    tk, k_now, step_cache = np.eye(n), 0, {}
+    for i, k in enumerate(powers):
+        d = k - k_now
+        if d not in step_cache:
+            step_cache[d] = np.linalg.matrix_power(t, d) if d > 1 else t
+        tk, k_now = tk @ step_cache[d], k
+        norm = _spectral_norm(tk)
+        if progress is not None:
+            progress(i + 1, len(powers))
         if norm > best:
             best, best_k = norm, k
         if norm < 1e-3 * best or not math.isfinite(norm):

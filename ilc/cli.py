@@ -8,17 +8,51 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 from typing import List, Optional
 
 import numpy as np
 
+from . import paths
+from .errors import InputError
+from .resources import check_budget, parse_size
 
 THESIS_X0 = (0.2, -0.4, -0.8, 2.1)  # thesis section 3.3.1
 
 
-class UsageError(ValueError):
+class UsageError(InputError):
     """Bad input from the command line: reported without a traceback."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (``ilc walk: error: ...``) and exit status 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def nonempty_path(text: str) -> str:
+    if not text.strip():
+        raise argparse.ArgumentTypeError("must be a non-empty path")
+    return text
+
+
+def memory_size(text: str) -> int:
+    try:
+        return parse_size(text)
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc).replace("max_memory", "must be")) from None
+
+
+def keep_spec(text: str) -> Optional[int]:
+    """``all`` -> None; ``last:N`` -> N."""
+    if text == "all":
+        return None
+    head, _, tail = text.partition(":")
+    if head == "last" and tail.isdigit() and int(tail) >= 1:
+        return int(tail)
+    raise argparse.ArgumentTypeError(f"must be 'all' or 'last:N' with N >= 1, got {text!r}")
 
 
 def positive_int(text: str) -> int:
@@ -99,37 +133,64 @@ def dumps(obj, **kwargs) -> str:
     return json.dumps(_finite_or_none(obj), allow_nan=False, **kwargs)
 
 
+def _step_json(s) -> dict:
+    return {"index": s.index, "post_impact": s.x_post.tolist(), "pre_impact": s.x_pre.tolist(),
+            "t_impact": s.t_impact, "step_length": s.step_length, "energy_pre": s.energy_pre,
+            "energy_post": s.energy_post}
+
+
+def _walk_progress(total: int):
+    show = _progress_bar("walk")
+    return lambda k: show(k + 1, total)
+
+
+def _write_figures(out: dict, make) -> Optional[str]:
+    """Run ``make()`` (a list of figure paths) into ``out["figures"]``; a failure is returned,
+    not raised, so that the computed result is still printed."""
+    try:
+        out["figures"] = [str(p) for p in make()]
+    except (InputError, OSError) as exc:
+        out["figures"] = []
+        return str(exc)
+    return None
+
+
 def _cmd_walk(args) -> int:
-    import numpy as np
-
     from generated import compass_gait
-    from .walking import SimulationOptions, walk
 
+    from .walking import SimulationOptions, walk, walk_memory_bytes
+
+    plot_dir = None if args.plot_dir is None else paths.output_dir(args.plot_dir, "--plot-dir")
     params = _walker_params(args)
-    options = SimulationOptions(record_trajectory=args.plot_dir is not None)
-    result = walk(compass_gait, np.array(args.x0), args.steps, params=params, options=options)
+    options = SimulationOptions(record_trajectory=plot_dir is not None)
+    check_budget(walk_memory_bytes(compass_gait, args.steps, options, args.keep),
+                 f"a walk of {args.steps} steps", args.max_memory, hint="use --keep last:N",
+                 limit_name="--max-memory")
+    progress = _walk_progress(args.steps) if args.steps >= 500 else None
+    result = walk(compass_gait, np.array(args.x0), args.steps, params=params, options=options,
+                  progress=progress, keep=args.keep, max_memory=args.max_memory)
     out = {
         "model": "compass_gait",
         "slope_deg": args.slope_deg,
         "params": compass_gait.params(**params),
         "x0": list(args.x0),
-        "steps": [{"index": s.index, "post_impact": s.x_post.tolist(), "pre_impact": s.x_pre.tolist(),
-                   "t_impact": s.t_impact, "step_length": s.step_length, "energy_pre": s.energy_pre,
-                   "energy_post": s.energy_post} for s in result.steps],
+        "steps": [_step_json(s) for s in result.steps],
+        "steps_completed": result.steps_completed,
+        "interrupted": result.interrupted,
         "fell": result.fell,
         "fall_reason": result.fall_reason,
         "fall": None if result.fall is None else {"step": result.fall.step_index, "time": result.fall.time,
                                                   "reason": result.fall.reason},
     }
-    if args.plot_dir is not None and result.steps:
+    figure_error = None
+    if plot_dir is not None and result.steps:
         from . import plots
 
         tag = f"slope {args.slope_deg:g} deg"
-        out["figures"] = [
-            str(plots.stick_diagram(compass_gait, result, params, f"{args.plot_dir}/walk_stick.png",
-                                    f"Passive compass gait, {tag}, {len(result.steps)} steps")),
-            str(plots.phase_portrait(result, f"{args.plot_dir}/walk_phase.png", f"One leg, {tag}")),
-        ]
+        figure_error = _write_figures(out, lambda: [
+            plots.stick_diagram(compass_gait, result, params, plot_dir / "walk_stick.png",
+                                f"Passive compass gait, {tag}, {len(result.steps)} steps"),
+            plots.phase_portrait(result, plot_dir / "walk_phase.png", f"One leg, {tag}")])
     if args.json:
         print(dumps(out, indent=2))
     else:
@@ -137,9 +198,18 @@ def _cmd_walk(args) -> int:
         for s in result.steps:
             print(f"{s.index:>4} {s.t_impact:>12.6f} {s.step_length:>10.5f} {s.energy_pre - s.energy_post:>10.5f}  "
                   + " ".join(f"{v:+.6f}" for v in s.x_post))
-        print(f"fell: {result.fall}" if result.fell else f"completed {len(result.steps)} steps without a fall")
+        if result.fell:
+            print(f"fell: {result.fall}")
+        else:
+            print(f"completed {result.steps_completed} steps without a fall")
         for f in out.get("figures", []):
             print(f"wrote {f}")
+    if figure_error:
+        print(f"ilc walk: error: {figure_error}", file=sys.stderr)
+        return 2
+    if result.interrupted:
+        print(f"ilc walk: interrupted after {result.steps_completed} steps", file=sys.stderr)
+        return 130
     return 0
 
 
@@ -226,6 +296,47 @@ def gain_list(text: str):
     return values
 
 
+def _progress_bar(label: str, stream=None, every_s: float = 5.0):
+    """``show(done, total)``: a bar on stderr, redrawn on a TTY (10 times a second at most),
+    else a line every 10 % or every ``every_s`` seconds, whichever comes first."""
+    import time
+
+    stream = sys.stderr if stream is None else stream
+    tty = getattr(stream, "isatty", lambda: False)()
+    last = {"tenth": -1, "t": 0.0}
+
+    def show(done: int, total: int) -> None:
+        now, tenth = time.monotonic(), 10 * done // total
+        due = (now - last["t"] >= (0.1 if tty else every_s)) or (not tty and tenth != last["tenth"])
+        if not due and done != total:
+            return
+        last.update(tenth=tenth, t=now)
+        filled = 30 * done // total
+        line = f"[{label}] [{'#' * filled}{'.' * (30 - filled)}] {done}/{total}"
+        stream.write(("\r" + line + ("\n" if done == total else "")) if tty else line + "\n")
+        stream.flush()
+
+    return show
+
+
+def _check_ilc_memory(args, plant, samples: int) -> None:
+    """Refuse, before building anything, a request that would not fit in memory."""
+    from .learning import learn_memory_bytes
+    from .operators import operator_memory_bytes
+
+    need = operator_memory_bytes(plant.n, plant.p, plant.q, samples, args.cyclic)
+    what = f"an operator for --samples {samples}"
+    if getattr(args, "trials", None) is not None:
+        need = max(need, learn_memory_bytes(plant.n, plant.p, plant.q, samples, args.trials,
+                                            _keep_every(args.trials)))
+        what = f"learning {args.trials} trials of {samples} samples"
+    check_budget(need, what, args.max_memory, limit_name="--max-memory")
+
+
+def _keep_every(trials: int) -> int:
+    return max(1, trials // 500)  # full arrays of about 500 trials; RMS errors of all
+
+
 def _ilc_setup(args):
     """Plant, law, samples and reference from the ``analyse``/``learn`` options."""
     from . import laws, plants
@@ -238,6 +349,7 @@ def _ilc_setup(args):
         plant = plants.pendulum(args.input_convention)
     samples = args.samples if args.samples is not None else (20 if args.cyclic and args.plant == "pendulum"
                                                              else DEFAULT_SAMPLES[args.plant])
+    _check_ilc_memory(args, plant, samples)
     for name in ("kp", "kd"):
         value = getattr(args, name)
         if value is not None and len(value) != plant.q:
@@ -257,10 +369,18 @@ def _cmd_analyse(args) -> int:
     from .operators import input_error_operator, theorem_5_1_eigenvector
 
     plant, law, samples, _ = _ilc_setup(args)
+    large = samples * plant.p >= 300
+    if large:
+        print(f"[analyse] building the {'cyclic' if args.cyclic else 'reset'} operator for M = {samples}",
+              file=sys.stderr)
     t = input_error_operator(plant, law, samples, cyclic=args.cyclic)
     first_input = plant.n if args.cyclic else 0
+    if large:
+        print(f"[analyse] eigen-decomposition of a {t.shape[0]} x {t.shape[1]} operator", file=sys.stderr)
     rep = analysis.analyse(t, block=plant.p, first_input=first_input)
-    growth, growth_k = analysis.transient_growth(t, max_power=args.max_power)
+    method = analysis.transient_growth_method(t.shape[0], args.max_power)
+    show = _progress_bar("analyse: transient growth") if t.shape[0] >= 300 else None
+    growth, growth_k = analysis.transient_growth(t, max_power=args.max_power, progress=show)
     out = {
         "plant": plant.name, "law": law.name, "samples": samples, "cyclic": args.cyclic,
         "operator_shape": list(t.shape),
@@ -273,7 +393,7 @@ def _cmd_analyse(args) -> int:
         "trials_to_align_1e-10": rep.trials_to_align(1e-10),
         "eigenvalues_from_diagonal_blocks": rep.structured,
         "eigenvector_condition": rep.eigenvector_condition,
-        "transient_growth": {"max_norm": growth, "at_power": growth_k},
+        "transient_growth": {"max_norm": growth, "at_power": growth_k, "method": method},
     }
     if args.cyclic and plant.p == 1:
         v51 = theorem_5_1_eigenvector(plant, samples)
@@ -300,21 +420,26 @@ def _cmd_analyse(args) -> int:
 def _cmd_learn(args) -> int:
     from .learning import learn
 
+    plot_dir = None if args.plot_dir is None else paths.output_dir(args.plot_dir, "--plot-dir")
     plant, law, samples, reference = _ilc_setup(args)
-    hist = learn(plant, law, reference, args.trials, cyclic=args.cyclic, keep_every=max(1, args.trials // 500))
+    show = _progress_bar("learn") if args.trials >= 20000 else None
+    hist = learn(plant, law, reference, args.trials, cyclic=args.cyclic, keep_every=_keep_every(args.trials),
+                 max_memory=args.max_memory,
+                 progress=None if show is None else (lambda k, _rms: show(k + 1, args.trials)))
     out = {"plant": plant.name, "law": law.name, "samples": samples, "cyclic": args.cyclic,
            "trials_completed": hist.trials, "rms_input_error": hist.rms_input_error.tolist(),
            "rms_state_error": hist.rms_state_error.tolist(),
            "rms_initial_state_error": hist.rms_initial_state_error.tolist(),
            "diverged": hist.diverged, "message": hist.message or None}
-    if args.plot_dir is not None:
+    figure_error = None
+    if plot_dir is not None:
         from . import plots
 
-        d = args.plot_dir
-        out["figures"] = [str(plots.series({"input": hist.rms_input_error, "state": hist.rms_state_error},
-                                           f"{d}/learn_rms.png", f"RMS errors: {law.name}, {plant.name}",
-                                           "trial", "RMS error", logy=True)),
-                          str(plots.tracking(hist, f"{d}/learn_tracking.png", f"Tracking after {hist.trials} trials"))]
+        figure_error = _write_figures(out, lambda: [
+            plots.series({"input": hist.rms_input_error, "state": hist.rms_state_error},
+                         plot_dir / "learn_rms.png", f"RMS errors: {law.name}, {plant.name}", "trial",
+                         "RMS error", logy=True),
+            plots.tracking(hist, plot_dir / "learn_tracking.png", f"Tracking after {hist.trials} trials")])
     if args.json:
         print(dumps(out))
     else:
@@ -323,6 +448,11 @@ def _cmd_learn(args) -> int:
         for i in sorted({0, k // 10, k // 2, k - 1}):
             print(f"  trial {i + 1:>6}: RMS input error {hist.rms_input_error[i]:.3e}, "
                   f"RMS state error {hist.rms_state_error[i]:.3e}")
+        for f in out.get("figures", []):
+            print(f"wrote {f}")
+    if figure_error:
+        print(f"ilc learn: error: {figure_error}", file=sys.stderr)
+        return 2
     if hist.diverged:
         print(f"ilc learn: {hist.message}", file=sys.stderr)
         return 1
@@ -336,16 +466,20 @@ def _cmd_walk_learn(args) -> int:
 
     if args.method == "d-impulse" and args.gains is not None:
         raise UsageError("--gains applies to --method pd (section 6.1 has one gain matrix, eq. 6.3)")
+    plot_dir = None if args.plot_dir is None else paths.output_dir(args.plot_dir, "--plot-dir")
+    if args.checkpoint is not None:
+        paths.output_file(args.checkpoint, "--checkpoint")
     try:
         out = run(compass_gait, args.method, args.steps, gains=args.gains or "designed", slope_deg=args.slope_deg,
                   kd_scale=args.kd_scale, mass_error=args.mass_error, checkpoint=args.checkpoint, progress=True,
-                  keep_run=args.plot_dir is not None)
+                  keep_run=plot_dir is not None, max_memory=args.max_memory)
     except CheckpointError as exc:
         raise UsageError(str(exc)) from None
-    if args.plot_dir is not None:
+    figure_error = None
+    if plot_dir is not None:
         from .experiments import chapter6
 
-        out["figures"] = chapter6.plot_walk_learn(out, args.plot_dir)
+        figure_error = _write_figures(out, lambda: chapter6.plot_walk_learn(out, plot_dir))
     out.pop("_run", None)
     out.pop("_reference", None)
     if args.json:
@@ -364,6 +498,11 @@ def _cmd_walk_learn(args) -> int:
         if out["fixed_point_multipliers"]:
             print("learned gait multipliers: " + ", ".join(f"{complex(*m):.4f}" for m in out["fixed_point_multipliers"]))
         print(f"converged: {out['converged']}")
+        for f in out.get("figures", []):
+            print(f"wrote {f}")
+    if figure_error:
+        print(f"ilc walk-learn: error: {figure_error}", file=sys.stderr)
+        return 2
     if out.get("learning_operator_spectral_radius", 0) > 1:
         print(f"ilc walk-learn: warning: the linearised learning loop has spectral radius "
               f"{out['learning_operator_spectral_radius']:.5f} > 1; learning is not expected to converge",
@@ -378,10 +517,11 @@ def _cmd_walk_learn(args) -> int:
 def _cmd_reproduce(args) -> int:
     from .reproduce import run
 
-    records = run(args.out, quick=args.quick)
+    out_dir = paths.output_dir(args.out, "--out")
+    records = run(out_dir, quick=args.quick)
     ok = sum(r["ok"] for r in records)
-    print(f"{ok} of {len(records)} results reproduced; report: {args.out}/report.html, {args.out}/report.md, "
-          f"{args.out}/results.json")
+    print(f"{ok} of {len(records)} results reproduced; report: {out_dir / 'report.html'}, "
+          f"{out_dir / 'report.md'}, {out_dir / 'results.json'}")
     for r in records:
         if not r["ok"]:
             print(f"  FAILED [{r['section']}] {r['quantity']}: {r['reproduced']} ({r.get('note', '')})")
@@ -391,8 +531,9 @@ def _cmd_reproduce(args) -> int:
 def _cmd_experiment(args) -> int:
     import importlib
 
+    plot_dir = paths.output_dir(args.plot_dir, "--plot-dir")
     module = importlib.import_module(f".experiments.{args.name}", __package__)
-    records = module.run(args.plot_dir, quick=args.quick)
+    records = module.run(plot_dir, quick=args.quick)
     if args.json:
         print(dumps({"experiment": args.name, "results": records}, indent=2))
     else:
@@ -405,12 +546,16 @@ def _cmd_experiment(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="ilc", description="Iterative learning control for walking robots.")
+    parser = Parser(prog="ilc", description="Iterative learning control for walking robots.")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("models", help="list the generated models and their parameters")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_models)
+
+    def memory_option(p):
+        p.add_argument("--max-memory", type=memory_size, default=None, metavar="SIZE",
+                       help="refuse requests estimated above SIZE (e.g. 4G; default half the available memory)")
 
     def walker_options(p):
         p.add_argument("--slope-deg", type=finite_float, required=True,
@@ -423,7 +568,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--steps", type=positive_int, required=True, help="number of steps")
     p.add_argument("--x0", type=state_vector, default=list(THESIS_X0),
                    help="post-impact initial state q1,q2,dq1,dq2 (default: the thesis' 0.2,-0.4,-0.8,2.1)")
-    p.add_argument("--plot-dir", default=None, help="write a stick diagram and a phase portrait here")
+    p.add_argument("--plot-dir", type=nonempty_path, default=None,
+                   help="write a stick diagram and a phase portrait here")
+    p.add_argument("--keep", type=keep_spec, default=None, metavar="all|last:N",
+                   help="steps to keep and print (default all; last:N for long walks)")
+    memory_option(p)
     p.set_defaults(func=_cmd_walk)
 
     p = sub.add_parser("fixed-point", help="periodic passive gait by Newton, with its multipliers")
@@ -443,6 +592,7 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--input-convention", choices=("thesis", "physical"), default="thesis",
                        help="pendulum input matrix [0, 1] (thesis, default) or [0, 1/(m L^2)]")
         p.add_argument("--json", action="store_true", help="print JSON")
+        memory_option(p)
 
     p = sub.add_parser("analyse", help="eigen-analysis of a law's error operator (chapters 4-5)")
     ilc_options(p)
@@ -452,7 +602,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("learn", help="simulate ILC trials, with reset or cyclic")
     ilc_options(p)
     p.add_argument("--trials", type=positive_int, required=True)
-    p.add_argument("--plot-dir", default=None, help="write RMS and tracking figures here")
+    p.add_argument("--plot-dir", type=nonempty_path, default=None, help="write RMS and tracking figures here")
     p.set_defaults(func=_cmd_learn)
 
     p = sub.add_parser("walk-learn", help="cyclic ILC teaches the compass gait to walk (thesis chapter 6)")
@@ -466,19 +616,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--kd-scale", type=finite_float, default=1.0, help="scale Kd (fig. 6.5 uses 0.1)")
     p.add_argument("--mass-error", type=finite_float, default=0.0,
                    help="the simulated robot's masses are (1 + F) times the model's (model-free learning)")
-    p.add_argument("--checkpoint", default=None, help="save the learning state here and resume from it")
+    p.add_argument("--checkpoint", type=nonempty_path, default=None,
+                   help="save the learning state in this file and resume from it")
+    memory_option(p)
     p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--plot-dir", default=None, help="write the chapter 6 figures of this run here")
+    p.add_argument("--plot-dir", type=nonempty_path, default=None,
+                   help="write the chapter 6 figures of this run here")
     p.set_defaults(func=_cmd_walk_learn)
 
     p = sub.add_parser("reproduce", help="the main job: every thesis experiment of chapters 3-6, with a report")
-    p.add_argument("--out", required=True, help="output folder (replaced atomically)")
+    p.add_argument("--out", type=nonempty_path, required=True,
+                   help="output folder: new, empty, or an earlier report of this program (replaced atomically)")
     p.add_argument("--quick", action="store_true", help="fewer trials and steps (under a minute)")
     p.set_defaults(func=_cmd_reproduce)
 
     p = sub.add_parser("experiment", help="run one chapter's thesis experiments: figures and results")
     p.add_argument("name", choices=EXPERIMENTS)
-    p.add_argument("--plot-dir", required=True, help="where the figures go (named after the thesis figures)")
+    p.add_argument("--plot-dir", type=nonempty_path, required=True,
+                   help="where the figures go (named after the thesis figures)")
     p.add_argument("--quick", action="store_true", help="fewer steps")
     p.add_argument("--json", action="store_true", help="print the result records as JSON")
     p.set_defaults(func=_cmd_experiment)
@@ -491,17 +646,55 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _sigterm_as_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        print(f"ilc {args.command}: error: unrecognized arguments: {' '.join(extra)} "
+              f"(see ilc {args.command} --help)", file=sys.stderr)
+        return 2
+    import threading
+
+    in_main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _sigterm_as_interrupt) if in_main else None  # ends like ^C
     try:
-        return args.func(args)
-    except (UsageError, ValueError) as exc:
+        status = args.func(args)
+        sys.stdout.flush()  # inside the try: a closed pipe is handled here, not at exit
+        return status
+    except InputError as exc:
         print(f"ilc {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except ValueError as exc:  # library validation not yet typed as InputError
+        print(f"ilc {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # the environment (disk, permissions), not a bug: one line
+        if isinstance(exc, BrokenPipeError):
+            return _quiet_broken_pipe()
+        where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+        print(f"ilc {args.command}: error:{where} {exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"ilc {args.command}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        if in_main:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _quiet_broken_pipe() -> int:
+    """A reader that closed the pipe early (``ilc ... | head``) is not an error."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+    return 0
 
 
 if __name__ == "__main__":

@@ -23,6 +23,7 @@ from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from .errors import InputError
 from .plants import LTIPlant, check_samples
 
 
@@ -254,12 +255,15 @@ LAW_NAMES = ("p", "d", "pd", "pdm")
 
 
 def make_law(name: str, kp=None, kd=None) -> UpdateLaw:
-    """The command-line laws by name: ``p``, ``d``, ``pd`` or ``pdm``."""
-    name = name.lower()
+    """The laws by name: ``p``, ``d``, ``pd`` or ``pdm``; a gain the law does not use is refused."""
+    name = str(name).lower()
     if name not in LAW_NAMES:
-        raise ValueError(f"unknown law {name!r}; choose one of {', '.join(LAW_NAMES)}")
-    if name in ("d", "pd", "pdm") and kd is None:
-        raise ValueError(f"law {name} needs --kd")
-    if name in ("p", "pd", "pdm") and kp is None:
-        raise ValueError(f"law {name} needs --kp")
-    return {"p": lambda: P(kp), "d": lambda: D(kd), "pd": lambda: PD(kp, kd), "pdm": lambda: PDModified(kp, kd)}[name]()
+        raise InputError(f"unknown law {name!r}; choose one of {', '.join(LAW_NAMES)}")
+    uses = {"p": ("kp",), "d": ("kd",), "pd": ("kp", "kd"), "pdm": ("kp", "kd")}[name]
+    for gain, value in (("kp", kp), ("kd", kd)):
+        if gain in uses and value is None:
+            raise InputError(f"law {name} needs the gain {gain}")
+        if gain not in uses and value is not None:
+            raise InputError(f"law {name} has no gain {gain} (it uses {' and '.join(uses)})")
+    return {"p": lambda: P(kp), "d": lambda: D(kd), "pd": lambda: PD(kp, kd),
+            "pdm": lambda: PDModified(kp, kd)}[name]()

@@ -20,6 +20,7 @@ import numpy as np
 
 from .laws import UpdateLaw
 from .plants import LTIPlant, check_samples
+from .resources import check_budget
 
 
 @dataclass(frozen=True)
@@ -117,23 +118,40 @@ class ModelPlant:
 Transfer = Union[str, Callable[[np.ndarray, int], np.ndarray]]
 
 
+def learn_memory_bytes(n: int, p: int, q: int, m: int, trials: int, keep_every: int = 1) -> float:
+    """Peak bytes of :func:`learn`: the lifted plant and law, plus the stored history.
+
+    Dense lifted matrices grow as ``M^2``; the RMS history as ``trials``; the kept trials'
+    arrays as ``trials / keep_every`` times one trial's ``u``, ``x`` and ``e``.
+    """
+    lifted = (m + 1) * n * (n + m * p) + ((m + 1) * q) * ((m + 1) * n)
+    law = (m * p) ** 2 + m * p * (m + 1) * q
+    kept = (trials // keep_every + 2) * (m * p + (m + 1) * (n + q))
+    return 8.0 * (2 * (lifted + law) + 3 * trials + kept)
+
+
 def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool = False,
           u_first: Optional[np.ndarray] = None, transfer: Transfer = "error", divergence_bound: float = 1e6,
           lifted_plant: Optional[LTIPlant] = None, progress: Optional[Callable[[int, float], None]] = None,
-          keep_every: int = 1) -> LearningHistory:
+          keep_every: int = 1, max_memory: Optional[int] = None) -> LearningHistory:
     """Run ``trials`` trials and return the full history (also when learning diverges).
 
     Divergence (a non-finite value, or an RMS state or input error above
     ``divergence_bound``) stops the run with ``diverged=True`` and a message; the history up
     to and including that trial is kept. ``lifted_plant`` supplies the linear model a law
     needs for non-LTI plants (norm-optimal ILC). ``keep_every`` stores the full arrays of
-    every n-th trial only (long runs); RMS histories always cover every trial.
+    every n-th trial only (long runs); RMS histories always cover every trial. A run whose
+    :func:`learn_memory_bytes` exceeds ``max_memory`` (default: half the available memory) is
+    refused before anything is allocated.
     """
     if isinstance(trials, bool) or not isinstance(trials, (int, np.integer)) or trials < 1:
         raise ValueError(f"the number of trials must be a positive integer, got {trials!r}")
     if isinstance(keep_every, bool) or not isinstance(keep_every, (int, np.integer)) or keep_every < 1:
         raise ValueError(f"keep_every must be a positive integer, got {keep_every!r}")
     m = check_samples(reference.samples)
+    check_budget(learn_memory_bytes(plant.n, plant.p, plant.q, m, int(trials), int(keep_every)),
+                 f"learning {trials} trials of {m} samples", max_memory,
+                 hint="store fewer trials with keep_every" if keep_every == 1 else "")
     if reference.x.shape[1] != plant.n or reference.u.shape[1] != plant.p:
         raise ValueError(f"reference has {reference.x.shape[1]} states and {reference.u.shape[1]} inputs; "
                          f"the plant has {plant.n} and {plant.p}")
@@ -152,35 +170,36 @@ def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool
     u_star = reference.u.reshape(-1)
     x1 = reference.x[0].copy()
     diverged, message, done = False, "", trials
-    for k in range(trials):
-        x = lift.phi @ x1 + lift.gamma @ u if lift is not None else plant.simulate(x1, u).reshape(-1)
-        dx = x_star - x
-        e = c_bar @ dx
-        rms_x = math.sqrt(float(dx @ dx) / dx.size)
-        rms_u = math.sqrt(float((u_star - u) @ (u_star - u)) / u.size)
-        rms[k] = rms_u, rms_x, math.sqrt(float(dx[: plant.n] @ dx[: plant.n]) / plant.n)
-        bad = not (math.isfinite(rms_x) and math.isfinite(rms_u)) or max(rms_x, rms_u) > divergence_bound
-        if k % keep_every == 0 or k == trials - 1 or bad:
-            kept.append(k)
-            us.append(u.copy())
-            xs.append(x)
-            es.append(e)
-        if bad:
-            diverged, done = True, k + 1
-            message = (f"learning diverged at trial {k + 1}: RMS state error {rms_x:.3g}, RMS input error "
-                       f"{rms_u:.3g} (bound {divergence_bound:g})")
-            break
-        if progress is not None:
-            progress(k, rms_x)
-        u = lifted_law.update(u, e, u_first)
-        if not cyclic:
-            x1 = reference.x[0].copy()
-        elif transfer == "error":
-            x1 = reference.x[0] + (x[-plant.n:] - reference.x[-1])
-        elif transfer == "state":
-            x1 = x[-plant.n:].copy()
-        else:
-            x1 = np.asarray(transfer(x[-plant.n:], k), dtype=float)
+    with np.errstate(over="ignore", invalid="ignore"):  # divergence is detected below
+        for k in range(trials):
+            x = lift.phi @ x1 + lift.gamma @ u if lift is not None else plant.simulate(x1, u).reshape(-1)
+            dx = x_star - x
+            e = c_bar @ dx
+            rms_x = math.sqrt(float(dx @ dx) / dx.size)
+            rms_u = math.sqrt(float((u_star - u) @ (u_star - u)) / u.size)
+            rms[k] = rms_u, rms_x, math.sqrt(float(dx[: plant.n] @ dx[: plant.n]) / plant.n)
+            bad = not (math.isfinite(rms_x) and math.isfinite(rms_u)) or max(rms_x, rms_u) > divergence_bound
+            if k % keep_every == 0 or k == trials - 1 or bad:
+                kept.append(k)
+                us.append(u.copy())
+                xs.append(x)
+                es.append(e)
+            if bad:
+                diverged, done = True, k + 1
+                message = (f"learning diverged at trial {k + 1}: RMS state error {rms_x:.3g}, RMS input error "
+                           f"{rms_u:.3g} (bound {divergence_bound:g})")
+                break
+            if progress is not None:
+                progress(k, rms_x)
+            u = lifted_law.update(u, e, u_first)
+            if not cyclic:
+                x1 = reference.x[0].copy()
+            elif transfer == "error":
+                x1 = reference.x[0] + (x[-plant.n:] - reference.x[-1])
+            elif transfer == "state":
+                x1 = x[-plant.n:].copy()
+            else:
+                x1 = np.asarray(transfer(x[-plant.n:], k), dtype=float)
     n_kept = len(kept)
     return LearningHistory(np.array(us).reshape(n_kept, m, plant.p), np.array(xs).reshape(n_kept, m + 1, plant.n),
                            np.array(es).reshape(n_kept, m + 1, plant.q), np.array(kept), rms[:done, 0],

@@ -22,6 +22,18 @@ from .laws import UpdateLaw
 from .plants import LTIPlant
 
 
+def operator_memory_bytes(n: int, p: int, q: int, m: int, cyclic: bool = False) -> float:
+    """Peak bytes to build and analyse an error operator for ``M = m`` samples.
+
+    The lifted plant (``Phi``, ``Gamma``, ``Cbar``), the law (``R``, ``G``) and about ten
+    operator-sized arrays for its products, eigendecomposition (complex) and SVD.
+    """
+    size = m * p + (n if cyclic else 0)
+    lifted = (m + 1) * n * (n + m * p) + ((m + 1) * q) * ((m + 1) * n)
+    law = (m * p) ** 2 + m * p * (m + 1) * q
+    return 8.0 * (lifted + law + 10 * size**2)
+
+
 def input_error_operator(plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool = False) -> np.ndarray:
     """``T`` (reset, ``Mp x Mp``) or ``T_aug`` (cyclic, ``(n + Mp)`` square)."""
     lift, lw = plant.lifted(m), law.lifted(plant, m)

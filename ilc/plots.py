@@ -14,14 +14,21 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .errors import OutputPathError  # noqa: E402
+
 DPI = 110
 
 
 def _save(fig, path) -> Path:
+    """Save and close ``fig``; OS errors become :class:`~ilc.errors.OutputPathError`."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, dpi=DPI, bbox_inches="tight")
+    except OSError as exc:
+        raise OutputPathError(f"cannot write figure {path}: {exc.strerror or exc}") from None
+    finally:
+        plt.close(fig)
     return path
 
 

@@ -27,11 +27,14 @@ zero-order-hold torque samples, or a feedback law evaluated once per sample.
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
+from .errors import InputError
+from .resources import check_budget
 from .step_inputs import Passive, StepInput
 
 FALL_REASONS = ("hip_too_low", "stance_leg_horizontal", "no_heel_strike", "non_finite_state")
@@ -134,8 +137,17 @@ class Step:
 
 @dataclass
 class WalkResult:
+    """The steps of a walk (all, or the last ``keep``), its fall and whether it was cut short.
+
+    ``steps_completed`` counts every completed step, also those not kept; ``interrupted``
+    is true when a ``KeyboardInterrupt`` (SIGINT, or SIGTERM turned into one by the command
+    line) ended the walk early: the steps up to then are kept.
+    """
+
     steps: List[Step] = field(default_factory=list)
     fall: Optional[Fall] = None
+    steps_completed: int = 0
+    interrupted: bool = False
 
     @property
     def fell(self) -> bool:
@@ -338,26 +350,65 @@ def _input_for(inputs: StepInputs, index: int, x: np.ndarray) -> Optional[StepIn
     return inputs[index]
 
 
+def walk_memory_bytes(model, n_steps: int, options: SimulationOptions = SimulationOptions(),
+                      keep: Optional[int] = None) -> float:
+    """Bytes that :func:`walk` keeps for ``n_steps`` steps (all, or the last ``keep``).
+
+    A step holds a few state vectors and scalars (about 1 KiB with Python overhead) and,
+    with ``options.record_trajectory``, its samples: about ``3 / h`` RK4 steps of the state.
+    """
+    kept = n_steps if keep is None else min(keep, n_steps)
+    per_step = 1024.0
+    if options.record_trajectory:
+        per_step += 8.0 * (model.n_x + 1) * 3.0 / options.h
+    return kept * per_step
+
+
 def walk(model, x0, n_steps: int, inputs: StepInputs = None, params: Optional[dict] = None,
-         options: SimulationOptions = SimulationOptions(), progress: Optional[Callable[[int], None]] = None
-         ) -> WalkResult:
+         options: SimulationOptions = SimulationOptions(), progress: Optional[Callable[[int], None]] = None,
+         keep: Optional[int] = None, max_memory: Optional[int] = None) -> WalkResult:
     """Walk up to ``n_steps`` steps from the post-impact state ``x0``; stops at a fall.
 
-    ``inputs`` is one :class:`StepInput` for every step, a sequence with one per step, or a
-    callable ``(step_index, x_start) -> StepInput``.
+    Parameters
+    ----------
+    model : generated walker model
+    x0 : array_like, shape (n_x,)
+        Post-impact state of the first step.
+    n_steps : int
+        Steps to walk.
+    inputs : StepInput, sequence of StepInput, or callable ``(step_index, x_start) -> StepInput``
+        The input of every step (default: passive).
+    keep : int, optional
+        Keep only the last ``keep`` steps in ``result.steps`` (long walks); default all.
+    max_memory : int, optional
+        Refuse (before walking) a walk whose kept steps need more bytes than this (default:
+        half the available memory; see :func:`walk_memory_bytes`).
+
+    A ``KeyboardInterrupt`` ends the walk early with ``result.interrupted`` set.
     """
     if isinstance(n_steps, bool) or not isinstance(n_steps, (int, np.integer)) or n_steps < 1:
-        raise ValueError(f"the number of steps must be a positive integer, got {n_steps!r}")
+        raise InputError(f"the number of steps must be a positive integer, got {n_steps!r}")
+    if keep is not None and (isinstance(keep, bool) or not isinstance(keep, (int, np.integer)) or keep < 1):
+        raise InputError(f"keep must be a positive integer, got {keep!r}")
     x = check_state(model, x0, "initial state")
+    check_budget(walk_memory_bytes(model, int(n_steps), options, keep), f"a walk of {n_steps} steps",
+                 max_memory, hint="keep only the last steps (keep=N, --keep last:N)")
     result = WalkResult()
-    for k in range(int(n_steps)):
-        try:
-            step = simulate_step(model, x, _input_for(inputs, k, x), params, options, step_index=k)
-        except WalkerFell as exc:
-            result.fall = exc.fall
-            break
-        result.steps.append(step)
-        x = step.x_post
-        if progress is not None:
-            progress(k)
+    steps = result.steps if keep is None else deque(maxlen=int(keep))
+    try:
+        for k in range(int(n_steps)):
+            try:
+                step = simulate_step(model, x, _input_for(inputs, k, x), params, options, step_index=k)
+            except WalkerFell as exc:
+                result.fall = exc.fall
+                break
+            steps.append(step)
+            result.steps_completed = k + 1
+            x = step.x_post
+            if progress is not None:
+                progress(k)
+    except KeyboardInterrupt:
+        result.interrupted = True
+    if keep is not None:
+        result.steps = list(steps)
     return result

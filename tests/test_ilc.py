@@ -249,7 +249,8 @@ def test_divergence_is_detected_and_history_kept():
     (lambda: LTIPlant([[np.nan]], [[1.0]], [[1.0]]), "A has non-finite entries"),
     (lambda: LTIPlant([[1.0, 0.0]], [[1.0]], [[1.0]]), "A must be square"),
     (lambda: laws.make_law("q", kp=[1, 1]), "unknown law 'q'"),
-    (lambda: laws.make_law("pd", kd=[1, 1]), "needs --kp"),
+    (lambda: laws.make_law("pd", kd=[1, 1]), "needs the gain kp"),
+    (lambda: laws.make_law("p", kp=[1, 1], kd=[1, 1]), "law p has no gain kd"),
     (lambda: laws.PForgetting(0.1, 1.5), "forgetting factor"),
     (lambda: learn(PEND, laws.D([0.5, 0.5]), pd_tracking_reference(PEND, 20), 0), "positive integer"),
 ])

@@ -1,0 +1,85 @@
+"""Output paths checked before any computation starts.
+
+Every command that writes files calls one of these first, so that a bad path fails in one
+line before minutes of work, not in a traceback after them. Paths are :class:`pathlib.Path`
+throughout; an empty path is always refused (it would otherwise mean the current folder, or
+``/`` once joined as text).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Union
+
+from .errors import OutputPathError
+
+PathLike = Union[str, os.PathLike]
+
+
+def _as_path(path: PathLike, what: str) -> Path:
+    if path is None or (isinstance(path, str) and not path.strip()):
+        raise OutputPathError(f"{what} must be a non-empty path")
+    return Path(path).expanduser()
+
+
+def _nearest_existing(path: Path) -> Path:
+    p = path.absolute()
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    return p
+
+
+def _check_creatable(path: Path, what: str) -> None:
+    """``path`` does not exist yet: its nearest existing ancestor must be a writable folder."""
+    anc = _nearest_existing(path)
+    if not anc.is_dir():
+        raise OutputPathError(f"{what} {path}: {anc} is a file, not a folder")
+    if not os.access(anc, os.W_OK | os.X_OK):
+        raise OutputPathError(f"{what} {path}: folder {anc} is not writable")
+
+
+def output_dir(path: PathLike, what: str = "output folder") -> Path:
+    """A folder that figures or reports may be written into (created later, when writing).
+
+    Raises :class:`~ilc.errors.OutputPathError` if ``path`` is empty, is a file, or cannot
+    be created or written. Nothing is created here.
+    """
+    p = _as_path(path, what)
+    if p.exists():
+        if not p.is_dir():
+            raise OutputPathError(f"{what} {p} is a file, not a folder")
+        if not os.access(p, os.W_OK | os.X_OK):
+            raise OutputPathError(f"{what} {p} is not writable")
+    else:
+        _check_creatable(p, what)
+    return p
+
+
+def output_file(path: PathLike, what: str = "output file") -> Path:
+    """A file that may be (re)written: not empty, not a folder, its folder writable.
+
+    A path that ends with a separator names a folder and is refused, so that ``newdir/``
+    never becomes a file called ``newdir``.
+    """
+    p = _as_path(path, what)
+    text = os.fspath(path)
+    if text.endswith(("/", os.sep)) or p.is_dir():
+        raise OutputPathError(f"{what} {text!r} names a folder; give a file name")
+    if p.exists():
+        if not os.access(p, os.W_OK):
+            raise OutputPathError(f"{what} {p} is not writable")
+        if not os.access(p.parent, os.W_OK | os.X_OK):
+            raise OutputPathError(f"{what} {p}: folder {p.parent} is not writable")
+    else:
+        _check_creatable(p, what)
+    return p
+
+
+def ensure_dir(path: Path, what: str = "output folder") -> Path:
+    """Create ``path`` (and parents); OS errors become :class:`~ilc.errors.OutputPathError`."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputPathError(f"cannot create {what} {path}: {exc.strerror or exc}") from None
+    return path

@@ -1,0 +1,71 @@
+"""Memory budgets: estimate what a request needs before allocating it.
+
+The budget is a fraction (:data:`DEFAULT_FRACTION`) of the memory this machine has
+available, unless the caller gives ``max_bytes`` (the command line's ``--max-memory``).
+A request over budget raises :class:`~ilc.errors.MemoryBudgetError` with the estimate and the
+limit, instead of a ``MemoryError`` traceback part-way through.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from typing import Optional
+
+from .errors import InputError, MemoryBudgetError
+
+DEFAULT_FRACTION = 0.5
+_UNITS = {"": 1, "b": 1, "k": 1024, "kb": 1024, "kib": 1024, "m": 1024**2, "mb": 1024**2, "mib": 1024**2,
+          "g": 1024**3, "gb": 1024**3, "gib": 1024**3, "t": 1024**4, "tb": 1024**4, "tib": 1024**4}
+
+
+def available_bytes() -> int:
+    """Memory available to this process: ``MemAvailable`` (Linux), else total physical memory."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        return 8 * 1024**3
+
+
+def default_budget() -> int:
+    return int(DEFAULT_FRACTION * available_bytes())
+
+
+def parse_size(text: str) -> int:
+    """``"4G"``, ``"512MiB"``, ``"1e9"`` -> bytes."""
+    m = re.fullmatch(r"\s*([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)\s*([a-zA-Z]*)\s*", str(text))
+    if not m or m.group(2).lower() not in _UNITS:
+        raise InputError(f"max_memory must be a size such as 4G or 512M, got {text!r}")
+    value = float(m.group(1)) * _UNITS[m.group(2).lower()]
+    if not value >= 1:
+        raise InputError(f"max_memory must be positive, got {text!r}")
+    return int(value)
+
+
+def human(nbytes: float) -> str:
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
+        if abs(nbytes) < 1024 or unit == "PiB":
+            return f"{nbytes:.1f} {unit}" if unit != "B" else f"{int(nbytes)} B"
+        nbytes /= 1024
+    return f"{nbytes:.1f} PiB"
+
+
+def check_budget(estimate_bytes: float, what: str, max_bytes: Optional[int] = None,
+                 hint: str = "", limit_name: str = "max_memory") -> None:
+    """Refuse ``what`` if it needs more than ``max_bytes`` (default: :func:`default_budget`).
+
+    ``limit_name`` is how the caller's user raises the limit (``--max-memory`` on the
+    command line).
+    """
+    limit = default_budget() if max_bytes is None else int(max_bytes)
+    if estimate_bytes > limit:
+        extra = f"; {hint}" if hint else ""
+        raise MemoryBudgetError(f"{what} needs about {human(estimate_bytes)} of memory, over the limit of "
+                                f"{human(limit)} (raise it with {limit_name}){extra}")
