@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: all test run regenerate build bench clean
+.PHONY: all test run regenerate build bench lint clean
 
 all: test
 
@@ -28,6 +28,10 @@ regenerate: $(STAMP)
 
 bench: build
 	$(VENV)/bin/ilc bench
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
 
 clean:
 	if [ -x $(PY) ]; then $(PY) -m generated clean; fi

@@ -14,7 +14,7 @@ circle of radius about ``eps^(1/M)`` (1e-16^(1/40) ~ 0.4!). So:
 Per-sample rates (Theorem 4.1): for a single-input reset operator ``T = lambda I + N``
 (``N`` strictly lower triangular, commuting with ``lambda I``),
 ``T^k = sum_r C(k, r) lambda^(k-r) N^r``, so each component converges at a rate that starts
-fast for the first sample and tends to ``|lambda|`` for all (REFERENCE.md fact 8).
+fast for the first sample and tends to ``|lambda|`` for all (docs/conventions.md, thesis note 8).
 """
 
 from __future__ import annotations

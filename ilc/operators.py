@@ -9,7 +9,7 @@ With ``Delta u = u* - u``, ``Delta x = x* - x`` and the lifted law ``u(k+1) = R 
 * Reset (``Delta x(1) = 0``): ``T = R - G Cbar Gamma``; for D-ILC this is eq. 4.43.
 * Cyclic (``Delta x(1, k+1) = Delta x(M+1, k)``): the augmented operator on
   ``[Delta x(1); Delta u]`` with first block row ``[A^M, A^(M-1) B, ..., B]`` (eq. 5.5 for
-  D-ILC, 5.22 for PD-ILC; REFERENCE.md fact 11).
+  D-ILC, 5.22 for PD-ILC; docs/conventions.md, thesis note 11).
 
 These hold for the homogeneous part; the forgetting factor's anchor adds a constant term.
 """
@@ -76,7 +76,7 @@ def output_error_matrix(plant: LTIPlant, law: UpdateLaw, m: int) -> np.ndarray:
 def state_error_operator(plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool = False) -> np.ndarray:
     """``Delta X(k+1) = L_x Delta X(k)`` on the stacked state errors ``x(1..M+1)``.
 
-    Derived here (REFERENCE.md fact 10: eqs. 5.19 and 5.33 are not used). The trial's
+    Derived here (docs/conventions.md, thesis note 10: eqs. 5.19 and 5.33 are not used). The trial's
     errors determine the augmented error: ``Delta x(1)`` is the first block and, for ``B`` of
     full column rank, ``Delta u(i) = B^+ (Delta x(i+1) - A Delta x(i))``. Hence
     ``L_x = S T P`` with ``S = [Phi, Gamma]`` (or ``Gamma`` under reset), ``T`` the operator

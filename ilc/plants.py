@@ -157,7 +157,7 @@ def pendulum(convention: str = "thesis", params: Optional[dict] = None) -> LTIPl
     """The damped pendulum of section 4.7, discretised at 0.05 s, ``C = I``.
 
     ``convention="thesis"`` uses the input matrix ``[0, 1]^T`` that reproduces the printed
-    matrices and eigenvalues (REFERENCE.md fact 6); ``"physical"`` the torque input
+    matrices and eigenvalues (docs/conventions.md, thesis note 6); ``"physical"`` the torque input
     ``[0, 1/(m L^2)]^T`` of eq. 4.62.
     """
     from generated import pendulum as model

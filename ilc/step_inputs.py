@@ -42,7 +42,7 @@ class Impulse(StepInput):
     """An angular impulse ``tau`` (N m s) at the start of the step, passive afterwards.
 
     It changes the velocities instantly by ``M(q)^-1 B tau`` (generated ``velocity_impulse``).
-    This is our reading of the "impulsive torque" of thesis section 6.1 (REFERENCE.md).
+    This is our reading of the "impulsive torque" of thesis section 6.1 (docs/conventions.md).
     """
 
     def __init__(self, tau):

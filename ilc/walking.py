@@ -12,7 +12,7 @@ The impact map is applied and the step is recorded.
 Why the foot must be ahead: the guard ``q2 = -2 q1`` also holds at the start of every step
 (both feet down, swing foot behind) and when the swing foot passes the stance foot at
 mid-stance (scuffing: the foot crosses the ground line exactly as it passes ``x = 0``, so the
-interval starts with the foot behind). The legs are assumed to retract there (REFERENCE.md),
+interval starts with the foot behind). The legs are assumed to retract there (docs/conventions.md),
 so neither ends a step.
 
 Falls end a walk with a :class:`Fall` that names the step, the time in the step and the

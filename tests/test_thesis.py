@@ -1,4 +1,4 @@
-"""The generated models against the thesis equations REFERENCE.md marks as right.
+"""The generated models against the thesis equations docs/conventions.md marks as right.
 
 Thesis transcriptions of eqs. 3.12, 3.14 and 3.28 live in :mod:`ilc.baselines` (they are
 also the benchmark baseline); the others are written out here.
@@ -28,7 +28,7 @@ def test_mass_matrix_eq_3_12(rng):
 
 
 def test_coriolis_eq_3_14_same_c_dq_but_thesis_c_is_not_christoffel(rng):
-    """REFERENCE.md fact 2: eq. 3.14 factorises C dq validly, but is not the Christoffel C."""
+    """docs/conventions.md, thesis note 2: eq. 3.14 factorises C dq validly, but is not the Christoffel C."""
     for _ in range(10):
         p, x = cg_params(rng), rng.uniform(-1, 1, 4)
         q, dq = x[:2], x[2:]
@@ -56,7 +56,7 @@ def test_dynamics_eq_3_18(rng):
 
 
 def test_linearisation_eqs_3_48_3_49_exact():
-    """M0 and G0 (eqs. 3.48-3.49) hold symbolically for a = b = 1/2 (REFERENCE.md fact 4)."""
+    """M0 and G0 (eqs. 3.48-3.49) hold symbolically for a = b = 1/2 (docs/conventions.md, thesis note 4)."""
     d = derivation("compass_gait")
     m, m_h, g, a, b, slope = sp.symbols("m m_h g a b slope", real=True)
     unit = {a: sp.Rational(1, 2), b: sp.Rational(1, 2)}
@@ -89,7 +89,7 @@ def test_linearize_is_the_taylor_expansion_of_dynamics(rng):
 
 @pytest.mark.parametrize("q2_minus", [0.2, 0.4, 0.6, 0.8, 1.0])
 def test_reset_matrix_eq_A_19(q2_minus, rng):
-    """Eq. A.19 at the pre-impact inter-leg angle, l = 1 (REFERENCE.md fact 5)."""
+    """Eq. A.19 at the pre-impact inter-leg angle, l = 1 (docs/conventions.md, thesis note 5)."""
     for m, m_h in [(5.0, 10.0), tuple(rng.uniform(1, 12, 2))]:
         q = np.array([-q2_minus / 2, q2_minus])  # on the guard
         r = cg.reset_matrix(q, m=m, m_h=m_h, a=0.5, b=0.5)
@@ -126,7 +126,7 @@ def test_pendulum_linearisation_eq_4_62():
 
 
 def test_pendulum_printed_matrices_use_unit_input():
-    """REFERENCE.md fact 6: the printed A, B are ZOH of A with input [0, 1]^T, not [0, 1/(m L^2)]^T."""
+    """docs/conventions.md, thesis note 6: the printed A, B are ZOH of A with input [0, 1]^T, not [0, 1/(m L^2)]^T."""
     pend = model("pendulum")
     a, b_phys = pend.linearize()
     ad, bd_unit = zoh(a, np.array([0.0, 1.0]), 0.05)

@@ -15,7 +15,7 @@ from ..plants import pendulum
 from ..references import pd_tracking_reference
 from .records import record
 
-M = 20  # section 5.5: 20 samples per swing (REFERENCE.md fact 7)
+M = 20  # section 5.5: 20 samples per swing (docs/conventions.md, thesis note 7)
 EQ_5_35 = [0.022787842232275, 0.0, 0.223548732298617]  # first three entries; the rest repeat the third
 EQ_5_37 = [0.022851482876001, -0.000115687661548, 0.224087250705004, 0.224030418650714, 0.223973601009918,
            0.223916797778979, 0.223860008954231, 0.223803234532024, 0.223746474508705, 0.223689728880617,

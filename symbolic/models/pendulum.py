@@ -2,7 +2,7 @@
 
 ``theta`` is measured anticlockwise from hanging straight down; the input is a joint torque,
 so the *physical* input matrix of the linearisation is ``[0, 1/(m L^2)]^T`` as eq. 4.62
-writes it. The thesis' printed discrete matrices use ``[0, 1]^T`` instead (REFERENCE.md,
+writes it. The thesis' printed discrete matrices use ``[0, 1]^T`` instead (docs/conventions.md,
 fact 6); the ILC plant chooses between the two, the model stays physical.
 """
 
