@@ -23,6 +23,7 @@ from typing import Dict, List, Sequence, Tuple
 import casadi as ca
 import sympy as sp
 
+from . import stubs
 from .derivation import Derivation, derive
 from .mechanism import Mechanism
 from .models import MODEL_MODULES, load
@@ -232,6 +233,8 @@ def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -
             f"{time.perf_counter() - t0:.1f} s")
     manifest["models"] = dict(sorted(manifest["models"].items()))
     _write_if_changed(out_dir / "manifest.json", _manifest_json(manifest))
+    for file_name, text in stubs.render_all(manifest).items():
+        _write_if_changed(out_dir / file_name, text)
     return manifest
 
 

@@ -36,11 +36,35 @@ def regenerated(tmp_path_factory):
 
 def test_regeneration_is_byte_identical(regenerated):
     committed = sorted(p.name for p in GEN.iterdir()
-                       if p.suffix in (".c", ".casadi", ".json") and not p.name.startswith("_"))
+                       if p.suffix in (".c", ".casadi", ".json", ".pyi") and not p.name.startswith("_"))
     fresh = sorted(p.name for p in regenerated.iterdir())
     assert fresh == committed
     for name in fresh:
         assert (regenerated / name).read_bytes() == (GEN / name).read_bytes(), f"generated/{name} is stale"
+
+
+def test_stubs_are_in_step_with_the_manifest():
+    """Cheap golden check of the typed stubs against the committed manifest."""
+    from symbolic import stubs
+
+    rendered = stubs.render_all(generated.manifest())
+    assert sorted(rendered) == sorted(p.name for p in GEN.glob("*.pyi"))
+    for name, text in rendered.items():
+        assert (GEN / name).read_text() == text, f"generated/{name} is stale: run `make regenerate`"
+
+
+def test_stubs_describe_signatures_that_the_runtime_accepts():
+    """Every stub function exists on the model, with its array arguments in order."""
+    import ast
+
+    for name in generated.MODEL_NAMES:
+        model = generated.get(name)
+        tree = ast.parse((GEN / f"{name}.pyi").read_text())
+        for node in tree.body:
+            if isinstance(node, ast.FunctionDef) and node.name in model.function_names:
+                arrays = [a.arg for a in node.args.args]
+                assert arrays == getattr(model, node.name).arg_names, (name, node.name)
+                assert [a.arg for a in node.args.kwonlyargs] == [p.name for p in model.parameters]
 
 
 def test_manifest_content(regenerated):
