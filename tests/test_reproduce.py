@@ -1,16 +1,25 @@
 """The main job: `ilc reproduce`, its results, report and self-contained HTML."""
 
+import errno
 import io
 import json
+import multiprocessing
+import os
 import re
 import shutil
+import socket
 import subprocess
+import sys
+import time
+import types
 from pathlib import Path
 
 import pytest
 
+import ilc
 from conftest import ROOT
 from ilc import report, reproduce
+from ilc.errors import OutputPathError
 
 THESIS_TEXT = sorted((ROOT.parent / "shared" / "seed").glob("*.txt"))
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -111,18 +120,18 @@ def test_an_experiment_that_raises_midway_is_reported(tmp_path, monkeypatch):
     assert "FAILED" in (tmp_path / "out" / "report.html").read_text()
 
 
-def test_a_crash_never_leaves_a_half_written_report(tmp_path, monkeypatch):
+def test_a_crash_never_leaves_a_half_written_report(tmp_path, monkeypatch, fake):
     out = tmp_path / "out"
-    out.mkdir()
-    (out / "results.json").write_text("[]\n")
+    _run(out)
+    before = _snapshot(out)
 
     def boom(*args, **kwargs):
         raise RuntimeError("disk full")
 
     monkeypatch.setattr(report, "html_page", boom)
     with pytest.raises(RuntimeError, match="disk full"):
-        reproduce.run(out, quick=True, experiments=("chapter3",), stream=io.StringIO())
-    assert (out / "results.json").read_text() == "[]\n"  # the old report is untouched
+        _run(out)
+    assert _snapshot(out) == before  # the old report is untouched
     assert [p.name for p in tmp_path.iterdir()] == ["out"]  # and no temporary folder is left
 
 
@@ -152,3 +161,266 @@ def test_reproduce_refuses_to_replace_a_folder_that_is_not_a_report(tmp_path):
     with pytest.raises(ValueError, match="not an earlier report"):
         reproduce.run(precious, quick=True, experiments=("chapter3",), stream=io.StringIO())
     assert (precious / "draft.txt").read_text() == "keep me"
+
+
+# --- ilc reproduce --out DIR: what may be replaced, leftovers, concurrency --------------------
+# A fast stand-in experiment (ilc.experiments.fake_fast) keeps these tests to milliseconds.
+
+FAKE = ("fake_fast",)
+
+
+@pytest.fixture
+def fake(monkeypatch):
+    """Register ``ilc.experiments.fake_fast``; its ``calls`` counts how often it ran."""
+    from ilc.experiments.records import record
+
+    module = types.ModuleType("ilc.experiments.fake_fast")
+    module.calls = 0
+
+    def run(fig_dir, quick=False):
+        module.calls += 1
+        (fig_dir / "fig_3_1_fake.png").write_bytes(b"\x89PNG\r\n\x1a\nfake")
+        return [record("fake quantity", "3.1", 1.0, 1.0, 0.0, True)]
+
+    module.run = run
+    monkeypatch.setitem(sys.modules, module.__name__, module)
+    return module
+
+
+def _run(out):
+    return reproduce.run(out, quick=True, experiments=FAKE, stream=io.StringIO())
+
+
+def _snapshot(folder: Path):
+    """Every path under ``folder`` with its bytes (``None`` for folders)."""
+    return {p.relative_to(folder).as_posix(): (None if p.is_dir() else p.read_bytes())
+            for p in sorted(folder.rglob("*"))}
+
+
+def _user_folder(path: Path) -> Path:
+    """The folder of the original report: a stray results.json beside a user's files."""
+    path.mkdir()
+    (path / "results.json").write_text("{}\n")
+    (path / "thesis.tex").write_text("mine\n")
+    (path / "data").mkdir()
+    return path
+
+
+def _assert_complete_report(out: Path):
+    marker = json.loads((out / reproduce.MARKER).read_text())
+    assert marker["program"] == "ilc-walking" and marker["kind"] == "reproduce-report"
+    assert marker["version"] == ilc.__version__
+    assert set(marker["entries"]) == {"figures", "results.json", "report.md", "report.html"}
+    listed = {p.relative_to(out).as_posix() for p in out.rglob("*")} - {reproduce.MARKER}
+    assert listed == set(marker["files"])
+    assert json.loads((out / "results.json").read_text())[0]["experiment"] == "fake_fast"
+    assert (out / "report.html").read_text().rstrip().endswith("</html>")
+
+
+def _dead_pid() -> int:
+    child = subprocess.Popen([sys.executable, "-c", "pass"])
+    child.wait()
+    return child.pid
+
+
+def test_cli_reproduce_out_dot_keeps_a_folder_with_a_stray_results_json(tmp_path, monkeypatch,
+                                                                          capsys, fake):
+    from ilc import cli
+
+    folder = _user_folder(tmp_path / "p")
+    before = _snapshot(folder)
+    monkeypatch.chdir(folder)
+    assert cli.main(["reproduce", "--out", ".", "--quick"]) == 2  # refused before computing
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "current folder" in err
+    assert _snapshot(folder) == before
+
+
+def test_a_folder_with_a_stray_results_json_is_not_a_report(tmp_path, fake):
+    folder = _user_folder(tmp_path / "p")
+    before = _snapshot(tmp_path)
+    with pytest.raises(OutputPathError, match="not an earlier report"):
+        _run(folder)
+    assert _snapshot(tmp_path) == before and fake.calls == 0  # no lock or tmp folder left
+
+
+def test_home_is_refused_even_with_a_marker(tmp_path, monkeypatch, fake):
+    home = tmp_path / "home"
+    _run(home)  # a valid report, then it becomes home
+    monkeypatch.setenv("HOME", str(home))
+    monkeypatch.setattr(Path, "home", classmethod(lambda cls: home))
+    before = _snapshot(home)
+    for out in (home, "~"):
+        with pytest.raises(OutputPathError, match="home folder"):
+            _run(out)
+    assert _snapshot(home) == before and fake.calls == 1
+
+
+def test_root_and_ancestors_of_the_current_folder_are_refused(tmp_path, monkeypatch, fake):
+    (tmp_path / "a" / "b").mkdir(parents=True)
+    monkeypatch.chdir(tmp_path / "a" / "b")
+    with pytest.raises(OutputPathError, match="root folder"):
+        _run("/")
+    for out in (tmp_path / "a", ".."):
+        with pytest.raises(OutputPathError, match="contains the current folder"):
+            _run(out)
+    assert fake.calls == 0
+
+
+@pytest.mark.parametrize("project_file", ["pyproject.toml", ".git"])
+def test_a_project_folder_is_refused_even_with_a_marker(tmp_path, fake, project_file):
+    out = tmp_path / "proj"
+    _run(out)
+    (out / project_file).write_text("[project]\n")
+    marker = json.loads((out / reproduce.MARKER).read_text())
+    marker["files"].append(project_file)  # as if listed: the project rule must still hold
+    (out / reproduce.MARKER).write_text(json.dumps(marker))
+    before = _snapshot(out)
+    with pytest.raises(OutputPathError, match="holds a project"):
+        _run(out)
+    assert _snapshot(out) == before
+
+
+def test_the_repository_and_the_installed_package_are_refused(tmp_path, monkeypatch, fake):
+    monkeypatch.chdir(tmp_path)  # so that the rule tested is not "the current folder"
+    for out in (ROOT, ROOT.parent, Path(ilc.__file__).parent, Path(ilc.__file__).parent / "x"):
+        with pytest.raises(OutputPathError, match="installed ilc package"):
+            _run(out)
+    assert fake.calls == 0
+
+
+def test_a_file_as_out_is_refused_before_any_experiment_runs(tmp_path, fake):
+    target = tmp_path / "report.html"
+    target.write_text("not a folder")
+    with pytest.raises(OutputPathError, match="is a file"):
+        _run(target)
+    with pytest.raises(OutputPathError, match="is a file"):
+        _run(target / "sub")
+    assert fake.calls == 0 and target.read_text() == "not a folder"
+    assert [p.name for p in tmp_path.iterdir()] == ["report.html"]
+
+
+def test_an_empty_folder_and_an_earlier_report_are_replaced(tmp_path, fake):
+    out = tmp_path / "out"
+    out.mkdir()
+    records = _run(out)
+    assert records[0]["experiment"] == "fake_fast" and records[0]["ok"]
+    _assert_complete_report(out)
+    (out / "results.json").write_text("old")  # a listed file may differ: it is still ours
+    _run(out)
+    _assert_complete_report(out)
+    assert fake.calls == 2 and [p.name for p in tmp_path.iterdir()] == ["out"]
+
+
+def test_an_earlier_report_with_a_user_file_added_is_refused(tmp_path, fake):
+    out = tmp_path / "out"
+    _run(out)
+    for added in ("notes.txt", "figures/mine.png"):
+        (out / added).write_text("mine")
+        before = _snapshot(tmp_path)
+        with pytest.raises(OutputPathError, match=re.escape(str(out / added))):
+            _run(out)
+        assert _snapshot(tmp_path) == before
+        (out / added).unlink()
+    assert fake.calls == 1
+
+
+def test_a_folder_with_an_invalid_marker_is_refused(tmp_path, fake):
+    out = tmp_path / "out"
+    _run(out)
+    (out / reproduce.MARKER).write_text('{"program": "someone-else"}')
+    with pytest.raises(OutputPathError, match="not an earlier report"):
+        _run(out)
+
+
+def test_a_read_only_old_report_is_replaced_without_leftovers(tmp_path, fake):
+    out = tmp_path / "out"
+    _run(out)
+    for folder in (out / "figures", out):  # as after `chmod -R a-w out`
+        for f in folder.iterdir():
+            if f.is_file():
+                f.chmod(0o444)
+        folder.chmod(0o555)
+    _run(out)
+    _assert_complete_report(out)
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no .out.old-PID left behind
+
+
+def test_leftovers_of_a_killed_run_are_removed_at_the_next_start(tmp_path, fake):
+    out = tmp_path / "out"
+    _run(out)
+    code = ("import sys, time, types\n"
+            "from ilc import reproduce\n"
+            "m = types.ModuleType('ilc.experiments.fake_slow')\n"
+            "m.run = lambda fig_dir, quick=False: time.sleep(120)\n"
+            "sys.modules[m.__name__] = m\n"
+            "reproduce.run(sys.argv[1], experiments=('fake_slow',), stream=sys.stdout)\n")
+    child = subprocess.Popen([sys.executable, "-c", code, str(out)], cwd=ROOT)
+    deadline = time.monotonic() + 60
+    while not list(tmp_path.glob(f".out.tmp-*/{reproduce.TMP_MARKER}")):
+        assert child.poll() is None and time.monotonic() < deadline
+        time.sleep(0.05)
+    child.kill()  # kill -9: no clean-up runs
+    child.wait()
+    killed_tmp = list(tmp_path.glob(".out.tmp-*"))
+    assert len(killed_tmp) == 1
+
+    dead = _dead_pid()
+    stale_old = tmp_path / f".out.old-{dead}-0bad"  # an old report whose removal was killed
+    shutil.copytree(out, stale_old)
+    (stale_old / "figures").chmod(0o555)
+    stale_tmp = tmp_path / ".out.tmp-dead1234"
+    stale_tmp.mkdir()
+    host = socket.gethostname()
+    (stale_tmp / reproduce.TMP_MARKER).write_text(json.dumps({"pid": dead, "host": host}))
+    live_tmp = tmp_path / ".out.tmp-live1234"  # a build of a run that is still going
+    live_tmp.mkdir()
+    (live_tmp / reproduce.TMP_MARKER).write_text(json.dumps({"pid": os.getpid(), "host": host}))
+    foreign = [tmp_path / ".out.tmp-foo", tmp_path / f".out.old-{dead}-nomarker"]
+    for f in foreign:  # same names, but not provably ours
+        f.mkdir()
+        (f / "keep.txt").write_text("not yours")
+
+    _run(out)
+    _assert_complete_report(out)
+    left = sorted(p.name for p in tmp_path.iterdir())
+    assert left == sorted(["out", live_tmp.name] + [f.name for f in foreign])
+    assert all((f / "keep.txt").read_text() == "not yours" for f in foreign)
+
+
+def _concurrent_worker(out, barrier, rounds):
+    barrier.wait()
+    for _ in range(rounds):
+        _run(out)
+
+
+def test_concurrent_runs_all_succeed_and_leave_one_complete_report(tmp_path, fake):
+    out = tmp_path / "out"
+    _run(out)  # an old report to replace, as in the stress loop that found the race
+    ctx = multiprocessing.get_context("fork")  # children inherit the fake experiment
+    n = 12  # x 15 rounds: without the lock, most workers fail (checked by hand)
+    barrier = ctx.Barrier(n)
+    procs = [ctx.Process(target=_concurrent_worker, args=(out, barrier, 15)) for _ in range(n)]
+    for p in procs:
+        p.start()
+    for p in procs:
+        p.join(120)
+    assert [p.exitcode for p in procs] == [0] * n
+    _assert_complete_report(out)
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no tmp, old or lock files left
+
+
+def test_an_os_error_while_writing_is_one_line_and_keeps_the_old_report(tmp_path, monkeypatch,
+                                                                         fake):
+    out = tmp_path / "out"
+    _run(out)
+    before = _snapshot(tmp_path)
+
+    def disk_full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(out) + ".tmp/report.html")
+
+    monkeypatch.setattr(report, "html_page", disk_full)
+    with pytest.raises(OutputPathError, match="No space left on device") as info:
+        _run(out)
+    assert "\n" not in str(info.value) and "unchanged" in str(info.value)
+    assert _snapshot(tmp_path) == before
