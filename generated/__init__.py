@@ -7,7 +7,8 @@ take numpy arrays and the model's parameters as keywords::
     dx = compass_gait.dynamics([0.2, -0.4, -0.8, 2.1], [0.0, 0.0], slope=-0.05)
 
 Nothing here imports SymPy: the C sources are committed, and compiled on first use into a
-cache (see :mod:`generated._build`).
+cache (see :mod:`generated._build`). Without a working compiler or a usable cache, the models
+fall back to CasADi's own evaluator (same numbers, slower) with one warning.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ._build import BuildError, CompilerMissing
+from ._build import BuildError, CacheUnavailable, CompilerMissing
 from ._model import Model, ModelFunction, ParameterInfo, StaleGeneratedCode
 
 HERE = Path(__file__).resolve().parent
@@ -52,4 +53,4 @@ def __dir__():
 
 
 __all__ = ["get", "manifest", "Model", "ModelFunction", "ParameterInfo", "MODEL_NAMES", "BuildError",
-           "CompilerMissing", "StaleGeneratedCode"]
+           "CacheUnavailable", "CompilerMissing", "StaleGeneratedCode"]

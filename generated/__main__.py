@@ -1,4 +1,8 @@
-"""``python -m generated build|clean``: compile every model into the cache, or empty it."""
+"""``python -m generated build|clean``: compile every model into the cache, or empty it.
+
+``clean`` removes only this project's libraries (and their sidecars, locks and temporary
+files) from the configured cache; other files in the same directory are left alone.
+"""
 
 import argparse
 import sys
@@ -12,8 +16,12 @@ def main(argv=None) -> int:
     parser.add_argument("command", choices=("build", "clean"))
     args = parser.parse_args(argv)
     if args.command == "clean":
-        print(f"removed {_build.clean()} file(s) from {_build.cache_dir()}")
-        return 0
+        errors: list = []
+        removed = _build.clean(MODEL_NAMES, errors)
+        print(f"removed {removed} file(s) from {_build.configured_cache_dir()}")
+        for err in errors:
+            print(f"could not remove {err}", file=sys.stderr)
+        return 1 if errors else 0
     for name in MODEL_NAMES:
         t0 = time.perf_counter()
         backend = get(name).load()

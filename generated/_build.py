@@ -2,32 +2,51 @@
 
 A library is keyed by the SHA-256 of everything that determines its bytes: the model's C
 source, ``_support.c``, the compiler flags and the compiler's identity. Each library has a
-sidecar holding the SHA-256 of its own file; a missing sidecar or a digest mismatch marks the
-library corrupt and it is rebuilt. Builds hold a per-key file lock and publish with an
-atomic ``os.replace``, so concurrent processes never see a half-written library.
+sidecar (``<library>.sha256``, one line of JSON) recording the library's SHA-256, its size
+and its build key. A library is used only if it matches its sidecar and is a complete ELF
+image; anything else (including the one-line digest sidecars of older versions) is rebuilt.
+Builds hold a per-key file lock and publish with an atomic ``os.replace``, so concurrent
+processes never see a half-written library.
 
 The cache lives in ``$ILC_CACHE_DIR``, else ``$XDG_CACHE_HOME/ilc-walking``, else
-``~/.cache/ilc-walking``. Set ``CC`` to choose the compiler.
+``~/.cache/ilc-walking``. If it cannot be used (not a directory, not writable), the process
+builds into a private temporary cache instead, with one warning. Set ``CC`` to choose the
+compiler.
 """
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import fcntl
 import functools
 import hashlib
+import json
 import os
+import re
 import shlex
 import shutil
+import struct
 import subprocess
+import sys
 import tempfile
+import threading
+import warnings
 from pathlib import Path
-from typing import List, Optional, Tuple
+from typing import Dict, Iterable, List, Optional, Tuple
 
 HERE = Path(__file__).resolve().parent
 SUPPORT_C = HERE / "_support.c"
 CFLAGS = ("-O2", "-fno-math-errno", "-fPIC", "-shared", "-std=c99")
 COMPILE_TIMEOUT_S = 600
+SIDECAR_FORMAT = "ilc-walking-library/2"
+LIB_MODE, SIDECAR_MODE = 0o755, 0o644  # readable by everyone: the cache may be shared
+KEY_CHARS = 24  # build-key characters in a library's file name
+
+# Names this module creates, and only these, are removed by clean().
+_KEY = rf"[0-9a-f]{{{KEY_CHARS}}}"
+_LIB_RE = re.compile(rf"(?P<model>.+)-{_KEY}\.so")
+_TMP_RE = re.compile(rf"\.(?P<model>.+)-{_KEY}-[a-z0-9_]+\.so\.tmp(\.sha256)?")  # see _compile
 
 
 class BuildError(RuntimeError):
@@ -38,12 +57,49 @@ class CompilerMissing(RuntimeError):
     """No C compiler is available (the loader then falls back to CasADi's evaluator)."""
 
 
-def cache_dir() -> Path:
+class CacheUnavailable(RuntimeError):
+    """Neither the configured cache nor a private temporary one can hold a library."""
+
+
+# -- warnings, once per process ----------------------------------------------------------
+_warned: set = set()
+_warn_lock = threading.Lock()
+
+
+def warn_once(topic: str, message: str) -> None:
+    """Issue ``message`` as a ``RuntimeWarning`` unless one on ``topic`` was already issued.
+
+    The warning is attributed to the first caller outside this package.
+    """
+    with _warn_lock:
+        if topic in _warned:
+            return
+        _warned.add(topic)
+    frame, level = sys._getframe(1), 2
+    while frame is not None and frame.f_code.co_filename.startswith(str(HERE)):
+        frame, level = frame.f_back, level + 1
+    warnings.warn(message, RuntimeWarning, stacklevel=level)
+
+
+# -- where libraries live ------------------------------------------------------------------
+_private: Dict[Path, Optional[Path]] = {}  # unusable configured cache -> fallback (None: none)
+_unusable_why: Dict[Path, str] = {}
+_fallback_lock = threading.Lock()
+
+
+def configured_cache_dir() -> Path:
+    """The cache directory chosen by the environment (see the module docstring)."""
     env = os.environ.get("ILC_CACHE_DIR")
     if env:
         return Path(env)
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     return Path(base) / "ilc-walking"
+
+
+def cache_dir() -> Path:
+    """The cache in use: the configured one, or this process's private fallback for it."""
+    root = configured_cache_dir()
+    return _private.get(root) or root
 
 
 def compiler_command() -> Optional[List[str]]:
@@ -53,6 +109,13 @@ def compiler_command() -> Optional[List[str]]:
         return None
     exe = shutil.which(words[0])
     return [exe, *words[1:]] if exe else None
+
+
+def _require_compiler() -> List[str]:
+    cc = compiler_command()
+    if cc is None:
+        raise CompilerMissing(f"no C compiler found (CC={os.environ.get('CC', 'cc')!r})")
+    return cc
 
 
 @functools.lru_cache(maxsize=None)
@@ -72,20 +135,62 @@ def build_key(c_source: Path, cc: List[str]) -> str:
     return h.hexdigest()
 
 
-def _digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 def _sidecar(lib: Path) -> Path:
     return lib.with_name(lib.name + ".sha256")
 
 
-def is_valid(lib: Path) -> bool:
-    """True if ``lib`` exists and matches the digest recorded when it was built."""
-    try:
-        return _sidecar(lib).read_text().strip() == _digest(lib)
-    except OSError:
+def _lockfile(lib: Path) -> Path:
+    return lib.with_name(lib.name + ".lock")
+
+
+# -- validity ------------------------------------------------------------------------------
+def image_complete(data: bytes) -> bool:
+    """True if ``data`` is a whole ELF shared object: header, segments and sections in the file.
+
+    dlopen maps segments without checking the file's length; touching a page past the end
+    of a truncated file kills the process with SIGBUS, so this runs before every dlopen.
+    """
+    if sys.platform == "darwin":  # Mach-O: size and digest checks only
+        return len(data) > 0
+    if len(data) < 52 or data[:4] != b"\x7fELF" or data[4] not in (1, 2) or data[5] not in (1, 2):
         return False
+    end = "<" if data[5] == 1 else ">"
+    if data[4] == 2:  # ELF64
+        head, seg, off_i, size_i = end + "16xHHIQQQIHHHHHH", end + "IIQQQQQQ", 2, 5
+    else:
+        head, seg, off_i, size_i = end + "16xHHIIIIIHHHHHH", end + "IIIIIIII", 1, 4
+    if len(data) < struct.calcsize(head):
+        return False
+    e_type, _, _, _, phoff, shoff, _, _, phentsize, phnum, shentsize, shnum, _ = \
+        struct.unpack_from(head, data)
+    if e_type != 3 or phentsize < struct.calcsize(seg):  # 3: ET_DYN, a shared object
+        return False
+    if phoff + phnum * phentsize > len(data) or shoff + shnum * shentsize > len(data):
+        return False
+    for i in range(phnum):
+        fields = struct.unpack_from(seg, data, phoff + i * phentsize)
+        if fields[0] == 1 and fields[off_i] + fields[size_i] > len(data):  # 1: PT_LOAD
+            return False
+    return True
+
+
+def is_valid(lib: Path, key: Optional[str] = None) -> bool:
+    """True if ``lib`` matches its sidecar (size, digest and, if given, build ``key``).
+
+    The library must also be a complete ELF image. A sidecar in the old one-line format
+    records no size or key, so it cannot be verified and its library counts as stale.
+    """
+    try:
+        meta = json.loads(_sidecar(lib).read_text())
+        if not isinstance(meta, dict) or meta.get("format") != SIDECAR_FORMAT:
+            return False
+        if lib.stat().st_size != meta.get("size") or (key is not None and meta.get("key") != key):
+            return False  # cheap checks before reading the file
+        data = lib.read_bytes()
+    except (OSError, ValueError):
+        return False
+    return (len(data) == meta["size"] and image_complete(data)
+            and hashlib.sha256(data).hexdigest() == meta.get("sha256"))
 
 
 @contextlib.contextmanager
@@ -98,55 +203,164 @@ def _locked(path: Path):
             fcntl.flock(fh, fcntl.LOCK_UN)
 
 
+# -- building ------------------------------------------------------------------------------
+def library_name(model: str, key: str) -> str:
+    return f"{model}-{key[:KEY_CHARS]}.so"
+
+
 def library_path(model: str, c_source: Path) -> Tuple[Path, str]:
-    """Where the library of ``model`` lives in the cache, and its build key."""
-    cc = compiler_command()
-    if cc is None:
-        raise CompilerMissing(f"no C compiler found (CC={os.environ.get('CC', 'cc')!r})")
-    key = build_key(c_source, cc)
-    return cache_dir() / f"{model}-{key[:24]}.so", key
+    """Where the library of ``model`` lives in the cache in use, and its build key."""
+    key = build_key(c_source, _require_compiler())
+    return cache_dir() / library_name(model, key), key
 
 
 def ensure_library(model: str, c_source: Path, force: bool = False) -> Tuple[Path, str]:
-    """Return a valid compiled library for ``model``, building it if missing or corrupt."""
-    lib, key = library_path(model, c_source)
-    if not force and is_valid(lib):
-        return lib, key
-    lib.parent.mkdir(parents=True, exist_ok=True)
-    with _locked(lib.with_name(lib.name + ".lock")):
-        if not force and is_valid(lib):  # another process built it while we waited
-            return lib, key
-        _compile(c_source, lib, key)
+    """Return a valid compiled library for ``model``, building it if missing or corrupt.
+
+    Raises
+    ------
+    CompilerMissing
+        No compiler is found.
+    BuildError
+        The compiler fails.
+    CacheUnavailable
+        Neither the configured cache nor a private temporary one is usable.
+    """
+    cc = _require_compiler()
+    key = build_key(c_source, cc)
+    name, root = library_name(model, key), configured_cache_dir()
+    if root not in _private:
+        try:
+            return _ensure_in(root / name, c_source, key, cc, force), key
+        except OSError as exc:  # not a directory, read-only, full, ...: go private
+            with _fallback_lock:
+                if root not in _private:
+                    _unusable_why[root] = f"{type(exc).__name__}: {exc}"
+                    _private[root] = _make_private_cache()
+    private = _private[root]
+    why = f"cache directory {root} is unusable ({_unusable_why[root]})"
+    if private is None:
+        raise CacheUnavailable(f"{why} and no private temporary cache could be made")
+    try:
+        lib = _ensure_in(private / name, c_source, key, cc, force)
+    except OSError as exc:
+        raise CacheUnavailable(f"{why}, and so is the private cache {private} ({exc})") from exc
+    warn_once(f"cache {root}", f"{why}; compiled models go to the private temporary cache "
+                               f"{private} for the rest of this process. Set ILC_CACHE_DIR to a "
+                               "writable directory.")
     return lib, key
 
 
-def _compile(c_source: Path, lib: Path, key: str) -> None:
-    cc = compiler_command()
+def _make_private_cache() -> Optional[Path]:
+    try:
+        path = Path(tempfile.mkdtemp(prefix="ilc-walking-cache-"))
+    except OSError:
+        return None
+    atexit.register(shutil.rmtree, path, ignore_errors=True)
+    return path
+
+
+def _ensure_in(lib: Path, c_source: Path, key: str, cc: List[str], force: bool) -> Path:
+    if not force and is_valid(lib, key):
+        return lib
+    lib.parent.mkdir(parents=True, exist_ok=True)
+    with _locked(_lockfile(lib)):
+        if not force and is_valid(lib, key):  # another process built it while we waited
+            return lib
+        _compile(c_source, lib, key, cc)
+    return lib
+
+
+def _compile(c_source: Path, lib: Path, key: str, cc: List[str]) -> None:
     fd, tmp_name = tempfile.mkstemp(prefix=f".{lib.stem}-", suffix=".so.tmp", dir=lib.parent)
     os.close(fd)
     tmp = Path(tmp_name)
-    cmd = [*cc, *CFLAGS, f'-DILC_BUILD_KEY="{key}"', str(c_source), str(SUPPORT_C), "-o", str(tmp), "-lm"]
+    side_tmp = tmp.with_name(tmp.name + ".sha256")
+    cmd = [*cc, *CFLAGS, f'-DILC_BUILD_KEY="{key}"', str(c_source), str(SUPPORT_C), "-o", str(tmp),
+           "-lm"]
     try:
-        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=COMPILE_TIMEOUT_S)
+        try:
+            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=COMPILE_TIMEOUT_S)
+        except subprocess.TimeoutExpired as exc:
+            raise BuildError(f"compiling {c_source.name} timed out after {COMPILE_TIMEOUT_S} s") \
+                from exc
+        except OSError as exc:  # the compiler itself cannot be executed: not a cache problem
+            raise BuildError(f"compiling {c_source.name} failed: {cmd[0]} does not run ({exc})") \
+                from exc
         if proc.returncode != 0:
             tail = "\n".join(proc.stderr.strip().splitlines()[-20:])
-            raise BuildError(f"compiling {c_source.name} failed ({' '.join(cmd[:1])} exit {proc.returncode}):\n{tail}")
-        side_tmp = tmp.with_name(tmp.name + ".sha256")
-        side_tmp.write_text(_digest(tmp) + "\n")
+            raise BuildError(f"compiling {c_source.name} failed ({cmd[0]} exit {proc.returncode})"
+                             + (f":\n{tail}" if tail else ""))
+        data = tmp.read_bytes()
+        if not image_complete(data):
+            raise BuildError(f"compiling {c_source.name} failed: {cmd[0]} wrote no shared library")
+        meta = {"format": SIDECAR_FORMAT, "sha256": hashlib.sha256(data).hexdigest(),
+                "size": len(data), "key": key}
+        side_tmp.write_text(json.dumps(meta) + "\n")
+        # mkstemp makes 0600 files (compilers then add x bits): fix both for a shared cache.
+        os.chmod(tmp, LIB_MODE)
+        os.chmod(side_tmp, SIDECAR_MODE)
         os.replace(tmp, lib)
         os.replace(side_tmp, _sidecar(lib))
-    except subprocess.TimeoutExpired as exc:
-        raise BuildError(f"compiling {c_source.name} timed out after {COMPILE_TIMEOUT_S} s") from exc
     finally:
         tmp.unlink(missing_ok=True)
+        side_tmp.unlink(missing_ok=True)
 
 
-def clean() -> int:
-    """Remove every cached library; returns how many files were removed."""
-    root, count = cache_dir(), 0
-    if root.is_dir():
-        for f in root.iterdir():
-            if f.suffix in (".so", ".sha256", ".lock", ".tmp"):
-                f.unlink(missing_ok=True)
-                count += 1
+# -- cleaning ------------------------------------------------------------------------------
+def _own_sidecar(path: Path) -> bool:
+    """True if ``path`` is a sidecar this module wrote (current or one-line digest format)."""
+    try:
+        text = path.read_text()[:4096].strip()
+    except (OSError, UnicodeDecodeError):
+        return False
+    if re.fullmatch(r"[0-9a-f]{64}", text):
+        return True
+    try:
+        meta = json.loads(text)
+    except ValueError:
+        return False
+    return isinstance(meta, dict) and meta.get("format") == SIDECAR_FORMAT
+
+
+def clean(models: Optional[Iterable[str]] = None, errors: Optional[List[str]] = None) -> int:
+    """Remove this project's cached libraries from the configured cache; returns the count.
+
+    Only ``<model>-<24 hex>.so`` files of known ``models`` (default: the manifest's) that
+    carry their own sidecar are removed, with that sidecar and lock, plus the temporary files
+    of interrupted builds. Other files in the directory are left alone. Files that cannot be
+    removed are described in ``errors`` (if given) instead of raising.
+
+    Parameters
+    ----------
+    models
+        Model names whose libraries may be removed.
+    errors
+        A list to append one message per file that could not be removed.
+    """
+    if models is None:
+        models = json.loads((HERE / "manifest.json").read_text())["models"]
+    models, root, count = set(models), configured_cache_dir(), 0
+    try:
+        names = [f.name for f in root.iterdir()] if root.is_dir() else []
+    except OSError as exc:
+        if errors is not None:
+            errors.append(f"{root}: {exc}")
+        return 0
+    doomed = []
+    for name in names:
+        lib, tmp = _LIB_RE.fullmatch(name), _TMP_RE.fullmatch(name)
+        if lib and lib["model"] in models and _own_sidecar(root / _sidecar(Path(name)).name):
+            doomed += [name, _sidecar(Path(name)).name, _lockfile(Path(name)).name]
+        elif tmp and tmp["model"] in models:
+            doomed.append(name)
+    for name in dict.fromkeys(doomed):
+        try:
+            (root / name).unlink()
+            count += 1
+        except FileNotFoundError:
+            pass
+        except OSError as exc:
+            if errors is not None:
+                errors.append(f"{root / name}: {exc}")
     return count

@@ -4,7 +4,9 @@
 compiled library (building it if needed), or CasADi's evaluator when no C compiler exists.
 Every function accepts the model's parameters as keyword arguments, checked by name, range
 and finiteness. Passing ``(N, n)`` arrays instead of ``(n,)`` vectors evaluates the function
-for ``N`` items in one compiled loop.
+for ``N`` items in one compiled loop; a 1-D array stands for ``N`` scalars only for a size-1
+argument, and only next to an ``(N, n)`` argument that sets ``N``. Inputs must be real
+numbers (float or integer arrays): booleans, complex numbers, ``None`` and strings are refused.
 """
 
 from __future__ import annotations
@@ -12,7 +14,6 @@ from __future__ import annotations
 import hashlib
 import math
 import threading
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
@@ -23,8 +24,23 @@ from . import _build
 from ._backends import CasadiFunction, CFunction, CLibrary
 
 WALKING_FUNCTIONS = ("guard", "impact", "reset_matrix")
-_warned_no_compiler = False
-_warn_lock = threading.Lock()
+_REAL_KINDS = "fiu"  # numpy dtype kinds accepted as inputs: float, signed and unsigned int
+_KIND_TEXT = {"b": "booleans", "c": "complex numbers", "O": "Python objects (e.g. None)",
+              "U": "strings", "S": "bytes"}
+
+
+def _as_real(value, where: str, name: str) -> np.ndarray:
+    """``value`` as an array of real numbers, or a one-line ``ValueError`` naming ``name``."""
+    try:
+        arr = np.asarray(value)
+    except ValueError:  # ragged nested lists
+        raise ValueError(f"{where}: argument {name!r} is not a rectangular array of numbers") \
+            from None
+    if arr.dtype.kind not in _REAL_KINDS:
+        got = _KIND_TEXT.get(arr.dtype.kind, f"dtype {arr.dtype}")
+        raise ValueError(f"{where}: argument {name!r} must hold real numbers (float or int), "
+                         f"got {got}")
+    return arr
 
 
 class StaleGeneratedCode(RuntimeError):
@@ -58,6 +74,9 @@ class ParameterInfo:
         return " and ".join(parts) or "any finite value"
 
     def check(self, model: str, value) -> float:
+        # float() would quietly turn True into 1.0 and complex numpy scalars into their real part.
+        if isinstance(value, (bool, np.bool_, complex, np.complexfloating)):
+            raise ValueError(f"{model}: parameter {self.name} must be a real number, got {value!r}")
         try:
             v = float(value)
         except (TypeError, ValueError):
@@ -85,6 +104,7 @@ class ModelFunction:
         self._single_shapes = tuple((n,) for n in self._in_sizes)
         self._single_vector_out = self._out_kinds == ["vector"]
         self._impl = None
+        self._where = f"{model.name}.{name}"
         args = ", ".join(f"{n}[{s}]" for n, s in zip(self.arg_names, self._in_sizes))
         outs_txt = ", ".join(f"{n}{list(s)}" for n, s in zip(self.output_names, self._out_shapes))
         self.__doc__ = f"{model.name}.{name}({args}{', ' if args else ''}**params) -> {outs_txt}"
@@ -113,7 +133,13 @@ class ModelFunction:
         if len(args) != len(self._in_sizes):
             raise ValueError(f"{self.model.name}.{self.name} takes {len(self._in_sizes)} array argument(s) "
                              f"({', '.join(self.arg_names) or 'none'}), got {len(args)}")
-        arrays = [np.asarray(a, dtype=float) for a in args]
+        try:
+            arrays = [np.asarray(a) for a in args]
+        except ValueError:  # ragged lists: find and name the argument
+            arrays = self._refuse(args)
+        for a in arrays:  # np.asarray(a, dtype=float) would take True, None and 1j: check kinds
+            if a.dtype.kind not in _REAL_KINDS:
+                self._refuse(arrays)
         if tuple(a.shape for a in arrays) == self._single_shapes:  # the common, fast case
             flat = (self._impl or self._backend()).single(arrays + [pvec])
             if self._single_vector_out:
@@ -123,24 +149,30 @@ class ModelFunction:
         return self._call_general(arrays, pvec)
 
     def _call_general(self, arrays, pvec):
-        checked, batched, n = [], [], None
+        # Only (N, n) arrays set the batch length N. A 1-D array of length N != 1 is read as N
+        # scalars for a size-1 argument next to them (e.g. one step h per item); alone, it is
+        # a wrong shape, never a batch: pendulum.dynamics(x, [0, 0]) must not mean two calls.
+        n, first = None, None
+        for arr, size, name in zip(arrays, self._in_sizes, self.arg_names):
+            if arr.ndim == 2 and arr.shape[1] == size and arr.shape[0] > 0:
+                if n is not None and arr.shape[0] != n:
+                    rows = arr.shape[0]
+                    raise ValueError(f"{self._where}: batched arguments disagree in length ({n} vs "
+                                     f"{rows}): {first!r} has {n} rows, {name!r} has {rows}")
+                n, first = arr.shape[0], name
+        checked, batched = [], []
         for arr, size, name in zip(arrays, self._in_sizes, self.arg_names):
             if arr.shape == (size,) or (size == 1 and arr.ndim == 0):
                 checked.append(arr.reshape(size))
                 batched.append(False)
-                continue
-            if arr.ndim == 2 and arr.shape[1] == size and arr.shape[0] > 0:
-                rows = arr.shape[0]
-            elif size == 1 and arr.ndim == 1 and arr.shape[0] > 0:
-                rows, arr = arr.shape[0], arr.reshape(-1, 1)
+            elif arr.ndim == 2 and arr.shape[1] == size and arr.shape[0] > 0:
+                checked.append(arr)
+                batched.append(True)
+            elif size == 1 and arr.ndim == 1 and n is not None and arr.shape[0] == n:
+                checked.append(arr.reshape(n, 1))
+                batched.append(True)
             else:
-                raise ValueError(f"{self.model.name}.{self.name}: argument {name!r} must have shape ({size},) "
-                                 f"or (N, {size}), got {arr.shape}")
-            if n is not None and rows != n:
-                raise ValueError(f"{self.model.name}.{self.name}: batched arguments disagree in length ({n} vs {rows})")
-            n = rows
-            checked.append(arr)
-            batched.append(True)
+                raise ValueError(self._shape_error(name, size, arr.shape, n))
         impl = self._impl or self._backend()
         if n is None:
             flat = impl.single(checked + [pvec])
@@ -148,6 +180,16 @@ class ModelFunction:
             flat = impl.batch(checked + [pvec], batched + [False], n)
         outs = [self._shape_out(f, s, k, n) for f, s, k in zip(flat, self._out_shapes, self._out_kinds)]
         return outs[0] if len(outs) == 1 else tuple(outs)
+
+    def _refuse(self, args) -> list:
+        """Raise the ``ValueError`` of the first argument that is not an array of real numbers."""
+        return [_as_real(a, self._where, n) for a, n in zip(args, self.arg_names)]
+
+    def _shape_error(self, name: str, size: int, shape: tuple, n: Optional[int]) -> str:
+        want = f"({size},) or (N, {size})"
+        if size == 1:
+            want += " (a batch of scalars is (N, 1))" if n is None else f" or ({n},) to match"
+        return f"{self._where}: argument {name!r} must have shape {want}, got {shape}"
 
 
 class Model:
@@ -227,24 +269,28 @@ class Model:
         return path
 
     def _load_library(self) -> Optional[CLibrary]:
-        global _warned_no_compiler
+        """The compiled library, or ``None`` (one warning per process) to use CasADi instead.
+
+        A missing or failing compiler, an unusable cache, or a library that will not load
+        even after a rebuild all fall back to CasADi's evaluator: same numbers, slower.
+        """
         c_path = self._verified("c_source", "c_sha256")
         try:
             lib, key = _build.ensure_library(self.name, c_path)
-        except _build.CompilerMissing as exc:
-            with _warn_lock:
-                if not _warned_no_compiler:
-                    warnings.warn(f"{exc}: generated models fall back to CasADi's own evaluator (same numbers, "
-                                  "much slower). Install a C compiler (e.g. gcc) or set CC.", RuntimeWarning,
-                                  stacklevel=4)
-                    _warned_no_compiler = True
+            try:
+                return CLibrary(lib, key)
+            except (OSError, AttributeError):
+                # Passed the checks but will not load, or was built for another key: rebuild once.
+                lib, key = _build.ensure_library(self.name, c_path, force=True)
+                return CLibrary(lib, key)
+        except (_build.CompilerMissing, _build.BuildError, _build.CacheUnavailable, OSError,
+                AttributeError) as exc:
+            advice = ("Set ILC_CACHE_DIR to a writable directory."
+                      if isinstance(exc, _build.CacheUnavailable)
+                      else "Install a working C compiler (e.g. gcc) or set CC.")
+            _build.warn_once("casadi fallback", f"{exc}: generated models fall back to CasADi's own "
+                             f"evaluator (same numbers, much slower). {advice}")
             return None
-        try:
-            return CLibrary(lib, key)
-        except (OSError, AttributeError):
-            # Corrupt or stale file that still passed the digest check: rebuild once.
-            lib, key = _build.ensure_library(self.name, c_path, force=True)
-            return CLibrary(lib, key)
 
     def casadi_function(self, fname: str):
         """The CasADi ``Function`` behind ``fname``, deserialised from ``<model>.casadi``."""
@@ -283,14 +329,14 @@ class Model:
         x0, u, stride, h, n_steps = self._check_rollout(x0, u, h, n_steps)
         return self.rk4_step._backend().rollout(x0, u, stride, h, self.param_vector(**params), n_steps)
 
-    def _check_rollout(self, x0, u, h, n_steps, constant_u=False):
-        name = "rollout_sens" if constant_u else "rollout"
+    def _check_rollout(self, x0, u, h, n_steps, constant_u=False, name="rollout"):
         if not isinstance(n_steps, (int, np.integer)) or isinstance(n_steps, bool) or n_steps < 1:
             raise ValueError(f"{self.name}.{name}: n_steps must be a positive integer, got {n_steps!r}")
-        x0 = np.asarray(x0, dtype=float)
+        where = f"{self.name}.{name}"
+        x0 = np.asarray(_as_real(x0, where, "x0"), dtype=float)
         if x0.shape != (self.n_x,):
             raise ValueError(f"{self.name}.{name}: x0 must have shape ({self.n_x},), got {x0.shape}")
-        u = np.asarray(u, dtype=float)
+        u = np.asarray(_as_real(u, where, "u"), dtype=float)
         if u.shape == (self.n_u,):
             stride = 0
         elif u.shape == (n_steps, self.n_u) and not constant_u:
@@ -298,7 +344,10 @@ class Model:
         else:
             allowed = f"({self.n_u},)" if constant_u else f"({self.n_u},) or ({n_steps}, {self.n_u})"
             raise ValueError(f"{self.name}.{name}: u must have shape {allowed}, got {u.shape}")
-        h = float(h)
+        h_arr = _as_real(h, where, "h")
+        if h_arr.size != 1:
+            raise ValueError(f"{where}: step h must be one number, got shape {h_arr.shape}")
+        h = float(h_arr.reshape(()))
         if not (math.isfinite(h) and h > 0):
             raise ValueError(f"{self.name}.{name}: step h must be positive and finite, got {h}")
         return x0, u, stride, h, int(n_steps)
@@ -309,7 +358,7 @@ class Model:
         Returns ``(trajectory, Phi, Gamma)`` with ``Phi = dx_N/dx_0`` (``n_x x n_x``) and
         ``Gamma = dx_N/du`` (``n_x x n_u``), chained step by step in compiled code.
         """
-        x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, constant_u=True)
+        x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, True, "rollout_sens")
         return self.rk4_step_sens._backend().rollout_sens(x0, u, h, self.param_vector(**params), n_steps)
 
     def walk_segment(self, x0, u, h: float, n_steps: int, min_step: float, min_hip: float, **params):
@@ -323,7 +372,7 @@ class Model:
         """
         if not self.is_walker:
             raise AttributeError(f"model {self.name!r} declares no contacts, so it has no walk_segment()")
-        x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, constant_u=True)
+        x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, True, "walk_segment")
         step, monitor = self.rk4_step._backend(), self.walk_monitor._backend()
         return step.walk_segment(monitor, x0, u, h, self.param_vector(**params), n_steps, float(min_step),
                                  float(min_hip))

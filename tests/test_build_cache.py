@@ -82,7 +82,21 @@ def test_stale_generated_source_is_refused(cache, tmp_path):
 def test_failing_compiler_is_a_clear_build_error(cache, monkeypatch):
     monkeypatch.setenv("CC", "false")
     with pytest.raises(generated.BuildError, match="compiling pendulum.c failed"):
-        fresh().dynamics([0.3, 0.0], [0.0])
+        _build.ensure_library("pendulum", GEN / "pendulum.c")
+
+
+@pytest.mark.parametrize("cc", ["false", "true"])  # fails; "succeeds" without writing a library
+def test_failing_compiler_falls_back_to_casadi_with_one_warning(cache, monkeypatch, cc):
+    monkeypatch.setenv("CC", cc)
+    monkeypatch.setattr(_build, "_warned", set(), raising=False)
+    m, x, u = fresh(), np.array([0.3, 0.1]), np.array([0.2])
+    with pytest.warns(RuntimeWarning) as caught:
+        got = m.dynamics(x, u)
+        fresh("compass_gait").load()  # a second model does not warn again
+    assert m.backend == "casadi"
+    caught = [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)]
+    assert len(caught) == 1 and "compiling pendulum.c failed" in caught[0] and "CasADi" in caught[0]
+    np.testing.assert_allclose(got, generated.pendulum.dynamics(x, u), rtol=1e-13, atol=1e-13)
 
 
 def test_without_compiler_falls_back_to_casadi_with_one_warning(tmp_path):
