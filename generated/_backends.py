@@ -15,6 +15,8 @@ from typing import List, Sequence
 
 import numpy as np
 
+from .events import WalkEvent
+
 _P = ctypes.c_void_p
 _I = ctypes.c_longlong
 
@@ -167,7 +169,7 @@ class CFunction:
                 event_ref, self._barg, self._bres, self._iw_p.value, self._w_p.value, monitor._barg,
                 monitor._bres, monitor._iw_p.value, monitor._w_p.value)
             k = int(n_done.value)
-            out = traj[: k + 1].copy(), mon[: k + 1].copy(), int(event.value)
+            out = traj[: k + 1].copy(), mon[: k + 1].copy(), WalkEvent(event.value)
         if rc:
             raise RuntimeError(f"generated function {self.name} reported an error")
         return out
@@ -228,10 +230,12 @@ class CasadiFunction:
         mon[:first_bad] = monitor.batch([traj[:first_bad], params], [True, False], first_bad)[0]
         for k in range(1, n_steps + 1):  # in step order, as ilc_walk_segment
             if k == first_bad:
-                return traj[: k + 1], mon[: k + 1], 4
+                return traj[: k + 1], mon[: k + 1], WalkEvent.NON_FINITE_STATE
             (g0, foot0, _), (g1, foot, hip) = mon[k - 1], mon[k]
-            strike = g0 > 0 >= g1 and foot0 > min_step and foot > min_step
-            event = 1 if strike else 3 if hip <= 0 else 2 if hip < min_hip else 0
-            if event:
-                return traj[: k + 1], mon[: k + 1], event
-        return traj, mon, 0
+            if g0 > 0 >= g1 and foot0 > min_step and foot > min_step:
+                return traj[: k + 1], mon[: k + 1], WalkEvent.HEEL_STRIKE
+            if hip <= 0:
+                return traj[: k + 1], mon[: k + 1], WalkEvent.STANCE_LEG_HORIZONTAL
+            if hip < min_hip:
+                return traj[: k + 1], mon[: k + 1], WalkEvent.HIP_TOO_LOW
+        return traj, mon, WalkEvent.NONE

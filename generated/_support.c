@@ -86,7 +86,8 @@ int ilc_rollout_sens(casadi_fn step_sens, cint n_steps, cint nx, cint nu, const 
    event seen by monitor(x, params) -> (guard height, swing-foot x, hip height), stored per
    state in mon (3 per row). Events: 0 none, 1 heel strike in the last interval (guard falls
    from > 0 to <= 0, the foot more than min_step ahead at both ends), 2 hip below min_hip, 3 hip on
-   the ground line, 4 non-finite state. *n_done is the index of the last state written. */
+   the ground line, 4 non-finite state (named by WalkEvent in generated/events.py: keep the two
+   in step). *n_done is the index of the last state written. */
 int ilc_walk_segment(casadi_fn step, casadi_fn monitor, cint n_steps, cint nx, const double* x0,
                      const double* u, const double* h, const double* params, double min_step,
                      double min_hip, double* traj, double* mon, cint* n_done, int* event,

@@ -33,11 +33,15 @@ from typing import Callable, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
+from generated.events import WalkEvent
+
 from .errors import InputError
 from .resources import check_budget
 from .step_inputs import Passive, StepInput
 
-FALL_REASONS = ("hip_too_low", "stance_leg_horizontal", "no_heel_strike", "non_finite_state")
+# The compiled loop's falls (generated.events.WalkEvent), plus the one the simulator adds.
+FALL_REASONS = (WalkEvent.HIP_TOO_LOW.fall_reason, WalkEvent.STANCE_LEG_HORIZONTAL.fall_reason,
+                "no_heel_strike", WalkEvent.NON_FINITE_STATE.fall_reason)
 
 
 @dataclass(frozen=True)
@@ -238,17 +242,16 @@ def simulate_step(model, x0, step_input: Optional[StepInput] = None, params: Opt
     def fall(reason, time, state):
         raise WalkerFell(Fall(step_index, float(time), reason, np.asarray(state, dtype=float)))
 
-    falls = {2: "hip_too_low", 3: "stance_leg_horizontal", 4: "non_finite_state"}
     while True:
         u = _check_input(model, step_input.sample(k, t, x), f"input sample {k}")
         du_dx = step_input.sample_jacobian(k, t, x) if chain is not None else None
         inputs.append(u)
         sample_id = k if sample_time is not None else 0
         traj, mon, event = model.walk_segment(x, u, hh, n_seg, options.min_step_length, hip_min, **params)
-        if event == 1:
+        if event == WalkEvent.HEEL_STRIKE:
             break
-        if event:
-            fall(falls[event], t + (len(traj) - 1) * hh, traj[-1])
+        if event != WalkEvent.NONE:
+            fall(WalkEvent(event).fall_reason, t + (len(traj) - 1) * hh, traj[-1])
         if chain is not None:
             _, phi_seg, gam_seg = model.rollout_sens(x, u, hh, n_seg, **params)
             _push_segment(chain, phi_seg, gam_seg, sample_id, du_dx)
