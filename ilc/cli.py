@@ -462,7 +462,7 @@ def _cmd_learn(args) -> int:
 def _cmd_walk_learn(args) -> int:
     from generated import compass_gait
     from .checkpoint import CheckpointError
-    from .walk_learn import run
+    from .walk_learn import Interrupted, run
 
     if args.method == "d-impulse" and args.gains is not None:
         raise UsageError("--gains applies to --method pd (section 6.1 has one gain matrix, eq. 6.3)")
@@ -475,6 +475,9 @@ def _cmd_walk_learn(args) -> int:
                   keep_run=plot_dir is not None, max_memory=args.max_memory)
     except CheckpointError as exc:
         raise UsageError(str(exc)) from None
+    except Interrupted as exc:
+        print(f"ilc walk-learn: {exc}", file=sys.stderr)
+        return 130
     figure_error = None
     if plot_dir is not None:
         from .experiments import chapter6

@@ -17,19 +17,30 @@
 Converged (pd): the RMS state error fell by at least 1e4 from the first step and is below
 1e-8 in the last step, without a fall. Converged (d-impulse): the torque and the post-impact
 state changed by less than 1e-9 over the last 5 steps.
+
+Checkpoints (``checkpoint=``, method ``pd``): see :mod:`ilc.checkpoint`; every
+``CHECKPOINT_EVERY`` steps, at the end, and when the run is interrupted. An interrupt
+(``KeyboardInterrupt``: SIGINT, or SIGTERM once the caller turns it into one) ends
+:func:`run` with :class:`Interrupted`, after the checkpoint was saved at the last completed
+step.
 """
 
 from __future__ import annotations
 
 import math
 import sys
+from numbers import Integral, Real
+from pathlib import Path
 from typing import Callable, Dict, Optional
 
 import numpy as np
 
 from . import checkpoint as ckpt
 from . import walking_ilc as W
+from .errors import InputError
+from .paths import output_file
 from .poincare import NoGaitError, fixed_point
+from .resources import check_budget
 from .step_inputs import Impulse, ZeroOrderHold
 
 METHODS = ("d-impulse", "pd")
@@ -39,6 +50,39 @@ CHECKPOINT_EVERY = 200
 # Refuse gains whose linearised learning loop clearly expands; the section 6.3 gains (1.0002
 # about our reference) still run, so that what they do can be reported.
 DIVERGENCE_RADIUS = 1.01
+MASS_PARAMETERS = ("m", "m_h")  # the compass gait's leg and hip masses
+
+
+class Interrupted(KeyboardInterrupt):
+    """A run stopped by ``KeyboardInterrupt``, after checkpointing what it had computed.
+
+    Attributes
+    ----------
+    steps_completed : int
+        Learning steps completed when the interrupt came.
+    steps : int
+        Steps the run was asked for.
+    checkpoint : Path or None
+        The checkpoint holding them (``None`` without checkpointing); running again with the
+        same arguments resumes from it.
+    steps_saved : int
+        Steps the checkpoint holds (``steps_completed`` unless the final save failed).
+    """
+
+    def __init__(self, steps_completed: int, steps: int, checkpoint: Optional[Path] = None,
+                 steps_saved: int = 0, save_error: str = ""):
+        self.steps_completed, self.steps, self.checkpoint = steps_completed, steps, checkpoint
+        self.steps_saved = steps_saved
+        if checkpoint is None:
+            tail = "no checkpoint was asked for, so they are lost"
+        elif save_error:
+            tail = f"{save_error}; checkpoint {checkpoint} still holds {steps_saved} steps"
+        else:
+            tail = f"saved in checkpoint {checkpoint}; run again with it to resume"
+        super().__init__(f"interrupted after {steps_completed} of {steps} steps; {tail}")
+
+    def __str__(self) -> str:
+        return str(self.args[0])
 
 
 def _pairs(values):
@@ -47,21 +91,46 @@ def _pairs(values):
 
 def reference_and_gains(model, gains: str, kd_scale: float = 1.0):
     """The reference gait and ``(kp, kd)``: the section 6.3 gains or the designed ones."""
+    if gains not in ("thesis", "designed"):
+        raise InputError(f"unknown gains {gains!r}; choose 'thesis' or 'designed'")
     reference = W.make_reference(model)
     if gains == "thesis":
         kp, kd = W.THESIS_KP_PD, W.THESIS_KD_PD
-    elif gains == "designed":
-        kp, kd, _, _ = W.design_gains(model, reference)
     else:
-        raise ValueError(f"unknown gains {gains!r}; choose 'thesis' or 'designed'")
+        kp, kd, _, _ = W.design_gains(model, reference)
     return reference, kp, kd * kd_scale
 
 
-def true_params(mass_error: float) -> Dict[str, float]:
-    """The simulated robot's parameters: both masses ``(1 + mass_error)`` times the model's."""
-    if not -0.5 < mass_error < 1.0:
-        raise ValueError(f"--mass-error must lie in (-0.5, 1), got {mass_error:g}")
-    return {"m": 5.0 * (1 + mass_error), "m_h": 10.0 * (1 + mass_error)} if mass_error else {}
+def true_params(model, mass_error: float) -> Dict[str, float]:
+    """The simulated robot's parameters: both masses ``(1 + mass_error)`` times the model's.
+
+    The nominal masses are the model's defaults (``model.parameters``), not copies of them.
+    """
+    if isinstance(mass_error, bool) or not isinstance(mass_error, Real) \
+            or not -0.5 < mass_error < 1.0:
+        raise InputError(f"mass_error must lie in (-0.5, 1), got {mass_error!r}")
+    if not mass_error:
+        return {}
+    defaults = {p.name: float(p.default) for p in model.parameters}
+    missing = [name for name in MASS_PARAMETERS if name not in defaults]
+    if missing:
+        raise InputError(f"mass_error needs the model's masses {MASS_PARAMETERS}; "
+                         f"it has no {missing}")
+    return {name: defaults[name] * (1 + mass_error) for name in MASS_PARAMETERS}
+
+
+def memory_estimate(model, method: str, steps: int, samples: int = 1) -> float:
+    """Bytes the history of ``steps`` steps needs (``samples``: torque samples per step).
+
+    pd: the preallocated float64 history row (:func:`walking_ilc.history_width`) twice (the
+    run's copy of it, or the history read from a checkpoint), plus the two RMS series as
+    Python float lists and as JSON text. d-impulse: per step two small arrays in lists (about
+    130 bytes each) and the same output lists.
+    """
+    outputs = 2 * (8 + 24) + 2 * 24
+    if method == "pd":
+        return float(steps) * (2 * 8 * W.history_width(model, samples) + outputs)
+    return float(steps) * (2 * 130 + 2 * 8 * (model.n_u + model.n_x) + outputs)
 
 
 def progress_printer(total: int, label: str, stream=sys.stderr) -> Callable[[int, float, float], None]:
@@ -84,68 +153,163 @@ def progress_printer(total: int, label: str, stream=sys.stderr) -> Callable[[int
 
 
 def run(model, method: str, steps: int, gains: str = "designed", slope_deg: Optional[float] = None,
-        kd_scale: float = 1.0, mass_error: float = 0.0, checkpoint: Optional[str] = None,
-        progress: bool = False, keep_run: bool = False, continuation_steps: int = CONTINUATION_STEPS,
-        prepared=None) -> Dict:
-    """Run one walk-learn job and return its JSON record (see the ``ilc walk-learn`` contract)."""
+        kd_scale: float = 1.0, mass_error: float = 0.0, checkpoint=None, progress: bool = False,
+        keep_run: bool = False, continuation_steps: int = CONTINUATION_STEPS, prepared=None,
+        max_memory: Optional[int] = None) -> Dict:
+    """Run one walk-learn job and return its JSON record (see the ``ilc walk-learn`` contract).
+
+    Parameters
+    ----------
+    model
+        The compass gait (``generated.compass_gait``).
+    method : {"d-impulse", "pd"}
+    steps : int
+        Learning steps (trials) in total, counting those a resumed checkpoint already holds.
+    gains, slope_deg, kd_scale, mass_error, continuation_steps, prepared
+        See the module docstring; ``prepared`` is ``(reference, kp, kd)`` to skip the design.
+    checkpoint : str or Path, optional
+        pd only: save the learning state here (and its history in ``<checkpoint>.history``)
+        and resume from it. Checked before any computation: an empty path, a folder, a path
+        ending in ``/`` or an unwritable one is refused.
+    max_memory : int, optional
+        Memory budget in bytes for the history (default: a fraction of the available memory).
+
+    Raises
+    ------
+    ilc.errors.InputError
+        Bad arguments (one line naming the parameter), including
+        :class:`~ilc.errors.OutputPathError` for an unusable ``checkpoint`` path,
+        :class:`~ilc.errors.MemoryBudgetError` for too many ``steps``, and
+        :class:`~ilc.checkpoint.CheckpointError` for an unusable checkpoint file.
+    ilc.checkpoint.CheckpointWriteError
+        A checkpoint could not be written during the run. The run stops there (it was asked to
+        be resumable and no longer is); the message says how many steps were computed and how
+        many the checkpoint still holds (its previous save stays valid).
+    Interrupted
+        ``KeyboardInterrupt`` during the learning loop (pd): the checkpoint, if any, was first
+        saved at the last completed step. A ``KeyboardInterrupt`` before the loop (the
+        preparation, about a second) or in a d-impulse run (under a second) propagates as it
+        is: nothing was computed that could be kept.
+    """
     if method not in METHODS:
-        raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
-    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
-        raise ValueError(f"--steps must be a positive integer, got {steps!r}")
-    if not (math.isfinite(kd_scale) and kd_scale > 0):
-        raise ValueError(f"--kd-scale must be positive, got {kd_scale}")
-    params = true_params(mass_error)
+        raise InputError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if isinstance(steps, bool) or not isinstance(steps, Integral) or steps < 1:
+        raise InputError(f"steps must be a positive integer, got {steps!r}")
+    steps = int(steps)
+    if isinstance(kd_scale, bool) or not isinstance(kd_scale, Real) or not (math.isfinite(kd_scale)
+                                                                             and kd_scale > 0):
+        raise InputError(f"kd_scale must be a positive number, got {kd_scale!r}")
+    if isinstance(continuation_steps, bool) or not isinstance(continuation_steps, Integral) \
+            or continuation_steps < 0:
+        raise InputError(f"continuation_steps must be a non-negative integer, "
+                         f"got {continuation_steps!r}")
+    if method == "pd" and gains not in ("thesis", "designed"):
+        raise InputError(f"unknown gains {gains!r}; choose 'thesis' or 'designed'")
+    params = true_params(model, mass_error)
+    if checkpoint is not None and method != "pd":
+        raise InputError("checkpoint applies to method 'pd' only "
+                         "(a d-impulse run takes well under a second)")
+    path = None if checkpoint is None else _checkpoint_path(checkpoint)
+    # A lower bound (one torque sample per step) before the reference is even computed.
+    check_budget(memory_estimate(model, method, steps), f"walk-learn with {steps} steps",
+                 max_memory)
     show = progress_printer(steps, f"walk-learn {method}") if progress else None
     if method == "d-impulse":
-        if checkpoint:
-            raise ValueError("--checkpoint is for --method pd (a d-impulse run takes well under a second)")
-        slope = math.radians(slope_deg or 0.0)
-        res = W.impulse_dilc(model, steps, dict(params, slope=slope), kd=W.THESIS_KD_IMPULSE * kd_scale,
-                             record_trajectory=keep_run, progress=show)
-        out = {"method": method, "fell": res.fell, "steps_completed": len(res.torques),
-               "fall_reason": None if res.fall is None else res.fall.reason,
-               "final_torque": res.torques[-1].tolist() if len(res.torques) else None,
-               "rms_state_error": res.rms_state_error.tolist(), "slope_deg": slope_deg or 0.0, "kd_scale": kd_scale}
-        tail = 5
-        converged = (not res.fell and len(res.torques) > tail
-                     and float(np.ptp(res.torques[-tail:], axis=0).max()) < 1e-9
-                     and float(np.ptp(res.post_impact[-tail:], axis=0).max()) < 1e-9)
-        out["converged"] = bool(converged)
-        out["fixed_point_multipliers"] = None
-        if converged:
-            fp = fixed_point(model, res.post_impact[-1], Impulse(res.torques[-1]), dict(params, slope=slope))
-            out.update(fixed_point_multipliers=_pairs(fp.multipliers), fixed_point=fp.state.tolist(),
-                       fixed_point_stable=fp.stable, period=fp.period,
-                       fixed_point_distance=float(np.max(np.abs(fp.state - res.post_impact[-1]))))
-        if keep_run:
-            out["_run"] = res
-        return out
+        return _run_impulse(model, steps, params, slope_deg, kd_scale, keep_run, show)
+    return _run_pd(model, steps, params, gains, slope_deg, kd_scale, mass_error, path, keep_run,
+                   continuation_steps, prepared, max_memory, show)
 
+
+def _checkpoint_path(checkpoint) -> Path:
+    """The checkpoint path, refused now (not after hours of work) if it cannot be written."""
+    path = output_file(checkpoint, "checkpoint")
+    output_file(ckpt.history_path(path), "checkpoint history")
+    return path
+
+
+def _run_impulse(model, steps, params, slope_deg, kd_scale, keep_run, show) -> Dict:
+    slope = math.radians(slope_deg or 0.0)
+    res = W.impulse_dilc(model, steps, dict(params, slope=slope), kd=W.THESIS_KD_IMPULSE * kd_scale,
+                         record_trajectory=keep_run, progress=show)
+    out = {"method": "d-impulse", "fell": res.fell, "steps_completed": len(res.torques),
+           "fall_reason": None if res.fall is None else res.fall.reason,
+           "final_torque": res.torques[-1].tolist() if len(res.torques) else None,
+           "rms_state_error": res.rms_state_error.tolist(), "slope_deg": slope_deg or 0.0,
+           "kd_scale": kd_scale}
+    tail = 5
+    converged = (not res.fell and len(res.torques) > tail
+                 and float(np.ptp(res.torques[-tail:], axis=0).max()) < 1e-9
+                 and float(np.ptp(res.post_impact[-tail:], axis=0).max()) < 1e-9)
+    out["converged"] = bool(converged)
+    out["fixed_point_multipliers"] = None
+    if converged:
+        fp = fixed_point(model, res.post_impact[-1], Impulse(res.torques[-1]),
+                         dict(params, slope=slope))
+        out.update(fixed_point_multipliers=_pairs(fp.multipliers), fixed_point=fp.state.tolist(),
+                   fixed_point_stable=fp.stable, period=fp.period,
+                   fixed_point_distance=float(np.max(np.abs(fp.state - res.post_impact[-1]))))
+    if keep_run:
+        out["_run"] = res
+    return out
+
+
+def _run_pd(model, steps, params, gains, slope_deg, kd_scale, mass_error, path, keep_run,
+            continuation_steps, prepared, max_memory, show) -> Dict:
     reference, kp, kd = prepared or reference_and_gains(model, gains, kd_scale)
+    m = reference.samples
+    check_budget(memory_estimate(model, "pd", steps, m), f"walk-learn with {steps} steps",
+                 max_memory)
     operator = W.learning_operator(model, reference, kp, kd)
     op_radius = W.spectral_radius(operator)
     if op_radius > DIVERGENCE_RADIUS:
-        raise ValueError(f"these gains make learning diverge: the linearised learning loop has spectral radius "
-                         f"{op_radius:.4f} > 1 (Kd scale {kd_scale:g}); lower the gains or use --gains designed")
+        raise InputError(f"these gains make learning diverge: the linearised learning loop has "
+                         f"spectral radius {op_radius:.4f} > 1 (kd_scale {kd_scale:g}); lower the "
+                         f"gains or use gains='designed'")
     start = CONTINUATION_SLOPE_DEG if slope_deg is None else slope_deg
     schedule = W.slope_continuation(math.radians(start), continuation_steps) if start else None
-    settings = {"method": method, "gains": gains, "slope_deg": start, "kd_scale": kd_scale,
+    settings = {"method": "pd", "gains": gains, "slope_deg": start, "kd_scale": kd_scale,
                 "mass_error": mass_error, "continuation_steps": continuation_steps,
                 "kp": np.asarray(kp).tolist(), "kd": np.asarray(kd).tolist()}
-    state = ckpt.load(checkpoint, settings) if checkpoint else None
+    state = None
+    if path is not None:
+        state = ckpt.load(path, settings, {"x0": (model.n_x,), "u": (m, model.n_u)},
+                          W.history_width(model, m))
     if state is not None and state["k"] > steps:
-        raise ckpt.CheckpointError(f"checkpoint {checkpoint} already holds {state['k']} steps, more than "
-                                   f"--steps {steps}; ask for at least {state['k']} or use another file")
+        raise ckpt.CheckpointError(f"checkpoint {path} already holds {state['k']} steps, more than "
+                                   f"steps={steps}; ask for at least {state['k']} or use another "
+                                   f"file")
+    # One state dict throughout (pd_ilc updates it in place), so an interrupt can save it.
+    if state is None:
+        state = {"k": 0, "x0": reference.x0, "u": np.zeros((m, model.n_u)), "n_prev": m}
+    saved = [state["k"]]
+
+    def save():
+        ckpt.save(path, state, settings)  # looked up at call time (the kill test patches it)
+        saved[0] = state["k"]
 
     def on_step(k, st):
-        if checkpoint and ((k + 1) % CHECKPOINT_EVERY == 0 or k + 1 == steps):
-            ckpt.save(checkpoint, st, settings)
+        if path is not None and ((k + 1) % CHECKPOINT_EVERY == 0 or k + 1 == steps):
+            save()
 
-    res = W.pd_ilc(model, reference, steps, kp, kd, params, slope=schedule, progress=show, state=state,
-                   on_step=on_step if checkpoint else None)
+    try:
+        res = W.pd_ilc(model, reference, steps, kp, kd, params, slope=schedule, progress=show,
+                       state=state, on_step=on_step)
+        if path is not None and state["k"] > saved[0]:
+            save()  # a fall or divergence: keep the last completed step too
+    except KeyboardInterrupt:
+        error = ""
+        if path is not None and state["k"] > saved[0]:
+            try:
+                save()
+            except ckpt.CheckpointWriteError as exc:
+                error = str(exc)
+        raise Interrupted(state["k"], steps, path, saved[0], error) from None
+    except ckpt.CheckpointWriteError as exc:
+        raise ckpt.CheckpointWriteError(f"{exc}; the run stopped after {state['k']} steps and "
+                                        f"checkpoint {path} still holds {saved[0]}") from None
     rms = res.rms_state_error
     reduction = float(rms[0] / rms[-1]) if len(rms) and rms[-1] > 0 else float("inf")
-    out = {"method": method, "gains": gains, "fell": res.fell, "steps_completed": res.steps_completed,
+    out = {"method": "pd", "gains": gains, "fell": res.fell, "steps_completed": res.steps_completed,
            "fall_reason": None if res.fall is None else res.fall.reason, "message": res.message or None,
            "final_rms_input_error": float(res.rms_input_error[-1]) if len(rms) else None,
            "rms_state_error": rms.tolist(), "rms_input_error": res.rms_input_error.tolist(),

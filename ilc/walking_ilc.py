@@ -335,6 +335,14 @@ class PDRun:
         return len(self.rms_state_error)
 
 
+HISTORY_SCALARS = ("rms_state", "rms_input", "torque", "alpha")  # after u and x0, per row
+
+
+def history_width(model, samples: int) -> int:
+    """Float64 columns of one history row: ``u`` (``samples * n_u``), ``x0`` and 4 scalars."""
+    return samples * model.n_u + model.n_x + len(HISTORY_SCALARS)
+
+
 def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Optional[dict] = None,
            u_init: Optional[np.ndarray] = None, x_init: Optional[np.ndarray] = None,
            feedback: Optional[Callable[[int], float]] = None, fb_gains=REFERENCE_PD,
@@ -344,27 +352,34 @@ def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Option
     """Modified cyclic PD-ILC (eq. 6.4) over whole steps, cyclic through the impacts.
 
     ``feedback(k)`` scales the reference PD feedback around ``x*(i)`` in step ``k`` (default:
-    none); ``slope(k)`` sets the ground slope of step ``k`` (default: the ``params`` slope). ``state`` resumes a run (see :mod:`ilc.checkpoint`); ``on_step(k, state)`` is
-    called after every step with the state needed to resume.
+    none); ``slope(k)`` sets the ground slope of step ``k`` (default: the ``params`` slope).
+    ``state`` (``k``, ``x0``, ``u``, ``n_prev``, ``history``: >= ``k`` rows of
+    :func:`history_width` columns) resumes a run; ``on_step(k, state)`` follows every step.
+    ``state`` is one dict updated by a single ``dict.update``: at any instant (say, on
+    ``KeyboardInterrupt``) it holds the last completed step, ready to checkpoint.
     """
     params = dict(params or {})
     params.setdefault("slope", 0.0)
-    m = reference.samples
+    m, n_u, n_x = reference.samples, model.n_u, model.n_x
     laws_by_length = {}
 
     def law_for(length):
         if length not in laws_by_length:
-            laws_by_length[length] = PDModified(kp, kd).lifted(dims(model.n_x, model.n_u, model.n_x), max(length, 2))
+            laws_by_length[length] = PDModified(kp, kd).lifted(dims(n_x, n_u, n_x), max(length, 2))
         return laws_by_length[length]
 
     k_fb = np.hstack([fb_gains[0] * np.eye(model.n_q), fb_gains[1] * np.eye(model.n_q)])
     if state is None:
-        state = {"k": 0, "x0": (reference.x0 if x_init is None else np.asarray(x_init, float)).tolist(),
-                 "u": (np.zeros((m, model.n_u)) if u_init is None else np.asarray(u_init, float)).tolist(),
-                 "n_prev": m,
-                 "history": {"u": [], "x0": [], "rms_state": [], "rms_input": [], "torque": [], "alpha": []}}
-    hist = state["history"]
-    x0, u = np.array(state["x0"]), np.array(state["u"])
+        state = {"k": 0, "x0": reference.x0 if x_init is None else np.asarray(x_init, float),
+                 "u": np.zeros((m, n_u)) if u_init is None else np.asarray(u_init, float),
+                 "n_prev": m}
+    rows = state["k"]
+    # Preallocated (the caller checks the memory budget): no per-step Python lists.
+    hist = np.empty((max(steps, rows), history_width(model, m)))
+    if rows:
+        hist[:rows] = np.asarray(state["history"])[:rows]
+    state["history"] = hist
+    x0, u = np.array(state["x0"], dtype=float), np.array(state["u"], dtype=float)
     fall, message = None, ""
     for k in range(state["k"], steps):
         alpha = feedback(k) if feedback else 0.0
@@ -378,24 +393,26 @@ def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Option
         e = reference.x[: length + 1] - trial.x_samples[: length + 1]
         rms_x = float(np.sqrt(np.mean(e**2)))
         rms_u = float(np.sqrt(np.mean((reference.u - u) ** 2)))
-        for key, val in (("u", u.tolist()), ("x0", x0.tolist()), ("rms_state", rms_x), ("rms_input", rms_u),
-                         ("torque", float(np.linalg.norm(u))), ("alpha", alpha)):
-            hist[key].append(val)
+        hist[k, : m * n_u], hist[k, m * n_u: m * n_u + n_x] = u.ravel(), x0
+        hist[k, m * n_u + n_x:] = rms_x, rms_u, float(np.linalg.norm(u)), alpha
+        rows = k + 1
         if not math.isfinite(rms_x) or rms_x > divergence_bound:
             message = f"learning diverged in step {k}: RMS state error {rms_x:.3g}"
             break
         if length >= 2:
             u = u.copy()
-            u[:length] = law_for(length).update(u[:length].ravel(), e.ravel()).reshape(length, model.n_u)
+            u[:length] = law_for(length).update(u[:length].ravel(), e.ravel()).reshape(length, n_u)
         x0 = trial.x_post
-        state.update(k=k + 1, x0=x0.tolist(), u=u.tolist(), n_prev=trial.length)
+        state.update(k=k + 1, x0=x0, u=u, n_prev=trial.length)
         if progress:
             progress(k, rms_x, float(np.linalg.norm(u)))
         if on_step:
             on_step(k, state)
-    return PDRun(np.array(hist["u"]).reshape(-1, m, model.n_u), np.array(hist["x0"]).reshape(-1, model.n_x),
-                 np.array(hist["rms_state"]), np.array(hist["rms_input"]), np.array(hist["torque"]),
-                 np.array(hist["alpha"]), fall is not None, fall, message)
+    used = hist[:rows]  # copies, so that the preallocated rows can be freed
+    return PDRun(used[:, : m * n_u].reshape(rows, m, n_u).copy(),
+                 used[:, m * n_u: m * n_u + n_x].copy(),
+                 *(used[:, m * n_u + n_x + i].copy() for i in range(len(HISTORY_SCALARS))),
+                 fall is not None, fall, message)
 
 
 def input_block_radii(op: np.ndarray, n_x: int, p: int) -> List[float]:

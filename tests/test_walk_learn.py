@@ -151,7 +151,7 @@ def test_diverging_gains_are_refused(prepared):
     (["walk-learn", "--method", "q", "--steps", "10"], "invalid choice"),
     (["walk-learn", "--method", "pd", "--steps", "0"], "positive integer"),
     (["walk-learn", "--method", "pd", "--steps", "20", "--kd-scale", "20"], "make learning diverge"),
-    (["walk-learn", "--method", "d-impulse", "--steps", "5", "--checkpoint", "x.json"], "--method pd"),
+    (["walk-learn", "--method", "d-impulse", "--steps", "5", "--checkpoint", "x.json"], "method 'pd'"),
 ])
 def test_cli_bad_input(capsys, argv, message):
     try:
