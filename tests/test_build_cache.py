@@ -8,12 +8,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import ROOT, run_python
 
 import generated
 from generated import _build
 from generated._model import Model, StaleGeneratedCode
-from conftest import ROOT, run_python
-from ilc.walking import walk
+from ilc.sim.hybrid import walk
 
 GEN = Path(generated.__file__).resolve().parent
 
@@ -118,7 +118,7 @@ with warnings.catch_warnings(record=True) as caught:
         "rollout": cg.rollout(x, [0.0, 0.0], 1e-3, 20).tolist(),
         "A": cg.linearize()[0].tolist(),
     }
-    from ilc.walking import walk
+    from ilc.sim.hybrid import walk
     out["walk"] = walk(cg, x, 3, params={"slope": -0.05}).post_impact_states().tolist()
     out["backend"] = cg.backend
 out["warnings"] = [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)]

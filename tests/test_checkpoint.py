@@ -10,12 +10,12 @@ import time
 
 import numpy as np
 import pytest
-
 from conftest import ROOT, model
-from ilc import checkpoint as ckpt
-from ilc import walk_learn as WL
-from ilc import walking_ilc as W
+
 from ilc.errors import InputError, MemoryBudgetError, OutputPathError
+from ilc.walker import checkpoint as ckpt
+from ilc.walker import job as WL
+from ilc.walker import walking_ilc as W
 
 cg = model("compass_gait")
 

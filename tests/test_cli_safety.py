@@ -11,13 +11,13 @@ import time
 
 import numpy as np
 import pytest
-
 from conftest import ROOT
-from ilc import analysis, laws
-from ilc.cli import main
+
+from ilc.app.cli import main
 from ilc.errors import OutputPathError
-from ilc.operators import input_error_operator
-from ilc.plants import pendulum
+from ilc.learn import analysis, laws
+from ilc.learn.operators import input_error_operator
+from ilc.learn.plants import pendulum
 
 
 def _ilc(*args, **kwargs):

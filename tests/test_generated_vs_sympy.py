@@ -2,8 +2,17 @@
 
 import numpy as np
 import pytest
-
-from conftest import MODELS, WALKERS, guard_state, model, pvec, random_params, random_state, reference, rel_err
+from conftest import (
+    MODELS,
+    WALKERS,
+    guard_state,
+    model,
+    pvec,
+    random_params,
+    random_state,
+    reference,
+    rel_err,
+)
 
 TOL = 1e-12
 SAMPLES = 12

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from ilc.cli import main
+from ilc.app.cli import main
 
 BIG = str(10**12)
 

@@ -5,13 +5,18 @@ import json
 import numpy as np
 import pytest
 
-from ilc import analysis, laws
-from ilc.cli import main
-from ilc.learning import ModelPlant, Reference, learn
-from ilc.operators import (affine_term, input_error_operator, output_error_matrix, state_error_operator,
-                           theorem_5_1_eigenvector)
-from ilc.plants import LTIPlant, pendulum, siso
-from ilc.references import pd_tracking_reference
+from ilc.app.cli import main
+from ilc.learn import analysis, laws
+from ilc.learn.operators import (
+    affine_term,
+    input_error_operator,
+    output_error_matrix,
+    state_error_operator,
+    theorem_5_1_eigenvector,
+)
+from ilc.learn.plants import LTIPlant, pendulum, siso
+from ilc.learn.references import pd_tracking_reference
+from ilc.learn.runs import ModelPlant, Reference, learn
 
 PEND = pendulum()
 ALL_LAWS = [
@@ -309,7 +314,7 @@ def test_chapter_experiments_quick(capsys, tmp_path, chapter):
 
 
 def test_benchmark_baselines_compute_the_same_thing():
-    from ilc.bench import _naive_cyclic_operator, _per_sample_learning
+    from ilc.app.bench import _naive_cyclic_operator, _per_sample_learning
 
     ref = pd_tracking_reference(PEND, 40)
     kd = np.array([[0.0, 0.5]])

@@ -5,7 +5,6 @@ import functools
 import numpy as np
 import pytest
 import sympy as sp
-
 from conftest import MODELS, derivation, model, pvec, random_params, random_state, rel_err
 
 

@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
+from conftest import MODELS, model, random_params, random_state
 
 import generated
-from conftest import MODELS, model, random_params, random_state
 
 X0 = np.array([0.2, -0.4, -0.8, 2.1])
 cg = model("compass_gait")

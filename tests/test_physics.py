@@ -3,8 +3,17 @@
 import numpy as np
 import pytest
 import sympy as sp
-
-from conftest import MODELS, WALKERS, derivation, guard_state, model, pvec, random_params, random_state, reference
+from conftest import (
+    MODELS,
+    WALKERS,
+    derivation,
+    guard_state,
+    model,
+    pvec,
+    random_params,
+    random_state,
+    reference,
+)
 
 
 @pytest.mark.parametrize("name", MODELS)

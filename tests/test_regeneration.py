@@ -7,9 +7,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import MODELS, ROOT
 
 import generated
-from conftest import ROOT, MODELS
 from symbolic.codegen import model_source_hash
 
 GEN = Path(generated.__file__).resolve().parent

@@ -15,10 +15,10 @@ import types
 from pathlib import Path
 
 import pytest
+from conftest import ROOT
 
 import ilc
-from conftest import ROOT
-from ilc import report, reproduce
+from ilc.app import report, reproduce
 from ilc.errors import OutputPathError
 
 THESIS_TEXT = sorted((ROOT.parent / "shared" / "seed").glob("*.txt"))
@@ -225,7 +225,7 @@ def _dead_pid() -> int:
 
 def test_cli_reproduce_out_dot_keeps_a_folder_with_a_stray_results_json(tmp_path, monkeypatch,
                                                                           capsys, fake):
-    from ilc import cli
+    from ilc.app import cli
 
     folder = _user_folder(tmp_path / "p")
     before = _snapshot(folder)
@@ -350,7 +350,7 @@ def test_leftovers_of_a_killed_run_are_removed_at_the_next_start(tmp_path, fake)
     out = tmp_path / "out"
     _run(out)
     code = ("import sys, time, types\n"
-            "from ilc import reproduce\n"
+            "from ilc.app import reproduce\n"
             "m = types.ModuleType('ilc.experiments.fake_slow')\n"
             "m.run = lambda fig_dir, quick=False: time.sleep(120)\n"
             "sys.modules[m.__name__] = m\n"

@@ -1,6 +1,6 @@
 """The generated models against the thesis equations docs/conventions.md marks as right.
 
-Thesis transcriptions of eqs. 3.12, 3.14 and 3.28 live in :mod:`ilc.baselines` (they are
+Thesis transcriptions of eqs. 3.12, 3.14 and 3.28 live in :mod:`ilc.app.baselines` (they are
 also the benchmark baseline); the others are written out here.
 """
 
@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import scipy.linalg
 import sympy as sp
-
 from conftest import derivation, model, rel_err
-from ilc import baselines
+
+from ilc.app import baselines
 
 cg = model("compass_gait")
 

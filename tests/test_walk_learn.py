@@ -4,15 +4,15 @@ import json
 
 import numpy as np
 import pytest
-
 from conftest import model
-from ilc import baselines
-from ilc import checkpoint as ckpt
-from ilc import walking_ilc as W
-from ilc.cli import main
-from ilc.step_inputs import ZeroOrderHold
-from ilc.walk_learn import run as walk_learn
-from ilc.walking import simulate_step
+
+from ilc.app import baselines
+from ilc.app.cli import main
+from ilc.sim.hybrid import simulate_step
+from ilc.sim.inputs import ZeroOrderHold
+from ilc.walker import checkpoint as ckpt
+from ilc.walker import walking_ilc as W
+from ilc.walker.job import run as walk_learn
 
 cg = model("compass_gait")
 
@@ -205,13 +205,13 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
     path = tmp_path / "ck.json"
     argv = ["walk-learn", "--method", "pd", "--steps", "600", "--json", "--checkpoint", str(path)]
     killer = ("import os, signal, sys\n"
-              "from ilc import checkpoint\n"
+              "from ilc.walker import checkpoint\n"
               "save = checkpoint.save\n"
               "def save_and_die(*a, **k):\n"
               "    save(*a, **k)\n"
               "    os.kill(os.getpid(), signal.SIGKILL)\n"
               "checkpoint.save = save_and_die\n"
-              "from ilc.cli import main\n"
+              "from ilc.app.cli import main\n"
               f"sys.exit(main({argv!r}))\n")
     proc = subprocess.run([sys.executable, "-c", killer], cwd=ROOT, capture_output=True, timeout=300)
     assert proc.returncode == -9 and path.exists()

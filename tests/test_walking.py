@@ -5,14 +5,14 @@ import math
 
 import numpy as np
 import pytest
-
 from conftest import model
-from ilc import baselines
-from ilc.cli import main
-from ilc.linearised import simulate_linear, zero_order_hold
-from ilc.poincare import NoGaitError, fixed_point, step_map
-from ilc.step_inputs import Impulse, SampledFeedback, ZeroOrderHold
-from ilc.walking import SimulationOptions, WalkerFell, simulate_step, walk
+
+from ilc.app import baselines
+from ilc.app.cli import main
+from ilc.sim.hybrid import SimulationOptions, WalkerFell, simulate_step, walk
+from ilc.sim.inputs import Impulse, SampledFeedback, ZeroOrderHold
+from ilc.sim.linearised import simulate_linear, zero_order_hold
+from ilc.sim.poincare import NoGaitError, fixed_point, step_map
 
 cg = model("compass_gait")
 X0 = np.array([0.2, -0.4, -0.8, 2.1])  # thesis section 3.3.1

@@ -10,11 +10,11 @@ from typing import Dict, List
 import numpy as np
 
 from generated import compass_gait
-from .. import plots
-from ..linearised import simulate_linear
-from ..poincare import fixed_point
-from ..walking import SimulationOptions, walk
-from .records import record
+from ilc import plots
+from ilc.experiments.records import record
+from ilc.sim.hybrid import SimulationOptions, walk
+from ilc.sim.linearised import simulate_linear
+from ilc.sim.poincare import fixed_point
 
 THESIS_X0 = np.array([0.2, -0.4, -0.8, 2.1])  # section 3.3.1
 THESIS_SLOPE = math.radians(-3.0)  # section 3.4.2, downhill

@@ -7,13 +7,14 @@ from typing import Dict, List
 
 import numpy as np
 
-from .. import analysis, plots
-from ..laws import D
-from ..learning import Reference, learn
-from ..operators import input_error_operator
-from ..plants import pendulum, siso
-from ..references import pd_tracking_reference
-from .records import record
+from ilc import plots
+from ilc.experiments.records import record
+from ilc.learn import analysis
+from ilc.learn.laws import D
+from ilc.learn.operators import input_error_operator
+from ilc.learn.plants import pendulum, siso
+from ilc.learn.references import pd_tracking_reference
+from ilc.learn.runs import Reference, learn
 
 PENDULUM_CASES = (  # section 4.7.1: gain, printed eigenvalue of T
     ("case 1", [0.0, 0.5], 0.9754),

@@ -7,13 +7,14 @@ from typing import Dict, List
 
 import numpy as np
 
-from .. import analysis, plots
-from ..laws import D, PD
-from ..learning import learn
-from ..operators import input_error_operator, theorem_5_1_eigenvector
-from ..plants import pendulum
-from ..references import pd_tracking_reference
-from .records import record
+from ilc import plots
+from ilc.experiments.records import record
+from ilc.learn import analysis
+from ilc.learn.laws import PD, D
+from ilc.learn.operators import input_error_operator, theorem_5_1_eigenvector
+from ilc.learn.plants import pendulum
+from ilc.learn.references import pd_tracking_reference
+from ilc.learn.runs import learn
 
 M = 20  # section 5.5: 20 samples per swing (docs/conventions.md, thesis note 7)
 EQ_5_35 = [0.022787842232275, 0.0, 0.223548732298617]  # first three entries; the rest repeat the third

@@ -9,12 +9,14 @@ from typing import Dict, List
 import numpy as np
 
 from generated import compass_gait
-from .. import analysis, plots
-from .. import walking_ilc as W
-from ..step_inputs import ZeroOrderHold
-from ..walk_learn import reference_and_gains, run as walk_learn
-from ..walking import SimulationOptions, WalkResult, simulate_step
-from .records import record
+from ilc import plots
+from ilc.experiments.records import record
+from ilc.learn import analysis
+from ilc.sim.hybrid import SimulationOptions, WalkResult, simulate_step
+from ilc.sim.inputs import ZeroOrderHold
+from ilc.walker import walking_ilc as W
+from ilc.walker.job import reference_and_gains
+from ilc.walker.job import run as walk_learn
 
 SLOPE_DEG = -3.0
 

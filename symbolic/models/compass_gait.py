@@ -10,7 +10,15 @@ import math
 
 import sympy as sp
 
-from ..mechanism import Mechanism, Parameter, PointMass, Walking, non_negative, positive, slope_gravity
+from ..mechanism import (
+    Mechanism,
+    Parameter,
+    PointMass,
+    Walking,
+    non_negative,
+    positive,
+    slope_gravity,
+)
 
 q1, q2 = sp.symbols("q1 q2", real=True)
 PARAMETERS = (

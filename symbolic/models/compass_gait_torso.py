@@ -12,7 +12,16 @@ import math
 
 import sympy as sp
 
-from ..mechanism import Link, Mechanism, Parameter, PointMass, Walking, non_negative, positive, slope_gravity
+from ..mechanism import (
+    Link,
+    Mechanism,
+    Parameter,
+    PointMass,
+    Walking,
+    non_negative,
+    positive,
+    slope_gravity,
+)
 
 q1, q2, q3 = sp.symbols("q1 q2 q3", real=True)
 PARAMETERS = (

@@ -7,7 +7,7 @@ A trial has inputs ``u(1..M)`` and errors ``e(1..M+1)`` (``e = y* - y``). Every 
 with ``R`` (``Mp x Mp``), ``G`` (``Mp x (M+1)q``) and the anchor weight ``a`` (nonzero only for
 the forgetting factor). :meth:`UpdateLaw.lifted` builds ``(R, G, a)`` for a plant and ``M``;
 the learning loop applies exactly these matrices, and the error operators of
-:mod:`ilc.operators` are built from them, so analysis and simulation share one code path.
+:mod:`ilc.learn.operators` are built from them, so analysis and simulation share one code path.
 
 Laws (thesis equation in brackets): P ``Kp e(i)``; D ``Kd (e(i+1) - e(i))`` (4.4); PD (5.21);
 the modified PD ``Kp e(i+1) + Kd (e(i+1) - e(i))`` (6.4); PI and PID with the running sum
@@ -23,8 +23,8 @@ from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .errors import InputError
-from .plants import LTIPlant, check_samples
+from ilc.errors import InputError
+from ilc.learn.plants import LTIPlant, check_samples
 
 
 @dataclass(frozen=True)

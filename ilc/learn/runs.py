@@ -18,9 +18,9 @@ from typing import Callable, Optional, Union
 
 import numpy as np
 
-from .laws import UpdateLaw
-from .plants import LTIPlant, check_samples
-from .resources import check_budget
+from ilc.core.resources import check_budget
+from ilc.learn.laws import UpdateLaw
+from ilc.learn.plants import LTIPlant, check_samples
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,7 @@
 ``method="d-impulse"``: section 6.1 (impulses, eq. 6.1-6.3). ``method="pd"``: sections
 6.2-6.3 (eq. 6.4 over the whole step), by default the headline run:
 
-* gains designed on the linearised learning loop (:func:`ilc.walking_ilc.design_gains`:
+* gains designed on the linearised learning loop (:func:`ilc.walker.walking_ilc.design_gains`:
   the worst spectral radius over the nominal and +-15 % mass models is minimised);
 * zero feedforward torque at the start, feedforward alone throughout (no feedback at all);
 * **strategy: a continuation in the ground slope.** The reference is a flat-ground gait close
@@ -18,7 +18,7 @@ Converged (pd): the RMS state error fell by at least 1e4 from the first step and
 1e-8 in the last step, without a fall. Converged (d-impulse): the torque and the post-impact
 state changed by less than 1e-9 over the last 5 steps.
 
-Checkpoints (``checkpoint=``, method ``pd``): see :mod:`ilc.checkpoint`; every
+Checkpoints (``checkpoint=``, method ``pd``): see :mod:`ilc.walker.checkpoint`; every
 ``CHECKPOINT_EVERY`` steps, at the end, and when the run is interrupted. An interrupt
 (``KeyboardInterrupt``: SIGINT, or SIGTERM once the caller turns it into one) ends
 :func:`run` with :class:`Interrupted`, after the checkpoint was saved at the last completed
@@ -35,13 +35,13 @@ from typing import Callable, Dict, Optional
 
 import numpy as np
 
-from . import checkpoint as ckpt
-from . import walking_ilc as W
-from .errors import InputError
-from .paths import output_file
-from .poincare import NoGaitError, fixed_point
-from .resources import check_budget
-from .step_inputs import Impulse, ZeroOrderHold
+from ilc.core.paths import output_file
+from ilc.core.resources import check_budget
+from ilc.errors import InputError
+from ilc.sim.inputs import Impulse, ZeroOrderHold
+from ilc.sim.poincare import NoGaitError, fixed_point
+from ilc.walker import checkpoint as ckpt
+from ilc.walker import walking_ilc as W
 
 METHODS = ("d-impulse", "pd")
 CONTINUATION_STEPS = 1000
@@ -180,8 +180,8 @@ def run(model, method: str, steps: int, gains: str = "designed", slope_deg: Opti
         Bad arguments (one line naming the parameter), including
         :class:`~ilc.errors.OutputPathError` for an unusable ``checkpoint`` path,
         :class:`~ilc.errors.MemoryBudgetError` for too many ``steps``, and
-        :class:`~ilc.checkpoint.CheckpointError` for an unusable checkpoint file.
-    ilc.checkpoint.CheckpointWriteError
+        :class:`~ilc.walker.checkpoint.CheckpointError` for an unusable checkpoint file.
+    ilc.walker.checkpoint.CheckpointWriteError
         A checkpoint could not be written during the run. The run stops there (it was asked to
         be resumable and no longer is); the message says how many steps were computed and how
         many the checkpoint still holds (its previous save stays valid).

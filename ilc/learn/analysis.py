@@ -27,8 +27,7 @@ import numpy as np
 import scipy.linalg
 from scipy.special import gammaln
 
-from .errors import InputError
-
+from ilc.errors import InputError
 
 # Entries beyond this overflow in products and squared norms; LAPACK then fails obscurely.
 MAX_OPERATOR_ENTRY = 1e150

@@ -14,9 +14,9 @@ from typing import List, Optional
 
 import numpy as np
 
-from . import paths
-from .errors import InputError
-from .resources import check_budget, parse_size
+from ilc.core import paths
+from ilc.core.resources import check_budget, parse_size
+from ilc.errors import InputError
 
 THESIS_X0 = (0.2, -0.4, -0.8, 2.1)  # thesis section 3.3.1
 
@@ -157,8 +157,7 @@ def _write_figures(out: dict, make) -> Optional[str]:
 
 def _cmd_walk(args) -> int:
     from generated import compass_gait
-
-    from .walking import SimulationOptions, walk, walk_memory_bytes
+    from ilc.sim.hybrid import SimulationOptions, walk, walk_memory_bytes
 
     plot_dir = None if args.plot_dir is None else paths.output_dir(args.plot_dir, "--plot-dir")
     params = _walker_params(args)
@@ -184,7 +183,7 @@ def _cmd_walk(args) -> int:
     }
     figure_error = None
     if plot_dir is not None and result.steps:
-        from . import plots
+        from ilc import plots
 
         tag = f"slope {args.slope_deg:g} deg"
         figure_error = _write_figures(out, lambda: [
@@ -217,7 +216,7 @@ def _cmd_fixed_point(args) -> int:
     import numpy as np
 
     from generated import compass_gait
-    from .poincare import NoGaitError, fixed_point
+    from ilc.sim.poincare import NoGaitError, fixed_point
 
     params = _walker_params(args)
     try:
@@ -269,7 +268,7 @@ def _cmd_models(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from . import bench
+    from ilc.app import bench
 
     results = bench.run(quick=args.quick, only=args.only, log=(lambda s: None) if args.json else print)
     if args.json:
@@ -321,8 +320,8 @@ def _progress_bar(label: str, stream=None, every_s: float = 5.0):
 
 def _check_ilc_memory(args, plant, samples: int) -> None:
     """Refuse, before building anything, a request that would not fit in memory."""
-    from .learning import learn_memory_bytes
-    from .operators import operator_memory_bytes
+    from ilc.learn.operators import operator_memory_bytes
+    from ilc.learn.runs import learn_memory_bytes
 
     need = operator_memory_bytes(plant.n, plant.p, plant.q, samples, args.cyclic)
     what = f"an operator for --samples {samples}"
@@ -339,9 +338,9 @@ def _keep_every(trials: int) -> int:
 
 def _ilc_setup(args):
     """Plant, law, samples and reference from the ``analyse``/``learn`` options."""
-    from . import laws, plants
-    from .learning import Reference
-    from .references import pd_tracking_reference
+    from ilc.learn import laws, plants
+    from ilc.learn.references import pd_tracking_reference
+    from ilc.learn.runs import Reference
 
     if args.plant == "siso":
         plant = plants.siso()
@@ -365,8 +364,8 @@ def _ilc_setup(args):
 
 
 def _cmd_analyse(args) -> int:
-    from . import analysis
-    from .operators import input_error_operator, theorem_5_1_eigenvector
+    from ilc.learn import analysis
+    from ilc.learn.operators import input_error_operator, theorem_5_1_eigenvector
 
     plant, law, samples, _ = _ilc_setup(args)
     large = samples * plant.p >= 300
@@ -418,7 +417,7 @@ def _cmd_analyse(args) -> int:
 
 
 def _cmd_learn(args) -> int:
-    from .learning import learn
+    from ilc.learn.runs import learn
 
     plot_dir = None if args.plot_dir is None else paths.output_dir(args.plot_dir, "--plot-dir")
     plant, law, samples, reference = _ilc_setup(args)
@@ -433,7 +432,7 @@ def _cmd_learn(args) -> int:
            "diverged": hist.diverged, "message": hist.message or None}
     figure_error = None
     if plot_dir is not None:
-        from . import plots
+        from ilc import plots
 
         figure_error = _write_figures(out, lambda: [
             plots.series({"input": hist.rms_input_error, "state": hist.rms_state_error},
@@ -461,8 +460,8 @@ def _cmd_learn(args) -> int:
 
 def _cmd_walk_learn(args) -> int:
     from generated import compass_gait
-    from .checkpoint import CheckpointError
-    from .walk_learn import Interrupted, run
+    from ilc.walker.checkpoint import CheckpointError
+    from ilc.walker.job import Interrupted, run
 
     if args.method == "d-impulse" and args.gains is not None:
         raise UsageError("--gains applies to --method pd (section 6.1 has one gain matrix, eq. 6.3)")
@@ -480,7 +479,7 @@ def _cmd_walk_learn(args) -> int:
         return 130
     figure_error = None
     if plot_dir is not None:
-        from .experiments import chapter6
+        from ilc.experiments import chapter6
 
         figure_error = _write_figures(out, lambda: chapter6.plot_walk_learn(out, plot_dir))
     out.pop("_run", None)
@@ -518,7 +517,7 @@ def _cmd_walk_learn(args) -> int:
 
 
 def _cmd_reproduce(args) -> int:
-    from .reproduce import run
+    from ilc.app.reproduce import run
 
     out_dir = paths.output_dir(args.out, "--out")
     records = run(out_dir, quick=args.quick)
@@ -535,7 +534,7 @@ def _cmd_experiment(args) -> int:
     import importlib
 
     plot_dir = paths.output_dir(args.plot_dir, "--plot-dir")
-    module = importlib.import_module(f".experiments.{args.name}", __package__)
+    module = importlib.import_module(f"ilc.experiments.{args.name}")
     records = module.run(plot_dir, quick=args.quick)
     if args.json:
         print(dumps({"experiment": args.name, "results": records}, indent=2))

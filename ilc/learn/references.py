@@ -15,8 +15,8 @@ import math
 
 import numpy as np
 
-from .learning import Reference
-from .plants import LTIPlant, check_samples
+from ilc.learn.plants import LTIPlant, check_samples
+from ilc.learn.runs import Reference
 
 PENDULUM_THETA0 = math.pi / 4
 PENDULUM_PD_GAINS = (40.0, 8.0)  # Kp (1/s^2), Kd (1/s), for the thesis input convention

@@ -12,7 +12,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .errors import InputError
+from ilc.errors import InputError
 
 
 def positive_int(value, name: str) -> int:

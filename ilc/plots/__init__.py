@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .errors import OutputPathError  # noqa: E402
+from ilc.errors import OutputPathError  # noqa: E402
 
 DPI = 110
 

@@ -1,7 +1,7 @@
 """Trial-to-trial error operators of a law on an LTI plant (thesis chapters 4 and 5).
 
 With ``Delta u = u* - u``, ``Delta x = x* - x`` and the lifted law ``u(k+1) = R u(k) + G e(k)``
-(:mod:`ilc.laws`), the errors of one trial are ``Delta X = Phi Delta x(1) + Gamma Delta u``,
+(:mod:`ilc.learn.laws`), the errors of one trial are ``Delta X = Phi Delta x(1) + Gamma Delta u``,
 ``e = Cbar Delta X``, and the next inputs' errors are
 
     Delta u(k+1) = (R - G Cbar Gamma) Delta u(k) - G Cbar Phi Delta x(1, k).
@@ -18,8 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .laws import UpdateLaw
-from .plants import LTIPlant
+from ilc.learn.laws import UpdateLaw
+from ilc.learn.plants import LTIPlant
 
 
 def operator_memory_bytes(n: int, p: int, q: int, m: int, cyclic: bool = False) -> float:

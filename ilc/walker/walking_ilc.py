@@ -31,10 +31,10 @@ from typing import Callable, Dict, List, Optional
 
 import numpy as np
 
-from .laws import PDModified
-from .poincare import fixed_point
-from .step_inputs import Impulse, SampledFeedback, ZeroOrderHold
-from .walking import SimulationOptions, WalkerFell, simulate_step
+from ilc.learn.laws import PDModified
+from ilc.sim.hybrid import SimulationOptions, WalkerFell, simulate_step
+from ilc.sim.inputs import Impulse, SampledFeedback, ZeroOrderHold
+from ilc.sim.poincare import fixed_point
 
 THESIS_X0 = np.array([0.2, -0.4, -0.8, 2.1])
 THESIS_KD_IMPULSE = np.array([[0.25, 0.0, -0.25, 0.0], [0.0, 0.25, 0.0, 0.25]])  # eq. 6.3

@@ -12,7 +12,7 @@ import os
 import re
 from typing import Optional
 
-from .errors import InputError, MemoryBudgetError
+from ilc.errors import InputError, MemoryBudgetError
 
 DEFAULT_FRACTION = 0.5
 _UNITS = {"": 1, "b": 1, "k": 1024, "kb": 1024, "kib": 1024, "m": 1024**2, "mb": 1024**2, "mib": 1024**2,

@@ -16,7 +16,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from .linearised import zero_order_hold
+from ilc.sim.linearised import zero_order_hold
 
 
 def _matrix(value, name, rows=None, cols=None) -> np.ndarray:

@@ -35,10 +35,11 @@ import traceback
 from pathlib import Path
 from typing import Dict, Iterator, List, Optional, Tuple
 
-from . import __version__, report
-from .errors import OutputPathError
-from .experiments.records import record
-from .paths import ensure_dir, output_dir
+from ilc import __version__
+from ilc.app import report
+from ilc.core.paths import ensure_dir, output_dir
+from ilc.errors import OutputPathError
+from ilc.experiments.records import record
 
 try:
     import fcntl
@@ -49,7 +50,7 @@ EXPERIMENTS = ("chapter3", "chapter4", "chapter5", "chapter6")
 MARKER = ".ilc-report.json"  # written last into a finished report
 TMP_MARKER = ".ilc-report-tmp"  # written first into a build folder: {"pid", "host"}
 PROGRAM, KIND = "ilc-walking", "reproduce-report"
-_PKG_DIR = Path(__file__).resolve().parent
+_PKG_DIR = Path(__file__).resolve().parents[1]  # the ilc package
 
 
 def _progress(i: int, n: int, name: str, stream=sys.stderr, done: Optional[float] = None,
@@ -131,7 +132,7 @@ def _run_experiments(fig_dir: Path, quick: bool, experiments, stream
         t0 = time.perf_counter()
         failed = False
         try:
-            module = importlib.import_module(f".experiments.{name}", __package__)
+            module = importlib.import_module(f"ilc.experiments.{name}")
             recs = module.run(fig_dir, quick=quick)
         except Exception as exc:  # an experiment's failure is a result, not the end of the report
             failed = True

@@ -20,7 +20,7 @@ reason: ``hip_too_low`` (below ``min_hip_height``), ``stance_leg_horizontal`` (t
 the ground line), ``no_heel_strike`` (no strike within ``max_step_time``) or
 ``non_finite_state``.
 
-Inputs per step (:mod:`ilc.step_inputs`): passive, an angular impulse at the start of the step,
+Inputs per step (:mod:`ilc.sim.inputs`): passive, an angular impulse at the start of the step,
 zero-order-hold torque samples, or a feedback law evaluated once per sample.
 """
 
@@ -34,10 +34,9 @@ from typing import Callable, Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from generated.events import WalkEvent
-
-from .errors import InputError
-from .resources import check_budget
-from .step_inputs import Passive, StepInput
+from ilc.core.resources import check_budget
+from ilc.errors import InputError
+from ilc.sim.inputs import Passive, StepInput
 
 # The compiled loop's falls (generated.events.WalkEvent), plus the one the simulator adds.
 FALL_REASONS = (WalkEvent.HIP_TOO_LOW.fall_reason, WalkEvent.STANCE_LEG_HORIZONTAL.fall_reason,

@@ -12,7 +12,7 @@ import os
 from pathlib import Path
 from typing import Union
 
-from .errors import OutputPathError
+from ilc.errors import OutputPathError
 
 PathLike = Union[str, os.PathLike]
 

@@ -2,7 +2,7 @@
 
 The section is the post-impact state. The map's Jacobian comes from sensitivities chained
 through the compiled rollout, with the event-time (saltation) correction and the Jacobian of
-the impact map (:class:`ilc.walking.StepSensitivity`); tests check it against central finite
+the impact map (:class:`ilc.sim.hybrid.StepSensitivity`); tests check it against central finite
 differences of the map. Because every post-impact state lies on the impact surface, one
 multiplier is always (numerically) zero.
 """
@@ -14,8 +14,8 @@ from typing import Optional
 
 import numpy as np
 
-from .step_inputs import StepInput
-from .walking import SimulationOptions, Step, WalkerFell, check_state, simulate_step
+from ilc.sim.hybrid import SimulationOptions, Step, WalkerFell, check_state, simulate_step
+from ilc.sim.inputs import StepInput
 
 
 class NoGaitError(RuntimeError):

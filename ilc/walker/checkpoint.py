@@ -34,7 +34,7 @@ from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
-from .errors import InputError, OutputPathError
+from ilc.errors import InputError, OutputPathError
 
 FORMAT = 2
 MAGIC = b"ILCHIST2"

@@ -19,7 +19,7 @@ from typing import Callable, Dict, List, Optional
 
 import numpy as np
 
-from . import baselines
+from ilc.app import baselines
 
 ROOT = Path(__file__).resolve().parent.parent
 BATCH_STATES = 100_000
@@ -136,9 +136,8 @@ def bench_walking(quick: bool) -> List[Dict]:
     import math
 
     from generated import compass_gait as cg
-
-    from .poincare import fixed_point
-    from .walking import simulate_step, walk
+    from ilc.sim.hybrid import simulate_step, walk
+    from ilc.sim.poincare import fixed_point
 
     slope = math.radians(-3.0)
     x0 = fixed_point(cg, np.array([0.2, -0.4, -0.8, 2.1]), params={"slope": slope}).state
@@ -200,12 +199,12 @@ def _naive_cyclic_operator(plant, kd, m):
 
 
 def bench_ilc(quick: bool) -> List[Dict]:
-    from .analysis import analyse
-    from .laws import D
-    from .learning import learn
-    from .operators import input_error_operator
-    from .plants import LTIPlant, pendulum
-    from .references import pd_tracking_reference
+    from ilc.learn.analysis import analyse
+    from ilc.learn.laws import D
+    from ilc.learn.operators import input_error_operator
+    from ilc.learn.plants import LTIPlant, pendulum
+    from ilc.learn.references import pd_tracking_reference
+    from ilc.learn.runs import learn
 
     plant = pendulum()
     kd = np.array([[0.0, 0.5]])
@@ -237,9 +236,8 @@ def bench_walk_learn(quick: bool) -> List[Dict]:
     import math
 
     from generated import compass_gait as cg
-
-    from . import walking_ilc as W
-    from .walk_learn import run as walk_learn
+    from ilc.walker import walking_ilc as W
+    from ilc.walker.job import run as walk_learn
 
     reference = W.make_reference(cg)
     kp, kd, _, _ = W.design_gains(cg, reference)
