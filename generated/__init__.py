@@ -18,6 +18,7 @@ from pathlib import Path
 
 from ._build import BuildError, CacheUnavailable, CompilerMissing
 from ._model import Model, ModelFunction, ParameterInfo, StaleGeneratedCode
+from .errors import InputError
 
 HERE = Path(__file__).resolve().parent
 MANIFEST_PATH = HERE / "manifest.json"
@@ -37,7 +38,7 @@ def get(name: str) -> Model:
     if name not in _models:
         entries = manifest()["models"]
         if name not in entries:
-            raise ValueError(f"unknown model {name!r}; generated models: {', '.join(entries)}")
+            raise InputError(f"unknown model {name!r}; generated models: {', '.join(entries)}")
         _models[name] = Model(name, entries[name], HERE)
     return _models[name]
 

@@ -22,6 +22,7 @@ import numpy as np
 
 from . import _build
 from ._backends import CasadiFunction, CFunction, CLibrary
+from .errors import InputError
 
 WALKING_FUNCTIONS = ("guard", "impact", "reset_matrix")
 _REAL_KINDS = "fiu"  # numpy dtype kinds accepted as inputs: float, signed and unsigned int
@@ -34,11 +35,11 @@ def _as_real(value, where: str, name: str) -> np.ndarray:
     try:
         arr = np.asarray(value)
     except ValueError:  # ragged nested lists
-        raise ValueError(f"{where}: argument {name!r} is not a rectangular array of numbers") \
+        raise InputError(f"{where}: argument {name!r} is not a rectangular array of numbers") \
             from None
     if arr.dtype.kind not in _REAL_KINDS:
         got = _KIND_TEXT.get(arr.dtype.kind, f"dtype {arr.dtype}")
-        raise ValueError(f"{where}: argument {name!r} must hold real numbers (float or int), "
+        raise InputError(f"{where}: argument {name!r} must hold real numbers (float or int), "
                          f"got {got}")
     return arr
 
@@ -76,17 +77,17 @@ class ParameterInfo:
     def check(self, model: str, value) -> float:
         # float() would quietly turn True into 1.0 and complex numpy scalars into their real part.
         if isinstance(value, (bool, np.bool_, complex, np.complexfloating)):
-            raise ValueError(f"{model}: parameter {self.name} must be a real number, got {value!r}")
+            raise InputError(f"{model}: parameter {self.name} must be a real number, got {value!r}")
         try:
             v = float(value)
         except (TypeError, ValueError):
-            raise ValueError(f"{model}: parameter {self.name} must be a real number, got {value!r}") from None
+            raise InputError(f"{model}: parameter {self.name} must be a real number, got {value!r}") from None
         if not math.isfinite(v):
-            raise ValueError(f"{model}: parameter {self.name} must be finite, got {v}")
+            raise InputError(f"{model}: parameter {self.name} must be finite, got {v}")
         above = v > self.lower if self.lower_open else v >= self.lower
         below = v < self.upper if self.upper_open else v <= self.upper
         if not (above and below):
-            raise ValueError(f"{model}: parameter {self.name} = {v:g} is out of range (must be {self.range_text()})")
+            raise InputError(f"{model}: parameter {self.name} = {v:g} is out of range (must be {self.range_text()})")
         return v
 
 
@@ -131,7 +132,7 @@ class ModelFunction:
     def __call__(self, *args, **params):
         pvec = self.model.param_vector(**params) if params else self.model._default_vec
         if len(args) != len(self._in_sizes):
-            raise ValueError(f"{self.model.name}.{self.name} takes {len(self._in_sizes)} array argument(s) "
+            raise InputError(f"{self.model.name}.{self.name} takes {len(self._in_sizes)} array argument(s) "
                              f"({', '.join(self.arg_names) or 'none'}), got {len(args)}")
         try:
             arrays = [np.asarray(a) for a in args]
@@ -157,7 +158,7 @@ class ModelFunction:
             if arr.ndim == 2 and arr.shape[1] == size and arr.shape[0] > 0:
                 if n is not None and arr.shape[0] != n:
                     rows = arr.shape[0]
-                    raise ValueError(f"{self._where}: batched arguments disagree in length ({n} vs "
+                    raise InputError(f"{self._where}: batched arguments disagree in length ({n} vs "
                                      f"{rows}): {first!r} has {n} rows, {name!r} has {rows}")
                 n, first = arr.shape[0], name
         checked, batched = [], []
@@ -172,7 +173,7 @@ class ModelFunction:
                 checked.append(arr.reshape(n, 1))
                 batched.append(True)
             else:
-                raise ValueError(self._shape_error(name, size, arr.shape, n))
+                raise InputError(self._shape_error(name, size, arr.shape, n))
         impl = self._impl or self._backend()
         if n is None:
             flat = impl.single(checked + [pvec])
@@ -250,7 +251,7 @@ class Model:
         for key, value in overrides.items():
             i = self._param_index.get(key)
             if i is None:
-                raise ValueError(f"{self.name}: unknown parameter {key!r}; known: "
+                raise InputError(f"{self.name}: unknown parameter {key!r}; known: "
                                  f"{', '.join(p.name for p in self.parameters)}")
             vec[i] = self.parameters[i].check(self.name, value)
         return vec
@@ -297,7 +298,7 @@ class Model:
         import casadi as ca
 
         if fname not in self.function_names:
-            raise ValueError(f"model {self.name!r} has no function {fname!r}")
+            raise InputError(f"model {self.name!r} has no function {fname!r}")
         text = self._verified("serialized", "serialized_sha256").read_text()
         for line in text.splitlines():
             name, _, payload = line.partition("\t")
@@ -331,11 +332,11 @@ class Model:
 
     def _check_rollout(self, x0, u, h, n_steps, constant_u=False, name="rollout"):
         if not isinstance(n_steps, (int, np.integer)) or isinstance(n_steps, bool) or n_steps < 1:
-            raise ValueError(f"{self.name}.{name}: n_steps must be a positive integer, got {n_steps!r}")
+            raise InputError(f"{self.name}.{name}: n_steps must be a positive integer, got {n_steps!r}")
         where = f"{self.name}.{name}"
         x0 = np.asarray(_as_real(x0, where, "x0"), dtype=float)
         if x0.shape != (self.n_x,):
-            raise ValueError(f"{self.name}.{name}: x0 must have shape ({self.n_x},), got {x0.shape}")
+            raise InputError(f"{self.name}.{name}: x0 must have shape ({self.n_x},), got {x0.shape}")
         u = np.asarray(_as_real(u, where, "u"), dtype=float)
         if u.shape == (self.n_u,):
             stride = 0
@@ -343,13 +344,13 @@ class Model:
             stride = self.n_u
         else:
             allowed = f"({self.n_u},)" if constant_u else f"({self.n_u},) or ({n_steps}, {self.n_u})"
-            raise ValueError(f"{self.name}.{name}: u must have shape {allowed}, got {u.shape}")
+            raise InputError(f"{self.name}.{name}: u must have shape {allowed}, got {u.shape}")
         h_arr = _as_real(h, where, "h")
         if h_arr.size != 1:
-            raise ValueError(f"{where}: step h must be one number, got shape {h_arr.shape}")
+            raise InputError(f"{where}: step h must be one number, got shape {h_arr.shape}")
         h = float(h_arr.reshape(()))
         if not (math.isfinite(h) and h > 0):
-            raise ValueError(f"{self.name}.{name}: step h must be positive and finite, got {h}")
+            raise InputError(f"{self.name}.{name}: step h must be positive and finite, got {h}")
         return x0, u, stride, h, int(n_steps)
 
     def rollout_sens(self, x0, u, h: float, n_steps: int, **params):

@@ -8,9 +8,10 @@ status 2. Messages name the library's parameters (``kd``), not command-line flag
 
 from __future__ import annotations
 
+# One class for the loader and the runtime, so that one ``except InputError`` covers both.
+from generated.errors import InputError
 
-class InputError(ValueError):
-    """Bad input: reported to a command-line user in one line, with exit status 2."""
+__all__ = ["InputError", "OutputPathError", "MemoryBudgetError", "WalkerFell", "LearningDiverged"]
 
 
 class OutputPathError(InputError):
@@ -19,3 +20,19 @@ class OutputPathError(InputError):
 
 class MemoryBudgetError(InputError):
     """A request whose estimated memory exceeds the allowed budget."""
+
+
+class WalkerFell(RuntimeError):
+    """A step ended in a fall; ``fall`` (:class:`ilc.sim.hybrid.Fall`) says where, when, why.
+
+    Raised inside the simulator and caught by whatever runs steps: a walk stops there, a
+    learning run records the fall. Not an input error: the numbers were valid.
+    """
+
+    def __init__(self, fall):
+        super().__init__(str(fall))
+        self.fall = fall
+
+
+class LearningDiverged(RuntimeError):
+    """A learning run whose errors grew past its divergence bound."""

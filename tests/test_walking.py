@@ -225,7 +225,7 @@ def test_cli_fixed_point_json(capsys):
     (["walk", "--slope-deg", "-3", "--steps", "0"], "must be a positive integer"),
     (["walk", "--slope-deg", "-3", "--steps", "2.5"], "must be a positive integer"),
     (["walk", "--slope-deg", "-3", "--steps", "many"], "must be a positive integer"),
-    (["walk", "--slope-deg", "50", "--steps", "3"], "--slope-deg must lie strictly between"),
+    (["walk", "--slope-deg", "50", "--steps", "3"], "slope_deg must lie strictly between"),
     (["fixed-point", "--slope-deg", "0"], "no periodic gait"),
     (["fixed-point", "--slope-deg", "-3", "--g", "-1"], "parameter g"),
 ])

@@ -39,6 +39,7 @@ from ilc import __version__
 from ilc.app import report
 from ilc.core.paths import ensure_dir, output_dir
 from ilc.errors import OutputPathError
+from ilc.experiments import EXPERIMENTS
 from ilc.experiments.records import record
 
 try:
@@ -46,7 +47,6 @@ try:
 except ImportError:  # not POSIX: no lock; concurrent runs may then race
     fcntl = None
 
-EXPERIMENTS = ("chapter3", "chapter4", "chapter5", "chapter6")
 MARKER = ".ilc-report.json"  # written last into a finished report
 TMP_MARKER = ".ilc-report-tmp"  # written first into a build folder: {"pid", "host"}
 PROGRAM, KIND = "ilc-walking", "reproduce-report"

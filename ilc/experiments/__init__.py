@@ -1,2 +1,9 @@
-"""The thesis experiments, one module per chapter. Each ``run(fig_dir, quick)`` writes its
-figures and returns result records (see :mod:`ilc.experiments.records`)."""
+"""The thesis experiments, one module per chapter.
+
+Each chapter module's ``run(fig_dir, quick)`` writes its figures and returns result records
+(see :mod:`ilc.experiments.records`); it runs the module's ``STUDIES``, one function per
+study, in order. :data:`EXPERIMENTS` names the chapter modules, in the order the command line
+and :mod:`ilc.app.reproduce` run them.
+"""
+
+EXPERIMENTS = ("chapter3", "chapter4", "chapter5", "chapter6")

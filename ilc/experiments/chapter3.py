@@ -1,5 +1,9 @@
 """Thesis chapter 3: passive walking on flat ground and down the -3 degree slope, the linearised
-model against the nonlinear one, and the effect of +-20 % hip and leg mass (figs 3.3-3.10)."""
+model against the nonlinear one, and the effect of +-20 % hip and leg mass (figs 3.3-3.10).
+
+Each study function takes ``(fig_dir, quick)``, writes its figures into ``fig_dir`` and returns
+its result records; :func:`run` runs :data:`STUDIES` in order.
+"""
 
 from __future__ import annotations
 
@@ -12,81 +16,228 @@ import numpy as np
 from generated import compass_gait
 from ilc import plots
 from ilc.experiments.records import record
+from ilc.sim import THESIS_X0
 from ilc.sim.hybrid import SimulationOptions, walk
 from ilc.sim.linearised import simulate_linear
 from ilc.sim.poincare import fixed_point
 
-THESIS_X0 = np.array([0.2, -0.4, -0.8, 2.1])  # section 3.3.1
+__all__ = ["THESIS_X0", "THESIS_SLOPE", "STUDIES", "passive_flat", "passive_slope",
+           "flat_ground_study", "slope_limit_cycle_study", "linearisation_study",
+           "hip_mass_study", "leg_mass_study", "run"]
+
 THESIS_SLOPE = math.radians(-3.0)  # section 3.4.2, downhill
 RECORD = SimulationOptions(record_trajectory=True)
 
 
 def passive_flat(steps: int = 10):
+    """Walk the passive compass gait on flat ground from the thesis' initial state.
+
+    Parameters
+    ----------
+    steps : int
+        Number of steps to attempt.
+
+    Returns
+    -------
+    Walk
+        The walk with recorded trajectories, as returned by :func:`ilc.sim.hybrid.walk`.
+    """
     return walk(compass_gait, THESIS_X0, steps, params={"slope": 0.0}, options=RECORD)
 
 
 def passive_slope(steps: int = 30):
+    """Walk the passive compass gait down the -3 degree slope from the thesis' initial state.
+
+    Parameters
+    ----------
+    steps : int
+        Number of steps to attempt.
+
+    Returns
+    -------
+    Walk
+        The walk with recorded trajectories, as returned by :func:`ilc.sim.hybrid.walk`.
+    """
     return walk(compass_gait, THESIS_X0, steps, params={"slope": THESIS_SLOPE}, options=RECORD)
 
 
-def run(fig_dir, quick: bool = False) -> List[Dict]:
-    fig_dir = Path(fig_dir)
-    cg = compass_gait
-    out: List[Dict] = []
+def flat_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+    """Passive gait on flat ground, section 3.3.1 (figs 3.3 and 3.4).
 
+    Ten passive steps from the thesis' initial state: the walk completes, the steps shrink and
+    every impact loses energy.
+
+    Parameters
+    ----------
+    fig_dir : Path
+        Directory for the figures.
+    quick : bool
+        Unused: the study is short either way.
+
+    Returns
+    -------
+    list of dict
+        The result records (see :func:`ilc.experiments.records.record`).
+    """
     flat = passive_flat(10)
-    plots.stick_diagram(cg, flat, {"slope": 0.0}, fig_dir / "fig_3_3_stick_flat.png",
+    plots.stick_diagram(compass_gait, flat, {"slope": 0.0}, fig_dir / "fig_3_3_stick_flat.png",
                         "Fig. 3.3: passive compass gait, flat ground, 10 steps")
-    plots.phase_portrait(flat, fig_dir / "fig_3_4_phase_flat.png", "Fig. 3.4: one leg, flat ground, 10 steps")
+    plots.phase_portrait(flat, fig_dir / "fig_3_4_phase_flat.png",
+                         "Fig. 3.4: one leg, flat ground, 10 steps")
     lengths = [s.step_length for s in flat.steps]
     losses = [s.energy_pre - s.energy_post for s in flat.steps]
-    out.append(record("flat ground: steps completed of 10", "3.3.1", None, len(flat.steps), None,
-                      len(flat.steps) == 10 and not flat.fell))
-    out.append(record("flat ground: step length decreases every step", "3.3.1", None,
-                      bool(np.all(np.diff(lengths) < 0)), None, bool(np.all(np.diff(lengths) < 0)),
-                      "the thesis: 'steps ... getting smaller and smaller'"))
-    out.append(record("flat ground: energy lost at every impact (J, smallest)", "3.3.1", None, float(min(losses)),
-                      None, min(losses) > 0))
+    shrinking = bool(np.all(np.diff(lengths) < 0))
+    return [
+        record("flat ground: steps completed of 10", "3.3.1", None, len(flat.steps), None,
+               len(flat.steps) == 10 and not flat.fell),
+        record("flat ground: step length decreases every step", "3.3.1", None, shrinking, None,
+               shrinking, "the thesis: 'steps ... getting smaller and smaller'"),
+        record("flat ground: energy lost at every impact (J, smallest)", "3.3.1", None,
+               float(min(losses)), None, min(losses) > 0),
+    ]
 
+
+def slope_limit_cycle_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+    """Passive gait down the -3 degree slope and its fixed point, section 3.4.2 (figs 3.6, 3.7).
+
+    The walk from the thesis' initial state converges to a stable limit cycle: the Poincare
+    fixed point, its step period and Floquet multipliers, and the gap left by the walk.
+
+    Parameters
+    ----------
+    fig_dir : Path
+        Directory for the figures.
+    quick : bool
+        Walk 12 steps instead of 30 (and accept a larger gap to the fixed point).
+
+    Returns
+    -------
+    list of dict
+        The result records (see :func:`ilc.experiments.records.record`).
+    """
     slope = passive_slope(12 if quick else 30)
-    plots.stick_diagram(cg, slope, {"slope": THESIS_SLOPE}, fig_dir / "fig_3_6_stick_slope.png",
+    plots.stick_diagram(compass_gait, slope, {"slope": THESIS_SLOPE},
+                        fig_dir / "fig_3_6_stick_slope.png",
                         "Fig. 3.6: passive compass gait down a 3 degree slope")
-    plots.phase_portrait(slope, fig_dir / "fig_3_7_limit_cycle_slope.png", "Fig. 3.7: limit cycle down the slope")
-    fp = fixed_point(cg, slope.steps[-1].x_post, params={"slope": THESIS_SLOPE})
+    plots.phase_portrait(slope, fig_dir / "fig_3_7_limit_cycle_slope.png",
+                         "Fig. 3.7: limit cycle down the slope")
+    fp = fixed_point(compass_gait, slope.steps[-1].x_post, params={"slope": THESIS_SLOPE})
     plots.eigenvalue_map(fp.multipliers, fig_dir / "fig_3_7b_multipliers_slope.png",
                          "Floquet multipliers of the -3 degree passive gait", "multipliers")
-    out.append(record("slope -3 deg: fixed point residual", "3.4.2", None, fp.residual, 1e-10, fp.residual <= 1e-10))
-    out.append(record("slope -3 deg: post-impact fixed point [q1, q2, dq1, dq2]", "3.4.2", None,
-                      [round(float(v), 6) for v in fp.state], None, True))
-    out.append(record("slope -3 deg: step period (s)", "3.4.2", None, round(fp.period, 6), None, True))
-    out.append(record("slope -3 deg: largest multiplier modulus", "3.4.2", None, round(fp.spectral_radius, 6),
-                      1.0, fp.stable, "thesis: 'converged to a stable limit cycle'"))
     gap = float(np.max(np.abs(slope.steps[-1].x_post - fp.state)))
     tol = 1e-3 if quick else 1e-6  # quick: 12 steps instead of 30
-    out.append(record("slope -3 deg: walk from x0 reaches the fixed point (max abs gap)", "3.4.2", None, gap, tol,
-                      gap < tol))
+    return [
+        record("slope -3 deg: fixed point residual", "3.4.2", None, fp.residual, 1e-10,
+               fp.residual <= 1e-10),
+        record("slope -3 deg: post-impact fixed point [q1, q2, dq1, dq2]", "3.4.2", None,
+               [round(float(v), 6) for v in fp.state], None, True),
+        record("slope -3 deg: step period (s)", "3.4.2", None, round(fp.period, 6), None, True),
+        record("slope -3 deg: largest multiplier modulus", "3.4.2", None,
+               round(fp.spectral_radius, 6), 1.0, fp.stable,
+               "thesis: 'converged to a stable limit cycle'"),
+        record("slope -3 deg: walk from x0 reaches the fixed point (max abs gap)", "3.4.2", None,
+               gap, tol, gap < tol),
+    ]
 
-    # Fig. 3.8: one swing of the linearised model beside the nonlinear one.
-    first = flat.steps[0]
+
+def linearisation_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+    """The linearised model beside the nonlinear one over one swing, section 3.6 (fig. 3.8).
+
+    Parameters
+    ----------
+    fig_dir : Path
+        Directory for the figures.
+    quick : bool
+        Unused: the study is short either way.
+
+    Returns
+    -------
+    list of dict
+        The result records (see :func:`ilc.experiments.records.record`).
+    """
+    cg = compass_gait
+    first = passive_flat(10).steps[0]
     dt = float(np.diff(first.t[:2])[0])
     lin = simulate_linear(cg, first.x_start, dt, len(first.t) - 2, params={"slope": 0.0})
-    plots.compare_trajectories(first.t[:-1], {"nonlinear": first.x[:-1], "linearised": lin}, cg.state_names,
-                               fig_dir / "fig_3_8_linear_vs_nonlinear.png",
+    plots.compare_trajectories(first.t[:-1], {"nonlinear": first.x[:-1], "linearised": lin},
+                               cg.state_names, fig_dir / "fig_3_8_linear_vs_nonlinear.png",
                                "Fig. 3.8: nonlinear and linearised compass gait over one swing")
     dev = float(np.max(np.abs(lin[:, :2] - first.x[:-1, :2])))
-    out.append(record("linearised vs nonlinear: max angle gap over the first swing (rad)", "3.6", None,
-                      round(dev, 4), None, True, "the thesis calls the linear model 'close'"))
+    return [record("linearised vs nonlinear: max angle gap over the first swing (rad)", "3.6",
+                   None, round(dev, 4), None, True, "the thesis calls the linear model 'close'")]
 
-    # Figs 3.9 and 3.10: +-20 % hip mass, then leg mass, passive on flat ground.
-    for fig, name in (("3_9", "m_h"), ("3_10", "m")):
-        family = []
-        for scale in (0.8, 1.0, 1.2):
-            value = cg.defaults[name] * scale
-            family.append((f"{name} = {value:g} kg", walk(cg, THESIS_X0, 6 if quick else 10,
-                                                           params={"slope": 0.0, name: value}, options=RECORD)))
-        label = "hip" if name == "m_h" else "leg"
-        plots.phase_family(family, fig_dir / f"fig_{fig}_phase_{label}_mass.png",
-                           f"Fig. {fig.replace('_', '.')}: +-20 % {label} mass, flat ground")
-        out.append(record(f"+-20 % {label} mass: all three walks complete", "3.7", None,
-                          all(not w.fell for _, w in family), None, all(not w.fell for _, w in family)))
-    return out
+
+def _mass_family(fig_dir: Path, quick: bool, fig: str, name: str) -> List[Dict]:
+    """Passive walks on flat ground with parameter ``name`` at 80, 100 and 120 %."""
+    cg = compass_gait
+    family = []
+    for scale in (0.8, 1.0, 1.2):
+        value = cg.defaults[name] * scale
+        family.append((f"{name} = {value:g} kg",
+                       walk(cg, THESIS_X0, 6 if quick else 10,
+                            params={"slope": 0.0, name: value}, options=RECORD)))
+    label = "hip" if name == "m_h" else "leg"
+    plots.phase_family(family, fig_dir / f"fig_{fig}_phase_{label}_mass.png",
+                       f"Fig. {fig.replace('_', '.')}: +-20 % {label} mass, flat ground")
+    complete = all(not w.fell for _, w in family)
+    return [record(f"+-20 % {label} mass: all three walks complete", "3.7", None, complete, None,
+                   complete)]
+
+
+def hip_mass_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+    """Passive gait on flat ground with +-20 % hip mass, section 3.7 (fig. 3.9).
+
+    Parameters
+    ----------
+    fig_dir : Path
+        Directory for the figures.
+    quick : bool
+        Walk 6 steps instead of 10.
+
+    Returns
+    -------
+    list of dict
+        The result records (see :func:`ilc.experiments.records.record`).
+    """
+    return _mass_family(fig_dir, quick, "3_9", "m_h")
+
+
+def leg_mass_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+    """Passive gait on flat ground with +-20 % leg mass, section 3.7 (fig. 3.10).
+
+    Parameters
+    ----------
+    fig_dir : Path
+        Directory for the figures.
+    quick : bool
+        Walk 6 steps instead of 10.
+
+    Returns
+    -------
+    list of dict
+        The result records (see :func:`ilc.experiments.records.record`).
+    """
+    return _mass_family(fig_dir, quick, "3_10", "m")
+
+
+STUDIES = (flat_ground_study, slope_limit_cycle_study, linearisation_study, hip_mass_study,
+           leg_mass_study)
+
+
+def run(fig_dir, quick: bool = False) -> List[Dict]:
+    """Run every chapter 3 study in :data:`STUDIES` order.
+
+    Parameters
+    ----------
+    fig_dir : str or Path
+        Directory for the figures (must exist).
+    quick : bool
+        Fewer steps, for tests.
+
+    Returns
+    -------
+    list of dict
+        The records of all studies, concatenated in order.
+    """
+    fig_dir = Path(fig_dir)
+    return [r for study in STUDIES for r in study(fig_dir, quick)]

@@ -123,7 +123,7 @@ def high_precision_eigenvalues(t: np.ndarray, dps: int = 60) -> np.ndarray:
     import mpmath
 
     if t.shape[0] > 80:
-        raise ValueError("the mpmath check is for operators up to 80 x 80")
+        raise InputError("the mpmath check is for operators up to 80 x 80")
     with mpmath.workdps(dps):
         ev = mpmath.eig(mpmath.matrix(t.tolist()), left=False, right=False)
         out = np.array([complex(e) for e in ev])
@@ -197,7 +197,7 @@ def jordan_evolution(t: np.ndarray, du1: np.ndarray, trials: int) -> np.ndarray:
     m = t.shape[0]
     lam = t[0, 0]
     if not (np.allclose(np.diag(t), lam) and np.allclose(np.triu(t, 1), 0)):
-        raise ValueError("the binomial expansion needs a lower-triangular T with a constant diagonal")
+        raise InputError("the binomial expansion needs a lower-triangular T with a constant diagonal")
     n_mat = t - lam * np.eye(m)
     w = [np.asarray(du1, dtype=float)]
     for _ in range(1, m):

@@ -49,9 +49,9 @@ def gain_matrix(value, p: int, q: int, name: str) -> np.ndarray:
     elif k.ndim == 1 and p == 1:
         k = k[None, :]
     if k.shape != (p, q):
-        raise ValueError(f"gain {name} must be {p}x{q} (inputs x outputs), got shape {k.shape}")
+        raise InputError(f"gain {name} must be {p}x{q} (inputs x outputs), got shape {k.shape}")
     if not np.all(np.isfinite(k)):
-        raise ValueError(f"gain {name} has non-finite entries")
+        raise InputError(f"gain {name} has non-finite entries")
     return k
 
 
@@ -173,7 +173,7 @@ class PForgetting(UpdateLaw):
 
     def __init__(self, kp, gamma):
         if not 0.0 <= float(gamma) < 1.0:
-            raise ValueError(f"forgetting factor gamma must be in [0, 1), got {gamma}")
+            raise InputError(f"forgetting factor gamma must be in [0, 1), got {gamma}")
         self.kp, self.gamma = kp, float(gamma)
 
     def lifted(self, plant, m):
@@ -189,7 +189,7 @@ class Anticipatory(UpdateLaw):
 
     def __init__(self, gain, shift: int):
         if isinstance(shift, bool) or not isinstance(shift, (int, np.integer)) or shift < 0:
-            raise ValueError(f"anticipation shift Delta must be a non-negative integer, got {shift!r}")
+            raise InputError(f"anticipation shift Delta must be a non-negative integer, got {shift!r}")
         self.gain, self.shift = gain, int(shift)
 
     def terms(self, p, q):
@@ -200,7 +200,7 @@ def zero_phase_filter_matrix(m: int, kernel: Sequence[float]) -> np.ndarray:
     """Lifted symmetric FIR filter (non-causal, zero phase); rows renormalised at the trial ends."""
     kernel = np.asarray(kernel, dtype=float)
     if kernel.ndim != 1 or kernel.size % 2 == 0 or not np.allclose(kernel, kernel[::-1]):
-        raise ValueError("a zero-phase Q-filter needs a symmetric kernel of odd length")
+        raise InputError("a zero-phase Q-filter needs a symmetric kernel of odd length")
     half = kernel.size // 2
     q = np.zeros((m, m))
     for i in range(m):
@@ -243,7 +243,7 @@ class NormOptimal(UpdateLaw):
         qw = np.kron(np.eye(m), np.atleast_2d(self.q_weight) * (np.eye(q) if np.ndim(self.q_weight) == 0 else 1))
         rw = np.kron(np.eye(m), np.atleast_2d(self.r_weight) * (np.eye(p) if np.ndim(self.r_weight) == 0 else 1))
         if qw.shape != (m * q, m * q) or rw.shape != (m * p, m * p):
-            raise ValueError(f"norm-optimal weights must be scalars or {q}x{q} (Q) and {p}x{p} (R) matrices")
+            raise InputError(f"norm-optimal weights must be scalars or {q}x{q} (Q) and {p}x{p} (R) matrices")
         h = plant.lifted_h(m)
         gain = np.linalg.solve(h.T @ qw @ h + rw, h.T @ qw)
         g = np.zeros((m * p, (m + 1) * q))

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ilc.errors import InputError
 from ilc.learn.laws import UpdateLaw
 from ilc.learn.plants import LTIPlant
 
@@ -69,7 +70,7 @@ def output_error_matrix(plant: LTIPlant, law: UpdateLaw, m: int) -> np.ndarray:
     q = plant.q
     h = (lift.cbar @ lift.gamma)[q:]  # e(2..M+1) from Delta u
     if lw.anchor or not np.allclose(lw.retain, np.eye(len(lw.retain))):
-        raise ValueError(f"the output-error matrix needs u(k+1) = u(k) + G e(k); {law.name} also scales u(k)")
+        raise InputError(f"the output-error matrix needs u(k+1) = u(k) + G e(k); {law.name} also scales u(k)")
     return np.eye(h.shape[0]) - h @ lw.gain[:, q:]
 
 
@@ -84,7 +85,7 @@ def state_error_operator(plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool =
     """
     n, p = plant.n, plant.p
     if np.linalg.matrix_rank(plant.B) < p:
-        raise ValueError("the state-error operator needs B of full column rank")
+        raise InputError("the state-error operator needs B of full column rank")
     lift = plant.lifted(m)
     b_pinv = np.linalg.pinv(plant.B)
     rec_u = np.zeros((m * p, (m + 1) * n))
@@ -102,6 +103,6 @@ def state_error_operator(plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool =
 def theorem_5_1_eigenvector(plant: LTIPlant, m: int) -> np.ndarray:
     """Eq. 5.15: ``[(I - A)^-1 B, 1, ..., 1] v_u1`` (single input), unit 2-norm, input entries > 0."""
     if plant.p != 1:
-        raise ValueError("the eq. 5.15 construction is for a single input")
+        raise InputError("the eq. 5.15 construction is for a single input")
     v = np.concatenate([np.linalg.solve(np.eye(plant.n) - plant.A, plant.B).ravel(), np.ones(m)])
     return v / np.linalg.norm(v)

@@ -16,24 +16,26 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+import generated
+from ilc.core.validation import int_at_least
+from ilc.errors import InputError
 from ilc.sim.linearised import zero_order_hold
 
 
 def _matrix(value, name, rows=None, cols=None) -> np.ndarray:
     a = np.atleast_2d(np.asarray(value, dtype=float))
     if a.ndim != 2:
-        raise ValueError(f"{name} must be a matrix, got shape {a.shape}")
+        raise InputError(f"{name} must be a matrix, got shape {a.shape}")
     if (rows is not None and a.shape[0] != rows) or (cols is not None and a.shape[1] != cols):
-        raise ValueError(f"{name} must be {rows}x{cols}, got {a.shape[0]}x{a.shape[1]}")
+        raise InputError(f"{name} must be {rows}x{cols}, got {a.shape[0]}x{a.shape[1]}")
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} has non-finite entries")
+        raise InputError(f"{name} has non-finite entries")
     return a
 
 
 def check_samples(m) -> int:
-    if isinstance(m, bool) or not isinstance(m, (int, np.integer)) or m < 2:
-        raise ValueError(f"the number of samples per trial M must be an integer >= 2, got {m!r}")
-    return int(m)
+    """The number of samples per trial ``M``: an integer >= 2."""
+    return int_at_least(m, 2, "the number of samples per trial M")
 
 
 @dataclass(frozen=True)
@@ -60,7 +62,7 @@ class LTIPlant:
     def __post_init__(self):
         a = _matrix(self.A, "A")
         if a.shape[0] != a.shape[1]:
-            raise ValueError(f"A must be square, got {a.shape}")
+            raise InputError(f"A must be square, got {a.shape}")
         n = a.shape[0]
         b = _matrix(np.reshape(self.B, (n, -1)) if np.size(self.B) % n == 0 else self.B, "B", rows=n)
         c = _matrix(self.C, "C", cols=n)
@@ -137,7 +139,7 @@ def from_model(model, ts: float, params: Optional[dict] = None, c=None, input_ma
     """
     ts = float(ts)
     if not (math.isfinite(ts) and ts > 0):
-        raise ValueError(f"sample time must be positive and finite, got {ts}")
+        raise InputError(f"sample time must be positive and finite, got {ts}")
     a, b = model.linearize(**(params or {}))
     if input_matrix is not None:
         b = _matrix(input_matrix, "input_matrix", rows=a.shape[0])
@@ -160,9 +162,8 @@ def pendulum(convention: str = "thesis", params: Optional[dict] = None) -> LTIPl
     matrices and eigenvalues (docs/conventions.md, thesis note 6); ``"physical"`` the torque input
     ``[0, 1/(m L^2)]^T`` of eq. 4.62.
     """
-    from generated import pendulum as model
-
+    model = generated.get("pendulum")
     if convention not in ("thesis", "physical"):
-        raise ValueError(f"convention must be 'thesis' or 'physical', got {convention!r}")
+        raise InputError(f"convention must be 'thesis' or 'physical', got {convention!r}")
     b = [[0.0], [1.0]] if convention == "thesis" else None
     return from_model(model, PENDULUM_TS, params, input_matrix=b, name=f"pendulum ({convention} input)")

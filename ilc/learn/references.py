@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from ilc.errors import InputError
 from ilc.learn.plants import LTIPlant, check_samples
 from ilc.learn.runs import Reference
 
@@ -27,7 +28,7 @@ def pd_tracking_reference(plant: LTIPlant, m: int, theta0: float = PENDULUM_THET
     """Closed-loop PD tracking of ``theta0 cos(2 pi t / period)`` on a 2-state plant, ``m`` samples."""
     m = check_samples(m)
     if plant.n != 2 or plant.p != 1 or plant.ts is None:
-        raise ValueError("the PD reference is for a sampled single-input, two-state plant (angle, rate)")
+        raise InputError("the PD reference is for a sampled single-input, two-state plant (angle, rate)")
     w = 2 * math.pi / period
     scale = float(plant.B[1, 0] / plant.ts) if plant.B[1, 0] else 1.0  # input -> acceleration
     kp, kd = gains

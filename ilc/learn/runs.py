@@ -19,6 +19,8 @@ from typing import Callable, Optional, Union
 import numpy as np
 
 from ilc.core.resources import check_budget
+from ilc.core.validation import positive_int
+from ilc.errors import InputError
 from ilc.learn.laws import UpdateLaw
 from ilc.learn.plants import LTIPlant, check_samples
 
@@ -34,9 +36,9 @@ class Reference:
         x, u = np.atleast_2d(np.asarray(self.x, float)), np.asarray(self.u, float)
         u = u.reshape(len(u), -1)
         if x.shape[0] != u.shape[0] + 1:
-            raise ValueError(f"reference needs M+1 states for M inputs, got {x.shape[0]} and {u.shape[0]}")
+            raise InputError(f"reference needs M+1 states for M inputs, got {x.shape[0]} and {u.shape[0]}")
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(u))):
-            raise ValueError("reference has non-finite entries")
+            raise InputError("reference has non-finite entries")
         object.__setattr__(self, "x", x)
         object.__setattr__(self, "u", u)
 
@@ -144,23 +146,21 @@ def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool
     :func:`learn_memory_bytes` exceeds ``max_memory`` (default: half the available memory) is
     refused before anything is allocated.
     """
-    if isinstance(trials, bool) or not isinstance(trials, (int, np.integer)) or trials < 1:
-        raise ValueError(f"the number of trials must be a positive integer, got {trials!r}")
-    if isinstance(keep_every, bool) or not isinstance(keep_every, (int, np.integer)) or keep_every < 1:
-        raise ValueError(f"keep_every must be a positive integer, got {keep_every!r}")
+    trials = positive_int(trials, "the number of trials")
+    keep_every = positive_int(keep_every, "keep_every")
     m = check_samples(reference.samples)
     check_budget(learn_memory_bytes(plant.n, plant.p, plant.q, m, int(trials), int(keep_every)),
                  f"learning {trials} trials of {m} samples", max_memory,
                  hint="store fewer trials with keep_every" if keep_every == 1 else "")
     if reference.x.shape[1] != plant.n or reference.u.shape[1] != plant.p:
-        raise ValueError(f"reference has {reference.x.shape[1]} states and {reference.u.shape[1]} inputs; "
+        raise InputError(f"reference has {reference.x.shape[1]} states and {reference.u.shape[1]} inputs; "
                          f"the plant has {plant.n} and {plant.p}")
     if transfer not in ("error", "state") and not callable(transfer):
-        raise ValueError(f"transfer must be 'error', 'state' or a callable, got {transfer!r}")
+        raise InputError(f"transfer must be 'error', 'state' or a callable, got {transfer!r}")
     lifted_law = law.lifted(lifted_plant or plant, m)
     u = np.zeros(m * plant.p) if u_first is None else np.asarray(u_first, dtype=float).reshape(-1).copy()
     if u.shape != (m * plant.p,):
-        raise ValueError(f"first-trial input must have {m} x {plant.p} entries")
+        raise InputError(f"first-trial input must have {m} x {plant.p} entries")
     u_first = u.copy()
     lift = plant.lifted(m) if isinstance(plant, LTIPlant) else None
     x_star = reference.x.reshape(-1)

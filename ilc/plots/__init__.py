@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ilc.errors import OutputPathError  # noqa: E402
+from ilc.errors import InputError, OutputPathError  # noqa: E402
 
 DPI = 110
 
@@ -57,7 +57,7 @@ def stick_diagram(model, walk, params: Dict, path, title: str, snapshots_per_ste
     colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(walk.steps), 1)))
     for step, colour in zip(walk.steps, colours):
         if step.x is None:
-            raise ValueError("stick diagrams need recorded trajectories (record_trajectory=True)")
+            raise InputError("stick diagrams need recorded trajectories (record_trajectory=True)")
         idx = np.unique(np.linspace(0, len(step.x) - 1, snapshots_per_step).astype(int))
         q = step.x[idx, : model.n_q]
         hip = model.hip_position(q, **params)

@@ -35,7 +35,8 @@ import numpy as np
 
 from generated.events import WalkEvent
 from ilc.core.resources import check_budget
-from ilc.errors import InputError
+from ilc.core.validation import finite_vector, positive_int
+from ilc.errors import InputError, WalkerFell
 from ilc.sim.inputs import Passive, StepInput
 
 # The compiled loop's falls (generated.events.WalkEvent), plus the one the simulator adds.
@@ -67,9 +68,9 @@ class SimulationOptions:
         for name in ("h", "chunk_time", "max_step_time", "event_tol"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"SimulationOptions.{name} must be positive and finite, got {v!r}")
+                raise InputError(f"SimulationOptions.{name} must be positive and finite, got {v!r}")
         if self.min_step_length < 0:
-            raise ValueError("SimulationOptions.min_step_length must be >= 0")
+            raise InputError("SimulationOptions.min_step_length must be >= 0")
 
 
 @dataclass
@@ -81,14 +82,6 @@ class Fall:
 
     def __str__(self):
         return f"fell in step {self.step_index} at t = {self.time:.4f} s: {self.reason}"
-
-
-class WalkerFell(RuntimeError):
-    """Raised by :func:`simulate_step` when the walker falls; carries the :class:`Fall`."""
-
-    def __init__(self, fall: Fall):
-        super().__init__(str(fall))
-        self.fall = fall
 
 
 @dataclass
@@ -164,18 +157,8 @@ class WalkResult:
         return np.array([s.x_post for s in self.steps])
 
 
-def check_vector(value, names, what) -> np.ndarray:
-    """``value`` as a finite float vector with one entry per name, or a ``ValueError``."""
-    v = np.asarray(value, dtype=float)
-    if v.shape != (len(names),):
-        raise ValueError(f"{what} must have {len(names)} entries ({', '.join(names)}), got shape {v.shape}")
-    if not np.all(np.isfinite(v)):
-        raise ValueError(f"{what} is not finite: {v.tolist()}")
-    return v
-
-
 def check_state(model, x, what="state") -> np.ndarray:
-    return check_vector(x, model.state_names, what)
+    return finite_vector(x, model.state_names, what)
 
 
 def _min_hip_height(model, params, options) -> float:
@@ -305,7 +288,7 @@ def _event_corrected(model, chain: _Chain, x_pre, u, params) -> StepSensitivity:
     dg = model.guard_jac(x_pre, **params)
     rate = float(dg @ f)
     if abs(rate) < 1e-12:
-        raise ValueError("heel strike is tangential to the ground (guard rate ~ 0): sensitivities undefined")
+        raise InputError("heel strike is tangential to the ground (guard rate ~ 0): sensitivities undefined")
     d_impact = model.impact_jac(x_pre, **params)
     keys = sorted(chain.gam)
     time_x0 = -(dg @ chain.phi) / rate
@@ -338,7 +321,7 @@ def _locate_strike(model, x_i, u, hh, g_lo, g_hi, params, tol) -> float:
 
 
 def _check_input(model, u, what) -> np.ndarray:
-    return check_vector(u, model.input_names, what)
+    return finite_vector(u, model.input_names, what)
 
 
 StepInputs = Union[None, StepInput, Sequence[StepInput], Callable[[int, np.ndarray], StepInput]]
@@ -388,10 +371,8 @@ def walk(model, x0, n_steps: int, inputs: StepInputs = None, params: Optional[di
 
     A ``KeyboardInterrupt`` ends the walk early with ``result.interrupted`` set.
     """
-    if isinstance(n_steps, bool) or not isinstance(n_steps, (int, np.integer)) or n_steps < 1:
-        raise InputError(f"the number of steps must be a positive integer, got {n_steps!r}")
-    if keep is not None and (isinstance(keep, bool) or not isinstance(keep, (int, np.integer)) or keep < 1):
-        raise InputError(f"keep must be a positive integer, got {keep!r}")
+    n_steps = positive_int(n_steps, "the number of steps n_steps")
+    keep = None if keep is None else positive_int(keep, "keep")
     x = check_state(model, x0, "initial state")
     check_budget(walk_memory_bytes(model, int(n_steps), options, keep), f"a walk of {n_steps} steps",
                  max_memory, hint="keep only the last steps (keep=N, --keep last:N)")

@@ -12,6 +12,8 @@ from typing import Callable, Optional
 
 import numpy as np
 
+from ilc.errors import InputError
+
 
 class StepInput:
     """Base class: passive (zero input, no impulse)."""
@@ -57,7 +59,7 @@ class Impulse(StepInput):
 def _check_sample_time(ts) -> float:
     ts = float(ts)
     if not (math.isfinite(ts) and ts > 0):
-        raise ValueError(f"sample time must be positive and finite, got {ts}")
+        raise InputError(f"sample time must be positive and finite, got {ts}")
     return ts
 
 
@@ -72,7 +74,7 @@ class ZeroOrderHold(StepInput):
         samples = np.atleast_2d(np.asarray(samples, dtype=float))
         super().__init__(samples.shape[1])
         if after not in ("zero", "hold"):
-            raise ValueError(f"after must be 'zero' or 'hold', got {after!r}")
+            raise InputError(f"after must be 'zero' or 'hold', got {after!r}")
         self.samples, self.sample_time, self.after = samples, _check_sample_time(sample_time), after
 
     def sample(self, k, t, x):
@@ -96,5 +98,5 @@ class SampledFeedback(StepInput):
 
     def sample_jacobian(self, k, t, x):
         if self.jacobian is None:
-            raise ValueError("sensitivities through a feedback law need its jacobian(k, t, x)")
+            raise InputError("sensitivities through a feedback law need its jacobian(k, t, x)")
         return np.asarray(self.jacobian(k, t, x), dtype=float)
