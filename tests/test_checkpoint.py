@@ -15,15 +15,18 @@ from conftest import ROOT, model
 from ilc.errors import InputError, MemoryBudgetError, OutputPathError
 from ilc.walker import checkpoint as ckpt
 from ilc.walker import job as WL
-from ilc.walker import walking_ilc as W
+from ilc.walker import pd_ilc as PD
+from ilc.walker.learning_operator import design_gains
+from ilc.walker.pd_ilc import history_width
+from ilc.walker.reference import make_reference
 
 cg = model("compass_gait")
 
 
 @pytest.fixture(scope="module")
 def prepared():
-    reference = W.make_reference(cg)
-    kp, kd, _, _ = W.design_gains(cg, reference)
+    reference = make_reference(cg)
+    kp, kd, _, _ = design_gains(cg, reference)
     return reference, kp, kd
 
 
@@ -35,7 +38,7 @@ def saved(prepared, tmp_path_factory):
     inner = json.loads(json.loads(path.read_text())["payload"])
     m = prepared[0].samples
     return {"path": path, "inner": inner, "settings": inner["settings"],
-            "shapes": {"x0": (cg.n_x,), "u": (m, cg.n_u)}, "width": W.history_width(cg, m),
+            "shapes": {"x0": (cg.n_x,), "u": (m, cg.n_u)}, "width": history_width(cg, m),
             "history": ckpt.history_path(path).read_bytes()}
 
 
@@ -45,7 +48,7 @@ def no_computation(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("computation started before the input was checked")
     monkeypatch.setattr(WL, "reference_and_gains", refuse)
-    monkeypatch.setattr(W, "impulse_dilc", refuse)
+    monkeypatch.setattr(WL, "impulse_dilc", refuse)
 
 
 def _sealed(inner) -> str:
@@ -203,18 +206,17 @@ def test_history_grows_linearly_and_resume_is_bit_exact(prepared, tmp_path):
     WL.run(cg, "pd", 200, checkpoint=path, **kwargs)
     old_state = path.read_text()
     WL.run(cg, "pd", 400, checkpoint=path, **kwargs)
-    width = W.history_width(cg, prepared[0].samples)
+    width = history_width(cg, prepared[0].samples)
     header = ckpt._HEADER.size
     # Two chunks, nothing rewritten:
     assert ckpt.history_path(path).stat().st_size == 2 * header + 400 * width * 8
     path.write_text(old_state)  # as if killed after appending rows 200-399, before the state write
     resumed = WL.run(cg, "pd", 450, checkpoint=path, **kwargs)
     assert ckpt.history_path(path).stat().st_size == 3 * header + 450 * width * 8
-    a, b = resumed.pop("_run"), whole.pop("_run")
+    a, b = resumed.run, whole.run
     for name in ("u", "x0", "rms_state_error", "rms_input_error", "torque_norm", "feedback_gain"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
-    resumed.pop("_reference"), whole.pop("_reference")
-    assert json.dumps(resumed) == json.dumps(whole)  # the public record too
+    assert json.dumps(resumed.to_json()) == json.dumps(whole.to_json())  # the public record too
 
 
 @pytest.mark.parametrize("checkpoint, message", [
@@ -281,14 +283,14 @@ def test_a_failing_save_stops_the_run_in_one_line(prepared, tmp_path, monkeypatc
 def test_keyboard_interrupt_checkpoints_the_last_completed_step(prepared, tmp_path, monkeypatch):
     kwargs = dict(continuation_steps=100, prepared=prepared)
     whole = WL.run(cg, "pd", 400, **kwargs)
-    real = W.run_trial
+    real = PD.run_trial
 
     def interrupt_at_250(*args, step_index=0, **kw):
         if step_index == 250:
             raise KeyboardInterrupt
         return real(*args, step_index=step_index, **kw)
 
-    monkeypatch.setattr(W, "run_trial", interrupt_at_250)
+    monkeypatch.setattr(PD, "run_trial", interrupt_at_250)
     path = tmp_path / "run.json"
     with pytest.raises(WL.Interrupted) as info:
         WL.run(cg, "pd", 400, checkpoint=path, **kwargs)
@@ -300,10 +302,10 @@ def test_keyboard_interrupt_checkpoints_the_last_completed_step(prepared, tmp_pa
     with pytest.raises(WL.Interrupted, match="no checkpoint was asked for") as info:
         WL.run(cg, "pd", 400, **kwargs)
     assert info.value.checkpoint is None and info.value.steps_completed == 250
-    monkeypatch.setattr(W, "run_trial", real)
+    monkeypatch.setattr(PD, "run_trial", real)
     resumed = WL.run(cg, "pd", 400, checkpoint=path, **kwargs)
-    assert resumed["rms_state_error"] == whole["rms_state_error"]
-    assert resumed["fixed_point"] == whole["fixed_point"]
+    assert resumed.rms_state_error == whole.rms_state_error
+    assert resumed.fixed_point == whole.fixed_point
 
 
 def test_true_params_reads_the_models_masses():
@@ -349,7 +351,7 @@ def test_max_memory_is_the_budget(prepared, no_computation):
     estimate = WL.memory_estimate(cg, "pd", 20, prepared[0].samples)
     assert 20 * 2 * 8 * 24 < estimate < 20 * 1000
     out = WL.run(cg, "pd", 20, prepared=prepared, max_memory=int(estimate) + 1)
-    assert out["steps_completed"] == 20
+    assert out.steps_completed == 20
     with pytest.raises(MemoryBudgetError):  # the exact estimate, once the reference is known
         WL.run(cg, "pd", 20, prepared=prepared, max_memory=int(estimate) - 1)
 

@@ -8,35 +8,39 @@ from conftest import model
 
 from ilc.app import baselines
 from ilc.app.cli import main
+from ilc.learn.laws import PDModified
 from ilc.sim.hybrid import simulate_step
-from ilc.sim.inputs import ZeroOrderHold
 from ilc.walker import checkpoint as ckpt
-from ilc.walker import walking_ilc as W
+from ilc.walker.impulse import impulse_dilc
 from ilc.walker.job import run as walk_learn
+from ilc.walker.learning_operator import design_gains, learning_operator
+from ilc.walker.pd_ilc import pd_ilc
+from ilc.walker.reference import make_reference, reference_controller
+from ilc.walker.trials import dims, run_trial
 
 cg = model("compass_gait")
 
 
 @pytest.fixture(scope="module")
 def prepared():
-    reference = W.make_reference(cg)
-    kp, kd, worst, nominal = W.design_gains(cg, reference)
+    reference = make_reference(cg)
+    kp, kd, worst, nominal = design_gains(cg, reference)
     return reference, kp, kd, nominal
 
 
 def test_impulse_dilc_converges_on_flat_ground_within_500_steps():
-    res = W.impulse_dilc(cg, 500)  # eqs. 6.1-6.3 from x0 = [0.2, -0.4, -0.8, 2.1]
+    res = impulse_dilc(cg, 500)  # eqs. 6.1-6.3 from x0 = [0.2, -0.4, -0.8, 2.1]
     assert not res.fell and len(res.torques) == 500
     assert np.abs(res.torques[-1] - res.torques[-2]).max() < 1e-9  # the learned torque is constant
     assert np.ptp(res.torques[-5:], axis=0).max() < 1e-9
     out = walk_learn(cg, "d-impulse", 500)
-    assert out["converged"] and out["fixed_point_stable"]
-    assert max(np.hypot(*m) for m in out["fixed_point_multipliers"]) < 1
+    assert out.converged and out.fixed_point_stable
+    assert max(np.hypot(*m) for m in out.fixed_point_multipliers) < 1
 
 
 def test_reference_gait_is_exactly_periodic(prepared):
     reference = prepared[0]
-    controller, _ = W.reference_controller(cg)
+    controller, _ = reference_controller(cg)
     step = simulate_step(cg, reference.x0, controller, {"slope": 0.0})
     assert np.abs(step.x_post - reference.x0).max() < 1e-10
     np.testing.assert_allclose(step.inputs, reference.u, atol=1e-12)
@@ -51,11 +55,11 @@ def test_reference_gait_is_exactly_periodic(prepared):
 
 def test_non_uniform_trial_length(prepared):
     reference, kp, kd, _ = prepared
-    trial = W.run_trial(cg, reference.x0, reference.u, reference, {"slope": 0.0})
+    trial = run_trial(cg, reference.x0, reference.u, reference, {"slope": 0.0})
     assert trial.samples_before_impact == trial.length == reference.samples  # one computed sample, at M Ts
     # An early impact: a stronger hip torque strikes inside sample 7.
     u = reference.u + np.array([0.0, -2.5])
-    early = W.run_trial(cg, reference.x0, u, reference, {"slope": 0.0})
+    early = run_trial(cg, reference.x0, u, reference, {"slope": 0.0})
     assert early.samples_before_impact == early.length == 7 and len(early.x_samples) == 8
     # The missing sample comes from the swing dynamics: check it with solve_ivp on the thesis equations.
     from scipy.integrate import solve_ivp
@@ -65,31 +69,31 @@ def test_non_uniform_trial_length(prepared):
     np.testing.assert_allclose(early.x_samples[7], sol.y[:, -1], atol=1e-9)
     # The update uses the shorter step and leaves the torque samples after the impact alone.
     after = {}
-    W.pd_ilc(cg, reference, 1, kp, kd, u_init=u, on_step=lambda k, st: after.update(u=np.array(st["u"])))
+    pd_ilc(cg, reference, 1, kp, kd, u_init=u, on_step=lambda k, st: after.update(u=np.array(st["u"])))
     np.testing.assert_array_equal(after["u"][7:], u[7:])
     assert np.abs(after["u"][:7] - u[:7]).max() > 1e-3
 
 
 def test_learning_operator_matches_finite_differences(prepared):
     reference, kp, kd, _ = prepared
-    law = W.PDModified(kp, kd).lifted(W.dims(), reference.samples)
+    law = PDModified(kp, kd).lifted(dims(), reference.samples)
 
     def learning_map(z):
         x0, u = z[:4], z[4:].reshape(-1, 2)
-        trial = W.run_trial(cg, x0, u, reference, {"slope": 0.0})
+        trial = run_trial(cg, x0, u, reference, {"slope": 0.0})
         u_next = law.update(u.ravel(), (reference.x - trial.x_samples).ravel())
         return np.concatenate([trial.x_post, u_next])
 
     z0 = np.concatenate([reference.x0, reference.u.ravel()])
     eps = 1e-6
     fd = np.stack([(learning_map(z0 + eps * e) - learning_map(z0 - eps * e)) / (2 * eps) for e in np.eye(z0.size)], 1)
-    op = W.learning_operator(cg, reference, kp, kd)
+    op = learning_operator(cg, reference, kp, kd)
     assert np.abs(fd - op).max() < 1e-5 * max(1.0, np.abs(op).max())
 
 
 def test_linearised_operator_predicts_the_observed_rate(prepared):
     reference, kp, kd, nominal = prepared
-    run = W.pd_ilc(cg, reference, 130, kp, kd, u_init=0.99 * reference.u)
+    run = pd_ilc(cg, reference, 130, kp, kd, u_init=0.99 * reference.u)
     rms = run.rms_state_error
     observed = (rms[120] / rms[60]) ** (1 / 60)
     assert nominal < 1 and abs(observed - nominal) < 0.005
@@ -98,16 +102,16 @@ def test_linearised_operator_predicts_the_observed_rate(prepared):
 def test_pd_ilc_from_zero_torque_cuts_the_error_by_1e4(prepared):
     reference, kp, kd, _ = prepared
     out = walk_learn(cg, "pd", 1000, continuation_steps=300, prepared=(reference, kp, kd))
-    rms = out["rms_state_error"]
-    assert not out["fell"] and out["steps_completed"] == 1000
-    assert rms[0] / rms[-1] >= 1e4 and out["converged"]
-    assert max(np.hypot(*m) for m in out["fixed_point_multipliers"]) < 1  # feedforward alone: stable
+    rms = out.rms_state_error
+    assert not out.fell and out.steps_completed == 1000
+    assert rms[0] / rms[-1] >= 1e4 and out.converged
+    assert max(np.hypot(*m) for m in out.fixed_point_multipliers) < 1  # feedforward alone: stable
 
 
 def test_model_free_learning_with_wrong_masses(prepared):
     reference, kp, kd, _ = prepared
     out = walk_learn(cg, "pd", 1000, continuation_steps=300, mass_error=0.15, prepared=(reference, kp, kd))
-    assert not out["fell"] and out["state_error_reduction"] >= 1e4
+    assert not out.fell and out.state_error_reduction >= 1e4
 
 
 def test_checkpoint_and_resume_give_identical_results(prepared, tmp_path):
@@ -116,11 +120,11 @@ def test_checkpoint_and_resume_give_identical_results(prepared, tmp_path):
     whole = walk_learn(cg, "pd", 400, **kwargs)
     path = tmp_path / "run.json"
     first = walk_learn(cg, "pd", 200, checkpoint=str(path), **kwargs)  # "killed" after 200 steps
-    assert path.exists() and first["steps_completed"] == 200
+    assert path.exists() and first.steps_completed == 200
     resumed = walk_learn(cg, "pd", 400, checkpoint=str(path), **kwargs)
-    assert resumed["rms_state_error"] == whole["rms_state_error"]  # bit for bit
-    assert resumed["final_rms_input_error"] == whole["final_rms_input_error"]
-    assert resumed["fixed_point"] == whole["fixed_point"]
+    assert resumed.rms_state_error == whole.rms_state_error  # bit for bit
+    assert resumed.final_rms_input_error == whole.final_rms_input_error
+    assert resumed.fixed_point == whole.fixed_point
 
 
 def test_corrupted_checkpoint_is_refused(prepared, tmp_path):

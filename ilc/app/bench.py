@@ -4,7 +4,7 @@ Each entry is ``{"name", "ours_s", "baseline", "baseline_s", "ratio"}`` with
 ``ratio = baseline_s / ours_s`` (above 1: we are faster), plus entry-specific extras. Times
 are the best of several repetitions (``time.perf_counter``), both sides measured in the same
 process and run. Entries that time one-off costs against a budget name the budget as their
-baseline. Later issues append their entries to :data:`BENCHMARKS`.
+baseline. New benchmarks are entries of :data:`BENCHMARKS`.
 """
 
 from __future__ import annotations
@@ -20,8 +20,9 @@ from typing import Callable, Dict, List, Optional
 import numpy as np
 
 from ilc.app import baselines
+from ilc.errors import InputError
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]  # the repository (for `python -m symbolic`)
 BATCH_STATES = 100_000
 ROLLOUT_STEPS = 100_000
 
@@ -77,7 +78,7 @@ def bench_regenerate(quick: bool) -> List[Dict]:
                              text=True)
         compile_s = float(out.stdout.strip().splitlines()[-1])
     return [
-        _entry("regenerate", regen, "issue budget for all models", 60.0),
+        _entry("regenerate", regen, "60 s budget for regenerating all models", 60.0),
         _entry("compile", compile_s, "none (one-off cost, all models, cold cache)", None),
     ]
 
@@ -236,12 +237,15 @@ def bench_walk_learn(quick: bool) -> List[Dict]:
     import math
 
     from generated import compass_gait as cg
-    from ilc.walker import walking_ilc as W
+    from ilc.learn.laws import PDModified
     from ilc.walker.job import run as walk_learn
+    from ilc.walker.learning_operator import design_gains
+    from ilc.walker.reference import make_reference
+    from ilc.walker.trials import dims, run_trial
 
-    reference = W.make_reference(cg)
-    kp, kd, _, _ = W.design_gains(cg, reference)
-    ours_x = W.run_trial(cg, reference.x0, reference.u, reference, {"slope": 0.0}).x_post
+    reference = make_reference(cg)
+    kp, kd, _, _ = design_gains(cg, reference)
+    ours_x = run_trial(cg, reference.x0, reference.u, reference, {"slope": 0.0}).x_post
     exact = baselines.solve_ivp_zoh_step(reference.x0, reference.u, reference.sample_time, 1e-13, 1e-13)[0]
     ours_err = float(np.max(np.abs(ours_x - exact)))
 
@@ -254,7 +258,7 @@ def bench_walk_learn(quick: bool) -> List[Dict]:
                                                       params={"slope": math.radians(-3.0)}, missing_sample=True)
             length = min(len(xs) - 1, reference.samples, n_prev)
             e = reference.x[: length + 1] - xs[: length + 1]
-            u[:length] = W.PDModified(kp, kd).lifted(W.dims(), length).update(u[:length].ravel(),
+            u[:length] = PDModified(kp, kd).lifted(dims(), length).update(u[:length].ravel(),
                                                                               e.ravel()).reshape(length, 2)
             x0, n_prev = x_post, min(len(xs) - 1, reference.samples)
 
@@ -269,7 +273,7 @@ def bench_walk_learn(quick: bool) -> List[Dict]:
         ours = time.perf_counter() - t0
         out.append(_entry(f"walk_learn_{n}", ours, f"the same learning loop with solve_ivp RK45 steps (rtol 1e-12), "
                           f"extrapolated from {n_base} steps", per_step * n, ours_error=ours_err,
-                          baseline_error=base_err, steps_per_s=n / ours, converged=res["converged"]))
+                          baseline_error=base_err, steps_per_s=n / ours, converged=res.converged))
     return out
 
 
@@ -294,7 +298,7 @@ def group_of(name: str) -> str:
     for stem, group in ENTRY_GROUPS:
         if name.startswith(stem):
             return group
-    raise ValueError(f"unknown benchmark {name!r}; groups: {', '.join(BENCHMARKS)}")
+    raise InputError(f"unknown benchmark {name!r}; groups: {', '.join(BENCHMARKS)}")
 
 
 def run(quick: bool = False, only: Optional[List[str]] = None, log=print) -> List[Dict]:

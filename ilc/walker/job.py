@@ -3,16 +3,17 @@
 ``method="d-impulse"``: section 6.1 (impulses, eq. 6.1-6.3). ``method="pd"``: sections
 6.2-6.3 (eq. 6.4 over the whole step), by default the headline run:
 
-* gains designed on the linearised learning loop (:func:`ilc.walker.walking_ilc.design_gains`:
-  the worst spectral radius over the nominal and +-15 % mass models is minimised);
+* gains designed on the linearised learning loop
+  (:func:`ilc.walker.learning_operator.design_gains`: the worst spectral radius over the
+  nominal and +-15 % mass models is minimised);
 * zero feedforward torque at the start, feedforward alone throughout (no feedback at all);
 * **strategy: a continuation in the ground slope.** The reference is a flat-ground gait close
   to the passive gait of a -3 degree slope, so the run starts on that slope, where zero
   torque already walks, and flattens the ground linearly over the first
   ``CONTINUATION_STEPS`` steps while learning supplies the torque the lost slope provided.
   Started directly on flat ground from zero torque, every gain set we tried fell within 40
-  steps, with or without a fading PD feedback (``walking_ilc.feedback_fade``); chapter 6's
-  experiment runs and reports both.
+  steps, with or without a fading PD feedback (:func:`ilc.walker.pd_ilc.feedback_fade`);
+  chapter 6's experiment runs and reports both.
 
 Converged (pd): the RMS state error fell by at least 1e4 from the first step and is below
 1e-8 in the last step, without a fall. Converged (d-impulse): the torque and the post-impact
@@ -23,6 +24,9 @@ Checkpoints (``checkpoint=``, method ``pd``): see :mod:`ilc.walker.checkpoint`; 
 (``KeyboardInterrupt``: SIGINT, or SIGTERM once the caller turns it into one) ends
 :func:`run` with :class:`Interrupted`, after the checkpoint was saved at the last completed
 step.
+
+:func:`run` returns a :class:`WalkLearnResult`; :meth:`WalkLearnResult.to_json` is the
+``ilc walk-learn --json`` record.
 """
 
 from __future__ import annotations
@@ -37,11 +41,22 @@ import numpy as np
 
 from ilc.core.paths import output_file
 from ilc.core.resources import check_budget
+from ilc.core.spectra import complex_pairs, eigenvalues_by_modulus, spectral_radius
 from ilc.errors import InputError
 from ilc.sim.inputs import Impulse, ZeroOrderHold
 from ilc.sim.poincare import NoGaitError, fixed_point
 from ilc.walker import checkpoint as ckpt
-from ilc.walker import walking_ilc as W
+from ilc.walker.impulse import THESIS_KD_IMPULSE, impulse_dilc
+from ilc.walker.learning_operator import (
+    THESIS_KD_PD,
+    THESIS_KP_PD,
+    design_gains,
+    input_block_radii,
+    learning_operator,
+)
+from ilc.walker.pd_ilc import history_width, pd_ilc, slope_continuation
+from ilc.walker.reference import make_reference
+from ilc.walker.result import WalkLearnResult
 
 METHODS = ("d-impulse", "pd")
 CONTINUATION_STEPS = 1000
@@ -85,19 +100,15 @@ class Interrupted(KeyboardInterrupt):
         return str(self.args[0])
 
 
-def _pairs(values):
-    return [[float(np.real(v)), float(np.imag(v))] for v in values]
-
-
 def reference_and_gains(model, gains: str, kd_scale: float = 1.0):
     """The reference gait and ``(kp, kd)``: the section 6.3 gains or the designed ones."""
     if gains not in ("thesis", "designed"):
         raise InputError(f"unknown gains {gains!r}; choose 'thesis' or 'designed'")
-    reference = W.make_reference(model)
+    reference = make_reference(model)
     if gains == "thesis":
-        kp, kd = W.THESIS_KP_PD, W.THESIS_KD_PD
+        kp, kd = THESIS_KP_PD, THESIS_KD_PD
     else:
-        kp, kd, _, _ = W.design_gains(model, reference)
+        kp, kd, _, _ = design_gains(model, reference)
     return reference, kp, kd * kd_scale
 
 
@@ -122,18 +133,19 @@ def true_params(model, mass_error: float) -> Dict[str, float]:
 def memory_estimate(model, method: str, steps: int, samples: int = 1) -> float:
     """Bytes the history of ``steps`` steps needs (``samples``: torque samples per step).
 
-    pd: the preallocated float64 history row (:func:`walking_ilc.history_width`) twice (the
+    pd: the preallocated float64 history row (:func:`ilc.walker.pd_ilc.history_width`) twice (the
     run's copy of it, or the history read from a checkpoint), plus the two RMS series as
     Python float lists and as JSON text. d-impulse: per step two small arrays in lists (about
     130 bytes each) and the same output lists.
     """
     outputs = 2 * (8 + 24) + 2 * 24
     if method == "pd":
-        return float(steps) * (2 * 8 * W.history_width(model, samples) + outputs)
+        return float(steps) * (2 * 8 * history_width(model, samples) + outputs)
     return float(steps) * (2 * 130 + 2 * 8 * (model.n_u + model.n_x) + outputs)
 
 
-def progress_printer(total: int, label: str, stream=sys.stderr) -> Callable[[int, float, float], None]:
+def progress_printer(total: int, label: str,
+                     stream=sys.stderr) -> Callable[[int, float, float], None]:
     """A one-line progress bar: step, RMS error and torque norm (a new line per 10 % off a TTY)."""
     tty = getattr(stream, "isatty", lambda: False)()
     every = max(1, total // (200 if tty else 10))
@@ -142,8 +154,8 @@ def progress_printer(total: int, label: str, stream=sys.stderr) -> Callable[[int
         if (k + 1) % every and k + 1 != total:
             return
         filled = int(30 * (k + 1) / total)
-        line = (f"[{label}] [{'#' * filled}{'.' * (30 - filled)}] step {k + 1}/{total}  rms {rms:.2e}  "
-                f"|u| {torque:.3g}")
+        line = (f"[{label}] [{'#' * filled}{'.' * (30 - filled)}] step {k + 1}/{total}  "
+                f"rms {rms:.2e}  |u| {torque:.3g}")
         stream.write(("\r" + line) if tty else line + "\n")
         if tty and k + 1 == total:
             stream.write("\n")
@@ -155,8 +167,8 @@ def progress_printer(total: int, label: str, stream=sys.stderr) -> Callable[[int
 def run(model, method: str, steps: int, gains: str = "designed", slope_deg: Optional[float] = None,
         kd_scale: float = 1.0, mass_error: float = 0.0, checkpoint=None, progress: bool = False,
         keep_run: bool = False, continuation_steps: int = CONTINUATION_STEPS, prepared=None,
-        max_memory: Optional[int] = None) -> Dict:
-    """Run one walk-learn job and return its JSON record (see the ``ilc walk-learn`` contract).
+        max_memory: Optional[int] = None) -> WalkLearnResult:
+    """Run one walk-learn job (see the ``ilc walk-learn`` contract).
 
     Parameters
     ----------
@@ -173,6 +185,14 @@ def run(model, method: str, steps: int, gains: str = "designed", slope_deg: Opti
         ending in ``/`` or an unwritable one is refused.
     max_memory : int, optional
         Memory budget in bytes for the history (default: a fraction of the available memory).
+    keep_run : bool
+        Keep the whole history in :attr:`WalkLearnResult.run` (and, pd, the reference gait in
+        :attr:`WalkLearnResult.reference`), for figures.
+
+    Returns
+    -------
+    WalkLearnResult
+        Its :meth:`~WalkLearnResult.to_json` is the JSON record.
 
     Raises
     ------
@@ -227,53 +247,51 @@ def _checkpoint_path(checkpoint) -> Path:
     return path
 
 
-def _run_impulse(model, steps, params, slope_deg, kd_scale, keep_run, show) -> Dict:
+def _run_impulse(model, steps, params, slope_deg, kd_scale, keep_run, show) -> WalkLearnResult:
     slope = math.radians(slope_deg or 0.0)
-    res = W.impulse_dilc(model, steps, dict(params, slope=slope), kd=W.THESIS_KD_IMPULSE * kd_scale,
-                         record_trajectory=keep_run, progress=show)
-    out = {"method": "d-impulse", "fell": res.fell, "steps_completed": len(res.torques),
-           "fall_reason": None if res.fall is None else res.fall.reason,
-           "final_torque": res.torques[-1].tolist() if len(res.torques) else None,
-           "rms_state_error": res.rms_state_error.tolist(), "slope_deg": slope_deg or 0.0,
-           "kd_scale": kd_scale}
+    res = impulse_dilc(model, steps, dict(params, slope=slope), kd=THESIS_KD_IMPULSE * kd_scale,
+                       record_trajectory=keep_run, progress=show)
     tail = 5
     converged = (not res.fell and len(res.torques) > tail
                  and float(np.ptp(res.torques[-tail:], axis=0).max()) < 1e-9
                  and float(np.ptp(res.post_impact[-tail:], axis=0).max()) < 1e-9)
-    out["converged"] = bool(converged)
-    out["fixed_point_multipliers"] = None
+    out = WalkLearnResult(
+        method="d-impulse", fell=res.fell, steps_completed=len(res.torques),
+        fall_reason=None if res.fall is None else res.fall.reason,
+        final_torque=res.torques[-1].tolist() if len(res.torques) else None,
+        rms_state_error=res.rms_state_error.tolist(), slope_deg=slope_deg or 0.0,
+        kd_scale=kd_scale, converged=bool(converged), run=res if keep_run else None)
     if converged:
         fp = fixed_point(model, res.post_impact[-1], Impulse(res.torques[-1]),
                          dict(params, slope=slope))
-        out.update(fixed_point_multipliers=_pairs(fp.multipliers), fixed_point=fp.state.tolist(),
-                   fixed_point_stable=fp.stable, period=fp.period,
-                   fixed_point_distance=float(np.max(np.abs(fp.state - res.post_impact[-1]))))
-    if keep_run:
-        out["_run"] = res
+        out.fixed_point_multipliers = complex_pairs(fp.multipliers)
+        out.fixed_point, out.fixed_point_stable = fp.state.tolist(), fp.stable
+        out.period = fp.period
+        out.fixed_point_distance = float(np.max(np.abs(fp.state - res.post_impact[-1])))
     return out
 
 
 def _run_pd(model, steps, params, gains, slope_deg, kd_scale, mass_error, path, keep_run,
-            continuation_steps, prepared, max_memory, show) -> Dict:
+            continuation_steps, prepared, max_memory, show) -> WalkLearnResult:
     reference, kp, kd = prepared or reference_and_gains(model, gains, kd_scale)
     m = reference.samples
     check_budget(memory_estimate(model, "pd", steps, m), f"walk-learn with {steps} steps",
                  max_memory)
-    operator = W.learning_operator(model, reference, kp, kd)
-    op_radius = W.spectral_radius(operator)
+    operator = learning_operator(model, reference, kp, kd)
+    op_radius = spectral_radius(operator)
     if op_radius > DIVERGENCE_RADIUS:
         raise InputError(f"these gains make learning diverge: the linearised learning loop has "
                          f"spectral radius {op_radius:.4f} > 1 (kd_scale {kd_scale:g}); lower the "
                          f"gains or use gains='designed'")
     start = CONTINUATION_SLOPE_DEG if slope_deg is None else slope_deg
-    schedule = W.slope_continuation(math.radians(start), continuation_steps) if start else None
+    schedule = slope_continuation(math.radians(start), continuation_steps) if start else None
     settings = {"method": "pd", "gains": gains, "slope_deg": start, "kd_scale": kd_scale,
                 "mass_error": mass_error, "continuation_steps": continuation_steps,
                 "kp": np.asarray(kp).tolist(), "kd": np.asarray(kd).tolist()}
     state = None
     if path is not None:
         state = ckpt.load(path, settings, {"x0": (model.n_x,), "u": (m, model.n_u)},
-                          W.history_width(model, m))
+                          history_width(model, m))
     if state is not None and state["k"] > steps:
         raise ckpt.CheckpointError(f"checkpoint {path} already holds {state['k']} steps, more than "
                                    f"steps={steps}; ask for at least {state['k']} or use another "
@@ -292,8 +310,8 @@ def _run_pd(model, steps, params, gains, slope_deg, kd_scale, mass_error, path, 
             save()
 
     try:
-        res = W.pd_ilc(model, reference, steps, kp, kd, params, slope=schedule, progress=show,
-                       state=state, on_step=on_step)
+        res = pd_ilc(model, reference, steps, kp, kd, params, slope=schedule, progress=show,
+                     state=state, on_step=on_step)
         if path is not None and state["k"] > saved[0]:
             save()  # a fall or divergence: keep the last completed step too
     except KeyboardInterrupt:
@@ -309,33 +327,37 @@ def _run_pd(model, steps, params, gains, slope_deg, kd_scale, mass_error, path, 
                                         f"checkpoint {path} still holds {saved[0]}") from None
     rms = res.rms_state_error
     reduction = float(rms[0] / rms[-1]) if len(rms) and rms[-1] > 0 else float("inf")
-    out = {"method": "pd", "gains": gains, "fell": res.fell, "steps_completed": res.steps_completed,
-           "fall_reason": None if res.fall is None else res.fall.reason, "message": res.message or None,
-           "final_rms_input_error": float(res.rms_input_error[-1]) if len(rms) else None,
-           "rms_state_error": rms.tolist(), "rms_input_error": res.rms_input_error.tolist(),
-           "state_error_reduction": reduction, "learning_operator_spectral_radius": op_radius,
-           "learning_operator_eigenvalues": _pairs(W.multipliers_sorted(operator)[:10]),
-           "input_block_spectral_radii": dict(zip(("ankle", "hip"), W.input_block_radii(operator, model.n_x,
-                                                                                          model.n_u))),
-           "strategy": (f"slope continuation from {start:g} deg to flat over {continuation_steps} steps" if start
-                        else "flat ground from the start"), "mass_error": mass_error, "kd_scale": kd_scale,
-           "reference": {"period": reference.period, "samples": reference.samples,
-                         "sample_time": reference.sample_time, "x0": reference.x0.tolist(),
-                         "closed_loop_multipliers": _pairs(reference.multipliers), **reference.controller},
-           "kp": np.asarray(kp).tolist(), "kd": np.asarray(kd).tolist()}
-    converged = (not res.fell and not res.message and len(rms) > 1 and reduction >= 1e4 and rms[-1] < 1e-8)
-    out["converged"] = bool(converged)
-    out["fixed_point_multipliers"] = None
+    converged = (not res.fell and not res.message and len(rms) > 1 and reduction >= 1e4
+                 and rms[-1] < 1e-8)
+    strategy = (f"slope continuation from {start:g} deg to flat over {continuation_steps} steps"
+                if start else "flat ground from the start")
+    summary = {"period": reference.period, "samples": reference.samples,
+               "sample_time": reference.sample_time, "x0": reference.x0.tolist(),
+               "closed_loop_multipliers": complex_pairs(reference.multipliers),
+               **reference.controller}
+    out = WalkLearnResult(
+        method="pd", gains=gains, fell=res.fell, diverged=res.diverged,
+        steps_completed=res.steps_completed,
+        fall_reason=None if res.fall is None else res.fall.reason, message=res.message or None,
+        final_rms_input_error=float(res.rms_input_error[-1]) if len(rms) else None,
+        rms_state_error=rms.tolist(), rms_input_error=res.rms_input_error.tolist(),
+        state_error_reduction=reduction, learning_operator_spectral_radius=op_radius,
+        learning_operator_eigenvalues=complex_pairs(eigenvalues_by_modulus(operator)[:10]),
+        input_block_spectral_radii=dict(zip(("ankle", "hip"),
+                                            input_block_radii(operator, model.n_x, model.n_u))),
+        strategy=strategy, mass_error=mass_error, kd_scale=kd_scale,
+        reference_summary=summary, kp=np.asarray(kp).tolist(), kd=np.asarray(kd).tolist(),
+        converged=bool(converged), run=res if keep_run else None,
+        reference=reference if keep_run else None)
     if not res.fell and len(rms):
         u_final = res.u[-1]
         try:
-            fp = fixed_point(model, res.x0[-1], ZeroOrderHold(u_final, reference.sample_time, after="hold"),
+            fp = fixed_point(model, res.x0[-1],
+                             ZeroOrderHold(u_final, reference.sample_time, after="hold"),
                              dict(params, slope=0.0))
-            out.update(fixed_point_multipliers=_pairs(fp.multipliers), fixed_point=fp.state.tolist(),
-                       fixed_point_stable=fp.stable,
-                       fixed_point_distance=float(np.max(np.abs(fp.state - res.x0[-1]))))
+            out.fixed_point_multipliers = complex_pairs(fp.multipliers)
+            out.fixed_point, out.fixed_point_stable = fp.state.tolist(), fp.stable
+            out.fixed_point_distance = float(np.max(np.abs(fp.state - res.x0[-1])))
         except NoGaitError as exc:
-            out["fixed_point_error"] = str(exc)
-    if keep_run:
-        out["_run"], out["_reference"] = res, reference
+            out.fixed_point_error = str(exc)
     return out

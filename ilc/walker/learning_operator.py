@@ -1,0 +1,181 @@
+"""The linearised learning loop of the whole-step PD-ILC, and gains designed on it.
+
+One learning step maps ``[x0, U]`` (post-impact state, ``M`` torque samples) to
+``[x0', U']``; its Jacobian at the reference (:func:`learning_operator`) predicts the per-step
+convergence rate near the reference (its spectral radius) and is what :func:`design_gains`
+minimises over a range of masses.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import List, Optional
+
+import numpy as np
+
+from ilc.core.spectra import spectral_radius
+from ilc.learn.laws import PDModified
+from ilc.sim.hybrid import simulate_step
+from ilc.sim.inputs import ZeroOrderHold
+from ilc.walker.reference import WalkerReference
+from ilc.walker.trials import dims
+
+THESIS_KP_PD = np.array([[0.1, 0.0, 0.0, 0.0], [0.0, 0.1, 0.0, 0.0]])  # section 6.3
+THESIS_KD_PD = np.ones((2, 4))  # section 6.3
+
+
+def learning_operator(model, reference: WalkerReference, kp, kd,
+                      params: Optional[dict] = None) -> np.ndarray:
+    """Jacobian of one learning step ``[x0, U] -> [x0', U']`` at the reference.
+
+    Feedforward only. ``x0' = P(x0, U)`` (post-impact state; sensitivities through the
+    compiled rollout and the impact, with the event-time correction) and ``U' = U + G (X* -
+    X(x0, U))`` (eq. 6.4 lifted), where ``X`` are the sample states (sensitivities of the swing
+    flow, chained per sample).
+
+    Parameters
+    ----------
+    model
+        The compass gait (``n_x`` states, ``n_u`` inputs).
+    reference : WalkerReference
+        ``M`` samples.
+    kp, kd : ndarray, shape (n_u, n_x)
+        The gains of eq. 6.4.
+    params : dict, optional
+        Model parameters (the slope is set to 0).
+
+    Returns
+    -------
+    ndarray, shape (n_x + M n_u, n_x + M n_u)
+    """
+    g = PDModified(kp, kd).lifted(dims(model.n_x, model.n_u, model.n_x), reference.samples).gain
+    return _assemble(operator_parts(model, reference, params), g)
+
+
+def operator_parts(model, reference: WalkerReference, params: Optional[dict] = None):
+    """The gain-independent pieces of :func:`learning_operator`.
+
+    Parameters
+    ----------
+    model
+        The compass gait.
+    reference : WalkerReference
+        ``M`` samples.
+    params : dict, optional
+        Model parameters (the slope is set to 0).
+
+    Returns
+    -------
+    top : ndarray, shape (n_x, n_x + M n_u)
+        ``[P_x, P_u]``, the post-impact state's sensitivities to ``x0`` and ``U``.
+    s_x : ndarray, shape ((M + 1) n_x, n_x)
+        The sample states' sensitivities to ``x0``.
+    s_u : ndarray, shape ((M + 1) n_x, M n_u)
+        The sample states' sensitivities to ``U``.
+    """
+    params = dict(params or {}, slope=0.0)
+    m, ts = reference.samples, reference.sample_time
+    n, p = model.n_x, model.n_u
+    step = simulate_step(model, reference.x0, ZeroOrderHold(reference.u, ts, after="hold"),
+                         params, sensitivities=True)
+    p_u = np.zeros((n, m * p))
+    for j, block in enumerate(step.sensitivity.post_u):
+        p_u[:, j * p:(j + 1) * p] = block
+    nsub = max(1, int(math.ceil(ts / 1e-3 - 1e-9)))
+    s_x = np.zeros(((m + 1) * n, n))
+    s_u = np.zeros(((m + 1) * n, m * p))
+    phi, gam = np.eye(n), np.zeros((n, m * p))
+    s_x[:n] = phi
+    for k in range(m):
+        _, a, b = model.rollout_sens(reference.x[k], reference.u[k], ts / nsub, nsub, **params)
+        phi, gam = a @ phi, a @ gam
+        gam[:, k * p:(k + 1) * p] += b
+        s_x[(k + 1) * n:(k + 2) * n], s_u[(k + 1) * n:(k + 2) * n] = phi, gam
+    return np.hstack([step.sensitivity.post_x0, p_u]), s_x, s_u
+
+
+def _assemble(parts, g):
+    """The learning operator from :func:`operator_parts` and the lifted gain ``g``
+    (shape (M n_u, (M + 1) n_x))."""
+    top, s_x, s_u = parts
+    return np.vstack([top, np.hstack([-g @ s_x, np.eye(s_u.shape[1]) - g @ s_u])])
+
+
+def input_block_radii(op: np.ndarray, n_x: int, p: int) -> List[float]:
+    """Spectral radius of the input-error block restricted to each input's samples.
+
+    Parameters
+    ----------
+    op : ndarray, shape (n_x + M p, n_x + M p)
+        A learning operator (:func:`learning_operator`).
+    n_x : int
+        States (the leading rows and columns, left out).
+    p : int
+        Inputs, interleaved per sample.
+
+    Returns
+    -------
+    list of float, length p
+        One radius per input (for the compass gait: ankle, hip).
+    """
+    block = op[n_x:, n_x:]
+    out = []
+    for j in range(p):
+        idx = np.arange(j, block.shape[0], p)
+        out.append(spectral_radius(block[np.ix_(idx, idx)]))
+    return out
+
+
+def design_gains(model, reference: WalkerReference, params: Optional[dict] = None,
+                 mass_margin: float = 0.15, start=(THESIS_KP_PD, THESIS_KD_PD),
+                 iterations: int = 4000):
+    """Gains minimising the worst spectral radius of the learning operator over the nominal
+    model and the models with both masses ``(1 +- mass_margin)`` (the robustness margin).
+
+    Nelder-Mead over the 16 entries of ``Kp`` and ``Kd``, started from the ``start`` gains
+    (default: section 6.3's) scaled by 0.1.
+
+    Parameters
+    ----------
+    model
+        The compass gait (``n_x = 4``, ``n_u = 2``).
+    reference : WalkerReference
+        ``M`` samples.
+    params : dict, optional
+        The nominal model parameters.
+    mass_margin : float
+        The relative mass error the gains must tolerate.
+    start : (ndarray, ndarray), shapes (2, 4) and (2, 4)
+        ``(kp, kd)`` to start from (scaled by 0.1).
+    iterations : int
+        The optimiser's iteration and evaluation limit.
+
+    Returns
+    -------
+    kp, kd : ndarray, shape (2, 4)
+    worst_radius : float
+        The largest spectral radius over the three models.
+    nominal_radius : float
+        The nominal model's spectral radius.
+    """
+    from scipy.optimize import minimize
+
+    params = dict(params or {})
+    variants = [params] + [dict(params, m=model.defaults["m"] * s, m_h=model.defaults["m_h"] * s)
+                           for s in (1 - mass_margin, 1 + mass_margin)]
+    parts = [operator_parts(model, reference, v) for v in variants]
+
+    def lift(theta):
+        law = PDModified(theta[:8].reshape(2, 4), theta[8:].reshape(2, 4))
+        return law.lifted(dims(), reference.samples).gain
+
+    def worst(theta):
+        g = lift(theta)
+        return max(spectral_radius(_assemble(pt, g)) for pt in parts)
+
+    theta0 = np.concatenate([0.1 * start[0].ravel(), 0.1 * start[1].ravel()])
+    res = minimize(worst, theta0, method="Nelder-Mead",
+                   options={"maxiter": iterations, "maxfev": iterations, "xatol": 1e-7,
+                            "fatol": 1e-10})
+    kp, kd = res.x[:8].reshape(2, 4), res.x[8:].reshape(2, 4)
+    return kp, kd, float(res.fun), spectral_radius(_assemble(parts[0], lift(res.x)))

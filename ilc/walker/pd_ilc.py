@@ -1,0 +1,250 @@
+"""Modified cyclic PD-ILC over the whole step (thesis sections 6.2-6.3), cyclic through impacts.
+
+ZOH torque samples ``u(1..M)`` at ``Ts = 0.1`` s are updated by eq. 6.4 against a periodic
+reference gait ``(x*(i), u*(i))`` (:mod:`ilc.walker.reference`); each step is a trial of
+non-uniform length (:mod:`ilc.walker.trials`). The update takes the shorter of two consecutive
+steps, ``L = min(K'_k, K'_{k-1})``, and changes ``u(1..L)`` from ``e(1..L+1)``. The torque
+samples after an early impact never act in that step and are left as they are: no error speaks
+about them, and a later, longer step will use them again. The next trial starts from the
+actual post-impact state (cyclic, eq. 5.34): the impact carries the state error into the next
+step.
+
+Also here: the schedules a run can follow (:func:`slope_continuation`, :func:`feedback_fade`)
+and the basin of initial torque errors from which learning converges (:func:`torque_basin`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable, Dict, Optional
+
+import numpy as np
+
+from ilc.learn.laws import PDModified
+from ilc.sim.hybrid import WalkerFell
+from ilc.walker.reference import REFERENCE_PD, WalkerReference
+from ilc.walker.trials import dims, run_trial
+
+HISTORY_SCALARS = ("rms_state", "rms_input", "torque", "alpha")  # after u and x0, per row
+
+
+def slope_continuation(start: float, steps: int) -> Callable[[int], float]:
+    """Ground slope ``start`` (rad) flattened linearly to 0 over ``steps`` steps, then flat.
+
+    Returns
+    -------
+    callable
+        ``slope(k)``: the slope (rad) of step ``k``.
+    """
+    def slope(k: int) -> float:
+        return start * max(0.0, 1.0 - k / max(steps, 1))
+    return slope
+
+
+def feedback_fade(hold: int, fade: int) -> Callable[[int], float]:
+    """Reference PD feedback at full strength for ``hold`` steps, then linearly to zero over
+    ``fade`` steps.
+
+    Returns
+    -------
+    callable
+        ``gain(k)`` in ``[0, 1]``: the feedback's scale in step ``k``.
+    """
+    def gain(k: int) -> float:
+        if k < hold:
+            return 1.0
+        return max(0.0, 1.0 - (k - hold) / max(fade, 1))
+    return gain
+
+
+@dataclass
+class PDRun:
+    """The history of one :func:`pd_ilc` run (``S`` completed steps, ``M`` samples).
+
+    Attributes
+    ----------
+    u : ndarray, shape (S, M, n_u)
+        The feedforward used in each step.
+    x0 : ndarray, shape (S, n_x)
+        The post-impact state starting each step.
+    rms_state_error, rms_input_error, torque_norm, feedback_gain : ndarray, shape (S,)
+        Per step: RMS of ``x* - x`` over the trial's samples, RMS of ``u* - u``, ``|u|`` and the
+        feedback's scale.
+    fell : bool
+        Whether the run ended in a fall.
+    fall : ilc.sim.hybrid.Fall or None
+        Where, when and why.
+    message : str
+        Why the run stopped early ("" if it did not).
+    diverged : bool
+        Whether it stopped because the RMS state error passed the divergence bound.
+    """
+
+    u: np.ndarray
+    x0: np.ndarray
+    rms_state_error: np.ndarray
+    rms_input_error: np.ndarray
+    torque_norm: np.ndarray
+    feedback_gain: np.ndarray
+    fell: bool = False
+    fall: Optional[object] = None
+    message: str = ""
+    diverged: bool = False
+
+    @property
+    def steps_completed(self) -> int:
+        """``S``."""
+        return len(self.rms_state_error)
+
+
+def history_width(model, samples: int) -> int:
+    """Float64 columns of one history row: ``u`` (``samples * n_u``), ``x0`` and 4 scalars
+    (:data:`HISTORY_SCALARS`)."""
+    return samples * model.n_u + model.n_x + len(HISTORY_SCALARS)
+
+
+def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Optional[dict] = None,
+           u_init: Optional[np.ndarray] = None, x_init: Optional[np.ndarray] = None,
+           feedback: Optional[Callable[[int], float]] = None, fb_gains=REFERENCE_PD,
+           slope: Optional[Callable[[int], float]] = None, divergence_bound: float = 10.0,
+           progress: Optional[Callable[[int, float, float], None]] = None,
+           state: Optional[Dict] = None,
+           on_step: Optional[Callable[[int, Dict], None]] = None) -> PDRun:
+    """Modified cyclic PD-ILC (eq. 6.4) over whole steps, cyclic through the impacts.
+
+    ``state`` is one dict updated by a single ``dict.update``: at any instant (say, on
+    ``KeyboardInterrupt``) it holds the last completed step, ready to checkpoint.
+
+    Parameters
+    ----------
+    model
+        The compass gait (``n_q`` joints, ``n_x`` states, ``n_u`` inputs).
+    reference : WalkerReference
+        ``M`` samples ``x*``, shape (M + 1, n_x), and ``u*``, shape (M, n_u).
+    steps : int
+        Steps in total (counting those a resumed ``state`` already holds).
+    kp, kd : ndarray, shape (n_u, n_x)
+        The gains of eq. 6.4.
+    params : dict, optional
+        Model parameters (``slope`` defaults to 0).
+    u_init : ndarray, shape (M, n_u), optional
+        The first feedforward (default zero).
+    x_init : ndarray, shape (n_x,), optional
+        The first initial state (default ``reference.x0``).
+    feedback : callable, optional
+        ``feedback(k)`` scales the reference PD feedback around ``x*(i)`` in step ``k``
+        (default: none).
+    fb_gains : (float, float)
+        The feedback's ``(Kp, Kd)`` per joint.
+    slope : callable, optional
+        ``slope(k)`` sets the ground slope (rad) of step ``k`` (default: the ``params`` slope).
+    divergence_bound : float
+        Stop, as diverged, once the RMS state error exceeds it (or is not finite).
+    progress : callable, optional
+        ``progress(k, rms_state_error, |u|)`` after each step.
+    state : dict, optional
+        Resumes a run: ``k``, ``x0``, ``u``, ``n_prev`` and ``history`` (>= ``k`` rows of
+        :func:`history_width` columns). Updated in place.
+    on_step : callable, optional
+        ``on_step(k, state)`` after every step.
+
+    Returns
+    -------
+    PDRun
+    """
+    params = dict(params or {})
+    params.setdefault("slope", 0.0)
+    m, n_u, n_x = reference.samples, model.n_u, model.n_x
+    laws_by_length = {}
+
+    def law_for(length):
+        if length not in laws_by_length:
+            laws_by_length[length] = PDModified(kp, kd).lifted(dims(n_x, n_u, n_x),
+                                                               max(length, 2))
+        return laws_by_length[length]
+
+    k_fb = np.hstack([fb_gains[0] * np.eye(model.n_q), fb_gains[1] * np.eye(model.n_q)])
+    if state is None:
+        state = {"k": 0, "x0": reference.x0 if x_init is None else np.asarray(x_init, float),
+                 "u": np.zeros((m, n_u)) if u_init is None else np.asarray(u_init, float),
+                 "n_prev": m}
+    rows = state["k"]
+    # Preallocated (the caller checks the memory budget): no per-step Python lists.
+    hist = np.empty((max(steps, rows), history_width(model, m)))
+    if rows:
+        hist[:rows] = np.asarray(state["history"])[:rows]
+    state["history"] = hist
+    x0, u = np.array(state["x0"], dtype=float), np.array(state["u"], dtype=float)
+    fall, message, diverged = None, "", False
+    for k in range(state["k"], steps):
+        alpha = feedback(k) if feedback else 0.0
+        step_params = params if slope is None else dict(params, slope=slope(k))
+        try:
+            trial = run_trial(model, x0, u, reference, step_params, alpha, k_fb, step_index=k)
+        except WalkerFell as exc:
+            fall = exc.fall
+            message = (f"the walker fell in step {k}: {exc.fall.reason} "
+                       f"at t = {exc.fall.time:.3f} s")
+            break
+        length = min(trial.length, state["n_prev"])  # the shorter of two consecutive steps
+        e = reference.x[: length + 1] - trial.x_samples[: length + 1]
+        rms_x = float(np.sqrt(np.mean(e**2)))
+        rms_u = float(np.sqrt(np.mean((reference.u - u) ** 2)))
+        hist[k, : m * n_u], hist[k, m * n_u: m * n_u + n_x] = u.ravel(), x0
+        hist[k, m * n_u + n_x:] = rms_x, rms_u, float(np.linalg.norm(u)), alpha
+        rows = k + 1
+        if not math.isfinite(rms_x) or rms_x > divergence_bound:
+            message = f"learning diverged in step {k}: RMS state error {rms_x:.3g}"
+            diverged = True
+            break
+        if length >= 2:
+            u = u.copy()
+            u[:length] = law_for(length).update(u[:length].ravel(),
+                                                e.ravel()).reshape(length, n_u)
+        x0 = trial.x_post
+        state.update(k=k + 1, x0=x0, u=u, n_prev=trial.length)
+        if progress:
+            progress(k, rms_x, float(np.linalg.norm(u)))
+        if on_step:
+            on_step(k, state)
+    used = hist[:rows]  # copies, so that the preallocated rows can be freed
+    return PDRun(used[:, : m * n_u].reshape(rows, m, n_u).copy(),
+                 used[:, m * n_u: m * n_u + n_x].copy(),
+                 *(used[:, m * n_u + n_x + i].copy() for i in range(len(HISTORY_SCALARS))),
+                 fall is not None, fall, message, diverged)
+
+
+def learning_converges(model, reference: WalkerReference, kp, kd, fraction: float,
+                       steps: int = 600, tol: float = 1e-8, params: Optional[dict] = None) -> bool:
+    """Does learning from ``(1 - fraction) u*`` (feedforward only, flat ground, from ``x*(1)``)
+    reach an RMS state error below ``tol`` within ``steps``, without a fall or divergence?
+
+    ``kp``, ``kd``: shape (n_u, n_x), as in :func:`pd_ilc`.
+    """
+    run = pd_ilc(model, reference, steps, kp, kd, params, u_init=(1.0 - fraction) * reference.u)
+    return bool(not run.fell and not run.message and run.rms_state_error[-1] < tol)
+
+
+def torque_basin(model, reference: WalkerReference, kp, kd, steps: int = 600,
+                 resolution: float = 1 / 64, params: Optional[dict] = None) -> float:
+    """The largest initial torque error (fraction of ``u*``) from which learning converges.
+
+    By bisection on ``[0, 1]`` to ``resolution``, each point judged by
+    :func:`learning_converges` (``kp``, ``kd``: shape (n_u, n_x)).
+
+    Returns
+    -------
+    float
+        A fraction in ``[0, 1]`` (1 if learning converges even from zero torque).
+    """
+    lo, hi = 0.0, 1.0
+    if learning_converges(model, reference, kp, kd, hi, steps, params=params):
+        return hi
+    while hi - lo > resolution:
+        mid = 0.5 * (lo + hi)
+        if learning_converges(model, reference, kp, kd, mid, steps, params=params):
+            lo = mid
+        else:
+            hi = mid
+    return lo

@@ -1,0 +1,182 @@
+"""Reference gaits for the whole-step PD-ILC (thesis sections 6.2-6.3).
+
+The modified cyclic PD-ILC of eq. 6.4 learns ZOH torque samples ``u(1..M)`` at ``Ts = 0.1`` s
+against a periodic reference gait ``(x*(i), u*(i))``. The thesis does not publish its
+reference; ours (:func:`make_reference`) is the exactly periodic closed-loop gait of a
+documented PD controller (:func:`reference_controller`) on flat ground.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Dict, Optional
+
+import numpy as np
+
+from ilc.sim import THESIS_X0
+from ilc.sim.inputs import SampledFeedback
+from ilc.sim.poincare import fixed_point
+
+REFERENCE_TS = 0.1  # section 6.3
+REFERENCE_SOURCE_SLOPE = math.radians(-3.0)
+REFERENCE_PD = (5.0, 1.0)  # our reference controller: Kp (N m/rad), Kd (N m s/rad), per joint
+
+
+@dataclass
+class WalkerReference:
+    """A periodic flat-ground gait sampled for learning (``M`` torque samples).
+
+    Attributes
+    ----------
+    x : ndarray, shape (M + 1, n_x)
+        The states at ``0, Ts, ..., M Ts`` (the last ones, past the impact, computed from the
+        swing dynamics).
+    u : ndarray, shape (M, n_u)
+        The torque samples ``u*(i)``.
+    x0 : ndarray, shape (n_x,)
+        The post-impact fixed point starting each step.
+    period : float
+        The step time (s).
+    sample_time : float
+        ``Ts`` (s).
+    multipliers : ndarray, shape (n_x,), complex
+        The closed-loop (reference controller) Floquet multipliers.
+    controller : dict
+        A JSON-ready description of the reference controller.
+    """
+
+    x: np.ndarray
+    u: np.ndarray
+    x0: np.ndarray
+    period: float
+    sample_time: float
+    multipliers: np.ndarray
+    controller: Dict
+
+    @property
+    def samples(self) -> int:
+        """``M``, the torque samples per step."""
+        return self.u.shape[0]
+
+
+def reference_controller(model, sample_time: float = REFERENCE_TS, gains=REFERENCE_PD,
+                         source_slope: float = REFERENCE_SOURCE_SLOPE,
+                         params: Optional[dict] = None):
+    """The PD controller that produces the reference gait (documented choice).
+
+    It tracks the passive gait of the ``source_slope`` downhill walker, time-indexed from the
+    start of the step, on flat ground: ``u = G_flat(q_p) - G_slope(q_p) + Kp (q_p - q) +
+    Kd (dq_p - dq)``. The first term is the gravity difference, which alone would make the
+    flat-ground robot follow the slope gait exactly in continuous time; sampled at 0.1 s it is
+    only close, and the PD terms correct it. With the default gains the closed loop has a
+    stable periodic gait (multipliers about 0.51); much larger gains make it unstable at this
+    sample time.
+
+    Parameters
+    ----------
+    model
+        The compass gait (``n_q = 2`` joints, ``n_x = 4`` states, ``n_u = 2`` inputs).
+    sample_time : float
+        The controller's sample time ``Ts`` (s).
+    gains : (float, float)
+        ``(Kp, Kd)``, the same for both joints.
+    source_slope : float
+        The slope (rad) whose passive gait is tracked.
+    params : dict, optional
+        Model parameters of the controlled (flat-ground) robot.
+
+    Returns
+    -------
+    controller : ilc.sim.inputs.SampledFeedback
+        The sampled feedback law ``u(k, t, x)``, shape (n_u,), with its Jacobian
+        ``-[Kp I, Kd I]``, shape (n_u, n_x).
+    passive : ilc.sim.poincare.FixedPoint
+        The passive gait of the ``source_slope`` walker.
+    """
+    params = dict(params or {})
+    slope_params = dict(params, slope=source_slope)
+    passive = fixed_point(model, THESIS_X0, params=slope_params)
+    h = 1e-3
+    target = model.rollout(passive.state, np.zeros(model.n_u), h, int(passive.period / h) + 1500,
+                           **slope_params)
+    kp, kd = gains
+    k_fb = np.hstack([kp * np.eye(model.n_q), kd * np.eye(model.n_q)])
+
+    def target_at(t):
+        return target[min(int(round(t / h)), len(target) - 1)]
+
+    def law(k, t, x):
+        xr = target_at(t)
+        q = xr[: model.n_q]
+        ff = model.gravity(q, **dict(params, slope=0.0)) - model.gravity(q, **slope_params)
+        return ff + k_fb @ (xr - x)
+
+    controller = SampledFeedback(law, sample_time, model.n_u, jacobian=lambda k, t, x: -k_fb)
+    return controller, passive
+
+
+def make_reference(model, sample_time: float = REFERENCE_TS, gains=REFERENCE_PD,
+                   params: Optional[dict] = None) -> WalkerReference:
+    """The closed-loop periodic gait of :func:`reference_controller`, found by Newton.
+
+    Parameters
+    ----------
+    model
+        The compass gait.
+    sample_time : float
+        ``Ts`` (s).
+    gains : (float, float)
+        The reference controller's ``(Kp, Kd)``.
+    params : dict, optional
+        Model parameters; the slope is always 0 (flat ground).
+
+    Returns
+    -------
+    WalkerReference
+        Exactly periodic: its post-impact state is a fixed point of the closed-loop step map.
+    """
+    params = dict(params or {}, slope=0.0)
+    controller, passive = reference_controller(model, sample_time, gains, params=params)
+    fp = fixed_point(model, passive.state, controller, params=params)
+    inputs = fp.step.inputs
+    m = inputs.shape[0]
+    x = sample_states(model, fp.state, inputs, sample_time, m, params)
+    return WalkerReference(x, inputs, fp.state, fp.period, sample_time, fp.multipliers,
+                           {"type": "PD + gravity-difference feedforward",
+                            "tracks": "passive gait of a -3 deg slope",
+                            "kp": gains[0], "kd": gains[1], "sample_time": sample_time})
+
+
+def sample_states(model, x0, inputs, ts, m, params, h_max: float = 1e-3) -> np.ndarray:
+    """States at ``0, Ts, ..., m Ts`` under ZOH ``inputs`` by the swing dynamics alone.
+
+    No impact is detected: past the impact the swing dynamics simply continue.
+
+    Parameters
+    ----------
+    model
+        The compass gait.
+    x0 : array_like, shape (n_x,)
+        The initial state.
+    inputs : ndarray, shape (K, n_u)
+        The ZOH samples; the last one is held for ``k >= K``.
+    ts : float
+        The sample time (s).
+    m : int
+        Samples to integrate.
+    params : dict
+        Model parameters.
+    h_max : float
+        The largest integration step inside a sample.
+
+    Returns
+    -------
+    ndarray, shape (m + 1, n_x)
+    """
+    n = max(1, int(math.ceil(ts / h_max - 1e-9)))
+    out = [np.asarray(x0, dtype=float)]
+    for k in range(m):
+        u = inputs[min(k, len(inputs) - 1)]
+        out.append(model.rollout(out[-1], u, ts / n, n, **params)[-1])
+    return np.array(out)

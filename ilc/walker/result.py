@@ -1,0 +1,126 @@
+"""The typed result of one walk-learn job (:func:`ilc.walker.job.run`) and its JSON record."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Dict, List, Optional
+
+# The JSON record's keys, in order, per method; the optional ones follow when they are set.
+_IMPULSE_KEYS = ("method", "fell", "diverged", "steps_completed", "fall_reason", "final_torque",
+                 "rms_state_error", "slope_deg", "kd_scale", "converged",
+                 "fixed_point_multipliers")
+_PD_KEYS = ("method", "gains", "fell", "diverged", "steps_completed", "fall_reason", "message",
+            "final_rms_input_error", "rms_state_error", "rms_input_error",
+            "state_error_reduction", "learning_operator_spectral_radius",
+            "learning_operator_eigenvalues", "input_block_spectral_radii", "strategy",
+            "mass_error", "kd_scale", "reference", "kp", "kd", "converged",
+            "fixed_point_multipliers")
+_OPTIONAL_KEYS = ("fixed_point", "fixed_point_stable", "period", "fixed_point_distance",
+                  "fixed_point_error")
+_ATTRIBUTE = {"reference": "reference_summary"}  # JSON key -> field, where they differ
+
+
+@dataclass
+class WalkLearnResult:
+    """The outcome of one walk-learn job (:func:`ilc.walker.job.run`); :meth:`to_json` is
+    its JSON record.
+
+    Fields that one method does not produce stay ``None`` (``S``: completed steps).
+
+    Attributes
+    ----------
+    method : {"d-impulse", "pd"}
+    fell : bool
+        The walker fell (the run ended there).
+    diverged : bool
+        The learning diverged (pd: the RMS state error passed the bound; the run ended there).
+    steps_completed : int
+        ``S``.
+    fall_reason : str or None
+        Why it fell.
+    rms_state_error : list of float, length S
+        Per step; d-impulse: of the post-impact state, pd: over the trial's samples.
+    kd_scale : float
+        The factor applied to ``Kd``.
+    converged : bool
+        See the module docstring.
+    fixed_point_multipliers : list of [re, im], or None
+        The learned gait's Floquet multipliers, when it was analysed.
+    final_torque : list of float, length n_u, or None
+        d-impulse: the last impulse (N m s).
+    slope_deg : float or None
+        d-impulse: the ground slope (degrees). pd: ``None`` (``strategy`` gives the slope).
+    gains : {"thesis", "designed"} or None
+        pd: which gains.
+    message : str or None
+        pd: why the run ended early.
+    final_rms_input_error : float or None
+        pd: RMS of ``u* - u`` in the last step.
+    rms_input_error : list of float, length S, or None
+        pd: per step.
+    state_error_reduction : float or None
+        pd: first over last RMS state error.
+    learning_operator_spectral_radius : float or None
+        pd: of the linearised learning loop.
+    learning_operator_eigenvalues : list of [re, im], or None
+        pd: its 10 largest eigenvalues, largest modulus first.
+    input_block_spectral_radii : dict or None
+        pd: ``{"ankle": float, "hip": float}``.
+    strategy : str or None
+        pd: the slope schedule, in words.
+    mass_error : float or None
+        pd: the simulated robot's relative mass error.
+    reference_summary : dict or None
+        pd: the reference gait, JSON-ready (the record's ``"reference"`` key).
+    kp, kd : list of list of float, shape (n_u, n_x), or None
+        pd: the gains used.
+    fixed_point, fixed_point_stable, fixed_point_distance, period, fixed_point_error
+        The learned gait's fixed point (``period``: d-impulse only), or why none was found
+        (``fixed_point_error``, pd); each is in the record only when set.
+    run : ImpulseRun or PDRun or None
+        The whole history (``keep_run=True`` only); not in the record.
+    reference : WalkerReference or None
+        pd: the reference gait (``keep_run=True`` only); not in the record.
+    """
+
+    method: str
+    fell: bool
+    steps_completed: int
+    fall_reason: Optional[str]
+    rms_state_error: List[float]
+    kd_scale: float
+    converged: bool = False
+    diverged: bool = False
+    fixed_point_multipliers: Optional[List[List[float]]] = None
+    final_torque: Optional[List[float]] = None
+    slope_deg: Optional[float] = None
+    gains: Optional[str] = None
+    message: Optional[str] = None
+    final_rms_input_error: Optional[float] = None
+    rms_input_error: Optional[List[float]] = None
+    state_error_reduction: Optional[float] = None
+    learning_operator_spectral_radius: Optional[float] = None
+    learning_operator_eigenvalues: Optional[List[List[float]]] = None
+    input_block_spectral_radii: Optional[Dict[str, float]] = None
+    strategy: Optional[str] = None
+    mass_error: Optional[float] = None
+    reference_summary: Optional[Dict[str, Any]] = None
+    kp: Optional[List[List[float]]] = None
+    kd: Optional[List[List[float]]] = None
+    fixed_point: Optional[List[float]] = None
+    fixed_point_stable: Optional[bool] = None
+    period: Optional[float] = None
+    fixed_point_distance: Optional[float] = None
+    fixed_point_error: Optional[str] = None
+    run: Any = None
+    reference: Any = None
+
+    def to_json(self) -> Dict[str, Any]:
+        """The ``ilc walk-learn --json`` record: the method's keys, in a fixed order, then the
+        fixed-point keys that are set (a new dict; ``run`` and ``reference`` are left out)."""
+        keys = _IMPULSE_KEYS if self.method == "d-impulse" else _PD_KEYS
+        out = {key: getattr(self, _ATTRIBUTE.get(key, key)) for key in keys}
+        out.update((key, getattr(self, key)) for key in _OPTIONAL_KEYS
+                   if getattr(self, key) is not None)
+        return out
+
