@@ -46,12 +46,24 @@ def get(name: str) -> Model:
 def __getattr__(name: str):
     if name in MODEL_NAMES:
         return get(name)
-    raise AttributeError(f"module 'generated' has no attribute {name!r}; models: {', '.join(MODEL_NAMES)}")
+    raise AttributeError(
+        f"module 'generated' has no attribute {name!r}; models: {', '.join(MODEL_NAMES)}"
+    )
 
 
 def __dir__():
     return sorted(list(globals()) + list(MODEL_NAMES))
 
 
-__all__ = ["get", "manifest", "Model", "ModelFunction", "ParameterInfo", "MODEL_NAMES", "BuildError",
-           "CacheUnavailable", "CompilerMissing", "StaleGeneratedCode"]
+__all__ = [
+    "get",
+    "manifest",
+    "Model",
+    "ModelFunction",
+    "ParameterInfo",
+    "MODEL_NAMES",
+    "BuildError",
+    "CacheUnavailable",
+    "CompilerMissing",
+    "StaleGeneratedCode",
+]

@@ -38,14 +38,66 @@ class CLibrary:
             _ctypes.dlclose(self.lib._handle)
             raise OSError(f"library {path} was built for key {found[:12]}, expected {key[:12]}")
         self.lib.ilc_batch.restype = ctypes.c_int
-        self.lib.ilc_batch.argtypes = [_P, _I, ctypes.c_int, _P, _P, ctypes.c_int, _P, _P, _P, _P, _P, _P]
+        self.lib.ilc_batch.argtypes = [
+            _P,
+            _I,
+            ctypes.c_int,
+            _P,
+            _P,
+            ctypes.c_int,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+        ]
         self.lib.ilc_rollout.restype = ctypes.c_int
         self.lib.ilc_rollout.argtypes = [_P, _I, _I, _P, _P, _I, _P, _P, _P, _P, _P, _P, _P]
         self.lib.ilc_walk_segment.restype = ctypes.c_int
-        self.lib.ilc_walk_segment.argtypes = [_P, _P, _I, _I, _P, _P, _P, _P, ctypes.c_double, ctypes.c_double, _P, _P,
-                                              _P, _P, _P, _P, _P, _P, _P, _P, _P, _P]
+        self.lib.ilc_walk_segment.argtypes = [
+            _P,
+            _P,
+            _I,
+            _I,
+            _P,
+            _P,
+            _P,
+            _P,
+            ctypes.c_double,
+            ctypes.c_double,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+        ]
         self.lib.ilc_rollout_sens.restype = ctypes.c_int
-        self.lib.ilc_rollout_sens.argtypes = [_P, _I, _I, _I, _P, _P, _P, _P, _P, _P, _P, _P, _P, _P, _P, _P]
+        self.lib.ilc_rollout_sens.argtypes = [
+            _P,
+            _I,
+            _I,
+            _I,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+            _P,
+        ]
 
     def function(self, name: str, in_sizes: Sequence[int], out_sizes: Sequence[int]) -> "CFunction":
         return CFunction(self, name, in_sizes, out_sizes)
@@ -54,7 +106,9 @@ class CLibrary:
 class CFunction:
     backend = "c"
 
-    def __init__(self, library: CLibrary, name: str, in_sizes: Sequence[int], out_sizes: Sequence[int]):
+    def __init__(
+        self, library: CLibrary, name: str, in_sizes: Sequence[int], out_sizes: Sequence[int]
+    ):
         lib = library.lib
         self._library, self.name = library, name
         f = getattr(lib, name)
@@ -92,7 +146,9 @@ class CFunction:
                 raise RuntimeError(f"generated function {self.name} reported an error")
             return [o.copy() for o in self._out]
 
-    def batch(self, inputs: Sequence[np.ndarray], batched: Sequence[bool], n: int) -> List[np.ndarray]:
+    def batch(
+        self, inputs: Sequence[np.ndarray], batched: Sequence[bool], n: int
+    ) -> List[np.ndarray]:
         """Inputs are ``(n, size)`` where ``batched`` else ``(size,)``; outputs ``(n, size)``."""
         ins = [np.ascontiguousarray(a, dtype=float) for a in inputs]
         outs = [np.empty((n, s)) for s in self._out_sizes]
@@ -101,15 +157,33 @@ class CFunction:
         out_base = (_P * len(outs))(*[_ptr(o) for o in outs])
         out_stride = (_I * len(outs))(*self._out_sizes)
         with self._lock:
-            rc = self._library.lib.ilc_batch(self._fptr, n, len(ins), in_base, in_stride, len(outs), out_base,
-                                             out_stride, self._barg, self._bres, self._iw_p.value,
-                                             self._w_p.value)
+            rc = self._library.lib.ilc_batch(
+                self._fptr,
+                n,
+                len(ins),
+                in_base,
+                in_stride,
+                len(outs),
+                out_base,
+                out_stride,
+                self._barg,
+                self._bres,
+                self._iw_p.value,
+                self._w_p.value,
+            )
         if rc:
             raise RuntimeError(f"generated function {self.name} reported an error")
         return outs
 
-    def rollout(self, x0: np.ndarray, u: np.ndarray, u_stride: int, h: float, params: np.ndarray,
-                n_steps: int) -> np.ndarray:
+    def rollout(
+        self,
+        x0: np.ndarray,
+        u: np.ndarray,
+        u_stride: int,
+        h: float,
+        params: np.ndarray,
+        n_steps: int,
+    ) -> np.ndarray:
         """``n_steps`` chained calls ``x <- f(x, u_k, h, params)`` in one C loop (``rk4_step``)."""
         nx = x0.size
         traj = np.empty((n_steps + 1, nx))
@@ -118,15 +192,28 @@ class CFunction:
         h_arr = np.array([h], dtype=float)
         params = np.ascontiguousarray(params, dtype=float)
         with self._lock:
-            rc = self._library.lib.ilc_rollout(self._fptr, n_steps, nx, _ptr(x0), _ptr(u), u_stride, _ptr(h_arr),
-                                               _ptr(params), _ptr(traj), self._barg, self._bres, self._iw_p.value,
-                                               self._w_p.value)
+            rc = self._library.lib.ilc_rollout(
+                self._fptr,
+                n_steps,
+                nx,
+                _ptr(x0),
+                _ptr(u),
+                u_stride,
+                _ptr(h_arr),
+                _ptr(params),
+                _ptr(traj),
+                self._barg,
+                self._bres,
+                self._iw_p.value,
+                self._w_p.value,
+            )
         if rc:
             raise RuntimeError(f"generated function {self.name} reported an error")
         return traj
 
-
-    def rollout_sens(self, x0: np.ndarray, u: np.ndarray, h: float, params: np.ndarray, n_steps: int):
+    def rollout_sens(
+        self, x0: np.ndarray, u: np.ndarray, h: float, params: np.ndarray, n_steps: int
+    ):
         """Chained ``rk4_step_sens``: trajectory, ``dx_N/dx_0`` and ``dx_N/du`` (constant ``u``)."""
         nx, nu = x0.size, u.size
         traj = np.empty((n_steps + 1, nx))
@@ -135,13 +222,27 @@ class CFunction:
         x0, u = np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(u, dtype=float)
         h_arr, params = np.array([h], dtype=float), np.ascontiguousarray(params, dtype=float)
         with self._lock:
-            rc = self._library.lib.ilc_rollout_sens(self._fptr, n_steps, nx, nu, _ptr(x0), _ptr(u), _ptr(h_arr),
-                                                    _ptr(params), _ptr(traj), _ptr(phi), _ptr(gam), _ptr(work),
-                                                    self._barg, self._bres, self._iw_p.value, self._w_p.value)
+            rc = self._library.lib.ilc_rollout_sens(
+                self._fptr,
+                n_steps,
+                nx,
+                nu,
+                _ptr(x0),
+                _ptr(u),
+                _ptr(h_arr),
+                _ptr(params),
+                _ptr(traj),
+                _ptr(phi),
+                _ptr(gam),
+                _ptr(work),
+                self._barg,
+                self._bres,
+                self._iw_p.value,
+                self._w_p.value,
+            )
         if rc:
             raise RuntimeError(f"generated function {self.name} reported an error")
         return traj, phi.reshape(nx, nx).T, gam.reshape(nu, nx).T
-
 
     def walk_segment(self, monitor: "CFunction", x0, u, h, params, n_steps, min_step, min_hip):
         """Chained steps until a walking event (see ``ilc_walk_segment`` in ``_support.c``).
@@ -155,8 +256,18 @@ class CFunction:
             traj, mon = np.empty((n_steps + 1, nx)), np.empty((n_steps + 1, 3))
             ins = [np.empty(nx), np.empty(nu), np.empty(1), np.empty(params.size)]
             n_done, event = _I(), ctypes.c_int()
-            bufs = (traj, mon, ins, [_ptr(a) for a in ins], _ptr(traj), _ptr(mon), n_done, event,
-                    ctypes.byref(n_done), ctypes.byref(event))
+            bufs = (
+                traj,
+                mon,
+                ins,
+                [_ptr(a) for a in ins],
+                _ptr(traj),
+                _ptr(mon),
+                n_done,
+                event,
+                ctypes.byref(n_done),
+                ctypes.byref(event),
+            )
             self._walk_buffers[n_steps] = bufs
         traj, mon, ins, in_ptrs, traj_p, mon_p, n_done, event, n_done_ref, event_ref = bufs
         with self._lock, monitor._lock:
@@ -165,9 +276,26 @@ class CFunction:
             ins[2][0] = h
             ins[3][...] = params
             rc = self._library.lib.ilc_walk_segment(
-                self._fptr, monitor._fptr, n_steps, nx, *in_ptrs, min_step, min_hip, traj_p, mon_p, n_done_ref,
-                event_ref, self._barg, self._bres, self._iw_p.value, self._w_p.value, monitor._barg,
-                monitor._bres, monitor._iw_p.value, monitor._w_p.value)
+                self._fptr,
+                monitor._fptr,
+                n_steps,
+                nx,
+                *in_ptrs,
+                min_step,
+                min_hip,
+                traj_p,
+                mon_p,
+                n_done_ref,
+                event_ref,
+                self._barg,
+                self._bres,
+                self._iw_p.value,
+                self._w_p.value,
+                monitor._barg,
+                monitor._bres,
+                monitor._iw_p.value,
+                monitor._w_p.value,
+            )
             k = int(n_done.value)
             out = traj[: k + 1].copy(), mon[: k + 1].copy(), WalkEvent(event.value)
         if rc:
@@ -196,19 +324,31 @@ class CasadiFunction:
         out = self._f.call([self._ca.DM(np.asarray(a, dtype=float).reshape(-1)) for a in inputs])
         return [self._flat(o) for o in out]
 
-    def batch(self, inputs: Sequence[np.ndarray], batched: Sequence[bool], n: int) -> List[np.ndarray]:
+    def batch(
+        self, inputs: Sequence[np.ndarray], batched: Sequence[bool], n: int
+    ) -> List[np.ndarray]:
         mapped = self._f.map(n)
-        args = [self._ca.DM(np.asarray(a, dtype=float).T if b else np.asarray(a, dtype=float).reshape(-1))
-                for a, b in zip(inputs, batched)]
+        args = [
+            self._ca.DM(
+                np.asarray(a, dtype=float).T if b else np.asarray(a, dtype=float).reshape(-1)
+            )
+            for a, b in zip(inputs, batched)
+        ]
         out = mapped.call(args)
         # Output j of item i occupies columns [i c, (i + 1) c) of an r x (c n) block.
         return [np.asarray(o, dtype=float).T.reshape(n, s) for o, s in zip(out, self._out_sizes)]
 
     def rollout(self, x0, u, u_stride, h, params, n_steps) -> np.ndarray:
         nu = self._in_sizes[1]
-        u = np.asarray(u, dtype=float).reshape(-1, nu) if u_stride else np.tile(np.asarray(u, float), (n_steps, 1))
+        u = (
+            np.asarray(u, dtype=float).reshape(-1, nu)
+            if u_stride
+            else np.tile(np.asarray(u, float), (n_steps, 1))
+        )
         acc = self._f.mapaccum(n_steps)
-        states = acc.call([self._ca.DM(x0), self._ca.DM(u[:n_steps].T), self._ca.DM(h), self._ca.DM(params)])[0]
+        states = acc.call(
+            [self._ca.DM(x0), self._ca.DM(u[:n_steps].T), self._ca.DM(h), self._ca.DM(params)]
+        )[0]
         return np.vstack([np.asarray(x0, float)[None, :], np.asarray(states, dtype=float).T])
 
     def rollout_sens(self, x0, u, h, params, n_steps):

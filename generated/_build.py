@@ -129,8 +129,13 @@ def _compiler_identity(cc: Tuple[str, ...]) -> str:
 
 def build_key(c_source: Path, cc: List[str]) -> str:
     h = hashlib.sha256()
-    for part in (c_source.read_bytes(), SUPPORT_C.read_bytes(), " ".join(CFLAGS).encode(),
-                 " ".join(cc).encode(), _compiler_identity(tuple(cc)).encode()):
+    for part in (
+        c_source.read_bytes(),
+        SUPPORT_C.read_bytes(),
+        " ".join(CFLAGS).encode(),
+        " ".join(cc).encode(),
+        _compiler_identity(tuple(cc)).encode(),
+    ):
         h.update(part + b"\0")
     return h.hexdigest()
 
@@ -161,8 +166,9 @@ def image_complete(data: bytes) -> bool:
         head, seg, off_i, size_i = end + "16xHHIIIIIHHHHHH", end + "IIIIIIII", 1, 4
     if len(data) < struct.calcsize(head):
         return False
-    e_type, _, _, _, phoff, shoff, _, _, phentsize, phnum, shentsize, shnum, _ = \
-        struct.unpack_from(head, data)
+    e_type, _, _, _, phoff, shoff, _, _, phentsize, phnum, shentsize, shnum, _ = struct.unpack_from(
+        head, data
+    )
     if e_type != 3 or phentsize < struct.calcsize(seg):  # 3: ET_DYN, a shared object
         return False
     if phoff + phnum * phentsize > len(data) or shoff + shnum * shentsize > len(data):
@@ -189,8 +195,11 @@ def is_valid(lib: Path, key: Optional[str] = None) -> bool:
         data = lib.read_bytes()
     except (OSError, ValueError):
         return False
-    return (len(data) == meta["size"] and image_complete(data)
-            and hashlib.sha256(data).hexdigest() == meta.get("sha256"))
+    return (
+        len(data) == meta["size"]
+        and image_complete(data)
+        and hashlib.sha256(data).hexdigest() == meta.get("sha256")
+    )
 
 
 @contextlib.contextmanager
@@ -245,9 +254,12 @@ def ensure_library(model: str, c_source: Path, force: bool = False) -> Tuple[Pat
         lib = _ensure_in(private / name, c_source, key, cc, force)
     except OSError as exc:
         raise CacheUnavailable(f"{why}, and so is the private cache {private} ({exc})") from exc
-    warn_once(f"cache {root}", f"{why}; compiled models go to the private temporary cache "
-                               f"{private} for the rest of this process. Set ILC_CACHE_DIR to a "
-                               "writable directory.")
+    warn_once(
+        f"cache {root}",
+        f"{why}; compiled models go to the private temporary cache "
+        f"{private} for the rest of this process. Set ILC_CACHE_DIR to a "
+        "writable directory.",
+    )
     return lib, key
 
 
@@ -276,26 +288,42 @@ def _compile(c_source: Path, lib: Path, key: str, cc: List[str]) -> None:
     os.close(fd)
     tmp = Path(tmp_name)
     side_tmp = tmp.with_name(tmp.name + ".sha256")
-    cmd = [*cc, *CFLAGS, f'-DILC_BUILD_KEY="{key}"', str(c_source), str(SUPPORT_C), "-o", str(tmp),
-           "-lm"]
+    cmd = [
+        *cc,
+        *CFLAGS,
+        f'-DILC_BUILD_KEY="{key}"',
+        str(c_source),
+        str(SUPPORT_C),
+        "-o",
+        str(tmp),
+        "-lm",
+    ]
     try:
         try:
             proc = subprocess.run(cmd, capture_output=True, text=True, timeout=COMPILE_TIMEOUT_S)
         except subprocess.TimeoutExpired as exc:
-            raise BuildError(f"compiling {c_source.name} timed out after {COMPILE_TIMEOUT_S} s") \
-                from exc
+            raise BuildError(
+                f"compiling {c_source.name} timed out after {COMPILE_TIMEOUT_S} s"
+            ) from exc
         except OSError as exc:  # the compiler itself cannot be executed: not a cache problem
-            raise BuildError(f"compiling {c_source.name} failed: {cmd[0]} does not run ({exc})") \
-                from exc
+            raise BuildError(
+                f"compiling {c_source.name} failed: {cmd[0]} does not run ({exc})"
+            ) from exc
         if proc.returncode != 0:
             tail = "\n".join(proc.stderr.strip().splitlines()[-20:])
-            raise BuildError(f"compiling {c_source.name} failed ({cmd[0]} exit {proc.returncode})"
-                             + (f":\n{tail}" if tail else ""))
+            raise BuildError(
+                f"compiling {c_source.name} failed ({cmd[0]} exit {proc.returncode})"
+                + (f":\n{tail}" if tail else "")
+            )
         data = tmp.read_bytes()
         if not image_complete(data):
             raise BuildError(f"compiling {c_source.name} failed: {cmd[0]} wrote no shared library")
-        meta = {"format": SIDECAR_FORMAT, "sha256": hashlib.sha256(data).hexdigest(),
-                "size": len(data), "key": key}
+        meta = {
+            "format": SIDECAR_FORMAT,
+            "sha256": hashlib.sha256(data).hexdigest(),
+            "size": len(data),
+            "key": key,
+        }
         side_tmp.write_text(json.dumps(meta) + "\n")
         # mkstemp makes 0600 files (compilers then add x bits): fix both for a shared cache.
         os.chmod(tmp, LIB_MODE)

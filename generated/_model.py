@@ -26,8 +26,13 @@ from .errors import InputError
 
 WALKING_FUNCTIONS = ("guard", "impact", "reset_matrix")
 _REAL_KINDS = "fiu"  # numpy dtype kinds accepted as inputs: float, signed and unsigned int
-_KIND_TEXT = {"b": "booleans", "c": "complex numbers", "O": "Python objects (e.g. None)",
-              "U": "strings", "S": "bytes"}
+_KIND_TEXT = {
+    "b": "booleans",
+    "c": "complex numbers",
+    "O": "Python objects (e.g. None)",
+    "U": "strings",
+    "S": "bytes",
+}
 
 
 def _as_real(value, where: str, name: str) -> np.ndarray:
@@ -35,12 +40,14 @@ def _as_real(value, where: str, name: str) -> np.ndarray:
     try:
         arr = np.asarray(value)
     except ValueError:  # ragged nested lists
-        raise InputError(f"{where}: argument {name!r} is not a rectangular array of numbers") \
-            from None
+        raise InputError(
+            f"{where}: argument {name!r} is not a rectangular array of numbers"
+        ) from None
     if arr.dtype.kind not in _REAL_KINDS:
         got = _KIND_TEXT.get(arr.dtype.kind, f"dtype {arr.dtype}")
-        raise InputError(f"{where}: argument {name!r} must hold real numbers (float or int), "
-                         f"got {got}")
+        raise InputError(
+            f"{where}: argument {name!r} must hold real numbers (float or int), got {got}"
+        )
     return arr
 
 
@@ -63,8 +70,16 @@ class ParameterInfo:
     def from_manifest(cls, d: Dict) -> "ParameterInfo":
         lower = -math.inf if d["lower"] is None else d["lower"]
         upper = math.inf if d["upper"] is None else d["upper"]
-        return cls(d["name"], d["default"], lower, upper, d["lower_open"], d["upper_open"], d["unit"],
-                   d["description"])
+        return cls(
+            d["name"],
+            d["default"],
+            lower,
+            upper,
+            d["lower_open"],
+            d["upper_open"],
+            d["unit"],
+            d["description"],
+        )
 
     def range_text(self) -> str:
         parts = []
@@ -81,13 +96,17 @@ class ParameterInfo:
         try:
             v = float(value)
         except (TypeError, ValueError):
-            raise InputError(f"{model}: parameter {self.name} must be a real number, got {value!r}") from None
+            raise InputError(
+                f"{model}: parameter {self.name} must be a real number, got {value!r}"
+            ) from None
         if not math.isfinite(v):
             raise InputError(f"{model}: parameter {self.name} must be finite, got {v}")
         above = v > self.lower if self.lower_open else v >= self.lower
         below = v < self.upper if self.upper_open else v <= self.upper
         if not (above and below):
-            raise InputError(f"{model}: parameter {self.name} = {v:g} is out of range (must be {self.range_text()})")
+            raise InputError(
+                f"{model}: parameter {self.name} = {v:g} is out of range (must be {self.range_text()})"
+            )
         return v
 
 
@@ -115,8 +134,11 @@ class ModelFunction:
 
     def _backend(self):
         if self._impl is None:
-            self._impl = self.model._make_backend(self.name, self._in_sizes + [len(self.model.parameters)],
-                                                  [r * c for r, c in self._out_shapes])
+            self._impl = self.model._make_backend(
+                self.name,
+                self._in_sizes + [len(self.model.parameters)],
+                [r * c for r, c in self._out_shapes],
+            )
         return self._impl
 
     @staticmethod
@@ -132,8 +154,10 @@ class ModelFunction:
     def __call__(self, *args, **params):
         pvec = self.model.param_vector(**params) if params else self.model._default_vec
         if len(args) != len(self._in_sizes):
-            raise InputError(f"{self.model.name}.{self.name} takes {len(self._in_sizes)} array argument(s) "
-                             f"({', '.join(self.arg_names) or 'none'}), got {len(args)}")
+            raise InputError(
+                f"{self.model.name}.{self.name} takes {len(self._in_sizes)} array argument(s) "
+                f"({', '.join(self.arg_names) or 'none'}), got {len(args)}"
+            )
         try:
             arrays = [np.asarray(a) for a in args]
         except ValueError:  # ragged lists: find and name the argument
@@ -145,7 +169,10 @@ class ModelFunction:
             flat = (self._impl or self._backend()).single(arrays + [pvec])
             if self._single_vector_out:
                 return flat[0]
-            outs = [self._shape_out(f, s, k, None) for f, s, k in zip(flat, self._out_shapes, self._out_kinds)]
+            outs = [
+                self._shape_out(f, s, k, None)
+                for f, s, k in zip(flat, self._out_shapes, self._out_kinds)
+            ]
             return outs[0] if len(outs) == 1 else tuple(outs)
         return self._call_general(arrays, pvec)
 
@@ -158,8 +185,10 @@ class ModelFunction:
             if arr.ndim == 2 and arr.shape[1] == size and arr.shape[0] > 0:
                 if n is not None and arr.shape[0] != n:
                     rows = arr.shape[0]
-                    raise InputError(f"{self._where}: batched arguments disagree in length ({n} vs "
-                                     f"{rows}): {first!r} has {n} rows, {name!r} has {rows}")
+                    raise InputError(
+                        f"{self._where}: batched arguments disagree in length ({n} vs "
+                        f"{rows}): {first!r} has {n} rows, {name!r} has {rows}"
+                    )
                 n, first = arr.shape[0], name
         checked, batched = [], []
         for arr, size, name in zip(arrays, self._in_sizes, self.arg_names):
@@ -179,7 +208,9 @@ class ModelFunction:
             flat = impl.single(checked + [pvec])
         else:
             flat = impl.batch(checked + [pvec], batched + [False], n)
-        outs = [self._shape_out(f, s, k, n) for f, s, k in zip(flat, self._out_shapes, self._out_kinds)]
+        outs = [
+            self._shape_out(f, s, k, n) for f, s, k in zip(flat, self._out_shapes, self._out_kinds)
+        ]
         return outs[0] if len(outs) == 1 else tuple(outs)
 
     def _refuse(self, args) -> list:
@@ -203,7 +234,9 @@ class Model:
         self.state_names: Tuple[str, ...] = tuple(entry["state"])
         self.input_names: Tuple[str, ...] = tuple(entry["inputs"])
         self.is_walker: bool = entry["walking"]
-        self.parameters: Tuple[ParameterInfo, ...] = tuple(ParameterInfo.from_manifest(p) for p in entry["parameters"])
+        self.parameters: Tuple[ParameterInfo, ...] = tuple(
+            ParameterInfo.from_manifest(p) for p in entry["parameters"]
+        )
         self._param_index = {p.name: i for i, p in enumerate(self.parameters)}
         self._default_vec = np.array([p.default for p in self.parameters])
         self._default_vec.setflags(write=False)
@@ -220,7 +253,9 @@ class Model:
     def __getattr__(self, item):
         if item in WALKING_FUNCTIONS:
             raise AttributeError(f"model {self.name!r} declares no contacts, so it has no {item}()")
-        raise AttributeError(f"model {self.name!r} has no function {item!r}; it has: {', '.join(self.function_names)}")
+        raise AttributeError(
+            f"model {self.name!r} has no function {item!r}; it has: {', '.join(self.function_names)}"
+        )
 
     @property
     def n_q(self) -> int:
@@ -251,8 +286,10 @@ class Model:
         for key, value in overrides.items():
             i = self._param_index.get(key)
             if i is None:
-                raise InputError(f"{self.name}: unknown parameter {key!r}; known: "
-                                 f"{', '.join(p.name for p in self.parameters)}")
+                raise InputError(
+                    f"{self.name}: unknown parameter {key!r}; known: "
+                    f"{', '.join(p.name for p in self.parameters)}"
+                )
             vec[i] = self.parameters[i].check(self.name, value)
         return vec
 
@@ -265,8 +302,10 @@ class Model:
         except OSError as exc:
             raise StaleGeneratedCode(f"{path} is missing ({exc}); run `make regenerate`") from None
         if got != want:
-            raise StaleGeneratedCode(f"{path} does not match manifest.json (edited, or regenerated only in part); "
-                                     "run `make regenerate`")
+            raise StaleGeneratedCode(
+                f"{path} does not match manifest.json (edited, or regenerated only in part); "
+                "run `make regenerate`"
+            )
         return path
 
     def _load_library(self) -> Optional[CLibrary]:
@@ -284,13 +323,23 @@ class Model:
                 # Passed the checks but will not load, or was built for another key: rebuild once.
                 lib, key = _build.ensure_library(self.name, c_path, force=True)
                 return CLibrary(lib, key)
-        except (_build.CompilerMissing, _build.BuildError, _build.CacheUnavailable, OSError,
-                AttributeError) as exc:
-            advice = ("Set ILC_CACHE_DIR to a writable directory."
-                      if isinstance(exc, _build.CacheUnavailable)
-                      else "Install a working C compiler (e.g. gcc) or set CC.")
-            _build.warn_once("casadi fallback", f"{exc}: generated models fall back to CasADi's own "
-                             f"evaluator (same numbers, much slower). {advice}")
+        except (
+            _build.CompilerMissing,
+            _build.BuildError,
+            _build.CacheUnavailable,
+            OSError,
+            AttributeError,
+        ) as exc:
+            advice = (
+                "Set ILC_CACHE_DIR to a writable directory."
+                if isinstance(exc, _build.CacheUnavailable)
+                else "Install a working C compiler (e.g. gcc) or set CC."
+            )
+            _build.warn_once(
+                "casadi fallback",
+                f"{exc}: generated models fall back to CasADi's own "
+                f"evaluator (same numbers, much slower). {advice}",
+            )
             return None
 
     def casadi_function(self, fname: str):
@@ -328,22 +377,30 @@ class Model:
         input per step. Returns the ``(n_steps + 1, n_x)`` trajectory including ``x0``.
         """
         x0, u, stride, h, n_steps = self._check_rollout(x0, u, h, n_steps)
-        return self.rk4_step._backend().rollout(x0, u, stride, h, self.param_vector(**params), n_steps)
+        return self.rk4_step._backend().rollout(
+            x0, u, stride, h, self.param_vector(**params), n_steps
+        )
 
     def _check_rollout(self, x0, u, h, n_steps, constant_u=False, name="rollout"):
         if not isinstance(n_steps, (int, np.integer)) or isinstance(n_steps, bool) or n_steps < 1:
-            raise InputError(f"{self.name}.{name}: n_steps must be a positive integer, got {n_steps!r}")
+            raise InputError(
+                f"{self.name}.{name}: n_steps must be a positive integer, got {n_steps!r}"
+            )
         where = f"{self.name}.{name}"
         x0 = np.asarray(_as_real(x0, where, "x0"), dtype=float)
         if x0.shape != (self.n_x,):
-            raise InputError(f"{self.name}.{name}: x0 must have shape ({self.n_x},), got {x0.shape}")
+            raise InputError(
+                f"{self.name}.{name}: x0 must have shape ({self.n_x},), got {x0.shape}"
+            )
         u = np.asarray(_as_real(u, where, "u"), dtype=float)
         if u.shape == (self.n_u,):
             stride = 0
         elif u.shape == (n_steps, self.n_u) and not constant_u:
             stride = self.n_u
         else:
-            allowed = f"({self.n_u},)" if constant_u else f"({self.n_u},) or ({n_steps}, {self.n_u})"
+            allowed = (
+                f"({self.n_u},)" if constant_u else f"({self.n_u},) or ({n_steps}, {self.n_u})"
+            )
             raise InputError(f"{self.name}.{name}: u must have shape {allowed}, got {u.shape}")
         h_arr = _as_real(h, where, "h")
         if h_arr.size != 1:
@@ -360,9 +417,13 @@ class Model:
         ``Gamma = dx_N/du`` (``n_x x n_u``), chained step by step in compiled code.
         """
         x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, True, "rollout_sens")
-        return self.rk4_step_sens._backend().rollout_sens(x0, u, h, self.param_vector(**params), n_steps)
+        return self.rk4_step_sens._backend().rollout_sens(
+            x0, u, h, self.param_vector(**params), n_steps
+        )
 
-    def walk_segment(self, x0, u, h: float, n_steps: int, min_step: float, min_hip: float, **params):
+    def walk_segment(
+        self, x0, u, h: float, n_steps: int, min_step: float, min_hip: float, **params
+    ):
         """RK4 steps from ``x0`` under constant ``u`` until the first walking event (walkers only).
 
         After every step the compiled loop evaluates ``walk_monitor`` (guard height, swing-foot
@@ -372,8 +433,11 @@ class Model:
         ``n_steps``. Returns ``(trajectory, monitor_values, event)``, both cut at the event.
         """
         if not self.is_walker:
-            raise AttributeError(f"model {self.name!r} declares no contacts, so it has no walk_segment()")
+            raise AttributeError(
+                f"model {self.name!r} declares no contacts, so it has no walk_segment()"
+            )
         x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, True, "walk_segment")
         step, monitor = self.rk4_step._backend(), self.walk_monitor._backend()
-        return step.walk_segment(monitor, x0, u, h, self.param_vector(**params), n_steps, float(min_step),
-                                 float(min_hip))
+        return step.walk_segment(
+            monitor, x0, u, h, self.param_vector(**params), n_steps, float(min_step), float(min_hip)
+        )

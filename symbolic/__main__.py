@@ -12,10 +12,18 @@ from .models import MODEL_MODULES
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m symbolic")
     sub = parser.add_subparsers(dest="command", required=True)
-    regen = sub.add_parser("regenerate", help="derive the models and write C sources and the manifest")
-    regen.add_argument("--out", type=Path, default=Path(__file__).resolve().parent.parent / "generated")
-    regen.add_argument("--model", action="append", choices=MODEL_MODULES,
-                       help="only this model (repeatable; default: all)")
+    regen = sub.add_parser(
+        "regenerate", help="derive the models and write C sources and the manifest"
+    )
+    regen.add_argument(
+        "--out", type=Path, default=Path(__file__).resolve().parent.parent / "generated"
+    )
+    regen.add_argument(
+        "--model",
+        action="append",
+        choices=MODEL_MODULES,
+        help="only this model (repeatable; default: all)",
+    )
     args = parser.parse_args(argv)
     t0 = time.perf_counter()
     print(f"regenerating into {args.out}")

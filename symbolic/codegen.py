@@ -18,7 +18,7 @@ import hashlib
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Sequence, Tuple
+from typing import Dict, List, Sequence
 
 import casadi as ca
 import sympy as sp
@@ -68,8 +68,16 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
     fns, matrices = [], set()
 
     def add(name, inputs, in_names, outputs, out_names, matrix_outputs=()):
-        fns.append(ca.Function(name, inputs + [p], [_dense(o) for o in outputs], in_names + ["params"], out_names,
-                               {"cse": True}))
+        fns.append(
+            ca.Function(
+                name,
+                inputs + [p],
+                [_dense(o) for o in outputs],
+                in_names + ["params"],
+                out_names,
+                {"cse": True},
+            )
+        )
         matrices.update((name, o) for o in matrix_outputs)
 
     add("dynamics", [x, u], ["x", "u"], [dx], ["dx"])
@@ -79,7 +87,13 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
     add("coriolis", [q, dq], ["q", "dq"], [cor], ["C"], ["C"])
     add("gravity", [q], ["q"], [grav], ["G"])
     add("input_matrix", [q], ["q"], [b_in], ["B"], ["B"])
-    add("energy", [x], ["x"], [conv(d.kinetic_energy), conv(d.potential_energy)], ["kinetic", "potential"])
+    add(
+        "energy",
+        [x],
+        ["x"],
+        [conv(d.kinetic_energy), conv(d.potential_energy)],
+        ["kinetic", "potential"],
+    )
     a_lin, b_lin = d.linearisation
     add("linearize", [], [], [conv(a_lin), conv(b_lin)], ["A", "B"], ["A", "B"])
 
@@ -91,13 +105,25 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
     x_next = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     add("rk4_step", [x, u, h], ["x", "u", "h"], [x_next], ["x_next"])
     # One RK4 step with its sensitivities: chained by the rollout for Poincare Jacobians.
-    add("rk4_step_sens", [x, u, h], ["x", "u", "h"], [x_next, ca.jacobian(x_next, x), ca.jacobian(x_next, u)],
-        ["x_next", "jac_x", "jac_u"], ["jac_x", "jac_u"])
+    add(
+        "rk4_step_sens",
+        [x, u, h],
+        ["x", "u", "h"],
+        [x_next, ca.jacobian(x_next, x), ca.jacobian(x_next, u)],
+        ["x_next", "jac_x", "jac_u"],
+        ["jac_x", "jac_u"],
+    )
 
     # An angular impulse u (N m s) through the input map: dq jumps by M^-1 B u.
     x_imp = ca.vertcat(q, dq + ca.solve(mass, b_in @ u))
-    add("velocity_impulse", [x, u], ["x", "u"], [x_imp, ca.jacobian(x_imp, x), ca.jacobian(x_imp, u)],
-        ["x_plus", "jac_x", "jac_u"], ["jac_x", "jac_u"])
+    add(
+        "velocity_impulse",
+        [x, u],
+        ["x", "u"],
+        [x_imp, ca.jacobian(x_imp, x), ca.jacobian(x_imp, u)],
+        ["x_plus", "jac_x", "jac_u"],
+        ["jac_x", "jac_u"],
+    )
 
     if mechanism.walking is not None:
         reset = _reset_matrix(d, conv)
@@ -113,11 +139,23 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
         add("swing_foot", [q], ["q"], [foot], ["position"])
         add("hip_position", [q], ["q"], [hip], ["position"])
         # What the compiled walking loop watches after every RK4 step (see _support.c).
-        add("walk_monitor", [x], ["x"], [ca.vertcat(height, foot[0], hip[1])], ["guard_foot_x_hip_y"])
+        add(
+            "walk_monitor",
+            [x],
+            ["x"],
+            [ca.vertcat(height, foot[0], hip[1])],
+            ["guard_foot_x_hip_y"],
+        )
         # Guard height after an RK4 step of length h, and its h-derivative: Newton on the
         # step length locates the heel strike inside the last integration interval.
         g_next = ca.substitute(height, x, x_next)
-        add("rk4_guard", [x, u, h], ["x", "u", "h"], [g_next, ca.jacobian(g_next, h)], ["height", "dheight_dh"])
+        add(
+            "rk4_guard",
+            [x, u, h],
+            ["x", "u", "h"],
+            [g_next, ca.jacobian(g_next, h)],
+            ["height", "dheight_dh"],
+        )
     return ModelFunctions(mechanism, fns, frozenset(matrices))
 
 
@@ -133,6 +171,7 @@ def _reset_matrix(d: Derivation, conv: SympyToCasadi):
 
 
 # -- files ---------------------------------------------------------------------------------
+
 
 def model_source_hash(name: str) -> str:
     """SHA-256 over the model declaration and the generator modules it passes through."""
@@ -155,19 +194,27 @@ def _function_spec(f: ca.Function, matrices: frozenset) -> Dict:
         return "scalar" if f.sparsity_out(i).numel() == 1 else "vector"
 
     return {
-        "inputs": [{"name": f.name_in(i), "shape": _shape(f.sparsity_in(i))} for i in range(f.n_in())],
-        "outputs": [{"name": f.name_out(i), "shape": _shape(f.sparsity_out(i)), "kind": kind(i)}
-                    for i in range(f.n_out())],
+        "inputs": [
+            {"name": f.name_in(i), "shape": _shape(f.sparsity_in(i))} for i in range(f.n_in())
+        ],
+        "outputs": [
+            {"name": f.name_out(i), "shape": _shape(f.sparsity_out(i)), "kind": kind(i)}
+            for i in range(f.n_out())
+        ],
     }
 
 
 def c_source(model: ModelFunctions) -> str:
-    cg = ca.CodeGenerator(f"{model.mechanism.name}.c", {"with_header": False, "casadi_int": "long long int"})
+    cg = ca.CodeGenerator(
+        f"{model.mechanism.name}.c", {"with_header": False, "casadi_int": "long long int"}
+    )
     for f in model.functions:
         cg.add(f)
-    banner = (f"/* {model.mechanism.name}: {model.mechanism.description}.\n"
-              f"   Generated by `make regenerate` from symbolic/models/{model.mechanism.name}.py."
-              " Do not edit. */\n")
+    banner = (
+        f"/* {model.mechanism.name}: {model.mechanism.description}.\n"
+        f"   Generated by `make regenerate` from symbolic/models/{model.mechanism.name}.py."
+        " Do not edit. */\n"
+    )
     return banner + cg.dump()
 
 
@@ -194,9 +241,16 @@ def manifest_entry(model: ModelFunctions, c_text: str, serialized: str) -> Dict:
         "inputs": list(mech.input_names),
         "walking": mech.walking is not None,
         "parameters": [
-            {"name": p.name, "default": p.default, "lower": p.lower, "upper": p.upper,
-             "lower_open": p.lower_open, "upper_open": p.upper_open, "unit": p.unit,
-             "description": p.description}
+            {
+                "name": p.name,
+                "default": p.default,
+                "lower": p.lower,
+                "upper": p.upper,
+                "lower_open": p.lower_open,
+                "upper_open": p.upper_open,
+                "unit": p.unit,
+                "description": p.description,
+            }
             for p in mech.parameters
         ],
         "functions": {f.name(): _function_spec(f, model.matrix_outputs) for f in model.functions},
@@ -219,9 +273,14 @@ def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -
     out_dir.mkdir(parents=True, exist_ok=True)
     manifest = {"format": 1, "models": {}}
     existing = out_dir / "manifest.json"
-    if existing.exists() and set(names) != set(MODEL_MODULES):  # a partial run keeps the other models
-        manifest["models"] = {k: v for k, v in json.loads(existing.read_text())["models"].items()
-                              if k in MODEL_MODULES}
+    if existing.exists() and set(names) != set(
+        MODEL_MODULES
+    ):  # a partial run keeps the other models
+        manifest["models"] = {
+            k: v
+            for k, v in json.loads(existing.read_text())["models"].items()
+            if k in MODEL_MODULES
+        }
     for name in names:
         t0 = time.perf_counter()
         model = build_functions(load(name))
@@ -229,8 +288,10 @@ def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -
         _write_if_changed(out_dir / f"{name}.c", c_text)
         _write_if_changed(out_dir / f"{name}.casadi", ser)
         manifest["models"][name] = manifest_entry(model, c_text, ser)
-        log(f"  {name}: {len(model.functions)} functions, {len(c_text) // 1024} KiB of C, "
-            f"{time.perf_counter() - t0:.1f} s")
+        log(
+            f"  {name}: {len(model.functions)} functions, {len(c_text) // 1024} KiB of C, "
+            f"{time.perf_counter() - t0:.1f} s"
+        )
     manifest["models"] = dict(sorted(manifest["models"].items()))
     _write_if_changed(out_dir / "manifest.json", _manifest_json(manifest))
     for file_name, text in stubs.render_all(manifest).items():

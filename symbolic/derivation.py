@@ -51,7 +51,12 @@ def tidy(expr: sp.Expr) -> sp.Expr:
     if not trig:
         return sp.factor(expr)
     terms = sp.collect(expr, trig, evaluate=False)
-    return sp.Add(*[sp.factor(coeff) * term for term, coeff in sorted(terms.items(), key=lambda kv: sp.default_sort_key(kv[0]))])
+    return sp.Add(
+        *[
+            sp.factor(coeff) * term
+            for term, coeff in sorted(terms.items(), key=lambda kv: sp.default_sort_key(kv[0]))
+        ]
+    )
 
 
 @dataclass
@@ -126,8 +131,10 @@ class Derivation:
         """``Gamma[i][j][k] = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`` (first kind)."""
         M, q, n = self.mass_matrix, self.q, self.n
         dM = [M.diff(q[i]) for i in range(n)]
-        return [[[(dM[i][k, j] + dM[j][k, i] - dM[k][i, j]) / 2 for k in range(n)] for j in range(n)]
-                for i in range(n)]
+        return [
+            [[(dM[i][k, j] + dM[j][k, i] - dM[k][i, j]) / 2 for k in range(n)] for j in range(n)]
+            for i in range(n)
+        ]
 
     @cached_property
     def coriolis_matrix(self) -> sp.Matrix:
@@ -151,8 +158,12 @@ class Derivation:
     @cached_property
     def generalised_force(self) -> sp.Matrix:
         """Right-hand side ``B u - C dq - G - D dq`` of ``M ddq = ...``."""
-        return (self.input_matrix * self.u - self.coriolis_matrix * self.dq - self.gravity_vector
-                - self.damping_matrix * self.dq)
+        return (
+            self.input_matrix * self.u
+            - self.coriolis_matrix * self.dq
+            - self.gravity_vector
+            - self.damping_matrix * self.dq
+        )
 
     # -- linearisation -------------------------------------------------------------------
     @cached_property
@@ -167,7 +178,9 @@ class Derivation:
     @cached_property
     def linear_gravity_matrix(self) -> sp.Matrix:
         """``G0 = dG/dq (q*)`` (thesis eq. 3.49 for the compass gait)."""
-        return sp.simplify(_jacobian(self.gravity_vector, self.q).subs(self.equilibrium_substitution))
+        return sp.simplify(
+            _jacobian(self.gravity_vector, self.q).subs(self.equilibrium_substitution)
+        )
 
     @cached_property
     def linearisation(self) -> Tuple[sp.Matrix, sp.Matrix]:
@@ -187,7 +200,9 @@ class Derivation:
     # -- walking: guard and impact --------------------------------------------------------
     def _require_walking(self):
         if self.mechanism.walking is None:
-            raise ValueError(f"model {self.mechanism.name} declares no contacts (no impact, no guard)")
+            raise ValueError(
+                f"model {self.mechanism.name} declares no contacts (no impact, no guard)"
+            )
         return self.mechanism.walking
 
     @cached_property

@@ -42,7 +42,9 @@ class Parameter:
 
     def __post_init__(self):
         if not self.admits(self.default):
-            raise ValueError(f"parameter {self.name!r}: default {self.default} is outside its range")
+            raise ValueError(
+                f"parameter {self.name!r}: default {self.default} is outside its range"
+            )
 
     @property
     def symbol(self) -> sp.Symbol:
@@ -148,11 +150,17 @@ class Mechanism:
         if len(set(names)) != len(names):
             raise ValueError(f"model {self.name}: duplicate parameter names {names}")
         if self.input_matrix.shape[0] != n:
-            raise ValueError(f"model {self.name}: input matrix has {self.input_matrix.shape[0]} rows, expected {n}")
+            raise ValueError(
+                f"model {self.name}: input matrix has {self.input_matrix.shape[0]} rows, expected {n}"
+            )
         if self.input_matrix.shape[1] != len(self.input_names):
-            raise ValueError(f"model {self.name}: {self.input_matrix.shape[1]} inputs but {len(self.input_names)} names")
+            raise ValueError(
+                f"model {self.name}: {self.input_matrix.shape[1]} inputs but {len(self.input_names)} names"
+            )
         if len(self.equilibrium) != n:
-            raise ValueError(f"model {self.name}: equilibrium has {len(self.equilibrium)} entries, expected {n}")
+            raise ValueError(
+                f"model {self.name}: equilibrium has {len(self.equilibrium)} entries, expected {n}"
+            )
         if self.damping is not None and self.damping.shape != (n, n):
             raise ValueError(f"model {self.name}: damping must be {n}x{n}")
         if self.walking is not None and self.walking.relabel.shape != (n, n):
@@ -161,7 +169,9 @@ class Mechanism:
         for expr in self._all_expressions():
             unknown = sp.sympify(expr).free_symbols - known
             if unknown:
-                raise ValueError(f"model {self.name}: undeclared symbols {sorted(map(str, unknown))}")
+                raise ValueError(
+                    f"model {self.name}: undeclared symbols {sorted(map(str, unknown))}"
+                )
 
     def _all_expressions(self) -> Sequence[sp.Expr]:
         out = list(self.gravity) + list(self.input_matrix) + list(self.equilibrium)

@@ -56,8 +56,9 @@ WALKER = '''def walk_segment(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int
 
 
 def _params_signature(entry: Dict) -> str:
-    return "*, " + ", ".join(f"{p['name']}: float = {float(p['default'])!r}"
-                             for p in entry["parameters"])
+    return "*, " + ", ".join(
+        f"{p['name']}: float = {float(p['default'])!r}" for p in entry["parameters"]
+    )
 
 
 def _shape_text(shape: List[int]) -> str:
@@ -74,18 +75,27 @@ def _return_type(outputs: List[Dict]) -> str:
 def _function(name: str, spec: Dict, params: str) -> str:
     ins = spec["inputs"][:-1]  # the last input is the parameter vector
     args = "".join(f"{i['name']}: ArrayLike, " for i in ins)
-    outs = ", ".join(f"{o['name']} " + ("(scalar)" if o["kind"] == "scalar" else _shape_text(o["shape"]))
-                     for o in spec["outputs"])
+    outs = ", ".join(
+        f"{o['name']} " + ("(scalar)" if o["kind"] == "scalar" else _shape_text(o["shape"]))
+        for o in spec["outputs"]
+    )
     shapes = ", ".join(f"{i['name']} {_shape_text(i['shape'])}" for i in ins) or "no arrays"
-    return (f"def {name}({args}{params}) -> {_return_type(spec['outputs'])}:\n"
-            f'    """{shapes} -> {outs}."""\n')
+    return (
+        f"def {name}({args}{params}) -> {_return_type(spec['outputs'])}:\n"
+        f'    """{shapes} -> {outs}."""\n'
+    )
 
 
 def render(name: str, entry: Dict) -> str:
     """The stub text of one manifest entry."""
     params = _params_signature(entry)
-    text = HEADER.format(name=name, description=entry["description"], params=params,
-                         n_x=len(entry["state"]), n_u=len(entry["inputs"]))
+    text = HEADER.format(
+        name=name,
+        description=entry["description"],
+        params=params,
+        n_x=len(entry["state"]),
+        n_u=len(entry["inputs"]),
+    )
     if entry["walking"]:
         text += WALKER.format(params=params)
     for fname in sorted(entry["functions"]):  # as in the written manifest (sort_keys)

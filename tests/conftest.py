@@ -7,7 +7,6 @@ The references here are *independent* of the generated code: SymPy expressions e
 from __future__ import annotations
 
 import functools
-import math
 import os
 import subprocess
 import sys
@@ -62,9 +61,12 @@ class Reference:
             jac = sp.Matrix(pos).jacobian(d.q)
             ang = sp.Matrix([body.angle]).jacobian(d.q) if isinstance(body, Link) else None
             self.bodies[body.name] = dict(
-                mass=lam([p], body.mass), pos=lam([q, p], sp.Matrix(pos)), jac=lam([q, p], jac),
+                mass=lam([p], body.mass),
+                pos=lam([q, p], sp.Matrix(pos)),
+                jac=lam([q, p], jac),
                 inertia=lam([p], body.inertia) if isinstance(body, Link) else None,
-                ang_jac=lam([q, p], ang) if ang is not None else None)
+                ang_jac=lam([q, p], ang) if ang is not None else None,
+            )
         if self.mech.walking is not None:
             self._guard = lam([q, p], d.guard)
             self._foot = lam([q, p], d.foot_position)
@@ -91,7 +93,12 @@ class Reference:
     def dynamics(self, x, u, p):
         n = self.d.n
         q, dq = x[:n], x[n:]
-        rhs = self.input_matrix(q, p) @ u - self.coriolis(q, dq, p) @ dq - self.gravity(q, p) - self.damping(p) @ dq
+        rhs = (
+            self.input_matrix(q, p) @ u
+            - self.coriolis(q, dq, p) @ dq
+            - self.gravity(q, p)
+            - self.damping(p) @ dq
+        )
         return np.concatenate([dq, np.linalg.solve(self.mass_matrix(q, p), rhs)])
 
     def energy(self, x, p):
@@ -185,8 +192,14 @@ def guard_state(name, rng, q1=None) -> np.ndarray:
 
 def run_python(code: str, env_extra=None, timeout=300) -> subprocess.CompletedProcess:
     env = dict(os.environ, **(env_extra or {}))
-    return subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True,
-                          timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
 
 
 @pytest.fixture

@@ -44,7 +44,9 @@ def test_corrupt_library_is_rebuilt(cache):
     lib.write_bytes(good[: len(good) // 2])  # truncated, e.g. by a crash mid-copy
     assert not _build.is_valid(lib)
     m = fresh()
-    np.testing.assert_array_equal(m.dynamics([0.3, 0.0], [0.0]), generated.pendulum.dynamics([0.3, 0.0], [0.0]))
+    np.testing.assert_array_equal(
+        m.dynamics([0.3, 0.0], [0.0]), generated.pendulum.dynamics([0.3, 0.0], [0.0])
+    )
     assert _build.is_valid(lib) and lib.read_bytes() == good
 
 
@@ -61,10 +63,14 @@ def test_stale_library_with_wrong_key_is_rebuilt(cache):
 
 
 def test_concurrent_builds_are_safe(cache):
-    code = ("from pathlib import Path; from generated import _build; "
-            "lib, _ = _build.ensure_library('pendulum', Path('generated/pendulum.c')); print(lib)")
-    procs = [subprocess.Popen([sys.executable, "-c", code], cwd=ROOT, stdout=subprocess.PIPE, text=True)
-             for _ in range(4)]
+    code = (
+        "from pathlib import Path; from generated import _build; "
+        "lib, _ = _build.ensure_library('pendulum', Path('generated/pendulum.c')); print(lib)"
+    )
+    procs = [
+        subprocess.Popen([sys.executable, "-c", code], cwd=ROOT, stdout=subprocess.PIPE, text=True)
+        for _ in range(4)
+    ]
     outs = [p.communicate(timeout=300)[0].strip() for p in procs]
     assert all(p.returncode == 0 for p in procs)
     assert len(set(outs)) == 1 and _build.is_valid(Path(outs[0]))
@@ -135,11 +141,17 @@ print(json.dumps(out))
     x = np.array([0.2, -0.4, -0.8, 2.1])
     xs = np.random.default_rng(0).normal(size=(5, 4))
     expected = {
-        "dynamics": cg.dynamics(x, [0.1, -0.2], slope=-0.05), "batch": cg.dynamics(xs, [0.1, -0.2]),
-        "mass": cg.mass_matrix(x[:2]), "energy": cg.energy(x), "impact": cg.impact(np.array([-0.2, 0.4, -0.8, 2.1])),
-        "rollout": cg.rollout(x, [0.0, 0.0], 1e-3, 20), "A": cg.linearize()[0],
+        "dynamics": cg.dynamics(x, [0.1, -0.2], slope=-0.05),
+        "batch": cg.dynamics(xs, [0.1, -0.2]),
+        "mass": cg.mass_matrix(x[:2]),
+        "energy": cg.energy(x),
+        "impact": cg.impact(np.array([-0.2, 0.4, -0.8, 2.1])),
+        "rollout": cg.rollout(x, [0.0, 0.0], 1e-3, 20),
+        "A": cg.linearize()[0],
         "walk": walk(cg, x, 3, params={"slope": -0.05}).post_impact_states(),
     }
     for key, value in expected.items():
         tol = 1e-10 if key == "walk" else 1e-13  # three steps amplify rounding differences
-        np.testing.assert_allclose(np.array(got[key]), np.array(value), rtol=tol, atol=tol, err_msg=key)
+        np.testing.assert_allclose(
+            np.array(got[key]), np.array(value), rtol=tol, atol=tol, err_msg=key
+        )

@@ -37,16 +37,23 @@ def saved(prepared, tmp_path_factory):
     WL.run(cg, "pd", 50, checkpoint=path, continuation_steps=20, prepared=prepared)
     inner = json.loads(json.loads(path.read_text())["payload"])
     m = prepared[0].samples
-    return {"path": path, "inner": inner, "settings": inner["settings"],
-            "shapes": {"x0": (cg.n_x,), "u": (m, cg.n_u)}, "width": history_width(cg, m),
-            "history": ckpt.history_path(path).read_bytes()}
+    return {
+        "path": path,
+        "inner": inner,
+        "settings": inner["settings"],
+        "shapes": {"x0": (cg.n_x,), "u": (m, cg.n_u)},
+        "width": history_width(cg, m),
+        "history": ckpt.history_path(path).read_bytes(),
+    }
 
 
 @pytest.fixture
 def no_computation(monkeypatch):
     """Fail loudly if a run gets as far as computing its reference gait."""
+
     def refuse(*args, **kwargs):
         raise AssertionError("computation started before the input was checked")
+
     monkeypatch.setattr(WL, "reference_and_gains", refuse)
     monkeypatch.setattr(WL, "impulse_dilc", refuse)
 
@@ -61,6 +68,7 @@ def _edit(**state_changes):
     def change(inner):
         inner["state"].update(state_changes)
         return _sealed(inner)
+
     return change
 
 
@@ -68,6 +76,7 @@ def _edit_history(**changes):
     def change(inner):
         inner["state"]["history"].update(changes)
         return _sealed(inner)
+
     return change
 
 
@@ -75,6 +84,7 @@ def _drop(where, key):
     def change(inner):
         (inner if where is None else inner[where]).pop(key)
         return _sealed(inner)
+
     return change
 
 
@@ -96,9 +106,11 @@ MALFORMED = [  # (case, new contents of the state file, part of the message)
     ("old format", lambda inner: _sealed(dict(inner, format=1)), "has format 1, expected 2"),
     ("format a string", lambda inner: _sealed(dict(inner, format="2")), "has format '2'"),
     ("settings a list", lambda inner: _sealed(dict(inner, settings=[1])), "must be objects"),
-    ("other settings",
-     lambda inner: _sealed(dict(inner, settings=dict(inner["settings"], kd_scale=2.0))),
-     "other settings"),
+    (
+        "other settings",
+        lambda inner: _sealed(dict(inner, settings=dict(inner["settings"], kd_scale=2.0))),
+        "other settings",
+    ),
     ("state a list", lambda inner: _sealed(dict(inner, state=[1, 2])), "must be objects"),
     ("state without u", _drop("state", "u"), "exactly the keys"),
     ("state with extra key", _edit(extra=1), "exactly the keys"),
@@ -121,9 +133,13 @@ MALFORMED = [  # (case, new contents of the state file, part of the message)
     ("n_prev a string", _edit(n_prev="8"), "state.n_prev"),
     ("n_prev too large", _edit(n_prev=9), "state.n_prev must be an integer in [0, 8]"),
     ("history a list", _edit(history=[1]), "state.history must be an object"),
-    ("history without chunks", lambda inner: _sealed(
-        dict(inner, state=dict(inner["state"], history={"rows": 50, "width": 24, "chunks": 1}))),
-     "state.history must be"),
+    (
+        "history without chunks",
+        lambda inner: _sealed(
+            dict(inner, state=dict(inner["state"], history={"rows": 50, "width": 24, "chunks": 1}))
+        ),
+        "state.history must be",
+    ),
     ("history width", _edit_history(width=5), "state.history.width is 5, expected 24"),
     ("history width zero", _edit_history(width=0), "a positive one"),
     ("history rows a string", _edit_history(rows="50"), "non-negative integers"),
@@ -134,8 +150,11 @@ MALFORMED = [  # (case, new contents of the state file, part of the message)
     ("chain not hex", _edit_history(chain="z" * 64), "SHA-256 hex digest"),
     ("chain short", _edit_history(chain="ab"), "SHA-256 hex digest"),
     ("chain wrong", _edit_history(chain="0" * 64), "does not match the state"),
-    ("more chunks than the file", _edit_history(chunks=2, bytes=2 * 56 + 50 * 24 * 8),
-     "is truncated (chunk 1 of 2)"),
+    (
+        "more chunks than the file",
+        _edit_history(chunks=2, bytes=2 * 56 + 50 * 24 * 8),
+        "is truncated (chunk 1 of 2)",
+    ),
 ]
 
 
@@ -159,15 +178,21 @@ def test_binary_file_is_unreadable(saved, tmp_path):
         ckpt.load(path, saved["settings"], saved["shapes"], saved["width"])
 
 
-@pytest.mark.parametrize("case, damage, message", [
-    ("missing", lambda data: None, "cannot be read"),
-    ("truncated", lambda data: data[: len(data) // 2], "is truncated"),
-    ("no data", lambda data: b"", "is truncated"),
-    ("flipped byte", lambda data: data[:100] + bytes([data[100] ^ 1]) + data[101:],
-     "is corrupt (chunk 0 checksum)"),
-    ("bad magic", lambda data: b"X" + data[1:], "is corrupt (chunk 0 header)"),
-    ("header only", lambda data: data[:56], "is truncated (chunk 0 of 1)"),
-])
+@pytest.mark.parametrize(
+    "case, damage, message",
+    [
+        ("missing", lambda data: None, "cannot be read"),
+        ("truncated", lambda data: data[: len(data) // 2], "is truncated"),
+        ("no data", lambda data: b"", "is truncated"),
+        (
+            "flipped byte",
+            lambda data: data[:100] + bytes([data[100] ^ 1]) + data[101:],
+            "is corrupt (chunk 0 checksum)",
+        ),
+        ("bad magic", lambda data: b"X" + data[1:], "is corrupt (chunk 0 header)"),
+        ("header only", lambda data: data[:56], "is truncated (chunk 0 of 1)"),
+    ],
+)
 def test_damaged_history_is_refused(saved, tmp_path, case, damage, message):
     path = tmp_path / "run.json"
     path.write_text(saved["path"].read_text())
@@ -219,15 +244,19 @@ def test_history_grows_linearly_and_resume_is_bit_exact(prepared, tmp_path):
     assert json.dumps(resumed.to_json()) == json.dumps(whole.to_json())  # the public record too
 
 
-@pytest.mark.parametrize("checkpoint, message", [
-    ("", "checkpoint must be a non-empty path"),
-    ("   ", "checkpoint must be a non-empty path"),
-    ("newdir/", "names a folder"),
-    (".", "names a folder"),
-    ("afile/ck.json", "is a file, not a folder"),
-])
-def test_bad_checkpoint_paths_are_refused_before_computing(tmp_path, monkeypatch, no_computation,
-                                                           checkpoint, message):
+@pytest.mark.parametrize(
+    "checkpoint, message",
+    [
+        ("", "checkpoint must be a non-empty path"),
+        ("   ", "checkpoint must be a non-empty path"),
+        ("newdir/", "names a folder"),
+        (".", "names a folder"),
+        ("afile/ck.json", "is a file, not a folder"),
+    ],
+)
+def test_bad_checkpoint_paths_are_refused_before_computing(
+    tmp_path, monkeypatch, no_computation, checkpoint, message
+):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "afile").write_text("x")
     with pytest.raises(OutputPathError, match=message):
@@ -235,13 +264,16 @@ def test_bad_checkpoint_paths_are_refused_before_computing(tmp_path, monkeypatch
     assert not (tmp_path / "newdir").exists()
 
 
-def test_unwritable_checkpoint_folder_is_refused_before_computing(tmp_path, monkeypatch,
-                                                                  no_computation):
+def test_unwritable_checkpoint_folder_is_refused_before_computing(
+    tmp_path, monkeypatch, no_computation
+):
     folder = tmp_path / "ro"
     folder.mkdir()
     real_access = os.access
+
     def access(p, mode, **kw):  # works as root too, unlike chmod
         return False if os.fspath(p) == os.fspath(folder) else real_access(p, mode, **kw)
+
     monkeypatch.setattr(os, "access", access)
     with pytest.raises(OutputPathError, match="not writable"):
         WL.run(cg, "pd", 10, checkpoint=folder / "ck.json")
@@ -311,25 +343,36 @@ def test_keyboard_interrupt_checkpoints_the_last_completed_step(prepared, tmp_pa
 def test_true_params_reads_the_models_masses():
     assert WL.true_params(cg, 0.0) == {}
     assert WL.true_params(cg, 0.1) == {"m": cg.defaults["m"] * 1.1, "m_h": cg.defaults["m_h"] * 1.1}
-    fake = type("Fake", (), {"parameters": [type("P", (), {"name": "m", "default": 2.0})(),
-                                            type("P", (), {"name": "m_h", "default": 3.0})()]})()
+    fake = type(
+        "Fake",
+        (),
+        {
+            "parameters": [
+                type("P", (), {"name": "m", "default": 2.0})(),
+                type("P", (), {"name": "m_h", "default": 3.0})(),
+            ]
+        },
+    )()
     assert WL.true_params(fake, 0.5) == {"m": 3.0, "m_h": 4.5}
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(steps=0), "steps must be a positive integer"),
-    (dict(steps=2.5), "steps must be a positive integer"),
-    (dict(steps=True), "steps must be a positive integer"),
-    (dict(kd_scale=-1.0), "kd_scale must be a positive number"),
-    (dict(kd_scale=float("nan")), "kd_scale must be"),
-    (dict(kd_scale="1"), "kd_scale must be"),
-    (dict(mass_error=1.5), "mass_error must lie in"),
-    (dict(mass_error=float("nan")), "mass_error must lie in"),
-    (dict(mass_error="0.1"), "mass_error must lie in"),
-    (dict(method="q"), "unknown method 'q'"),
-    (dict(gains="other"), "unknown gains 'other'"),
-    (dict(continuation_steps=-1), "continuation_steps must be"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(steps=0), "steps must be a positive integer"),
+        (dict(steps=2.5), "steps must be a positive integer"),
+        (dict(steps=True), "steps must be a positive integer"),
+        (dict(kd_scale=-1.0), "kd_scale must be a positive number"),
+        (dict(kd_scale=float("nan")), "kd_scale must be"),
+        (dict(kd_scale="1"), "kd_scale must be"),
+        (dict(mass_error=1.5), "mass_error must lie in"),
+        (dict(mass_error=float("nan")), "mass_error must lie in"),
+        (dict(mass_error="0.1"), "mass_error must lie in"),
+        (dict(method="q"), "unknown method 'q'"),
+        (dict(gains="other"), "unknown gains 'other'"),
+        (dict(continuation_steps=-1), "continuation_steps must be"),
+    ],
+)
 def test_bad_input_names_the_parameter(no_computation, kwargs, message):
     args = {"method": "pd", "steps": 10, **kwargs}
     with pytest.raises(InputError, match=message) as info:
@@ -360,12 +403,28 @@ def test_sigint_checkpoints_and_the_same_command_resumes(tmp_path):
     """A real SIGINT part-way (the CLI's KeyboardInterrupt), then the same command resumes."""
     path = tmp_path / "ck.json"
     steps = "3000"
-    cmd = [sys.executable, "-m", "ilc", "walk-learn", "--method", "pd", "--steps", steps, "--json",
-           "--checkpoint", str(path)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "ilc",
+        "walk-learn",
+        "--method",
+        "pd",
+        "--steps",
+        steps,
+        "--json",
+        "--checkpoint",
+        str(path),
+    ]
     # SIGINT is ignored in children of a background shell job: restore it for the child.
-    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    proc = subprocess.Popen(
+        cmd,
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     deadline = time.monotonic() + 240
     while not path.exists() and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.02)

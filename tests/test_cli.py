@@ -10,10 +10,12 @@ from ilc.app.cli import main
 
 
 def test_runtime_does_not_import_sympy():
-    code = ("import sys; import generated, ilc, ilc.app.cli, ilc.app.baselines; from generated import compass_gait;"
-            "compass_gait.dynamics([0.2, -0.4, -0.8, 2.1], [0, 0]); import ilc.app.bench;"
-            "bad = [m for m in sys.modules if m == 'sympy' or m.startswith('sympy.') or m == 'symbolic'];"
-            "print(bad); assert not bad")
+    code = (
+        "import sys; import generated, ilc, ilc.app.cli, ilc.app.baselines; from generated import compass_gait;"
+        "compass_gait.dynamics([0.2, -0.4, -0.8, 2.1], [0, 0]); import ilc.app.bench;"
+        "bad = [m for m in sys.modules if m == 'sympy' or m.startswith('sympy.') or m == 'symbolic'];"
+        "print(bad); assert not bad"
+    )
     proc = run_python(code)
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
@@ -35,7 +37,9 @@ def test_models_table(capsys):
 
 
 def test_python_dash_m_ilc():
-    proc = subprocess.run([sys.executable, "-m", "ilc", "models"], cwd=ROOT, capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "ilc", "models"], cwd=ROOT, capture_output=True, text=True
+    )
     assert proc.returncode == 0 and "pendulum" in proc.stdout
 
 
@@ -58,12 +62,19 @@ def test_bench_json_schema(capsys):
 
 
 def test_unknown_subcommand_is_a_usage_error():
-    proc = subprocess.run([sys.executable, "-m", "ilc", "fly"], cwd=ROOT, capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "ilc", "fly"], cwd=ROOT, capture_output=True, text=True
+    )
     assert proc.returncode == 2 and "invalid choice" in proc.stderr
 
 
 def test_json_output_is_strict_even_for_infinite_values(capsys):
-    assert main(["analyse", "--plant", "siso", "--law", "p", "--kp", "0.5", "--samples", "5", "--json"]) == 0
+    assert (
+        main(
+            ["analyse", "--plant", "siso", "--law", "p", "--kp", "0.5", "--samples", "5", "--json"]
+        )
+        == 0
+    )
     text = capsys.readouterr().out
     assert "Infinity" not in text and "NaN" not in text
     data = json.loads(text)
@@ -73,8 +84,26 @@ def test_json_output_is_strict_even_for_infinite_values(capsys):
 def test_complex_dominant_eigenvector_is_reported_as_unit_pairs(capsys):
     import numpy as np
 
-    assert main(["analyse", "--plant", "pendulum", "--law", "pd", "--kp", "0.5,0.5", "--kd", "0.5,0.5",
-                 "--samples", "20", "--cyclic", "--json"]) == 0
+    assert (
+        main(
+            [
+                "analyse",
+                "--plant",
+                "pendulum",
+                "--law",
+                "pd",
+                "--kp",
+                "0.5,0.5",
+                "--kd",
+                "0.5,0.5",
+                "--samples",
+                "20",
+                "--cyclic",
+                "--json",
+            ]
+        )
+        == 0
+    )
     v = np.array(json.loads(capsys.readouterr().out)["dominant_eigenvector"])
     assert v.shape == (22, 2) and abs(np.linalg.norm(v) - 1) < 1e-12
     assert v[2, 0] > 0 and abs(v[2, 1]) < 1e-12  # first input entry real and positive

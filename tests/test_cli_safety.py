@@ -21,8 +21,14 @@ from ilc.learn.plants import pendulum
 
 
 def _ilc(*args, **kwargs):
-    return subprocess.Popen([sys.executable, "-m", "ilc", *args], cwd=ROOT, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, **kwargs)
+    return subprocess.Popen(
+        [sys.executable, "-m", "ilc", *args],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        **kwargs,
+    )
 
 
 def test_sigterm_ends_a_long_walk_cleanly_with_what_was_computed():
@@ -36,8 +42,9 @@ def test_sigterm_ends_a_long_walk_cleanly_with_what_was_computed():
     assert "Traceback" not in err and "interrupted after" in err
     data = json.loads(out)
     assert data["interrupted"] and data["steps_completed"] > 3 and not data["fell"]
-    assert [s["index"] for s in data["steps"]] == list(range(data["steps_completed"] - 3,
-                                                              data["steps_completed"]))
+    assert [s["index"] for s in data["steps"]] == list(
+        range(data["steps_completed"] - 3, data["steps_completed"])
+    )
 
 
 def test_keep_last_keeps_only_the_last_steps(capsys):
@@ -59,7 +66,9 @@ def test_a_failed_figure_write_keeps_the_computed_json(tmp_path, capsys, monkeyp
         raise OutputPathError("cannot write figure: disk full")
 
     monkeypatch.setattr(plots, "stick_diagram", broken)
-    status = main(["walk", "--slope-deg", "-3", "--steps", "3", "--json", "--plot-dir", str(tmp_path)])
+    status = main(
+        ["walk", "--slope-deg", "-3", "--steps", "3", "--json", "--plot-dir", str(tmp_path)]
+    )
     cap = capsys.readouterr()
     assert status == 2 and "disk full" in cap.err
     data = json.loads(cap.out)
@@ -69,8 +78,9 @@ def test_a_failed_figure_write_keeps_the_computed_json(tmp_path, capsys, monkeyp
 def test_a_pipe_closed_early_ends_quietly():
     cmd = [sys.executable, "-m", "ilc", "walk", "--slope-deg", "-3", "--steps", "300", "--json"]
     shell = " ".join(cmd) + " | head -n 1"
-    proc = subprocess.run(["bash", "-o", "pipefail", "-c", shell], cwd=ROOT, capture_output=True,
-                          text=True)
+    proc = subprocess.run(
+        ["bash", "-o", "pipefail", "-c", shell], cwd=ROOT, capture_output=True, text=True
+    )
     assert proc.stdout.strip() == "{"
     assert "BrokenPipeError" not in proc.stderr and "Traceback" not in proc.stderr
     assert proc.returncode == 0, proc.stderr
@@ -93,8 +103,25 @@ def test_sampled_transient_growth_is_close_to_every_power():
 
 
 def test_large_analyses_state_their_method_and_show_progress(capsys):
-    assert main(["analyse", "--plant", "pendulum", "--law", "d", "--kd", "0,0.5", "--samples", "400",
-                 "--max-power", "400", "--json"]) == 0
+    assert (
+        main(
+            [
+                "analyse",
+                "--plant",
+                "pendulum",
+                "--law",
+                "d",
+                "--kd",
+                "0,0.5",
+                "--samples",
+                "400",
+                "--max-power",
+                "400",
+                "--json",
+            ]
+        )
+        == 0
+    )
     cap = capsys.readouterr()
     data = json.loads(cap.out)
     assert data["transient_growth"]["method"] in ("every power", "sampled powers")

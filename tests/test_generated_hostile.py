@@ -98,13 +98,26 @@ def test_clean_removes_only_own_files(cache):
     old_lib.with_name(old_lib.name + ".sha256").write_text(old_digest + "\n")
     own_tmp = cache / f".{lib.stem}-x1y2z3_q.so.tmp"  # left by an interrupted build
     own_tmp.write_bytes(b"")
-    foreign = ["foo.so", "notes.tmp", "x.sha256", "y.lock", "pendulum.so", ".foo-x1y2.so.tmp",
-               f"pendulum-{'cd' * 12}.so",  # our naming, but no sidecar
-               f"unknown_model-{'ef' * 12}.so", f"unknown_model-{'ef' * 12}.so.sha256"]
+    foreign = [
+        "foo.so",
+        "notes.tmp",
+        "x.sha256",
+        "y.lock",
+        "pendulum.so",
+        ".foo-x1y2.so.tmp",
+        f"pendulum-{'cd' * 12}.so",  # our naming, but no sidecar
+        f"unknown_model-{'ef' * 12}.so",
+        f"unknown_model-{'ef' * 12}.so.sha256",
+    ]
     for name in foreign:
         (cache / name).write_text("user data\n")
-    proc = subprocess.run([sys.executable, "-m", "generated", "clean"], cwd=ROOT, text=True,
-                          capture_output=True, env=dict(os.environ, ILC_CACHE_DIR=str(cache)))
+    proc = subprocess.run(
+        [sys.executable, "-m", "generated", "clean"],
+        cwd=ROOT,
+        text=True,
+        capture_output=True,
+        env=dict(os.environ, ILC_CACHE_DIR=str(cache)),
+    )
     assert proc.returncode == 0, proc.stderr
     left = sorted(p.name for p in cache.iterdir())
     assert left == sorted(foreign)
@@ -187,8 +200,10 @@ def test_no_usable_cache_at_all_falls_back_to_casadi(cache, monkeypatch):
 
 def test_build_command_survives_a_broken_cache(tmp_path):
     (tmp_path / "cache").write_text("")
-    proc = run_python("from generated.__main__ import main; raise SystemExit(main(['build']))",
-                      {"ILC_CACHE_DIR": str(tmp_path / "cache")})
+    proc = run_python(
+        "from generated.__main__ import main; raise SystemExit(main(['build']))",
+        {"ILC_CACHE_DIR": str(tmp_path / "cache")},
+    )
     assert proc.returncode == 0, proc.stderr
     assert "Traceback" not in proc.stderr and proc.stderr.count("RuntimeWarning") == 1
     assert proc.stdout.count("c back end ready") == len(generated.MODEL_NAMES)
@@ -205,19 +220,26 @@ def test_truncated_library_with_matching_sidecar_is_rebuilt(tmp_path, monkeypatc
     bad = good[: len(good) // 2]
     (cache / lib.name).write_bytes(bad)
     digest = hashlib.sha256(bad).hexdigest()
-    meta = {"format": getattr(_build, "SIDECAR_FORMAT", "?"), "sha256": digest, "size": len(bad),
-            "key": key}
+    meta = {
+        "format": getattr(_build, "SIDECAR_FORMAT", "?"),
+        "sha256": digest,
+        "size": len(bad),
+        "key": key,
+    }
     text = digest if sidecar.startswith("old") else json.dumps(meta)
     (cache / (lib.name + ".sha256")).write_text(text + "\n")
     # A subprocess: dlopen of the truncated file would kill this process with SIGBUS.
-    code = ("from generated import pendulum; "
-            "print(pendulum.dynamics([0.3, 0.1], [0.2]).tolist(), pendulum.backend)")
+    code = (
+        "from generated import pendulum; "
+        "print(pendulum.dynamics([0.3, 0.1], [0.2]).tolist(), pendulum.backend)"
+    )
     proc = run_python(code, {"ILC_CACHE_DIR": str(cache)})
     assert proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}"
     values, backend = proc.stdout.rsplit(" ", 1)
     assert backend.strip() == "c"
-    np.testing.assert_allclose(json.loads(values), reference("dynamics", X_PEND, U_PEND),
-                               rtol=1e-13)
+    np.testing.assert_allclose(
+        json.loads(values), reference("dynamics", X_PEND, U_PEND), rtol=1e-13
+    )
     assert (cache / lib.name).read_bytes() == good and _build.is_valid(cache / lib.name, key)
 
 
@@ -245,16 +267,24 @@ def test_library_and_sidecar_modes(cache):
 
 
 # -- 5. wrong lengths are errors, never batches ---------------------------------------------
-@pytest.mark.parametrize("call, message", [
-    (lambda p, c: p.dynamics(X_PEND, [0, 0]),
-     r"pendulum.dynamics: argument 'u' must have shape \(1,\) or \(N, 1\) .*got \(2,\)"),
-    (lambda p, c: p.dynamics(X_PEND, np.zeros(5)), r"argument 'u' must have shape \(1,\)"),
-    (lambda p, c: p.dynamics(np.zeros(3), U_PEND), r"argument 'x' must .* \(2,\) or \(N, 2\)"),
-    (lambda p, c: p.mass_matrix(np.zeros(3)), r"pendulum.mass_matrix: argument 'q' .*\(N, 1\)"),
-    (lambda p, c: p.dynamics(np.zeros((3, 2)), np.zeros(2)), r"argument 'u' .* or \(3,\) to match"),
-    (lambda p, c: p.dynamics(np.zeros((3, 2)), np.zeros((2, 1))), "batched arguments disagree"),
-    (lambda p, c: c.rk4_step(np.zeros((4, 4)), np.zeros(2), np.zeros(3)), r"argument 'h'"),
-])
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (
+            lambda p, c: p.dynamics(X_PEND, [0, 0]),
+            r"pendulum.dynamics: argument 'u' must have shape \(1,\) or \(N, 1\) .*got \(2,\)",
+        ),
+        (lambda p, c: p.dynamics(X_PEND, np.zeros(5)), r"argument 'u' must have shape \(1,\)"),
+        (lambda p, c: p.dynamics(np.zeros(3), U_PEND), r"argument 'x' must .* \(2,\) or \(N, 2\)"),
+        (lambda p, c: p.mass_matrix(np.zeros(3)), r"pendulum.mass_matrix: argument 'q' .*\(N, 1\)"),
+        (
+            lambda p, c: p.dynamics(np.zeros((3, 2)), np.zeros(2)),
+            r"argument 'u' .* or \(3,\) to match",
+        ),
+        (lambda p, c: p.dynamics(np.zeros((3, 2)), np.zeros((2, 1))), "batched arguments disagree"),
+        (lambda p, c: c.rk4_step(np.zeros((4, 4)), np.zeros(2), np.zeros(3)), r"argument 'h'"),
+    ],
+)
 def test_wrong_length_is_an_error(models, call, message):
     with pytest.raises(ValueError, match=message):
         call(*models)
@@ -274,15 +304,18 @@ def test_legit_batches_still_work(models, rng):
 
 
 # -- 6. only real numbers are accepted -------------------------------------------------------
-@pytest.mark.parametrize("x, got", [
-    (np.array([0.2, -0.4, -0.8, 2.1]) + 0j, "complex numbers"),
-    ([0.2, None, -0.8, 2.1], "Python objects"),
-    ([True, False, True, False], "booleans"),
-    (np.ones(4, dtype=bool), "booleans"),
-    (["0.2", "-0.4", "-0.8", "2.1"], "strings"),
-    ("0.2", "strings"),
-    ([[0.2, 0.1], [0.3]], "not a rectangular array"),
-])
+@pytest.mark.parametrize(
+    "x, got",
+    [
+        (np.array([0.2, -0.4, -0.8, 2.1]) + 0j, "complex numbers"),
+        ([0.2, None, -0.8, 2.1], "Python objects"),
+        ([True, False, True, False], "booleans"),
+        (np.ones(4, dtype=bool), "booleans"),
+        (["0.2", "-0.4", "-0.8", "2.1"], "strings"),
+        ("0.2", "strings"),
+        ([[0.2, 0.1], [0.3]], "not a rectangular array"),
+    ],
+)
 def test_non_real_inputs_are_refused(models, x, got):
     cg = models[1]
     with pytest.raises(ValueError, match=f"compass_gait.dynamics: argument 'x' .*{got}") as info:
@@ -315,5 +348,6 @@ def test_integer_inputs_are_converted(models):
     xu = np.array([[0, 1, 0, 1]], dtype=np.uint8)  # a batch of one, unsigned
     np.testing.assert_array_equal(cg.dynamics(xu, [0, 1])[0], cg.dynamics(xu[0] * 1.0, [0.0, 1.0]))
     np.testing.assert_array_equal(cg.rk4_step(x, [0, 1], 1), cg.rk4_step(x, [0, 1], 1.0))
-    np.testing.assert_array_equal(cg.rollout(x, [0, 1], 0.01, 2),
-                                  cg.rollout(x * 1.0, [0.0, 1.0], 0.01, 2))
+    np.testing.assert_array_equal(
+        cg.rollout(x, [0, 1], 0.01, 2), cg.rollout(x * 1.0, [0.0, 1.0], 0.01, 2)
+    )

@@ -42,27 +42,77 @@ CASES = [
     ("analyse", ["--plant", "pendulum", "--law", "d"], "needs the gain kd"),
     ("analyse", ["--plant", "pendulum", "--law", "p", "--kp", "1,1", "--kd", "1,1"], "no gain kd"),
     ("analyse", ["--plant", "pendulum", "--law", "d", "--kd", "0,1", "--samples", "1"], ">= 2"),
-    ("analyse", ["--plant", "pendulum", "--law", "d", "--kd", "0,1", "--samples", "100000"], "memory"),
+    (
+        "analyse",
+        ["--plant", "pendulum", "--law", "d", "--kd", "0,1", "--samples", "100000"],
+        "memory",
+    ),
     ("analyse", ["--plant", "pendulum", "--law", "d", "--kd", "0,inf"], "finite"),
     # learn
-    ("learn", ["--plant", "pendulum", "--law", "d", "--kd", "0,0.5", "--trials", "0"], "positive integer"),
+    (
+        "learn",
+        ["--plant", "pendulum", "--law", "d", "--kd", "0,0.5", "--trials", "0"],
+        "positive integer",
+    ),
     ("learn", ["--plant", "pendulum", "--law", "d", "--kd", "0,0.5", "--trials", BIG], "memory"),
-    ("learn", ["--plant", "pendulum", "--law", "d", "--kd", "0,0.5", "--trials", "2", "--samples", BIG],
-     "memory"),
-    ("learn", ["--plant", "pendulum", "--law", "d", "--kd", "0,0.5", "--trials", "2", "--samples",
-               "100000"], "memory"),
-    ("learn", ["--plant", "pendulum", "--law", "d", "--kd", "0,0.5", "--trials", "2", "--plot-dir", ""],
-     "non-empty path"),
-    ("learn", ["--plant", "pendulum", "--law", "d", "--kd", "0,0.5", "--trials", "2", "--plot-dir",
-               "FILE"], "is a file"),
+    (
+        "learn",
+        ["--plant", "pendulum", "--law", "d", "--kd", "0,0.5", "--trials", "2", "--samples", BIG],
+        "memory",
+    ),
+    (
+        "learn",
+        [
+            "--plant",
+            "pendulum",
+            "--law",
+            "d",
+            "--kd",
+            "0,0.5",
+            "--trials",
+            "2",
+            "--samples",
+            "100000",
+        ],
+        "memory",
+    ),
+    (
+        "learn",
+        ["--plant", "pendulum", "--law", "d", "--kd", "0,0.5", "--trials", "2", "--plot-dir", ""],
+        "non-empty path",
+    ),
+    (
+        "learn",
+        [
+            "--plant",
+            "pendulum",
+            "--law",
+            "d",
+            "--kd",
+            "0,0.5",
+            "--trials",
+            "2",
+            "--plot-dir",
+            "FILE",
+        ],
+        "is a file",
+    ),
     # walk-learn
     ("walk-learn", ["--method", "fly", "--steps", "2"], "invalid choice"),
     ("walk-learn", ["--method", "pd", "--steps", "0"], "positive integer"),
     ("walk-learn", ["--method", "pd", "--steps", "2", "--checkpoint", ""], "non-empty path"),
     ("walk-learn", ["--method", "pd", "--steps", "2", "--checkpoint", "newdir/"], "names a folder"),
-    ("walk-learn", ["--method", "pd", "--steps", "2", "--checkpoint", "FILE/ckpt.json"], "is a file"),
+    (
+        "walk-learn",
+        ["--method", "pd", "--steps", "2", "--checkpoint", "FILE/ckpt.json"],
+        "is a file",
+    ),
     ("walk-learn", ["--method", "pd", "--steps", "2", "--plot-dir", "FILE"], "is a file"),
-    ("walk-learn", ["--method", "d-impulse", "--steps", "2", "--gains", "thesis"], "--gains applies"),
+    (
+        "walk-learn",
+        ["--method", "d-impulse", "--steps", "2", "--gains", "thesis"],
+        "--gains applies",
+    ),
     ("walk-learn", ["--method", "pd", "--steps", "2", "--mass-error", "5"], "mass_error"),
     ("walk-learn", ["--method", "pd", "--steps", "2", "--kd-scale", "-1"], "kd_scale"),
     # reproduce, experiment, bench, models
@@ -100,9 +150,12 @@ def sandbox(tmp_path, monkeypatch):
     return work, home
 
 
-@pytest.mark.parametrize("command, args, message", CASES,
-                         ids=[f"{c}-{i}" for i, (c, _, _) in enumerate(CASES)])
-def test_hostile_input_is_one_line_exit_2_and_writes_nothing(sandbox, capsys, command, args, message):
+@pytest.mark.parametrize(
+    "command, args, message", CASES, ids=[f"{c}-{i}" for i, (c, _, _) in enumerate(CASES)]
+)
+def test_hostile_input_is_one_line_exit_2_and_writes_nothing(
+    sandbox, capsys, command, args, message
+):
     work, home = sandbox
     before = _snapshot(work, home)
     try:

@@ -48,11 +48,15 @@ def test_learning_loop_reproduces_the_operator(law, cyclic):
     for k in range(1, hist.trials):
         pred = t @ pred + c
         assert np.max(np.abs(pred - v[k])) < 1e-10 * max(1.0, np.abs(v[k]).max()), (law.name, k)
-    if not c.any() and np.abs(v[-1]).max() < 1e3:  # (cyclic norm-optimal ILC diverges: rounding grows)
+    if (
+        not c.any() and np.abs(v[-1]).max() < 1e3
+    ):  # (cyclic norm-optimal ILC diverges: rounding grows)
         np.testing.assert_allclose(np.linalg.matrix_power(t, 59) @ v[0], v[-1], atol=1e-10)
 
 
-@pytest.mark.parametrize("law", [laws.D([0.5, 0.5]), laws.PD([0.05, 0.05], [0.5, 0.5])], ids=lambda l: l.name)
+@pytest.mark.parametrize(
+    "law", [laws.D([0.5, 0.5]), laws.PD([0.05, 0.05], [0.5, 0.5])], ids=lambda l: l.name
+)
 @pytest.mark.parametrize("cyclic", [False, True])
 def test_state_error_operator_matches_simulation(law, cyclic):
     m = 20
@@ -70,7 +74,9 @@ def test_output_error_matrix_eq_4_20_structure_and_evolution():
     le = output_error_matrix(PEND, laws.D(kd), m)
     a, b, c = PEND.A, PEND.B, PEND.C
     np.testing.assert_allclose(le[:2, :2], np.eye(2) - c @ b @ kd, atol=1e-15)  # I - C B Kd
-    np.testing.assert_allclose(le[2:4, :2], c @ (np.eye(2) - a) @ b @ kd, atol=1e-15)  # C (I - A) B Kd
+    np.testing.assert_allclose(
+        le[2:4, :2], c @ (np.eye(2) - a) @ b @ kd, atol=1e-15
+    )  # C (I - A) B Kd
     np.testing.assert_allclose(le[4:6, :2], c @ a @ (np.eye(2) - a) @ b @ kd, atol=1e-15)
     ref = pd_tracking_reference(PEND, m)
     hist = learn(PEND, laws.D(kd), ref, 10)
@@ -80,7 +86,9 @@ def test_output_error_matrix_eq_4_20_structure_and_evolution():
 
 
 def test_lifted_h_from_markov_parameters_eq_2_8(rng):
-    plant = LTIPlant(rng.normal(size=(3, 3)) * 0.4, rng.normal(size=(3, 2)), rng.normal(size=(2, 3)))
+    plant = LTIPlant(
+        rng.normal(size=(3, 3)) * 0.4, rng.normal(size=(3, 2)), rng.normal(size=(2, 3))
+    )
     m = 6
     h = plant.lifted_h(m)
     assert h.shape == (12, 12) and np.all(h[:2, 2:] == 0)
@@ -91,6 +99,7 @@ def test_lifted_h_from_markov_parameters_eq_2_8(rng):
 
 
 # -- thesis numbers --------------------------------------------------------------------------
+
 
 def test_section_4_6_siso_eigenvalue_and_bounds():
     t = input_error_operator(siso(), laws.D(0.5), 20)
@@ -109,7 +118,9 @@ def test_section_4_6_siso_eigenvalue_and_bounds():
     np.testing.assert_allclose(np.linalg.norm(pred, axis=1), norms, rtol=1e-10)
 
 
-@pytest.mark.parametrize("kd, printed", [([0.0, 0.5], 0.9754), ([0.5, 0.5], 0.9748), ([0.5, 0.0], 0.9994)])
+@pytest.mark.parametrize(
+    "kd, printed", [([0.0, 0.5], 0.9754), ([0.5, 0.5], 0.9748), ([0.5, 0.0], 0.9994)]
+)
 def test_section_4_7_pendulum_eigenvalues(kd, printed):
     rep = analysis.analyse(input_error_operator(PEND, laws.D(kd), 40))
     assert abs(rep.spectral_radius - printed) < 5e-5  # sections 4.7.1.1-4.7.1.3
@@ -118,7 +129,9 @@ def test_section_4_7_pendulum_eigenvalues(kd, printed):
 def test_section_4_7_case_1_reaches_machine_precision_table_4_2():
     ref = pd_tracking_reference(PEND, 40)
     hist = learn(PEND, laws.D([0.0, 0.5]), ref, 2500)
-    assert hist.rms_input_error[-1] < 1e-12 and hist.rms_state_error[-1] < 1e-13  # Table 4-2: 1.7e-14, ~2e-15
+    assert (
+        hist.rms_input_error[-1] < 1e-12 and hist.rms_state_error[-1] < 1e-13
+    )  # Table 4-2: 1.7e-14, ~2e-15
     assert hist.rms_input_error[0] > 0.1
 
 
@@ -138,11 +151,15 @@ def test_section_5_5_1_cyclic_d_ilc():
 
 def test_section_5_5_2_and_5_5_3_cyclic_pd_ilc():
     ref = pd_tracking_reference(PEND, 20)
-    rep2 = analysis.analyse(input_error_operator(PEND, laws.PD([0.5, 0.5], [0.5, 0.5]), 20, True), first_input=2)
+    rep2 = analysis.analyse(
+        input_error_operator(PEND, laws.PD([0.5, 0.5], [0.5, 0.5]), 20, True), first_input=2
+    )
     assert rep2.spectral_radius == pytest.approx(0.9944, abs=5e-5)
     hist = learn(PEND, laws.PD([0.5, 0.5], [0.5, 0.5]), ref, 8000, cyclic=True, keep_every=100)
     assert hist.rms_input_error[-1] < 1e-13 and hist.rms_initial_state_error[-1] < 1e-14
-    rep3 = analysis.analyse(input_error_operator(PEND, laws.PD([0.05, 0.05], [0.5, 0.5]), 20, True), first_input=2)
+    rep3 = analysis.analyse(
+        input_error_operator(PEND, laws.PD([0.05, 0.05], [0.5, 0.5]), 20, True), first_input=2
+    )
     assert rep3.spectral_radius == pytest.approx(0.9949, abs=5e-5)
     assert rep3.second_ratio * rep3.spectral_radius == pytest.approx(0.9762, abs=5e-5)
     eq_5_37_head = [0.022851482876001, -0.000115687661548, 0.224087250705004, 0.224030418650714]
@@ -151,6 +168,7 @@ def test_section_5_5_2_and_5_5_3_cyclic_pd_ilc():
 
 
 # -- analysis -------------------------------------------------------------------------------
+
 
 def test_structure_gives_exact_eigenvalues_where_naive_eig_scatters():
     t = input_error_operator(PEND, laws.D([0.0, 0.5]), 40)
@@ -186,7 +204,9 @@ def test_jordan_rates_match_simulated_learning():
     assert np.max(np.abs(pred - du) / scale) < 1e-10
     rates = analysis.per_sample_rates(pred)
     lam = t[0, 0]
-    assert np.nanmax(np.abs(rates[5:, 0] - lam)) < 1e-9  # the first sample converges at |lambda| at once
+    assert (
+        np.nanmax(np.abs(rates[5:, 0] - lam)) < 1e-9
+    )  # the first sample converges at |lambda| at once
 
 
 def test_predicted_rate_matches_observed_near_convergence():
@@ -205,7 +225,9 @@ def test_forgetting_factor_settles_at_the_predicted_bias():
     hist = learn(PEND, law, ref, 800)
     t = input_error_operator(PEND, law, 20)
     c = affine_term(PEND, law, 20, ref.u, np.zeros(20))
-    np.testing.assert_allclose(hist.input_error[-1, :, 0], np.linalg.solve(np.eye(20) - t, c), atol=1e-9)
+    np.testing.assert_allclose(
+        hist.input_error[-1, :, 0], np.linalg.solve(np.eye(20) - t, c), atol=1e-9
+    )
 
 
 def test_norm_optimal_ilc_decreases_the_error_monotonically():
@@ -224,7 +246,9 @@ def test_zero_phase_filter_is_symmetric_and_unit_gain():
 def test_stability_map_marks_the_thesis_gains_stable():
     kp = np.array([0.05, 0.5, 1.8])
     kd = np.array([0.5])
-    rho = analysis.stability_map(lambda a, b: input_error_operator(PEND, laws.PD([a, a], [b, b]), 20, True), kp, kd)
+    rho = analysis.stability_map(
+        lambda a, b: input_error_operator(PEND, laws.PD([a, a], [b, b]), 20, True), kp, kd
+    )
     assert rho[0, 0] < 1 and rho[0, 1] < 1 and rho[0, 2] > 1
 
 
@@ -241,36 +265,67 @@ def test_nonlinear_compiled_plant_learns():
 
 # -- errors ---------------------------------------------------------------------------------
 
+
 def test_divergence_is_detected_and_history_kept():
     hist = learn(PEND, laws.D([0.0, 60.0]), pd_tracking_reference(PEND, 40), 500)
     assert hist.diverged and "diverged at trial" in hist.message
     assert hist.trials < 500 and len(hist.kept) >= 1 and hist.kept[-1] == hist.trials - 1
 
 
-@pytest.mark.parametrize("make, message", [
-    (lambda: input_error_operator(PEND, laws.D([0.5, 0.5, 0.5]), 20), "gain Kd must be 1x2"),
-    (lambda: input_error_operator(PEND, laws.D([[0.5], [0.5]]), 20), "gain Kd must be 1x2"),
-    (lambda: input_error_operator(PEND, laws.D([0.5, 0.5]), 1), "M must be an integer >= 2"),
-    (lambda: LTIPlant([[np.nan]], [[1.0]], [[1.0]]), "A has non-finite entries"),
-    (lambda: LTIPlant([[1.0, 0.0]], [[1.0]], [[1.0]]), "A must be square"),
-    (lambda: laws.make_law("q", kp=[1, 1]), "unknown law 'q'"),
-    (lambda: laws.make_law("pd", kd=[1, 1]), "needs the gain kp"),
-    (lambda: laws.make_law("p", kp=[1, 1], kd=[1, 1]), "law p has no gain kd"),
-    (lambda: laws.PForgetting(0.1, 1.5), "forgetting factor"),
-    (lambda: learn(PEND, laws.D([0.5, 0.5]), pd_tracking_reference(PEND, 20), 0), "positive integer"),
-])
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda: input_error_operator(PEND, laws.D([0.5, 0.5, 0.5]), 20), "gain Kd must be 1x2"),
+        (lambda: input_error_operator(PEND, laws.D([[0.5], [0.5]]), 20), "gain Kd must be 1x2"),
+        (lambda: input_error_operator(PEND, laws.D([0.5, 0.5]), 1), "M must be an integer >= 2"),
+        (lambda: LTIPlant([[np.nan]], [[1.0]], [[1.0]]), "A has non-finite entries"),
+        (lambda: LTIPlant([[1.0, 0.0]], [[1.0]], [[1.0]]), "A must be square"),
+        (lambda: laws.make_law("q", kp=[1, 1]), "unknown law 'q'"),
+        (lambda: laws.make_law("pd", kd=[1, 1]), "needs the gain kp"),
+        (lambda: laws.make_law("p", kp=[1, 1], kd=[1, 1]), "law p has no gain kd"),
+        (lambda: laws.PForgetting(0.1, 1.5), "forgetting factor"),
+        (
+            lambda: learn(PEND, laws.D([0.5, 0.5]), pd_tracking_reference(PEND, 20), 0),
+            "positive integer",
+        ),
+    ],
+)
 def test_bad_input_raises_clear_errors(make, message):
     with pytest.raises(ValueError, match=message):
         make()
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["analyse", "--plant", "pendulum", "--law", "d", "--kd", "0.5,0.5,1", "--samples", "20"], "needs 2 value"),
-    (["analyse", "--plant", "pendulum", "--law", "d", "--kd", "0.5,0.5", "--samples", "1"],
-     "M must be an integer >= 2"),
-    (["analyse", "--plant", "pendulum", "--law", "x", "--kd", "0.5,0.5", "--samples", "20"], "unknown law"),
-    (["learn", "--plant", "siso", "--law", "d", "--kd", "nan", "--trials", "5"], "must be finite"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (
+            [
+                "analyse",
+                "--plant",
+                "pendulum",
+                "--law",
+                "d",
+                "--kd",
+                "0.5,0.5,1",
+                "--samples",
+                "20",
+            ],
+            "needs 2 value",
+        ),
+        (
+            ["analyse", "--plant", "pendulum", "--law", "d", "--kd", "0.5,0.5", "--samples", "1"],
+            "M must be an integer >= 2",
+        ),
+        (
+            ["analyse", "--plant", "pendulum", "--law", "x", "--kd", "0.5,0.5", "--samples", "20"],
+            "unknown law",
+        ),
+        (
+            ["learn", "--plant", "siso", "--law", "d", "--kd", "nan", "--trials", "5"],
+            "must be finite",
+        ),
+    ],
+)
 def test_cli_bad_input(capsys, argv, message):
     try:
         code = main(argv)
@@ -281,8 +336,26 @@ def test_cli_bad_input(capsys, argv, message):
 
 
 def test_cli_analyse_json(capsys):
-    assert main(["analyse", "--plant", "pendulum", "--law", "pd", "--kd", "0.5,0.5", "--kp", "0.05,0.05",
-                 "--samples", "20", "--cyclic", "--json"]) == 0
+    assert (
+        main(
+            [
+                "analyse",
+                "--plant",
+                "pendulum",
+                "--law",
+                "pd",
+                "--kd",
+                "0.5,0.5",
+                "--kp",
+                "0.05,0.05",
+                "--samples",
+                "20",
+                "--cyclic",
+                "--json",
+            ]
+        )
+        == 0
+    )
     data = json.loads(capsys.readouterr().out)
     assert data["spectral_radius"] == pytest.approx(0.9949, abs=5e-5)
     assert len(data["eigenvalues"]) == 10 and all(len(e) == 2 for e in data["eigenvalues"])
@@ -291,16 +364,35 @@ def test_cli_analyse_json(capsys):
 
 
 def test_cli_learn_json_and_plots(capsys, tmp_path):
-    code = main(["learn", "--plant", "pendulum", "--law", "d", "--kd", "0,0.5", "--trials", "200", "--json",
-                 "--plot-dir", str(tmp_path)])
+    code = main(
+        [
+            "learn",
+            "--plant",
+            "pendulum",
+            "--law",
+            "d",
+            "--kd",
+            "0,0.5",
+            "--trials",
+            "200",
+            "--json",
+            "--plot-dir",
+            str(tmp_path),
+        ]
+    )
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and not data["diverged"] and len(data["rms_input_error"]) == 200
-    assert data["rms_input_error"][-1] < data["rms_input_error"][0] and len(data["rms_state_error"]) == 200
+    assert (
+        data["rms_input_error"][-1] < data["rms_input_error"][0]
+        and len(data["rms_state_error"]) == 200
+    )
     assert (tmp_path / "learn_rms.png").exists() and (tmp_path / "learn_tracking.png").exists()
 
 
 def test_cli_learn_reports_divergence(capsys):
-    code = main(["learn", "--plant", "pendulum", "--law", "d", "--kd", "0,60", "--trials", "300", "--json"])
+    code = main(
+        ["learn", "--plant", "pendulum", "--law", "d", "--kd", "0,60", "--trials", "300", "--json"]
+    )
     captured = capsys.readouterr()
     assert code == 1 and json.loads(captured.out)["diverged"] is True and "diverged" in captured.err
 
@@ -309,7 +401,9 @@ def test_cli_learn_reports_divergence(capsys):
 def test_chapter_experiments_quick(capsys, tmp_path, chapter):
     code = main(["experiment", chapter, "--plot-dir", str(tmp_path), "--quick", "--json"])
     data = json.loads(capsys.readouterr().out)
-    assert code == 0 and all(r["ok"] for r in data["results"]), [r for r in data["results"] if not r["ok"]]
+    assert code == 0 and all(r["ok"] for r in data["results"]), [
+        r for r in data["results"] if not r["ok"]
+    ]
     assert len(list(tmp_path.glob("fig_*.png"))) >= 6
 
 
@@ -318,8 +412,14 @@ def test_benchmark_baselines_compute_the_same_thing():
 
     ref = pd_tracking_reference(PEND, 40)
     kd = np.array([[0.0, 0.5]])
-    np.testing.assert_allclose(_per_sample_learning(PEND, kd[0], ref, 50), learn(PEND, laws.D(kd), ref, 51).u[-1, :, 0],
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        _per_sample_learning(PEND, kd[0], ref, 50),
+        learn(PEND, laws.D(kd), ref, 51).u[-1, :, 0],
+        atol=1e-12,
+    )
     kd2 = np.array([[0.5, 0.5]])
-    np.testing.assert_allclose(_naive_cyclic_operator(PEND, kd2, 20), input_error_operator(PEND, laws.D(kd2), 20, True),
-                               atol=1e-14)
+    np.testing.assert_allclose(
+        _naive_cyclic_operator(PEND, kd2, 20),
+        input_error_operator(PEND, laws.D(kd2), 20, True),
+        atol=1e-14,
+    )

@@ -14,8 +14,10 @@ def symbolic_jacobians(name):
     ddq = d.mass_matrix.LUsolve(d.generalised_force)
     dx = sp.Matrix.vstack(d.dq, ddq)
     args = [list(d.x), list(d.u), list(d.params)]
-    return (sp.lambdify(args, dx.jacobian(d.x), modules="numpy"),
-            sp.lambdify(args, dx.jacobian(d.u), modules="numpy"))
+    return (
+        sp.lambdify(args, dx.jacobian(d.x), modules="numpy"),
+        sp.lambdify(args, dx.jacobian(d.u), modules="numpy"),
+    )
 
 
 def central_difference(f, x, eps=1e-6):
@@ -35,7 +37,10 @@ def test_ad_jacobians_match_symbolic(name, rng):
         params = random_params(name, rng)
         p = pvec(name, params)
         x, u = random_state(name, rng), rng.normal(size=gen.n_u)
-        assert rel_err(gen.dynamics_jac_x(x, u, **params), np.array(jx_sym(x, u, p), dtype=float)) < 1e-12
+        assert (
+            rel_err(gen.dynamics_jac_x(x, u, **params), np.array(jx_sym(x, u, p), dtype=float))
+            < 1e-12
+        )
         ju = gen.dynamics_jac_u(x, u, **params).reshape(gen.n_x, gen.n_u)
         assert rel_err(ju, np.array(ju_sym(x, u, p), dtype=float)) < 1e-12
 
@@ -47,6 +52,8 @@ def test_ad_jacobians_match_finite_differences(name, rng):
         params = random_params(name, rng)
         x, u = random_state(name, rng), rng.normal(size=gen.n_u)
         fd_x = central_difference(lambda z: gen.dynamics(z, u, **params), x)
-        fd_u = central_difference(lambda z: gen.dynamics(x, z, **params), u).reshape(gen.n_x, gen.n_u)
+        fd_u = central_difference(lambda z: gen.dynamics(x, z, **params), u).reshape(
+            gen.n_x, gen.n_u
+        )
         assert rel_err(gen.dynamics_jac_x(x, u, **params), fd_x) < 1e-7
         assert rel_err(gen.dynamics_jac_u(x, u, **params).reshape(gen.n_x, gen.n_u), fd_u) < 1e-7

@@ -11,11 +11,18 @@ import ast
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT
 
-LAYERS = ("ilc.errors", "ilc.core", "ilc.sim", "ilc.learn", "ilc.walker", "ilc.plots",
-          "ilc.experiments", "ilc.app")
+LAYERS = (
+    "ilc.errors",
+    "ilc.core",
+    "ilc.sim",
+    "ilc.learn",
+    "ilc.walker",
+    "ilc.plots",
+    "ilc.experiments",
+    "ilc.app",
+)
 MAX_LINES = 400
 MAX_TOP_LEVEL_MODULES = 8
 
@@ -28,7 +35,9 @@ def _module_name(path: Path) -> str:
 def _imports(path: Path):
     """Absolute names of every module ``path`` imports (relative imports resolved)."""
     tree = ast.parse(path.read_text())
-    package = _module_name(path) if path.name == "__init__.py" else _module_name(path).rpartition(".")[0]
+    package = (
+        _module_name(path) if path.name == "__init__.py" else _module_name(path).rpartition(".")[0]
+    )
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             for alias in node.names:
@@ -63,8 +72,9 @@ def test_nothing_in_ilc_imports_upward(path):
     for name, line in _imports(path):
         target = _layer(name)
         if target is not None:
-            assert target <= own, (f"{path.relative_to(ROOT)}:{line} imports {name}, a layer above "
-                                   f"{LAYERS[own]}")
+            assert target <= own, (
+                f"{path.relative_to(ROOT)}:{line} imports {name}, a layer above {LAYERS[own]}"
+            )
 
 
 def test_generated_imports_neither_ilc_nor_symbolic():

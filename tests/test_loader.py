@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from conftest import MODELS, model, random_params, random_state
+from conftest import MODELS, model, random_params
 
 import generated
 
@@ -33,14 +33,17 @@ def test_parameters_change_results():
     assert not np.allclose(cg.mass_matrix(q, **dict(cg.defaults, m=7.0)), cg.mass_matrix(q))
 
 
-@pytest.mark.parametrize("bad, message", [
-    ({"mass": 1.0}, "unknown parameter 'mass'"),
-    ({"m": -1.0}, "parameter m = -1 is out of range"),
-    ({"m": 0.0}, "must be > 0"),
-    ({"a": float("nan")}, "must be finite"),
-    ({"slope": 1.0}, "parameter slope"),
-    ({"g": "heavy"}, "must be a real number"),
-])
+@pytest.mark.parametrize(
+    "bad, message",
+    [
+        ({"mass": 1.0}, "unknown parameter 'mass'"),
+        ({"m": -1.0}, "parameter m = -1 is out of range"),
+        ({"m": 0.0}, "must be > 0"),
+        ({"a": float("nan")}, "must be finite"),
+        ({"slope": 1.0}, "parameter slope"),
+        ({"g": "heavy"}, "must be a real number"),
+    ],
+)
 def test_bad_parameters_raise_value_error(bad, message):
     with pytest.raises(ValueError, match=message):
         cg.dynamics(X0, [0, 0], **bad)
@@ -52,13 +55,16 @@ def test_hip_mass_may_be_zero_but_not_negative():
         cg.mass_matrix(X0[:2], m_h=-0.1)
 
 
-@pytest.mark.parametrize("args, message", [
-    (([0.1, 0.2, 0.3], [0, 0]), r"argument 'x' must have shape \(4,\) or \(N, 4\), got \(3,\)"),
-    ((X0, [0, 0, 0]), r"argument 'u' must have shape \(2,\)"),
-    ((X0,), "takes 2 array argument"),
-    ((np.zeros((3, 4)), np.zeros((2, 2))), "batched arguments disagree"),
-    ((np.zeros((2, 2, 4)), [0, 0]), "argument 'x'"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (([0.1, 0.2, 0.3], [0, 0]), r"argument 'x' must have shape \(4,\) or \(N, 4\), got \(3,\)"),
+        ((X0, [0, 0, 0]), r"argument 'u' must have shape \(2,\)"),
+        ((X0,), "takes 2 array argument"),
+        ((np.zeros((3, 4)), np.zeros((2, 2))), "batched arguments disagree"),
+        ((np.zeros((2, 2, 4)), [0, 0]), "argument 'x'"),
+    ],
+)
 def test_wrong_shapes_raise_value_error(args, message):
     with pytest.raises(ValueError, match=message):
         cg.dynamics(*args)
@@ -87,7 +93,9 @@ def test_batched_evaluation_equals_single_calls(rng):
     ke, pe = cg.energy(xs, **params)
     hgt = cg.guard(xs, **params)
     jx = cg.dynamics_jac_x(xs, us, **params)
-    assert dx.shape == (n, 4) and mm.shape == (n, 2, 2) and ke.shape == (n,) and jx.shape == (n, 4, 4)
+    assert (
+        dx.shape == (n, 4) and mm.shape == (n, 2, 2) and ke.shape == (n,) and jx.shape == (n, 4, 4)
+    )
     for i in range(n):
         np.testing.assert_array_equal(dx[i], cg.dynamics(xs[i], us[i], **params))
         np.testing.assert_array_equal(dx_bcast[i], cg.dynamics(xs[i], us[0], **params))

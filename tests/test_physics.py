@@ -33,7 +33,9 @@ def test_mdot_minus_2c_is_skew_symmetric_in_generated_code(name, rng):
         x = random_state(name, rng)
         q, dq = x[:n], x[n:]
         eps = 1e-6
-        mdot = (gen.mass_matrix(q + eps * dq, **params) - gen.mass_matrix(q - eps * dq, **params)) / (2 * eps)
+        mdot = (
+            gen.mass_matrix(q + eps * dq, **params) - gen.mass_matrix(q - eps * dq, **params)
+        ) / (2 * eps)
         skew = mdot - 2 * gen.coriolis(q, dq, **params)
         assert np.abs(skew + skew.T).max() < 1e-7 * max(1.0, np.abs(skew).max())
         if n > 1:  # non-trivial: the test would catch a wrong C (a 1-DOF skew matrix is 0)
@@ -44,8 +46,12 @@ def test_mdot_minus_2c_is_skew_symmetric_in_generated_code(name, rng):
 def test_equilibrium_is_an_equilibrium(name, rng):
     gen = model(name)
     params = random_params(name, rng)
-    q_star = np.array([float(e.subs({s.symbol: params[s.name] for s in reference(name).mech.parameters}))
-                       for e in reference(name).mech.equilibrium])
+    q_star = np.array(
+        [
+            float(e.subs({s.symbol: params[s.name] for s in reference(name).mech.parameters}))
+            for e in reference(name).mech.equilibrium
+        ]
+    )
     x_star = np.concatenate([q_star, np.zeros(gen.n_q)])
     assert np.abs(gen.dynamics(x_star, np.zeros(gen.n_u), **params)).max() < 1e-12
 
@@ -74,9 +80,17 @@ def test_power_balance_when_actuated(name, rng):
         x, u = random_state(name, rng), rng.normal(size=gen.n_u) * 3
         f = gen.dynamics(x, u, **params)
         eps = 1e-6
-        grad = np.array([(sum(gen.energy(x + eps * e, **params)) - sum(gen.energy(x - eps * e, **params))) / (2 * eps)
-                         for e in np.eye(gen.n_x)])
-        power = x[n:] @ (gen.input_matrix(x[:n], **params) @ u - reference(name).damping(pvec(name, params)) @ x[n:])
+        grad = np.array(
+            [
+                (sum(gen.energy(x + eps * e, **params)) - sum(gen.energy(x - eps * e, **params)))
+                / (2 * eps)
+                for e in np.eye(gen.n_x)
+            ]
+        )
+        power = x[n:] @ (
+            gen.input_matrix(x[:n], **params) @ u
+            - reference(name).damping(pvec(name, params)) @ x[n:]
+        )
         assert abs(grad @ f - power) < 1e-6 * max(1.0, abs(power))
 
 
@@ -113,5 +127,7 @@ def test_impact_dissipates_and_relabels(name, rng):
         ke_p, pe_p = gen.energy(xp, **params)
         assert ke_p <= ke_m + 1e-12
         assert abs(pe_p - pe_m) < 1e-12 * pe_m  # same configuration, both feet on flat ground
-        np.testing.assert_allclose(xp[:2], -xm[:2], atol=1e-15)  # q+ = -q- on the guard (thesis eq. 3.20)
+        np.testing.assert_allclose(
+            xp[:2], -xm[:2], atol=1e-15
+        )  # q+ = -q- on the guard (thesis eq. 3.20)
         assert abs(gen.guard(xp, **params)) < 1e-12  # the old stance foot is on the ground too

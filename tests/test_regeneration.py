@@ -20,7 +20,9 @@ def test_manifest_records_current_model_sources():
     entries = generated.manifest()["models"]
     assert sorted(entries) == sorted(MODELS)
     for name, entry in entries.items():
-        assert entry["model_source_sha256"] == model_source_hash(name), f"{name}: run `make regenerate`"
+        assert entry["model_source_sha256"] == model_source_hash(name), (
+            f"{name}: run `make regenerate`"
+        )
 
 
 @pytest.fixture(scope="module")
@@ -28,19 +30,30 @@ def regenerated(tmp_path_factory):
     out = tmp_path_factory.mktemp("regen")
     # A different hash seed guards against set/dict ordering leaking into the output.
     env = dict(os.environ, PYTHONHASHSEED="4242")
-    proc = subprocess.run([sys.executable, "-m", "symbolic", "regenerate", "--out", str(out)], cwd=ROOT, env=env,
-                          capture_output=True, text=True, timeout=600)
+    proc = subprocess.run(
+        [sys.executable, "-m", "symbolic", "regenerate", "--out", str(out)],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode == 0, proc.stderr
     return out
 
 
 def test_regeneration_is_byte_identical(regenerated):
-    committed = sorted(p.name for p in GEN.iterdir()
-                       if p.suffix in (".c", ".casadi", ".json", ".pyi") and not p.name.startswith("_"))
+    committed = sorted(
+        p.name
+        for p in GEN.iterdir()
+        if p.suffix in (".c", ".casadi", ".json", ".pyi") and not p.name.startswith("_")
+    )
     fresh = sorted(p.name for p in regenerated.iterdir())
     assert fresh == committed
     for name in fresh:
-        assert (regenerated / name).read_bytes() == (GEN / name).read_bytes(), f"generated/{name} is stale"
+        assert (regenerated / name).read_bytes() == (GEN / name).read_bytes(), (
+            f"generated/{name} is stale"
+        )
 
 
 def test_stubs_are_in_step_with_the_manifest():
@@ -71,10 +84,29 @@ def test_manifest_content(regenerated):
     manifest = json.loads((regenerated / "manifest.json").read_text())
     cg = manifest["models"]["compass_gait"]
     assert [p["name"] for p in cg["parameters"]] == ["m", "m_h", "a", "b", "g", "slope"]
-    assert [p["default"] for p in cg["parameters"]] == [5.0, 10.0, 0.5, 0.5, 9.81, 0.0]  # Table 3-1, g = 9.81
+    assert [p["default"] for p in cg["parameters"]] == [
+        5.0,
+        10.0,
+        0.5,
+        0.5,
+        9.81,
+        0.0,
+    ]  # Table 3-1, g = 9.81
     assert cg["sympy_version"] and cg["casadi_version"]
-    required = {"dynamics", "dynamics_jac_x", "dynamics_jac_u", "mass_matrix", "coriolis", "gravity", "energy",
-                "impact", "reset_matrix", "guard", "linearize", "rk4_step"}
+    required = {
+        "dynamics",
+        "dynamics_jac_x",
+        "dynamics_jac_u",
+        "mass_matrix",
+        "coriolis",
+        "gravity",
+        "energy",
+        "impact",
+        "reset_matrix",
+        "guard",
+        "linearize",
+        "rk4_step",
+    }
     assert required <= set(cg["functions"])
     assert cg["functions"]["dynamics"]["inputs"][0] == {"name": "x", "shape": [4, 1]}
     assert cg["functions"]["energy"]["outputs"][1]["name"] == "potential"

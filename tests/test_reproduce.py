@@ -45,10 +45,19 @@ def test_quick_reproduction_is_all_ok(quick_run):
         assert r["thesis"] is None or isinstance(r["thesis"], (int, float, list))
         assert r["tolerance"] is None or isinstance(r["tolerance"], (int, float))
     assert "4/4 chapter6: done" in log  # progress across experiments
-    for name in ("fig_3_3_stick_flat", "fig_4_2_sv_eig_siso", "fig_5_21_stability_map", "fig_6_14_rms_loglog"):
+    for name in (
+        "fig_3_3_stick_flat",
+        "fig_4_2_sv_eig_siso",
+        "fig_5_21_stability_map",
+        "fig_6_14_rms_loglog",
+    ):
         assert (out / "figures" / f"{name}.png").exists(), name
     md = (out / "report.md").read_text()
-    assert "QUICK run" in md and md.count("## Chapter") == 4 and "](figures/fig_3_3_stick_flat.png)" in md
+    assert (
+        "QUICK run" in md
+        and md.count("## Chapter") == 4
+        and "](figures/fig_3_3_stick_flat.png)" in md
+    )
     assert "QUICK run" in (out / "report.html").read_text()
 
 
@@ -62,10 +71,18 @@ def _printed_forms(value):
 
 
 # The numbers the thesis prints for the quantities we reproduce, by section.
-PRINTED = {"4.6": [0.75], "4.7.1": [0.9754, 0.9748, 0.9994], "4.7.1 (Table 4-2)": [1.2015e-15, 2.2210e-15, 1.6876e-14],
-           "4.7.1.2": [200], "5.5": [1.0, 0.9749, 0.9944, 0.9949, 0.9762, 1.6184e-16, 3.8579e-15, 4.4479e-15],
-           "5.5.1": [0.022787842232275, 0.8984], "5.5.3": [0.022851482876001], "6.1.1": [20], "6.1.2": [40],
-           "6.3": [0.9951, 0.9952, 1016, 1040]}
+PRINTED = {
+    "4.6": [0.75],
+    "4.7.1": [0.9754, 0.9748, 0.9994],
+    "4.7.1 (Table 4-2)": [1.2015e-15, 2.2210e-15, 1.6876e-14],
+    "4.7.1.2": [200],
+    "5.5": [1.0, 0.9749, 0.9944, 0.9949, 0.9762, 1.6184e-16, 3.8579e-15, 4.4479e-15],
+    "5.5.1": [0.022787842232275, 0.8984],
+    "5.5.3": [0.022851482876001],
+    "6.1.1": [20],
+    "6.1.2": [40],
+    "6.3": [0.9951, 0.9952, 1016, 1040],
+}
 
 
 def test_every_printed_thesis_number_stands_beside_ours(quick_run):
@@ -79,14 +96,16 @@ def test_every_printed_thesis_number_stands_beside_ours(quick_run):
             assert any(abs(c - n) <= 1e-12 * max(1.0, abs(n)) for c in cited), (section, n)
 
 
-@pytest.mark.skipif(not THESIS_TEXT, reason="the thesis text (shared/seed) is not beside the repository")
+@pytest.mark.skipif(
+    not THESIS_TEXT, reason="the thesis text (shared/seed) is not beside the repository"
+)
 def test_every_thesis_value_is_printed_in_the_thesis(quick_run):
     text = THESIS_TEXT[0].read_text()
     _, records, _ = quick_run
     cited = [r for r in records if r["thesis"] is not None]
     assert len(cited) >= 15
     for r in cited:
-        for value in (r["thesis"] if isinstance(r["thesis"], list) else [r["thesis"]]):
+        for value in r["thesis"] if isinstance(r["thesis"], list) else [r["thesis"]]:
             assert any(form in text for form in _printed_forms(value)), (r["quantity"], value)
 
 
@@ -97,10 +116,18 @@ def test_two_runs_give_the_same_results(quick_run, tmp_path):
 
 
 def test_a_failing_experiment_is_reported_and_the_rest_written(tmp_path):
-    records = reproduce.run(tmp_path / "out", quick=True, experiments=("chapter3", "no_such_chapter"),
-                            stream=io.StringIO())
+    records = reproduce.run(
+        tmp_path / "out",
+        quick=True,
+        experiments=("chapter3", "no_such_chapter"),
+        stream=io.StringIO(),
+    )
     failed = [r for r in records if not r["ok"]]
-    assert len(failed) == 1 and "failed" in failed[0]["note"] and failed[0]["experiment"] == "no_such_chapter"
+    assert (
+        len(failed) == 1
+        and "failed" in failed[0]["note"]
+        and failed[0]["experiment"] == "no_such_chapter"
+    )
     assert any(r["experiment"] == "chapter3" and r["ok"] for r in records)
     assert (tmp_path / "out" / "report.html").exists()
 
@@ -113,7 +140,9 @@ def test_an_experiment_that_raises_midway_is_reported(tmp_path, monkeypatch):
         raise ArithmeticError("step size underflow")
 
     monkeypatch.setattr(chapter3, "run", half_done)
-    records = reproduce.run(tmp_path / "out", quick=True, experiments=("chapter3", "chapter5"), stream=io.StringIO())
+    records = reproduce.run(
+        tmp_path / "out", quick=True, experiments=("chapter3", "chapter5"), stream=io.StringIO()
+    )
     failed = [r for r in records if not r["ok"]]
     assert len(failed) == 1 and "ArithmeticError: step size underflow" in failed[0]["note"]
     assert sum(r["experiment"] == "chapter5" and r["ok"] for r in records) >= 5
@@ -138,19 +167,41 @@ def test_a_crash_never_leaves_a_half_written_report(tmp_path, monkeypatch, fake)
 @pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed")
 def test_html_report_renders_in_headless_chromium(quick_run, tmp_path):
     out, _, _ = quick_run
-    flags = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-             "--disable-background-networking", "--disable-component-update", "--disable-sync",
-             "--virtual-time-budget=10000"]
+    flags = [
+        CHROMIUM,
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--virtual-time-budget=10000",
+    ]
     url = (out / "report.html").resolve().as_uri()
-    dom = subprocess.run(flags + [f"--user-data-dir={tmp_path / 'a'}", "--dump-dom", url], capture_output=True,
-                         text=True, timeout=180).stdout
+    dom = subprocess.run(
+        flags + [f"--user-data-dir={tmp_path / 'a'}", "--dump-dom", url],
+        capture_output=True,
+        text=True,
+        timeout=180,
+    ).stdout
     body = re.search(r"<body[^>]*data-images-loaded=\"(\d+)\"[^>]*data-images-total=\"(\d+)\"", dom)
     figures = len(list((out / "figures").glob("*.png")))
     assert body and int(body.group(1)) == int(body.group(2)) == figures > 20
     assert dom.count("<table") == 4 and dom.count("<tr>") > 50
     shot = tmp_path / "report.png"
-    subprocess.run(flags + [f"--user-data-dir={tmp_path / 'b'}", "--window-size=1200,3000", f"--screenshot={shot}",
-                            url], capture_output=True, timeout=180)
+    subprocess.run(
+        flags
+        + [
+            f"--user-data-dir={tmp_path / 'b'}",
+            "--window-size=1200,3000",
+            f"--screenshot={shot}",
+            url,
+        ],
+        capture_output=True,
+        timeout=180,
+    )
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 50_000
 
 
@@ -193,8 +244,10 @@ def _run(out):
 
 def _snapshot(folder: Path):
     """Every path under ``folder`` with its bytes (``None`` for folders)."""
-    return {p.relative_to(folder).as_posix(): (None if p.is_dir() else p.read_bytes())
-            for p in sorted(folder.rglob("*"))}
+    return {
+        p.relative_to(folder).as_posix(): (None if p.is_dir() else p.read_bytes())
+        for p in sorted(folder.rglob("*"))
+    }
 
 
 def _user_folder(path: Path) -> Path:
@@ -223,8 +276,9 @@ def _dead_pid() -> int:
     return child.pid
 
 
-def test_cli_reproduce_out_dot_keeps_a_folder_with_a_stray_results_json(tmp_path, monkeypatch,
-                                                                          capsys, fake):
+def test_cli_reproduce_out_dot_keeps_a_folder_with_a_stray_results_json(
+    tmp_path, monkeypatch, capsys, fake
+):
     from ilc.app import cli
 
     folder = _user_folder(tmp_path / "p")
@@ -349,12 +403,14 @@ def test_a_read_only_old_report_is_replaced_without_leftovers(tmp_path, fake):
 def test_leftovers_of_a_killed_run_are_removed_at_the_next_start(tmp_path, fake):
     out = tmp_path / "out"
     _run(out)
-    code = ("import sys, time, types\n"
-            "from ilc.app import reproduce\n"
-            "m = types.ModuleType('ilc.experiments.fake_slow')\n"
-            "m.run = lambda fig_dir, quick=False: time.sleep(120)\n"
-            "sys.modules[m.__name__] = m\n"
-            "reproduce.run(sys.argv[1], experiments=('fake_slow',), stream=sys.stdout)\n")
+    code = (
+        "import sys, time, types\n"
+        "from ilc.app import reproduce\n"
+        "m = types.ModuleType('ilc.experiments.fake_slow')\n"
+        "m.run = lambda fig_dir, quick=False: time.sleep(120)\n"
+        "sys.modules[m.__name__] = m\n"
+        "reproduce.run(sys.argv[1], experiments=('fake_slow',), stream=sys.stdout)\n"
+    )
     child = subprocess.Popen([sys.executable, "-c", code, str(out)], cwd=ROOT)
     deadline = time.monotonic() + 60
     while not list(tmp_path.glob(f".out.tmp-*/{reproduce.TMP_MARKER}")):
@@ -410,8 +466,9 @@ def test_concurrent_runs_all_succeed_and_leave_one_complete_report(tmp_path, fak
     assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no tmp, old or lock files left
 
 
-def test_an_os_error_while_writing_is_one_line_and_keeps_the_old_report(tmp_path, monkeypatch,
-                                                                         fake):
+def test_an_os_error_while_writing_is_one_line_and_keeps_the_old_report(
+    tmp_path, monkeypatch, fake
+):
     out = tmp_path / "out"
     _run(out)
     before = _snapshot(tmp_path)

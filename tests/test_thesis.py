@@ -16,7 +16,12 @@ cg = model("compass_gait")
 
 
 def cg_params(rng, unit_legs=False):
-    p = {"m": rng.uniform(2, 8), "m_h": rng.uniform(5, 15), "g": rng.uniform(5, 12), "slope": rng.uniform(-0.1, 0.1)}
+    p = {
+        "m": rng.uniform(2, 8),
+        "m_h": rng.uniform(5, 15),
+        "g": rng.uniform(5, 12),
+        "slope": rng.uniform(-0.1, 0.1),
+    }
     p["a"], p["b"] = (0.5, 0.5) if unit_legs else (rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7))
     return p
 
@@ -93,14 +98,18 @@ def test_reset_matrix_eq_A_19(q2_minus, rng):
     for m, m_h in [(5.0, 10.0), tuple(rng.uniform(1, 12, 2))]:
         q = np.array([-q2_minus / 2, q2_minus])  # on the guard
         r = cg.reset_matrix(q, m=m, m_h=m_h, a=0.5, b=0.5)
-        np.testing.assert_allclose(r, baselines.reset_matrix_a19(q2_minus, m, m_h), rtol=0, atol=1e-14)
+        np.testing.assert_allclose(
+            r, baselines.reset_matrix_a19(q2_minus, m, m_h), rtol=0, atol=1e-14
+        )
 
 
 def test_impact_eq_3_25_on_the_guard():
     x = np.array([-0.25, 0.5, -1.1, 0.7])
     xp = cg.impact(x)
     np.testing.assert_allclose(xp[:2], -x[:2], atol=1e-16)
-    np.testing.assert_allclose(xp[2:], baselines.reset_matrix_a19(0.5, 5.0, 10.0) @ x[2:], atol=1e-14)
+    np.testing.assert_allclose(
+        xp[2:], baselines.reset_matrix_a19(0.5, 5.0, 10.0) @ x[2:], atol=1e-14
+    )
 
 
 # -- the damped pendulum, section 4.7 ----------------------------------------------------------
@@ -122,7 +131,9 @@ def test_pendulum_linearisation_eq_4_62():
     p = dict(m=0.5, L=1.0, g=9.81, b=0.25)  # Table 4-1
     a, b = pend.linearize(**p)
     np.testing.assert_allclose(a, [[0, 1], [-9.81, -0.25 / 0.5]], atol=1e-15)
-    np.testing.assert_allclose(b[:, 0], [0, 1 / 0.5], atol=1e-15)  # physical 1/(m L^2), as eq. 4.62 writes
+    np.testing.assert_allclose(
+        b[:, 0], [0, 1 / 0.5], atol=1e-15
+    )  # physical 1/(m L^2), as eq. 4.62 writes
 
 
 def test_pendulum_printed_matrices_use_unit_input():

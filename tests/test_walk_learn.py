@@ -46,17 +46,23 @@ def test_reference_gait_is_exactly_periodic(prepared):
     np.testing.assert_allclose(step.inputs, reference.u, atol=1e-12)
     # Independently (thesis equations, solve_ivp per sample, eq. A.19): the same samples, the same
     # post-impact state, so the reference is periodic for the plain dynamics too.
-    x_post, samples = baselines.solve_ivp_zoh_step(reference.x0, reference.u, reference.sample_time, 1e-12, 1e-12)
+    x_post, samples = baselines.solve_ivp_zoh_step(
+        reference.x0, reference.u, reference.sample_time, 1e-12, 1e-12
+    )
     assert len(samples) == reference.samples
     np.testing.assert_allclose(samples, reference.x[: reference.samples], atol=1e-8)
     np.testing.assert_allclose(x_post, reference.x0, atol=1e-8)
-    assert reference.samples * reference.sample_time > reference.period  # the impact is inside the last sample
+    assert (
+        reference.samples * reference.sample_time > reference.period
+    )  # the impact is inside the last sample
 
 
 def test_non_uniform_trial_length(prepared):
     reference, kp, kd, _ = prepared
     trial = run_trial(cg, reference.x0, reference.u, reference, {"slope": 0.0})
-    assert trial.samples_before_impact == trial.length == reference.samples  # one computed sample, at M Ts
+    assert (
+        trial.samples_before_impact == trial.length == reference.samples
+    )  # one computed sample, at M Ts
     # An early impact: a stronger hip torque strikes inside sample 7.
     u = reference.u + np.array([0.0, -2.5])
     early = run_trial(cg, reference.x0, u, reference, {"slope": 0.0})
@@ -64,12 +70,20 @@ def test_non_uniform_trial_length(prepared):
     # The missing sample comes from the swing dynamics: check it with solve_ivp on the thesis equations.
     from scipy.integrate import solve_ivp
 
-    sol = solve_ivp(lambda t, x: baselines.dynamics(x, u[6], **baselines.THESIS_PARAMS), (0, 0.1), early.x_samples[6],
-                    method="DOP853", rtol=1e-12, atol=1e-12)
+    sol = solve_ivp(
+        lambda t, x: baselines.dynamics(x, u[6], **baselines.THESIS_PARAMS),
+        (0, 0.1),
+        early.x_samples[6],
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-12,
+    )
     np.testing.assert_allclose(early.x_samples[7], sol.y[:, -1], atol=1e-9)
     # The update uses the shorter step and leaves the torque samples after the impact alone.
     after = {}
-    pd_ilc(cg, reference, 1, kp, kd, u_init=u, on_step=lambda k, st: after.update(u=np.array(st["u"])))
+    pd_ilc(
+        cg, reference, 1, kp, kd, u_init=u, on_step=lambda k, st: after.update(u=np.array(st["u"]))
+    )
     np.testing.assert_array_equal(after["u"][7:], u[7:])
     assert np.abs(after["u"][:7] - u[:7]).max() > 1e-3
 
@@ -86,7 +100,13 @@ def test_learning_operator_matches_finite_differences(prepared):
 
     z0 = np.concatenate([reference.x0, reference.u.ravel()])
     eps = 1e-6
-    fd = np.stack([(learning_map(z0 + eps * e) - learning_map(z0 - eps * e)) / (2 * eps) for e in np.eye(z0.size)], 1)
+    fd = np.stack(
+        [
+            (learning_map(z0 + eps * e) - learning_map(z0 - eps * e)) / (2 * eps)
+            for e in np.eye(z0.size)
+        ],
+        1,
+    )
     op = learning_operator(cg, reference, kp, kd)
     assert np.abs(fd - op).max() < 1e-5 * max(1.0, np.abs(op).max())
 
@@ -110,7 +130,9 @@ def test_pd_ilc_from_zero_torque_cuts_the_error_by_1e4(prepared):
 
 def test_model_free_learning_with_wrong_masses(prepared):
     reference, kp, kd, _ = prepared
-    out = walk_learn(cg, "pd", 1000, continuation_steps=300, mass_error=0.15, prepared=(reference, kp, kd))
+    out = walk_learn(
+        cg, "pd", 1000, continuation_steps=300, mass_error=0.15, prepared=(reference, kp, kd)
+    )
     assert not out.fell and out.state_error_reduction >= 1e4
 
 
@@ -130,19 +152,37 @@ def test_checkpoint_and_resume_give_identical_results(prepared, tmp_path):
 def test_corrupted_checkpoint_is_refused(prepared, tmp_path):
     reference, kp, kd, _ = prepared
     path = tmp_path / "run.json"
-    walk_learn(cg, "pd", 50, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd))
+    walk_learn(
+        cg, "pd", 50, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd)
+    )
     text = path.read_text()
     path.write_text(text.replace("0.", "1.", 1))
     with pytest.raises(ckpt.CheckpointError, match="corrupt"):
-        walk_learn(cg, "pd", 60, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd))
+        walk_learn(
+            cg, "pd", 60, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd)
+        )
     path.write_text(text[: len(text) // 2])
     with pytest.raises(ckpt.CheckpointError, match="unreadable"):
-        walk_learn(cg, "pd", 60, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd))
+        walk_learn(
+            cg, "pd", 60, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd)
+        )
     with pytest.raises(ckpt.CheckpointError, match="other settings"):
-        walk_learn(cg, "pd", 60, checkpoint=str(path.with_name("x.json")), continuation_steps=20,
-                   prepared=(reference, kp, kd))  # no file yet: fine ...
-        walk_learn(cg, "pd", 60, checkpoint=str(path.with_name("x.json")), continuation_steps=30,
-                   prepared=(reference, kp, kd))  # ... but a run with other settings may not resume it
+        walk_learn(
+            cg,
+            "pd",
+            60,
+            checkpoint=str(path.with_name("x.json")),
+            continuation_steps=20,
+            prepared=(reference, kp, kd),
+        )  # no file yet: fine ...
+        walk_learn(
+            cg,
+            "pd",
+            60,
+            checkpoint=str(path.with_name("x.json")),
+            continuation_steps=30,
+            prepared=(reference, kp, kd),
+        )  # ... but a run with other settings may not resume it
 
 
 def test_diverging_gains_are_refused(prepared):
@@ -151,12 +191,21 @@ def test_diverging_gains_are_refused(prepared):
         walk_learn(cg, "pd", 10, prepared=(reference, kp, 20 * kd))
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["walk-learn", "--method", "q", "--steps", "10"], "invalid choice"),
-    (["walk-learn", "--method", "pd", "--steps", "0"], "positive integer"),
-    (["walk-learn", "--method", "pd", "--steps", "20", "--kd-scale", "20"], "make learning diverge"),
-    (["walk-learn", "--method", "d-impulse", "--steps", "5", "--checkpoint", "x.json"], "method 'pd'"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["walk-learn", "--method", "q", "--steps", "10"], "invalid choice"),
+        (["walk-learn", "--method", "pd", "--steps", "0"], "positive integer"),
+        (
+            ["walk-learn", "--method", "pd", "--steps", "20", "--kd-scale", "20"],
+            "make learning diverge",
+        ),
+        (
+            ["walk-learn", "--method", "d-impulse", "--steps", "5", "--checkpoint", "x.json"],
+            "method 'pd'",
+        ),
+    ],
+)
 def test_cli_bad_input(capsys, argv, message):
     try:
         code = main(argv)
@@ -175,27 +224,65 @@ def test_cli_corrupted_checkpoint(capsys, tmp_path):
 def test_cli_walk_learn_json(capsys, tmp_path):
     assert main(["walk-learn", "--method", "d-impulse", "--steps", "100", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
-    assert {"fell", "steps_completed", "final_torque", "rms_state_error", "converged",
-            "fixed_point_multipliers"} <= set(d) and len(d["final_torque"]) == 2
-    assert main(["walk-learn", "--method", "pd", "--steps", "60", "--json", "--plot-dir", str(tmp_path)]) == 0
+    assert {
+        "fell",
+        "steps_completed",
+        "final_torque",
+        "rms_state_error",
+        "converged",
+        "fixed_point_multipliers",
+    } <= set(d) and len(d["final_torque"]) == 2
+    assert (
+        main(
+            ["walk-learn", "--method", "pd", "--steps", "60", "--json", "--plot-dir", str(tmp_path)]
+        )
+        == 0
+    )
     d = json.loads(capsys.readouterr().out)
-    assert {"fell", "steps_completed", "final_rms_input_error", "rms_state_error", "converged",
-            "fixed_point_multipliers"} <= set(d) and len(d["rms_state_error"]) == 60
-    assert (tmp_path / "fig_6_14_rms_loglog.png").exists() and (tmp_path / "fig_6_6_ankle_torque.png").exists()
+    assert {
+        "fell",
+        "steps_completed",
+        "final_rms_input_error",
+        "rms_state_error",
+        "converged",
+        "fixed_point_multipliers",
+    } <= set(d) and len(d["rms_state_error"]) == 60
+    assert (tmp_path / "fig_6_14_rms_loglog.png").exists() and (
+        tmp_path / "fig_6_6_ankle_torque.png"
+    ).exists()
 
 
 def test_chapter6_experiment_quick(capsys, tmp_path):
     code = main(["experiment", "chapter6", "--plot-dir", str(tmp_path), "--quick", "--json"])
     data = json.loads(capsys.readouterr().out)
-    assert code == 0 and all(r["ok"] for r in data["results"]), [r for r in data["results"] if not r["ok"]]
+    assert code == 0 and all(r["ok"] for r in data["results"]), [
+        r for r in data["results"] if not r["ok"]
+    ]
     by = {r["quantity"]: r["reproduced"] for r in data["results"]}
     basin = next(v for k, v in by.items() if k.startswith("basin"))
     assert basin >= 0.5
-    assert next(v for k, v in by.items() if k.startswith("section 6.3 gains, same start")).startswith("fell at step")
-    assert next(v for k, v in by.items() if k.startswith("headline: RMS state error reduction")) >= 1e4
-    assert next(v for k, v in by.items() if k.startswith("section 6.3 gains: spectral radius of the whole")) > 1
-    for name in ("fig_6_1_torques_flat", "fig_6_3_torques_slope", "fig_6_5_torques_slope_kd_0.1",
-                 "fig_6_14_rms_loglog", "fig_6_15_phase_0", "fig_6_17_rms_thesis_gains"):
+    assert next(
+        v for k, v in by.items() if k.startswith("section 6.3 gains, same start")
+    ).startswith("fell at step")
+    assert (
+        next(v for k, v in by.items() if k.startswith("headline: RMS state error reduction")) >= 1e4
+    )
+    assert (
+        next(
+            v
+            for k, v in by.items()
+            if k.startswith("section 6.3 gains: spectral radius of the whole")
+        )
+        > 1
+    )
+    for name in (
+        "fig_6_1_torques_flat",
+        "fig_6_3_torques_slope",
+        "fig_6_5_torques_slope_kd_0.1",
+        "fig_6_14_rms_loglog",
+        "fig_6_15_phase_0",
+        "fig_6_17_rms_thesis_gains",
+    ):
         assert (tmp_path / f"{name}.png").exists(), name
 
 
@@ -208,16 +295,20 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
 
     path = tmp_path / "ck.json"
     argv = ["walk-learn", "--method", "pd", "--steps", "600", "--json", "--checkpoint", str(path)]
-    killer = ("import os, signal, sys\n"
-              "from ilc.walker import checkpoint\n"
-              "save = checkpoint.save\n"
-              "def save_and_die(*a, **k):\n"
-              "    save(*a, **k)\n"
-              "    os.kill(os.getpid(), signal.SIGKILL)\n"
-              "checkpoint.save = save_and_die\n"
-              "from ilc.app.cli import main\n"
-              f"sys.exit(main({argv!r}))\n")
-    proc = subprocess.run([sys.executable, "-c", killer], cwd=ROOT, capture_output=True, timeout=300)
+    killer = (
+        "import os, signal, sys\n"
+        "from ilc.walker import checkpoint\n"
+        "save = checkpoint.save\n"
+        "def save_and_die(*a, **k):\n"
+        "    save(*a, **k)\n"
+        "    os.kill(os.getpid(), signal.SIGKILL)\n"
+        "checkpoint.save = save_and_die\n"
+        "from ilc.app.cli import main\n"
+        f"sys.exit(main({argv!r}))\n"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", killer], cwd=ROOT, capture_output=True, timeout=300
+    )
     assert proc.returncode == -9 and path.exists()
     assert json.loads(json.loads(path.read_text())["payload"])["state"]["k"] == 200
     cmd = [sys.executable, "-m", "ilc", *argv]
@@ -225,4 +316,7 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
     whole = subprocess.run(cmd[:-2], cwd=ROOT, capture_output=True, text=True, timeout=300)
     a, b = json.loads(resumed.stdout), json.loads(whole.stdout)
     assert len(a["rms_state_error"]) == 600
-    assert a["rms_state_error"] == b["rms_state_error"] and a["final_rms_input_error"] == b["final_rms_input_error"]
+    assert (
+        a["rms_state_error"] == b["rms_state_error"]
+        and a["final_rms_input_error"] == b["final_rms_input_error"]
+    )

@@ -17,7 +17,9 @@ from ilc.sim.poincare import NoGaitError, fixed_point, step_map
 cg = model("compass_gait")
 X0 = np.array([0.2, -0.4, -0.8, 2.1])  # thesis section 3.3.1
 SLOPE = math.radians(-3.0)  # thesis section 3.4.2
-SCUFF_X0 = np.array([0.28716236, -0.57432472, -1.46988653, 1.11598348])  # legs pass with q1 < 0 at t = 0.288 s
+SCUFF_X0 = np.array(
+    [0.28716236, -0.57432472, -1.46988653, 1.11598348]
+)  # legs pass with q1 < 0 at t = 0.288 s
 
 
 def reference_walk(x0, n, slope):
@@ -69,7 +71,9 @@ def test_slope_gait_converges_to_the_fixed_point():
 
 
 def fd_jacobian(f, x, eps=1e-6):
-    return np.stack([(f(x + eps * e) - f(x - eps * e)) / (2 * eps) for e in np.eye(x.size)], axis=-1)
+    return np.stack(
+        [(f(x + eps * e) - f(x - eps * e)) / (2 * eps) for e in np.eye(x.size)], axis=-1
+    )
 
 
 def test_multipliers_agree_with_finite_differences_of_the_step_map():
@@ -91,19 +95,50 @@ def test_sensitivities_with_impulse_and_sampled_inputs():
     assert np.abs(step.sensitivity.post_x0 - fd_x).max() < 1e-6
     assert np.abs(step.sensitivity.post_u[0] - fd_u).max() < 1e-6  # key -1: the impulse
 
-    samples = np.array([[1.0, -0.5], [0.5, 0.2], [-0.3, 0.1], [0.0, 0.4], [0.2, 0.0], [0.1, 0.1], [0.0, 0.0],
-                        [0.0, 0.0], [0.1, 0.0], [0.0, 0.1], [0.0, 0.0], [0.0, 0.0]])
+    samples = np.array(
+        [
+            [1.0, -0.5],
+            [0.5, 0.2],
+            [-0.3, 0.1],
+            [0.0, 0.4],
+            [0.2, 0.0],
+            [0.1, 0.1],
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [0.1, 0.0],
+            [0.0, 0.1],
+            [0.0, 0.0],
+            [0.0, 0.0],
+        ]
+    )
     step = simulate_step(cg, x, ZeroOrderHold(samples, 0.1), sensitivities=True)
     used = len(step.inputs)
-    assert used == len(step.sensitivity.post_u) and 0.1 * (used - 1) < step.t_impact <= 0.1 * used < 1.2
+    assert (
+        used == len(step.sensitivity.post_u)
+        and 0.1 * (used - 1) < step.t_impact <= 0.1 * used < 1.2
+    )
     for j in range(used):
+
         def post(v, j=j):
             s = samples.copy()
             s[j] = v
             return simulate_step(cg, x, ZeroOrderHold(s, 0.1)).x_post
+
         assert np.abs(step.sensitivity.post_u[j] - fd_jacobian(post, samples[j])).max() < 1e-6
-        t_fd = fd_jacobian(lambda v, j=j: np.array([simulate_step(cg, x, ZeroOrderHold(
-            np.where(np.arange(len(samples))[:, None] == j, v, samples), 0.1)).t_impact]), samples[j])
+        t_fd = fd_jacobian(
+            lambda v, j=j: np.array(
+                [
+                    simulate_step(
+                        cg,
+                        x,
+                        ZeroOrderHold(
+                            np.where(np.arange(len(samples))[:, None] == j, v, samples), 0.1
+                        ),
+                    ).t_impact
+                ]
+            ),
+            samples[j],
+        )
         assert np.abs(step.sensitivity.time_u[j] - t_fd[0]).max() < 1e-6
 
 
@@ -112,7 +147,9 @@ def test_sensitivities_through_a_feedback_law():
     gain = np.array([[0.0, 2.0, 0.0, 0.3], [1.0, -1.0, 0.2, 0.0]])
     law = SampledFeedback(lambda k, t, s: -gain @ (s - x), 0.1, jacobian=lambda k, t, s: -gain)
     step = simulate_step(cg, x, law, sensitivities=True)
-    law_fixed_ref = lambda z: simulate_step(cg, z, SampledFeedback(lambda k, t, s: -gain @ (s - x), 0.1)).x_post
+    law_fixed_ref = lambda z: (
+        simulate_step(cg, z, SampledFeedback(lambda k, t, s: -gain @ (s - x), 0.1)).x_post
+    )
     assert np.abs(step.sensitivity.post_x0 - fd_jacobian(law_fixed_ref, x)).max() < 1e-6
 
 
@@ -128,12 +165,20 @@ def test_guard_ignores_the_start_of_a_step_and_scuffing():
     assert step.t_impact > 0.5 and step.step_length > 0.5  # ... and was not taken for a heel strike
 
 
-@pytest.mark.parametrize("x0, inputs, options, reason", [
-    (np.array([0.2, -0.4, 3.0, 0.0]), None, SimulationOptions(), "hip_too_low"),
-    (np.array([0.2, -0.4, 3.0, 0.0]), None, SimulationOptions(min_hip_height=0.0), "stance_leg_horizontal"),
-    (np.zeros(4), None, SimulationOptions(max_step_time=1.0), "no_heel_strike"),
-    (X0, ZeroOrderHold([[1e300, 1e300]], 0.1), SimulationOptions(), "non_finite_state"),
-])
+@pytest.mark.parametrize(
+    "x0, inputs, options, reason",
+    [
+        (np.array([0.2, -0.4, 3.0, 0.0]), None, SimulationOptions(), "hip_too_low"),
+        (
+            np.array([0.2, -0.4, 3.0, 0.0]),
+            None,
+            SimulationOptions(min_hip_height=0.0),
+            "stance_leg_horizontal",
+        ),
+        (np.zeros(4), None, SimulationOptions(max_step_time=1.0), "no_heel_strike"),
+        (X0, ZeroOrderHold([[1e300, 1e300]], 0.1), SimulationOptions(), "non_finite_state"),
+    ],
+)
 def test_every_fall_reason_is_detected(x0, inputs, options, reason):
     result = walk(cg, x0, 3, inputs=inputs, options=options)
     assert result.fell and result.fall_reason == reason
@@ -152,7 +197,9 @@ def test_walker_works_on_any_slope(slope):
     result = walk(cg, X0, 3, params={"slope": slope})
     assert len(result.steps) == 3 or result.fall.reason in ("hip_too_low", "no_heel_strike")
     if slope < 0:
-        assert len(result.steps) == 3 and not result.fell  # downhill from the thesis state: it walks
+        assert (
+            len(result.steps) == 3 and not result.fell
+        )  # downhill from the thesis state: it walks
     for s in result.steps:
         assert abs(cg.guard(s.x_pre, slope=slope)) < 1e-12
 
@@ -187,6 +234,7 @@ def test_linearised_model_beside_nonlinear():
 
 # -- command line -------------------------------------------------------------------------------
 
+
 def run_cli(capsys, argv):
     code = main(argv)
     captured = capsys.readouterr()
@@ -194,8 +242,9 @@ def run_cli(capsys, argv):
 
 
 def test_cli_walk_json(capsys, tmp_path):
-    code, out, _ = run_cli(capsys, ["walk", "--slope-deg", "-3", "--steps", "4", "--json", "--plot-dir",
-                                    str(tmp_path)])
+    code, out, _ = run_cli(
+        capsys, ["walk", "--slope-deg", "-3", "--steps", "4", "--json", "--plot-dir", str(tmp_path)]
+    )
     assert code == 0
     data = json.loads(out)
     assert len(data["steps"]) == 4 and data["fell"] is False and data["fall_reason"] is None
@@ -206,7 +255,9 @@ def test_cli_walk_json(capsys, tmp_path):
 
 
 def test_cli_walk_reports_a_fall(capsys):
-    code, out, _ = run_cli(capsys, ["walk", "--slope-deg", "0", "--steps", "3", "--x0", "0.2,-0.4,3,0", "--json"])
+    code, out, _ = run_cli(
+        capsys, ["walk", "--slope-deg", "0", "--steps", "3", "--x0", "0.2,-0.4,3,0", "--json"]
+    )
     data = json.loads(out)
     assert code == 0 and data["fell"] is True and data["fall_reason"] == "hip_too_low"
 
@@ -219,16 +270,22 @@ def test_cli_fixed_point_json(capsys):
     assert data["residual"] <= 1e-10
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["walk", "--slope-deg", "-3", "--steps", "3", "--x0", "0.2,-0.4,-0.8"], "must have 4 entries"),
-    (["walk", "--slope-deg", "-3", "--steps", "3", "--x0", "0.2,-0.4,inf,2"], "must be finite"),
-    (["walk", "--slope-deg", "-3", "--steps", "0"], "must be a positive integer"),
-    (["walk", "--slope-deg", "-3", "--steps", "2.5"], "must be a positive integer"),
-    (["walk", "--slope-deg", "-3", "--steps", "many"], "must be a positive integer"),
-    (["walk", "--slope-deg", "50", "--steps", "3"], "slope_deg must lie strictly between"),
-    (["fixed-point", "--slope-deg", "0"], "no periodic gait"),
-    (["fixed-point", "--slope-deg", "-3", "--g", "-1"], "parameter g"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (
+            ["walk", "--slope-deg", "-3", "--steps", "3", "--x0", "0.2,-0.4,-0.8"],
+            "must have 4 entries",
+        ),
+        (["walk", "--slope-deg", "-3", "--steps", "3", "--x0", "0.2,-0.4,inf,2"], "must be finite"),
+        (["walk", "--slope-deg", "-3", "--steps", "0"], "must be a positive integer"),
+        (["walk", "--slope-deg", "-3", "--steps", "2.5"], "must be a positive integer"),
+        (["walk", "--slope-deg", "-3", "--steps", "many"], "must be a positive integer"),
+        (["walk", "--slope-deg", "50", "--steps", "3"], "slope_deg must lie strictly between"),
+        (["fixed-point", "--slope-deg", "0"], "no periodic gait"),
+        (["fixed-point", "--slope-deg", "-3", "--g", "-1"], "parameter g"),
+    ],
+)
 def test_cli_bad_input_is_a_clear_error(capsys, argv, message):
     try:
         code = main(argv)
@@ -239,11 +296,20 @@ def test_cli_bad_input_is_a_clear_error(capsys, argv, message):
 
 
 def test_chapter3_experiment_writes_the_thesis_figures(capsys, tmp_path):
-    code, out, _ = run_cli(capsys, ["experiment", "chapter3", "--plot-dir", str(tmp_path), "--quick", "--json"])
+    code, out, _ = run_cli(
+        capsys, ["experiment", "chapter3", "--plot-dir", str(tmp_path), "--quick", "--json"]
+    )
     data = json.loads(out)
     assert code == 0 and all(r["ok"] for r in data["results"])
-    for name in ("fig_3_3_stick_flat", "fig_3_4_phase_flat", "fig_3_6_stick_slope", "fig_3_7_limit_cycle_slope",
-                 "fig_3_8_linear_vs_nonlinear", "fig_3_9_phase_hip_mass", "fig_3_10_phase_leg_mass"):
+    for name in (
+        "fig_3_3_stick_flat",
+        "fig_3_4_phase_flat",
+        "fig_3_6_stick_slope",
+        "fig_3_7_limit_cycle_slope",
+        "fig_3_8_linear_vs_nonlinear",
+        "fig_3_9_phase_hip_mass",
+        "fig_3_10_phase_leg_mass",
+    ):
         assert (tmp_path / f"{name}.png").stat().st_size > 5000, name
 
 

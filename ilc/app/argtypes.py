@@ -74,10 +74,12 @@ def state_vector(text: str) -> List[float]:
         values = [float(v) for v in text.split(",")]
     except ValueError:
         raise argparse.ArgumentTypeError(
-            f"must be 4 comma-separated numbers q1,q2,dq1,dq2, got {text!r}") from None
+            f"must be 4 comma-separated numbers q1,q2,dq1,dq2, got {text!r}"
+        ) from None
     if len(values) != 4:
         raise argparse.ArgumentTypeError(
-            f"must have 4 entries q1,q2,dq1,dq2, got {len(values)} in {text!r}")
+            f"must have 4 entries q1,q2,dq1,dq2, got {len(values)} in {text!r}"
+        )
     if not all(math.isfinite(v) for v in values):
         raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
     return values

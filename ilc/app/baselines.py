@@ -29,7 +29,9 @@ def coriolis_matrix_thesis(q, dq, m, a, b, **_):
     q, dq = np.asarray(q, dtype=float), np.asarray(dq, dtype=float)
     k = m * b * (a + b) * np.sin(q[..., 1])
     z = np.zeros_like(k)
-    return np.stack([np.stack([2 * k * dq[..., 1], k * dq[..., 1]], -1), np.stack([-k * dq[..., 0], z], -1)], -2)
+    return np.stack(
+        [np.stack([2 * k * dq[..., 1], k * dq[..., 1]], -1), np.stack([-k * dq[..., 0], z], -1)], -2
+    )
 
 
 def gravity(q, m, m_h, a, b, g, slope=0.0, **_):
@@ -51,7 +53,12 @@ def dynamics(x, u, m, m_h, a, b, g, slope=0.0, **_):
     m22 = m * b**2
     k = m * b * l * s2
     s1, s12 = np.sin(q1 + slope), np.sin(q1 + q2 + slope)
-    r1 = u[..., 0] - k * (2 * dq1 * dq2 + dq2**2) + (m * (a + l) + m_h * l) * g * s1 - m * g * b * s12
+    r1 = (
+        u[..., 0]
+        - k * (2 * dq1 * dq2 + dq2**2)
+        + (m * (a + l) + m_h * l) * g * s1
+        - m * g * b * s12
+    )
     r2 = u[..., 1] + k * dq1**2 - m * g * b * s12
     det = m11 * m22 - m12 * m12
     return np.stack([dq1, dq2, (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det], -1)
@@ -69,8 +76,9 @@ def rk4_step(x, u, h, params):
 def reset_matrix_a19(q2, m, m_h):
     """Reset matrix of eq. A.19 (unit legs, ``a = b = 1/2``) at the pre-impact inter-leg angle."""
     c, c2 = np.cos(q2), np.cos(2 * q2)
-    return np.array([[-m + 2 * (m + 2 * m_h) * c, -m],
-                     [4 * (m + m_h) * (c2 - c), m * (1 - 2 * c)]]) / (4 * m_h + 3 * m - 2 * m * c2)
+    return np.array(
+        [[-m + 2 * (m + 2 * m_h) * c, -m], [4 * (m + m_h) * (c2 - c), m * (1 - 2 * c)]]
+    ) / (4 * m_h + 3 * m - 2 * m * c2)
 
 
 def solve_ivp_step(x0, slope=0.0, method="RK45", rtol=1e-10, atol=1e-10, params=None):
@@ -90,7 +98,15 @@ def solve_ivp_step(x0, slope=0.0, method="RK45", rtol=1e-10, atol=1e-10, params=
         return math.cos(x[0]) - math.cos(x[0] + x[1]) if foot_x > 1e-3 else 1.0
 
     strike.terminal, strike.direction = True, -1
-    sol = solve_ivp(rhs, (0.0, 3.0), np.asarray(x0, dtype=float), method=method, rtol=rtol, atol=atol, events=strike)
+    sol = solve_ivp(
+        rhs,
+        (0.0, 3.0),
+        np.asarray(x0, dtype=float),
+        method=method,
+        rtol=rtol,
+        atol=atol,
+        events=strike,
+    )
     if not sol.t_events[0].size:
         raise RuntimeError("solve_ivp baseline: no heel strike within 3 s")
     xm = sol.y_events[0][0]
@@ -98,7 +114,9 @@ def solve_ivp_step(x0, slope=0.0, method="RK45", rtol=1e-10, atol=1e-10, params=
     return x_post, float(sol.t_events[0][0])
 
 
-def solve_ivp_zoh_step(x0, u_samples, ts, rtol=1e-10, atol=1e-10, params=None, missing_sample=False):
+def solve_ivp_zoh_step(
+    x0, u_samples, ts, rtol=1e-10, atol=1e-10, params=None, missing_sample=False
+):
     """One step under ZOH torque samples, the ``solve_ivp`` way: one integration per sample,
     a terminal heel-strike event, then eq. A.19. Returns ``(x_post, sample_states)``: the states
     at the sample instants before the impact, plus (``missing_sample=True``) the one after it,
@@ -117,14 +135,30 @@ def solve_ivp_zoh_step(x0, u_samples, ts, rtol=1e-10, atol=1e-10, params=None, m
     x, samples = np.asarray(x0, dtype=float), [np.asarray(x0, dtype=float)]
     for k in range(40):
         u = np.asarray(u_samples[min(k, len(u_samples) - 1)], dtype=float)
-        sol = solve_ivp(lambda t, z: dynamics(z, u, **p), (0.0, ts), x, method="RK45", rtol=rtol, atol=atol,
-                        events=strike)
+        sol = solve_ivp(
+            lambda t, z: dynamics(z, u, **p),
+            (0.0, ts),
+            x,
+            method="RK45",
+            rtol=rtol,
+            atol=atol,
+            events=strike,
+        )
         if sol.t_events[0].size:
             xm = sol.y_events[0][0]
             if missing_sample:
-                on = solve_ivp(lambda t, z: dynamics(z, u, **p), (0.0, ts), x, method="RK45", rtol=rtol, atol=atol)
+                on = solve_ivp(
+                    lambda t, z: dynamics(z, u, **p),
+                    (0.0, ts),
+                    x,
+                    method="RK45",
+                    rtol=rtol,
+                    atol=atol,
+                )
                 samples.append(on.y[:, -1])
-            return np.concatenate([-xm[:2], reset_matrix_a19(xm[1], p["m"], p["m_h"]) @ xm[2:]]), np.array(samples)
+            return np.concatenate(
+                [-xm[:2], reset_matrix_a19(xm[1], p["m"], p["m_h"]) @ xm[2:]]
+            ), np.array(samples)
         x = sol.y[:, -1]
         samples.append(x)
     raise RuntimeError("solve_ivp baseline: no heel strike within 40 samples")

@@ -40,7 +40,14 @@ def _best(fn: Callable[[], object], repeats: int, number: int = 1) -> float:
 
 def _entry(name, ours_s, baseline, baseline_s, **extra) -> Dict:
     ratio = None if baseline_s is None else baseline_s / ours_s
-    return {"name": name, "ours_s": ours_s, "baseline": baseline, "baseline_s": baseline_s, "ratio": ratio, **extra}
+    return {
+        "name": name,
+        "ours_s": ours_s,
+        "baseline": baseline,
+        "baseline_s": baseline_s,
+        "ratio": ratio,
+        **extra,
+    }
 
 
 def _random_states(n: int, seed: int = 0) -> np.ndarray:
@@ -64,18 +71,31 @@ def _lambdified_dynamics():
 
 # -- entries ---------------------------------------------------------------------------------
 
+
 def bench_regenerate(quick: bool) -> List[Dict]:
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "symbolic", "regenerate", "--out", tmp], cwd=ROOT, check=True,
-                       capture_output=True)
+        subprocess.run(
+            [sys.executable, "-m", "symbolic", "regenerate", "--out", tmp],
+            cwd=ROOT,
+            check=True,
+            capture_output=True,
+        )
         regen = time.perf_counter() - t0
         env = dict(os.environ, ILC_CACHE_DIR=str(Path(tmp) / "cache"))
-        code = ("import time, pathlib; from generated import _build, manifest; t=time.perf_counter();"
-                "[_build.ensure_library(n, pathlib.Path('generated')/e['c_source']) for n, e in "
-                "manifest()['models'].items()]; print(time.perf_counter()-t)")
-        out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, check=True, capture_output=True,
-                             text=True)
+        code = (
+            "import time, pathlib; from generated import _build, manifest; t=time.perf_counter();"
+            "[_build.ensure_library(n, pathlib.Path('generated')/e['c_source']) for n, e in "
+            "manifest()['models'].items()]; print(time.perf_counter()-t)"
+        )
+        out = subprocess.run(
+            [sys.executable, "-c", code],
+            cwd=ROOT,
+            env=env,
+            check=True,
+            capture_output=True,
+            text=True,
+        )
         compile_s = float(out.stdout.strip().splitlines()[-1])
     return [
         _entry("regenerate", regen, "60 s budget for regenerating all models", 60.0),
@@ -104,7 +124,11 @@ def bench_dynamics(quick: bool) -> List[Dict]:
     f_ca = cg.casadi_function("dynamics")
     pdm = ca.DM(pv)
     ca_single = _best(lambda: f_ca(x, u, pdm), reps, number // 4)
-    out.append(_entry("dynamics_call_casadi", ours, "casadi.Function call (DM in/out), one state", ca_single))
+    out.append(
+        _entry(
+            "dynamics_call_casadi", ours, "casadi.Function call (DM in/out), one state", ca_single
+        )
+    )
 
     X = _random_states(BATCH_STATES)
     U = np.zeros((BATCH_STATES, 2))
@@ -114,10 +138,24 @@ def bench_dynamics(quick: bool) -> List[Dict]:
     cols = [X[:, i] for i in range(4)] + [U[:, 0], U[:, 1]]
     lam_b = _best(lambda: lam(*cols, *pv), breps)
     rate = BATCH_STATES / ours_b
-    out.append(_entry("dynamics_batch", ours_b, f"hand-written vectorised numpy, {BATCH_STATES} states", numpy_b,
-                      states_per_s=rate))
-    out.append(_entry("dynamics_batch_lambdify", ours_b, f"sympy lambdify on numpy arrays, {BATCH_STATES} states",
-                      lam_b, states_per_s=rate))
+    out.append(
+        _entry(
+            "dynamics_batch",
+            ours_b,
+            f"hand-written vectorised numpy, {BATCH_STATES} states",
+            numpy_b,
+            states_per_s=rate,
+        )
+    )
+    out.append(
+        _entry(
+            "dynamics_batch_lambdify",
+            ours_b,
+            f"sympy lambdify on numpy arrays, {BATCH_STATES} states",
+            lam_b,
+            states_per_s=rate,
+        )
+    )
 
     h = 1e-4
     ours_r = _best(lambda: cg.rollout(x, u, h, ROLLOUT_STEPS), reps) / ROLLOUT_STEPS
@@ -129,7 +167,9 @@ def bench_dynamics(quick: bool) -> List[Dict]:
             xs = baselines.rk4_step(xs, u, h, p)
 
     base_r = _best(python_loop, 3 if quick else 5) / n_py
-    out.append(_entry("rk4_rollout_step", ours_r, "python loop of numpy RK4 steps (per step)", base_r))
+    out.append(
+        _entry("rk4_rollout_step", ours_r, "python loop of numpy RK4 steps (per step)", base_r)
+    )
     return out
 
 
@@ -149,20 +189,37 @@ def bench_walking(quick: bool) -> List[Dict]:
     # The loosest RK45 tolerance whose post-impact error is no worse than ours.
     tol, err = None, None
     for tol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13):
-        err = float(np.max(np.abs(baselines.solve_ivp_step(x0, slope, "RK45", tol, tol)[0] - reference)))
+        err = float(
+            np.max(np.abs(baselines.solve_ivp_step(x0, slope, "RK45", tol, tol)[0] - reference))
+        )
         if err <= ours_err:
             break
     base = _best(lambda: baselines.solve_ivp_step(x0, slope, "RK45", tol, tol), 2 if quick else 3)
     matched = "matched" if err <= ours_err else "closest reachable"
-    out = [_entry("passive_step", ours, f"solve_ivp RK45 + events, numpy RHS, rtol=atol={tol:g} ({matched} accuracy)",
-                  base, ours_error=ours_err, baseline_error=err)]
+    out = [
+        _entry(
+            "passive_step",
+            ours,
+            f"solve_ivp RK45 + events, numpy RHS, rtol=atol={tol:g} ({matched} accuracy)",
+            base,
+            ours_error=ours_err,
+            baseline_error=err,
+        )
+    ]
     n = 200 if quick else 1000
     t0 = time.perf_counter()
     result = walk(cg, x0, n, params={"slope": slope})
     ours_walk = time.perf_counter() - t0
     assert not result.fell
-    out.append(_entry(f"walk_{n}", ours_walk, f"the passive_step baseline x {n} (extrapolated)", base * n,
-                      steps_per_s=n / ours_walk))
+    out.append(
+        _entry(
+            f"walk_{n}",
+            ours_walk,
+            f"the passive_step baseline x {n} (extrapolated)",
+            base * n,
+            steps_per_s=n / ours_walk,
+        )
+    )
     return out
 
 
@@ -189,7 +246,7 @@ def _naive_cyclic_operator(plant, kd, m):
     t = np.zeros((n + m, n + m))
     t[:n, :n] = np.linalg.matrix_power(a, m)
     for j in range(m):
-        t[:n, n + j:n + j + 1] = np.linalg.matrix_power(a, m - 1 - j) @ b
+        t[:n, n + j : n + j + 1] = np.linalg.matrix_power(a, m - 1 - j) @ b
     ia = np.eye(n) - a
     for i in range(m):
         t[n + i, :n] = kd @ c @ np.linalg.matrix_power(a, i) @ ia
@@ -213,7 +270,14 @@ def bench_ilc(quick: bool) -> List[Dict]:
     trials = 500 if quick else 2500
     ours = _best(lambda: learn(plant, D(kd), ref, trials), 3)
     base = _best(lambda: _per_sample_learning(plant, kd[0], ref, trials), 1)
-    out = [_entry(f"learn_pendulum_{trials}", ours, "Python loop over trials and samples, numpy 2x2 algebra", base)]
+    out = [
+        _entry(
+            f"learn_pendulum_{trials}",
+            ours,
+            "Python loop over trials and samples, numpy 2x2 algebra",
+            base,
+        )
+    ]
     m = 300 if quick else 1000
     kd2 = np.array([[0.5, 0.5]])
 
@@ -228,8 +292,15 @@ def bench_ilc(quick: bool) -> List[Dict]:
 
     ours_s = _best(ours_td, 1)
     base_s = _best(base_td, 1)
-    out.append(_entry(f"analyse_T_D_M{m}", ours_s, "entry-wise build with matrix powers + numpy eig/norm "
-                      "(ours adds the SVD null vector and condition number)", base_s))
+    out.append(
+        _entry(
+            f"analyse_T_D_M{m}",
+            ours_s,
+            "entry-wise build with matrix powers + numpy eig/norm "
+            "(ours adds the SVD null vector and condition number)",
+            base_s,
+        )
+    )
     return out
 
 
@@ -246,7 +317,9 @@ def bench_walk_learn(quick: bool) -> List[Dict]:
     reference = make_reference(cg)
     kp, kd, _, _ = design_gains(cg, reference)
     ours_x = run_trial(cg, reference.x0, reference.u, reference, {"slope": 0.0}).x_post
-    exact = baselines.solve_ivp_zoh_step(reference.x0, reference.u, reference.sample_time, 1e-13, 1e-13)[0]
+    exact = baselines.solve_ivp_zoh_step(
+        reference.x0, reference.u, reference.sample_time, 1e-13, 1e-13
+    )[0]
     ours_err = float(np.max(np.abs(ours_x - exact)))
 
     def baseline_steps(n):
@@ -254,26 +327,57 @@ def bench_walk_learn(quick: bool) -> List[Dict]:
         # the missing sample computed, the shorter of two consecutive steps updated.
         x0, u, n_prev = reference.x0.copy(), np.zeros_like(reference.u), reference.samples
         for _ in range(n):
-            x_post, xs = baselines.solve_ivp_zoh_step(x0, u, reference.sample_time, 1e-12, 1e-12,
-                                                      params={"slope": math.radians(-3.0)}, missing_sample=True)
+            x_post, xs = baselines.solve_ivp_zoh_step(
+                x0,
+                u,
+                reference.sample_time,
+                1e-12,
+                1e-12,
+                params={"slope": math.radians(-3.0)},
+                missing_sample=True,
+            )
             length = min(len(xs) - 1, reference.samples, n_prev)
             e = reference.x[: length + 1] - xs[: length + 1]
-            u[:length] = PDModified(kp, kd).lifted(dims(), length).update(u[:length].ravel(),
-                                                                              e.ravel()).reshape(length, 2)
+            u[:length] = (
+                PDModified(kp, kd)
+                .lifted(dims(), length)
+                .update(u[:length].ravel(), e.ravel())
+                .reshape(length, 2)
+            )
             x0, n_prev = x_post, min(len(xs) - 1, reference.samples)
 
     n_base = 2 if quick else 4
     per_step = _best(lambda: baseline_steps(n_base), 1) / n_base
-    base_err = float(np.max(np.abs(baselines.solve_ivp_zoh_step(reference.x0, reference.u, reference.sample_time,
-                                                                 1e-12, 1e-12)[0] - exact)))
+    base_err = float(
+        np.max(
+            np.abs(
+                baselines.solve_ivp_zoh_step(
+                    reference.x0, reference.u, reference.sample_time, 1e-12, 1e-12
+                )[0]
+                - exact
+            )
+        )
+    )
     out = []
-    for n in ((500,) if quick else (500, 4000)):
+    for n in (500,) if quick else (500, 4000):
         t0 = time.perf_counter()
-        res = walk_learn(cg, "pd", n, continuation_steps=min(1000, n // 2), prepared=(reference, kp, kd))
+        res = walk_learn(
+            cg, "pd", n, continuation_steps=min(1000, n // 2), prepared=(reference, kp, kd)
+        )
         ours = time.perf_counter() - t0
-        out.append(_entry(f"walk_learn_{n}", ours, f"the same learning loop with solve_ivp RK45 steps (rtol 1e-12), "
-                          f"extrapolated from {n_base} steps", per_step * n, ours_error=ours_err,
-                          baseline_error=base_err, steps_per_s=n / ours, converged=res.converged))
+        out.append(
+            _entry(
+                f"walk_learn_{n}",
+                ours,
+                f"the same learning loop with solve_ivp RK45 steps (rtol 1e-12), "
+                f"extrapolated from {n_base} steps",
+                per_step * n,
+                ours_error=ours_err,
+                baseline_error=base_err,
+                steps_per_s=n / ours,
+                converged=res.converged,
+            )
+        )
     return out
 
 
@@ -287,9 +391,17 @@ BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
 
 
 # Entry names (or their stems, for entries named after their size) -> the group that makes them.
-ENTRY_GROUPS = (("regenerate", "regenerate"), ("compile", "regenerate"), ("dynamics", "dynamics"),
-                ("rk4_rollout", "dynamics"), ("passive_step", "walking"), ("walk_learn", "walk_learn"),
-                ("walk_", "walking"), ("learn_pendulum", "ilc"), ("analyse_T_D", "ilc"))
+ENTRY_GROUPS = (
+    ("regenerate", "regenerate"),
+    ("compile", "regenerate"),
+    ("dynamics", "dynamics"),
+    ("rk4_rollout", "dynamics"),
+    ("passive_step", "walking"),
+    ("walk_learn", "walk_learn"),
+    ("walk_", "walking"),
+    ("learn_pendulum", "ilc"),
+    ("analyse_T_D", "ilc"),
+)
 
 
 def group_of(name: str) -> str:
@@ -325,14 +437,15 @@ def _fmt_time(s: Optional[float]) -> str:
 
 
 def format_table(results: List[Dict]) -> str:
-    lines = [f"{'benchmark':<26} {'ours':>10} {'baseline':>10} {'ratio':>8}  baseline",
-             "-" * 100]
+    lines = [f"{'benchmark':<26} {'ours':>10} {'baseline':>10} {'ratio':>8}  baseline", "-" * 100]
     for r in results:
         ratio = "-" if r["ratio"] is None else f"{r['ratio']:.1f}x"
         extra = f"  [{r['states_per_s']:.3g} states/s]" if "states_per_s" in r else ""
         extra += f"  [{r['steps_per_s']:.0f} steps/s]" if "steps_per_s" in r else ""
         if "ours_error" in r:
             extra += f"  [errors: ours {r['ours_error']:.1e}, baseline {r['baseline_error']:.1e}]"
-        lines.append(f"{r['name']:<26} {_fmt_time(r['ours_s']):>10} {_fmt_time(r['baseline_s']):>10} {ratio:>8}  "
-                     f"{r['baseline']}{extra}")
+        lines.append(
+            f"{r['name']:<26} {_fmt_time(r['ours_s']):>10} {_fmt_time(r['baseline_s']):>10} {ratio:>8}  "
+            f"{r['baseline']}{extra}"
+        )
     return "\n".join(lines)

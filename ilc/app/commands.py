@@ -52,32 +52,55 @@ def cmd_walk(args) -> int:
 
     plot_dir = _plot_dir(args)
     options = SimulationOptions(record_trajectory=plot_dir is not None)
-    check_budget(walk_memory_bytes(generated.compass_gait, args.steps, options, args.keep),
-                 f"a walk of {args.steps} steps", args.max_memory, hint="use --keep last:N",
-                 limit_name="--max-memory")
+    check_budget(
+        walk_memory_bytes(generated.compass_gait, args.steps, options, args.keep),
+        f"a walk of {args.steps} steps",
+        args.max_memory,
+        hint="use --keep last:N",
+        limit_name="--max-memory",
+    )
     show = progress_bar("walk") if args.steps >= 500 else None
-    result = jobs.walk_job(args.slope_deg, args.steps, args.x0, args.g, keep=args.keep,
-                           record=plot_dir is not None, max_memory=args.max_memory,
-                           progress=None if show is None else (lambda k: show(k + 1, args.steps)))
+    result = jobs.walk_job(
+        args.slope_deg,
+        args.steps,
+        args.x0,
+        args.g,
+        keep=args.keep,
+        record=plot_dir is not None,
+        max_memory=args.max_memory,
+        progress=None if show is None else (lambda k: show(k + 1, args.steps)),
+    )
     out = result.to_json()
     figure_error = None
     if plot_dir is not None and result.walk.steps:
         from ilc import plots
 
         tag = f"slope {args.slope_deg:g} deg"
-        figure_error = _write_figures(out, lambda: [
-            plots.stick_diagram(generated.compass_gait, result.walk, result.params,
-                                plot_dir / "walk_stick.png",
-                                f"Passive compass gait, {tag}, {len(result.walk.steps)} steps"),
-            plots.phase_portrait(result.walk, plot_dir / "walk_phase.png", f"One leg, {tag}")])
+        figure_error = _write_figures(
+            out,
+            lambda: [
+                plots.stick_diagram(
+                    generated.compass_gait,
+                    result.walk,
+                    result.params,
+                    plot_dir / "walk_stick.png",
+                    f"Passive compass gait, {tag}, {len(result.walk.steps)} steps",
+                ),
+                plots.phase_portrait(result.walk, plot_dir / "walk_phase.png", f"One leg, {tag}"),
+            ],
+        )
     if args.json:
         print(dumps(out, indent=2))
     else:
-        print(f"{'step':>4} {'t_impact (s)':>12} {'length (m)':>10} {'E lost (J)':>10}  "
-              "post-impact state")
+        print(
+            f"{'step':>4} {'t_impact (s)':>12} {'length (m)':>10} {'E lost (J)':>10}  "
+            "post-impact state"
+        )
         for s in result.walk.steps:
-            print(f"{s.index:>4} {s.t_impact:>12.6f} {s.step_length:>10.5f} "
-                  f"{s.energy_pre - s.energy_post:>10.5f}  " + " ".join(f"{v:+.6f}" for v in s.x_post))
+            print(
+                f"{s.index:>4} {s.t_impact:>12.6f} {s.step_length:>10.5f} "
+                f"{s.energy_pre - s.energy_post:>10.5f}  " + " ".join(f"{v:+.6f}" for v in s.x_post)
+            )
         if result.fell:
             print(f"fell: {result.walk.fall}")
         else:
@@ -98,8 +121,9 @@ def cmd_fixed_point(args) -> int:
         print(dumps(result.to_json(), indent=2))
         return 0
     print(f"post-impact fixed point: {' '.join(f'{v:+.10f}' for v in fp.state)}")
-    print(f"period {fp.period:.10f} s, step length {fp.step_length:.6f} m, "
-          f"residual {fp.residual:.1e}")
+    print(
+        f"period {fp.period:.10f} s, step length {fp.step_length:.6f} m, residual {fp.residual:.1e}"
+    )
     print("multipliers: " + ", ".join(f"{m:.6f}" for m in fp.multipliers))
     print(f"{'stable' if fp.stable else 'unstable'} (spectral radius {fp.spectral_radius:.6f})")
     return 0
@@ -116,8 +140,10 @@ def cmd_models(args) -> int:
         print(f"  inputs {', '.join(m['inputs'])}")
         print(f"  {'parameter':<10} {'default':>9}  {'unit':<10} {'range':<26} description")
         for p in m["parameters"]:
-            print(f"  {p['name']:<10} {p['default']:>9g}  {p['unit']:<10} {p['range']:<26} "
-                  f"{p['description']}")
+            print(
+                f"  {p['name']:<10} {p['default']:>9g}  {p['unit']:<10} {p['range']:<26} "
+                f"{p['description']}"
+            )
         print(f"  functions: {', '.join(m['functions'])}")
         print()
     return 0
@@ -126,8 +152,9 @@ def cmd_models(args) -> int:
 def cmd_bench(args) -> int:
     from ilc.app import bench
 
-    results = bench.run(quick=args.quick, only=args.only,
-                        log=(lambda s: None) if args.json else print)
+    results = bench.run(
+        quick=args.quick, only=args.only, log=(lambda s: None) if args.json else print
+    )
     if args.json:
         print(dumps({"benchmarks": results}, indent=2))
     else:
@@ -136,34 +163,52 @@ def cmd_bench(args) -> int:
 
 
 def _problem(args, trials=None):
-    return jobs.ilc_problem(args.plant, args.law, args.kp, args.kd, args.samples, args.cyclic,
-                            args.input_convention, trials=trials, max_memory=args.max_memory,
-                            limit_name="--max-memory")
+    return jobs.ilc_problem(
+        args.plant,
+        args.law,
+        args.kp,
+        args.kd,
+        args.samples,
+        args.cyclic,
+        args.input_convention,
+        trials=trials,
+        max_memory=args.max_memory,
+        limit_name="--max-memory",
+    )
 
 
 def cmd_analyse(args) -> int:
     problem = _problem(args)
     large = problem.samples * problem.plant.p >= 300
     result = jobs.analyse_job(
-        problem, args.max_power,
+        problem,
+        args.max_power,
         log=(lambda text: print(f"[analyse] {text}", file=sys.stderr)) if large else None,
-        progress=progress_bar("analyse: transient growth") if large else None)
+        progress=progress_bar("analyse: transient growth") if large else None,
+    )
     out, rep = result.to_json(), result.report
     if args.json:
         print(dumps(out, indent=2))
         return 0
     rows, cols = result.operator_shape
-    print(f"{problem.law.name} on {problem.plant.name}, M = {problem.samples}, "
-          f"{'cyclic' if problem.cyclic else 'reset'}: operator {rows} x {cols}")
-    print(f"spectral radius {rep.spectral_radius:.6f}   sigma_max {rep.sigma_max:.6f}   "
-          f"|l2/l1| {rep.second_ratio:.6f}")
+    print(
+        f"{problem.law.name} on {problem.plant.name}, M = {problem.samples}, "
+        f"{'cyclic' if problem.cyclic else 'reset'}: operator {rows} x {cols}"
+    )
+    print(
+        f"spectral radius {rep.spectral_radius:.6f}   sigma_max {rep.sigma_max:.6f}   "
+        f"|l2/l1| {rep.second_ratio:.6f}"
+    )
     print("largest eigenvalues: " + ", ".join(f"{complex(*e):.6f}" for e in out["eigenvalues"][:5]))
     growth = result.transient_growth
-    print(f"transient growth max ||T^k|| = {growth['max_norm']:.4g} at k = {growth['at_power']} "
-          f"({growth['method']}); eigenvector condition {rep.eigenvector_condition:.3g}")
+    print(
+        f"transient growth max ||T^k|| = {growth['max_norm']:.4g} at k = {growth['at_power']} "
+        f"({growth['method']}); eigenvector condition {rep.eigenvector_condition:.3g}"
+    )
     if result.theorem_5_1_distance is not None:
-        print(f"distance of the dominant eigenvector from eq. 5.15: "
-              f"{result.theorem_5_1_distance:.3g}")
+        print(
+            f"distance of the dominant eigenvector from eq. 5.15: {result.theorem_5_1_distance:.3g}"
+        )
     return 0
 
 
@@ -171,29 +216,47 @@ def cmd_learn(args) -> int:
     plot_dir = _plot_dir(args)
     problem = _problem(args, trials=args.trials)
     show = progress_bar("learn") if args.trials >= 20000 else None
-    result = jobs.learn_job(problem, args.trials, max_memory=args.max_memory,
-                            progress=None if show is None else (lambda k, _: show(k + 1, args.trials)))
+    result = jobs.learn_job(
+        problem,
+        args.trials,
+        max_memory=args.max_memory,
+        progress=None if show is None else (lambda k, _: show(k + 1, args.trials)),
+    )
     hist, out = result.history, result.to_json()
     figure_error = None
     if plot_dir is not None:
         from ilc import plots
 
         name = f"{problem.law.name}, {problem.plant.name}"
-        figure_error = _write_figures(out, lambda: [
-            plots.series({"input": hist.rms_input_error, "state": hist.rms_state_error},
-                         plot_dir / "learn_rms.png", f"RMS errors: {name}", "trial", "RMS error",
-                         logy=True),
-            plots.tracking(hist, plot_dir / "learn_tracking.png",
-                           f"Tracking after {hist.trials} trials")])
+        figure_error = _write_figures(
+            out,
+            lambda: [
+                plots.series(
+                    {"input": hist.rms_input_error, "state": hist.rms_state_error},
+                    plot_dir / "learn_rms.png",
+                    f"RMS errors: {name}",
+                    "trial",
+                    "RMS error",
+                    logy=True,
+                ),
+                plots.tracking(
+                    hist, plot_dir / "learn_tracking.png", f"Tracking after {hist.trials} trials"
+                ),
+            ],
+        )
     if args.json:
         print(dumps(out))
     else:
         k = hist.trials
-        print(f"{problem.law.name} on {problem.plant.name}, M = {problem.samples}, "
-              f"{'cyclic' if problem.cyclic else 'reset'}, {k} trials")
+        print(
+            f"{problem.law.name} on {problem.plant.name}, M = {problem.samples}, "
+            f"{'cyclic' if problem.cyclic else 'reset'}, {k} trials"
+        )
         for i in sorted({0, k // 10, k // 2, k - 1}):
-            print(f"  trial {i + 1:>6}: RMS input error {hist.rms_input_error[i]:.3e}, "
-                  f"RMS state error {hist.rms_state_error[i]:.3e}")
+            print(
+                f"  trial {i + 1:>6}: RMS input error {hist.rms_input_error[i]:.3e}, "
+                f"RMS state error {hist.rms_state_error[i]:.3e}"
+            )
     status = _finish("learn", out, figure_error, args.json)
     if status is not None:
         return status
@@ -208,16 +271,26 @@ def cmd_walk_learn(args) -> int:
     from ilc.walker.job import Interrupted, run
 
     if args.method == "d-impulse" and args.gains is not None:
-        raise InputError("--gains applies to --method pd (section 6.1 has one gain matrix, eq. 6.3)")
+        raise InputError(
+            "--gains applies to --method pd (section 6.1 has one gain matrix, eq. 6.3)"
+        )
     plot_dir = _plot_dir(args)
     if args.checkpoint is not None:
         paths.output_file(args.checkpoint, "--checkpoint")
     try:
-        result = run(generated.compass_gait, args.method, args.steps,
-                     gains=args.gains or "designed", slope_deg=args.slope_deg,
-                     kd_scale=args.kd_scale, mass_error=args.mass_error,
-                     checkpoint=args.checkpoint, progress=True, keep_run=plot_dir is not None,
-                     max_memory=args.max_memory)
+        result = run(
+            generated.compass_gait,
+            args.method,
+            args.steps,
+            gains=args.gains or "designed",
+            slope_deg=args.slope_deg,
+            kd_scale=args.kd_scale,
+            mass_error=args.mass_error,
+            checkpoint=args.checkpoint,
+            progress=True,
+            keep_run=plot_dir is not None,
+            max_memory=args.max_memory,
+        )
     except Interrupted as exc:
         print(f"ilc walk-learn: {exc}", file=sys.stderr)
         return 130
@@ -236,29 +309,40 @@ def cmd_walk_learn(args) -> int:
         return status
     radius = getattr(result, "learning_operator_spectral_radius", None)
     if radius is not None and radius > 1:
-        print(f"ilc walk-learn: warning: the linearised learning loop has spectral radius "
-              f"{radius:.5f} > 1; learning is not expected to converge", file=sys.stderr)
+        print(
+            f"ilc walk-learn: warning: the linearised learning loop has spectral radius "
+            f"{radius:.5f} > 1; learning is not expected to converge",
+            file=sys.stderr,
+        )
     if result.fell or result.diverged:
-        print(f"ilc walk-learn: {result.message or 'the walker fell: ' + str(result.fall_reason)}",
-              file=sys.stderr)
+        print(
+            f"ilc walk-learn: {result.message or 'the walker fell: ' + str(result.fall_reason)}",
+            file=sys.stderr,
+        )
         return 1
     return 0
 
 
 def _print_walk_learn(method: str, r) -> None:
     rms = r.rms_state_error
-    print(f"{method}: {r.steps_completed} steps, fell: {r.fell}"
-          + (f" ({r.fall_reason})" if r.fell else ""))
+    print(
+        f"{method}: {r.steps_completed} steps, fell: {r.fell}"
+        + (f" ({r.fall_reason})" if r.fell else "")
+    )
     if len(rms):
         print(f"RMS state error: first {rms[0]:.3e}, last {rms[-1]:.3e}")
     if getattr(r, "final_torque", None) is not None:
         print(f"final torque (impulse, N m s): {r.final_torque}")
     if getattr(r, "final_rms_input_error", None) is not None:
-        print(f"final RMS input error: {r.final_rms_input_error:.3e}; learning operator spectral "
-              f"radius {r.learning_operator_spectral_radius:.4f}")
+        print(
+            f"final RMS input error: {r.final_rms_input_error:.3e}; learning operator spectral "
+            f"radius {r.learning_operator_spectral_radius:.4f}"
+        )
     if r.fixed_point_multipliers:
-        print("learned gait multipliers: "
-              + ", ".join(f"{complex(*m):.4f}" for m in r.fixed_point_multipliers))
+        print(
+            "learned gait multipliers: "
+            + ", ".join(f"{complex(*m):.4f}" for m in r.fixed_point_multipliers)
+        )
     print(f"converged: {r.converged}")
 
 
@@ -268,12 +352,16 @@ def cmd_reproduce(args) -> int:
     out_dir = paths.output_dir(args.out, "--out")
     records = run(out_dir, quick=args.quick)
     ok = sum(r["ok"] for r in records)
-    print(f"{ok} of {len(records)} results reproduced; report: {out_dir / 'report.html'}, "
-          f"{out_dir / 'report.md'}, {out_dir / 'results.json'}")
+    print(
+        f"{ok} of {len(records)} results reproduced; report: {out_dir / 'report.html'}, "
+        f"{out_dir / 'report.md'}, {out_dir / 'results.json'}"
+    )
     for r in records:
         if not r["ok"]:
-            print(f"  FAILED [{r['section']}] {r['quantity']}: {r['reproduced']} "
-                  f"({r.get('note', '')})")
+            print(
+                f"  FAILED [{r['section']}] {r['quantity']}: {r['reproduced']} "
+                f"({r.get('note', '')})"
+            )
     return 0 if ok == len(records) else 1
 
 
@@ -288,7 +376,9 @@ def cmd_experiment(args) -> int:
     else:
         for r in records:
             thesis = "-" if r["thesis"] is None else r["thesis"]
-            print(f"[{'ok' if r['ok'] else 'FAIL'}] {r['section']:>6}  {r['quantity']}: "
-                  f"{r['reproduced']} (thesis: {thesis})")
+            print(
+                f"[{'ok' if r['ok'] else 'FAIL'}] {r['section']:>6}  {r['quantity']}: "
+                f"{r['reproduced']} (thesis: {thesis})"
+            )
         print(f"figures in {plot_dir}")
     return 0 if all(r["ok"] for r in records) else 1

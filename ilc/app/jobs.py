@@ -36,6 +36,7 @@ def walker_params(slope_deg: float, g: Optional[float] = None) -> Dict[str, floa
 
 # -- walk ----------------------------------------------------------------------------------
 
+
 @dataclass
 class WalkJobResult:
     """A passive walk: the kept steps, the fall if any, and whether it was interrupted."""
@@ -57,22 +58,42 @@ class WalkJobResult:
     def to_json(self) -> Dict:
         w = self.walk
         return {
-            "model": self.model, "slope_deg": self.slope_deg, "params": self.params, "x0": self.x0,
-            "steps": [{"index": s.index, "post_impact": s.x_post.tolist(),
-                       "pre_impact": s.x_pre.tolist(), "t_impact": s.t_impact,
-                       "step_length": s.step_length, "energy_pre": s.energy_pre,
-                       "energy_post": s.energy_post} for s in w.steps],
-            "steps_completed": w.steps_completed, "interrupted": w.interrupted, "fell": w.fell,
+            "model": self.model,
+            "slope_deg": self.slope_deg,
+            "params": self.params,
+            "x0": self.x0,
+            "steps": [
+                {
+                    "index": s.index,
+                    "post_impact": s.x_post.tolist(),
+                    "pre_impact": s.x_pre.tolist(),
+                    "t_impact": s.t_impact,
+                    "step_length": s.step_length,
+                    "energy_pre": s.energy_pre,
+                    "energy_post": s.energy_post,
+                }
+                for s in w.steps
+            ],
+            "steps_completed": w.steps_completed,
+            "interrupted": w.interrupted,
+            "fell": w.fell,
             "fall_reason": w.fall_reason,
-            "fall": None if w.fall is None else {"step": w.fall.step_index, "time": w.fall.time,
-                                                 "reason": w.fall.reason},
+            "fall": None
+            if w.fall is None
+            else {"step": w.fall.step_index, "time": w.fall.time, "reason": w.fall.reason},
         }
 
 
-def walk_job(slope_deg: float, steps: int, x0: Sequence[float] = tuple(THESIS_X0),
-             g: Optional[float] = None, keep: Optional[int] = None, record: bool = False,
-             progress: Optional[Callable[[int], None]] = None,
-             max_memory: Optional[int] = None) -> WalkJobResult:
+def walk_job(
+    slope_deg: float,
+    steps: int,
+    x0: Sequence[float] = tuple(THESIS_X0),
+    g: Optional[float] = None,
+    keep: Optional[int] = None,
+    record: bool = False,
+    progress: Optional[Callable[[int], None]] = None,
+    max_memory: Optional[int] = None,
+) -> WalkJobResult:
     """Walk the compass gait passively down ``slope_deg`` for ``steps`` steps.
 
     ``keep`` keeps only the last steps; ``record`` keeps trajectories (for figures).
@@ -80,14 +101,23 @@ def walk_job(slope_deg: float, steps: int, x0: Sequence[float] = tuple(THESIS_X0
     from ilc.sim.hybrid import SimulationOptions, walk
 
     params = walker_params(slope_deg, g)
-    result = walk(generated.compass_gait, np.array(x0, dtype=float), steps, params=params,
-                  options=SimulationOptions(record_trajectory=record), progress=progress,
-                  keep=keep, max_memory=max_memory)
-    return WalkJobResult(slope_deg, generated.compass_gait.params(**params),
-                         [float(v) for v in x0], result)
+    result = walk(
+        generated.compass_gait,
+        np.array(x0, dtype=float),
+        steps,
+        params=params,
+        options=SimulationOptions(record_trajectory=record),
+        progress=progress,
+        keep=keep,
+        max_memory=max_memory,
+    )
+    return WalkJobResult(
+        slope_deg, generated.compass_gait.params(**params), [float(v) for v in x0], result
+    )
 
 
 # -- fixed point ---------------------------------------------------------------------------
+
 
 @dataclass
 class FixedPointJobResult:
@@ -98,14 +128,22 @@ class FixedPointJobResult:
 
     def to_json(self) -> Dict:
         fp = self.fixed_point
-        return {"state": fp.state.tolist(), "period": fp.period, "step_length": fp.step_length,
-                "residual": fp.residual, "iterations": fp.iterations,
-                "multipliers": complex_pairs(fp.multipliers), "spectral_radius": fp.spectral_radius,
-                "stable": fp.stable, "slope_deg": self.slope_deg}
+        return {
+            "state": fp.state.tolist(),
+            "period": fp.period,
+            "step_length": fp.step_length,
+            "residual": fp.residual,
+            "iterations": fp.iterations,
+            "multipliers": complex_pairs(fp.multipliers),
+            "spectral_radius": fp.spectral_radius,
+            "stable": fp.stable,
+            "slope_deg": self.slope_deg,
+        }
 
 
-def fixed_point_job(slope_deg: float, guess: Sequence[float] = tuple(THESIS_X0),
-                    g: Optional[float] = None) -> FixedPointJobResult:
+def fixed_point_job(
+    slope_deg: float, guess: Sequence[float] = tuple(THESIS_X0), g: Optional[float] = None
+) -> FixedPointJobResult:
     """The passive gait of a slope by Newton on the step map (residual <= 1e-10)."""
     from ilc.sim.poincare import NoGaitError, fixed_point
 
@@ -118,6 +156,7 @@ def fixed_point_job(slope_deg: float, guess: Sequence[float] = tuple(THESIS_X0),
 
 
 # -- ILC problems: analyse and learn ------------------------------------------------------
+
 
 @dataclass
 class ILCProblem:
@@ -135,10 +174,18 @@ def keep_every(trials: int) -> int:
     return max(1, trials // 500)
 
 
-def ilc_problem(plant: str, law: str, kp=None, kd=None, samples: Optional[int] = None,
-                cyclic: bool = False, input_convention: str = "thesis",
-                trials: Optional[int] = None, max_memory: Optional[int] = None,
-                limit_name: str = "max_memory") -> ILCProblem:
+def ilc_problem(
+    plant: str,
+    law: str,
+    kp=None,
+    kd=None,
+    samples: Optional[int] = None,
+    cyclic: bool = False,
+    input_convention: str = "thesis",
+    trials: Optional[int] = None,
+    max_memory: Optional[int] = None,
+    limit_name: str = "max_memory",
+) -> ILCProblem:
     """Build the plant (``pendulum`` or ``siso``), law and reference; refuse what won't fit.
 
     The memory estimate (operator and, with ``trials``, the learning history) is checked
@@ -158,14 +205,17 @@ def ilc_problem(plant: str, law: str, kp=None, kd=None, samples: Optional[int] =
     need = operator_memory_bytes(lti.n, lti.p, lti.q, samples, cyclic)
     what = f"an operator for {samples} samples"
     if trials is not None:
-        need = max(need, learn_memory_bytes(lti.n, lti.p, lti.q, samples, trials,
-                                            keep_every(trials)))
+        need = max(
+            need, learn_memory_bytes(lti.n, lti.p, lti.q, samples, trials, keep_every(trials))
+        )
         what = f"learning {trials} trials of {samples} samples"
     check_budget(need, what, max_memory, limit_name=limit_name)
     for name, value in (("kp", kp), ("kd", kd)):
         if value is not None and len(value) != lti.q:
-            raise InputError(f"{name} needs {lti.q} value(s) for plant {plant} (one per output), "
-                             f"got {len(value)}")
+            raise InputError(
+                f"{name} needs {lti.q} value(s) for plant {plant} (one per output), "
+                f"got {len(value)}"
+            )
     rule = laws.make_law(law, kp=kp, kd=kd)
     if plant == "pendulum":
         reference = pd_tracking_reference(lti, samples)
@@ -191,11 +241,17 @@ class AnalysisJobResult:
 
         rep, pr = self.report, self.problem
         out = {
-            "plant": pr.plant.name, "law": pr.law.name, "samples": pr.samples, "cyclic": pr.cyclic,
-            "operator_shape": self.operator_shape, "spectral_radius": rep.spectral_radius,
-            "eigenvalues": analysis.top(rep.eigenvalues, 10), "sigma_max": rep.sigma_max,
+            "plant": pr.plant.name,
+            "law": pr.law.name,
+            "samples": pr.samples,
+            "cyclic": pr.cyclic,
+            "operator_shape": self.operator_shape,
+            "spectral_radius": rep.spectral_radius,
+            "eigenvalues": analysis.top(rep.eigenvalues, 10),
+            "sigma_max": rep.sigma_max,
             "dominant_eigenvector": vector_json(rep.dominant_eigenvector),
-            "second_ratio": rep.second_ratio, "trials_to_1e-10": rep.trials_to(1e-10),
+            "second_ratio": rep.second_ratio,
+            "trials_to_1e-10": rep.trials_to(1e-10),
             "trials_to_align_1e-10": rep.trials_to_align(1e-10),
             "eigenvalues_from_diagonal_blocks": rep.structured,
             "eigenvector_condition": rep.eigenvector_condition,
@@ -208,8 +264,12 @@ class AnalysisJobResult:
         return out
 
 
-def analyse_job(problem: ILCProblem, max_power: int = 3000, log: Callable[[str], None] = None,
-                progress: Optional[Callable[[int, int], None]] = None) -> AnalysisJobResult:
+def analyse_job(
+    problem: ILCProblem,
+    max_power: int = 3000,
+    log: Callable[[str], None] = None,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> AnalysisJobResult:
     """Eigen-analysis of the problem's input-error operator (reset or cyclic).
 
     ``log`` reports the stages of a large analysis; ``progress(done, total)`` the powers of
@@ -226,15 +286,17 @@ def analyse_job(problem: ILCProblem, max_power: int = 3000, log: Callable[[str],
     rep = analysis.analyse(t, block=plant.p, first_input=plant.n if cyclic else 0)
     method = analysis.transient_growth_method(t.shape[0], max_power)
     growth, growth_k = analysis.transient_growth(t, max_power=max_power, progress=progress)
-    result = AnalysisJobResult(problem, list(t.shape), rep,
-                               {"max_norm": growth, "at_power": growth_k, "method": method})
+    result = AnalysisJobResult(
+        problem, list(t.shape), rep, {"max_norm": growth, "at_power": growth_k, "method": method}
+    )
     if cyclic and plant.p == 1:
         v51, v = theorem_5_1_eigenvector(plant, samples), np.real(rep.dominant_eigenvector)
         result.theorem_5_1_distance = float(min(np.linalg.norm(v51 - v), np.linalg.norm(v51 + v)))
     if not rep.structured and t.shape[0] <= 40:  # structured eigenvalues are exact already
         hp = analysis.high_precision_eigenvalues(t)
         result.high_precision_max_deviation = float(
-            np.max(np.abs(np.abs(hp[:10]) - np.abs(rep.eigenvalues[:10]))))
+            np.max(np.abs(np.abs(hp[:10]) - np.abs(rep.eigenvalues[:10])))
+        )
     return result
 
 
@@ -251,25 +313,44 @@ class LearnJobResult:
 
     def to_json(self) -> Dict:
         h, pr = self.history, self.problem
-        return {"plant": pr.plant.name, "law": pr.law.name, "samples": pr.samples,
-                "cyclic": pr.cyclic, "trials_completed": h.trials,
-                "rms_input_error": h.rms_input_error.tolist(),
-                "rms_state_error": h.rms_state_error.tolist(),
-                "rms_initial_state_error": h.rms_initial_state_error.tolist(),
-                "diverged": h.diverged, "message": h.message or None}
+        return {
+            "plant": pr.plant.name,
+            "law": pr.law.name,
+            "samples": pr.samples,
+            "cyclic": pr.cyclic,
+            "trials_completed": h.trials,
+            "rms_input_error": h.rms_input_error.tolist(),
+            "rms_state_error": h.rms_state_error.tolist(),
+            "rms_initial_state_error": h.rms_initial_state_error.tolist(),
+            "diverged": h.diverged,
+            "message": h.message or None,
+        }
 
 
-def learn_job(problem: ILCProblem, trials: int, max_memory: Optional[int] = None,
-              progress: Optional[Callable[[int, float], None]] = None) -> LearnJobResult:
+def learn_job(
+    problem: ILCProblem,
+    trials: int,
+    max_memory: Optional[int] = None,
+    progress: Optional[Callable[[int, float], None]] = None,
+) -> LearnJobResult:
     """Simulate ``trials`` trials of the problem's law (reset or cyclic, eq. 5.34)."""
     from ilc.learn.runs import learn
 
-    hist = learn(problem.plant, problem.law, problem.reference, trials, cyclic=problem.cyclic,
-                 keep_every=keep_every(trials), max_memory=max_memory, progress=progress)
+    hist = learn(
+        problem.plant,
+        problem.law,
+        problem.reference,
+        trials,
+        cyclic=problem.cyclic,
+        keep_every=keep_every(trials),
+        max_memory=max_memory,
+        progress=progress,
+    )
     return LearnJobResult(problem, hist)
 
 
 # -- models --------------------------------------------------------------------------------
+
 
 @dataclass
 class ModelsJobResult:
@@ -286,12 +367,24 @@ def models_job() -> ModelsJobResult:
     out = ModelsJobResult()
     for name in generated.MODEL_NAMES:
         model = generated.get(name)
-        out.models.append({
-            "name": name, "description": model.description, "state": list(model.state_names),
-            "inputs": list(model.input_names), "walker": model.is_walker,
-            "functions": list(model.function_names),
-            "parameters": [{"name": p.name, "default": p.default, "unit": p.unit,
-                            "range": p.range_text(), "description": p.description}
-                           for p in model.parameters],
-        })
+        out.models.append(
+            {
+                "name": name,
+                "description": model.description,
+                "state": list(model.state_names),
+                "inputs": list(model.input_names),
+                "walker": model.is_walker,
+                "functions": list(model.function_names),
+                "parameters": [
+                    {
+                        "name": p.name,
+                        "default": p.default,
+                        "unit": p.unit,
+                        "range": p.range_text(),
+                        "description": p.description,
+                    }
+                    for p in model.parameters
+                ],
+            }
+        )
     return out

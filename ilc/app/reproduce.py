@@ -53,8 +53,9 @@ PROGRAM, KIND = "ilc-walking", "reproduce-report"
 _PKG_DIR = Path(__file__).resolve().parents[1]  # the ilc package
 
 
-def _progress(i: int, n: int, name: str, stream=sys.stderr, done: Optional[float] = None,
-              failed: bool = False) -> None:
+def _progress(
+    i: int, n: int, name: str, stream=sys.stderr, done: Optional[float] = None, failed: bool = False
+) -> None:
     filled = int(30 * (i + (1 if done is not None else 0)) / n)
     bar = "#" * filled + "." * (30 - filled)
     status = "running" if done is None else ("FAILED" if failed else f"done in {done:.1f} s")
@@ -117,13 +118,16 @@ def run(out_dir, quick: bool = False, experiments=EXPERIMENTS, stream=sys.stderr
         try:
             _remove_tree(old)
         except OSError as exc:  # the new report is in place; the next start retries
-            stream.write(f"[reproduce] warning: could not remove the old report {old}: "
-                         f"{exc.strerror or exc}\n")
+            stream.write(
+                f"[reproduce] warning: could not remove the old report {old}: "
+                f"{exc.strerror or exc}\n"
+            )
     return records
 
 
-def _run_experiments(fig_dir: Path, quick: bool, experiments, stream
-                     ) -> Tuple[List[Dict], Dict[str, float]]:
+def _run_experiments(
+    fig_dir: Path, quick: bool, experiments, stream
+) -> Tuple[List[Dict], Dict[str, float]]:
     fig_dir.mkdir()
     records: List[Dict] = []
     durations: Dict[str, float] = {}
@@ -137,8 +141,17 @@ def _run_experiments(fig_dir: Path, quick: bool, experiments, stream
         except Exception as exc:  # an experiment's failure is a result, not the end of the report
             failed = True
             tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
-            recs = [record(f"experiment {name}", name.replace("chapter", "ch. "), None, None, None,
-                           False, f"failed: {tb}")]
+            recs = [
+                record(
+                    f"experiment {name}",
+                    name.replace("chapter", "ch. "),
+                    None,
+                    None,
+                    None,
+                    False,
+                    f"failed: {tb}",
+                )
+            ]
         durations[name] = time.perf_counter() - t0
         for r in recs:
             r["experiment"] = name
@@ -153,9 +166,16 @@ def _write_report(tmp: Path, records: List[Dict], quick: bool, durations: Dict[s
     (tmp / "report.md").write_text(report.markdown(records, fig_dir, quick, durations))
     (tmp / "report.html").write_text(report.html_page(records, fig_dir, quick, durations))
     written = sorted(p for p in _listing(tmp) if p not in (MARKER, TMP_MARKER))
-    _write_json(tmp / MARKER, {"program": PROGRAM, "version": __version__, "kind": KIND,
-                               "entries": sorted({p.split("/")[0] for p in written}),
-                               "files": written})
+    _write_json(
+        tmp / MARKER,
+        {
+            "program": PROGRAM,
+            "version": __version__,
+            "kind": KIND,
+            "entries": sorted({p.split("/")[0] for p in written}),
+            "files": written,
+        },
+    )
 
 
 def _write_json(path: Path, data: Dict) -> None:
@@ -168,8 +188,10 @@ def _write_json(path: Path, data: Dict) -> None:
 
 def _os_error(exc: OSError, out: Path) -> OutputPathError:
     where = f" ({exc.filename})" if exc.filename else ""
-    return OutputPathError(f"cannot write the report {out}: {exc.strerror or exc}{where}; "
-                           "any earlier report there is unchanged")
+    return OutputPathError(
+        f"cannot write the report {out}: {exc.strerror or exc}{where}; "
+        "any earlier report there is unchanged"
+    )
 
 
 # --- which folders may be replaced -------------------------------------------------------
@@ -182,8 +204,10 @@ def _check_target(out_dir) -> Path:
     out = Path(out_dir).expanduser().resolve()
     why = _never_replaced(out)
     if why:
-        raise OutputPathError(f"refusing to use {out} as the report folder: {why}; "
-                              f"give a new folder instead, e.g. {out / 'ilc-report'}")
+        raise OutputPathError(
+            f"refusing to use {out} as the report folder: {why}; "
+            f"give a new folder instead, e.g. {out / 'ilc-report'}"
+        )
     if out.is_dir():
         output_dir(out.parent, "folder")  # the old report itself is replaced, not written into
     else:
@@ -230,13 +254,17 @@ def _check_contents(out: Path) -> None:
         return
     marker = _read_marker(out)
     if marker is None:
-        raise OutputPathError(f"{out} exists and is not an earlier report (no valid {MARKER}): "
-                              "replacing it would delete its files; choose a new or empty folder")
+        raise OutputPathError(
+            f"{out} exists and is not an earlier report (no valid {MARKER}): "
+            "replacing it would delete its files; choose a new or empty folder"
+        )
     extra = sorted(set(_listing(out)) - set(marker["files"]) - {MARKER, TMP_MARKER})
     if extra:
-        raise OutputPathError(f"{out} is an earlier report but also holds {out / extra[0]}, "
-                              "which this program did not write: move it out or choose another "
-                              "folder")
+        raise OutputPathError(
+            f"{out} is an earlier report but also holds {out / extra[0]}, "
+            "which this program did not write: move it out or choose another "
+            "folder"
+        )
 
 
 def _read_marker(folder: Path) -> Optional[Dict]:
@@ -245,9 +273,13 @@ def _read_marker(folder: Path) -> Optional[Dict]:
         data = json.loads((folder / MARKER).read_text())
     except (OSError, ValueError):
         return None
-    ok = (isinstance(data, dict) and data.get("program") == PROGRAM and data.get("kind") == KIND
-          and isinstance(data.get("files"), list)
-          and all(isinstance(p, str) for p in data["files"]))
+    ok = (
+        isinstance(data, dict)
+        and data.get("program") == PROGRAM
+        and data.get("kind") == KIND
+        and isinstance(data.get("files"), list)
+        and all(isinstance(p, str) for p in data["files"])
+    )
     return data if ok else None
 
 

@@ -12,8 +12,9 @@ import time
 from typing import Callable, Optional, TextIO
 
 
-def progress_bar(label: str, stream: Optional[TextIO] = None,
-                 every_s: float = 5.0) -> Callable[..., None]:
+def progress_bar(
+    label: str, stream: Optional[TextIO] = None, every_s: float = 5.0
+) -> Callable[..., None]:
     """``show(done, total, note="")``: draw ``[label] [####....] done/total  note``.
 
     Parameters

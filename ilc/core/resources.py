@@ -15,8 +15,22 @@ from typing import Optional
 from ilc.errors import InputError, MemoryBudgetError
 
 DEFAULT_FRACTION = 0.5
-_UNITS = {"": 1, "b": 1, "k": 1024, "kb": 1024, "kib": 1024, "m": 1024**2, "mb": 1024**2, "mib": 1024**2,
-          "g": 1024**3, "gb": 1024**3, "gib": 1024**3, "t": 1024**4, "tb": 1024**4, "tib": 1024**4}
+_UNITS = {
+    "": 1,
+    "b": 1,
+    "k": 1024,
+    "kb": 1024,
+    "kib": 1024,
+    "m": 1024**2,
+    "mb": 1024**2,
+    "mib": 1024**2,
+    "g": 1024**3,
+    "gb": 1024**3,
+    "gib": 1024**3,
+    "t": 1024**4,
+    "tb": 1024**4,
+    "tib": 1024**4,
+}
 
 
 def available_bytes() -> int:
@@ -57,8 +71,13 @@ def human(nbytes: float) -> str:
     return f"{nbytes:.1f} PiB"
 
 
-def check_budget(estimate_bytes: float, what: str, max_bytes: Optional[int] = None,
-                 hint: str = "", limit_name: str = "max_memory") -> None:
+def check_budget(
+    estimate_bytes: float,
+    what: str,
+    max_bytes: Optional[int] = None,
+    hint: str = "",
+    limit_name: str = "max_memory",
+) -> None:
     """Refuse ``what`` if it needs more than ``max_bytes`` (default: :func:`default_budget`).
 
     ``limit_name`` is how the caller's user raises the limit (``--max-memory`` on the
@@ -67,5 +86,7 @@ def check_budget(estimate_bytes: float, what: str, max_bytes: Optional[int] = No
     limit = default_budget() if max_bytes is None else int(max_bytes)
     if estimate_bytes > limit:
         extra = f"; {hint}" if hint else ""
-        raise MemoryBudgetError(f"{what} needs about {human(estimate_bytes)} of memory, over the limit of "
-                                f"{human(limit)} (raise it with {limit_name}){extra}")
+        raise MemoryBudgetError(
+            f"{what} needs about {human(estimate_bytes)} of memory, over the limit of "
+            f"{human(limit)} (raise it with {limit_name}){extra}"
+        )

@@ -68,8 +68,9 @@ def finite_vector(value, names: Sequence[str], what: str) -> np.ndarray:
         raise InputError(f"{what} must be real numbers, got dtype {arr.dtype}")
     v = arr.astype(float)
     if v.shape != (len(names),):
-        raise InputError(f"{what} must have {len(names)} entries ({', '.join(names)}), "
-                         f"got shape {v.shape}")
+        raise InputError(
+            f"{what} must have {len(names)} entries ({', '.join(names)}), got shape {v.shape}"
+        )
     if not np.all(np.isfinite(v)):
         raise InputError(f"{what} is not finite: {v.tolist()}")
     return v

@@ -21,9 +21,19 @@ from ilc.sim.hybrid import SimulationOptions, walk
 from ilc.sim.linearised import simulate_linear
 from ilc.sim.poincare import fixed_point
 
-__all__ = ["THESIS_X0", "THESIS_SLOPE", "STUDIES", "passive_flat", "passive_slope",
-           "flat_ground_study", "slope_limit_cycle_study", "linearisation_study",
-           "hip_mass_study", "leg_mass_study", "run"]
+__all__ = [
+    "THESIS_X0",
+    "THESIS_SLOPE",
+    "STUDIES",
+    "passive_flat",
+    "passive_slope",
+    "flat_ground_study",
+    "slope_limit_cycle_study",
+    "linearisation_study",
+    "hip_mass_study",
+    "leg_mass_study",
+    "run",
+]
 
 THESIS_SLOPE = math.radians(-3.0)  # section 3.4.2, downhill
 RECORD = SimulationOptions(record_trajectory=True)
@@ -80,20 +90,45 @@ def flat_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
         The result records (see :func:`ilc.experiments.records.record`).
     """
     flat = passive_flat(10)
-    plots.stick_diagram(compass_gait, flat, {"slope": 0.0}, fig_dir / "fig_3_3_stick_flat.png",
-                        "Fig. 3.3: passive compass gait, flat ground, 10 steps")
-    plots.phase_portrait(flat, fig_dir / "fig_3_4_phase_flat.png",
-                         "Fig. 3.4: one leg, flat ground, 10 steps")
+    plots.stick_diagram(
+        compass_gait,
+        flat,
+        {"slope": 0.0},
+        fig_dir / "fig_3_3_stick_flat.png",
+        "Fig. 3.3: passive compass gait, flat ground, 10 steps",
+    )
+    plots.phase_portrait(
+        flat, fig_dir / "fig_3_4_phase_flat.png", "Fig. 3.4: one leg, flat ground, 10 steps"
+    )
     lengths = [s.step_length for s in flat.steps]
     losses = [s.energy_pre - s.energy_post for s in flat.steps]
     shrinking = bool(np.all(np.diff(lengths) < 0))
     return [
-        record("flat ground: steps completed of 10", "3.3.1", None, len(flat.steps), None,
-               len(flat.steps) == 10 and not flat.fell),
-        record("flat ground: step length decreases every step", "3.3.1", None, shrinking, None,
-               shrinking, "the thesis: 'steps ... getting smaller and smaller'"),
-        record("flat ground: energy lost at every impact (J, smallest)", "3.3.1", None,
-               float(min(losses)), None, min(losses) > 0),
+        record(
+            "flat ground: steps completed of 10",
+            "3.3.1",
+            None,
+            len(flat.steps),
+            None,
+            len(flat.steps) == 10 and not flat.fell,
+        ),
+        record(
+            "flat ground: step length decreases every step",
+            "3.3.1",
+            None,
+            shrinking,
+            None,
+            shrinking,
+            "the thesis: 'steps ... getting smaller and smaller'",
+        ),
+        record(
+            "flat ground: energy lost at every impact (J, smallest)",
+            "3.3.1",
+            None,
+            float(min(losses)),
+            None,
+            min(losses) > 0,
+        ),
     ]
 
 
@@ -116,27 +151,60 @@ def slope_limit_cycle_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
         The result records (see :func:`ilc.experiments.records.record`).
     """
     slope = passive_slope(12 if quick else 30)
-    plots.stick_diagram(compass_gait, slope, {"slope": THESIS_SLOPE},
-                        fig_dir / "fig_3_6_stick_slope.png",
-                        "Fig. 3.6: passive compass gait down a 3 degree slope")
-    plots.phase_portrait(slope, fig_dir / "fig_3_7_limit_cycle_slope.png",
-                         "Fig. 3.7: limit cycle down the slope")
+    plots.stick_diagram(
+        compass_gait,
+        slope,
+        {"slope": THESIS_SLOPE},
+        fig_dir / "fig_3_6_stick_slope.png",
+        "Fig. 3.6: passive compass gait down a 3 degree slope",
+    )
+    plots.phase_portrait(
+        slope, fig_dir / "fig_3_7_limit_cycle_slope.png", "Fig. 3.7: limit cycle down the slope"
+    )
     fp = fixed_point(compass_gait, slope.steps[-1].x_post, params={"slope": THESIS_SLOPE})
-    plots.eigenvalue_map(fp.multipliers, fig_dir / "fig_3_7b_multipliers_slope.png",
-                         "Floquet multipliers of the -3 degree passive gait", "multipliers")
+    plots.eigenvalue_map(
+        fp.multipliers,
+        fig_dir / "fig_3_7b_multipliers_slope.png",
+        "Floquet multipliers of the -3 degree passive gait",
+        "multipliers",
+    )
     gap = float(np.max(np.abs(slope.steps[-1].x_post - fp.state)))
     tol = 1e-3 if quick else 1e-6  # quick: 12 steps instead of 30
     return [
-        record("slope -3 deg: fixed point residual", "3.4.2", None, fp.residual, 1e-10,
-               fp.residual <= 1e-10),
-        record("slope -3 deg: post-impact fixed point [q1, q2, dq1, dq2]", "3.4.2", None,
-               [round(float(v), 6) for v in fp.state], None, True),
+        record(
+            "slope -3 deg: fixed point residual",
+            "3.4.2",
+            None,
+            fp.residual,
+            1e-10,
+            fp.residual <= 1e-10,
+        ),
+        record(
+            "slope -3 deg: post-impact fixed point [q1, q2, dq1, dq2]",
+            "3.4.2",
+            None,
+            [round(float(v), 6) for v in fp.state],
+            None,
+            True,
+        ),
         record("slope -3 deg: step period (s)", "3.4.2", None, round(fp.period, 6), None, True),
-        record("slope -3 deg: largest multiplier modulus", "3.4.2", None,
-               round(fp.spectral_radius, 6), 1.0, fp.stable,
-               "thesis: 'converged to a stable limit cycle'"),
-        record("slope -3 deg: walk from x0 reaches the fixed point (max abs gap)", "3.4.2", None,
-               gap, tol, gap < tol),
+        record(
+            "slope -3 deg: largest multiplier modulus",
+            "3.4.2",
+            None,
+            round(fp.spectral_radius, 6),
+            1.0,
+            fp.stable,
+            "thesis: 'converged to a stable limit cycle'",
+        ),
+        record(
+            "slope -3 deg: walk from x0 reaches the fixed point (max abs gap)",
+            "3.4.2",
+            None,
+            gap,
+            tol,
+            gap < tol,
+        ),
     ]
 
 
@@ -159,12 +227,25 @@ def linearisation_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     first = passive_flat(10).steps[0]
     dt = float(np.diff(first.t[:2])[0])
     lin = simulate_linear(cg, first.x_start, dt, len(first.t) - 2, params={"slope": 0.0})
-    plots.compare_trajectories(first.t[:-1], {"nonlinear": first.x[:-1], "linearised": lin},
-                               cg.state_names, fig_dir / "fig_3_8_linear_vs_nonlinear.png",
-                               "Fig. 3.8: nonlinear and linearised compass gait over one swing")
+    plots.compare_trajectories(
+        first.t[:-1],
+        {"nonlinear": first.x[:-1], "linearised": lin},
+        cg.state_names,
+        fig_dir / "fig_3_8_linear_vs_nonlinear.png",
+        "Fig. 3.8: nonlinear and linearised compass gait over one swing",
+    )
     dev = float(np.max(np.abs(lin[:, :2] - first.x[:-1, :2])))
-    return [record("linearised vs nonlinear: max angle gap over the first swing (rad)", "3.6",
-                   None, round(dev, 4), None, True, "the thesis calls the linear model 'close'")]
+    return [
+        record(
+            "linearised vs nonlinear: max angle gap over the first swing (rad)",
+            "3.6",
+            None,
+            round(dev, 4),
+            None,
+            True,
+            "the thesis calls the linear model 'close'",
+        )
+    ]
 
 
 def _mass_family(fig_dir: Path, quick: bool, fig: str, name: str) -> List[Dict]:
@@ -173,15 +254,30 @@ def _mass_family(fig_dir: Path, quick: bool, fig: str, name: str) -> List[Dict]:
     family = []
     for scale in (0.8, 1.0, 1.2):
         value = cg.defaults[name] * scale
-        family.append((f"{name} = {value:g} kg",
-                       walk(cg, THESIS_X0, 6 if quick else 10,
-                            params={"slope": 0.0, name: value}, options=RECORD)))
+        family.append(
+            (
+                f"{name} = {value:g} kg",
+                walk(
+                    cg,
+                    THESIS_X0,
+                    6 if quick else 10,
+                    params={"slope": 0.0, name: value},
+                    options=RECORD,
+                ),
+            )
+        )
     label = "hip" if name == "m_h" else "leg"
-    plots.phase_family(family, fig_dir / f"fig_{fig}_phase_{label}_mass.png",
-                       f"Fig. {fig.replace('_', '.')}: +-20 % {label} mass, flat ground")
+    plots.phase_family(
+        family,
+        fig_dir / f"fig_{fig}_phase_{label}_mass.png",
+        f"Fig. {fig.replace('_', '.')}: +-20 % {label} mass, flat ground",
+    )
     complete = all(not w.fell for _, w in family)
-    return [record(f"+-20 % {label} mass: all three walks complete", "3.7", None, complete, None,
-                   complete)]
+    return [
+        record(
+            f"+-20 % {label} mass: all three walks complete", "3.7", None, complete, None, complete
+        )
+    ]
 
 
 def hip_mass_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
@@ -220,8 +316,13 @@ def leg_mass_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     return _mass_family(fig_dir, quick, "3_10", "m")
 
 
-STUDIES = (flat_ground_study, slope_limit_cycle_study, linearisation_study, hip_mass_study,
-           leg_mass_study)
+STUDIES = (
+    flat_ground_study,
+    slope_limit_cycle_study,
+    linearisation_study,
+    hip_mass_study,
+    leg_mass_study,
+)
 
 
 def run(fig_dir, quick: bool = False) -> List[Dict]:

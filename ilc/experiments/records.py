@@ -6,8 +6,15 @@ from __future__ import annotations
 from typing import Any, Dict, Optional
 
 
-def record(quantity: str, section: str, thesis: Optional[Any], reproduced: Any,
-           tolerance: Optional[float], ok: bool, note: str = "") -> Dict[str, Any]:
+def record(
+    quantity: str,
+    section: str,
+    thesis: Optional[Any],
+    reproduced: Any,
+    tolerance: Optional[float],
+    ok: bool,
+    note: str = "",
+) -> Dict[str, Any]:
     """One result record, as the reports and ``--json`` print it.
 
     Parameters
@@ -33,5 +40,12 @@ def record(quantity: str, section: str, thesis: Optional[Any], reproduced: Any,
         Keys ``quantity``, ``section``, ``thesis``, ``reproduced``, ``tolerance``, ``ok`` and
         ``note``.
     """
-    return {"quantity": quantity, "section": section, "thesis": thesis, "reproduced": reproduced,
-            "tolerance": tolerance, "ok": bool(ok), "note": note}
+    return {
+        "quantity": quantity,
+        "section": section,
+        "thesis": thesis,
+        "reproduced": reproduced,
+        "tolerance": tolerance,
+        "ok": bool(ok),
+        "note": note,
+    }

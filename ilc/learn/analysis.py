@@ -37,8 +37,10 @@ def check_finite_operator(t: np.ndarray) -> None:
     """Refuse an operator that is not finite, or so large that its products overflow."""
     largest = float(np.max(np.abs(t))) if t.size else 0.0
     if not math.isfinite(largest) or largest > MAX_OPERATOR_ENTRY:
-        raise InputError(f"the error operator is not finite (largest entry {largest:.3g}); "
-                         "are the gains too large?")
+        raise InputError(
+            f"the error operator is not finite (largest entry {largest:.3g}); "
+            "are the gains too large?"
+        )
 
 
 def block_lower_triangular(t: np.ndarray, block: int) -> bool:
@@ -46,7 +48,7 @@ def block_lower_triangular(t: np.ndarray, block: int) -> bool:
     if n % block:
         return False
     for i in range(0, n, block):
-        if np.any(t[i:i + block, i + block:] != 0):
+        if np.any(t[i : i + block, i + block :] != 0):
             return False
     return True
 
@@ -54,7 +56,12 @@ def block_lower_triangular(t: np.ndarray, block: int) -> bool:
 def eigenvalues(t: np.ndarray, block: Optional[int] = None) -> np.ndarray:
     """All eigenvalues by decreasing modulus; exact from diagonal blocks when block triangular."""
     if block is not None and block_lower_triangular(t, block):
-        eig = np.concatenate([np.linalg.eigvals(t[i:i + block, i:i + block]) for i in range(0, t.shape[0], block)])
+        eig = np.concatenate(
+            [
+                np.linalg.eigvals(t[i : i + block, i : i + block])
+                for i in range(0, t.shape[0], block)
+            ]
+        )
     else:
         eig = np.linalg.eigvals(t)
     return eig[np.argsort(-np.abs(eig), kind="stable")]
@@ -115,7 +122,9 @@ def analyse(t: np.ndarray, block: int = 1, first_input: int = 0) -> SpectralRepo
     lam2 = float(np.abs(distinct[0])) if distinct.size else rho
     cond = float(np.linalg.cond(vecs))
     v = normalise_sign(null_vector(t, eig[0]), first_input)
-    return SpectralReport(eig, rho, float(np.linalg.norm(t, 2)), v, lam2 / rho if rho else 0.0, cond, structured)
+    return SpectralReport(
+        eig, rho, float(np.linalg.norm(t, 2)), v, lam2 / rho if rho else 0.0, cond, structured
+    )
 
 
 def high_precision_eigenvalues(t: np.ndarray, dps: int = 60) -> np.ndarray:
@@ -150,8 +159,9 @@ def _spectral_norm(a: np.ndarray) -> float:
     return float(svds(a, k=1, v0=v0, return_singular_vectors=False, tol=1e-10)[0])
 
 
-def transient_growth(t: np.ndarray, max_power: int = 5000,
-                     progress: Optional[Callable[[int, int], None]] = None) -> tuple:
+def transient_growth(
+    t: np.ndarray, max_power: int = 5000, progress: Optional[Callable[[int, int], None]] = None
+) -> tuple:
     """``(max_k ||T^k||_2, argmax k)`` over ``k = 1..max_power`` (stops once it decays far).
 
     Small operators take every power (:func:`transient_growth_method`). Large ones would cost
@@ -197,7 +207,9 @@ def jordan_evolution(t: np.ndarray, du1: np.ndarray, trials: int) -> np.ndarray:
     m = t.shape[0]
     lam = t[0, 0]
     if not (np.allclose(np.diag(t), lam) and np.allclose(np.triu(t, 1), 0)):
-        raise InputError("the binomial expansion needs a lower-triangular T with a constant diagonal")
+        raise InputError(
+            "the binomial expansion needs a lower-triangular T with a constant diagonal"
+        )
     n_mat = t - lam * np.eye(m)
     w = [np.asarray(du1, dtype=float)]
     for _ in range(1, m):
@@ -210,7 +222,12 @@ def jordan_evolution(t: np.ndarray, du1: np.ndarray, trials: int) -> np.ndarray:
         if lam == 0:
             coeff = np.where(r == kk, 1.0, 0.0)
         else:
-            logc = gammaln(kk + 1) - gammaln(r + 1) - gammaln(kk - r + 1) + (kk - r) * math.log(abs(lam))
+            logc = (
+                gammaln(kk + 1)
+                - gammaln(r + 1)
+                - gammaln(kk - r + 1)
+                + (kk - r) * math.log(abs(lam))
+            )
             coeff = np.exp(logc) * np.sign(lam) ** (kk - r)
         out[idx] = coeff @ w[: r.size]
     return out

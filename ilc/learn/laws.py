@@ -33,7 +33,9 @@ class LiftedLaw:
     gain: np.ndarray
     anchor: float = 0.0
 
-    def update(self, u: np.ndarray, e: np.ndarray, u_first: Optional[np.ndarray] = None) -> np.ndarray:
+    def update(
+        self, u: np.ndarray, e: np.ndarray, u_first: Optional[np.ndarray] = None
+    ) -> np.ndarray:
         """Next trial's stacked input from this trial's stacked input and errors."""
         out = self.retain @ u + self.gain @ e
         if self.anchor:
@@ -62,7 +64,7 @@ def _stencil(m: int, p: int, q: int, terms: Sequence[Tuple[int, np.ndarray]]) ->
         for i in range(m):
             j = i + offset
             if 0 <= j <= m:
-                g[i * p:(i + 1) * p, j * q:(j + 1) * q] += k
+                g[i * p : (i + 1) * p, j * q : (j + 1) * q] += k
     return g
 
 
@@ -76,7 +78,9 @@ class UpdateLaw:
 
     def lifted(self, plant: LTIPlant, m: int) -> LiftedLaw:
         m = check_samples(m)
-        return LiftedLaw(np.eye(m * plant.p), _stencil(m, plant.p, plant.q, self.terms(plant.p, plant.q)))
+        return LiftedLaw(
+            np.eye(m * plant.p), _stencil(m, plant.p, plant.q, self.terms(plant.p, plant.q))
+        )
 
     def __repr__(self):
         return f"<{self.name} update law>"
@@ -146,7 +150,7 @@ def _running_sum(m, p, q, ki) -> np.ndarray:
     g = np.zeros((m * p, (m + 1) * q))
     for i in range(m):
         for j in range(i + 1):
-            g[i * p:(i + 1) * p, j * q:(j + 1) * q] = ki
+            g[i * p : (i + 1) * p, j * q : (j + 1) * q] = ki
     return g
 
 
@@ -161,7 +165,9 @@ class PID(UpdateLaw):
     def lifted(self, plant, m):
         m = check_samples(m)
         p, q = plant.p, plant.q
-        kp, ki, kd = (gain_matrix(v, p, q, n) for v, n in ((self.kp, "Kp"), (self.ki, "Ki"), (self.kd, "Kd")))
+        kp, ki, kd = (
+            gain_matrix(v, p, q, n) for v, n in ((self.kp, "Kp"), (self.ki, "Ki"), (self.kd, "Kd"))
+        )
         g = _stencil(m, p, q, [(0, kp), (1, kd), (0, -kd)]) + _running_sum(m, p, q, ki)
         return LiftedLaw(np.eye(m * p), g)
 
@@ -189,7 +195,9 @@ class Anticipatory(UpdateLaw):
 
     def __init__(self, gain, shift: int):
         if isinstance(shift, bool) or not isinstance(shift, (int, np.integer)) or shift < 0:
-            raise InputError(f"anticipation shift Delta must be a non-negative integer, got {shift!r}")
+            raise InputError(
+                f"anticipation shift Delta must be a non-negative integer, got {shift!r}"
+            )
         self.gain, self.shift = gain, int(shift)
 
     def terms(self, p, q):
@@ -240,10 +248,18 @@ class NormOptimal(UpdateLaw):
     def lifted(self, plant, m):
         m = check_samples(m)
         p, q = plant.p, plant.q
-        qw = np.kron(np.eye(m), np.atleast_2d(self.q_weight) * (np.eye(q) if np.ndim(self.q_weight) == 0 else 1))
-        rw = np.kron(np.eye(m), np.atleast_2d(self.r_weight) * (np.eye(p) if np.ndim(self.r_weight) == 0 else 1))
+        qw = np.kron(
+            np.eye(m),
+            np.atleast_2d(self.q_weight) * (np.eye(q) if np.ndim(self.q_weight) == 0 else 1),
+        )
+        rw = np.kron(
+            np.eye(m),
+            np.atleast_2d(self.r_weight) * (np.eye(p) if np.ndim(self.r_weight) == 0 else 1),
+        )
         if qw.shape != (m * q, m * q) or rw.shape != (m * p, m * p):
-            raise InputError(f"norm-optimal weights must be scalars or {q}x{q} (Q) and {p}x{p} (R) matrices")
+            raise InputError(
+                f"norm-optimal weights must be scalars or {q}x{q} (Q) and {p}x{p} (R) matrices"
+            )
         h = plant.lifted_h(m)
         gain = np.linalg.solve(h.T @ qw @ h + rw, h.T @ qw)
         g = np.zeros((m * p, (m + 1) * q))
@@ -265,5 +281,9 @@ def make_law(name: str, kp=None, kd=None) -> UpdateLaw:
             raise InputError(f"law {name} needs the gain {gain}")
         if gain not in uses and value is not None:
             raise InputError(f"law {name} has no gain {gain} (it uses {' and '.join(uses)})")
-    return {"p": lambda: P(kp), "d": lambda: D(kd), "pd": lambda: PD(kp, kd),
-            "pdm": lambda: PDModified(kp, kd)}[name]()
+    return {
+        "p": lambda: P(kp),
+        "d": lambda: D(kd),
+        "pd": lambda: PD(kp, kd),
+        "pdm": lambda: PDModified(kp, kd),
+    }[name]()

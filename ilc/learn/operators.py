@@ -35,7 +35,9 @@ def operator_memory_bytes(n: int, p: int, q: int, m: int, cyclic: bool = False) 
     return 8.0 * (lifted + law + 10 * size**2)
 
 
-def input_error_operator(plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool = False) -> np.ndarray:
+def input_error_operator(
+    plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool = False
+) -> np.ndarray:
     """``T`` (reset, ``Mp x Mp``) or ``T_aug`` (cyclic, ``(n + Mp)`` square)."""
     lift, lw = plant.lifted(m), law.lifted(plant, m)
     g_c = lw.gain @ lift.cbar
@@ -47,8 +49,14 @@ def input_error_operator(plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool =
     return np.vstack([top, np.hstack([-g_c @ lift.phi, t_uu])])
 
 
-def affine_term(plant: LTIPlant, law: UpdateLaw, m: int, u_star: np.ndarray, u_first: np.ndarray,
-                cyclic: bool = False) -> np.ndarray:
+def affine_term(
+    plant: LTIPlant,
+    law: UpdateLaw,
+    m: int,
+    u_star: np.ndarray,
+    u_first: np.ndarray,
+    cyclic: bool = False,
+) -> np.ndarray:
     """Constant ``c`` in ``v(k+1) = T v(k) + c``: ``(I - R) u* - a u(1st trial)``.
 
     Zero for laws with ``R = I`` and no anchor; the Q-filter and the forgetting factor make
@@ -70,11 +78,15 @@ def output_error_matrix(plant: LTIPlant, law: UpdateLaw, m: int) -> np.ndarray:
     q = plant.q
     h = (lift.cbar @ lift.gamma)[q:]  # e(2..M+1) from Delta u
     if lw.anchor or not np.allclose(lw.retain, np.eye(len(lw.retain))):
-        raise InputError(f"the output-error matrix needs u(k+1) = u(k) + G e(k); {law.name} also scales u(k)")
+        raise InputError(
+            f"the output-error matrix needs u(k+1) = u(k) + G e(k); {law.name} also scales u(k)"
+        )
     return np.eye(h.shape[0]) - h @ lw.gain[:, q:]
 
 
-def state_error_operator(plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool = False) -> np.ndarray:
+def state_error_operator(
+    plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool = False
+) -> np.ndarray:
     """``Delta X(k+1) = L_x Delta X(k)`` on the stacked state errors ``x(1..M+1)``.
 
     Derived here (docs/conventions.md, thesis note 10: eqs. 5.19 and 5.33 are not used). The trial's
@@ -90,8 +102,8 @@ def state_error_operator(plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool =
     b_pinv = np.linalg.pinv(plant.B)
     rec_u = np.zeros((m * p, (m + 1) * n))
     for i in range(m):
-        rec_u[i * p:(i + 1) * p, (i + 1) * n:(i + 2) * n] = b_pinv
-        rec_u[i * p:(i + 1) * p, i * n:(i + 1) * n] = -b_pinv @ plant.A
+        rec_u[i * p : (i + 1) * p, (i + 1) * n : (i + 2) * n] = b_pinv
+        rec_u[i * p : (i + 1) * p, i * n : (i + 1) * n] = -b_pinv @ plant.A
     t = input_error_operator(plant, law, m, cyclic)
     if not cyclic:
         return lift.gamma @ t @ rec_u

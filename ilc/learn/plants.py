@@ -64,7 +64,9 @@ class LTIPlant:
         if a.shape[0] != a.shape[1]:
             raise InputError(f"A must be square, got {a.shape}")
         n = a.shape[0]
-        b = _matrix(np.reshape(self.B, (n, -1)) if np.size(self.B) % n == 0 else self.B, "B", rows=n)
+        b = _matrix(
+            np.reshape(self.B, (n, -1)) if np.size(self.B) % n == 0 else self.B, "B", rows=n
+        )
         c = _matrix(self.C, "C", cols=n)
         object.__setattr__(self, "A", a)
         object.__setattr__(self, "B", b)
@@ -103,7 +105,7 @@ class LTIPlant:
         out = np.zeros((m * self.q, m * self.p))
         for i in range(m):
             for j in range(i + 1):
-                out[i * self.q:(i + 1) * self.q, j * self.p:(j + 1) * self.p] = h[i - j]
+                out[i * self.q : (i + 1) * self.q, j * self.p : (j + 1) * self.p] = h[i - j]
         return out
 
     def lifted(self, m: int) -> Lifted:
@@ -128,11 +130,13 @@ def _lifted(plant: "LTIPlant", m: int) -> Lifted:
     gamma = np.zeros(((m + 1) * n, m * p))
     for i in range(1, m + 1):
         for j in range(i):
-            gamma[i * n:(i + 1) * n, j * p:(j + 1) * p] = powers[i - 1 - j] @ plant.B
+            gamma[i * n : (i + 1) * n, j * p : (j + 1) * p] = powers[i - 1 - j] @ plant.B
     return Lifted(phi, gamma, np.kron(np.eye(m + 1), plant.C), m)
 
 
-def from_model(model, ts: float, params: Optional[dict] = None, c=None, input_matrix=None, name=None) -> LTIPlant:
+def from_model(
+    model, ts: float, params: Optional[dict] = None, c=None, input_matrix=None, name=None
+) -> LTIPlant:
     """A generated model's ``linearize()``, discretised exactly by zero-order hold at ``ts``.
 
     ``input_matrix`` replaces the continuous ``B`` (e.g. the thesis' ``[0, 1]^T`` for the pendulum).
@@ -144,7 +148,9 @@ def from_model(model, ts: float, params: Optional[dict] = None, c=None, input_ma
     if input_matrix is not None:
         b = _matrix(input_matrix, "input_matrix", rows=a.shape[0])
     ad, bd = zero_order_hold(a, b, ts)
-    return LTIPlant(ad, bd, np.eye(a.shape[0]) if c is None else c, ts, name or model.name, model.state_names)
+    return LTIPlant(
+        ad, bd, np.eye(a.shape[0]) if c is None else c, ts, name or model.name, model.state_names
+    )
 
 
 def siso() -> LTIPlant:
@@ -166,4 +172,6 @@ def pendulum(convention: str = "thesis", params: Optional[dict] = None) -> LTIPl
     if convention not in ("thesis", "physical"):
         raise InputError(f"convention must be 'thesis' or 'physical', got {convention!r}")
     b = [[0.0], [1.0]] if convention == "thesis" else None
-    return from_model(model, PENDULUM_TS, params, input_matrix=b, name=f"pendulum ({convention} input)")
+    return from_model(
+        model, PENDULUM_TS, params, input_matrix=b, name=f"pendulum ({convention} input)"
+    )

@@ -23,12 +23,19 @@ PENDULUM_THETA0 = math.pi / 4
 PENDULUM_PD_GAINS = (40.0, 8.0)  # Kp (1/s^2), Kd (1/s), for the thesis input convention
 
 
-def pd_tracking_reference(plant: LTIPlant, m: int, theta0: float = PENDULUM_THETA0, period: float = 2.0,
-                          gains=PENDULUM_PD_GAINS) -> Reference:
+def pd_tracking_reference(
+    plant: LTIPlant,
+    m: int,
+    theta0: float = PENDULUM_THETA0,
+    period: float = 2.0,
+    gains=PENDULUM_PD_GAINS,
+) -> Reference:
     """Closed-loop PD tracking of ``theta0 cos(2 pi t / period)`` on a 2-state plant, ``m`` samples."""
     m = check_samples(m)
     if plant.n != 2 or plant.p != 1 or plant.ts is None:
-        raise InputError("the PD reference is for a sampled single-input, two-state plant (angle, rate)")
+        raise InputError(
+            "the PD reference is for a sampled single-input, two-state plant (angle, rate)"
+        )
     w = 2 * math.pi / period
     scale = float(plant.B[1, 0] / plant.ts) if plant.B[1, 0] else 1.0  # input -> acceleration
     kp, kd = gains
@@ -37,7 +44,11 @@ def pd_tracking_reference(plant: LTIPlant, m: int, theta0: float = PENDULUM_THET
     x[0] = [theta0, 0.0]
     for i in range(m):
         t = i * plant.ts
-        th, om, acc = theta0 * math.cos(w * t), -theta0 * w * math.sin(w * t), -theta0 * w * w * math.cos(w * t)
+        th, om, acc = (
+            theta0 * math.cos(w * t),
+            -theta0 * w * math.sin(w * t),
+            -theta0 * w * w * math.cos(w * t),
+        )
         u[i, 0] = (kp * (th - x[i, 0]) + kd * (om - x[i, 1]) + acc) / scale
         x[i + 1] = plant.A @ x[i] + plant.B[:, 0] * u[i, 0]
     return Reference(x, u)

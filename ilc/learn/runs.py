@@ -36,7 +36,9 @@ class Reference:
         x, u = np.atleast_2d(np.asarray(self.x, float)), np.asarray(self.u, float)
         u = u.reshape(len(u), -1)
         if x.shape[0] != u.shape[0] + 1:
-            raise InputError(f"reference needs M+1 states for M inputs, got {x.shape[0]} and {u.shape[0]}")
+            raise InputError(
+                f"reference needs M+1 states for M inputs, got {x.shape[0]} and {u.shape[0]}"
+            )
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(u))):
             raise InputError("reference has non-finite entries")
         object.__setattr__(self, "x", x)
@@ -96,7 +98,9 @@ class ModelPlant:
     C: Optional[np.ndarray] = None
 
     def __post_init__(self):
-        self.C = np.eye(self.model.n_x) if self.C is None else np.atleast_2d(np.asarray(self.C, float))
+        self.C = (
+            np.eye(self.model.n_x) if self.C is None else np.atleast_2d(np.asarray(self.C, float))
+        )
 
     @property
     def n(self):
@@ -112,8 +116,13 @@ class ModelPlant:
 
     def simulate(self, x1, u) -> np.ndarray:
         u = np.asarray(u, dtype=float).reshape(-1, self.p)
-        traj = self.model.rollout(x1, np.repeat(u, self.substeps, axis=0), self.ts / self.substeps,
-                                  len(u) * self.substeps, **self.params)
+        traj = self.model.rollout(
+            x1,
+            np.repeat(u, self.substeps, axis=0),
+            self.ts / self.substeps,
+            len(u) * self.substeps,
+            **self.params,
+        )
         return traj[:: self.substeps]
 
 
@@ -132,10 +141,20 @@ def learn_memory_bytes(n: int, p: int, q: int, m: int, trials: int, keep_every: 
     return 8.0 * (2 * (lifted + law) + 3 * trials + kept)
 
 
-def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool = False,
-          u_first: Optional[np.ndarray] = None, transfer: Transfer = "error", divergence_bound: float = 1e6,
-          lifted_plant: Optional[LTIPlant] = None, progress: Optional[Callable[[int, float], None]] = None,
-          keep_every: int = 1, max_memory: Optional[int] = None) -> LearningHistory:
+def learn(
+    plant,
+    law: UpdateLaw,
+    reference: Reference,
+    trials: int,
+    cyclic: bool = False,
+    u_first: Optional[np.ndarray] = None,
+    transfer: Transfer = "error",
+    divergence_bound: float = 1e6,
+    lifted_plant: Optional[LTIPlant] = None,
+    progress: Optional[Callable[[int, float], None]] = None,
+    keep_every: int = 1,
+    max_memory: Optional[int] = None,
+) -> LearningHistory:
     """Run ``trials`` trials and return the full history (also when learning diverges).
 
     Divergence (a non-finite value, or an RMS state or input error above
@@ -149,16 +168,25 @@ def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool
     trials = positive_int(trials, "the number of trials")
     keep_every = positive_int(keep_every, "keep_every")
     m = check_samples(reference.samples)
-    check_budget(learn_memory_bytes(plant.n, plant.p, plant.q, m, int(trials), int(keep_every)),
-                 f"learning {trials} trials of {m} samples", max_memory,
-                 hint="store fewer trials with keep_every" if keep_every == 1 else "")
+    check_budget(
+        learn_memory_bytes(plant.n, plant.p, plant.q, m, int(trials), int(keep_every)),
+        f"learning {trials} trials of {m} samples",
+        max_memory,
+        hint="store fewer trials with keep_every" if keep_every == 1 else "",
+    )
     if reference.x.shape[1] != plant.n or reference.u.shape[1] != plant.p:
-        raise InputError(f"reference has {reference.x.shape[1]} states and {reference.u.shape[1]} inputs; "
-                         f"the plant has {plant.n} and {plant.p}")
+        raise InputError(
+            f"reference has {reference.x.shape[1]} states and {reference.u.shape[1]} inputs; "
+            f"the plant has {plant.n} and {plant.p}"
+        )
     if transfer not in ("error", "state") and not callable(transfer):
         raise InputError(f"transfer must be 'error', 'state' or a callable, got {transfer!r}")
     lifted_law = law.lifted(lifted_plant or plant, m)
-    u = np.zeros(m * plant.p) if u_first is None else np.asarray(u_first, dtype=float).reshape(-1).copy()
+    u = (
+        np.zeros(m * plant.p)
+        if u_first is None
+        else np.asarray(u_first, dtype=float).reshape(-1).copy()
+    )
     if u.shape != (m * plant.p,):
         raise InputError(f"first-trial input must have {m} x {plant.p} entries")
     u_first = u.copy()
@@ -172,13 +200,20 @@ def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool
     diverged, message, done = False, "", trials
     with np.errstate(over="ignore", invalid="ignore"):  # divergence is detected below
         for k in range(trials):
-            x = lift.phi @ x1 + lift.gamma @ u if lift is not None else plant.simulate(x1, u).reshape(-1)
+            x = (
+                lift.phi @ x1 + lift.gamma @ u
+                if lift is not None
+                else plant.simulate(x1, u).reshape(-1)
+            )
             dx = x_star - x
             e = c_bar @ dx
             rms_x = math.sqrt(float(dx @ dx) / dx.size)
             rms_u = math.sqrt(float((u_star - u) @ (u_star - u)) / u.size)
             rms[k] = rms_u, rms_x, math.sqrt(float(dx[: plant.n] @ dx[: plant.n]) / plant.n)
-            bad = not (math.isfinite(rms_x) and math.isfinite(rms_u)) or max(rms_x, rms_u) > divergence_bound
+            bad = (
+                not (math.isfinite(rms_x) and math.isfinite(rms_u))
+                or max(rms_x, rms_u) > divergence_bound
+            )
             if k % keep_every == 0 or k == trials - 1 or bad:
                 kept.append(k)
                 us.append(u.copy())
@@ -186,8 +221,10 @@ def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool
                 es.append(e)
             if bad:
                 diverged, done = True, k + 1
-                message = (f"learning diverged at trial {k + 1}: RMS state error {rms_x:.3g}, RMS input error "
-                           f"{rms_u:.3g} (bound {divergence_bound:g})")
+                message = (
+                    f"learning diverged at trial {k + 1}: RMS state error {rms_x:.3g}, RMS input error "
+                    f"{rms_u:.3g} (bound {divergence_bound:g})"
+                )
                 break
             if progress is not None:
                 progress(k, rms_x)
@@ -195,12 +232,21 @@ def learn(plant, law: UpdateLaw, reference: Reference, trials: int, cyclic: bool
             if not cyclic:
                 x1 = reference.x[0].copy()
             elif transfer == "error":
-                x1 = reference.x[0] + (x[-plant.n:] - reference.x[-1])
+                x1 = reference.x[0] + (x[-plant.n :] - reference.x[-1])
             elif transfer == "state":
-                x1 = x[-plant.n:].copy()
+                x1 = x[-plant.n :].copy()
             else:
-                x1 = np.asarray(transfer(x[-plant.n:], k), dtype=float)
+                x1 = np.asarray(transfer(x[-plant.n :], k), dtype=float)
     n_kept = len(kept)
-    return LearningHistory(np.array(us).reshape(n_kept, m, plant.p), np.array(xs).reshape(n_kept, m + 1, plant.n),
-                           np.array(es).reshape(n_kept, m + 1, plant.q), np.array(kept), rms[:done, 0],
-                           rms[:done, 1], rms[:done, 2], reference, diverged, message)
+    return LearningHistory(
+        np.array(us).reshape(n_kept, m, plant.p),
+        np.array(xs).reshape(n_kept, m + 1, plant.n),
+        np.array(es).reshape(n_kept, m + 1, plant.q),
+        np.array(kept),
+        rms[:done, 0],
+        rms[:done, 1],
+        rms[:done, 2],
+        reference,
+        diverged,
+        message,
+    )

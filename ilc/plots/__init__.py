@@ -46,7 +46,9 @@ def _finish(fig, ax, path, title: str, xlabel: str, ylabel: str, legend: bool = 
 def ground_to_world(points: np.ndarray, slope: float) -> np.ndarray:
     """Ground-frame points ``(..., 2)`` to world coordinates (x right, y up)."""
     c, s = np.cos(slope), np.sin(slope)
-    return np.stack([c * points[..., 0] - s * points[..., 1], s * points[..., 0] + c * points[..., 1]], -1)
+    return np.stack(
+        [c * points[..., 0] - s * points[..., 1], s * points[..., 0] + c * points[..., 1]], -1
+    )
 
 
 def stick_diagram(model, walk, params: Dict, path, title: str, snapshots_per_step: int = 6) -> Path:
@@ -64,8 +66,11 @@ def stick_diagram(model, walk, params: Dict, path, title: str, snapshots_per_ste
         foot = model.swing_foot(q, **params)
         stance = np.zeros_like(hip)
         off = np.array([origin, 0.0])
-        for h, f, st in zip(ground_to_world(hip + off, slope), ground_to_world(foot + off, slope),
-                            ground_to_world(stance + off, slope)):
+        for h, f, st in zip(
+            ground_to_world(hip + off, slope),
+            ground_to_world(foot + off, slope),
+            ground_to_world(stance + off, slope),
+        ):
             ax.plot([st[0], h[0]], [st[1], h[1]], "-", color=colour, lw=1.6)
             ax.plot([h[0], f[0]], [h[1], f[1]], ":", color=colour, lw=1.4)
             ax.plot(h[0], h[1], "o", color=colour, ms=4)
@@ -109,7 +114,9 @@ def phase_portrait(walk, path, title: str, n_q: int = 2) -> Path:
 
 
 def _finish_phase(fig, ax, path, title):
-    return _finish(fig, ax, path, title, "leg angle from ground normal (rad)", "leg angular velocity (rad/s)")
+    return _finish(
+        fig, ax, path, title, "leg angle from ground normal (rad)", "leg angular velocity (rad/s)"
+    )
 
 
 def phase_family(walks: Sequence[Tuple[str, object]], path, title: str, n_q: int = 2) -> Path:
@@ -121,7 +128,9 @@ def phase_family(walks: Sequence[Tuple[str, object]], path, title: str, n_q: int
     return _finish_phase(fig, ax, path, title)
 
 
-def compare_trajectories(t: np.ndarray, series: Dict[str, np.ndarray], names: Sequence[str], path, title: str) -> Path:
+def compare_trajectories(
+    t: np.ndarray, series: Dict[str, np.ndarray], names: Sequence[str], path, title: str
+) -> Path:
     """One panel per state component, one line per series (thesis fig. 3.8)."""
     n = len(names)
     fig, axes = plt.subplots(n, 1, figsize=(7, 1.9 * n), sharex=True)
@@ -151,8 +160,15 @@ def eigenvalue_map(eigs: np.ndarray, path, title: str, label: Optional[str] = No
     return _save(fig, path)
 
 
-def series(xs: Dict[str, np.ndarray], path, title: str, xlabel: str, ylabel: str, logy: bool = False,
-           marker: str = "") -> Path:
+def series(
+    xs: Dict[str, np.ndarray],
+    path,
+    title: str,
+    xlabel: str,
+    ylabel: str,
+    logy: bool = False,
+    marker: str = "",
+) -> Path:
     """Plain line plot of named series against their index."""
     fig, ax = plt.subplots(figsize=(6.5, 4))
     for label, y in xs.items():
@@ -169,7 +185,8 @@ def tracking(history, path, title: str) -> Path:
     n = ref.x.shape[1]
     fig, axes = plt.subplots(n + 1, 1, figsize=(7, 2.0 * (n + 1)), sharex=True)
     panels = [("input", ref.u[:, 0], first_u[:, 0], u[:, 0])] + [
-        (f"state {i + 1}", ref.x[:-1, i], first_x[:-1, i], x[:-1, i]) for i in range(n)]
+        (f"state {i + 1}", ref.x[:-1, i], first_x[:-1, i], x[:-1, i]) for i in range(n)
+    ]
     for ax, (label, desired, first, last) in zip(axes, panels):
         ax.plot(desired, "kx", label="desired")
         ax.plot(first, ":", label="first trial")
@@ -182,8 +199,16 @@ def tracking(history, path, title: str) -> Path:
     return _save(fig, path)
 
 
-def component_evolution(trials: np.ndarray, values: np.ndarray, indices: Sequence[int], path, title: str,
-                        ylabel: str, logy: bool = True, hlines: Optional[Dict[str, float]] = None) -> Path:
+def component_evolution(
+    trials: np.ndarray,
+    values: np.ndarray,
+    indices: Sequence[int],
+    path,
+    title: str,
+    ylabel: str,
+    logy: bool = True,
+    hlines: Optional[Dict[str, float]] = None,
+) -> Path:
     """Selected components (columns of ``values``) against the trial number."""
     fig, ax = plt.subplots(figsize=(6.5, 4))
     for i in indices:
@@ -202,8 +227,16 @@ def component_evolution(trials: np.ndarray, values: np.ndarray, indices: Sequenc
     return _save(fig, path)
 
 
-def heat_map(x: np.ndarray, y: np.ndarray, z: np.ndarray, path, title: str, xlabel: str, ylabel: str,
-             level: float = 1.0) -> Path:
+def heat_map(
+    x: np.ndarray,
+    y: np.ndarray,
+    z: np.ndarray,
+    path,
+    title: str,
+    xlabel: str,
+    ylabel: str,
+    level: float = 1.0,
+) -> Path:
     """``z`` over the grid with the ``level`` contour marked (thesis fig. 5.21)."""
     fig, ax = plt.subplots(figsize=(6, 4.8))
     mesh = ax.pcolormesh(x, y, np.minimum(z, 2.0), shading="auto", cmap="viridis")

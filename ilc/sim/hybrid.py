@@ -40,8 +40,12 @@ from ilc.errors import InputError, WalkerFell
 from ilc.sim.inputs import Passive, StepInput
 
 # The compiled loop's falls (generated.events.WalkEvent), plus the one the simulator adds.
-FALL_REASONS = (WalkEvent.HIP_TOO_LOW.fall_reason, WalkEvent.STANCE_LEG_HORIZONTAL.fall_reason,
-                "no_heel_strike", WalkEvent.NON_FINITE_STATE.fall_reason)
+FALL_REASONS = (
+    WalkEvent.HIP_TOO_LOW.fall_reason,
+    WalkEvent.STANCE_LEG_HORIZONTAL.fall_reason,
+    "no_heel_strike",
+    WalkEvent.NON_FINITE_STATE.fall_reason,
+)
 
 
 @dataclass(frozen=True)
@@ -188,9 +192,15 @@ class _Chain:
         self.gam[sample] = self.gam.get(sample, 0) + gam_seg
 
 
-def simulate_step(model, x0, step_input: Optional[StepInput] = None, params: Optional[dict] = None,
-                  options: SimulationOptions = SimulationOptions(), step_index: int = 0,
-                  sensitivities: bool = False) -> Step:
+def simulate_step(
+    model,
+    x0,
+    step_input: Optional[StepInput] = None,
+    params: Optional[dict] = None,
+    options: SimulationOptions = SimulationOptions(),
+    step_index: int = 0,
+    sensitivities: bool = False,
+) -> Step:
     """Simulate one step from ``x0`` (post-impact, in the model's coordinates).
 
     Returns the :class:`Step`; raises :class:`WalkerFell` on a fall and ``ValueError`` on bad
@@ -229,7 +239,9 @@ def simulate_step(model, x0, step_input: Optional[StepInput] = None, params: Opt
         du_dx = step_input.sample_jacobian(k, t, x) if chain is not None else None
         inputs.append(u)
         sample_id = k if sample_time is not None else 0
-        traj, mon, event = model.walk_segment(x, u, hh, n_seg, options.min_step_length, hip_min, **params)
+        traj, mon, event = model.walk_segment(
+            x, u, hh, n_seg, options.min_step_length, hip_min, **params
+        )
         if event == WalkEvent.HEEL_STRIKE:
             break
         if event != WalkEvent.NONE:
@@ -259,7 +271,7 @@ def simulate_step(model, x0, step_input: Optional[StepInput] = None, params: Opt
     rec_t = rec_x = None
     if options.record_trajectory:
         ts_rec.append(t + hh * np.arange(1, i + 1))
-        xs_rec.append(traj[1: i + 1])
+        xs_rec.append(traj[1 : i + 1])
         ts_rec.append(np.array([t_imp]))
         xs_rec.append(x_pre[None, :])
         rec_t, rec_x = np.concatenate(ts_rec), np.vstack(xs_rec)
@@ -272,8 +284,22 @@ def simulate_step(model, x0, step_input: Optional[StepInput] = None, params: Opt
         _, phi_s, gam_s = model.rk4_step_sens(x_i, u, s, **params)
         _push_segment(chain, phi_s @ phi_i, phi_s @ gam_i + gam_s, sample_id, du_dx)
         sens = _event_corrected(model, chain, x_pre, u, params)
-    return Step(step_index, x_start, x_pre, x_post, float(t_imp), step_len, float(ke_pre), float(ke_post), float(pe),
-                np.array(inputs), sample_time, rec_t, rec_x, sens)
+    return Step(
+        step_index,
+        x_start,
+        x_pre,
+        x_post,
+        float(t_imp),
+        step_len,
+        float(ke_pre),
+        float(ke_post),
+        float(pe),
+        np.array(inputs),
+        sample_time,
+        rec_t,
+        rec_x,
+        sens,
+    )
 
 
 def _push_segment(chain: _Chain, phi_seg, gam_seg, sample_id, du_dx):
@@ -288,14 +314,18 @@ def _event_corrected(model, chain: _Chain, x_pre, u, params) -> StepSensitivity:
     dg = model.guard_jac(x_pre, **params)
     rate = float(dg @ f)
     if abs(rate) < 1e-12:
-        raise InputError("heel strike is tangential to the ground (guard rate ~ 0): sensitivities undefined")
+        raise InputError(
+            "heel strike is tangential to the ground (guard rate ~ 0): sensitivities undefined"
+        )
     d_impact = model.impact_jac(x_pre, **params)
     keys = sorted(chain.gam)
     time_x0 = -(dg @ chain.phi) / rate
     pre_x0 = chain.phi + np.outer(f, time_x0)
     time_u = [-(dg @ chain.gam[j]) / rate for j in keys]
     pre_u = [chain.gam[j] + np.outer(f, tu) for j, tu in zip(keys, time_u)]
-    return StepSensitivity(d_impact @ pre_x0, [d_impact @ p for p in pre_u], pre_x0, pre_u, time_x0, time_u)
+    return StepSensitivity(
+        d_impact @ pre_x0, [d_impact @ p for p in pre_u], pre_x0, pre_u, time_x0, time_u
+    )
 
 
 def _locate_strike(model, x_i, u, hh, g_lo, g_hi, params, tol) -> float:
@@ -335,8 +365,12 @@ def _input_for(inputs: StepInputs, index: int, x: np.ndarray) -> Optional[StepIn
     return inputs[index]
 
 
-def walk_memory_bytes(model, n_steps: int, options: SimulationOptions = SimulationOptions(),
-                      keep: Optional[int] = None) -> float:
+def walk_memory_bytes(
+    model,
+    n_steps: int,
+    options: SimulationOptions = SimulationOptions(),
+    keep: Optional[int] = None,
+) -> float:
     """Bytes that :func:`walk` keeps for ``n_steps`` steps (all, or the last ``keep``).
 
     A step holds a few state vectors and scalars (about 1 KiB with Python overhead) and,
@@ -349,9 +383,17 @@ def walk_memory_bytes(model, n_steps: int, options: SimulationOptions = Simulati
     return kept * per_step
 
 
-def walk(model, x0, n_steps: int, inputs: StepInputs = None, params: Optional[dict] = None,
-         options: SimulationOptions = SimulationOptions(), progress: Optional[Callable[[int], None]] = None,
-         keep: Optional[int] = None, max_memory: Optional[int] = None) -> WalkResult:
+def walk(
+    model,
+    x0,
+    n_steps: int,
+    inputs: StepInputs = None,
+    params: Optional[dict] = None,
+    options: SimulationOptions = SimulationOptions(),
+    progress: Optional[Callable[[int], None]] = None,
+    keep: Optional[int] = None,
+    max_memory: Optional[int] = None,
+) -> WalkResult:
     """Walk up to ``n_steps`` steps from the post-impact state ``x0``; stops at a fall.
 
     Parameters
@@ -374,14 +416,20 @@ def walk(model, x0, n_steps: int, inputs: StepInputs = None, params: Optional[di
     n_steps = positive_int(n_steps, "the number of steps n_steps")
     keep = None if keep is None else positive_int(keep, "keep")
     x = check_state(model, x0, "initial state")
-    check_budget(walk_memory_bytes(model, int(n_steps), options, keep), f"a walk of {n_steps} steps",
-                 max_memory, hint="keep only the last steps (keep=N, --keep last:N)")
+    check_budget(
+        walk_memory_bytes(model, int(n_steps), options, keep),
+        f"a walk of {n_steps} steps",
+        max_memory,
+        hint="keep only the last steps (keep=N, --keep last:N)",
+    )
     result = WalkResult()
     steps = result.steps if keep is None else deque(maxlen=int(keep))
     try:
         for k in range(int(n_steps)):
             try:
-                step = simulate_step(model, x, _input_for(inputs, k, x), params, options, step_index=k)
+                step = simulate_step(
+                    model, x, _input_for(inputs, k, x), params, options, step_index=k
+                )
             except WalkerFell as exc:
                 result.fall = exc.fall
                 break

@@ -89,7 +89,9 @@ class SampledFeedback(StepInput):
     ``jacobian(k, t, x)`` (optional) returns ``du/dx``; it is needed only for sensitivities.
     """
 
-    def __init__(self, law: Callable, sample_time: float, n_u: int = 2, jacobian: Optional[Callable] = None):
+    def __init__(
+        self, law: Callable, sample_time: float, n_u: int = 2, jacobian: Optional[Callable] = None
+    ):
         super().__init__(n_u)
         self.law, self.jacobian, self.sample_time = law, jacobian, _check_sample_time(sample_time)
 

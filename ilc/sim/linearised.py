@@ -33,14 +33,26 @@ def equilibrium_state(model, params: dict) -> np.ndarray:
     return x
 
 
-def simulate_linear(model, x0, dt: float, n_steps: int, u: Optional[np.ndarray] = None,
-                    params: Optional[dict] = None) -> np.ndarray:
+def simulate_linear(
+    model,
+    x0,
+    dt: float,
+    n_steps: int,
+    u: Optional[np.ndarray] = None,
+    params: Optional[dict] = None,
+) -> np.ndarray:
     """States of the linearised model on the grid ``k dt``, ``k = 0..n_steps``."""
     params = dict(params or {})
     a, b = model.linearize(**params)
     ad, bd = zero_order_hold(a, b, dt)
     x_star = equilibrium_state(model, params)
-    us = np.zeros((n_steps, model.n_u)) if u is None else np.broadcast_to(np.asarray(u, float), (n_steps, model.n_u))
+    us = (
+        np.zeros((n_steps, model.n_u))
+        if u is None
+        else np.broadcast_to(np.asarray(u, float), (n_steps, model.n_u))
+    )
     system = (ad, bd, np.eye(model.n_x), np.zeros((model.n_x, model.n_u)), dt)
-    _, _, states = scipy.signal.dlsim(system, np.vstack([us, us[-1:]]), x0=np.asarray(x0, dtype=float) - x_star)
+    _, _, states = scipy.signal.dlsim(
+        system, np.vstack([us, us[-1:]]), x0=np.asarray(x0, dtype=float) - x_star
+    )
     return states + x_star

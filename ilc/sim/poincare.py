@@ -22,8 +22,14 @@ class NoGaitError(RuntimeError):
     """Newton found no periodic gait (the walker fell, or the iteration did not converge)."""
 
 
-def step_map(model, x, step_input: Optional[StepInput] = None, params: Optional[dict] = None,
-             options: SimulationOptions = SimulationOptions(), jacobian: bool = False):
+def step_map(
+    model,
+    x,
+    step_input: Optional[StepInput] = None,
+    params: Optional[dict] = None,
+    options: SimulationOptions = SimulationOptions(),
+    jacobian: bool = False,
+):
     """``P(x)``: the next post-impact state; with ``jacobian=True`` also ``dP/dx``."""
     step = simulate_step(model, x, step_input, params, options, sensitivities=jacobian)
     return (step.x_post, step.sensitivity.post_x0) if jacobian else step.x_post
@@ -55,9 +61,16 @@ def multipliers_of(jacobian: np.ndarray) -> np.ndarray:
     return eig[np.argsort(-np.abs(eig), kind="stable")]
 
 
-def fixed_point(model, guess, step_input: Optional[StepInput] = None, params: Optional[dict] = None,
-                options: SimulationOptions = SimulationOptions(), tol: float = 1e-10, max_iter: int = 60,
-                max_newton_step: float = 0.05) -> FixedPoint:
+def fixed_point(
+    model,
+    guess,
+    step_input: Optional[StepInput] = None,
+    params: Optional[dict] = None,
+    options: SimulationOptions = SimulationOptions(),
+    tol: float = 1e-10,
+    max_iter: int = 60,
+    max_newton_step: float = 0.05,
+) -> FixedPoint:
     """Newton's method on ``P(x) - x``, globalised for far guesses.
 
     Newton steps are capped at ``max_newton_step`` (max-norm) and accepted at the largest
@@ -77,12 +90,16 @@ def fixed_point(model, guess, step_input: Optional[StepInput] = None, params: Op
     try:
         px, jac, err = evaluate(x)
     except WalkerFell as exc:
-        raise NoGaitError(f"no periodic gait near the guess ({where}): the walker {exc.fall}") from None
+        raise NoGaitError(
+            f"no periodic gait near the guess ({where}): the walker {exc.fall}"
+        ) from None
     it = 0
     while err > tol:
         if it == max_iter:
-            raise NoGaitError(f"no periodic gait found near the guess ({where}): Newton's method did not converge "
-                              f"in {max_iter} iterations (residual {err:.2e})")
+            raise NoGaitError(
+                f"no periodic gait found near the guess ({where}): Newton's method did not converge "
+                f"in {max_iter} iterations (residual {err:.2e})"
+            )
         it += 1
         try:
             dx = np.linalg.solve(jac - np.eye(model.n_x), x - px)
@@ -102,7 +119,17 @@ def fixed_point(model, guess, step_input: Optional[StepInput] = None, params: Op
             try:
                 x, (px, jac, err) = px, evaluate(px)
             except WalkerFell as exc:
-                raise NoGaitError(f"no periodic gait near the guess ({where}): the walker {exc.fall}") from None
+                raise NoGaitError(
+                    f"no periodic gait near the guess ({where}): the walker {exc.fall}"
+                ) from None
     step = simulate_step(model, x, step_input, params, options, sensitivities=True)
-    return FixedPoint(x, step.t_impact, step.step_length, float(np.max(np.abs(step.x_post - x))),
-                      step.sensitivity.post_x0, multipliers_of(step.sensitivity.post_x0), it, step)
+    return FixedPoint(
+        x,
+        step.t_impact,
+        step.step_length,
+        float(np.max(np.abs(step.x_post - x))),
+        step.sensitivity.post_x0,
+        multipliers_of(step.sensitivity.post_x0),
+        it,
+        step,
+    )

@@ -124,9 +124,11 @@ def _write_atomic(path: Path, text: str) -> None:
 
 # -- reading and validating -------------------------------------------------------------------
 
+
 def _fail(path: Path, what: str) -> CheckpointError:
-    return CheckpointError(f"checkpoint {path}: {what}; delete it (and {history_path(path).name}) "
-                           f"to start afresh")
+    return CheckpointError(
+        f"checkpoint {path}: {what}; delete it (and {history_path(path).name}) to start afresh"
+    )
 
 
 def _is_int(v) -> bool:
@@ -169,8 +171,9 @@ def _read_outer(path: Path) -> Dict[str, Any]:
     except ValueError:
         raise _fail(path, "unreadable (not JSON; truncated?)") from None
     if not isinstance(outer, dict) or set(outer) != {"sha256", "payload"}:
-        raise _fail(path, "is not a checkpoint (expected a JSON object with exactly 'sha256' and "
-                          "'payload')")
+        raise _fail(
+            path, "is not a checkpoint (expected a JSON object with exactly 'sha256' and 'payload')"
+        )
     if not isinstance(outer["payload"], str) or not isinstance(outer["sha256"], str):
         raise _fail(path, "is not a checkpoint ('sha256' and 'payload' must be strings)")
     if _digest(outer["payload"]) != outer["sha256"]:
@@ -210,8 +213,11 @@ def _history_entry(path: Path, hist, width: Optional[int]) -> Dict[str, Any]:
         raise _fail(path, f"state.history must be an object with exactly the keys {sorted(keys)}")
     counts = ("rows", "width", "chunks", "bytes")
     if not all(_is_int(hist[key]) and hist[key] >= 0 for key in counts) or hist["width"] < 1:
-        raise _fail(path, "state.history.rows, .chunks and .bytes must be non-negative integers, "
-                          ".width a positive one")
+        raise _fail(
+            path,
+            "state.history.rows, .chunks and .bytes must be non-negative integers, "
+            ".width a positive one",
+        )
     if width is not None and hist["width"] != width:
         raise _fail(path, f"state.history.width is {hist['width']}, expected {width}")
     chain = hist["chain"]
@@ -232,8 +238,9 @@ def _read_history(path: Path, hist: Dict[str, Any]) -> np.ndarray:
     try:
         fh = open(side, "rb")
     except OSError as exc:
-        raise _fail(path, f"its history file {side} cannot be read ({exc.strerror or exc})"
-                    ) from None
+        raise _fail(
+            path, f"its history file {side} cannot be read ({exc.strerror or exc})"
+        ) from None
     done, chain = 0, _ZERO_CHAIN
     truncated = f"its history file {side} is truncated (chunk {{}} of {hist['chunks']})"
     with fh:
@@ -249,15 +256,19 @@ def _read_history(path: Path, hist: Dict[str, Any]) -> np.ndarray:
                 raise _fail(path, truncated.format(i))
             if hashlib.sha256(data).digest() != sha:
                 raise _fail(path, f"its history file {side} is corrupt (chunk {i} checksum)")
-            out[done:done + n] = np.frombuffer(data, dtype=_DTYPE).reshape(n, width)
+            out[done : done + n] = np.frombuffer(data, dtype=_DTYPE).reshape(n, width)
             done, chain = done + n, _chain(chain, sha)
     if done != hist["rows"] or chain != hist["chain"]:
         raise _fail(path, f"its history file {side} is corrupt (it does not match the state)")
     return out
 
 
-def load(path, settings: Dict[str, Any], shapes: Optional[Dict[str, Tuple[int, ...]]] = None,
-         width: Optional[int] = None) -> Optional[Dict[str, Any]]:
+def load(
+    path,
+    settings: Dict[str, Any],
+    shapes: Optional[Dict[str, Tuple[int, ...]]] = None,
+    width: Optional[int] = None,
+) -> Optional[Dict[str, Any]]:
     """The saved state, or ``None`` if there is no checkpoint yet.
 
     Parameters
@@ -289,13 +300,15 @@ def load(path, settings: Dict[str, Any], shapes: Optional[Dict[str, Tuple[int, .
         return None
     inner = _read_outer(path)
     if inner["settings"] != _canonical(settings):
-        raise CheckpointError(f"checkpoint {path} belongs to a run with other settings; "
-                              f"use another file")
+        raise CheckpointError(
+            f"checkpoint {path} belongs to a run with other settings; use another file"
+        )
     state = inner["state"]
     expected = {"k", "x0", "u", "n_prev", "history"}
     if set(state) != expected:
-        raise _fail(path, f"state must have exactly the keys {sorted(expected)}, "
-                          f"got {sorted(state)}")
+        raise _fail(
+            path, f"state must have exactly the keys {sorted(expected)}, got {sorted(state)}"
+        )
     k, n_prev = state["k"], state["n_prev"]
     if not _is_int(k) or k < 0:
         raise _fail(path, f"state.k must be a non-negative integer, got {k!r}")
@@ -321,11 +334,14 @@ def _check_stale_history(path: Path) -> None:
     if side.exists() and side.stat().st_size:
         with open(side, "rb") as fh:
             if fh.read(len(MAGIC)) != MAGIC:
-                raise CheckpointError(f"checkpoint {path}: {side} exists and is not a checkpoint "
-                                      f"history; move it or use another checkpoint name")
+                raise CheckpointError(
+                    f"checkpoint {path}: {side} exists and is not a checkpoint "
+                    f"history; move it or use another checkpoint name"
+                )
 
 
 # -- writing ------------------------------------------------------------------------------------
+
 
 def save(path, state: Dict[str, Any], settings: Dict[str, Any]) -> None:
     """Checkpoint ``state`` (``k``, ``x0``, ``u``, ``n_prev``, ``history`` with >= ``k`` rows).
@@ -343,8 +359,9 @@ def save(path, state: Dict[str, Any], settings: Dict[str, Any]) -> None:
         try:
             _save(path, k, state, hist, settings)
         except OSError as exc:
-            raise CheckpointWriteError(f"cannot write checkpoint {path} at step {k}: "
-                                       f"{exc.strerror or exc}") from None
+            raise CheckpointWriteError(
+                f"cannot write checkpoint {path} at step {k}: {exc.strerror or exc}"
+            ) from None
 
 
 def _save(path: Path, k: int, state, hist: np.ndarray, settings) -> None:
@@ -355,10 +372,11 @@ def _save(path: Path, k: int, state, hist: np.ndarray, settings) -> None:
     else:
         entry = {"rows": 0, "width": width, "chunks": 0, "bytes": 0, "chain": _ZERO_CHAIN}
     if entry["rows"] > k:
-        raise CheckpointError(f"checkpoint {path} already holds {entry['rows']} steps, "
-                              f"more than this run's {k}")
+        raise CheckpointError(
+            f"checkpoint {path} already holds {entry['rows']} steps, more than this run's {k}"
+        )
     side = history_path(path)
-    new = np.ascontiguousarray(hist[entry["rows"]:k], dtype=_DTYPE)
+    new = np.ascontiguousarray(hist[entry["rows"] : k], dtype=_DTYPE)
     with open(side, "r+b" if side.exists() else "wb") as fh:
         fh.truncate(entry["bytes"])  # drop a tail the state file does not list
         if len(new):
@@ -366,12 +384,20 @@ def _save(path: Path, k: int, state, hist: np.ndarray, settings) -> None:
             sha = hashlib.sha256(data).digest()
             fh.seek(entry["bytes"])
             fh.write(_HEADER.pack(MAGIC, len(new), width, sha) + data)
-            entry.update(rows=k, chunks=entry["chunks"] + 1, chain=_chain(entry["chain"], sha),
-                         bytes=entry["bytes"] + _HEADER.size + len(data))
+            entry.update(
+                rows=k,
+                chunks=entry["chunks"] + 1,
+                chain=_chain(entry["chain"], sha),
+                bytes=entry["bytes"] + _HEADER.size + len(data),
+            )
         fh.flush()
         os.fsync(fh.fileno())
-    small = {"k": k, "x0": np.asarray(state["x0"], dtype=float).tolist(),
-             "u": np.asarray(state["u"], dtype=float).tolist(), "n_prev": int(state["n_prev"]),
-             "history": entry}
+    small = {
+        "k": k,
+        "x0": np.asarray(state["x0"], dtype=float).tolist(),
+        "u": np.asarray(state["u"], dtype=float).tolist(),
+        "n_prev": int(state["n_prev"]),
+        "history": entry,
+    }
     payload = json.dumps({"format": FORMAT, "settings": settings, "state": small}, sort_keys=True)
     _write_atomic(path, json.dumps({"sha256": _digest(payload), "payload": payload}))

@@ -48,10 +48,15 @@ class ImpulseRun:
     steps: List = field(default_factory=list)
 
 
-def impulse_dilc(model, steps: int, params: Optional[dict] = None,
-                 kd: np.ndarray = THESIS_KD_IMPULSE, x_star: np.ndarray = THESIS_X0,
-                 record_trajectory: bool = False,
-                 progress: Optional[Callable[[int, float, float], None]] = None) -> ImpulseRun:
+def impulse_dilc(
+    model,
+    steps: int,
+    params: Optional[dict] = None,
+    kd: np.ndarray = THESIS_KD_IMPULSE,
+    x_star: np.ndarray = THESIS_X0,
+    record_trajectory: bool = False,
+    progress: Optional[Callable[[int, float, float], None]] = None,
+) -> ImpulseRun:
     """Cyclic D-ILC with one impulse per step (eqs. 6.1-6.3), from ``x0 = x*`` and ``tau = 0``.
 
     Parameters
@@ -105,6 +110,11 @@ def impulse_dilc(model, steps: int, params: Optional[dict] = None,
             raise ValueError(f"D-ILC diverged at step {k}: non-finite torque")
         if progress:
             progress(k, rms[-1], float(np.linalg.norm(tau)))
-    return ImpulseRun(np.array(torques).reshape(-1, model.n_u),
-                      np.array(posts).reshape(-1, model.n_x),
-                      np.array(rms), fall is not None, fall, kept)
+    return ImpulseRun(
+        np.array(torques).reshape(-1, model.n_u),
+        np.array(posts).reshape(-1, model.n_x),
+        np.array(rms),
+        fall is not None,
+        fall,
+        kept,
+    )

@@ -84,8 +84,14 @@ class Interrupted(KeyboardInterrupt):
         Steps the checkpoint holds (``steps_completed`` unless the final save failed).
     """
 
-    def __init__(self, steps_completed: int, steps: int, checkpoint: Optional[Path] = None,
-                 steps_saved: int = 0, save_error: str = ""):
+    def __init__(
+        self,
+        steps_completed: int,
+        steps: int,
+        checkpoint: Optional[Path] = None,
+        steps_saved: int = 0,
+        save_error: str = "",
+    ):
         self.steps_completed, self.steps, self.checkpoint = steps_completed, steps, checkpoint
         self.steps_saved = steps_saved
         if checkpoint is None:
@@ -117,16 +123,20 @@ def true_params(model, mass_error: float) -> Dict[str, float]:
 
     The nominal masses are the model's defaults (``model.parameters``), not copies of them.
     """
-    if isinstance(mass_error, bool) or not isinstance(mass_error, Real) \
-            or not -0.5 < mass_error < 1.0:
+    if (
+        isinstance(mass_error, bool)
+        or not isinstance(mass_error, Real)
+        or not -0.5 < mass_error < 1.0
+    ):
         raise InputError(f"mass_error must lie in (-0.5, 1), got {mass_error!r}")
     if not mass_error:
         return {}
     defaults = {p.name: float(p.default) for p in model.parameters}
     missing = [name for name in MASS_PARAMETERS if name not in defaults]
     if missing:
-        raise InputError(f"mass_error needs the model's masses {MASS_PARAMETERS}; "
-                         f"it has no {missing}")
+        raise InputError(
+            f"mass_error needs the model's masses {MASS_PARAMETERS}; it has no {missing}"
+        )
     return {name: defaults[name] * (1 + mass_error) for name in MASS_PARAMETERS}
 
 
@@ -144,8 +154,9 @@ def memory_estimate(model, method: str, steps: int, samples: int = 1) -> float:
     return float(steps) * (2 * 130 + 2 * 8 * (model.n_u + model.n_x) + outputs)
 
 
-def progress_printer(total: int, label: str,
-                     stream=sys.stderr) -> Callable[[int, float, float], None]:
+def progress_printer(
+    total: int, label: str, stream=sys.stderr
+) -> Callable[[int, float, float], None]:
     """A one-line progress bar: step, RMS error and torque norm (a new line per 10 % off a TTY)."""
     tty = getattr(stream, "isatty", lambda: False)()
     every = max(1, total // (200 if tty else 10))
@@ -154,8 +165,10 @@ def progress_printer(total: int, label: str,
         if (k + 1) % every and k + 1 != total:
             return
         filled = int(30 * (k + 1) / total)
-        line = (f"[{label}] [{'#' * filled}{'.' * (30 - filled)}] step {k + 1}/{total}  "
-                f"rms {rms:.2e}  |u| {torque:.3g}")
+        line = (
+            f"[{label}] [{'#' * filled}{'.' * (30 - filled)}] step {k + 1}/{total}  "
+            f"rms {rms:.2e}  |u| {torque:.3g}"
+        )
         stream.write(("\r" + line) if tty else line + "\n")
         if tty and k + 1 == total:
             stream.write("\n")
@@ -164,10 +177,21 @@ def progress_printer(total: int, label: str,
     return show
 
 
-def run(model, method: str, steps: int, gains: str = "designed", slope_deg: Optional[float] = None,
-        kd_scale: float = 1.0, mass_error: float = 0.0, checkpoint=None, progress: bool = False,
-        keep_run: bool = False, continuation_steps: int = CONTINUATION_STEPS, prepared=None,
-        max_memory: Optional[int] = None) -> WalkLearnResult:
+def run(
+    model,
+    method: str,
+    steps: int,
+    gains: str = "designed",
+    slope_deg: Optional[float] = None,
+    kd_scale: float = 1.0,
+    mass_error: float = 0.0,
+    checkpoint=None,
+    progress: bool = False,
+    keep_run: bool = False,
+    continuation_steps: int = CONTINUATION_STEPS,
+    prepared=None,
+    max_memory: Optional[int] = None,
+) -> WalkLearnResult:
     """Run one walk-learn job (see the ``ilc walk-learn`` contract).
 
     Parameters
@@ -216,28 +240,50 @@ def run(model, method: str, steps: int, gains: str = "designed", slope_deg: Opti
     if isinstance(steps, bool) or not isinstance(steps, Integral) or steps < 1:
         raise InputError(f"steps must be a positive integer, got {steps!r}")
     steps = int(steps)
-    if isinstance(kd_scale, bool) or not isinstance(kd_scale, Real) or not (math.isfinite(kd_scale)
-                                                                             and kd_scale > 0):
+    if (
+        isinstance(kd_scale, bool)
+        or not isinstance(kd_scale, Real)
+        or not (math.isfinite(kd_scale) and kd_scale > 0)
+    ):
         raise InputError(f"kd_scale must be a positive number, got {kd_scale!r}")
-    if isinstance(continuation_steps, bool) or not isinstance(continuation_steps, Integral) \
-            or continuation_steps < 0:
-        raise InputError(f"continuation_steps must be a non-negative integer, "
-                         f"got {continuation_steps!r}")
+    if (
+        isinstance(continuation_steps, bool)
+        or not isinstance(continuation_steps, Integral)
+        or continuation_steps < 0
+    ):
+        raise InputError(
+            f"continuation_steps must be a non-negative integer, got {continuation_steps!r}"
+        )
     if method == "pd" and gains not in ("thesis", "designed"):
         raise InputError(f"unknown gains {gains!r}; choose 'thesis' or 'designed'")
     params = true_params(model, mass_error)
     if checkpoint is not None and method != "pd":
-        raise InputError("checkpoint applies to method 'pd' only "
-                         "(a d-impulse run takes well under a second)")
+        raise InputError(
+            "checkpoint applies to method 'pd' only (a d-impulse run takes well under a second)"
+        )
     path = None if checkpoint is None else _checkpoint_path(checkpoint)
     # A lower bound (one torque sample per step) before the reference is even computed.
-    check_budget(memory_estimate(model, method, steps), f"walk-learn with {steps} steps",
-                 max_memory)
+    check_budget(
+        memory_estimate(model, method, steps), f"walk-learn with {steps} steps", max_memory
+    )
     show = progress_printer(steps, f"walk-learn {method}") if progress else None
     if method == "d-impulse":
         return _run_impulse(model, steps, params, slope_deg, kd_scale, keep_run, show)
-    return _run_pd(model, steps, params, gains, slope_deg, kd_scale, mass_error, path, keep_run,
-                   continuation_steps, prepared, max_memory, show)
+    return _run_pd(
+        model,
+        steps,
+        params,
+        gains,
+        slope_deg,
+        kd_scale,
+        mass_error,
+        path,
+        keep_run,
+        continuation_steps,
+        prepared,
+        max_memory,
+        show,
+    )
 
 
 def _checkpoint_path(checkpoint) -> Path:
@@ -249,21 +295,37 @@ def _checkpoint_path(checkpoint) -> Path:
 
 def _run_impulse(model, steps, params, slope_deg, kd_scale, keep_run, show) -> WalkLearnResult:
     slope = math.radians(slope_deg or 0.0)
-    res = impulse_dilc(model, steps, dict(params, slope=slope), kd=THESIS_KD_IMPULSE * kd_scale,
-                       record_trajectory=keep_run, progress=show)
+    res = impulse_dilc(
+        model,
+        steps,
+        dict(params, slope=slope),
+        kd=THESIS_KD_IMPULSE * kd_scale,
+        record_trajectory=keep_run,
+        progress=show,
+    )
     tail = 5
-    converged = (not res.fell and len(res.torques) > tail
-                 and float(np.ptp(res.torques[-tail:], axis=0).max()) < 1e-9
-                 and float(np.ptp(res.post_impact[-tail:], axis=0).max()) < 1e-9)
+    converged = (
+        not res.fell
+        and len(res.torques) > tail
+        and float(np.ptp(res.torques[-tail:], axis=0).max()) < 1e-9
+        and float(np.ptp(res.post_impact[-tail:], axis=0).max()) < 1e-9
+    )
     out = WalkLearnResult(
-        method="d-impulse", fell=res.fell, steps_completed=len(res.torques),
+        method="d-impulse",
+        fell=res.fell,
+        steps_completed=len(res.torques),
         fall_reason=None if res.fall is None else res.fall.reason,
         final_torque=res.torques[-1].tolist() if len(res.torques) else None,
-        rms_state_error=res.rms_state_error.tolist(), slope_deg=slope_deg or 0.0,
-        kd_scale=kd_scale, converged=bool(converged), run=res if keep_run else None)
+        rms_state_error=res.rms_state_error.tolist(),
+        slope_deg=slope_deg or 0.0,
+        kd_scale=kd_scale,
+        converged=bool(converged),
+        run=res if keep_run else None,
+    )
     if converged:
-        fp = fixed_point(model, res.post_impact[-1], Impulse(res.torques[-1]),
-                         dict(params, slope=slope))
+        fp = fixed_point(
+            model, res.post_impact[-1], Impulse(res.torques[-1]), dict(params, slope=slope)
+        )
         out.fixed_point_multipliers = complex_pairs(fp.multipliers)
         out.fixed_point, out.fixed_point_stable = fp.state.tolist(), fp.stable
         out.period = fp.period
@@ -271,31 +333,57 @@ def _run_impulse(model, steps, params, slope_deg, kd_scale, keep_run, show) -> W
     return out
 
 
-def _run_pd(model, steps, params, gains, slope_deg, kd_scale, mass_error, path, keep_run,
-            continuation_steps, prepared, max_memory, show) -> WalkLearnResult:
+def _run_pd(
+    model,
+    steps,
+    params,
+    gains,
+    slope_deg,
+    kd_scale,
+    mass_error,
+    path,
+    keep_run,
+    continuation_steps,
+    prepared,
+    max_memory,
+    show,
+) -> WalkLearnResult:
     reference, kp, kd = prepared or reference_and_gains(model, gains, kd_scale)
     m = reference.samples
-    check_budget(memory_estimate(model, "pd", steps, m), f"walk-learn with {steps} steps",
-                 max_memory)
+    check_budget(
+        memory_estimate(model, "pd", steps, m), f"walk-learn with {steps} steps", max_memory
+    )
     operator = learning_operator(model, reference, kp, kd)
     op_radius = spectral_radius(operator)
     if op_radius > DIVERGENCE_RADIUS:
-        raise InputError(f"these gains make learning diverge: the linearised learning loop has "
-                         f"spectral radius {op_radius:.4f} > 1 (kd_scale {kd_scale:g}); lower the "
-                         f"gains or use gains='designed'")
+        raise InputError(
+            f"these gains make learning diverge: the linearised learning loop has "
+            f"spectral radius {op_radius:.4f} > 1 (kd_scale {kd_scale:g}); lower the "
+            f"gains or use gains='designed'"
+        )
     start = CONTINUATION_SLOPE_DEG if slope_deg is None else slope_deg
     schedule = slope_continuation(math.radians(start), continuation_steps) if start else None
-    settings = {"method": "pd", "gains": gains, "slope_deg": start, "kd_scale": kd_scale,
-                "mass_error": mass_error, "continuation_steps": continuation_steps,
-                "kp": np.asarray(kp).tolist(), "kd": np.asarray(kd).tolist()}
+    settings = {
+        "method": "pd",
+        "gains": gains,
+        "slope_deg": start,
+        "kd_scale": kd_scale,
+        "mass_error": mass_error,
+        "continuation_steps": continuation_steps,
+        "kp": np.asarray(kp).tolist(),
+        "kd": np.asarray(kd).tolist(),
+    }
     state = None
     if path is not None:
-        state = ckpt.load(path, settings, {"x0": (model.n_x,), "u": (m, model.n_u)},
-                          history_width(model, m))
+        state = ckpt.load(
+            path, settings, {"x0": (model.n_x,), "u": (m, model.n_u)}, history_width(model, m)
+        )
     if state is not None and state["k"] > steps:
-        raise ckpt.CheckpointError(f"checkpoint {path} already holds {state['k']} steps, more than "
-                                   f"steps={steps}; ask for at least {state['k']} or use another "
-                                   f"file")
+        raise ckpt.CheckpointError(
+            f"checkpoint {path} already holds {state['k']} steps, more than "
+            f"steps={steps}; ask for at least {state['k']} or use another "
+            f"file"
+        )
     # One state dict throughout (pd_ilc updates it in place), so an interrupt can save it.
     if state is None:
         state = {"k": 0, "x0": reference.x0, "u": np.zeros((m, model.n_u)), "n_prev": m}
@@ -310,8 +398,18 @@ def _run_pd(model, steps, params, gains, slope_deg, kd_scale, mass_error, path, 
             save()
 
     try:
-        res = pd_ilc(model, reference, steps, kp, kd, params, slope=schedule, progress=show,
-                     state=state, on_step=on_step)
+        res = pd_ilc(
+            model,
+            reference,
+            steps,
+            kp,
+            kd,
+            params,
+            slope=schedule,
+            progress=show,
+            state=state,
+            on_step=on_step,
+        )
         if path is not None and state["k"] > saved[0]:
             save()  # a fall or divergence: keep the last completed step too
     except KeyboardInterrupt:
@@ -323,38 +421,64 @@ def _run_pd(model, steps, params, gains, slope_deg, kd_scale, mass_error, path, 
                 error = str(exc)
         raise Interrupted(state["k"], steps, path, saved[0], error) from None
     except ckpt.CheckpointWriteError as exc:
-        raise ckpt.CheckpointWriteError(f"{exc}; the run stopped after {state['k']} steps and "
-                                        f"checkpoint {path} still holds {saved[0]}") from None
+        raise ckpt.CheckpointWriteError(
+            f"{exc}; the run stopped after {state['k']} steps and "
+            f"checkpoint {path} still holds {saved[0]}"
+        ) from None
     rms = res.rms_state_error
     reduction = float(rms[0] / rms[-1]) if len(rms) and rms[-1] > 0 else float("inf")
-    converged = (not res.fell and not res.message and len(rms) > 1 and reduction >= 1e4
-                 and rms[-1] < 1e-8)
-    strategy = (f"slope continuation from {start:g} deg to flat over {continuation_steps} steps"
-                if start else "flat ground from the start")
-    summary = {"period": reference.period, "samples": reference.samples,
-               "sample_time": reference.sample_time, "x0": reference.x0.tolist(),
-               "closed_loop_multipliers": complex_pairs(reference.multipliers),
-               **reference.controller}
+    converged = (
+        not res.fell and not res.message and len(rms) > 1 and reduction >= 1e4 and rms[-1] < 1e-8
+    )
+    strategy = (
+        f"slope continuation from {start:g} deg to flat over {continuation_steps} steps"
+        if start
+        else "flat ground from the start"
+    )
+    summary = {
+        "period": reference.period,
+        "samples": reference.samples,
+        "sample_time": reference.sample_time,
+        "x0": reference.x0.tolist(),
+        "closed_loop_multipliers": complex_pairs(reference.multipliers),
+        **reference.controller,
+    }
     out = WalkLearnResult(
-        method="pd", gains=gains, fell=res.fell, diverged=res.diverged,
+        method="pd",
+        gains=gains,
+        fell=res.fell,
+        diverged=res.diverged,
         steps_completed=res.steps_completed,
-        fall_reason=None if res.fall is None else res.fall.reason, message=res.message or None,
+        fall_reason=None if res.fall is None else res.fall.reason,
+        message=res.message or None,
         final_rms_input_error=float(res.rms_input_error[-1]) if len(rms) else None,
-        rms_state_error=rms.tolist(), rms_input_error=res.rms_input_error.tolist(),
-        state_error_reduction=reduction, learning_operator_spectral_radius=op_radius,
+        rms_state_error=rms.tolist(),
+        rms_input_error=res.rms_input_error.tolist(),
+        state_error_reduction=reduction,
+        learning_operator_spectral_radius=op_radius,
         learning_operator_eigenvalues=complex_pairs(eigenvalues_by_modulus(operator)[:10]),
-        input_block_spectral_radii=dict(zip(("ankle", "hip"),
-                                            input_block_radii(operator, model.n_x, model.n_u))),
-        strategy=strategy, mass_error=mass_error, kd_scale=kd_scale,
-        reference_summary=summary, kp=np.asarray(kp).tolist(), kd=np.asarray(kd).tolist(),
-        converged=bool(converged), run=res if keep_run else None,
-        reference=reference if keep_run else None)
+        input_block_spectral_radii=dict(
+            zip(("ankle", "hip"), input_block_radii(operator, model.n_x, model.n_u))
+        ),
+        strategy=strategy,
+        mass_error=mass_error,
+        kd_scale=kd_scale,
+        reference_summary=summary,
+        kp=np.asarray(kp).tolist(),
+        kd=np.asarray(kd).tolist(),
+        converged=bool(converged),
+        run=res if keep_run else None,
+        reference=reference if keep_run else None,
+    )
     if not res.fell and len(rms):
         u_final = res.u[-1]
         try:
-            fp = fixed_point(model, res.x0[-1],
-                             ZeroOrderHold(u_final, reference.sample_time, after="hold"),
-                             dict(params, slope=0.0))
+            fp = fixed_point(
+                model,
+                res.x0[-1],
+                ZeroOrderHold(u_final, reference.sample_time, after="hold"),
+                dict(params, slope=0.0),
+            )
             out.fixed_point_multipliers = complex_pairs(fp.multipliers)
             out.fixed_point, out.fixed_point_stable = fp.state.tolist(), fp.stable
             out.fixed_point_distance = float(np.max(np.abs(fp.state - res.x0[-1])))

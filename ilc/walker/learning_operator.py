@@ -24,8 +24,9 @@ THESIS_KP_PD = np.array([[0.1, 0.0, 0.0, 0.0], [0.0, 0.1, 0.0, 0.0]])  # section
 THESIS_KD_PD = np.ones((2, 4))  # section 6.3
 
 
-def learning_operator(model, reference: WalkerReference, kp, kd,
-                      params: Optional[dict] = None) -> np.ndarray:
+def learning_operator(
+    model, reference: WalkerReference, kp, kd, params: Optional[dict] = None
+) -> np.ndarray:
     """Jacobian of one learning step ``[x0, U] -> [x0', U']`` at the reference.
 
     Feedforward only. ``x0' = P(x0, U)`` (post-impact state; sensitivities through the
@@ -76,11 +77,16 @@ def operator_parts(model, reference: WalkerReference, params: Optional[dict] = N
     params = dict(params or {}, slope=0.0)
     m, ts = reference.samples, reference.sample_time
     n, p = model.n_x, model.n_u
-    step = simulate_step(model, reference.x0, ZeroOrderHold(reference.u, ts, after="hold"),
-                         params, sensitivities=True)
+    step = simulate_step(
+        model,
+        reference.x0,
+        ZeroOrderHold(reference.u, ts, after="hold"),
+        params,
+        sensitivities=True,
+    )
     p_u = np.zeros((n, m * p))
     for j, block in enumerate(step.sensitivity.post_u):
-        p_u[:, j * p:(j + 1) * p] = block
+        p_u[:, j * p : (j + 1) * p] = block
     nsub = max(1, int(math.ceil(ts / 1e-3 - 1e-9)))
     s_x = np.zeros(((m + 1) * n, n))
     s_u = np.zeros(((m + 1) * n, m * p))
@@ -89,8 +95,8 @@ def operator_parts(model, reference: WalkerReference, params: Optional[dict] = N
     for k in range(m):
         _, a, b = model.rollout_sens(reference.x[k], reference.u[k], ts / nsub, nsub, **params)
         phi, gam = a @ phi, a @ gam
-        gam[:, k * p:(k + 1) * p] += b
-        s_x[(k + 1) * n:(k + 2) * n], s_u[(k + 1) * n:(k + 2) * n] = phi, gam
+        gam[:, k * p : (k + 1) * p] += b
+        s_x[(k + 1) * n : (k + 2) * n], s_u[(k + 1) * n : (k + 2) * n] = phi, gam
     return np.hstack([step.sensitivity.post_x0, p_u]), s_x, s_u
 
 
@@ -126,9 +132,14 @@ def input_block_radii(op: np.ndarray, n_x: int, p: int) -> List[float]:
     return out
 
 
-def design_gains(model, reference: WalkerReference, params: Optional[dict] = None,
-                 mass_margin: float = 0.15, start=(THESIS_KP_PD, THESIS_KD_PD),
-                 iterations: int = 4000):
+def design_gains(
+    model,
+    reference: WalkerReference,
+    params: Optional[dict] = None,
+    mass_margin: float = 0.15,
+    start=(THESIS_KP_PD, THESIS_KD_PD),
+    iterations: int = 4000,
+):
     """Gains minimising the worst spectral radius of the learning operator over the nominal
     model and the models with both masses ``(1 +- mass_margin)`` (the robustness margin).
 
@@ -161,8 +172,10 @@ def design_gains(model, reference: WalkerReference, params: Optional[dict] = Non
     from scipy.optimize import minimize
 
     params = dict(params or {})
-    variants = [params] + [dict(params, m=model.defaults["m"] * s, m_h=model.defaults["m_h"] * s)
-                           for s in (1 - mass_margin, 1 + mass_margin)]
+    variants = [params] + [
+        dict(params, m=model.defaults["m"] * s, m_h=model.defaults["m_h"] * s)
+        for s in (1 - mass_margin, 1 + mass_margin)
+    ]
     parts = [operator_parts(model, reference, v) for v in variants]
 
     def lift(theta):
@@ -174,8 +187,11 @@ def design_gains(model, reference: WalkerReference, params: Optional[dict] = Non
         return max(spectral_radius(_assemble(pt, g)) for pt in parts)
 
     theta0 = np.concatenate([0.1 * start[0].ravel(), 0.1 * start[1].ravel()])
-    res = minimize(worst, theta0, method="Nelder-Mead",
-                   options={"maxiter": iterations, "maxfev": iterations, "xatol": 1e-7,
-                            "fatol": 1e-10})
+    res = minimize(
+        worst,
+        theta0,
+        method="Nelder-Mead",
+        options={"maxiter": iterations, "maxfev": iterations, "xatol": 1e-7, "fatol": 1e-10},
+    )
     kp, kd = res.x[:8].reshape(2, 4), res.x[8:].reshape(2, 4)
     return kp, kd, float(res.fun), spectral_radius(_assemble(parts[0], lift(res.x)))

@@ -37,8 +37,10 @@ def slope_continuation(start: float, steps: int) -> Callable[[int], float]:
     callable
         ``slope(k)``: the slope (rad) of step ``k``.
     """
+
     def slope(k: int) -> float:
         return start * max(0.0, 1.0 - k / max(steps, 1))
+
     return slope
 
 
@@ -51,10 +53,12 @@ def feedback_fade(hold: int, fade: int) -> Callable[[int], float]:
     callable
         ``gain(k)`` in ``[0, 1]``: the feedback's scale in step ``k``.
     """
+
     def gain(k: int) -> float:
         if k < hold:
             return 1.0
         return max(0.0, 1.0 - (k - hold) / max(fade, 1))
+
     return gain
 
 
@@ -104,13 +108,23 @@ def history_width(model, samples: int) -> int:
     return samples * model.n_u + model.n_x + len(HISTORY_SCALARS)
 
 
-def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Optional[dict] = None,
-           u_init: Optional[np.ndarray] = None, x_init: Optional[np.ndarray] = None,
-           feedback: Optional[Callable[[int], float]] = None, fb_gains=REFERENCE_PD,
-           slope: Optional[Callable[[int], float]] = None, divergence_bound: float = 10.0,
-           progress: Optional[Callable[[int, float, float], None]] = None,
-           state: Optional[Dict] = None,
-           on_step: Optional[Callable[[int, Dict], None]] = None) -> PDRun:
+def pd_ilc(
+    model,
+    reference: WalkerReference,
+    steps: int,
+    kp,
+    kd,
+    params: Optional[dict] = None,
+    u_init: Optional[np.ndarray] = None,
+    x_init: Optional[np.ndarray] = None,
+    feedback: Optional[Callable[[int], float]] = None,
+    fb_gains=REFERENCE_PD,
+    slope: Optional[Callable[[int], float]] = None,
+    divergence_bound: float = 10.0,
+    progress: Optional[Callable[[int, float, float], None]] = None,
+    state: Optional[Dict] = None,
+    on_step: Optional[Callable[[int, Dict], None]] = None,
+) -> PDRun:
     """Modified cyclic PD-ILC (eq. 6.4) over whole steps, cyclic through the impacts.
 
     ``state`` is one dict updated by a single ``dict.update``: at any instant (say, on
@@ -160,15 +174,17 @@ def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Option
 
     def law_for(length):
         if length not in laws_by_length:
-            laws_by_length[length] = PDModified(kp, kd).lifted(dims(n_x, n_u, n_x),
-                                                               max(length, 2))
+            laws_by_length[length] = PDModified(kp, kd).lifted(dims(n_x, n_u, n_x), max(length, 2))
         return laws_by_length[length]
 
     k_fb = np.hstack([fb_gains[0] * np.eye(model.n_q), fb_gains[1] * np.eye(model.n_q)])
     if state is None:
-        state = {"k": 0, "x0": reference.x0 if x_init is None else np.asarray(x_init, float),
-                 "u": np.zeros((m, n_u)) if u_init is None else np.asarray(u_init, float),
-                 "n_prev": m}
+        state = {
+            "k": 0,
+            "x0": reference.x0 if x_init is None else np.asarray(x_init, float),
+            "u": np.zeros((m, n_u)) if u_init is None else np.asarray(u_init, float),
+            "n_prev": m,
+        }
     rows = state["k"]
     # Preallocated (the caller checks the memory budget): no per-step Python lists.
     hist = np.empty((max(steps, rows), history_width(model, m)))
@@ -184,15 +200,14 @@ def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Option
             trial = run_trial(model, x0, u, reference, step_params, alpha, k_fb, step_index=k)
         except WalkerFell as exc:
             fall = exc.fall
-            message = (f"the walker fell in step {k}: {exc.fall.reason} "
-                       f"at t = {exc.fall.time:.3f} s")
+            message = f"the walker fell in step {k}: {exc.fall.reason} at t = {exc.fall.time:.3f} s"
             break
         length = min(trial.length, state["n_prev"])  # the shorter of two consecutive steps
         e = reference.x[: length + 1] - trial.x_samples[: length + 1]
         rms_x = float(np.sqrt(np.mean(e**2)))
         rms_u = float(np.sqrt(np.mean((reference.u - u) ** 2)))
-        hist[k, : m * n_u], hist[k, m * n_u: m * n_u + n_x] = u.ravel(), x0
-        hist[k, m * n_u + n_x:] = rms_x, rms_u, float(np.linalg.norm(u)), alpha
+        hist[k, : m * n_u], hist[k, m * n_u : m * n_u + n_x] = u.ravel(), x0
+        hist[k, m * n_u + n_x :] = rms_x, rms_u, float(np.linalg.norm(u)), alpha
         rows = k + 1
         if not math.isfinite(rms_x) or rms_x > divergence_bound:
             message = f"learning diverged in step {k}: RMS state error {rms_x:.3g}"
@@ -200,8 +215,7 @@ def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Option
             break
         if length >= 2:
             u = u.copy()
-            u[:length] = law_for(length).update(u[:length].ravel(),
-                                                e.ravel()).reshape(length, n_u)
+            u[:length] = law_for(length).update(u[:length].ravel(), e.ravel()).reshape(length, n_u)
         x0 = trial.x_post
         state.update(k=k + 1, x0=x0, u=u, n_prev=trial.length)
         if progress:
@@ -209,14 +223,27 @@ def pd_ilc(model, reference: WalkerReference, steps: int, kp, kd, params: Option
         if on_step:
             on_step(k, state)
     used = hist[:rows]  # copies, so that the preallocated rows can be freed
-    return PDRun(used[:, : m * n_u].reshape(rows, m, n_u).copy(),
-                 used[:, m * n_u: m * n_u + n_x].copy(),
-                 *(used[:, m * n_u + n_x + i].copy() for i in range(len(HISTORY_SCALARS))),
-                 fall is not None, fall, message, diverged)
+    return PDRun(
+        used[:, : m * n_u].reshape(rows, m, n_u).copy(),
+        used[:, m * n_u : m * n_u + n_x].copy(),
+        *(used[:, m * n_u + n_x + i].copy() for i in range(len(HISTORY_SCALARS))),
+        fall is not None,
+        fall,
+        message,
+        diverged,
+    )
 
 
-def learning_converges(model, reference: WalkerReference, kp, kd, fraction: float,
-                       steps: int = 600, tol: float = 1e-8, params: Optional[dict] = None) -> bool:
+def learning_converges(
+    model,
+    reference: WalkerReference,
+    kp,
+    kd,
+    fraction: float,
+    steps: int = 600,
+    tol: float = 1e-8,
+    params: Optional[dict] = None,
+) -> bool:
     """Does learning from ``(1 - fraction) u*`` (feedforward only, flat ground, from ``x*(1)``)
     reach an RMS state error below ``tol`` within ``steps``, without a fall or divergence?
 
@@ -226,8 +253,15 @@ def learning_converges(model, reference: WalkerReference, kp, kd, fraction: floa
     return bool(not run.fell and not run.message and run.rms_state_error[-1] < tol)
 
 
-def torque_basin(model, reference: WalkerReference, kp, kd, steps: int = 600,
-                 resolution: float = 1 / 64, params: Optional[dict] = None) -> float:
+def torque_basin(
+    model,
+    reference: WalkerReference,
+    kp,
+    kd,
+    steps: int = 600,
+    resolution: float = 1 / 64,
+    params: Optional[dict] = None,
+) -> float:
     """The largest initial torque error (fraction of ``u*``) from which learning converges.
 
     By bisection on ``[0, 1]`` to ``resolution``, each point judged by

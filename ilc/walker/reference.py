@@ -60,9 +60,13 @@ class WalkerReference:
         return self.u.shape[0]
 
 
-def reference_controller(model, sample_time: float = REFERENCE_TS, gains=REFERENCE_PD,
-                         source_slope: float = REFERENCE_SOURCE_SLOPE,
-                         params: Optional[dict] = None):
+def reference_controller(
+    model,
+    sample_time: float = REFERENCE_TS,
+    gains=REFERENCE_PD,
+    source_slope: float = REFERENCE_SOURCE_SLOPE,
+    params: Optional[dict] = None,
+):
     """The PD controller that produces the reference gait (documented choice).
 
     It tracks the passive gait of the ``source_slope`` downhill walker, time-indexed from the
@@ -98,8 +102,9 @@ def reference_controller(model, sample_time: float = REFERENCE_TS, gains=REFEREN
     slope_params = dict(params, slope=source_slope)
     passive = fixed_point(model, THESIS_X0, params=slope_params)
     h = 1e-3
-    target = model.rollout(passive.state, np.zeros(model.n_u), h, int(passive.period / h) + 1500,
-                           **slope_params)
+    target = model.rollout(
+        passive.state, np.zeros(model.n_u), h, int(passive.period / h) + 1500, **slope_params
+    )
     kp, kd = gains
     k_fb = np.hstack([kp * np.eye(model.n_q), kd * np.eye(model.n_q)])
 
@@ -116,8 +121,9 @@ def reference_controller(model, sample_time: float = REFERENCE_TS, gains=REFEREN
     return controller, passive
 
 
-def make_reference(model, sample_time: float = REFERENCE_TS, gains=REFERENCE_PD,
-                   params: Optional[dict] = None) -> WalkerReference:
+def make_reference(
+    model, sample_time: float = REFERENCE_TS, gains=REFERENCE_PD, params: Optional[dict] = None
+) -> WalkerReference:
     """The closed-loop periodic gait of :func:`reference_controller`, found by Newton.
 
     Parameters
@@ -142,10 +148,21 @@ def make_reference(model, sample_time: float = REFERENCE_TS, gains=REFERENCE_PD,
     inputs = fp.step.inputs
     m = inputs.shape[0]
     x = sample_states(model, fp.state, inputs, sample_time, m, params)
-    return WalkerReference(x, inputs, fp.state, fp.period, sample_time, fp.multipliers,
-                           {"type": "PD + gravity-difference feedforward",
-                            "tracks": "passive gait of a -3 deg slope",
-                            "kp": gains[0], "kd": gains[1], "sample_time": sample_time})
+    return WalkerReference(
+        x,
+        inputs,
+        fp.state,
+        fp.period,
+        sample_time,
+        fp.multipliers,
+        {
+            "type": "PD + gravity-difference feedforward",
+            "tracks": "passive gait of a -3 deg slope",
+            "kp": gains[0],
+            "kd": gains[1],
+            "sample_time": sample_time,
+        },
+    )
 
 
 def sample_states(model, x0, inputs, ts, m, params, h_max: float = 1e-3) -> np.ndarray:

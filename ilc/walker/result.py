@@ -6,17 +6,50 @@ from dataclasses import dataclass
 from typing import Any, Dict, List, Optional
 
 # The JSON record's keys, in order, per method; the optional ones follow when they are set.
-_IMPULSE_KEYS = ("method", "fell", "diverged", "steps_completed", "fall_reason", "final_torque",
-                 "rms_state_error", "slope_deg", "kd_scale", "converged",
-                 "fixed_point_multipliers")
-_PD_KEYS = ("method", "gains", "fell", "diverged", "steps_completed", "fall_reason", "message",
-            "final_rms_input_error", "rms_state_error", "rms_input_error",
-            "state_error_reduction", "learning_operator_spectral_radius",
-            "learning_operator_eigenvalues", "input_block_spectral_radii", "strategy",
-            "mass_error", "kd_scale", "reference", "kp", "kd", "converged",
-            "fixed_point_multipliers")
-_OPTIONAL_KEYS = ("fixed_point", "fixed_point_stable", "period", "fixed_point_distance",
-                  "fixed_point_error")
+_IMPULSE_KEYS = (
+    "method",
+    "fell",
+    "diverged",
+    "steps_completed",
+    "fall_reason",
+    "final_torque",
+    "rms_state_error",
+    "slope_deg",
+    "kd_scale",
+    "converged",
+    "fixed_point_multipliers",
+)
+_PD_KEYS = (
+    "method",
+    "gains",
+    "fell",
+    "diverged",
+    "steps_completed",
+    "fall_reason",
+    "message",
+    "final_rms_input_error",
+    "rms_state_error",
+    "rms_input_error",
+    "state_error_reduction",
+    "learning_operator_spectral_radius",
+    "learning_operator_eigenvalues",
+    "input_block_spectral_radii",
+    "strategy",
+    "mass_error",
+    "kd_scale",
+    "reference",
+    "kp",
+    "kd",
+    "converged",
+    "fixed_point_multipliers",
+)
+_OPTIONAL_KEYS = (
+    "fixed_point",
+    "fixed_point_stable",
+    "period",
+    "fixed_point_distance",
+    "fixed_point_error",
+)
 _ATTRIBUTE = {"reference": "reference_summary"}  # JSON key -> field, where they differ
 
 
@@ -120,7 +153,7 @@ class WalkLearnResult:
         fixed-point keys that are set (a new dict; ``run`` and ``reference`` are left out)."""
         keys = _IMPULSE_KEYS if self.method == "d-impulse" else _PD_KEYS
         out = {key: getattr(self, _ATTRIBUTE.get(key, key)) for key in keys}
-        out.update((key, getattr(self, key)) for key in _OPTIONAL_KEYS
-                   if getattr(self, key) is not None)
+        out.update(
+            (key, getattr(self, key)) for key in _OPTIONAL_KEYS if getattr(self, key) is not None
+        )
         return out
-

@@ -54,9 +54,17 @@ class Trial:
         return len(self.x_samples) - 1
 
 
-def run_trial(model, x0, u_ff: np.ndarray, reference: WalkerReference, params: dict,
-              feedback_gain: float = 0.0, k_fb: Optional[np.ndarray] = None,
-              options: SimulationOptions = SimulationOptions(), step_index: int = 0) -> Trial:
+def run_trial(
+    model,
+    x0,
+    u_ff: np.ndarray,
+    reference: WalkerReference,
+    params: dict,
+    feedback_gain: float = 0.0,
+    k_fb: Optional[np.ndarray] = None,
+    options: SimulationOptions = SimulationOptions(),
+    step_index: int = 0,
+) -> Trial:
     """One step under feedforward samples ``u_ff`` plus ``feedback_gain * k_fb (x*(i) - x)``.
 
     Parameters
@@ -100,8 +108,9 @@ def run_trial(model, x0, u_ff: np.ndarray, reference: WalkerReference, params: d
             u += feedback_gain * (k_fb @ (reference.x[min(k, m)] - x))
         return u
 
-    step = simulate_step(model, x0, SampledFeedback(law, ts, model.n_u), params, options,
-                         step_index)
+    step = simulate_step(
+        model, x0, SampledFeedback(law, ts, model.n_u), params, options, step_index
+    )
     applied = step.inputs
     k_seen = len(seen)  # samples started before the impact
     xs = [np.asarray(x) for x in seen[: m + 1]]

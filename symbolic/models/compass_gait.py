@@ -27,8 +27,14 @@ PARAMETERS = (
     positive("a", 0.5, "m", "foot to leg mass (Table 3-1)"),
     positive("b", 0.5, "m", "leg mass to hip (Table 3-1)"),
     positive("g", 9.81, "m/s^2", "gravitational acceleration"),
-    Parameter("slope", 0.0, -math.pi / 4, math.pi / 4, unit="rad",
-              description="ground angle; negative is downhill in the walking direction"),
+    Parameter(
+        "slope",
+        0.0,
+        -math.pi / 4,
+        math.pi / 4,
+        unit="rad",
+        description="ground angle; negative is downhill in the walking direction",
+    ),
 )
 m, m_h, a, b, g, slope = (p.symbol for p in PARAMETERS)
 l = a + b
@@ -40,7 +46,10 @@ MODEL = Mechanism(
     name="compass_gait",
     description="compass-gait biped, thesis chapter 3 (ankle and hip torques)",
     coordinates=(q1, q2),
-    coordinate_descriptions=("stance-leg angle from the ground normal", "swing leg relative to stance leg"),
+    coordinate_descriptions=(
+        "stance-leg angle from the ground normal",
+        "swing leg relative to stance leg",
+    ),
     parameters=PARAMETERS,
     bodies=(
         PointMass("stance_leg", m, (-a * sp.sin(q1), a * sp.cos(q1))),

@@ -33,8 +33,14 @@ PARAMETERS = (
     positive("r", 0.4, "m", "hip to torso centre of mass"),
     non_negative("I_t", 0.5, "kg m^2", "torso inertia about its centre of mass"),
     positive("g", 9.81, "m/s^2", "gravitational acceleration"),
-    Parameter("slope", 0.0, -math.pi / 4, math.pi / 4, unit="rad",
-              description="ground angle; negative is downhill in the walking direction"),
+    Parameter(
+        "slope",
+        0.0,
+        -math.pi / 4,
+        math.pi / 4,
+        unit="rad",
+        description="ground angle; negative is downhill in the walking direction",
+    ),
 )
 m, m_h, m_t, a, b, r, I_t, g, slope = (p.symbol for p in PARAMETERS)
 l = a + b
@@ -47,15 +53,23 @@ MODEL = Mechanism(
     name="compass_gait_torso",
     description="compass gait with a torso link (three links, three torques)",
     coordinates=(q1, q2, q3),
-    coordinate_descriptions=("stance-leg angle from the ground normal", "swing leg relative to stance leg",
-                             "torso relative to stance leg"),
+    coordinate_descriptions=(
+        "stance-leg angle from the ground normal",
+        "swing leg relative to stance leg",
+        "torso relative to stance leg",
+    ),
     parameters=PARAMETERS,
     bodies=(
         PointMass("stance_leg", m, (-a * sp.sin(q1), a * sp.cos(q1))),
         PointMass("hip", m_h, hip),
         PointMass("swing_leg", m, (hip[0] + b * down_swing[0], hip[1] + b * down_swing[1])),
-        Link("torso", m_t, I_t, (hip[0] - r * sp.sin(torso_angle), hip[1] + r * sp.cos(torso_angle)),
-             torso_angle),
+        Link(
+            "torso",
+            m_t,
+            I_t,
+            (hip[0] - r * sp.sin(torso_angle), hip[1] + r * sp.cos(torso_angle)),
+            torso_angle,
+        ),
     ),
     gravity=slope_gravity(g, slope),
     input_matrix=sp.eye(3),
