@@ -105,7 +105,8 @@ class ParameterInfo:
         below = v < self.upper if self.upper_open else v <= self.upper
         if not (above and below):
             raise InputError(
-                f"{model}: parameter {self.name} = {v:g} is out of range (must be {self.range_text()})"
+                f"{model}: parameter {self.name} = {v:g} is out of range "
+                f"(must be {self.range_text()})"
             )
         return v
 
@@ -143,7 +144,10 @@ class ModelFunction:
 
     @staticmethod
     def _shape_out(flat: np.ndarray, shape, kind: str, n: Optional[int]):
-        """Flat column-major output -> float, ``(r,)`` vector or ``(r, c)`` matrix (batched: leading ``n``)."""
+        """Flat column-major output -> float, ``(r,)`` vector or ``(r, c)`` matrix.
+
+        Batched: with a leading ``n``.
+        """
         r, c = shape
         if kind == "scalar":
             return float(flat[0]) if n is None else flat[:, 0]
@@ -254,7 +258,8 @@ class Model:
         if item in WALKING_FUNCTIONS:
             raise AttributeError(f"model {self.name!r} declares no contacts, so it has no {item}()")
         raise AttributeError(
-            f"model {self.name!r} has no function {item!r}; it has: {', '.join(self.function_names)}"
+            f"model {self.name!r} has no function {item!r}; "
+            f"it has: {', '.join(self.function_names)}"
         )
 
     @property
@@ -428,9 +433,10 @@ class Model:
 
         After every step the compiled loop evaluates ``walk_monitor`` (guard height, swing-foot
         x, hip height) and stops at: 1 a heel strike in the last interval (guard falls from
-        above zero to at most zero, the foot more than ``min_step`` ahead at both ends), 2 the hip below
-        ``min_hip``, 3 the hip on the ground line, 4 a non-finite state; 0 means no event in
-        ``n_steps``. Returns ``(trajectory, monitor_values, event)``, both cut at the event.
+        above zero to at most zero, the foot more than ``min_step`` ahead at both ends), 2 the
+        hip below ``min_hip``, 3 the hip on the ground line, 4 a non-finite state; 0 means no
+        event in ``n_steps``. Returns ``(trajectory, monitor_values, event)``, both cut at the
+        event.
         """
         if not self.is_walker:
             raise AttributeError(

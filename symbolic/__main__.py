@@ -1,4 +1,7 @@
-"""``python -m symbolic regenerate [--out DIR] [--model NAME ...]`` (what ``make regenerate`` runs)."""
+"""``python -m symbolic regenerate [--out DIR] [--model NAME ...]``.
+
+This is what ``make regenerate`` runs.
+"""
 
 import argparse
 import sys

@@ -151,11 +151,13 @@ class Mechanism:
             raise ValueError(f"model {self.name}: duplicate parameter names {names}")
         if self.input_matrix.shape[0] != n:
             raise ValueError(
-                f"model {self.name}: input matrix has {self.input_matrix.shape[0]} rows, expected {n}"
+                f"model {self.name}: input matrix has {self.input_matrix.shape[0]} rows, "
+                f"expected {n}"
             )
         if self.input_matrix.shape[1] != len(self.input_names):
             raise ValueError(
-                f"model {self.name}: {self.input_matrix.shape[1]} inputs but {len(self.input_names)} names"
+                f"model {self.name}: {self.input_matrix.shape[1]} inputs "
+                f"but {len(self.input_names)} names"
             )
         if len(self.equilibrium) != n:
             raise ValueError(

@@ -2,16 +2,18 @@
 
 Editors and mypy read ``from generated import compass_gait`` as the module described by
 ``generated/compass_gait.pyi``: every generated function with its array arguments, its
-parameters as keyword-only floats with their defaults, and its return type. Stubs are generated code, like the C: ruff does not lint them. The stub is a
-pure function of the manifest entry, so a golden test keeps the committed stubs in step with
-the committed manifest, as it does for the C.
+parameters as keyword-only floats with their defaults, and its return type. Stubs are
+generated code, like the C: ruff does not lint them. The stub is a pure function of the
+manifest entry, so a golden test keeps the committed stubs in step with the committed
+manifest, as it does for the C.
 """
 
 from __future__ import annotations
 
 from typing import Dict, List
 
-HEADER = '''"""Typed interface of the generated model ``{name}``: {description}.
+HEADER = (
+    '''"""Typed interface of the generated model ``{name}``: {description}.
 
 Written by ``make regenerate`` from ``generated/manifest.json``; do not edit. Array arguments
 take one item (``(n,)``) or a batch (``(N, n)``); parameters are keyword-only.
@@ -46,13 +48,17 @@ def load() -> str: ...
 def casadi_function(fname: str) -> object: ...
 def rollout(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, {params}) -> Array:
     """``(n_steps + 1, {n_x})`` RK4 trajectory from ``x0`` (one compiled call)."""
-def rollout_sens(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, {params}) -> Tuple[Array, Array, Array]:
+def rollout_sens(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, {params}) '''
+    '''-> Tuple[Array, Array, Array]:
     """``(trajectory, dx_N/dx_0 ({n_x} x {n_x}), dx_N/du ({n_x} x {n_u}))``."""
 '''
+)
 
-WALKER = '''def walk_segment(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, min_step: float, min_hip: float, {params}) -> Tuple[Array, Array, int]:
-    """``(trajectory, monitor values, event)`` up to the first walking event."""
-'''
+WALKER = (
+    "def walk_segment(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, "
+    "min_step: float, min_hip: float, {params}) -> Tuple[Array, Array, int]:\n"
+    '    """``(trajectory, monitor values, event)`` up to the first walking event."""\n'
+)
 
 
 def _params_signature(entry: Dict) -> str:

@@ -44,8 +44,11 @@ class Reference:
         d = derivation(name)
         self.d, self.name = d, name
         self.mech = load(name)
-        q, dq, u, p = list(d.q), list(d.dq), list(d.u), list(d.params)
-        lam = lambda args, expr: sp.lambdify(args, expr, modules="numpy")
+        q, dq, p = list(d.q), list(d.dq), list(d.params)
+
+        def lam(args, expr):
+            return sp.lambdify(args, expr, modules="numpy")
+
         self._M = lam([q, p], d.mass_matrix)
         self._C = lam([q, dq, p], d.coriolis_matrix)
         self._G = lam([q, p], d.gravity_vector)

@@ -1,10 +1,10 @@
 """Hand-written numpy compass-gait dynamics: the code a user would otherwise write.
 
 It transcribes the thesis equations directly (with ``l = a + b``): ``M`` of eq. 3.12, the
-Coriolis term ``C(q, dq) dq`` of eq. 3.14 (a valid factorisation, docs/conventions.md, thesis note 2) and
-``G`` of eq. 3.28 for a slope ``gamma``. It serves two purposes: the speed baseline of
-``ilc bench`` and an independent check of the generated code in the tests. Every function
-is vectorised: ``x`` may be ``(4,)`` or ``(N, 4)``.
+Coriolis term ``C(q, dq) dq`` of eq. 3.14 (a valid factorisation, docs/conventions.md,
+thesis note 2) and ``G`` of eq. 3.28 for a slope ``gamma``. It serves two purposes: the
+speed baseline of ``ilc bench`` and an independent check of the generated code in the
+tests. Every function is vectorised: ``x`` may be ``(4,)`` or ``(N, 4)``.
 """
 
 from __future__ import annotations

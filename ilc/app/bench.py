@@ -414,7 +414,10 @@ def group_of(name: str) -> str:
 
 
 def run(quick: bool = False, only: Optional[List[str]] = None, log=print) -> List[Dict]:
-    """Run the benchmark groups (all, or those that make the ``only`` entries) and return the entries."""
+    """Run the benchmark groups (all, or those that make the ``only`` entries).
+
+    Returns the entries.
+    """
     wanted = {group_of(o) for o in only} if only else set(BENCHMARKS)
     results = []
     for group in BENCHMARKS:
@@ -445,7 +448,8 @@ def format_table(results: List[Dict]) -> str:
         if "ours_error" in r:
             extra += f"  [errors: ours {r['ours_error']:.1e}, baseline {r['baseline_error']:.1e}]"
         lines.append(
-            f"{r['name']:<26} {_fmt_time(r['ours_s']):>10} {_fmt_time(r['baseline_s']):>10} {ratio:>8}  "
+            f"{r['name']:<26} {_fmt_time(r['ours_s']):>10} "
+            f"{_fmt_time(r['baseline_s']):>10} {ratio:>8}  "
             f"{r['baseline']}{extra}"
         )
     return "\n".join(lines)

@@ -44,7 +44,9 @@ def build_parser() -> argparse.ArgumentParser:
             type=memory_size,
             default=None,
             metavar="SIZE",
-            help="refuse requests estimated above SIZE (e.g. 4G; default half the available memory)",
+            help=(
+                "refuse requests estimated above SIZE (e.g. 4G; default half the available memory)"
+            ),
         )
 
     def walker_options(p):
@@ -139,7 +141,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--gains",
         choices=("thesis", "designed"),
         default=None,
-        help="pd: the section 6.3 gains or gains designed on the linearised learning loop (default)",
+        help=(
+            "pd: the section 6.3 gains or gains designed on the linearised learning loop (default)"
+        ),
     )
     p.add_argument(
         "--slope-deg",
@@ -180,7 +184,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--out",
         type=nonempty_path,
         required=True,
-        help="output folder: new, empty, or an earlier report of this program (replaced atomically)",
+        help=(
+            "output folder: new, empty, or an earlier report of this program (replaced atomically)"
+        ),
     )
     p.add_argument("--quick", action="store_true", help="fewer trials and steps (under a minute)")
     p.set_defaults(func=commands.cmd_reproduce)

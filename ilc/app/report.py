@@ -18,38 +18,42 @@ CHAPTERS = {
     "chapter3": (
         "Chapter 3: the compass-gait biped, passive walking",
         (
-            "Passive walking from the thesis initial state: on flat ground the impacts take energy away and every step "
-            "is shorter than the last; down a 3 degree slope gravity pays for the impacts and the gait settles on a "
-            "stable limit cycle, found here by Newton with its Floquet multipliers. The linearised model follows the "
-            "nonlinear one closely over a swing, and +-20 % hip or leg mass changes the limit cycles only mildly."
+            "Passive walking from the thesis initial state: on flat ground the impacts take energy "
+            "away and every step is shorter than the last; down a 3 degree slope gravity pays for "
+            "the impacts and the gait settles on a stable limit cycle, found here by Newton with "
+            "its Floquet multipliers. The linearised model follows the nonlinear one closely over "
+            "a swing, and +-20 % hip or leg mass changes the limit cycles only mildly."
         ),
     ),
     "chapter4": (
         "Chapter 4: D-ILC with identical initial conditions",
         (
-            "The input-error operator T of D-ILC is lower triangular with one repeated eigenvalue: a Jordan chain. "
-            "Every component ends up converging at that eigenvalue's rate, the first from the start and the later ones "
-            "only after a transient whose length grows with the sample index; the rate of the whole error vector lies "
-            "between the eigenvalue and the largest singular value. On the pendulum the three gain choices give the "
+            "The input-error operator T of D-ILC is lower triangular with one repeated eigenvalue: "
+            "a Jordan chain. Every component ends up converging at that eigenvalue's rate, the "
+            "first from the start and the later ones only after a transient whose length grows "
+            "with the sample index; the rate of the whole error vector lies between the eigenvalue "
+            "and the largest singular value. On the pendulum the three gain choices give the "
             "printed eigenvalues and the errors reach machine precision."
         ),
     ),
     "chapter5": (
         "Chapter 5: cyclic ILC without reset",
         (
-            "When each swing starts from where the last one ended, the operator gains a block for the initial state. "
-            "Cyclic D-ILC then has an eigenvalue exactly 1 with the eigenvector of Theorem 5.1, so a constant offset "
-            "remains; adding a proportional term (PD-ILC) moves every eigenvalue inside the unit circle and the errors "
-            "vanish. The stability map shows the sector of stable (Kp, Kd)."
+            "When each swing starts from where the last one ended, the operator gains a block for "
+            "the initial state. Cyclic D-ILC then has an eigenvalue exactly 1 with the eigenvector "
+            "of Theorem 5.1, so a constant offset remains; adding a proportional term (PD-ILC) "
+            "moves every eigenvalue inside the unit circle and the errors vanish. The stability "
+            "map shows the sector of stable (Kp, Kd)."
         ),
     ),
     "chapter6": (
         "Chapter 6: cyclic ILC teaches the compass gait to walk",
         (
-            "Each step is one trial and the impact carries the state error into the next. Impulsive D-ILC finds a "
-            "periodic gait; the modified PD-ILC of eq. 6.4, with gains designed on the linearised learning loop, "
-            "learns the whole torque profile of a flat-ground reference gait from zero torque, ending on feedforward "
-            "alone in a stable gait. The section 6.3 gains sit at the stability boundary of our reference and fail, "
+            "Each step is one trial and the impact carries the state error into the next. "
+            "Impulsive D-ILC finds a periodic gait; the modified PD-ILC of eq. 6.4, with gains "
+            "designed on the linearised learning loop, learns the whole torque profile of a "
+            "flat-ground reference gait from zero torque, ending on feedforward alone in a stable "
+            "gait. The section 6.3 gains sit at the stability boundary of our reference and fail, "
             "which we report as measured."
         ),
     ),
@@ -132,14 +136,17 @@ figcaption { font-size: 0.8em; color: #555; }
 .quick { background: #fff3cd; border: 1px solid #e0c060; padding: 0.5em; }
 """
 
-_SCRIPT = """
+_SCRIPT = (
+    """
 window.addEventListener('load', function () {
   var imgs = document.images, n = 0;
-  for (var i = 0; i < imgs.length; i++) { if (imgs[i].complete && imgs[i].naturalWidth > 0) { n++; } }
+  for (var i = 0; i < imgs.length; i++) { """
+    """if (imgs[i].complete && imgs[i].naturalWidth > 0) { n++; } }
   document.body.setAttribute('data-images-loaded', String(n));
   document.body.setAttribute('data-images-total', String(imgs.length));
 });
 """
+)
 
 
 def html_page(records: List[Dict], fig_dir: Path, quick: bool, durations: Dict[str, float]) -> str:
@@ -153,7 +160,8 @@ def html_page(records: List[Dict], fig_dir: Path, quick: bool, durations: Dict[s
     ]
     if quick:
         out.append(
-            "<p class='quick'><b>QUICK run</b>: fewer trials and steps than the full reproduction.</p>"
+            "<p class='quick'><b>QUICK run</b>: "
+            "fewer trials and steps than the full reproduction.</p>"
         )
     out.append(f"<p>{ok} of {len(records)} results reproduced within tolerance.</p>")
     for chapter, (title, text) in CHAPTERS.items():

@@ -44,7 +44,10 @@ class LiftedLaw:
 
 
 def gain_matrix(value, p: int, q: int, name: str) -> np.ndarray:
-    """A learning gain as a ``p x q`` matrix; a scalar or a length-``q`` list is accepted for ``p = 1``."""
+    """A learning gain as a ``p x q`` matrix.
+
+    A scalar or a length-``q`` list is accepted for ``p = 1``.
+    """
     k = np.asarray(value, dtype=float)
     if k.ndim == 0:
         k = np.full((p, q), float(k)) if (p, q) == (1, 1) else k * np.ones((p, q))
@@ -58,7 +61,10 @@ def gain_matrix(value, p: int, q: int, name: str) -> np.ndarray:
 
 
 def _stencil(m: int, p: int, q: int, terms: Sequence[Tuple[int, np.ndarray]]) -> np.ndarray:
-    """``G`` with ``u(i) += K e(i + offset)`` for each ``(offset, K)``; out-of-trial errors are dropped."""
+    """``G`` with ``u(i) += K e(i + offset)`` for each ``(offset, K)``.
+
+    Out-of-trial errors are dropped.
+    """
     g = np.zeros((m * p, (m + 1) * q))
     for offset, k in terms:
         for i in range(m):
@@ -124,7 +130,10 @@ class PD(UpdateLaw):
 
 
 class PDModified(PD):
-    """Eq. 6.4: ``Kp e(i+1) + Kd (e(i+1) - e(i))`` (the proportional term looks one sample ahead)."""
+    """Eq. 6.4: ``Kp e(i+1) + Kd (e(i+1) - e(i))``.
+
+    The proportional term looks one sample ahead.
+    """
 
     name = "PD (modified, eq. 6.4)"
     p_offset = 1
@@ -173,7 +182,10 @@ class PID(UpdateLaw):
 
 
 class PForgetting(UpdateLaw):
-    """Eq. 2.13: ``u(k+1) = (1 - gamma) u(k) + gamma u(1st trial) + Kp e(k)``, ``0 <= gamma < 1``."""
+    """Eq. 2.13: ``u(k+1) = (1 - gamma) u(k) + gamma u(1st trial) + Kp e(k)``.
+
+    With ``0 <= gamma < 1``.
+    """
 
     name = "P with forgetting"
 

@@ -113,7 +113,10 @@ def state_error_operator(
 
 
 def theorem_5_1_eigenvector(plant: LTIPlant, m: int) -> np.ndarray:
-    """Eq. 5.15: ``[(I - A)^-1 B, 1, ..., 1] v_u1`` (single input), unit 2-norm, input entries > 0."""
+    """Eq. 5.15: ``[(I - A)^-1 B, 1, ..., 1] v_u1`` (single input).
+
+    Unit 2-norm, input entries > 0.
+    """
     if plant.p != 1:
         raise InputError("the eq. 5.15 construction is for a single input")
     v = np.concatenate([np.linalg.solve(np.eye(plant.n) - plant.A, plant.B).ravel(), np.ones(m)])

@@ -30,7 +30,10 @@ def pd_tracking_reference(
     period: float = 2.0,
     gains=PENDULUM_PD_GAINS,
 ) -> Reference:
-    """Closed-loop PD tracking of ``theta0 cos(2 pi t / period)`` on a 2-state plant, ``m`` samples."""
+    """Closed-loop PD tracking of ``theta0 cos(2 pi t / period)`` on a 2-state plant.
+
+    ``m`` samples.
+    """
     m = check_samples(m)
     if plant.n != 2 or plant.p != 1 or plant.ts is None:
         raise InputError(

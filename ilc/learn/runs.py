@@ -82,7 +82,10 @@ class LearningHistory:
         return self.reference.x[None] - self.x
 
     def augmented_error(self, cyclic: bool) -> np.ndarray:
-        """``[Delta x(1, k); Delta u(k)]`` (cyclic) or ``Delta u(k)`` (reset), one row per kept trial."""
+        """``[Delta x(1, k); Delta u(k)]`` (cyclic) or ``Delta u(k)`` (reset).
+
+        One row per kept trial.
+        """
         du = self.input_error.reshape(len(self.kept), -1)
         return np.hstack([self.state_error[:, 0], du]) if cyclic else du
 
@@ -222,8 +225,8 @@ def learn(
             if bad:
                 diverged, done = True, k + 1
                 message = (
-                    f"learning diverged at trial {k + 1}: RMS state error {rms_x:.3g}, RMS input error "
-                    f"{rms_u:.3g} (bound {divergence_bound:g})"
+                    f"learning diverged at trial {k + 1}: RMS state error {rms_x:.3g}, "
+                    f"RMS input error {rms_u:.3g} (bound {divergence_bound:g})"
                 )
                 break
             if progress is not None:

@@ -52,7 +52,10 @@ def ground_to_world(points: np.ndarray, slope: float) -> np.ndarray:
 
 
 def stick_diagram(model, walk, params: Dict, path, title: str, snapshots_per_step: int = 6) -> Path:
-    """Snapshots of every recorded step; stance leg solid, swing leg dotted (thesis figs 3.3, 3.6)."""
+    """Snapshots of every recorded step.
+
+    Stance leg solid, swing leg dotted (thesis figs 3.3, 3.6).
+    """
     slope = params.get("slope", 0.0)
     fig, ax = plt.subplots(figsize=(11, 3.2))
     origin = 0.0

@@ -5,9 +5,9 @@ walking loop (``walk_segment``: one compiled call per input sample, or per ``chu
 when the input is constant). After every RK4 step that loop evaluates the guard, the
 swing-foot position and the hip height, and stops at the first event. A heel strike is an
 interval in which the guard falls from above the ground to on or below it, with the swing
-foot more than ``min_step_length`` ahead of the stance foot at both ends; Newton on the length of the last
-RK4 step (``rk4_guard`` returns the guard and its derivative) locates it to about 1e-13 s.
-The impact map is applied and the step is recorded.
+foot more than ``min_step_length`` ahead of the stance foot at both ends; Newton on the
+length of the last RK4 step (``rk4_guard`` returns the guard and its derivative) locates
+it to about 1e-13 s. The impact map is applied and the step is recorded.
 
 Why the foot must be ahead: the guard ``q2 = -2 q1`` also holds at the start of every step
 (both feet down, swing foot behind) and when the swing foot passes the stance foot at
@@ -303,7 +303,10 @@ def simulate_step(
 
 
 def _push_segment(chain: _Chain, phi_seg, gam_seg, sample_id, du_dx):
-    """Chain one segment; a feedback input ``u = law(x_seg_start)`` adds ``gam du/dx`` to ``phi``."""
+    """Chain one segment.
+
+    A feedback input ``u = law(x_seg_start)`` adds ``gam du/dx`` to ``phi``.
+    """
     if du_dx is not None:
         phi_seg = phi_seg + gam_seg @ np.asarray(du_dx, dtype=float)
     chain.push(phi_seg, gam_seg, sample_id)
@@ -329,7 +332,10 @@ def _event_corrected(model, chain: _Chain, x_pre, u, params) -> StepSensitivity:
 
 
 def _locate_strike(model, x_i, u, hh, g_lo, g_hi, params, tol) -> float:
-    """Root of ``s -> guard(rk4_step(x_i, u, s))`` in ``(0, hh]``: Newton, safeguarded by bisection."""
+    """Root of ``s -> guard(rk4_step(x_i, u, s))`` in ``(0, hh]``.
+
+    Newton, safeguarded by bisection.
+    """
     lo, hi = 0.0, hh  # guard(lo) > 0 >= guard(hi)
     s = hh * g_lo / (g_lo - g_hi)  # secant start
     for _ in range(60):

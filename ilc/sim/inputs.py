@@ -32,7 +32,10 @@ class StepInput:
         return np.zeros(self.n_u)
 
     def sample_jacobian(self, k: int, t: float, x: np.ndarray) -> Optional[np.ndarray]:
-        """``d sample / d x`` for feedback inputs (``None``: the sample does not depend on ``x``)."""
+        """``d sample / d x`` for feedback inputs.
+
+        ``None``: the sample does not depend on ``x``.
+        """
         return None
 
 

@@ -97,7 +97,8 @@ def fixed_point(
     while err > tol:
         if it == max_iter:
             raise NoGaitError(
-                f"no periodic gait found near the guess ({where}): Newton's method did not converge "
+                f"no periodic gait found near the guess ({where}): "
+                f"Newton's method did not converge "
                 f"in {max_iter} iterations (residual {err:.2e})"
             )
         it += 1

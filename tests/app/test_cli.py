@@ -11,9 +11,11 @@ from ilc.app.cli import main
 
 def test_runtime_does_not_import_sympy():
     code = (
-        "import sys; import generated, ilc, ilc.app.cli, ilc.app.baselines; from generated import compass_gait;"
+        "import sys; import generated, ilc, ilc.app.cli, ilc.app.baselines;"
+        "from generated import compass_gait;"
         "compass_gait.dynamics([0.2, -0.4, -0.8, 2.1], [0, 0]); import ilc.app.bench;"
-        "bad = [m for m in sys.modules if m == 'sympy' or m.startswith('sympy.') or m == 'symbolic'];"
+        "bad = [m for m in sys.modules"
+        " if m == 'sympy' or m.startswith('sympy.') or m == 'symbolic'];"
         "print(bad); assert not bad"
     )
     proc = run_python(code)

@@ -33,7 +33,10 @@ def test_mass_matrix_eq_3_12(rng):
 
 
 def test_coriolis_eq_3_14_same_c_dq_but_thesis_c_is_not_christoffel(rng):
-    """docs/conventions.md, thesis note 2: eq. 3.14 factorises C dq validly, but is not the Christoffel C."""
+    """Eq. 3.14 factorises C dq validly, but is not the Christoffel C.
+
+    docs/conventions.md, thesis note 2.
+    """
     for _ in range(10):
         p, x = cg_params(rng), rng.uniform(-1, 1, 4)
         q, dq = x[:2], x[2:]
@@ -61,7 +64,10 @@ def test_dynamics_eq_3_18(rng):
 
 
 def test_linearisation_eqs_3_48_3_49_exact():
-    """M0 and G0 (eqs. 3.48-3.49) hold symbolically for a = b = 1/2 (docs/conventions.md, thesis note 4)."""
+    """M0 and G0 (eqs. 3.48-3.49) hold symbolically for a = b = 1/2.
+
+    docs/conventions.md, thesis note 4.
+    """
     d = derivation("compass_gait")
     m, m_h, g, a, b, slope = sp.symbols("m m_h g a b slope", real=True)
     unit = {a: sp.Rational(1, 2), b: sp.Rational(1, 2)}
@@ -137,7 +143,10 @@ def test_pendulum_linearisation_eq_4_62():
 
 
 def test_pendulum_printed_matrices_use_unit_input():
-    """docs/conventions.md, thesis note 6: the printed A, B are ZOH of A with input [0, 1]^T, not [0, 1/(m L^2)]^T."""
+    """The printed A, B are the ZOH of A with input [0, 1]^T, not [0, 1/(m L^2)]^T.
+
+    docs/conventions.md, thesis note 6.
+    """
     pend = model("pendulum")
     a, b_phys = pend.linearize()
     ad, bd_unit = zoh(a, np.array([0.0, 1.0]), 0.05)

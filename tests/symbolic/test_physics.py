@@ -116,8 +116,7 @@ def test_impact_conserves_angular_momentum_about_the_impact_point(name, rng):
 
 @pytest.mark.parametrize("name", WALKERS)
 def test_impact_dissipates_and_relabels(name, rng):
-    ref, gen = reference(name), model(name)
-    n = gen.n_q
+    gen = model(name)
     for _ in range(8):
         params = random_params(name, rng)
         params["slope"] = 0.0

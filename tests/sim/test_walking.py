@@ -1,6 +1,5 @@
 """The hybrid walking simulator and Poincare analysis (thesis chapter 3)."""
 
-import json
 import math
 
 import numpy as np
@@ -8,7 +7,6 @@ import pytest
 from conftest import model
 
 from ilc.app import baselines
-from ilc.app.cli import main
 from ilc.sim.hybrid import SimulationOptions, WalkerFell, simulate_step, walk
 from ilc.sim.inputs import Impulse, SampledFeedback, ZeroOrderHold
 from ilc.sim.linearised import simulate_linear, zero_order_hold
@@ -55,7 +53,8 @@ def test_flat_ground_loses_energy_and_step_length():
     for s in steps:
         assert s.energy_post < s.energy_pre  # impacts dissipate
         assert s.kinetic_post < s.kinetic_pre
-    # No slope, no gravity work: energy at the next step's start equals this step's post-impact energy.
+    # No slope, no gravity work: the energy at the next step's start equals this step's
+    # post-impact energy.
     for a, b in zip(steps, steps[1:]):
         e_next = sum(cg.energy(b.x_start))
         assert abs(e_next - a.energy_post) < 1e-9
@@ -147,9 +146,10 @@ def test_sensitivities_through_a_feedback_law():
     gain = np.array([[0.0, 2.0, 0.0, 0.3], [1.0, -1.0, 0.2, 0.0]])
     law = SampledFeedback(lambda k, t, s: -gain @ (s - x), 0.1, jacobian=lambda k, t, s: -gain)
     step = simulate_step(cg, x, law, sensitivities=True)
-    law_fixed_ref = lambda z: (
-        simulate_step(cg, z, SampledFeedback(lambda k, t, s: -gain @ (s - x), 0.1)).x_post
-    )
+
+    def law_fixed_ref(z):
+        return simulate_step(cg, z, SampledFeedback(lambda k, t, s: -gain @ (s - x), 0.1)).x_post
+
     assert np.abs(step.sensitivity.post_x0 - fd_jacobian(law_fixed_ref, x)).max() < 1e-6
 
 
@@ -233,84 +233,6 @@ def test_linearised_model_beside_nonlinear():
 
 
 # -- command line -------------------------------------------------------------------------------
-
-
-def run_cli(capsys, argv):
-    code = main(argv)
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
-
-
-def test_cli_walk_json(capsys, tmp_path):
-    code, out, _ = run_cli(
-        capsys, ["walk", "--slope-deg", "-3", "--steps", "4", "--json", "--plot-dir", str(tmp_path)]
-    )
-    assert code == 0
-    data = json.loads(out)
-    assert len(data["steps"]) == 4 and data["fell"] is False and data["fall_reason"] is None
-    assert set(data["steps"][0]) >= {"post_impact", "t_impact", "step_length"}
-    assert len(data["steps"][0]["post_impact"]) == 4
-    assert (tmp_path / "walk_stick.png").stat().st_size > 1000
-    assert (tmp_path / "walk_phase.png").stat().st_size > 1000
-
-
-def test_cli_walk_reports_a_fall(capsys):
-    code, out, _ = run_cli(
-        capsys, ["walk", "--slope-deg", "0", "--steps", "3", "--x0", "0.2,-0.4,3,0", "--json"]
-    )
-    data = json.loads(out)
-    assert code == 0 and data["fell"] is True and data["fall_reason"] == "hip_too_low"
-
-
-def test_cli_fixed_point_json(capsys):
-    code, out, _ = run_cli(capsys, ["fixed-point", "--slope-deg", "-3", "--json"])
-    data = json.loads(out)
-    assert code == 0 and data["stable"] is True and len(data["state"]) == 4
-    assert 0.6 < data["period"] < 0.9 and all(len(m) == 2 for m in data["multipliers"])
-    assert data["residual"] <= 1e-10
-
-
-@pytest.mark.parametrize(
-    "argv, message",
-    [
-        (
-            ["walk", "--slope-deg", "-3", "--steps", "3", "--x0", "0.2,-0.4,-0.8"],
-            "must have 4 entries",
-        ),
-        (["walk", "--slope-deg", "-3", "--steps", "3", "--x0", "0.2,-0.4,inf,2"], "must be finite"),
-        (["walk", "--slope-deg", "-3", "--steps", "0"], "must be a positive integer"),
-        (["walk", "--slope-deg", "-3", "--steps", "2.5"], "must be a positive integer"),
-        (["walk", "--slope-deg", "-3", "--steps", "many"], "must be a positive integer"),
-        (["walk", "--slope-deg", "50", "--steps", "3"], "slope_deg must lie strictly between"),
-        (["fixed-point", "--slope-deg", "0"], "no periodic gait"),
-        (["fixed-point", "--slope-deg", "-3", "--g", "-1"], "parameter g"),
-    ],
-)
-def test_cli_bad_input_is_a_clear_error(capsys, argv, message):
-    try:
-        code = main(argv)
-    except SystemExit as exc:  # argparse
-        code = exc.code
-    err = capsys.readouterr().err
-    assert code == 2 and message in err and "Traceback" not in err
-
-
-def test_chapter3_experiment_writes_the_thesis_figures(capsys, tmp_path):
-    code, out, _ = run_cli(
-        capsys, ["experiment", "chapter3", "--plot-dir", str(tmp_path), "--quick", "--json"]
-    )
-    data = json.loads(out)
-    assert code == 0 and all(r["ok"] for r in data["results"])
-    for name in (
-        "fig_3_3_stick_flat",
-        "fig_3_4_phase_flat",
-        "fig_3_6_stick_slope",
-        "fig_3_7_limit_cycle_slope",
-        "fig_3_8_linear_vs_nonlinear",
-        "fig_3_9_phase_hip_mass",
-        "fig_3_10_phase_leg_mass",
-    ):
-        assert (tmp_path / f"{name}.png").stat().st_size > 5000, name
 
 
 def test_newton_may_converge_on_its_last_iteration():

@@ -1,20 +1,16 @@
 """ILC core: lifted operators against simulation, thesis numbers (chapters 2, 4, 5), analysis."""
 
-import json
-
 import numpy as np
 import pytest
 
-from ilc.app.cli import main
 from ilc.learn import analysis, laws
 from ilc.learn.operators import (
     affine_term,
     input_error_operator,
     output_error_matrix,
     state_error_operator,
-    theorem_5_1_eigenvector,
 )
-from ilc.learn.plants import LTIPlant, pendulum, siso
+from ilc.learn.plants import LTIPlant, pendulum
 from ilc.learn.references import pd_tracking_reference
 from ilc.learn.runs import ModelPlant, Reference, learn
 
@@ -99,72 +95,6 @@ def test_lifted_h_from_markov_parameters_eq_2_8(rng):
 
 
 # -- thesis numbers --------------------------------------------------------------------------
-
-
-def test_section_4_6_siso_eigenvalue_and_bounds():
-    t = input_error_operator(siso(), laws.D(0.5), 20)
-    rep = analysis.analyse(t)
-    assert rep.structured and rep.eigenvalues[0] == pytest.approx(0.75, abs=1e-15)  # section 4.6
-    du = np.ones(20)
-    norms = [np.linalg.norm(du)]
-    for _ in range(400):
-        du = t @ du
-        norms.append(np.linalg.norm(du))
-    rates = np.array(norms[1:]) / np.array(norms[:-1])
-    assert np.all(rates <= rep.sigma_max + 1e-12)  # upper bound of fig. 4.8 (Corollary 4.2)
-    assert np.all(rates >= 0.75 - 1e-12)  # lower bound: the eigenvalue
-    assert np.all(np.diff(rates[50:]) < 0) and rates[-1] < 0.79  # tends to 0.75 from above (Jordan)
-    pred = analysis.jordan_evolution(t, np.ones(20), 401)
-    np.testing.assert_allclose(np.linalg.norm(pred, axis=1), norms, rtol=1e-10)
-
-
-@pytest.mark.parametrize(
-    "kd, printed", [([0.0, 0.5], 0.9754), ([0.5, 0.5], 0.9748), ([0.5, 0.0], 0.9994)]
-)
-def test_section_4_7_pendulum_eigenvalues(kd, printed):
-    rep = analysis.analyse(input_error_operator(PEND, laws.D(kd), 40))
-    assert abs(rep.spectral_radius - printed) < 5e-5  # sections 4.7.1.1-4.7.1.3
-
-
-def test_section_4_7_case_1_reaches_machine_precision_table_4_2():
-    ref = pd_tracking_reference(PEND, 40)
-    hist = learn(PEND, laws.D([0.0, 0.5]), ref, 2500)
-    assert (
-        hist.rms_input_error[-1] < 1e-12 and hist.rms_state_error[-1] < 1e-13
-    )  # Table 4-2: 1.7e-14, ~2e-15
-    assert hist.rms_input_error[0] > 0.1
-
-
-def test_section_5_5_1_cyclic_d_ilc():
-    t = input_error_operator(PEND, laws.D([0.5, 0.5]), 20, cyclic=True)
-    rep = analysis.analyse(t, first_input=2)
-    assert rep.spectral_radius == pytest.approx(1.0, abs=1e-12)
-    assert rep.second_ratio * rep.spectral_radius == pytest.approx(0.9749, abs=5e-5)
-    expected = np.array([0.022787842232275, 0.0] + [0.223548732298620] * 20)  # eq. 5.35
-    np.testing.assert_allclose(rep.dominant_eigenvector, expected, atol=1e-12)
-    np.testing.assert_allclose(theorem_5_1_eigenvector(PEND, 20), expected, atol=1e-12)  # eq. 5.15
-    hist = learn(PEND, laws.D([0.5, 0.5]), pd_tracking_reference(PEND, 20), 1500, cyclic=True)
-    tail = hist.rms_input_error[-100:]
-    assert tail[-1] > 1e-2 and np.ptp(tail) < 1e-9  # the constant offset (Corollary 5.2)
-    assert np.abs(hist.state_error[-1][:, 1]).max() < 1e-6  # velocity converges
-
-
-def test_section_5_5_2_and_5_5_3_cyclic_pd_ilc():
-    ref = pd_tracking_reference(PEND, 20)
-    rep2 = analysis.analyse(
-        input_error_operator(PEND, laws.PD([0.5, 0.5], [0.5, 0.5]), 20, True), first_input=2
-    )
-    assert rep2.spectral_radius == pytest.approx(0.9944, abs=5e-5)
-    hist = learn(PEND, laws.PD([0.5, 0.5], [0.5, 0.5]), ref, 8000, cyclic=True, keep_every=100)
-    assert hist.rms_input_error[-1] < 1e-13 and hist.rms_initial_state_error[-1] < 1e-14
-    rep3 = analysis.analyse(
-        input_error_operator(PEND, laws.PD([0.05, 0.05], [0.5, 0.5]), 20, True), first_input=2
-    )
-    assert rep3.spectral_radius == pytest.approx(0.9949, abs=5e-5)
-    assert rep3.second_ratio * rep3.spectral_radius == pytest.approx(0.9762, abs=5e-5)
-    eq_5_37_head = [0.022851482876001, -0.000115687661548, 0.224087250705004, 0.224030418650714]
-    np.testing.assert_allclose(rep3.dominant_eigenvector[:4], eq_5_37_head, atol=1e-12)
-    np.testing.assert_allclose(rep3.dominant_eigenvector[-1], 0.223009902843975, atol=1e-12)
 
 
 # -- analysis -------------------------------------------------------------------------------
@@ -293,133 +223,3 @@ def test_divergence_is_detected_and_history_kept():
 def test_bad_input_raises_clear_errors(make, message):
     with pytest.raises(ValueError, match=message):
         make()
-
-
-@pytest.mark.parametrize(
-    "argv, message",
-    [
-        (
-            [
-                "analyse",
-                "--plant",
-                "pendulum",
-                "--law",
-                "d",
-                "--kd",
-                "0.5,0.5,1",
-                "--samples",
-                "20",
-            ],
-            "needs 2 value",
-        ),
-        (
-            ["analyse", "--plant", "pendulum", "--law", "d", "--kd", "0.5,0.5", "--samples", "1"],
-            "M must be an integer >= 2",
-        ),
-        (
-            ["analyse", "--plant", "pendulum", "--law", "x", "--kd", "0.5,0.5", "--samples", "20"],
-            "unknown law",
-        ),
-        (
-            ["learn", "--plant", "siso", "--law", "d", "--kd", "nan", "--trials", "5"],
-            "must be finite",
-        ),
-    ],
-)
-def test_cli_bad_input(capsys, argv, message):
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    err = capsys.readouterr().err
-    assert code == 2 and message in err
-
-
-def test_cli_analyse_json(capsys):
-    assert (
-        main(
-            [
-                "analyse",
-                "--plant",
-                "pendulum",
-                "--law",
-                "pd",
-                "--kd",
-                "0.5,0.5",
-                "--kp",
-                "0.05,0.05",
-                "--samples",
-                "20",
-                "--cyclic",
-                "--json",
-            ]
-        )
-        == 0
-    )
-    data = json.loads(capsys.readouterr().out)
-    assert data["spectral_radius"] == pytest.approx(0.9949, abs=5e-5)
-    assert len(data["eigenvalues"]) == 10 and all(len(e) == 2 for e in data["eigenvalues"])
-    v = np.array(data["dominant_eigenvector"])
-    assert abs(np.linalg.norm(v) - 1) < 1e-12 and v[2] > 0 and data["sigma_max"] > 0
-
-
-def test_cli_learn_json_and_plots(capsys, tmp_path):
-    code = main(
-        [
-            "learn",
-            "--plant",
-            "pendulum",
-            "--law",
-            "d",
-            "--kd",
-            "0,0.5",
-            "--trials",
-            "200",
-            "--json",
-            "--plot-dir",
-            str(tmp_path),
-        ]
-    )
-    data = json.loads(capsys.readouterr().out)
-    assert code == 0 and not data["diverged"] and len(data["rms_input_error"]) == 200
-    assert (
-        data["rms_input_error"][-1] < data["rms_input_error"][0]
-        and len(data["rms_state_error"]) == 200
-    )
-    assert (tmp_path / "learn_rms.png").exists() and (tmp_path / "learn_tracking.png").exists()
-
-
-def test_cli_learn_reports_divergence(capsys):
-    code = main(
-        ["learn", "--plant", "pendulum", "--law", "d", "--kd", "0,60", "--trials", "300", "--json"]
-    )
-    captured = capsys.readouterr()
-    assert code == 1 and json.loads(captured.out)["diverged"] is True and "diverged" in captured.err
-
-
-@pytest.mark.parametrize("chapter", ["chapter4", "chapter5"])
-def test_chapter_experiments_quick(capsys, tmp_path, chapter):
-    code = main(["experiment", chapter, "--plot-dir", str(tmp_path), "--quick", "--json"])
-    data = json.loads(capsys.readouterr().out)
-    assert code == 0 and all(r["ok"] for r in data["results"]), [
-        r for r in data["results"] if not r["ok"]
-    ]
-    assert len(list(tmp_path.glob("fig_*.png"))) >= 6
-
-
-def test_benchmark_baselines_compute_the_same_thing():
-    from ilc.app.bench import _naive_cyclic_operator, _per_sample_learning
-
-    ref = pd_tracking_reference(PEND, 40)
-    kd = np.array([[0.0, 0.5]])
-    np.testing.assert_allclose(
-        _per_sample_learning(PEND, kd[0], ref, 50),
-        learn(PEND, laws.D(kd), ref, 51).u[-1, :, 0],
-        atol=1e-12,
-    )
-    kd2 = np.array([[0.5, 0.5]])
-    np.testing.assert_allclose(
-        _naive_cyclic_operator(PEND, kd2, 20),
-        input_error_operator(PEND, laws.D(kd2), 20, True),
-        atol=1e-14,
-    )

@@ -7,7 +7,6 @@ import pytest
 from conftest import model
 
 from ilc.app import baselines
-from ilc.app.cli import main
 from ilc.learn.laws import PDModified
 from ilc.sim.hybrid import simulate_step
 from ilc.walker import checkpoint as ckpt
@@ -67,7 +66,8 @@ def test_non_uniform_trial_length(prepared):
     u = reference.u + np.array([0.0, -2.5])
     early = run_trial(cg, reference.x0, u, reference, {"slope": 0.0})
     assert early.samples_before_impact == early.length == 7 and len(early.x_samples) == 8
-    # The missing sample comes from the swing dynamics: check it with solve_ivp on the thesis equations.
+    # The missing sample comes from the swing dynamics: check it with solve_ivp on the
+    # thesis equations.
     from scipy.integrate import solve_ivp
 
     sol = solve_ivp(
@@ -189,101 +189,6 @@ def test_diverging_gains_are_refused(prepared):
     reference, kp, kd, _ = prepared
     with pytest.raises(ValueError, match="make learning diverge"):
         walk_learn(cg, "pd", 10, prepared=(reference, kp, 20 * kd))
-
-
-@pytest.mark.parametrize(
-    "argv, message",
-    [
-        (["walk-learn", "--method", "q", "--steps", "10"], "invalid choice"),
-        (["walk-learn", "--method", "pd", "--steps", "0"], "positive integer"),
-        (
-            ["walk-learn", "--method", "pd", "--steps", "20", "--kd-scale", "20"],
-            "make learning diverge",
-        ),
-        (
-            ["walk-learn", "--method", "d-impulse", "--steps", "5", "--checkpoint", "x.json"],
-            "method 'pd'",
-        ),
-    ],
-)
-def test_cli_bad_input(capsys, argv, message):
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    assert code == 2 and message in capsys.readouterr().err
-
-
-def test_cli_corrupted_checkpoint(capsys, tmp_path):
-    path = tmp_path / "bad.json"
-    path.write_text("{not json")
-    code = main(["walk-learn", "--method", "pd", "--steps", "5", "--checkpoint", str(path)])
-    assert code == 2 and "unreadable" in capsys.readouterr().err
-
-
-def test_cli_walk_learn_json(capsys, tmp_path):
-    assert main(["walk-learn", "--method", "d-impulse", "--steps", "100", "--json"]) == 0
-    d = json.loads(capsys.readouterr().out)
-    assert {
-        "fell",
-        "steps_completed",
-        "final_torque",
-        "rms_state_error",
-        "converged",
-        "fixed_point_multipliers",
-    } <= set(d) and len(d["final_torque"]) == 2
-    assert (
-        main(
-            ["walk-learn", "--method", "pd", "--steps", "60", "--json", "--plot-dir", str(tmp_path)]
-        )
-        == 0
-    )
-    d = json.loads(capsys.readouterr().out)
-    assert {
-        "fell",
-        "steps_completed",
-        "final_rms_input_error",
-        "rms_state_error",
-        "converged",
-        "fixed_point_multipliers",
-    } <= set(d) and len(d["rms_state_error"]) == 60
-    assert (tmp_path / "fig_6_14_rms_loglog.png").exists() and (
-        tmp_path / "fig_6_6_ankle_torque.png"
-    ).exists()
-
-
-def test_chapter6_experiment_quick(capsys, tmp_path):
-    code = main(["experiment", "chapter6", "--plot-dir", str(tmp_path), "--quick", "--json"])
-    data = json.loads(capsys.readouterr().out)
-    assert code == 0 and all(r["ok"] for r in data["results"]), [
-        r for r in data["results"] if not r["ok"]
-    ]
-    by = {r["quantity"]: r["reproduced"] for r in data["results"]}
-    basin = next(v for k, v in by.items() if k.startswith("basin"))
-    assert basin >= 0.5
-    assert next(
-        v for k, v in by.items() if k.startswith("section 6.3 gains, same start")
-    ).startswith("fell at step")
-    assert (
-        next(v for k, v in by.items() if k.startswith("headline: RMS state error reduction")) >= 1e4
-    )
-    assert (
-        next(
-            v
-            for k, v in by.items()
-            if k.startswith("section 6.3 gains: spectral radius of the whole")
-        )
-        > 1
-    )
-    for name in (
-        "fig_6_1_torques_flat",
-        "fig_6_3_torques_slope",
-        "fig_6_5_torques_slope_kd_0.1",
-        "fig_6_14_rms_loglog",
-        "fig_6_15_phase_0",
-        "fig_6_17_rms_thesis_gains",
-    ):
-        assert (tmp_path / f"{name}.png").exists(), name
 
 
 def test_a_killed_run_resumes_to_the_same_result(tmp_path):

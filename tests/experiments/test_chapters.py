@@ -1,0 +1,67 @@
+"""The chapter experiments: records and figures."""
+
+import json
+
+import pytest
+
+from ilc.app.cli import main
+
+
+@pytest.mark.parametrize("chapter", ["chapter4", "chapter5"])
+def test_chapter_experiments_quick(capsys, tmp_path, chapter):
+    code = main(["experiment", chapter, "--plot-dir", str(tmp_path), "--quick", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and all(r["ok"] for r in data["results"]), [
+        r for r in data["results"] if not r["ok"]
+    ]
+    assert len(list(tmp_path.glob("fig_*.png"))) >= 6
+
+
+def test_chapter3_experiment_writes_the_thesis_figures(capsys, tmp_path):
+    code = main(["experiment", "chapter3", "--plot-dir", str(tmp_path), "--quick", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and all(r["ok"] for r in data["results"])
+    for name in (
+        "fig_3_3_stick_flat",
+        "fig_3_4_phase_flat",
+        "fig_3_6_stick_slope",
+        "fig_3_7_limit_cycle_slope",
+        "fig_3_8_linear_vs_nonlinear",
+        "fig_3_9_phase_hip_mass",
+        "fig_3_10_phase_leg_mass",
+    ):
+        assert (tmp_path / f"{name}.png").stat().st_size > 5000, name
+
+
+def test_chapter6_experiment_quick(capsys, tmp_path):
+    code = main(["experiment", "chapter6", "--plot-dir", str(tmp_path), "--quick", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and all(r["ok"] for r in data["results"]), [
+        r for r in data["results"] if not r["ok"]
+    ]
+    by = {r["quantity"]: r["reproduced"] for r in data["results"]}
+    basin = next(v for k, v in by.items() if k.startswith("basin"))
+    assert basin >= 0.5
+    assert next(
+        v for k, v in by.items() if k.startswith("section 6.3 gains, same start")
+    ).startswith("fell at step")
+    assert (
+        next(v for k, v in by.items() if k.startswith("headline: RMS state error reduction")) >= 1e4
+    )
+    assert (
+        next(
+            v
+            for k, v in by.items()
+            if k.startswith("section 6.3 gains: spectral radius of the whole")
+        )
+        > 1
+    )
+    for name in (
+        "fig_6_1_torques_flat",
+        "fig_6_3_torques_slope",
+        "fig_6_5_torques_slope_kd_0.1",
+        "fig_6_14_rms_loglog",
+        "fig_6_15_phase_0",
+        "fig_6_17_rms_thesis_gains",
+    ):
+        assert (tmp_path / f"{name}.png").exists(), name
