@@ -1,0 +1,137 @@
+"""What a simulated step and walk produce: options, falls, sensitivities, steps, walks.
+
+These records are shared by the simulator (:mod:`ilc.sim.hybrid`), the Poincare analysis and
+everything that learns from steps; they hold numbers only, no simulation code.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import List, Optional
+
+import numpy as np
+
+from generated.events import WalkEvent
+from ilc.errors import InputError
+
+# The compiled loop's falls (generated.events.WalkEvent), plus the one the simulator adds.
+FALL_REASONS = (
+    WalkEvent.HIP_TOO_LOW.fall_reason,
+    WalkEvent.STANCE_LEG_HORIZONTAL.fall_reason,
+    "no_heel_strike",
+    WalkEvent.NON_FINITE_STATE.fall_reason,
+)
+
+
+@dataclass(frozen=True)
+class SimulationOptions:
+    """Numerical settings of the hybrid simulator.
+
+    ``h`` is the largest RK4 step (segments are split evenly, so the actual step is at most
+    ``h``); with ``h = 1e-3`` the post-impact states of the compass gait agree with an
+    ``rtol = 1e-12`` ``solve_ivp`` reference to about 1e-11 over 20 steps.
+    ``min_hip_height`` defaults to half the hip height at the upright equilibrium (so a
+    falling walker reports ``hip_too_low`` before ``stance_leg_horizontal``, which then needs
+    ``min_hip_height=0``).
+    """
+
+    h: float = 1e-3
+    chunk_time: float = 1.0
+    max_step_time: float = 3.0
+    min_step_length: float = 1e-3
+    min_hip_height: Optional[float] = None
+    event_tol: float = 1e-13
+    record_trajectory: bool = False
+
+    def __post_init__(self):
+        for name in ("h", "chunk_time", "max_step_time", "event_tol"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise InputError(f"SimulationOptions.{name} must be positive and finite, got {v!r}")
+        if self.min_step_length < 0:
+            raise InputError("SimulationOptions.min_step_length must be >= 0")
+
+
+@dataclass
+class Fall:
+    step_index: int
+    time: float
+    reason: str
+    state: np.ndarray
+
+    def __str__(self):
+        return f"fell in step {self.step_index} at t = {self.time:.4f} s: {self.reason}"
+
+
+@dataclass
+class StepSensitivity:
+    """Derivatives of the step outcome, with the event-time correction (saltation).
+
+    ``post_x0 = d x_post / d x_start``; ``post_u[j] = d x_post / d u_j`` for each input sample
+    ``j`` (for a constant input, one entry); ``time_x0``, ``time_u[j]``: derivatives of the
+    impact time. ``pre_*`` are the same for the pre-impact state.
+    """
+
+    post_x0: np.ndarray
+    post_u: List[np.ndarray]
+    pre_x0: np.ndarray
+    pre_u: List[np.ndarray]
+    time_x0: np.ndarray
+    time_u: List[np.ndarray]
+
+
+@dataclass
+class Step:
+    """One completed step. Energies are in joules; ``potential`` is taken about the old
+    stance foot, so ``kinetic_pre + potential`` and ``kinetic_post + potential`` are the energy
+    just before and just after the impact (the configuration does not change at impact)."""
+
+    index: int
+    x_start: np.ndarray
+    x_pre: np.ndarray
+    x_post: np.ndarray
+    t_impact: float
+    step_length: float
+    kinetic_pre: float
+    kinetic_post: float
+    potential: float
+    inputs: np.ndarray
+    sample_time: Optional[float] = None
+    t: Optional[np.ndarray] = None
+    x: Optional[np.ndarray] = None
+    sensitivity: Optional[StepSensitivity] = None
+
+    @property
+    def energy_pre(self) -> float:
+        return self.kinetic_pre + self.potential
+
+    @property
+    def energy_post(self) -> float:
+        return self.kinetic_post + self.potential
+
+
+@dataclass
+class WalkResult:
+    """The steps of a walk (all, or the last ``keep``), its fall and whether it was cut short.
+
+    ``steps_completed`` counts every completed step, also those not kept; ``interrupted``
+    is true when a ``KeyboardInterrupt`` (SIGINT, or SIGTERM turned into one by the command
+    line) ended the walk early: the steps up to then are kept.
+    """
+
+    steps: List[Step] = field(default_factory=list)
+    fall: Optional[Fall] = None
+    steps_completed: int = 0
+    interrupted: bool = False
+
+    @property
+    def fell(self) -> bool:
+        return self.fall is not None
+
+    @property
+    def fall_reason(self) -> Optional[str]:
+        return None if self.fall is None else self.fall.reason
+
+    def post_impact_states(self) -> np.ndarray:
+        return np.array([s.x_post for s in self.steps])
