@@ -1,42 +1,33 @@
 """Thesis chapter 4: D-ILC with identical initial conditions (sections 4.6 and 4.7).
 
 Each study function takes ``(fig_dir, quick)``, writes its figures into ``fig_dir`` and returns
-its result records; :func:`run` runs :data:`STUDIES` in order.
+its result records; :func:`run` runs :data:`STUDIES` in order. The pendulum gain cases are
+learned in :mod:`ilc.experiments.chapter4_pendulum`; the figures are drawn in
+:mod:`ilc.experiments.chapter4_figures`.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List, NamedTuple, Optional
+from typing import Dict, List
 
 import numpy as np
 
-from ilc import plots
+from ilc.experiments.chapter4_figures import (
+    pendulum_case1_figures,
+    pendulum_case2_figures,
+    pendulum_case3_figures,
+    siso_figures,
+)
+from ilc.experiments.chapter4_pendulum import learn_pendulum_case, rms_components
 from ilc.experiments.records import record
 from ilc.learn import analysis
 from ilc.learn.laws import D
 from ilc.learn.operators import input_error_operator
-from ilc.learn.plants import pendulum, siso
-from ilc.learn.references import pd_tracking_reference
-from ilc.learn.runs import LearningHistory, Reference, learn
+from ilc.learn.plants import siso
+from ilc.learn.runs import Reference, learn
 
-PENDULUM_CASES = (  # section 4.7.1: gain, printed eigenvalue of T
-    ("case 1", [0.0, 0.5], 0.9754),
-    ("case 2", [0.5, 0.5], 0.9748),
-    ("case 3", [0.5, 0.0], 0.9994),
-)
-PENDULUM_M = 40  # samples per swing, section 4.7
 TABLE_4_2 = {"angle": 1.2015e-15, "angular velocity": 2.2210e-15, "control input": 1.6876e-14}
-
-
-def _rms_components(hist) -> Dict[str, float]:
-    """Final-trial RMS angle, angular velocity and input errors of ``hist``."""
-    dx, du = hist.state_error[-1], hist.input_error[-1]
-    return {
-        "angle": float(np.sqrt(np.mean(dx[:, 0] ** 2))),
-        "angular velocity": float(np.sqrt(np.mean(dx[:, 1] ** 2))),
-        "control input": float(np.sqrt(np.mean(du**2))),
-    }
 
 
 def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
@@ -151,140 +142,8 @@ def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             gap < 1e-10,
         )
     )
-    _siso_figures(fig_dir, t, rep, du, rates)
+    siso_figures(fig_dir, t, rep, du, rates)
     return out
-
-
-def _siso_figures(fig_dir: Path, t: np.ndarray, rep, du: np.ndarray, rates: np.ndarray) -> None:
-    """Figs 4.2-4.8 of the SISO study: spectra, error components and convergence rates."""
-    trials, m = du.shape
-    sv = np.linalg.svd(t, compute_uv=False)
-    plots.series(
-        {"singular values": sv, "|eigenvalues|": np.abs(rep.eigenvalues)},
-        fig_dir / "fig_4_2_sv_eig_siso.png",
-        "Fig. 4.2: singular values and eigenvalues of T (siso)",
-        "index",
-        "value",
-        marker="o-",
-    )
-    k = np.arange(1, trials + 1)
-    plots.component_evolution(
-        k,
-        du,
-        range(0, m, 2),
-        fig_dir / "fig_4_3_input_errors_siso.png",
-        "Fig. 4.3: evolution of input error components",
-        "|du(i, k)|",
-    )
-    short = min(2 * m, trials)
-    plots.component_evolution(
-        k[:short],
-        du[:short],
-        range(0, m, 2),
-        fig_dir / "fig_4_4_short_range_siso.png",
-        "Fig. 4.4: short range (k <= 2M)",
-        "|du(i, k)|",
-    )
-    for fig, lo, hi, label in (
-        ("4_5", 2 * m, min(trials, 400), "medium range"),
-        ("4_6", max(0, trials - 400), trials, "long range"),
-    ):
-        plots.component_evolution(
-            k[lo:hi],
-            du[lo:hi],
-            range(0, m, 2),
-            fig_dir / f"fig_{fig}_{label.replace(' ', '_')}_siso.png",
-            f"Fig. {fig.replace('_', '.')}: {label}",
-            "|du(i, k)|",
-        )
-    comp_rates = analysis.per_sample_rates(np.where(np.abs(du) > 1e-290, du, np.nan))
-    plots.component_evolution(
-        k[1:],
-        comp_rates,
-        range(0, m, 3),
-        fig_dir / "fig_4_7_rates_siso.png",
-        "Fig. 4.7: per-sample convergence rates",
-        "|du(i,k+1)| / |du(i,k)|",
-        logy=False,
-        hlines={"eig(T) = 0.75": 0.75},
-    )
-    plots.series(
-        {
-            "||du(k+1)|| / ||du(k)||": rates,
-            "sigma_max(T)": np.full(len(rates), rep.sigma_max),
-            "|eig(T)|": np.full(len(rates), 0.75),
-        },
-        fig_dir / "fig_4_8_rate_bounds_siso.png",
-        "Fig. 4.8: bounds of the convergence rate",
-        "trial k",
-        "rate",
-    )
-
-
-class _PendulumCase(NamedTuple):
-    """One learned gain case of section 4.7.1."""
-
-    name: str
-    tag: str
-    t: np.ndarray
-    lam: float
-    hist: LearningHistory
-    eigenvalue_record: Dict
-    converged_at: Optional[int]  # first swing (1-based) with RMS input error < 1e-12
-
-
-def _learn_pendulum_case(index: int, quick: bool) -> _PendulumCase:
-    """Build ``T`` of ``PENDULUM_CASES[index]`` and learn the pendulum reference with it."""
-    name, kd, printed = PENDULUM_CASES[index]
-    plant = pendulum("thesis")
-    ref = pd_tracking_reference(plant, PENDULUM_M)
-    law = D(kd)
-    t = input_error_operator(plant, law, PENDULUM_M)
-    rep = analysis.analyse(t, block=1)
-    lam = float(rep.eigenvalues[0].real)
-    rec = record(
-        f"pendulum {name} (Kd = 0.5 x {[2 * v for v in kd]}): eigenvalue of T",
-        "4.7.1",
-        printed,
-        round(lam, 6),
-        5e-5,
-        abs(lam - printed) < 5e-5,
-    )
-    trials = {"case 1": 2500, "case 2": 2500, "case 3": 4000 if quick else 20000}[name]
-    hist = learn(plant, law, ref, trials, keep_every=max(1, trials // 2000))
-    reached = np.nonzero(hist.rms_input_error < 1e-12)[0]
-    converged_at = int(reached[0]) + 1 if reached.size else None
-    return _PendulumCase(name, name.replace(" ", ""), t, lam, hist, rec, converged_at)
-
-
-def _rms_figure(fig_dir: Path, case: _PendulumCase, fig: str) -> None:
-    """The RMS input and state errors of ``case`` over the swings (figs 4.12, 4.18, 4.21)."""
-    hist = case.hist
-    plots.series(
-        {"input": hist.rms_input_error, "angle+velocity": hist.rms_state_error},
-        fig_dir / f"fig_{fig}_rms_pendulum_{case.tag}.png",
-        f"Fig. {fig.replace('_', '.')}: RMS errors, {case.name}",
-        "swing k",
-        "RMS error",
-        logy=True,
-    )
-
-
-def _rates_figure(
-    fig_dir: Path, case: _PendulumCase, fig: str, samples, path: str, title: str
-) -> None:
-    """Per-sample convergence rates of ``case`` (needs every trial kept)."""
-    kk = case.hist.kept + 1
-    plots.component_evolution(
-        kk[1:],
-        analysis.per_sample_rates(case.hist.input_error[:, :, 0]),
-        samples,
-        fig_dir / path,
-        f"Fig. {fig.replace('_', '.')}: {title}",
-        "rate",
-        logy=False,
-        hlines={f"eig(T) = {case.lam:.4f}": case.lam},
-    )
 
 
 def pendulum_case1_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
@@ -305,7 +164,7 @@ def pendulum_case1_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     list of dict
         The result records (see :func:`ilc.experiments.records.record`).
     """
-    case = _learn_pendulum_case(0, quick)
+    case = learn_pendulum_case(0, quick)
     hist = case.hist
     out = [case.eigenvalue_record]
     growth, at = analysis.transient_growth(case.t, 3000)
@@ -320,7 +179,7 @@ def pendulum_case1_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             f"at k = {at}: a spectral radius of 0.975 still lets errors grow {growth:.3g}-fold",
         )
     )
-    final = _rms_components(hist)
+    final = rms_components(hist)
     tol = 1e-12
     for key, value in TABLE_4_2.items():
         out.append(
@@ -334,29 +193,7 @@ def pendulum_case1_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
                 "machine-precision level; the exact digits depend on the reference",
             )
         )
-    plots.tracking(
-        hist,
-        fig_dir / "fig_4_10_11_tracking_pendulum.png",
-        "Figs 4.10-4.11: desired input and states, first and last swing",
-    )
-    plots.component_evolution(
-        hist.kept + 1,
-        hist.input_error[:, :, 0],
-        (2, 5, 10, 20, 30, 39),
-        fig_dir / "fig_4_13_input_error_pendulum.png",
-        "Fig. 4.13: input error at selected samples (case 1)",
-        "|du(i, k)|",
-    )
-    if np.all(np.diff(hist.kept) == 1):
-        _rates_figure(
-            fig_dir,
-            case,
-            "4_17",
-            (5, 10, 20, 30, 39),
-            "fig_4_17_rates_pendulum.png",
-            "long-term rates (case 1)",
-        )
-    _rms_figure(fig_dir, case, "4_12")
+    pendulum_case1_figures(fig_dir, case)
     return out
 
 
@@ -375,26 +212,8 @@ def pendulum_case2_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     list of dict
         The result records (see :func:`ilc.experiments.records.record`).
     """
-    case = _learn_pendulum_case(1, quick)
-    hist = case.hist
-    if np.all(np.diff(hist.kept) == 1):
-        plots.component_evolution(
-            hist.kept + 1,
-            hist.input_error[:, :, 0],
-            (2, 10, 20, 39),
-            fig_dir / f"fig_4_19_input_error_pendulum_{case.tag}.png",
-            f"Fig. 4.19: input error at selected samples, {case.name}",
-            "|du(i, k)|",
-        )
-        _rates_figure(
-            fig_dir,
-            case,
-            "4_20",
-            (10, 20, 39),
-            f"fig_4_20_rates_pendulum_{case.tag}.png",
-            f"convergence rates, {case.name}",
-        )
-    _rms_figure(fig_dir, case, "4_18")
+    case = learn_pendulum_case(1, quick)
+    pendulum_case2_figures(fig_dir, case)
     return [case.eigenvalue_record]
 
 
@@ -414,17 +233,8 @@ def pendulum_case3_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     list of dict
         The result records (see :func:`ilc.experiments.records.record`).
     """
-    case = _learn_pendulum_case(2, quick)
-    if np.all(np.diff(case.hist.kept) == 1):
-        _rates_figure(
-            fig_dir,
-            case,
-            "4_22",
-            (10, 20, 39),
-            f"fig_4_22_rates_pendulum_{case.tag}.png",
-            f"convergence rates, {case.name}",
-        )
-    _rms_figure(fig_dir, case, "4_21")
+    case = learn_pendulum_case(2, quick)
+    pendulum_case3_figures(fig_dir, case)
     return [case.eigenvalue_record]
 
 
@@ -445,7 +255,7 @@ def pendulum_comparison_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     list of dict
         One record, or none if either case never reaches 1e-12.
     """
-    case1, case2 = _learn_pendulum_case(0, quick), _learn_pendulum_case(1, quick)
+    case1, case2 = learn_pendulum_case(0, quick), learn_pendulum_case(1, quick)
     if not (case1.converged_at and case2.converged_at):
         return []
     earlier = case1.converged_at - case2.converged_at

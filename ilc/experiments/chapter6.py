@@ -3,10 +3,13 @@
 :func:`run` runs the studies in order, each a function that returns its records and writes
 its figures:
 
-1. :func:`impulse_study`: section 6.1, D-ILC with impulses (flat, slope, slope with 0.1 Kd);
-2. :func:`reference_study`: the PD reference gait of sections 6.2-6.3;
-3. :func:`thesis_gains_study`: the section 6.3 gains on the linearised learning loop;
-4. :func:`designed_gains_study`: the designed gains on it;
+1. :func:`~ilc.experiments.chapter6_impulse.impulse_study`: section 6.1, D-ILC with impulses
+   (flat, slope, slope with 0.1 Kd);
+2. :func:`~ilc.experiments.chapter6_gains.reference_study`: the PD reference gait of sections
+   6.2-6.3;
+3. :func:`~ilc.experiments.chapter6_gains.thesis_gains_study`: the section 6.3 gains on the
+   linearised learning loop;
+4. :func:`~ilc.experiments.chapter6_gains.designed_gains_study`: the designed gains on it;
 5. :func:`thesis_gains_run_study`: learning with the section 6.3 gains (fig. 6.17);
 6. :func:`headline_study`: learning with the designed gains from zero torque (figs 6.6-6.16);
 7. :func:`prediction_study`: the observed convergence rate against the operator's;
@@ -14,409 +17,34 @@ its figures:
 9. :func:`model_free_study`: learning on a robot whose masses are 15 % off the model;
 10. :func:`flat_start_study`: starting on flat ground, without and with fading feedback.
 
-The studies after the first share a :class:`Setup` (reference gait, both gain sets, run
-lengths), made once by :func:`prepare`.
+The studies after the first share a :class:`~ilc.experiments.chapter6_gains.Setup` (reference
+gait, both gain sets, run lengths), made once by :func:`~ilc.experiments.chapter6_gains.prepare`.
+The figures are drawn in :mod:`ilc.experiments.chapter6_figures`; :func:`plot_walk_learn` (the
+figures of ``ilc walk-learn``) is re-exported from there.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, List
 
 import numpy as np
 
 from generated import compass_gait
 from ilc import plots
-from ilc.core.spectra import spectral_radius
-from ilc.errors import InputError
+from ilc.experiments.chapter6_figures import pd_figures
+from ilc.experiments.chapter6_figures import plot_walk_learn as plot_walk_learn  # re-export
+from ilc.experiments.chapter6_gains import (
+    Setup,
+    designed_gains_study,
+    prepare,
+    reference_study,
+    thesis_gains_study,
+)
+from ilc.experiments.chapter6_impulse import impulse_study, largest_multiplier
 from ilc.experiments.records import record
-from ilc.learn import analysis
-from ilc.sim.hybrid import SimulationOptions, WalkResult, simulate_step
-from ilc.sim.inputs import ZeroOrderHold
-from ilc.walker.job import reference_and_gains
 from ilc.walker.job import run as walk_learn
-from ilc.walker.learning_operator import design_gains, input_block_radii, learning_operator
 from ilc.walker.pd_ilc import feedback_fade, pd_ilc, torque_basin
-from ilc.walker.reference import WalkerReference
-from ilc.walker.result import WalkLearnResult
-from ilc.walker.trials import run_trial
-
-SLOPE_DEG = -3.0
-
-
-# -- figures -------------------------------------------------------------------------------------
-
-
-def _impulse_figures(
-    result: WalkLearnResult,
-    fig_dir: Path,
-    tag: str,
-    fig_torque: str,
-    fig_phase: Optional[str] = None,
-) -> List[str]:
-    res = result.run
-    figs = [
-        str(
-            plots.series(
-                {"ankle impulse": res.torques[:, 0], "hip impulse": res.torques[:, 1]},
-                fig_dir / f"fig_{fig_torque}_torques_{tag}.png",
-                f"Fig. {fig_torque.replace('_', '.')}: cyclic D-ILC impulses, {tag}",
-                "step",
-                "impulse (N m s)",
-            )
-        )
-    ]
-    if fig_phase and res.steps:
-        last = WalkResult(res.steps[-10:])
-        for i, s in enumerate(last.steps):
-            s.index = i
-        figs.append(
-            str(
-                plots.phase_portrait(
-                    last,
-                    fig_dir / f"fig_{fig_phase}_phase_{tag}.png",
-                    f"Fig. {fig_phase.replace('_', '.')}: last 10 steps, {tag}",
-                )
-            )
-        )
-    return figs
-
-
-def plot_walk_learn(result: WalkLearnResult, plot_dir) -> List[str]:
-    """Figures of one ``ilc walk-learn`` run (what ``--plot-dir`` writes).
-
-    Parameters
-    ----------
-    result : WalkLearnResult
-        From :func:`ilc.walker.job.run` with ``keep_run=True``.
-    plot_dir : str or Path
-        An existing folder.
-
-    Returns
-    -------
-    list of str
-        The figure files written.
-
-    Raises
-    ------
-    ilc.errors.InputError
-        ``result`` holds no run (it was computed without ``keep_run=True``).
-    """
-    if result.run is None or (result.method == "pd" and result.reference is None):
-        raise InputError("plot_walk_learn needs a result computed with keep_run=True")
-    fig_dir = Path(plot_dir)
-    if result.method == "d-impulse":
-        return _impulse_figures(result, fig_dir, "walk_learn", "6_1", "6_2")
-    return _pd_figures(result, fig_dir, "")
-
-
-def _pd_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> List[str]:
-    res, ref = result.run, result.reference
-    figs = []
-    m = ref.samples
-    k = np.arange(1, res.steps_completed + 1)
-    last_u = res.u[-1]
-    for j, (joint, f_torque, f_err, f_rate) in enumerate(
-        (("ankle", "6_6", "6_10", "6_11"), ("hip", "6_7", "6_12", "6_13"))
-    ):
-        figs.append(
-            str(
-                plots.series(
-                    {
-                        "reference u*": ref.u[:, j],
-                        "first step": res.u[0][:, j],
-                        f"step {res.steps_completed}": last_u[:, j],
-                    },
-                    fig_dir / f"fig_{f_torque}_{joint}_torque{suffix}.png",
-                    f"Fig. {f_torque.replace('_', '.')}: tracking the {joint} torque",
-                    "sample i",
-                    "torque (N m)",
-                    marker="o-",
-                )
-            )
-        )
-        du = ref.u[None, :, j] - res.u[:, :, j]
-        figs.append(
-            str(
-                plots.component_evolution(
-                    k,
-                    du,
-                    range(m),
-                    fig_dir / f"fig_{f_err}_{joint}_input_error{suffix}.png",
-                    f"Fig. {f_err.replace('_', '.')}: {joint} input error per sample",
-                    "|du(i, k)|",
-                )
-            )
-        )
-        figs.append(
-            str(
-                plots.component_evolution(
-                    k[1:],
-                    analysis.per_sample_rates(du),
-                    range(0, m, 2),
-                    fig_dir / f"fig_{f_rate}_{joint}_rates{suffix}.png",
-                    f"Fig. {f_rate.replace('_', '.')}: {joint} input error rates",
-                    "rate",
-                    logy=False,
-                    hlines={"operator": result.learning_operator_spectral_radius},
-                )
-            )
-        )
-    # Angles at the samples of the last step against the reference (figs 6.8, 6.9).
-    trial = run_trial(compass_gait, res.x0[-1], last_u, ref, {"slope": 0.0})
-    for j, (name, fig) in enumerate(
-        (("stance foot angle q1", "6_8"), ("hip joint angle q2", "6_9"))
-    ):
-        figs.append(
-            str(
-                plots.series(
-                    {
-                        "reference": ref.x[:, j],
-                        f"step {res.steps_completed}": trial.x_samples[:, j],
-                    },
-                    fig_dir / f"fig_{fig}_angle_q{j + 1}{suffix}.png",
-                    f"Fig. {fig.replace('_', '.')}: tracking the {name}",
-                    "sample i",
-                    "rad",
-                    marker="o-",
-                )
-            )
-        )
-    figs.append(
-        str(
-            plots.loglog(
-                {"state": res.rms_state_error, "input": res.rms_input_error},
-                fig_dir / f"fig_6_14_rms_loglog{suffix}.png",
-                "Fig. 6.14: RMS state and input errors (log-log)",
-            )
-        )
-    )
-    step = simulate_step(
-        compass_gait,
-        res.x0[-1],
-        ZeroOrderHold(last_u, ref.sample_time, after="hold"),
-        {"slope": 0.0},
-        SimulationOptions(record_trajectory=True),
-    )
-    for j, (name, fig) in enumerate((("ankle (stance leg)", "6_15"), ("hip", "6_16"))):
-        figs.append(
-            str(
-                plots.phase_xy(
-                    step.x[:, j],
-                    step.x[:, 2 + j],
-                    fig_dir / f"fig_{fig}_phase_{j}{suffix}.png",
-                    f"Fig. {fig.replace('_', '.')}: {name} joint, last step",
-                    f"q{j + 1} (rad)",
-                    f"dq{j + 1} (rad/s)",
-                )
-            )
-        )
-    return figs
-
-
-def _largest_multiplier(result: WalkLearnResult, default=None):
-    mult = result.fixed_point_multipliers
-    return max(math.hypot(*m) for m in mult) if mult else default
-
-
-# -- section 6.1 ---------------------------------------------------------------------------------
-
-
-def impulse_study(fig_dir: Path) -> List[Dict]:
-    """Section 6.1: cyclic D-ILC with impulses, 500 steps on flat ground, on the slope, and on
-    the slope with 0.1 Kd (figs 6.1-6.5)."""
-    out: List[Dict] = []
-    printed_steps = {"flat": (20, "6.1.1"), "slope": (40, "6.1.2")}
-    for tag, slope, scale, f_torque, f_phase in (
-        ("flat", 0.0, 1.0, "6_1", "6_2"),
-        ("slope", SLOPE_DEG, 1.0, "6_3", "6_4"),
-        ("slope_kd_0.1", SLOPE_DEG, 0.1, "6_5", None),
-    ):
-        res = walk_learn(
-            compass_gait, "d-impulse", 500, slope_deg=slope, kd_scale=scale, keep_run=True
-        )
-        _impulse_figures(res, fig_dir, tag, f_torque, f_phase)
-        if tag in printed_steps:
-            torques = res.run.torques
-            final = torques[-1]
-            off = np.max(np.abs(torques - final), axis=1) > 0.01 * np.max(np.abs(final))
-            settled = int(np.nonzero(off)[0][-1]) + 2 if off.any() else 1
-            printed, sec = printed_steps[tag]
-            out.append(
-                record(
-                    f"D-ILC impulses, {tag}: steps until the torques stay within 1 % "
-                    "of their final value",
-                    sec,
-                    printed,
-                    settled,
-                    None,
-                    res.converged,
-                    "the thesis reads 'steady state' off its figure; ours is measured (1 % band)",
-                )
-            )
-        radius = _largest_multiplier(res)
-        out.append(
-            record(
-                f"D-ILC impulses, {tag}: converged to a periodic gait (torque constant to 1e-9)",
-                "6.1",
-                None,
-                res.converged,
-                None,
-                res.converged,
-                f"final impulse {np.round(res.final_torque, 5).tolist()} N m s"
-                if res.final_torque
-                else "",
-            )
-        )
-        if radius is not None:
-            out.append(
-                record(
-                    f"D-ILC impulses, {tag}: learned gait's largest multiplier",
-                    "6.1",
-                    None,
-                    round(radius, 4),
-                    1.0,
-                    radius < 1.0,
-                    "a stable fixed point of the step map",
-                )
-            )
-    return out
-
-
-# -- sections 6.2-6.3 ----------------------------------------------------------------------------
-
-
-@dataclass
-class Setup:
-    """What the PD-ILC studies share.
-
-    Attributes
-    ----------
-    reference : WalkerReference
-        The reference gait (``M`` samples).
-    kp_thesis, kd_thesis : ndarray, shape (2, 4)
-        The section 6.3 gains.
-    kp, kd : ndarray, shape (2, 4)
-        The designed gains.
-    worst, nominal : float
-        The designed gains' spectral radius: worst over +-15 % masses, and nominal.
-    steps, continuation : int
-        Learning steps of the long runs, and steps of their slope continuation.
-    """
-
-    reference: WalkerReference
-    kp_thesis: np.ndarray
-    kd_thesis: np.ndarray
-    kp: np.ndarray
-    kd: np.ndarray
-    worst: float
-    nominal: float
-    steps: int
-    continuation: int
-
-
-def prepare(quick: bool = False) -> Setup:
-    """The reference gait, the section 6.3 and the designed gains, and the run lengths."""
-    reference, kp_th, kd_th = reference_and_gains(compass_gait, "thesis")
-    kp, kd, worst, nominal = design_gains(compass_gait, reference)
-    return Setup(
-        reference,
-        kp_th,
-        kd_th,
-        kp,
-        kd,
-        worst,
-        nominal,
-        1200 if quick else 4000,
-        300 if quick else 1000,
-    )
-
-
-def reference_study(setup: Setup) -> List[Dict]:
-    """The reference gait's closed-loop multiplier."""
-    rho_ref = float(np.max(np.abs(setup.reference.multipliers)))
-    return [
-        record(
-            "PD reference gait: closed-loop multiplier (Newton fixed point)",
-            "6.3",
-            None,
-            round(rho_ref, 4),
-            1.0,
-            rho_ref < 1.0,
-            "PD (5, 1) + gravity-difference feedforward at 0.1 s, tracking the passive "
-            "-3 deg gait; exactly periodic",
-        )
-    ]
-
-
-def thesis_gains_study(setup: Setup) -> List[Dict]:
-    """The section 6.3 gains on the linearised learning loop: whole and per-input radii."""
-    cg = compass_gait
-    op_th = learning_operator(cg, setup.reference, setup.kp_thesis, setup.kd_thesis)
-    rho_th = spectral_radius(op_th)
-    ankle_th, hip_th = input_block_radii(op_th, cg.n_x, cg.n_u)
-    out = [
-        record(
-            "section 6.3 gains: spectral radius of the whole linearised learning loop",
-            "6.3",
-            None,
-            round(rho_th, 5),
-            None,
-            rho_th > 1.0,
-            "about our reference the full loop (state and both torques) sits just outside "
-            "the unit circle, so these gains cannot learn it (ok: that is what the run "
-            "below shows)",
-        )
-    ]
-    for joint, printed, value in (("ankle", 0.9951, ankle_th), ("hip", 0.9952, hip_th)):
-        out.append(
-            record(
-                f"section 6.3 gains: spectral radius of the {joint} input-error block",
-                "6.3",
-                printed,
-                round(value, 5),
-                None,
-                value < 1.0,
-                "differs on purpose: the thesis' value is about its own, unpublished "
-                "reference gait; ok: below 1, as in the thesis",
-            )
-        )
-    return out
-
-
-def designed_gains_study(setup: Setup) -> List[Dict]:
-    """The designed gains: their radii and the steps for 5 time constants per input."""
-    cg = compass_gait
-    out = [
-        record(
-            "designed gains: spectral radius (nominal / worst of +-15 % masses)",
-            "6.3",
-            None,
-            [round(setup.nominal, 4), round(setup.worst, 4)],
-            1.0,
-            setup.worst < 1.0,
-        )
-    ]
-    op = learning_operator(cg, setup.reference, setup.kp, setup.kd)
-    for joint, printed, value in zip(
-        ("ankle", "hip"), (1016, 1040), input_block_radii(op, cg.n_x, cg.n_u)
-    ):
-        five_tau = 5.0 / -math.log(value)
-        out.append(
-            record(
-                f"designed gains: steps for 5 time constants of the {joint} input error",
-                "6.3",
-                printed,
-                round(five_tau, 1),
-                None,
-                five_tau < printed,
-                "differs on purpose: the designed gains converge much faster than the "
-                "section 6.3 ones",
-            )
-        )
-    return out
 
 
 def thesis_gains_run_study(setup: Setup, fig_dir: Path) -> List[Dict]:
@@ -463,9 +91,9 @@ def headline_study(setup: Setup, fig_dir: Path) -> List[Dict]:
         prepared=(setup.reference, setup.kp, setup.kd),
         keep_run=True,
     )
-    _pd_figures(head, fig_dir, "")
+    pd_figures(head, fig_dir, "")
     red = head.state_error_reduction
-    radius = _largest_multiplier(head, float("inf"))
+    radius = largest_multiplier(head, float("inf"))
     return [
         record(
             f"headline: RMS state error reduction over {setup.steps} steps from zero torque",
@@ -555,7 +183,7 @@ def model_free_study(setup: Setup, fig_dir: Path) -> List[Dict]:
         prepared=(setup.reference, setup.kp, setup.kd),
         keep_run=True,
     )
-    radius = _largest_multiplier(mf, float("inf"))
+    radius = largest_multiplier(mf, float("inf"))
     out = [
         record(
             "model-free: masses 15 % off the model, same gains and reference",
