@@ -7,7 +7,8 @@ A checkpoint ``F`` is two files:
   ``repr``, which round-trips exactly), the run's settings, and what of the history it covers
   (rows, chunks, bytes, and a chained SHA-256 of the chunks, so its size is constant);
 * ``F.history``, the per-step history as raw little-endian float64 rows, appended in chunks
-  (one per save), each behind a header with its length and checksum.
+  (one per save), each behind a header with its length and checksum
+  (:mod:`ilc.walker.history_file`).
 
 Each save appends only the rows since the previous save (linear, not quadratic, in the run
 length) and then replaces ``F``. ``F`` is the authority: a history tail it does not list (a
@@ -25,7 +26,6 @@ import json
 import math
 import os
 import signal
-import struct
 import tempfile
 import threading
 from numbers import Integral, Real
@@ -35,11 +35,10 @@ from typing import Any, Dict, Optional, Tuple
 import numpy as np
 
 from ilc.errors import InputError, OutputPathError
+from ilc.walker import history_file
+from ilc.walker.history_file import HistoryError, history_path
 
 FORMAT = 2
-MAGIC = b"ILCHIST2"
-_HEADER = struct.Struct("<8sQQ32s")  # magic, rows, width, sha256 of the chunk's data
-_DTYPE = np.dtype("<f8")
 
 
 class CheckpointError(InputError):
@@ -48,12 +47,6 @@ class CheckpointError(InputError):
 
 class CheckpointWriteError(CheckpointError, OutputPathError):
     """A checkpoint that could not be written (disk full, permissions, ...)."""
-
-
-def history_path(path) -> Path:
-    """The history sidecar of checkpoint ``path``: ``<path>.history``."""
-    path = Path(path)
-    return path.with_name(path.name + ".history")
 
 
 def _digest(payload: str) -> str:
@@ -194,75 +187,6 @@ def _read_outer(path: Path) -> Dict[str, Any]:
     return inner
 
 
-_ZERO_CHAIN = "0" * 64
-
-
-def _chain(previous: str, chunk_sha: bytes) -> str:
-    """Digest of the history prefix: each chunk's SHA-256 chained onto the previous digest."""
-    return hashlib.sha256(bytes.fromhex(previous) + chunk_sha).hexdigest()
-
-
-def _history_entry(path: Path, hist, width: Optional[int]) -> Dict[str, Any]:
-    """Validate ``state.history`` (``rows``, ``width``, ``chunks``, ``bytes``, ``chain``).
-
-    Its size does not grow with the run (one chained digest, not a table of chunks), so each
-    save stays cheap however long the run.
-    """
-    keys = {"rows", "width", "chunks", "bytes", "chain"}
-    if not isinstance(hist, dict) or set(hist) != keys:
-        raise _fail(path, f"state.history must be an object with exactly the keys {sorted(keys)}")
-    counts = ("rows", "width", "chunks", "bytes")
-    if not all(_is_int(hist[key]) and hist[key] >= 0 for key in counts) or hist["width"] < 1:
-        raise _fail(
-            path,
-            "state.history.rows, .chunks and .bytes must be non-negative integers, "
-            ".width a positive one",
-        )
-    if width is not None and hist["width"] != width:
-        raise _fail(path, f"state.history.width is {hist['width']}, expected {width}")
-    chain = hist["chain"]
-    if not (isinstance(chain, str) and len(chain) == 64 and set(chain) <= set("0123456789abcdef")):
-        raise _fail(path, "state.history.chain must be a SHA-256 hex digest")
-    expected = hist["chunks"] * _HEADER.size + hist["rows"] * hist["width"] * _DTYPE.itemsize
-    if hist["bytes"] != expected or (hist["rows"] == 0) != (hist["chunks"] == 0):
-        raise _fail(path, "state.history is inconsistent (its rows, chunks and bytes disagree)")
-    return hist
-
-
-def _read_history(path: Path, hist: Dict[str, Any]) -> np.ndarray:
-    """Exactly the history rows the state covers; any tail beyond them is ignored."""
-    side, width = history_path(path), hist["width"]
-    out = np.empty((hist["rows"], width), dtype=float)
-    if not hist["rows"]:
-        return out
-    try:
-        fh = open(side, "rb")
-    except OSError as exc:
-        raise _fail(
-            path, f"its history file {side} cannot be read ({exc.strerror or exc})"
-        ) from None
-    done, chain = 0, _ZERO_CHAIN
-    truncated = f"its history file {side} is truncated (chunk {{}} of {hist['chunks']})"
-    with fh:
-        for i in range(hist["chunks"]):
-            head = fh.read(_HEADER.size)
-            if len(head) < _HEADER.size:
-                raise _fail(path, truncated.format(i))
-            magic, n, w, sha = _HEADER.unpack(head)
-            if magic != MAGIC or w != width or not 0 < n <= hist["rows"] - done:
-                raise _fail(path, f"its history file {side} is corrupt (chunk {i} header)")
-            data = fh.read(n * width * _DTYPE.itemsize)
-            if len(data) < n * width * _DTYPE.itemsize:
-                raise _fail(path, truncated.format(i))
-            if hashlib.sha256(data).digest() != sha:
-                raise _fail(path, f"its history file {side} is corrupt (chunk {i} checksum)")
-            out[done : done + n] = np.frombuffer(data, dtype=_DTYPE).reshape(n, width)
-            done, chain = done + n, _chain(chain, sha)
-    if done != hist["rows"] or chain != hist["chain"]:
-        raise _fail(path, f"its history file {side} is corrupt (it does not match the state)")
-    return out
-
-
 def load(
     path,
     settings: Dict[str, Any],
@@ -322,8 +246,19 @@ def load(
     hist = _history_entry(path, state["history"], width)
     if hist["rows"] != k:
         raise _fail(path, f"state.history covers {hist['rows']} rows but state.k is {k}")
-    out["history"] = _read_history(path, hist)
+    try:
+        out["history"] = history_file.read(history_path(path), hist)
+    except HistoryError as exc:
+        raise _fail(path, str(exc)) from None
     return out
+
+
+def _history_entry(path: Path, hist, width: Optional[int]) -> Dict[str, Any]:
+    """``state.history`` validated (:func:`ilc.walker.history_file.validate_entry`)."""
+    try:
+        return history_file.validate_entry(hist, width)
+    except HistoryError as exc:
+        raise _fail(path, str(exc)) from None
 
 
 def _check_stale_history(path: Path) -> None:
@@ -331,13 +266,11 @@ def _check_stale_history(path: Path) -> None:
     side = history_path(path)
     if side.is_dir():
         raise _fail(path, f"{side} is a folder, not a history file")
-    if side.exists() and side.stat().st_size:
-        with open(side, "rb") as fh:
-            if fh.read(len(MAGIC)) != MAGIC:
-                raise CheckpointError(
-                    f"checkpoint {path}: {side} exists and is not a checkpoint "
-                    f"history; move it or use another checkpoint name"
-                )
+    if history_file.is_foreign(side):
+        raise CheckpointError(
+            f"checkpoint {path}: {side} exists and is not a checkpoint "
+            f"history; move it or use another checkpoint name"
+        )
 
 
 # -- writing ------------------------------------------------------------------------------------
@@ -370,28 +303,12 @@ def _save(path: Path, k: int, state, hist: np.ndarray, settings) -> None:
     if path.exists():  # the state file on disk says what of the history is committed
         entry = dict(_history_entry(path, _read_outer(path)["state"]["history"], width))
     else:
-        entry = {"rows": 0, "width": width, "chunks": 0, "bytes": 0, "chain": _ZERO_CHAIN}
+        entry = history_file.empty_entry(width)
     if entry["rows"] > k:
         raise CheckpointError(
             f"checkpoint {path} already holds {entry['rows']} steps, more than this run's {k}"
         )
-    side = history_path(path)
-    new = np.ascontiguousarray(hist[entry["rows"] : k], dtype=_DTYPE)
-    with open(side, "r+b" if side.exists() else "wb") as fh:
-        fh.truncate(entry["bytes"])  # drop a tail the state file does not list
-        if len(new):
-            data = new.tobytes()
-            sha = hashlib.sha256(data).digest()
-            fh.seek(entry["bytes"])
-            fh.write(_HEADER.pack(MAGIC, len(new), width, sha) + data)
-            entry.update(
-                rows=k,
-                chunks=entry["chunks"] + 1,
-                chain=_chain(entry["chain"], sha),
-                bytes=entry["bytes"] + _HEADER.size + len(data),
-            )
-        fh.flush()
-        os.fsync(fh.fileno())
+    entry = history_file.append(history_path(path), entry, hist[entry["rows"] : k])
     small = {
         "k": k,
         "x0": np.asarray(state["x0"], dtype=float).tolist(),

@@ -14,6 +14,7 @@ from conftest import ROOT, model
 
 from ilc.errors import InputError, MemoryBudgetError, OutputPathError
 from ilc.walker import checkpoint as ckpt
+from ilc.walker import history_file, impulse_job, pd_job
 from ilc.walker import job as WL
 from ilc.walker import pd_ilc as PD
 from ilc.walker.learning_operator import design_gains
@@ -54,8 +55,8 @@ def no_computation(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("computation started before the input was checked")
 
-    monkeypatch.setattr(WL, "reference_and_gains", refuse)
-    monkeypatch.setattr(WL, "impulse_dilc", refuse)
+    monkeypatch.setattr(pd_job, "reference_and_gains", refuse)
+    monkeypatch.setattr(impulse_job, "impulse_dilc", refuse)
 
 
 def _sealed(inner) -> str:
@@ -232,7 +233,7 @@ def test_history_grows_linearly_and_resume_is_bit_exact(prepared, tmp_path):
     old_state = path.read_text()
     WL.run(cg, "pd", 400, checkpoint=path, **kwargs)
     width = history_width(cg, prepared[0].samples)
-    header = ckpt._HEADER.size
+    header = history_file.HEADER.size
     # Two chunks, nothing rewritten:
     assert ckpt.history_path(path).stat().st_size == 2 * header + 400 * width * 8
     path.write_text(old_state)  # as if killed after appending rows 200-399, before the state write
