@@ -14,7 +14,7 @@ PEND = pendulum()
 
 
 def test_benchmark_baselines_compute_the_same_thing():
-    from ilc.app.bench import _naive_cyclic_operator, _per_sample_learning
+    from ilc.app.bench_learning import _naive_cyclic_operator, _per_sample_learning
 
     ref = pd_tracking_reference(PEND, 40)
     kd = np.array([[0.0, 0.5]])

@@ -1,0 +1,192 @@
+"""Benchmark cases for the compiled model code: regeneration and compilation, dynamics calls
+(single, batched, RK4 rollout) and passive walking, each against its plain baseline.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Dict, List
+
+import numpy as np
+
+from ilc.app import baselines
+from ilc.app.bench_timing import best, entry
+
+ROOT = Path(__file__).resolve().parents[2]  # the repository (for `python -m symbolic`)
+BATCH_STATES = 100_000
+ROLLOUT_STEPS = 100_000
+
+
+def _random_states(n: int, seed: int = 0) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return rng.uniform([-0.4, -0.8, -2.0, -3.0], [0.4, 0.8, 2.0, 3.0], size=(n, 4))
+
+
+def _lambdified_dynamics():
+    """SymPy ``lambdify`` of the same compass-gait dynamics (explicit 2x2 solve)."""
+    import sympy as sp
+
+    from symbolic import derive
+    from symbolic.models import load
+
+    d = derive(load("compass_gait"))
+    ddq = d.mass_matrix.LUsolve(d.generalised_force)
+    dx = sp.Matrix.vstack(d.dq, ddq)
+    f = sp.lambdify([*d.x, *d.u, *d.params], list(dx), modules="numpy")
+    return f
+
+
+def bench_regenerate(quick: bool) -> List[Dict]:
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        subprocess.run(
+            [sys.executable, "-m", "symbolic", "regenerate", "--out", tmp],
+            cwd=ROOT,
+            check=True,
+            capture_output=True,
+        )
+        regen = time.perf_counter() - t0
+        env = dict(os.environ, ILC_CACHE_DIR=str(Path(tmp) / "cache"))
+        code = (
+            "import time, pathlib; from generated import _build, manifest; t=time.perf_counter();"
+            "[_build.ensure_library(n, pathlib.Path('generated')/e['c_source']) for n, e in "
+            "manifest()['models'].items()]; print(time.perf_counter()-t)"
+        )
+        out = subprocess.run(
+            [sys.executable, "-c", code],
+            cwd=ROOT,
+            env=env,
+            check=True,
+            capture_output=True,
+            text=True,
+        )
+        compile_s = float(out.stdout.strip().splitlines()[-1])
+    return [
+        entry("regenerate", regen, "60 s budget for regenerating all models", 60.0),
+        entry("compile", compile_s, "none (one-off cost, all models, cold cache)", None),
+    ]
+
+
+def bench_dynamics(quick: bool) -> List[Dict]:
+    from generated import compass_gait as cg
+
+    p = baselines.THESIS_PARAMS
+    pv = [p[k] for k in ("m", "m_h", "a", "b", "g", "slope")]
+    x, u = np.array([0.2, -0.4, -0.8, 2.1]), np.zeros(2)
+    reps = 3 if quick else 7
+    out = []
+
+    number = 2000 if quick else 20000
+    ours = best(lambda: cg.dynamics(x, u), reps, number)
+    lam = _lambdified_dynamics()
+    lam_single = best(lambda: lam(*x, *u, *pv), reps, number // 4)
+    out.append(entry("dynamics_call", ours, "sympy lambdify, one state", lam_single))
+    np_single = best(lambda: baselines.dynamics(x, u, **p), reps, number // 4)
+    out.append(entry("dynamics_call_numpy", ours, "hand-written numpy, one state", np_single))
+    import casadi as ca
+
+    f_ca = cg.casadi_function("dynamics")
+    pdm = ca.DM(pv)
+    ca_single = best(lambda: f_ca(x, u, pdm), reps, number // 4)
+    out.append(
+        entry(
+            "dynamics_call_casadi", ours, "casadi.Function call (DM in/out), one state", ca_single
+        )
+    )
+
+    X = _random_states(BATCH_STATES)
+    U = np.zeros((BATCH_STATES, 2))
+    breps = 3 if quick else 10
+    ours_b = best(lambda: cg.dynamics(X, U), breps)
+    numpy_b = best(lambda: baselines.dynamics(X, U, **p), breps)
+    cols = [X[:, i] for i in range(4)] + [U[:, 0], U[:, 1]]
+    lam_b = best(lambda: lam(*cols, *pv), breps)
+    rate = BATCH_STATES / ours_b
+    out.append(
+        entry(
+            "dynamics_batch",
+            ours_b,
+            f"hand-written vectorised numpy, {BATCH_STATES} states",
+            numpy_b,
+            states_per_s=rate,
+        )
+    )
+    out.append(
+        entry(
+            "dynamics_batch_lambdify",
+            ours_b,
+            f"sympy lambdify on numpy arrays, {BATCH_STATES} states",
+            lam_b,
+            states_per_s=rate,
+        )
+    )
+
+    h = 1e-4
+    ours_r = best(lambda: cg.rollout(x, u, h, ROLLOUT_STEPS), reps) / ROLLOUT_STEPS
+    n_py = 2000 if quick else 10000
+
+    def python_loop():
+        xs = x.copy()
+        for _ in range(n_py):
+            xs = baselines.rk4_step(xs, u, h, p)
+
+    base_r = best(python_loop, 3 if quick else 5) / n_py
+    out.append(
+        entry("rk4_rollout_step", ours_r, "python loop of numpy RK4 steps (per step)", base_r)
+    )
+    return out
+
+
+def bench_walking(quick: bool) -> List[Dict]:
+    import math
+
+    from generated import compass_gait as cg
+    from ilc.sim.hybrid import simulate_step, walk
+    from ilc.sim.poincare import fixed_point
+
+    slope = math.radians(-3.0)
+    x0 = fixed_point(cg, np.array([0.2, -0.4, -0.8, 2.1]), params={"slope": slope}).state
+    reference = baselines.solve_ivp_step(x0, slope, "DOP853", 1e-13, 1e-13)[0]
+    ours_x = simulate_step(cg, x0, params={"slope": slope}).x_post
+    ours_err = float(np.max(np.abs(ours_x - reference)))
+    ours = best(lambda: simulate_step(cg, x0, params={"slope": slope}), 5 if quick else 20)
+    # The loosest RK45 tolerance whose post-impact error is no worse than ours.
+    tol, err = None, None
+    for tol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13):
+        err = float(
+            np.max(np.abs(baselines.solve_ivp_step(x0, slope, "RK45", tol, tol)[0] - reference))
+        )
+        if err <= ours_err:
+            break
+    base = best(lambda: baselines.solve_ivp_step(x0, slope, "RK45", tol, tol), 2 if quick else 3)
+    matched = "matched" if err <= ours_err else "closest reachable"
+    out = [
+        entry(
+            "passive_step",
+            ours,
+            f"solve_ivp RK45 + events, numpy RHS, rtol=atol={tol:g} ({matched} accuracy)",
+            base,
+            ours_error=ours_err,
+            baseline_error=err,
+        )
+    ]
+    n = 200 if quick else 1000
+    t0 = time.perf_counter()
+    result = walk(cg, x0, n, params={"slope": slope})
+    ours_walk = time.perf_counter() - t0
+    assert not result.fell
+    out.append(
+        entry(
+            f"walk_{n}",
+            ours_walk,
+            f"the passive_step baseline x {n} (extrapolated)",
+            base * n,
+            steps_per_s=n / ours_walk,
+        )
+    )
+    return out
