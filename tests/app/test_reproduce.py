@@ -21,7 +21,8 @@ import ilc
 from ilc.app import report, reproduce
 from ilc.errors import OutputPathError
 
-THESIS_TEXT = sorted((ROOT.parent / "shared" / "seed").glob("*.txt"))
+THESIS_FILE = "../shared/seed/000_67e58889e38340eb.txt"  # the thesis, as an OCR text
+THESIS_TEXT = [p for p in [ROOT / THESIS_FILE] if p.exists()]
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
@@ -96,10 +97,16 @@ def test_every_printed_thesis_number_stands_beside_ours(quick_run):
             assert any(abs(c - n) <= 1e-12 * max(1.0, abs(n)) for c in cited), (section, n)
 
 
-@pytest.mark.skipif(
-    not THESIS_TEXT, reason="the thesis text (shared/seed) is not beside the repository"
-)
+def _needs(what_is_missing: str) -> None:
+    """Skip locally, fail under CI (``CI=true``): CI must run every test."""
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"{what_is_missing} (CI must run this test)")
+    pytest.skip(what_is_missing)
+
+
 def test_every_thesis_value_is_printed_in_the_thesis(quick_run):
+    if not THESIS_TEXT:
+        _needs(f"the thesis text {THESIS_FILE} is not beside the repository")
     text = THESIS_TEXT[0].read_text()
     _, records, _ = quick_run
     cited = [r for r in records if r["thesis"] is not None]
@@ -164,8 +171,9 @@ def test_a_crash_never_leaves_a_half_written_report(tmp_path, monkeypatch, fake)
     assert [p.name for p in tmp_path.iterdir()] == ["out"]  # and no temporary folder is left
 
 
-@pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed")
 def test_html_report_renders_in_headless_chromium(quick_run, tmp_path):
+    if CHROMIUM is None:
+        _needs("Debian's chromium is not installed (apt-get install chromium)")
     out, _, _ = quick_run
     flags = [
         CHROMIUM,
