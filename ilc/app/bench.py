@@ -43,6 +43,13 @@ ENTRY_GROUPS = (
 
 
 def group_of(name: str) -> str:
+    """The benchmark group that makes ``name`` (a group name, or an entry name or its stem).
+
+    Raises
+    ------
+    InputError
+        If ``name`` is neither a group nor an entry of one.
+    """
     if name in BENCHMARKS:
         return name
     for stem, group in ENTRY_GROUPS:
@@ -78,6 +85,7 @@ def _fmt_time(s: Optional[float]) -> str:
 
 
 def format_table(results: List[Dict]) -> str:
+    """The benchmark entries as a plain-text table: times, ratio, baseline and extras."""
     lines = [f"{'benchmark':<26} {'ours':>10} {'baseline':>10} {'ratio':>8}  baseline", "-" * 100]
     for r in results:
         ratio = "-" if r["ratio"] is None else f"{r['ratio']:.1f}x"

@@ -47,6 +47,10 @@ def _naive_cyclic_operator(plant, kd, m):
 
 
 def bench_ilc(quick: bool) -> List[Dict]:
+    """Lifted D-ILC on the pendulum, and the cyclic ``T_D`` analysis, against plain loops.
+
+    Returns the entries ``learn_pendulum_<trials>`` and ``analyse_T_D_M<samples>``.
+    """
     from ilc.learn.analysis import analyse
     from ilc.learn.laws import D
     from ilc.learn.operators import input_error_operator
@@ -95,6 +99,10 @@ def bench_ilc(quick: bool) -> List[Dict]:
 
 
 def bench_walk_learn(quick: bool) -> List[Dict]:
+    """The walker's PD learning loop against the same loop built on ``solve_ivp`` steps.
+
+    Returns one ``walk_learn_<steps>`` entry per run length, with both sides' errors.
+    """
     import math
 
     from generated import compass_gait as cg

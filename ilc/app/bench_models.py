@@ -42,6 +42,10 @@ def _lambdified_dynamics():
 
 
 def bench_regenerate(quick: bool) -> List[Dict]:
+    """Regenerating all models (against a 60 s budget) and compiling them from a cold cache.
+
+    Returns the entries ``regenerate`` and ``compile``.
+    """
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         subprocess.run(
@@ -73,6 +77,11 @@ def bench_regenerate(quick: bool) -> List[Dict]:
 
 
 def bench_dynamics(quick: bool) -> List[Dict]:
+    """Compass-gait dynamics calls, one state and batched, and RK4 rollouts.
+
+    Baselines: SymPy ``lambdify``, hand-written NumPy, CasADi and a Python RK4 loop. Returns
+    the ``dynamics_*`` and ``rk4_rollout_step`` entries.
+    """
     from generated import compass_gait as cg
 
     p = baselines.THESIS_PARAMS
@@ -143,6 +152,11 @@ def bench_dynamics(quick: bool) -> List[Dict]:
 
 
 def bench_walking(quick: bool) -> List[Dict]:
+    """One passive step and a passive walk against ``solve_ivp`` RK45 with events.
+
+    The baseline's tolerance is the loosest that matches our post-impact error. Returns the
+    entries ``passive_step`` and ``walk_<steps>``.
+    """
     import math
 
     from generated import compass_gait as cg

@@ -49,6 +49,7 @@ def available_bytes() -> int:
 
 
 def default_budget() -> int:
+    """The default memory budget in bytes: :data:`DEFAULT_FRACTION` of :func:`available_bytes`."""
     return int(DEFAULT_FRACTION * available_bytes())
 
 
@@ -64,6 +65,7 @@ def parse_size(text: str) -> int:
 
 
 def human(nbytes: float) -> str:
+    """A byte count in binary units, e.g. ``human(3 * 1024**2) == "3.0 MiB"``."""
     for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
         if abs(nbytes) < 1024 or unit == "PiB":
             return f"{nbytes:.1f} {unit}" if unit != "B" else f"{int(nbytes)} B"

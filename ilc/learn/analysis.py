@@ -44,6 +44,20 @@ def check_finite_operator(t: np.ndarray) -> None:
 
 
 def block_lower_triangular(t: np.ndarray, block: int) -> bool:
+    """Whether ``t`` is exactly zero above its ``block x block`` diagonal blocks.
+
+    Parameters
+    ----------
+    t : ndarray, shape (N, N)
+        A square operator.
+    block : int
+        The block size (the input dimension ``p``); ``N`` must be a multiple of it.
+
+    Returns
+    -------
+    bool
+        False also when ``N`` is not a multiple of ``block``.
+    """
     n = t.shape[0]
     if n % block:
         return False
@@ -85,6 +99,29 @@ def normalise_sign(v: np.ndarray, first_input: int) -> np.ndarray:
 
 @dataclass
 class SpectralReport:
+    """What :func:`analyse` finds about an ``N x N`` error operator ``T``.
+
+    Attributes
+    ----------
+    eigenvalues : ndarray, shape (N,)
+        All eigenvalues, complex, by decreasing modulus (exact from the diagonal blocks when
+        ``structured``).
+    spectral_radius : float
+        ``|lambda1|``: the asymptotic convergence rate per trial.
+    sigma_max : float
+        ``||T||_2``, the largest singular value: below 1, the error shrinks monotonically
+        (Corollary 4.2).
+    dominant_eigenvector : ndarray, shape (N,)
+        Unit null vector of ``T - lambda1 I`` (by SVD), first input entry positive.
+    second_ratio : float
+        ``|lambda2 / lambda1|``, ``lambda2`` the largest eigenvalue of smaller modulus (1 if
+        there is none, 0 if ``lambda1 = 0``): how fast the error aligns with the dominant mode.
+    eigenvector_condition : float
+        Condition number of LAPACK's eigenvector matrix (huge for a Jordan block).
+    structured : bool
+        Whether ``T`` is block lower triangular (see :func:`block_lower_triangular`).
+    """
+
     eigenvalues: np.ndarray
     spectral_radius: float
     sigma_max: float
@@ -109,8 +146,25 @@ class SpectralReport:
 def analyse(t: np.ndarray, block: int = 1, first_input: int = 0) -> SpectralReport:
     """Spectrum, norm bound and dominant mode of an error operator.
 
-    ``block`` is the input dimension (for the block-triangular test); ``first_input`` indexes
-    the first input entry in the operator's vector (``n`` for cyclic, 0 for reset).
+    Parameters
+    ----------
+    t : array_like, shape (N, N)
+        The error operator: ``Mp x Mp`` (reset) or ``(n + Mp) x (n + Mp)`` (cyclic), as from
+        :func:`ilc.learn.operators.input_error_operator`.
+    block : int, optional
+        The input dimension ``p`` (for the block-triangular test).
+    first_input : int, optional
+        Index of the first input entry in the operator's vector (``n`` for cyclic, 0 for
+        reset); it fixes the sign of the dominant eigenvector.
+
+    Returns
+    -------
+    SpectralReport
+
+    Raises
+    ------
+    InputError
+        If ``t`` is not finite or its entries are too large to multiply safely.
     """
     t = np.asarray(t, dtype=float)
     check_finite_operator(t)
@@ -162,13 +216,33 @@ def _spectral_norm(a: np.ndarray) -> float:
 def transient_growth(
     t: np.ndarray, max_power: int = 5000, progress: Optional[Callable[[int, int], None]] = None
 ) -> tuple:
-    """``(max_k ||T^k||_2, argmax k)`` over ``k = 1..max_power`` (stops once it decays far).
+    """The largest ``||T^k||_2`` over ``k = 1..max_power`` (stops once it decays far).
 
     Small operators take every power (:func:`transient_growth_method`). Large ones would cost
     ``max_power`` dense products and SVDs (minutes at ``M = 1500``), so there the maximum is
     taken over a sampled set: every power up to 16, then 16 evenly spaced powers per octave
     (``T^(k + d) = T^k T^d`` with ``d = 2^j / 16``), about ``16 log2(max_power)`` products.
-    ``progress(done, total)`` is called after each power evaluated.
+
+    Parameters
+    ----------
+    t : array_like, shape (N, N)
+        The error operator.
+    max_power : int, optional
+        The largest power considered.
+    progress : callable, optional
+        ``progress(done, total)``, called after each power evaluated.
+
+    Returns
+    -------
+    max_norm : float
+        ``max_k ||T^k||_2`` over the powers evaluated.
+    at_power : int
+        The ``k`` where it is reached.
+
+    Raises
+    ------
+    InputError
+        If ``t`` is not finite or its entries are too large to multiply safely.
     """
     t = np.asarray(t, dtype=float)
     check_finite_operator(t)
@@ -203,6 +277,25 @@ def jordan_evolution(t: np.ndarray, du1: np.ndarray, trials: int) -> np.ndarray:
 
     For a single-input reset operator ``T = lambda I + N``: exact up to rounding, with no
     repeated matrix powers (and no spurious growth of a defective ``T``).
+
+    Parameters
+    ----------
+    t : ndarray, shape (M, M)
+        Lower triangular with a constant diagonal ``lambda``.
+    du1 : array_like, shape (M,)
+        The first trial's input error ``Delta u(1)``.
+    trials : int
+        The number of trials ``K``.
+
+    Returns
+    -------
+    ndarray, shape (K, M)
+        Row ``k - 1`` is ``Delta u(k)``.
+
+    Raises
+    ------
+    InputError
+        If ``t`` is not lower triangular with a constant diagonal.
     """
     m = t.shape[0]
     lam = t[0, 0]

@@ -38,7 +38,30 @@ def operator_memory_bytes(n: int, p: int, q: int, m: int, cyclic: bool = False) 
 def input_error_operator(
     plant: LTIPlant, law: UpdateLaw, m: int, cyclic: bool = False
 ) -> np.ndarray:
-    """``T`` (reset, ``Mp x Mp``) or ``T_aug`` (cyclic, ``(n + Mp)`` square)."""
+    """The trial-to-trial input-error operator ``T`` (reset) or ``T_aug`` (cyclic).
+
+    Parameters
+    ----------
+    plant : LTIPlant
+        The plant, with ``n`` states, ``p`` inputs and ``q`` outputs.
+    law : UpdateLaw
+        The update law.
+    m : int
+        Samples per trial ``M`` (at least 2).
+    cyclic : bool, optional
+        Reset (``Delta x(1) = 0``, the default) or cyclic (the error carries over).
+
+    Returns
+    -------
+    ndarray
+        Reset: ``T = R - G Cbar Gamma``, shape ``(M p, M p)``, on ``Delta u``. Cyclic:
+        ``T_aug``, shape ``(n + M p, n + M p)``, on ``[Delta x(1); Delta u]``.
+
+    Raises
+    ------
+    InputError
+        If ``m`` is not an integer >= 2, or a gain does not fit the plant.
+    """
     lift, lw = plant.lifted(m), law.lifted(plant, m)
     g_c = lw.gain @ lift.cbar
     t_uu = lw.retain - g_c @ lift.gamma
@@ -73,6 +96,25 @@ def output_error_matrix(plant: LTIPlant, law: UpdateLaw, m: int) -> np.ndarray:
 
     Under reset ``e(k) = Cbar Gamma Delta u(k)`` so ``L_e = I - Cbar Gamma G`` restricted to the
     samples the inputs reach (``e(1)`` is always zero). The thesis prints it for ``e(2..M)``.
+
+    Parameters
+    ----------
+    plant : LTIPlant
+        The plant, with ``q`` outputs.
+    law : UpdateLaw
+        A law of the form ``u(k+1) = u(k) + G e(k)`` (``R = I``, no anchor).
+    m : int
+        Samples per trial ``M`` (at least 2).
+
+    Returns
+    -------
+    ndarray, shape (M q, M q)
+        ``L_e`` on the stacked errors ``e(2..M+1)``.
+
+    Raises
+    ------
+    InputError
+        If the law also scales ``u(k)`` (``R != I`` or an anchor), or ``m`` is invalid.
     """
     lift, lw = plant.lifted(m), law.lifted(plant, m)
     q = plant.q
@@ -94,6 +136,27 @@ def state_error_operator(
     full column rank, ``Delta u(i) = B^+ (Delta x(i+1) - A Delta x(i))``. Hence
     ``L_x = S T P`` with ``S = [Phi, Gamma]`` (or ``Gamma`` under reset), ``T`` the operator
     above and ``P`` that recovery map.
+
+    Parameters
+    ----------
+    plant : LTIPlant
+        The plant, with ``n`` states and ``p`` inputs; ``B`` of full column rank.
+    law : UpdateLaw
+        The update law.
+    m : int
+        Samples per trial ``M`` (at least 2).
+    cyclic : bool, optional
+        Reset (the default) or cyclic, as in :func:`input_error_operator`.
+
+    Returns
+    -------
+    ndarray, shape ((M + 1) n, (M + 1) n)
+        ``L_x`` on the stacked state errors ``Delta x(1..M+1)``.
+
+    Raises
+    ------
+    InputError
+        If ``B`` is not of full column rank, or ``m`` or a gain is invalid.
     """
     n, p = plant.n, plant.p
     if np.linalg.matrix_rank(plant.B) < p:

@@ -50,7 +50,31 @@ class Lifted:
 
 @dataclass(frozen=True, eq=False)
 class LTIPlant:
-    """Discrete LTI plant ``x(i+1) = A x(i) + B u(i)``, ``y = C x``, sample time ``ts``."""
+    """Discrete LTI plant ``x(i+1) = A x(i) + B u(i)``, ``y = C x``, sample time ``ts``.
+
+    The matrices are validated and stored as 2-D float arrays; ``B`` may be given flat for a
+    single input. The lifted trial map (:meth:`lifted`) is cached per ``M``.
+
+    Parameters
+    ----------
+    A : array_like, shape (n, n)
+        The state matrix.
+    B : array_like, shape (n, p)
+        The input matrix (``(n,)`` is read as ``(n, 1)``).
+    C : array_like, shape (q, n)
+        The output matrix.
+    ts : float, optional
+        The sample time in seconds (None if the plant is not sampled from continuous time).
+    name : str, optional
+        Shown in reports.
+    state_names : tuple of str, optional
+        One per state; default ``("x1", ..., "xn")``.
+
+    Raises
+    ------
+    InputError
+        If a matrix is not finite, ``A`` is not square, or the shapes do not fit together.
+    """
 
     A: np.ndarray
     B: np.ndarray
@@ -140,6 +164,31 @@ def from_model(
     """A generated model's ``linearize()``, discretised exactly by zero-order hold at ``ts``.
 
     ``input_matrix`` replaces the continuous ``B`` (e.g. the thesis' ``[0, 1]^T`` for the pendulum).
+
+    Parameters
+    ----------
+    model : generated model
+        A compiled model with ``n_x`` states, e.g. ``generated.get("pendulum")``.
+    ts : float
+        The sample time in seconds, positive and finite.
+    params : dict, optional
+        Model parameters for the linearisation (default: the model's defaults).
+    c : array_like, shape (q, n_x), optional
+        The output matrix (default the identity: all states measured).
+    input_matrix : array_like, shape (n_x, p), optional
+        Replaces the continuous-time ``B`` of the linearisation.
+    name : str, optional
+        The plant's name (default the model's).
+
+    Returns
+    -------
+    LTIPlant
+        With ``A = e^(A_c ts)`` and the zero-order-hold ``B``.
+
+    Raises
+    ------
+    InputError
+        If ``ts`` is not positive and finite, or a matrix has the wrong shape.
     """
     ts = float(ts)
     if not (math.isfinite(ts) and ts > 0):
@@ -154,7 +203,13 @@ def from_model(
 
 
 def siso() -> LTIPlant:
-    """The first-order plant of thesis section 4.6: ``A = B = 0.5``, ``C = 1``."""
+    """The first-order plant of thesis section 4.6: ``A = B = 0.5``, ``C = 1``.
+
+    Returns
+    -------
+    LTIPlant
+        ``n = p = q = 1``, no sample time.
+    """
     return LTIPlant([[0.5]], [[0.5]], [[1.0]], None, "siso", ("x",))
 
 
@@ -167,6 +222,23 @@ def pendulum(convention: str = "thesis", params: Optional[dict] = None) -> LTIPl
     ``convention="thesis"`` uses the input matrix ``[0, 1]^T`` that reproduces the printed
     matrices and eigenvalues (docs/conventions.md, thesis note 6); ``"physical"`` the torque input
     ``[0, 1/(m L^2)]^T`` of eq. 4.62.
+
+    Parameters
+    ----------
+    convention : {"thesis", "physical"}, optional
+        The input matrix, as above.
+    params : dict, optional
+        Pendulum parameters (default: the model's defaults).
+
+    Returns
+    -------
+    LTIPlant
+        ``n = 2`` (angle, rate), ``p = 1``, ``q = 2``, ``ts = 0.05``.
+
+    Raises
+    ------
+    InputError
+        If ``convention`` is neither ``"thesis"`` nor ``"physical"``.
     """
     model = generated.get("pendulum")
     if convention not in ("thesis", "physical"):

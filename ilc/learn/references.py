@@ -32,7 +32,29 @@ def pd_tracking_reference(
 ) -> Reference:
     """Closed-loop PD tracking of ``theta0 cos(2 pi t / period)`` on a 2-state plant.
 
-    ``m`` samples.
+    Parameters
+    ----------
+    plant : LTIPlant
+        A sampled plant with two states (angle, rate) and one input.
+    m : int
+        Samples per trial ``M`` (at least 2).
+    theta0 : float, optional
+        The amplitude (rad); the swing starts there at rest.
+    period : float, optional
+        The period of the reference swing (s).
+    gains : (float, float), optional
+        The feedback gains ``(Kp, Kd)`` in 1/s^2 and 1/s.
+
+    Returns
+    -------
+    Reference
+        ``x*`` of shape ``(M + 1, 2)`` and ``u*`` of shape ``(M, 1)``, with
+        ``x*(i+1) = A x*(i) + B u*(i)`` exactly.
+
+    Raises
+    ------
+    InputError
+        If the plant is not a sampled single-input, two-state plant, or ``m`` is invalid.
     """
     m = check_samples(m)
     if plant.n != 2 or plant.p != 1 or plant.ts is None:

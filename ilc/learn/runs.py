@@ -167,6 +167,49 @@ def learn(
     every n-th trial only (long runs); RMS histories always cover every trial. A run whose
     :func:`learn_memory_bytes` exceeds ``max_memory`` (default: half the available memory) is
     refused before anything is allocated.
+
+    Parameters
+    ----------
+    plant : LTIPlant or ModelPlant
+        Any plant with ``n``, ``p``, ``q``, ``C`` and ``simulate(x1, u)``; an
+        :class:`LTIPlant` runs lifted.
+    law : UpdateLaw
+        The update law.
+    reference : Reference
+        ``x*`` of shape ``(M + 1, n)`` and ``u*`` of shape ``(M, p)``.
+    trials : int
+        The number of trials ``K``.
+    cyclic : bool, optional
+        Reset (every trial starts at ``x*(1)``, the default) or cyclic (eq. 5.34).
+    u_first : array_like, shape (M, p) or (M p,), optional
+        The first trial's input (default zero).
+    transfer : {"error", "state"} or callable, optional
+        Cyclic only: how a trial's final state becomes the next trial's initial state (see the
+        module docstring); a callable is ``transfer(x_end, k) -> x1`` with ``x_end`` of shape
+        ``(n,)``.
+    divergence_bound : float, optional
+        An RMS error above this stops the run as diverged.
+    lifted_plant : LTIPlant, optional
+        The linear model a law needs for a non-LTI plant.
+    progress : callable, optional
+        ``progress(k, rms_state_error)`` after each trial ``k`` (0-based).
+    keep_every : int, optional
+        Store the full arrays of every ``keep_every``-th trial (and the last).
+    max_memory : int, optional
+        The memory budget in bytes.
+
+    Returns
+    -------
+    LearningHistory
+        ``u`` of shape ``(K_kept, M, p)``, ``x`` ``(K_kept, M + 1, n)``, ``e``
+        ``(K_kept, M + 1, q)``, and RMS errors of shape ``(K,)`` (fewer rows if it diverged).
+
+    Raises
+    ------
+    InputError
+        If an argument is invalid or the reference does not fit the plant.
+    MemoryBudgetError
+        If the run would exceed ``max_memory``.
     """
     trials = positive_int(trials, "the number of trials")
     keep_every = positive_int(keep_every, "keep_every")

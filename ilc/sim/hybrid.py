@@ -63,6 +63,7 @@ __all__ = [
 
 
 def check_state(model, x, what="state") -> np.ndarray:
+    """``x`` as a finite state vector, shape ``(n_x,)``; ``what`` names it in an InputError."""
     return finite_vector(x, model.state_names, what)
 
 
@@ -106,6 +107,36 @@ def simulate_step(
 
     Returns the :class:`Step`; raises :class:`WalkerFell` on a fall and ``ValueError`` on bad
     input. With ``sensitivities=True`` the step carries a :class:`StepSensitivity`.
+
+    Parameters
+    ----------
+    model : generated walker model
+    x0 : array_like, shape (n_x,)
+        The state at the start of the step (just after the previous impact).
+    step_input : StepInput, optional
+        The step's input (:mod:`ilc.sim.inputs`); default :class:`~ilc.sim.inputs.Passive`.
+    params : dict, optional
+        Model parameters (e.g. ``{"slope": -0.05}``); default the model's.
+    options : SimulationOptions, optional
+        Step size, limits, event tolerance, trajectory recording.
+    step_index : int, optional
+        The step's number, stored in the :class:`Step` and in a :class:`Fall`.
+    sensitivities : bool, optional
+        Also compute the event-corrected derivatives of the step's outcome.
+
+    Returns
+    -------
+    Step
+        ``x_start``, ``x_pre``, ``x_post`` of shape ``(n_x,)``; ``inputs`` ``(K, n_u)``, one row
+        per input sample (or segment) used; with ``options.record_trajectory``, ``t`` ``(N,)``
+        and ``x`` ``(N, n_x)`` from the start to the pre-impact state.
+
+    Raises
+    ------
+    WalkerFell
+        On a fall; ``exc.fall`` is the :class:`Fall`.
+    InputError
+        On bad input (a ``ValueError``) or, with ``sensitivities``, a tangential heel strike.
     """
     params = dict(params or {})
     model.param_vector(**params)  # validate once, with a clear error
@@ -312,11 +343,27 @@ def walk(
         Steps to walk.
     inputs : StepInput, sequence of StepInput, or callable ``(step_index, x_start) -> StepInput``
         The input of every step (default: passive).
+    params, options
+        As for :func:`simulate_step`, for every step.
+    progress : callable, optional
+        ``progress(k)`` after each completed step ``k`` (0-based).
     keep : int, optional
         Keep only the last ``keep`` steps in ``result.steps`` (long walks); default all.
     max_memory : int, optional
         Refuse (before walking) a walk whose kept steps need more bytes than this (default:
         half the available memory; see :func:`walk_memory_bytes`).
+
+    Returns
+    -------
+    WalkResult
+        The kept steps, the number completed and the :class:`Fall` that ended it (not raised).
+
+    Raises
+    ------
+    InputError
+        If ``n_steps``, ``keep`` or ``x0`` is invalid, or a step's input or parameters are.
+    MemoryBudgetError
+        If the kept steps would need more than ``max_memory``.
 
     A ``KeyboardInterrupt`` ends the walk early with ``result.interrupted`` set.
     """

@@ -30,13 +30,61 @@ def step_map(
     options: SimulationOptions = SimulationOptions(),
     jacobian: bool = False,
 ):
-    """``P(x)``: the next post-impact state; with ``jacobian=True`` also ``dP/dx``."""
+    """``P(x)``: the next post-impact state; with ``jacobian=True`` also ``dP/dx``.
+
+    Parameters
+    ----------
+    model : generated walker model
+        With ``n_x`` states.
+    x : array_like, shape (n_x,)
+        A post-impact state.
+    step_input, params, options
+        As for :func:`ilc.sim.hybrid.simulate_step`.
+    jacobian : bool, optional
+        Also return the event-corrected Jacobian.
+
+    Returns
+    -------
+    x_next : ndarray, shape (n_x,)
+        The post-impact state after one step.
+    jacobian : ndarray, shape (n_x, n_x)
+        ``dP/dx`` at ``x`` (only with ``jacobian=True``).
+
+    Raises
+    ------
+    WalkerFell
+        If the walker falls during the step.
+    InputError
+        On bad input.
+    """
     step = simulate_step(model, x, step_input, params, options, sensitivities=jacobian)
     return (step.x_post, step.sensitivity.post_x0) if jacobian else step.x_post
 
 
 @dataclass
 class FixedPoint:
+    """A periodic gait: a fixed point ``x = P(x)`` of the step map, with its multipliers.
+
+    Attributes
+    ----------
+    state : ndarray, shape (n_x,)
+        The post-impact state of the gait.
+    period : float
+        The step's duration (time to heel strike) in seconds.
+    step_length : float
+        The step length at heel strike (m), as :attr:`Step.step_length`.
+    residual : float
+        ``||P(x) - x||_inf`` at ``state``.
+    jacobian : ndarray, shape (n_x, n_x)
+        ``dP/dx`` at ``state``.
+    multipliers : ndarray, shape (n_x,)
+        The Jacobian's eigenvalues (complex) by decreasing modulus; one is always about zero.
+    iterations : int
+        Newton iterations taken.
+    step : Step
+        The periodic step itself, with its sensitivities.
+    """
+
     state: np.ndarray
     period: float
     step_length: float
@@ -78,6 +126,32 @@ def fixed_point(
     without a fall; when none does, one step of the map itself is taken instead (this
     contracts towards a stable gait, and is how a far guess reaches Newton's basin).
     Converged when ``||P(x) - x||_inf <= tol``; otherwise raises :class:`NoGaitError`.
+
+    Parameters
+    ----------
+    model : generated walker model
+        With ``n_x`` states.
+    guess : array_like, shape (n_x,)
+        The initial post-impact state.
+    step_input, params, options
+        As for :func:`ilc.sim.hybrid.simulate_step` (the same input every step).
+    tol : float, optional
+        The residual at which Newton stops.
+    max_iter : int, optional
+        The most Newton iterations.
+    max_newton_step : float, optional
+        The largest Newton step (max-norm).
+
+    Returns
+    -------
+    FixedPoint
+
+    Raises
+    ------
+    NoGaitError
+        If the walker falls from the guess, or Newton does not converge in ``max_iter``.
+    InputError
+        On bad input.
     """
     x = check_state(model, guess, "guess")
     params = dict(params or {})

@@ -55,6 +55,20 @@ class SimulationOptions:
 
 @dataclass
 class Fall:
+    """Where, when and why a walker fell.
+
+    Attributes
+    ----------
+    step_index : int
+        The step in which it fell (0-based within the walk).
+    time : float
+        Seconds since the start of that step.
+    reason : str
+        One of :data:`FALL_REASONS`.
+    state : ndarray, shape (n_x,)
+        The state at the fall.
+    """
+
     step_index: int
     time: float
     reason: str

@@ -48,6 +48,15 @@ def learning_operator(
     Returns
     -------
     ndarray, shape (n_x + M n_u, n_x + M n_u)
+        The operator on ``[x0; U]``, samples of ``U`` interleaved by input; its spectral
+        radius predicts the per-step convergence rate.
+
+    Raises
+    ------
+    WalkerFell
+        If the reference step falls under these parameters.
+    InputError
+        If a gain does not have shape ``(n_u, n_x)``, or a parameter is invalid.
     """
     g = PDModified(kp, kd).lifted(dims(model.n_x, model.n_u, model.n_x), reference.samples).gain
     return _assemble(operator_parts(model, reference, params), g)
@@ -140,9 +149,10 @@ def design_gains(
     start=(THESIS_KP_PD, THESIS_KD_PD),
     iterations: int = 4000,
 ):
-    """Gains minimising the worst spectral radius of the learning operator over the nominal
-    model and the models with both masses ``(1 +- mass_margin)`` (the robustness margin).
+    """PD-ILC gains minimising the learning operator's worst spectral radius over mass errors.
 
+    The gains minimise the worst spectral radius of the learning operator over the nominal
+    model and the models with both masses ``(1 +- mass_margin)`` (the robustness margin).
     Nelder-Mead over the 16 entries of ``Kp`` and ``Kd``, started from the ``start`` gains
     (default: section 6.3's) scaled by 0.1.
 
@@ -168,6 +178,13 @@ def design_gains(
         The largest spectral radius over the three models.
     nominal_radius : float
         The nominal model's spectral radius.
+
+    Raises
+    ------
+    WalkerFell
+        If the reference step falls for one of the models.
+    InputError
+        If a parameter is invalid.
     """
     from scipy.optimize import minimize
 

@@ -166,6 +166,14 @@ def pd_ilc(
     Returns
     -------
     PDRun
+        ``S`` completed steps: ``u`` of shape ``(S, M, n_u)``, ``x0`` of shape ``(S, n_x)``
+        and per-step errors of shape ``(S,)``. A fall or a divergence ends the run and is
+        recorded in it, not raised.
+
+    Raises
+    ------
+    InputError
+        If a gain does not have shape ``(n_u, n_x)``, or a state, input or parameter is invalid.
     """
     params = dict(params or {})
     params.setdefault("slope", 0.0)

@@ -141,6 +141,15 @@ def make_reference(
     -------
     WalkerReference
         Exactly periodic: its post-impact state is a fixed point of the closed-loop step map.
+        ``x`` has shape ``(M + 1, n_x)`` and ``u`` shape ``(M, n_u)``, with ``M`` the samples
+        started before the impact.
+
+    Raises
+    ------
+    ilc.sim.poincare.NoGaitError
+        If Newton finds no passive gait on the source slope or no closed-loop gait.
+    ilc.errors.InputError
+        If a parameter is invalid.
     """
     params = dict(params or {}, slope=0.0)
     controller, passive = reference_controller(model, sample_time, gains, params=params)
