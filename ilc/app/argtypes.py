@@ -1,4 +1,5 @@
-"""Argument types of the ``ilc`` command line, and a parser whose errors take one line.
+"""Argument types of the ``ilc`` command line, a parser whose errors take one line, and the
+help texts (each subcommand's examples, the laws).
 
 Each type turns a command-line word into a value or raises ``ArgumentTypeError``, which
 argparse reports as ``ilc CMD: error: argument --flag: ...`` with exit status 2.
@@ -19,6 +20,32 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """Descriptions and examples as written; every option's help names its default.
+
+    An option whose help does not mention its default already gets ``(default: X)``; options
+    without a default value (``None``) say in their help what leaving them out means.
+    """
+
+    def _get_help_string(self, action):
+        return help_with_default(action)
+
+
+def help_with_default(action) -> str:
+    """``action.help``, with ``(default: X)`` appended where a default is not mentioned."""
+    text = action.help or ""
+    if (
+        action.option_strings
+        and action.nargs != 0
+        and action.default is not None
+        and action.default is not False
+        and action.default != argparse.SUPPRESS
+        and "default" not in text
+    ):
+        text += " (default: %(default)s)"
+    return text
 
 
 def nonempty_path(text: str) -> str:
@@ -55,6 +82,16 @@ def positive_int(text: str) -> int:
     if value is None or value < 1 or str(value) != text.strip():
         raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
     return value
+
+
+def nonnegative_int(text: str) -> int:
+    """A non-negative integer written as one."""
+    if text.strip() == "0":
+        return 0
+    try:
+        return positive_int(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}") from None
 
 
 def finite_float(text: str) -> float:
@@ -94,3 +131,56 @@ def gain_list(text: str) -> List[float]:
     if not all(math.isfinite(v) for v in values):
         raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
     return values
+
+
+# -- help texts ----------------------------------------------------------------------------
+
+LAWS_TEXT = """laws (--law) and the options each needs:
+  p             Kp e(i) (eq. 2.12)                              --kp
+  d             Kd (e(i+1) - e(i)) (eq. 4.4)                    --kd
+  pd            Kp e(i) + Kd (e(i+1) - e(i)) (eq. 5.21)         --kp --kd
+  pdm           Kp e(i+1) + Kd (e(i+1) - e(i)) (eq. 6.4)        --kp --kd
+  pi            Kp e(i) + Ki sum e(j) (eq. 2.15)                --kp --ki
+  pid           PI plus Kd (e(i+1) - e(i)) (eq. 2.16)           --kp --ki --kd
+  p-forgetting  (1 - gamma) u + gamma u(1) + Kp e (eq. 2.13)    --kp --gamma
+  anticipatory  L e(i + shift) (eq. 2.17), L given as --kp      --kp --shift
+  q-filter      zero-phase Q (u + L e) around --inner-law       [--q-kernel] + the inner law's
+  norm-optimal  min ||e||_Q^2 + ||du||_R^2 (lifted plant)       [--q-weight] [--r-weight]
+A gain or option the law does not use is refused, and so is a missing one."""
+
+EXAMPLES = {
+    "models": ["ilc models", "ilc models --json"],
+    "walk": [
+        "ilc walk --steps 20",
+        "ilc walk --slope-deg -3 --steps 10 --plot-dir figs --animate figs/walk.gif",
+    ],
+    "fixed-point": ["ilc fixed-point", "ilc fixed-point --slope-deg -4 --json"],
+    "analyse": [
+        "ilc analyse --plant pendulum --law d --kd 0,0.5",
+        "ilc analyse --plant siso --law q-filter --inner-law d --kd 0.5 --samples 5000",
+    ],
+    "learn": [
+        "ilc learn --plant pendulum --law d --kd 0,0.5 --trials 50",
+        "ilc learn --plant siso --law norm-optimal --r-weight 0.01 --trials 20 --plot-dir figs",
+    ],
+    "walk-learn": [
+        "ilc walk-learn --method d-impulse --steps 40",
+        "ilc walk-learn --method pd --steps 3000 --checkpoint run.ckpt --animate gait.gif",
+    ],
+    "reproduce": ["ilc reproduce --out out --quick", "ilc reproduce --out out"],
+    "experiment": ["ilc experiment chapter4 --plot-dir figs", "ilc experiment chapter3 --json"],
+    "bench": ["ilc bench --quick", "ilc bench --only dynamics_batch --json"],
+}
+
+
+def add_subcommand(sub, name: str, summary: str, description: str = "", epilog: str = ""):
+    """A subcommand with its summary, a description and an epilog ending in examples."""
+    examples = "examples:\n" + "\n".join(f"  {line}" for line in EXAMPLES[name])
+    return sub.add_parser(
+        name,
+        help=summary,
+        description=f"{summary[0].upper()}{summary[1:]}."
+        + (f"\n\n{description}" * bool(description)),
+        epilog=f"{epilog}\n\n{examples}" if epilog else examples,
+        formatter_class=HelpFormatter,
+    )

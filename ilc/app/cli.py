@@ -11,17 +11,22 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
+import textwrap
 import threading
 from typing import List, Optional
 
-from ilc.app import commands
+from ilc.app import commands, commands_walk
 from ilc.app.argtypes import (
+    LAWS_TEXT,
+    HelpFormatter,
     Parser,
+    add_subcommand,
     finite_float,
     gain_list,
     keep_spec,
     memory_size,
     nonempty_path,
+    nonnegative_int,
     positive_int,
     state_vector,
 )
@@ -31,10 +36,16 @@ from ilc.sim import THESIS_X0
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = Parser(prog="ilc", description="Iterative learning control for walking robots.")
+    """The ``ilc`` argument parser, each subcommand bound to its ``cmd_*`` handler."""
+    parser = Parser(
+        prog="ilc",
+        description="Iterative learning control for walking robots.",
+        epilog="Run 'ilc CMD --help' for a command's options, defaults and examples.",
+        formatter_class=HelpFormatter,
+    )
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("models", help="list the generated models and their parameters")
+    p = add_subcommand(sub, "models", "list the generated models and their parameters")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=commands.cmd_models)
 
@@ -53,13 +64,27 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument(
             "--slope-deg",
             type=finite_float,
-            required=True,
-            help="ground slope in degrees; negative is downhill (the thesis slope is -3)",
+            default=-3.0,
+            help="ground slope in degrees; negative is downhill (default -3, the thesis slope)",
         )
         p.add_argument("--g", type=finite_float, default=None, help="gravity (default 9.81)")
         p.add_argument("--json", action="store_true", help="print JSON")
 
-    p = sub.add_parser("walk", help="passive walking of the compass gait (thesis chapter 3)")
+    def animate_option(p, what):
+        p.add_argument(
+            "--animate",
+            type=nonempty_path,
+            default=None,
+            metavar="FILE.gif",
+            help=f"write a GIF of {what}, 8 frames per step (default: none)",
+        )
+
+    p = add_subcommand(
+        sub,
+        "walk",
+        "passive walking of the compass gait (thesis chapter 3)",
+        "Prints one row per step: impact time, step length, energy lost, post-impact state.",
+    )
     walker_options(p)
     p.add_argument("--steps", type=positive_int, required=True, help="number of steps")
     p.add_argument(
@@ -72,7 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--plot-dir",
         type=nonempty_path,
         default=None,
-        help="write a stick diagram and a phase portrait here",
+        help="write a stick diagram and a phase portrait here (default: no figures)",
     )
     p.add_argument(
         "--keep",
@@ -81,10 +106,11 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="all|last:N",
         help="steps to keep and print (default all; last:N for long walks)",
     )
+    animate_option(p, "the walk (its last 10 steps at most)")
     memory_option(p)
-    p.set_defaults(func=commands.cmd_walk)
+    p.set_defaults(func=commands_walk.cmd_walk)
 
-    p = sub.add_parser("fixed-point", help="periodic passive gait by Newton, with its multipliers")
+    p = add_subcommand(sub, "fixed-point", "periodic passive gait by Newton, with its multipliers")
     walker_options(p)
     p.add_argument(
         "--guess",
@@ -95,10 +121,57 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=commands.cmd_fixed_point)
 
     def ilc_options(p):
-        p.add_argument("--plant", choices=("pendulum", "siso"), required=True)
-        p.add_argument("--law", required=True, help="p, d, pd or pdm (eqs. 2.12, 4.4, 5.21, 6.4)")
-        p.add_argument("--kd", type=gain_list, default=None, help="D gain row, e.g. 0.5 or 0,0.5")
-        p.add_argument("--kp", type=gain_list, default=None, help="P gain row")
+        p.add_argument(
+            "--plant",
+            choices=("pendulum", "siso"),
+            required=True,
+            help="pendulum: the linearised pendulum of section 4.7 (2 outputs); siso: the "
+            "first-order plant of section 4.6",
+        )
+        p.add_argument("--law", required=True, help="the update law: one of the laws below")
+        gain = "gain row, one entry per output, e.g. 0.5 (siso) or 0,0.5 (pendulum)"
+        p.add_argument("--kp", type=gain_list, default=None, help=f"P {gain} (default: none)")
+        p.add_argument("--kd", type=gain_list, default=None, help=f"D {gain} (default: none)")
+        p.add_argument(
+            "--ki", type=gain_list, default=None, help=f"I {gain}; pi, pid (default: none)"
+        )
+        p.add_argument(
+            "--gamma",
+            type=finite_float,
+            default=None,
+            help="p-forgetting: forgetting factor in [0, 1) (default: none)",
+        )
+        p.add_argument(
+            "--shift",
+            type=nonnegative_int,
+            default=None,
+            help="anticipatory: the shift Delta in samples, >= 0 (default: none)",
+        )
+        p.add_argument(
+            "--inner-law",
+            default=None,
+            metavar="LAW",
+            help="q-filter: the law inside the filter (default pd)",
+        )
+        p.add_argument(
+            "--q-kernel",
+            type=gain_list,
+            default=None,
+            metavar="W,...",
+            help="q-filter: symmetric odd-length filter weights (default 0.25,0.5,0.25)",
+        )
+        p.add_argument(
+            "--q-weight",
+            type=finite_float,
+            default=None,
+            help="norm-optimal: error weight Q > 0 (default 1)",
+        )
+        p.add_argument(
+            "--r-weight",
+            type=finite_float,
+            default=None,
+            help="norm-optimal: input-change weight R > 0 (default 1e-3)",
+        )
         p.add_argument(
             "--samples",
             type=positive_int,
@@ -117,32 +190,52 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--json", action="store_true", help="print JSON")
         memory_option(p)
 
-    p = sub.add_parser("analyse", help="eigen-analysis of a law's error operator (chapters 4-5)")
+    p = add_subcommand(
+        sub,
+        "analyse",
+        "eigen-analysis of a law's error operator (chapters 4-5)",
+        "Large operators (M p >= 300) report their stages and a progress bar on stderr.",
+        LAWS_TEXT,
+    )
     ilc_options(p)
     p.add_argument(
         "--max-power", type=positive_int, default=3000, help="powers for the transient growth"
     )
     p.set_defaults(func=commands.cmd_analyse)
 
-    p = sub.add_parser("learn", help="simulate ILC trials, with reset or cyclic")
+    p = add_subcommand(sub, "learn", "simulate ILC trials, with reset or cyclic", epilog=LAWS_TEXT)
     ilc_options(p)
-    p.add_argument("--trials", type=positive_int, required=True)
+    p.add_argument("--trials", type=positive_int, required=True, help="number of trials")
     p.add_argument(
-        "--plot-dir", type=nonempty_path, default=None, help="write RMS and tracking figures here"
+        "--plot-dir",
+        type=nonempty_path,
+        default=None,
+        help="write RMS and tracking figures here (default: no figures)",
     )
     p.set_defaults(func=commands.cmd_learn)
 
-    p = sub.add_parser(
-        "walk-learn", help="cyclic ILC teaches the compass gait to walk (thesis chapter 6)"
+    p = add_subcommand(
+        sub,
+        "walk-learn",
+        "cyclic ILC teaches the compass gait to walk (thesis chapter 6)",
+        "methods:\n"
+        "  d-impulse  section 6.1: an angular impulse at the start of each step, learned by\n"
+        "             D-type ILC from the post-impact state error (eq. 6.1-6.3); it converges\n"
+        "             when the torques settle, to a periodic gait that may differ from x*\n"
+        "  pd         sections 6.2-6.3: a torque profile over the whole step, learned by the\n"
+        "             modified PD law (eq. 6.4); it converges when the state error vanishes",
     )
-    p.add_argument("--method", choices=("d-impulse", "pd"), required=True)
-    p.add_argument("--steps", type=positive_int, required=True)
+    p.add_argument(
+        "--method", choices=("d-impulse", "pd"), required=True, help="the learning method (above)"
+    )
+    p.add_argument("--steps", type=positive_int, required=True, help="learning steps (trials)")
     p.add_argument(
         "--gains",
         choices=("thesis", "designed"),
         default=None,
         help=(
-            "pd: the section 6.3 gains or gains designed on the linearised learning loop (default)"
+            "pd: the section 6.3 gains or gains designed on the linearised learning loop "
+            "(default designed)"
         ),
     )
     p.add_argument(
@@ -165,7 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--checkpoint",
         type=nonempty_path,
         default=None,
-        help="save the learning state in this file and resume from it",
+        help="pd: save the learning state in this file and resume from it (default: none)",
     )
     memory_option(p)
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -173,12 +266,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--plot-dir",
         type=nonempty_path,
         default=None,
-        help="write the chapter 6 figures of this run here",
+        help="write the chapter 6 figures of this run here (default: no figures)",
     )
-    p.set_defaults(func=commands.cmd_walk_learn)
+    animate_option(p, "4 steps on flat ground with the learned torques")
+    p.set_defaults(func=commands_walk.cmd_walk_learn)
 
-    p = sub.add_parser(
-        "reproduce", help="the main job: every thesis experiment of chapters 3-6, with a report"
+    p = add_subcommand(
+        sub, "reproduce", "the main job: every thesis experiment of chapters 3-6, with a report"
     )
     p.add_argument(
         "--out",
@@ -191,25 +285,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="fewer trials and steps (under a minute)")
     p.set_defaults(func=commands.cmd_reproduce)
 
-    p = sub.add_parser(
-        "experiment", help="run one chapter's thesis experiments: figures and results"
+    p = add_subcommand(
+        sub, "experiment", "run one chapter's thesis experiments: figures and results"
     )
-    p.add_argument("name", choices=EXPERIMENTS)
+    p.add_argument("name", choices=EXPERIMENTS, help=f"the chapter: {', '.join(EXPERIMENTS)}")
     p.add_argument(
         "--plot-dir",
         type=nonempty_path,
-        required=True,
-        help="where the figures go (named after the thesis figures)",
+        default=None,
+        help="where the figures go, named after the thesis figures (default: they are drawn "
+        "in a temporary folder that is removed afterwards)",
     )
     p.add_argument("--quick", action="store_true", help="fewer steps")
     p.add_argument("--json", action="store_true", help="print the result records as JSON")
     p.set_defaults(func=commands.cmd_experiment)
 
-    p = sub.add_parser("bench", help="time compiled code against the baselines a user would write")
+    p = add_subcommand(
+        sub,
+        "bench",
+        "time compiled code against the baselines a user would write",
+        epilog=textwrap.fill("benchmark names (--only): " + commands.bench_names(), 78),
+    )
     p.add_argument("--json", action="store_true", help='print JSON: {"benchmarks": [...]}')
     p.add_argument("--quick", action="store_true", help="fewer repetitions (for smoke tests)")
     p.add_argument(
-        "--only", action="append", metavar="NAME", help="run only this benchmark (repeatable)"
+        "--only",
+        action="append",
+        metavar="NAME",
+        help="run only this group or entry (repeatable; names below; default: all)",
     )
     p.set_defaults(func=commands.cmd_bench)
     return parser
@@ -220,6 +323,11 @@ def _sigterm_as_interrupt(signum, frame):
 
 
 def main(argv: Optional[List[str]] = None) -> int:
+    """Run the ``ilc`` command line on ``argv`` (default ``sys.argv[1:]``).
+
+    Returns the exit status: 0 on success, 1 when a result failed (a fall, a divergence, a
+    result not reproduced), 2 on bad input or a failed figure, 130 when interrupted.
+    """
     parser = build_parser()
     args, extra = parser.parse_known_args(argv)
     if extra:

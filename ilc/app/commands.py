@@ -37,7 +37,7 @@ def _write_figures(out: Dict, make: Callable[[], List]) -> Optional[str]:
 def _finish(command: str, out: Dict, figure_error: Optional[str], as_json: bool) -> Optional[int]:
     """Say which figures were written (in JSON they are listed already); exit 2 if one failed."""
     if not as_json:
-        for f in out.get("figures", []):
+        for f in out.get("figures", []) + [out.get("animation")] * bool(out.get("animation")):
             print(f"wrote {f}")
     if figure_error:
         print(f"ilc {command}: error: {figure_error}", file=sys.stderr)
@@ -45,76 +45,8 @@ def _finish(command: str, out: Dict, figure_error: Optional[str], as_json: bool)
     return None
 
 
-def cmd_walk(args) -> int:
-    import generated
-    from ilc.core.resources import check_budget
-    from ilc.sim.hybrid import SimulationOptions, walk_memory_bytes
-
-    plot_dir = _plot_dir(args)
-    options = SimulationOptions(record_trajectory=plot_dir is not None)
-    check_budget(
-        walk_memory_bytes(generated.compass_gait, args.steps, options, args.keep),
-        f"a walk of {args.steps} steps",
-        args.max_memory,
-        hint="use --keep last:N",
-        limit_name="--max-memory",
-    )
-    show = progress_bar("walk") if args.steps >= 500 else None
-    result = jobs.walk_job(
-        args.slope_deg,
-        args.steps,
-        args.x0,
-        args.g,
-        keep=args.keep,
-        record=plot_dir is not None,
-        max_memory=args.max_memory,
-        progress=None if show is None else (lambda k: show(k + 1, args.steps)),
-    )
-    out = result.to_json()
-    figure_error = None
-    if plot_dir is not None and result.walk.steps:
-        from ilc import plots
-
-        tag = f"slope {args.slope_deg:g} deg"
-        figure_error = _write_figures(
-            out,
-            lambda: [
-                plots.stick_diagram(
-                    generated.compass_gait,
-                    result.walk,
-                    result.params,
-                    plot_dir / "walk_stick.png",
-                    f"Passive compass gait, {tag}, {len(result.walk.steps)} steps",
-                ),
-                plots.phase_portrait(result.walk, plot_dir / "walk_phase.png", f"One leg, {tag}"),
-            ],
-        )
-    if args.json:
-        print(dumps(out, indent=2))
-    else:
-        print(
-            f"{'step':>4} {'t_impact (s)':>12} {'length (m)':>10} {'E lost (J)':>10}  "
-            "post-impact state"
-        )
-        for s in result.walk.steps:
-            print(
-                f"{s.index:>4} {s.t_impact:>12.6f} {s.step_length:>10.5f} "
-                f"{s.energy_pre - s.energy_post:>10.5f}  " + " ".join(f"{v:+.6f}" for v in s.x_post)
-            )
-        if result.fell:
-            print(f"fell: {result.walk.fall}")
-        else:
-            print(f"completed {result.walk.steps_completed} steps without a fall")
-    status = _finish("walk", out, figure_error, args.json)
-    if status is not None:
-        return status
-    if result.interrupted:
-        print(f"ilc walk: interrupted after {result.walk.steps_completed} steps", file=sys.stderr)
-        return 130
-    return 0
-
-
 def cmd_fixed_point(args) -> int:
+    """``ilc fixed-point``: the periodic passive gait by Newton, with its multipliers."""
     result = jobs.fixed_point_job(args.slope_deg, args.guess, args.g)
     fp = result.fixed_point
     if args.json:
@@ -130,6 +62,7 @@ def cmd_fixed_point(args) -> int:
 
 
 def cmd_models(args) -> int:
+    """``ilc models``: the generated models, their states, inputs and parameters."""
     result = jobs.models_job()
     if args.json:
         print(dumps(result.to_json(), indent=2))
@@ -150,8 +83,14 @@ def cmd_models(args) -> int:
 
 
 def cmd_bench(args) -> int:
+    """``ilc bench``: compiled code timed against the baselines, as a table or JSON."""
     from ilc.app import bench
 
+    for name in args.only or ():
+        try:
+            bench.group_of(name)
+        except InputError:
+            raise InputError(f"unknown benchmark {name!r}; {bench_names()}") from None
     results = bench.run(
         quick=args.quick, only=args.only, log=(lambda s: None) if args.json else print
     )
@@ -160,6 +99,17 @@ def cmd_bench(args) -> int:
     else:
         print(bench.format_table(results))
     return 0
+
+
+def bench_names() -> str:
+    """The names ``ilc bench --only`` takes: its groups, and the entries' names or stems."""
+    from ilc.app.bench import BENCHMARKS, ENTRY_GROUPS
+
+    stems = ", ".join(f"{stem}*" for stem, _ in ENTRY_GROUPS if stem not in BENCHMARKS)
+    return (
+        f"choose a group ({', '.join(BENCHMARKS)}) or an entry, whose name starts with a "
+        f"group's or with one of: {stems} (e.g. dynamics_batch, walk_100)"
+    )
 
 
 def _problem(args, trials=None):
@@ -174,16 +124,39 @@ def _problem(args, trials=None):
         trials=trials,
         max_memory=args.max_memory,
         limit_name="--max-memory",
+        law_options={
+            "ki": args.ki,
+            "gamma": args.gamma,
+            "shift": args.shift,
+            "q_kernel": args.q_kernel,
+            "inner": args.inner_law,
+            "q_weight": args.q_weight,
+            "r_weight": args.r_weight,
+        },
     )
 
 
+def _stage_log(label: str) -> Callable[[str], None]:
+    """``log(text)`` printing ``[label] text (at T s)`` on stderr, T since the first stage."""
+    import time
+
+    start = []
+
+    def log(text: str) -> None:
+        start[:] = start or [time.perf_counter()]
+        print(f"[{label}] {text} (at {time.perf_counter() - start[0]:.1f} s)", file=sys.stderr)
+
+    return log
+
+
 def cmd_analyse(args) -> int:
+    """``ilc analyse``: eigen-analysis and transient growth of a law's error operator."""
     problem = _problem(args)
     large = problem.samples * problem.plant.p >= 300
     result = jobs.analyse_job(
         problem,
         args.max_power,
-        log=(lambda text: print(f"[analyse] {text}", file=sys.stderr)) if large else None,
+        log=_stage_log("analyse") if large else None,
         progress=progress_bar("analyse: transient growth") if large else None,
     )
     out, rep = result.to_json(), result.report
@@ -213,6 +186,7 @@ def cmd_analyse(args) -> int:
 
 
 def cmd_learn(args) -> int:
+    """``ilc learn``: simulated ILC trials (reset or cyclic), RMS errors, optional figures."""
     plot_dir = _plot_dir(args)
     problem = _problem(args, trials=args.trials)
     show = progress_bar("learn") if args.trials >= 20000 else None
@@ -266,119 +240,103 @@ def cmd_learn(args) -> int:
     return 0
 
 
-def cmd_walk_learn(args) -> int:
-    import generated
-    from ilc.walker.job import Interrupted, run
-
-    if args.method == "d-impulse" and args.gains is not None:
-        raise InputError(
-            "--gains applies to --method pd (section 6.1 has one gain matrix, eq. 6.3)"
-        )
-    plot_dir = _plot_dir(args)
-    if args.checkpoint is not None:
-        paths.output_file(args.checkpoint, "--checkpoint")
-    try:
-        result = run(
-            generated.compass_gait,
-            args.method,
-            args.steps,
-            gains=args.gains or "designed",
-            slope_deg=args.slope_deg,
-            kd_scale=args.kd_scale,
-            mass_error=args.mass_error,
-            checkpoint=args.checkpoint,
-            progress=True,
-            keep_run=plot_dir is not None,
-            max_memory=args.max_memory,
-        )
-    except Interrupted as exc:
-        print(f"ilc walk-learn: {exc}", file=sys.stderr)
-        return 130
-    out = result.to_json()
-    figure_error = None
-    if plot_dir is not None:
-        from ilc.experiments import chapter6
-
-        figure_error = _write_figures(out, lambda: chapter6.plot_walk_learn(result, plot_dir))
-    if args.json:
-        print(dumps(out))
-    else:
-        _print_walk_learn(args.method, result)
-    status = _finish("walk-learn", out, figure_error, args.json)
-    if status is not None:
-        return status
-    radius = getattr(result, "learning_operator_spectral_radius", None)
-    if radius is not None and radius > 1:
-        print(
-            f"ilc walk-learn: warning: the linearised learning loop has spectral radius "
-            f"{radius:.5f} > 1; learning is not expected to converge",
-            file=sys.stderr,
-        )
-    if result.fell or result.diverged:
-        print(
-            f"ilc walk-learn: {result.message or 'the walker fell: ' + str(result.fall_reason)}",
-            file=sys.stderr,
-        )
-        return 1
-    return 0
-
-
-def _print_walk_learn(method: str, r) -> None:
-    rms = r.rms_state_error
-    print(
-        f"{method}: {r.steps_completed} steps, fell: {r.fell}"
-        + (f" ({r.fall_reason})" if r.fell else "")
-    )
-    if len(rms):
-        print(f"RMS state error: first {rms[0]:.3e}, last {rms[-1]:.3e}")
-    if getattr(r, "final_torque", None) is not None:
-        print(f"final torque (impulse, N m s): {r.final_torque}")
-    if getattr(r, "final_rms_input_error", None) is not None:
-        print(
-            f"final RMS input error: {r.final_rms_input_error:.3e}; learning operator spectral "
-            f"radius {r.learning_operator_spectral_radius:.4f}"
-        )
-    if r.fixed_point_multipliers:
-        print(
-            "learned gait multipliers: "
-            + ", ".join(f"{complex(*m):.4f}" for m in r.fixed_point_multipliers)
-        )
-    print(f"converged: {r.converged}")
-
-
 def cmd_reproduce(args) -> int:
+    """``ilc reproduce``: every thesis experiment of chapters 3-6, with a report.
+
+    Prints the headline (:func:`ilc.app.report.headline`, when the report has one), the
+    report's paths and every failed check.
+    """
+    from ilc.app import report
     from ilc.app.reproduce import run
 
     out_dir = paths.output_dir(args.out, "--out")
     records = run(out_dir, quick=args.quick)
     ok = sum(r["ok"] for r in records)
-    print(
-        f"{ok} of {len(records)} results reproduced; report: {out_dir / 'report.html'}, "
-        f"{out_dir / 'report.md'}, {out_dir / 'results.json'}"
-    )
+    headline = getattr(report, "headline", None)
+    files = f"{out_dir / 'report.html'}, {out_dir / 'report.md'}, {out_dir / 'results.json'}"
+    if headline is not None:
+        print(headline(records))
+        print(f"report: {files}")
+    else:
+        print(f"{ok} of {len(records)} results reproduced; report: {files}")
     for r in records:
-        if not r["ok"]:
+        if _failed(r):
             print(
                 f"  FAILED [{r['section']}] {r['quantity']}: {r['reproduced']} "
-                f"({r.get('note', '')})"
+                f"({_check_what(r) or r.get('note', '')})"
             )
     return 0 if ok == len(records) else 1
 
 
-def cmd_experiment(args) -> int:
-    import importlib
+def _failed(record: Dict) -> bool:
+    """A failed check, or (records without checks) a result that is not ``ok``."""
+    check = record.get("check")
+    if isinstance(check, dict) and "passed" in check:
+        return not check["passed"]
+    return not record["ok"]
 
-    plot_dir = paths.output_dir(args.plot_dir, "--plot-dir")
+
+def _check_what(record: Dict) -> str:
+    check = record.get("check")
+    return str(check.get("what") or "") if isinstance(check, dict) else ""
+
+
+def _status_tag(record: Dict) -> str:
+    """``[match]``, ``[differs]``, ``[observed]``, or ``[FAILED]`` for a failed check; records
+    without a ``status`` fall back to ``[ok]`` / ``[FAIL]``."""
+    if _failed(record):
+        return "[FAILED]" if "status" in record else "[FAIL]"
+    return f"[{record.get('status') or 'ok'}]"
+
+
+def cmd_experiment(args) -> int:
+    """``ilc experiment``: one chapter's thesis experiments, their figures and results.
+
+    Without ``--plot-dir`` the figures are drawn in a temporary folder that is removed
+    afterwards; with it, every file written there is listed ("wrote F"; in JSON, "figures").
+    """
+    import importlib
+    import tempfile
+    from pathlib import Path
+
+    plot_dir = None if args.plot_dir is None else paths.output_dir(args.plot_dir, "--plot-dir")
     module = importlib.import_module(f"ilc.experiments.{args.name}")
-    records = module.run(plot_dir, quick=args.quick)
+    if plot_dir is None:
+        with tempfile.TemporaryDirectory(prefix="ilc-experiment-") as tmp:
+            records = module.run(Path(tmp), quick=args.quick)
+        written = None
+    else:
+        before = _file_times(plot_dir)
+        paths.ensure_dir(plot_dir, "--plot-dir")
+        records = module.run(plot_dir, quick=args.quick)
+        written = [str(f) for f, t in _file_times(plot_dir).items() if before.get(f) != t]
     if args.json:
-        print(dumps({"experiment": args.name, "results": records}, indent=2))
+        out = {"experiment": args.name, "results": records}
+        if written is not None:
+            out["figures"] = written
+        print(dumps(out, indent=2))
     else:
         for r in records:
             thesis = "-" if r["thesis"] is None else r["thesis"]
+            failed = f" -- check failed: {_check_what(r)}" if _check_what(r) and _failed(r) else ""
             print(
-                f"[{'ok' if r['ok'] else 'FAIL'}] {r['section']:>6}  {r['quantity']}: "
-                f"{r['reproduced']} (thesis: {thesis})"
+                f"{_status_tag(r)} {r['section']:>6}  {r['quantity']}: "
+                f"{r['reproduced']} (thesis: {thesis}){failed}"
             )
-        print(f"figures in {plot_dir}")
+        for f in written or ():
+            print(f"wrote {f}")
+        if written is None:
+            print("figures not kept (drawn in a temporary folder; give --plot-dir to keep them)")
     return 0 if all(r["ok"] for r in records) else 1
+
+
+def _file_times(folder) -> Dict:
+    """``{path: (mtime_ns, size)}`` of the files under ``folder`` (none if it is missing)."""
+    from pathlib import Path
+
+    root = Path(folder)
+    if not root.is_dir():
+        return {}
+    return {
+        f: (f.stat().st_mtime_ns, f.stat().st_size) for f in sorted(root.rglob("*")) if f.is_file()
+    }

@@ -185,11 +185,14 @@ def ilc_problem(
     trials: Optional[int] = None,
     max_memory: Optional[int] = None,
     limit_name: str = "max_memory",
+    law_options: Optional[Dict] = None,
 ) -> ILCProblem:
     """Build the plant (``pendulum`` or ``siso``), law and reference; refuse what won't fit.
 
-    The memory estimate (operator and, with ``trials``, the learning history) is checked
-    before anything large is built.
+    ``law_options`` are the law's further options (``ki``, ``gamma``, ``shift``, ``q_kernel``,
+    ``inner``, ``q_weight``, ``r_weight``; see :func:`ilc.learn.laws.make_law`). The memory
+    estimate (operator and, with ``trials``, the learning history) is checked before anything
+    large is built.
     """
     from ilc.learn import laws, plants
     from ilc.learn.operators import operator_memory_bytes
@@ -210,13 +213,14 @@ def ilc_problem(
         )
         what = f"learning {trials} trials of {samples} samples"
     check_budget(need, what, max_memory, limit_name=limit_name)
-    for name, value in (("kp", kp), ("kd", kd)):
+    law_options = {k: v for k, v in (law_options or {}).items() if v is not None}
+    for name, value in (("kp", kp), ("kd", kd), ("ki", law_options.get("ki"))):
         if value is not None and len(value) != lti.q:
             raise InputError(
                 f"{name} needs {lti.q} value(s) for plant {plant} (one per output), "
                 f"got {len(value)}"
             )
-    rule = laws.make_law(law, kp=kp, kd=kd)
+    rule = laws.make_law(law, kp=kp, kd=kd, **law_options)
     if plant == "pendulum":
         reference = pd_tracking_reference(lti, samples)
     else:  # section 4.6: unit step of the input, from rest
@@ -282,9 +286,11 @@ def analyse_job(
     log = log or (lambda text: None)
     log(f"building the {'cyclic' if cyclic else 'reset'} operator for M = {samples}")
     t = input_error_operator(plant, problem.law, samples, cyclic=cyclic)
-    log(f"eigen-decomposition of a {t.shape[0]} x {t.shape[1]} operator")
+    slow = " (the longest stage: minutes at this size)" if t.shape[0] >= 2000 else ""
+    log(f"eigen-decomposition of a {t.shape[0]} x {t.shape[1]} operator{slow}")
     rep = analysis.analyse(t, block=plant.p, first_input=plant.n if cyclic else 0)
     method = analysis.transient_growth_method(t.shape[0], max_power)
+    log(f"transient growth over {max_power} powers ({method})")
     growth, growth_k = analysis.transient_growth(t, max_power=max_power, progress=progress)
     result = AnalysisJobResult(
         problem, list(t.shape), rep, {"max_norm": growth, "at_power": growth_k, "method": method}

@@ -1,18 +1,25 @@
 """The reproduction report: Markdown and a self-contained HTML page, one section per chapter.
 
-Figures are embedded in the HTML as base64 PNG, so the file opens on its own. A small inline
-script marks ``<body data-images-loaded="N" data-images-total="M">`` once the page has loaded,
-which lets a headless browser check that every figure really rendered.
+Every record has a ``status`` (``match``, ``differs`` or ``observed``, see
+:mod:`ilc.experiments.records`) and, where something is checked, a ``check``; the report's
+headline (:func:`headline`) counts both, and each chapter's table shows them beside the
+thesis' number and ours. Figures (``fig_<chapter>_*.png``) and animations
+(``anim_<chapter>_*.gif``) follow their chapter's table, each with its caption from
+:mod:`ilc.experiments.captions`; a table of contents lists the chapters and their figures.
+
+The HTML page (:mod:`ilc.app.report_html`) embeds figures as base64, so the file opens on its
+own.
 """
 
 from __future__ import annotations
 
-import base64
-import html
 import json
 import re
 from pathlib import Path
 from typing import Dict, List, Sequence
+
+from ilc.experiments import captions
+from ilc.experiments.records import status_of
 
 CHAPTERS = {
     "chapter3": (
@@ -22,7 +29,7 @@ CHAPTERS = {
             "away and every step is shorter than the last; down a 3 degree slope gravity pays for "
             "the impacts and the gait settles on a stable limit cycle, found here by Newton with "
             "its Floquet multipliers. The linearised model follows the nonlinear one closely over "
-            "a swing, and +-20 % hip or leg mass changes the limit cycles only mildly."
+            "a swing, and with +-20 % hip or leg mass the passive gait changes but still walks."
         ),
     ),
     "chapter4": (
@@ -59,8 +66,67 @@ CHAPTERS = {
     ),
 }
 
+STATUS_LEGEND = {
+    "match": "the thesis prints a number and ours is within the stated tolerance",
+    "differs": "the thesis prints a number and ours is not; the note says why",
+    "observed": "the thesis prints no number; ours is shown with the claim it supports",
+}
 
-def _fmt(value) -> str:
+
+def _plural(n: int, one: str, many: str) -> str:
+    return one if n == 1 else many
+
+
+def headline(records: Sequence[Dict]) -> str:
+    """One line that counts the records by status and their checks.
+
+    For example ``"19 of 28 thesis numbers match; 9 differ (explained); 36 further results
+    observed; all 64 checks pass"``. A ``differs`` record without a note is counted as
+    unexplained; failed checks read ``"62 of 64 checks pass (2 failed)"`` (see
+    :func:`failed_checks` for which).
+    """
+    status = [status_of(r) for r in records]
+    match, differs, observed = (status.count(s) for s in ("match", "differs", "observed"))
+    printed = match + differs
+    unexplained = sum(
+        s == "differs" and not r.get("note", "").strip() for s, r in zip(status, records)
+    )
+    parts = [
+        f"{match} of {printed} {_plural(printed, 'thesis number', 'thesis numbers')} "
+        f"{_plural(match, 'matches', 'match')}",
+        f"{differs} {_plural(differs, 'differs', 'differ')} "
+        + (f"({unexplained} without an explanation)" if unexplained else "(explained)"),
+        f"{observed} further {_plural(observed, 'result', 'results')} observed",
+    ]
+    checked = [r for r in records if r.get("check") is not None]
+    failed = len(failed_checks(records))
+    if not checked:
+        parts.append("nothing checked")
+    elif not failed:
+        parts.append(
+            "the 1 check passes" if len(checked) == 1 else f"all {len(checked)} checks pass"
+        )
+    else:
+        passed = len(checked) - failed
+        parts.append(f"{passed} of {len(checked)} checks pass ({failed} failed)")
+    return "; ".join(parts)
+
+
+def failed_checks(records: Sequence[Dict]) -> List[Dict]:
+    """The records whose check failed (``ok`` false), in order."""
+    return [r for r in records if not r.get("ok", True)]
+
+
+def check_text(rec: Dict) -> str:
+    """``"pass: <what>"``, ``"FAILED: <what>"`` or ``"-"`` (nothing checked)."""
+    check = rec.get("check")
+    if check is None:
+        return "-"
+    return ("pass: " if check["passed"] else "FAILED: ") + check["what"]
+
+
+def fmt(value) -> str:
+    """A value as the tables print it: floats to 6 digits, long lists shortened."""
     if value is None:
         return "-"
     if isinstance(value, bool):
@@ -69,136 +135,110 @@ def _fmt(value) -> str:
         return f"{value:.6g}"
     if isinstance(value, list):
         if len(value) > 6:
-            return "[" + ", ".join(_fmt(v) for v in value[:3]) + f", ... ({len(value)} values)]"
-        return "[" + ", ".join(_fmt(v) for v in value) + "]"
+            return "[" + ", ".join(fmt(v) for v in value[:3]) + f", ... ({len(value)} values)]"
+        return "[" + ", ".join(fmt(v) for v in value) + "]"
     return str(value)
 
 
-def _chapter_records(records: List[Dict], chapter: str) -> List[Dict]:
+def chapter_records(records: Sequence[Dict], chapter: str) -> List[Dict]:
+    """The records of one experiment (``"chapter3"``, ...), in order."""
     return [r for r in records if r.get("experiment") == chapter]
 
 
-def _figures(fig_dir: Path, chapter: str) -> List[Path]:
+def figures(fig_dir: Path, chapter: str) -> List[Path]:
+    """The chapter's figures, by thesis number (unnumbered last), then its animations."""
     number = chapter.replace("chapter", "")
 
     def key(p: Path):
         match = re.match(r"fig_\d+_(\d+)", p.stem)
-        return (int(match.group(1)) if match else 10**6, p.stem)  # unnumbered (extra) figures last
+        return (int(match.group(1)) if match else 10**6, p.stem)  # unnumbered (extra) last
 
-    return sorted(fig_dir.glob(f"fig_{number}_*.png"), key=key)
+    pngs = sorted(fig_dir.glob(f"fig_{number}_*.png"), key=key)
+    return pngs + sorted(fig_dir.glob(f"anim_{number}_*.gif"))
+
+
+def caption(stem: str) -> str:
+    """The figure's caption from :mod:`ilc.experiments.captions` (empty if it has none yet)."""
+    return captions.CAPTIONS.get(stem, "")
+
+
+# the end of a sentence, not of an abbreviation such as "fig. 4.3", "eq. 5.35" or "e.g."
+_SENTENCE_END = re.compile(r"(?<![Ff]ig)(?<![Ff]igs)(?<![Ee]q)(?<!e\.g)(?<!i\.e)\.\s+(?=[A-Z(])")
+
+
+def short_caption(stem: str, limit: int = 90) -> str:
+    """The caption's first sentence, cut to about ``limit`` characters (for the contents)."""
+    text = _SENTENCE_END.split(caption(stem))[0].rstrip(".")
+    if len(text) <= limit:
+        return text
+    return text[: limit - 3].rsplit(" ", 1)[0].rstrip(",;:") + "..."
+
+
+def _md_cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
 
 
 def markdown(records: List[Dict], fig_dir: Path, quick: bool, durations: Dict[str, float]) -> str:
+    """The report as Markdown (figures linked from ``figures/``)."""
     lines = [
         "# Reproduction of the thesis experiments"
         + (" (QUICK run: fewer trials and steps)" if quick else ""),
         "",
+        f"**{headline(records)}.**",
+        "",
     ]
-    ok = sum(r["ok"] for r in records)
-    lines += [f"{ok} of {len(records)} results reproduced within tolerance.", ""]
+    failed = failed_checks(records)
+    if failed:
+        lines += ["Failed checks:", ""]
+        lines += [
+            f"- {r['quantity']} ({r['section']}): {check_text(r)}"
+            + (f" ({r['note']})" if r.get("note") else "")
+            for r in failed
+        ]
+        lines.append("")
+    lines += ["Status of a row:", ""]
+    lines += [f"- `{s}`: {text}" for s, text in STATUS_LEGEND.items()]
+    lines += ["", "## Contents", ""]
+    for chapter, (title, _) in CHAPTERS.items():
+        lines.append(f"- [{title}](#{chapter})")
+        for fig in figures(fig_dir, chapter):
+            text = short_caption(fig.stem)
+            lines.append(f"  - [{fig.stem}](#{fig.stem})" + (f": {text}" if text else ""))
+    lines.append("")
     for chapter, (title, text) in CHAPTERS.items():
-        recs = _chapter_records(records, chapter)
-        lines += ["---", "", f"## {title}", "", text, ""]
+        lines += ["---", "", f'<a id="{chapter}"></a>', "", f"## {title}", "", text, ""]
         if chapter in durations:
             lines += [f"_Run time: {durations[chapter]:.1f} s._", ""]
         lines += [
-            "| quantity | section | thesis | reproduced | tolerance | ok | note |",
-            "|---|---|---|---|---|---|---|",
+            "| quantity | section | thesis | reproduced | tolerance | status | check | note |",
+            "|---|---|---|---|---|---|---|---|",
         ]
-        for r in recs:
+        for r in chapter_records(records, chapter):
+            status = status_of(r)
             cells = [
                 r["quantity"],
                 r["section"],
-                _fmt(r["thesis"]),
-                _fmt(r["reproduced"]),
-                _fmt(r["tolerance"]),
-                "ok" if r["ok"] else "**FAILED**",
+                fmt(r["thesis"]),
+                fmt(r["reproduced"]),
+                fmt(r["tolerance"]),
+                f"**{status}**" if status == "differs" else status,
+                check_text(r).replace("FAILED", "**FAILED**"),
                 r.get("note", ""),
             ]
-            lines.append("| " + " | ".join(c.replace("|", "/") for c in cells) + " |")
+            lines.append("| " + " | ".join(_md_cell(c) for c in cells) + " |")
         lines.append("")
-        for fig in _figures(fig_dir, chapter):
-            lines += [f"![{fig.stem}](figures/{fig.name})", ""]
+        for fig in figures(fig_dir, chapter):
+            lines += [f'<a id="{fig.stem}"></a>', "", f"![{fig.stem}](figures/{fig.name})", ""]
+            text = caption(fig.stem)
+            lines += [f"*{fig.stem}*" + (f": {text}" if text else ""), ""]
     return "\n".join(lines) + "\n"
 
 
-_CSS = """
-body { font-family: sans-serif; max-width: 1100px; margin: 2em auto; color: #222; }
-section.chapter { page-break-before: always; border-top: 2px solid #888; padding-top: 1em; }
-table { border-collapse: collapse; width: 100%; font-size: 0.85em; margin: 1em 0; }
-th, td { border: 1px solid #bbb; padding: 3px 6px; text-align: left; vertical-align: top; }
-th { background: #eee; }
-td.fail { color: #b00; font-weight: bold; }
-td.ok { color: #070; }
-figure { display: inline-block; margin: 0.5em; width: 47%; vertical-align: top; }
-figure img { width: 100%; }
-figcaption { font-size: 0.8em; color: #555; }
-.quick { background: #fff3cd; border: 1px solid #e0c060; padding: 0.5em; }
-"""
-
-_SCRIPT = (
-    """
-window.addEventListener('load', function () {
-  var imgs = document.images, n = 0;
-  for (var i = 0; i < imgs.length; i++) { """
-    """if (imgs[i].complete && imgs[i].naturalWidth > 0) { n++; } }
-  document.body.setAttribute('data-images-loaded', String(n));
-  document.body.setAttribute('data-images-total', String(imgs.length));
-});
-"""
-)
-
-
 def html_page(records: List[Dict], fig_dir: Path, quick: bool, durations: Dict[str, float]) -> str:
-    e = html.escape
-    ok = sum(r["ok"] for r in records)
-    out = [
-        "<!DOCTYPE html>",
-        "<html><head><meta charset='utf-8'><title>Thesis reproduction</title>",
-        f"<style>{_CSS}</style></head><body>",
-        "<h1>Reproduction of the thesis experiments</h1>",
-    ]
-    if quick:
-        out.append(
-            "<p class='quick'><b>QUICK run</b>: "
-            "fewer trials and steps than the full reproduction.</p>"
-        )
-    out.append(f"<p>{ok} of {len(records)} results reproduced within tolerance.</p>")
-    for chapter, (title, text) in CHAPTERS.items():
-        recs = _chapter_records(records, chapter)
-        out += [f"<section class='chapter' id='{chapter}'><h2>{e(title)}</h2><p>{e(text)}</p>"]
-        if chapter in durations:
-            out.append(f"<p><i>Run time: {durations[chapter]:.1f} s.</i></p>")
-        out.append(
-            "<table><tr><th>quantity</th><th>section</th><th>thesis</th><th>reproduced</th>"
-            "<th>tolerance</th><th>ok</th><th>note</th></tr>"
-        )
-        for r in recs:
-            cls, word = ("ok", "ok") if r["ok"] else ("fail", "FAILED")
-            out.append(
-                "<tr>"
-                + "".join(
-                    f"<td>{e(_fmt(v) if not isinstance(v, str) else v)}</td>"
-                    for v in (
-                        r["quantity"],
-                        r["section"],
-                        r["thesis"],
-                        r["reproduced"],
-                        r["tolerance"],
-                    )
-                )
-                + f"<td class='{cls}'>{word}</td><td>{e(r.get('note', ''))}</td></tr>"
-            )
-        out.append("</table>")
-        for fig in _figures(fig_dir, chapter):
-            data = base64.b64encode(fig.read_bytes()).decode()
-            out.append(
-                f"<figure><img alt='{e(fig.stem)}' src='data:image/png;base64,{data}'>"
-                f"<figcaption>{e(fig.stem)}</figcaption></figure>"
-            )
-        out.append("</section>")
-    out.append(f"<script>{_SCRIPT}</script></body></html>")
-    return "\n".join(out) + "\n"
+    """The report as one self-contained HTML page (see :mod:`ilc.app.report_html`)."""
+    from ilc.app import report_html  # it builds on this module's helpers
+
+    return report_html.page(records, fig_dir, quick, durations)
 
 
 def results_json(records: Sequence[Dict]) -> str:

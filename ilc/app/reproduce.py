@@ -149,9 +149,9 @@ def _run_experiments(
                     name.replace("chapter", "ch. "),
                     None,
                     None,
-                    None,
-                    False,
-                    f"failed: {tb}",
+                    check=False,
+                    what="the experiment runs to the end without an error",
+                    note=f"failed: {tb}",
                 )
             ]
         durations[name] = time.perf_counter() - t0

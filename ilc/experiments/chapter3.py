@@ -16,8 +16,9 @@ import numpy as np
 from generated import compass_gait
 from ilc import plots
 from ilc.experiments.records import record
+from ilc.plots.animation import animate_walk
 from ilc.sim import THESIS_X0
-from ilc.sim.hybrid import SimulationOptions, walk
+from ilc.sim.hybrid import SimulationOptions, WalkResult, walk
 from ilc.sim.linearised import simulate_linear
 from ilc.sim.poincare import fixed_point
 
@@ -96,6 +97,7 @@ def flat_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
         {"slope": 0.0},
         fig_dir / "fig_3_3_stick_flat.png",
         "Fig. 3.3: passive compass gait, flat ground, 10 steps",
+        detail="first",
     )
     plots.phase_portrait(
         flat, fig_dir / "fig_3_4_phase_flat.png", "Fig. 3.4: one leg, flat ground, 10 steps"
@@ -109,25 +111,27 @@ def flat_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "3.3.1",
             None,
             len(flat.steps),
-            None,
-            len(flat.steps) == 10 and not flat.fell,
+            check=len(flat.steps) == 10 and not flat.fell,
+            what="all 10 steps completed without a fall",
+            note="fig. 3.3: ten passive steps on flat ground",
         ),
         record(
             "flat ground: step length decreases every step",
             "3.3.1",
             None,
             shrinking,
-            None,
-            shrinking,
-            "the thesis: 'steps ... getting smaller and smaller'",
+            check=shrinking,
+            what="every step length is shorter than the one before",
+            note="the thesis: 'steps ... getting smaller and smaller'",
         ),
         record(
             "flat ground: energy lost at every impact (J, smallest)",
             "3.3.1",
             None,
             float(min(losses)),
-            None,
-            min(losses) > 0,
+            check=min(losses) > 0,
+            what="the energy just after every impact is below the energy just before",
+            note="the thesis: the passive compass gait on flat ground 'is losing energy'",
         ),
     ]
 
@@ -158,6 +162,13 @@ def slope_limit_cycle_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
         fig_dir / "fig_3_6_stick_slope.png",
         "Fig. 3.6: passive compass gait down a 3 degree slope",
     )
+    animate_walk(
+        compass_gait,
+        WalkResult(slope.steps[-4:]),
+        {"slope": THESIS_SLOPE},
+        fig_dir / "anim_3_passive_slope.gif",
+        "passive gait down -3 deg, limit cycle",
+    )
     plots.phase_portrait(
         slope, fig_dir / "fig_3_7_limit_cycle_slope.png", "Fig. 3.7: limit cycle down the slope"
     )
@@ -176,34 +187,45 @@ def slope_limit_cycle_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "3.4.2",
             None,
             fp.residual,
-            1e-10,
-            fp.residual <= 1e-10,
+            check=fp.residual <= 1e-10,
+            what="Newton converged: the fixed point's residual ||P(x) - x|| <= 1e-10",
+            note="the periodic gait the thesis' walk converges to (fig. 3.7)",
         ),
         record(
             "slope -3 deg: post-impact fixed point [q1, q2, dq1, dq2]",
             "3.4.2",
             None,
             [round(float(v), 6) for v in fp.state],
-            None,
-            True,
+            check=abs(fp.state[1] + 2 * fp.state[0]) < 1e-9,
+            what="both feet on the ground, as just after heel strike: |q2 + 2 q1| < 1e-9",
+            note="the state of the limit cycle of fig. 3.7 just after heel strike",
         ),
-        record("slope -3 deg: step period (s)", "3.4.2", None, round(fp.period, 6), None, True),
+        record(
+            "slope -3 deg: step period (s)",
+            "3.4.2",
+            None,
+            round(fp.period, 6),
+            check=abs(slope.steps[-1].t_impact - fp.period) < 1e-3,
+            what="the walk's last step from x0 lasts the fixed point's period to 1e-3 s",
+            note="the period of the limit cycle of fig. 3.7",
+        ),
         record(
             "slope -3 deg: largest multiplier modulus",
             "3.4.2",
             None,
             round(fp.spectral_radius, 6),
-            1.0,
-            fp.stable,
-            "thesis: 'converged to a stable limit cycle'",
+            check=fp.stable,
+            what="every Floquet multiplier inside the unit circle (modulus < 1)",
+            note="the thesis: 'converged to a stable limit cycle'",
         ),
         record(
             "slope -3 deg: walk from x0 reaches the fixed point (max abs gap)",
             "3.4.2",
             None,
             gap,
-            tol,
-            gap < tol,
+            check=gap < tol,
+            what=f"max abs gap < {tol:g} after {len(slope.steps)} steps",
+            note="the thesis: the walk from x0 'has converged to a stable limit cycle'",
         ),
     ]
 
@@ -241,9 +263,11 @@ def linearisation_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "3.6",
             None,
             round(dev, 4),
-            None,
-            True,
-            "the thesis calls the linear model 'close'",
+            check=dev < 0.1 * float(np.max(np.ptp(first.x[:-1, :2], axis=0))),
+            what="max angle gap < 10 % of the largest angle range over the swing "
+            "(our reading of 'close')",
+            note="the thesis: 'the performance of the linearised model is close to the "
+            "nonlinear model' (fig. 3.8)",
         )
     ]
 
@@ -275,7 +299,14 @@ def _mass_family(fig_dir: Path, quick: bool, fig: str, name: str) -> List[Dict]:
     complete = all(not w.fell for _, w in family)
     return [
         record(
-            f"+-20 % {label} mass: all three walks complete", "3.7", None, complete, None, complete
+            f"+-20 % {label} mass: all three walks complete",
+            "3.7",
+            None,
+            complete,
+            check=complete,
+            what=f"none of the walks at 80, 100 and 120 % {label} mass falls",
+            note=f"fig. {fig.replace('_', '.')} draws the phase portraits of all three "
+            "passive walks: the changed mass changes the gait, not whether it walks",
         )
     ]
 

@@ -61,8 +61,9 @@ def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             0.75,
             float(rep.eigenvalues[0].real),
             1e-12,
-            abs(rep.eigenvalues[0] - 0.75) < 1e-12,
-            "exact: read from the diagonal",
+            check=abs(rep.eigenvalues[0] - 0.75) < 1e-12,
+            what="|eigenvalue - 0.75| < 1e-12",
+            note="exact: read from the diagonal",
         )
     )
     u_star = np.ones((m, 1))
@@ -77,8 +78,9 @@ def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "4.6 (eq. 4.44)",
             None,
             sim_gap,
-            1e-12,
-            sim_gap < 1e-12,
+            check=sim_gap < 1e-12,
+            what=f"max |du({hist.trials}) - T^{hist.trials - 1} du(1)| < 1e-12",
+            note="the thesis: the input errors evolve as du(k+1) = T du(k) (eq. 4.44)",
         )
     )
     # Eq. 4.44 iterated on the errors themselves: they decay below 1e-300 instead of stalling at
@@ -98,9 +100,9 @@ def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "4.6 (Cor. 4.2, fig. 4.8)",
             None,
             round(float(rates.max()), 6),
-            rep.sigma_max,
-            ok_bounds,
-            f"sigma_max(T) = {rep.sigma_max:.6f}; the thesis cites 'Corollary 3.2', meaning 4.2",
+            check=ok_bounds,
+            what=f"every ratio over {len(rates)} trials <= sigma_max(T) = {rep.sigma_max:.6f}",
+            note="the bound of Cor. 4.2 holds; the thesis cites 'Corollary 3.2', meaning 4.2",
         )
     )
     k_last = len(rates)
@@ -113,10 +115,10 @@ def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "4.6 (Thm. 4.1)",
             0.75,
             round(rate, 6),
-            2e-3,
-            abs(rate - jordan) < 2e-3,
-            f"tends to 0.75 only algebraically: a size-{m} Jordan block predicts "
-            f"0.75 (k/(k-1))^(M-1) = {jordan:.4f} here",
+            check=abs(rate - jordan) < 2e-3,
+            what=f"within 2e-3 of the Jordan-block prediction {jordan:.4f}",
+            note=f"the thesis' 0.75 is the limit k -> infinity, reached only algebraically: a "
+            f"size-{m} Jordan block predicts 0.75 (k/(k-1))^(M-1) = {jordan:.4f} at k = {k_last}",
         )
     )
     first = analysis.per_sample_rates(du[:, :1])[:30, 0]
@@ -127,7 +129,9 @@ def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             0.75,
             round(float(np.nanmean(first)), 12),
             1e-12,
-            bool(np.allclose(first, 0.75, atol=1e-12)),
+            check=bool(np.allclose(first, 0.75, atol=1e-12)),
+            what=f"the rate of du(1, k) is 0.75 to 1e-12 at each of the first {len(first)} trials",
+            note="the thesis: 'du(1, k) has rate 0.75 which equals the eigenvalue of T'",
         )
     )
     predicted = analysis.jordan_evolution(t, du[0], min(trials, 400))
@@ -138,8 +142,10 @@ def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "4.5",
             None,
             gap,
-            1e-10,
-            gap < 1e-10,
+            check=gap < 1e-10,
+            what=f"max relative gap < 1e-10 over {len(predicted)} trials",
+            note="the component-level evolution of section 4.5 (T^k from the binomial "
+            "expansion of a Jordan block) is exact",
         )
     )
     siso_figures(fig_dir, t, rep, du, rates)
@@ -174,9 +180,10 @@ def pendulum_case1_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "4.7.1",
             None,
             float(f"{growth:.4g}"),
-            None,
-            True,
-            f"at k = {at}: a spectral radius of 0.975 still lets errors grow {growth:.3g}-fold",
+            check=growth > 1.0,
+            what="max_k ||T^k|| > 1: the errors grow before they decay",
+            note=f"at k = {at}: a spectral radius of 0.975 still lets errors grow "
+            f"{growth:.3g}-fold",
         )
     )
     final = rms_components(hist)
@@ -189,8 +196,9 @@ def pendulum_case1_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
                 value,
                 float(f"{final[key]:.4e}"),
                 tol,
-                final[key] < tol,
-                "machine-precision level; the exact digits depend on the reference",
+                check=final[key] < tol,
+                what=f"final RMS {key} error < {tol:g}: machine precision, as in the thesis",
+                note="machine-precision level; the exact digits depend on the reference",
             )
         )
     pendulum_case1_figures(fig_dir, case)
@@ -265,9 +273,12 @@ def pendulum_comparison_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "4.7.1.2",
             200,
             earlier,
-            None,
-            earlier > 0,
-            "the thesis: 'about 200 swings earlier'",
+            check=earlier > 0,
+            what="case 2 reaches RMS input error 1e-12 before case 1",
+            note="the thesis: 'convergence has been achieved 200 swings earlier than Case 1'. "
+            "How much earlier depends on the initial errors, i.e. on the reference, which the "
+            "thesis does not give (its 'fine-tuned PD controller'; ours: docs/conventions.md), "
+            "and on the level called converged (ours: 1e-12); the ordering agrees",
         )
     ]
 

@@ -16,6 +16,10 @@ from ilc import plots
 from ilc.experiments.chapter4_pendulum import PendulumCase
 from ilc.learn import analysis
 
+SWING_K = "trial (swing) k"
+PENDULUM_LABELS = ("input u (rad/s^2)", "theta (rad)", "omega (rad/s)")
+DU = "|du(i, k)| (rad/s^2)"  # the thesis input matrix [0, 1]^T: u is an angular acceleration
+
 
 def siso_figures(fig_dir: Path, t: np.ndarray, rep, du: np.ndarray, rates: np.ndarray) -> None:
     """Figs 4.2-4.8 of the SISO study: spectra, error components and convergence rates."""
@@ -25,9 +29,11 @@ def siso_figures(fig_dir: Path, t: np.ndarray, rep, du: np.ndarray, rates: np.nd
         {"singular values": sv, "|eigenvalues|": np.abs(rep.eigenvalues)},
         fig_dir / "fig_4_2_sv_eig_siso.png",
         "Fig. 4.2: singular values and eigenvalues of T (siso)",
-        "index",
-        "value",
+        "index j (largest first)",
+        "singular value / |eigenvalue| (-)",
         marker="o-",
+        integer_x=True,
+        start=1,
     )
     k = np.arange(1, trials + 1)
     plots.component_evolution(
@@ -36,7 +42,7 @@ def siso_figures(fig_dir: Path, t: np.ndarray, rep, du: np.ndarray, rates: np.nd
         range(0, m, 2),
         fig_dir / "fig_4_3_input_errors_siso.png",
         "Fig. 4.3: evolution of input error components",
-        "|du(i, k)|",
+        "|du(i, k)| (-)",
     )
     short = min(2 * m, trials)
     plots.component_evolution(
@@ -45,7 +51,7 @@ def siso_figures(fig_dir: Path, t: np.ndarray, rep, du: np.ndarray, rates: np.nd
         range(0, m, 2),
         fig_dir / "fig_4_4_short_range_siso.png",
         "Fig. 4.4: short range (k <= 2M)",
-        "|du(i, k)|",
+        "|du(i, k)| (-)",
     )
     for fig, lo, hi, label in (
         ("4_5", 2 * m, min(trials, 400), "medium range"),
@@ -57,18 +63,19 @@ def siso_figures(fig_dir: Path, t: np.ndarray, rep, du: np.ndarray, rates: np.nd
             range(0, m, 2),
             fig_dir / f"fig_{fig}_{label.replace(' ', '_')}_siso.png",
             f"Fig. {fig.replace('_', '.')}: {label}",
-            "|du(i, k)|",
+            "|du(i, k)| (-)",
         )
     comp_rates = analysis.per_sample_rates(np.where(np.abs(du) > 1e-290, du, np.nan))
-    plots.component_evolution(
+    plots.rate_evolution(
         k[1:],
         comp_rates,
+        du,
         range(0, m, 3),
         fig_dir / "fig_4_7_rates_siso.png",
         "Fig. 4.7: per-sample convergence rates",
-        "|du(i,k+1)| / |du(i,k)|",
-        logy=False,
-        hlines={"eig(T) = 0.75": 0.75},
+        0.75,
+        "eig(T) = 0.75",
+        noise=0.0,  # exact iteration of eq. 4.44: no rounding floor to hide
     )
     plots.series(
         {
@@ -79,7 +86,8 @@ def siso_figures(fig_dir: Path, t: np.ndarray, rep, du: np.ndarray, rates: np.nd
         fig_dir / "fig_4_8_rate_bounds_siso.png",
         "Fig. 4.8: bounds of the convergence rate",
         "trial k",
-        "rate",
+        "rate (-)",
+        start=1,
     )
 
 
@@ -87,12 +95,13 @@ def _rms_figure(fig_dir: Path, case: PendulumCase, fig: str) -> None:
     """The RMS input and state errors of ``case`` over the swings (figs 4.12, 4.18, 4.21)."""
     hist = case.hist
     plots.series(
-        {"input": hist.rms_input_error, "angle+velocity": hist.rms_state_error},
+        {"input u": hist.rms_input_error, "state (theta, omega)": hist.rms_state_error},
         fig_dir / f"fig_{fig}_rms_pendulum_{case.tag}.png",
         f"Fig. {fig.replace('_', '.')}: RMS errors, {case.name}",
-        "swing k",
-        "RMS error",
+        SWING_K,
+        "RMS error (u: rad/s^2; theta: rad, omega: rad/s)",
         logy=True,
+        start=1,
     )
 
 
@@ -101,15 +110,17 @@ def _rates_figure(
 ) -> None:
     """Per-sample convergence rates of ``case`` (needs every trial kept)."""
     kk = case.hist.kept + 1
-    plots.component_evolution(
+    du = case.hist.input_error[:, :, 0]
+    plots.rate_evolution(
         kk[1:],
-        analysis.per_sample_rates(case.hist.input_error[:, :, 0]),
+        analysis.per_sample_rates(du),
+        du,
         samples,
         fig_dir / path,
         f"Fig. {fig.replace('_', '.')}: {title}",
-        "rate",
-        logy=False,
-        hlines={f"eig(T) = {case.lam:.4f}": case.lam},
+        case.lam,
+        f"eig(T) = {case.lam:.4f}",
+        xlabel=SWING_K,
     )
 
 
@@ -120,6 +131,8 @@ def pendulum_case1_figures(fig_dir: Path, case: PendulumCase) -> None:
         hist,
         fig_dir / "fig_4_10_11_tracking_pendulum.png",
         "Figs 4.10-4.11: desired input and states, first and last swing",
+        labels=PENDULUM_LABELS,
+        trial="swing",
     )
     plots.component_evolution(
         hist.kept + 1,
@@ -127,7 +140,8 @@ def pendulum_case1_figures(fig_dir: Path, case: PendulumCase) -> None:
         (2, 5, 10, 20, 30, 39),
         fig_dir / "fig_4_13_input_error_pendulum.png",
         "Fig. 4.13: input error at selected samples (case 1)",
-        "|du(i, k)|",
+        DU,
+        xlabel=SWING_K,
     )
     if np.all(np.diff(hist.kept) == 1):
         _rates_figure(
@@ -151,7 +165,8 @@ def pendulum_case2_figures(fig_dir: Path, case: PendulumCase) -> None:
             (2, 10, 20, 39),
             fig_dir / f"fig_4_19_input_error_pendulum_{case.tag}.png",
             f"Fig. 4.19: input error at selected samples, {case.name}",
-            "|du(i, k)|",
+            DU,
+            xlabel=SWING_K,
         )
         _rates_figure(
             fig_dir,

@@ -64,7 +64,9 @@ def learn_pendulum_case(index: int, quick: bool) -> PendulumCase:
         printed,
         round(lam, 6),
         5e-5,
-        abs(lam - printed) < 5e-5,
+        check=abs(lam - printed) < 5e-5,
+        what=f"|eigenvalue - {printed}| < 5e-5 (the thesis prints 4 digits)",
+        note="read from the diagonal of the lower-triangular T",
     )
     trials = {"case 1": 2500, "case 2": 2500, "case 3": 4000 if quick else 20000}[name]
     hist = learn(plant, law, ref, trials, keep_every=max(1, trials // 2000))

@@ -12,6 +12,7 @@ from typing import Dict, List, NamedTuple
 import numpy as np
 
 from ilc import plots
+from ilc.experiments.chapter5_figures import cyclic_d_figures, evolution_figures, rms_figure
 from ilc.experiments.records import record
 from ilc.learn import analysis
 from ilc.learn.laws import PD, D
@@ -57,7 +58,6 @@ CASES = (  # name, law, printed (max |eig|, second |eig| or None), thesis final 
     ),
 )
 SWINGS = (1500, 9000, 9000)  # swings learned per case (a quarter in a quick run)
-RMS_FIGURES = ("5_1", "5_9", "5_14")  # figure of the RMS errors per case
 
 
 class _CyclicCase(NamedTuple):
@@ -85,7 +85,8 @@ def _learn_case(fig_dir: Path, idx: int, quick: bool) -> _CyclicCase:
             printed[0],
             round(rho, 6),
             5e-5,
-            abs(rho - printed[0]) < 5e-5,
+            check=abs(rho - printed[0]) < 5e-5,
+            what=f"|max |eig| - {printed[0]}| < 5e-5 (the thesis prints 4 digits)",
         )
     ]
     if printed[1] is not None:
@@ -97,7 +98,8 @@ def _learn_case(fig_dir: Path, idx: int, quick: bool) -> _CyclicCase:
                 printed[1],
                 round(lam2, 6),
                 5e-5,
-                abs(lam2 - printed[1]) < 5e-5,
+                check=abs(lam2 - printed[1]) < 5e-5,
+                what=f"|second |eig| - {printed[1]}| < 5e-5 (the thesis prints 4 digits)",
             )
         )
     plots.eigenvalue_map(
@@ -121,8 +123,10 @@ def _final_rms_records(case: _CyclicCase, quick: bool) -> List[Dict]:
             th,
             float(f"{ours:.4e}"),
             tol,
-            ours < tol,
-            "machine-precision level; the digits depend on the reference",
+            check=ours < tol,
+            what=f"final RMS {what} error < {tol:g}"
+            + (" (quick run: a quarter of the swings)" if quick else ": machine precision"),
+            note="machine-precision level in a full run; the digits depend on the reference",
         )
         for what, th, ours in zip(("initial state", "input"), CASES[case.idx - 1][3], final)
     ]
@@ -130,39 +134,13 @@ def _final_rms_records(case: _CyclicCase, quick: bool) -> List[Dict]:
 
 def _evolution_figures(fig_dir: Path, case: _CyclicCase, ev_fig: str, rate_fig: str) -> None:
     """Input error components and their per-sample convergence rates of a PD-ILC case."""
-    hist, idx, name, rho = case.hist, case.idx, case.name, case.rep.spectral_radius
-    kk = hist.kept + 1
-    plots.component_evolution(
-        kk,
-        hist.input_error[:, :, 0],
-        (0, 5, 10, 19),
-        fig_dir / f"fig_{ev_fig}_input_error_cyclic_case{idx}.png",
-        f"Fig. {ev_fig.replace('_', '.')}: input error evolution, {name}",
-        "|du(i, k)|",
-    )
-    plots.component_evolution(
-        kk[1:],
-        analysis.per_sample_rates(hist.input_error[:, :, 0], kk),
-        (0, 10, 19),
-        fig_dir / f"fig_{rate_fig}_rates_cyclic_case{idx}.png",
-        f"Fig. {rate_fig.replace('_', '.')}: convergence rates, {name}",
-        "rate",
-        logy=False,
-        hlines={f"max |eig| = {rho:.4f}": rho},
-    )
+    rho = case.rep.spectral_radius
+    evolution_figures(fig_dir, case.hist, case.idx, case.name, rho, ev_fig, rate_fig)
 
 
 def _rms_figure(fig_dir: Path, case: _CyclicCase) -> None:
     """RMS initial-state and input errors over the swings (figs 5.1, 5.9, 5.14)."""
-    fig = RMS_FIGURES[case.idx - 1]
-    plots.series(
-        {"initial state": case.hist.rms_initial_state_error, "input": case.hist.rms_input_error},
-        fig_dir / f"fig_{fig}_rms_cyclic_case{case.idx}.png",
-        f"Fig. {fig.replace('_', '.')}: RMS initial-state and input errors, {case.name}",
-        "swing k",
-        "RMS error",
-        logy=True,
-    )
+    rms_figure(fig_dir, case.hist, case.idx, case.name)
 
 
 def cyclic_d_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
@@ -194,7 +172,9 @@ def cyclic_d_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             EQ_5_35,
             [round(float(x), 15) for x in v[:3]],
             1e-12,
-            gap < 1e-12,
+            check=gap < 1e-12,
+            what="every entry within 1e-12 of eq. 5.35",
+            note="the 2nd entry (the angular velocity) is zero, as Theorem 5.1 requires",
         )
     )
     d51 = float(np.linalg.norm(v - theorem_5_1_eigenvector(pendulum("thesis"), M)))
@@ -204,8 +184,9 @@ def cyclic_d_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "5.1",
             None,
             d51,
-            1e-10,
-            d51 < 1e-10,
+            check=d51 < 1e-10,
+            what="||v - v(Thm 5.1)|| < 1e-10",
+            note="the eigenvector of eigenvalue 1 is the one Theorem 5.1 constructs",
         )
     )
     tail = hist.rms_input_error[-200:]
@@ -216,9 +197,12 @@ def cyclic_d_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "5.5.1",
             0.8984,
             round(float(tail[-1]), 4),
-            None,
-            drift < (1e-2 if quick else 1e-6) and tail[-1] > 1e-3,
-            "offset level depends on the (unprinted) reference; the thesis prints 0.8984",
+            check=drift < (1e-2 if quick else 1e-6) and tail[-1] > 1e-3,
+            what="constant and not zero: spread over the last 200 swings < "
+            f"{1e-2 if quick else 1e-6:g} of the level, level > 1e-3",
+            note="the thesis' 0.8984 is about its own reference (its 'fine-tuned PD "
+            "controller' is not given); the offset's size depends on the reference's initial "
+            "error, its existence on the eigenvalue 1 (docs/conventions.md)",
         )
     )
     vel = np.abs(hist.state_error[-1][:, 1]).max()
@@ -229,30 +213,13 @@ def cyclic_d_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "5.5.1",
             None,
             float(f"{vel:.3e}"),
-            tol,
-            vel < tol,
+            check=vel < tol,
+            what=f"final max |velocity error| < {tol:g}",
+            note="the thesis: 'the velocity has converged', while the angle and the input keep "
+            "an offset (figs 5.2, 5.3)",
         )
     )
-    plots.component_evolution(
-        hist.kept + 1,
-        hist.input_error[:, :, 0],
-        (0, 5, 10, 19),
-        fig_dir / "fig_5_4_input_error_cyclic_d.png",
-        "Fig. 5.4: input error at selected samples, cyclic D-ILC",
-        "du(i, k)",
-        logy=False,
-    )
-    plots.component_evolution(
-        hist.kept + 1,
-        hist.state_error[:, :, 1],
-        (1, 5, 10, 19),
-        fig_dir / "fig_5_7_velocity_error_cyclic_d.png",
-        "Fig. 5.7: velocity error, cyclic D-ILC",
-        "|dw(i, k)|",
-    )
-    plots.tracking(
-        hist, fig_dir / "fig_5_2_3_tracking_cyclic_d.png", "Figs 5.2-5.3: cyclic D-ILC tracking"
-    )
+    cyclic_d_figures(fig_dir, hist)
     _rms_figure(fig_dir, case)
     return out
 
@@ -310,8 +277,9 @@ def cyclic_pd_small_kp_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             EQ_5_37,
             [round(float(x), 15) for x in v],
             1e-9,
-            gap < 1e-9,
-            f"max abs difference {gap:.1e}",
+            check=gap < 1e-9,
+            what="every entry within 1e-9 of eq. 5.37",
+            note=f"max abs difference {gap:.1e}",
         )
     )
     _rms_figure(fig_dir, case)
@@ -345,8 +313,8 @@ def stability_map_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
         radius,
         fig_dir / "fig_5_21_stability_map.png",
         "Fig. 5.21: spectral radius of cyclic PD-ILC (white: 1)",
-        "Kp (x [1, 1])",
-        "Kd (x [1, 1])",
+        "Kp scale a (Kp = a x [1, 1])",
+        "Kd scale b (Kd = b x [1, 1])",
     )
     stable = float(np.mean(radius < 1.0))
     return [
@@ -355,9 +323,9 @@ def stability_map_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "5.6",
             None,
             round(stable, 3),
-            None,
-            0.0 < stable < 1.0,
-            "a bounded stable sector, as in fig. 5.21",
+            check=0.0 < stable < 1.0,
+            what="some but not all of the grid has spectral radius < 1",
+            note="a bounded stable sector, as in fig. 5.21",
         )
     ]
 

@@ -32,7 +32,7 @@ import numpy as np
 
 from generated import compass_gait
 from ilc import plots
-from ilc.experiments.chapter6_figures import pd_figures
+from ilc.experiments.chapter6_figures import learned_gait_animation, pd_figures, rms_series
 from ilc.experiments.chapter6_figures import plot_walk_learn as plot_walk_learn  # re-export
 from ilc.experiments.chapter6_gains import (
     Setup,
@@ -68,13 +68,16 @@ def thesis_gains_run_study(setup: Setup, fig_dir: Path) -> List[Dict]:
                 if res.fell
                 else f"RMS state error {res.rms_state_error[-1]:.2e}"
             ),
-            None,
-            not res.converged,
-            "ok: as the linearised loop predicts, these gains do not learn this reference",
+            check=not res.converged,
+            what="the run does not converge (a fall, or no 1e4-fold drop of the RMS state error "
+            "to < 1e-8), as the linearised loop predicts",
+            note="disagrees with the thesis, whose errors with these gains 'have minimized after "
+            "1000 steps' about its own reference; about ours the spectral radius of their "
+            "whole learning loop exceeds 1, so they do not learn it",
         )
     ]
     plots.loglog(
-        {"state": res.run.rms_state_error, "input": res.run.rms_input_error},
+        rms_series(res.run),
         fig_dir / "fig_6_17_rms_thesis_gains.png",
         "Fig. 6.17: RMS errors with the section 6.3 gains",
     )
@@ -92,6 +95,7 @@ def headline_study(setup: Setup, fig_dir: Path) -> List[Dict]:
         keep_run=True,
     )
     pd_figures(head, fig_dir, "")
+    learned_gait_animation(head, fig_dir / "anim_6_learned_flat.gif")
     red = head.state_error_reduction
     radius = largest_multiplier(head, float("inf"))
     return [
@@ -100,18 +104,20 @@ def headline_study(setup: Setup, fig_dir: Path) -> List[Dict]:
             "6.3",
             None,
             float(f"{red:.3e}"),
-            1e4,
-            head.converged and red >= 1e4,
-            head.strategy,
+            check=head.converged and red >= 1e4,
+            what="converged: the RMS state error fell >= 1e4-fold to < 1e-8, without a fall",
+            note="the thesis: modified cyclic PD-ILC learns the torques of a steady gait "
+            f"(figs 6.6-6.14); ours from zero torque, {head.strategy}",
         ),
         record(
             "headline: learned feedforward gait's largest multiplier",
             "6.3",
             None,
             round(radius, 4),
-            1.0,
-            radius < 1.0,
-            "feedforward alone, no feedback: a stable fixed point",
+            check=radius < 1.0,
+            what="every multiplier of the learned gait's step map inside the unit circle",
+            note="feedforward alone, no feedback: a stable fixed point, the thesis' 'stable "
+            "gait' (figs 6.15, 6.16)",
         ),
     ]
 
@@ -131,9 +137,10 @@ def prediction_study(setup: Setup, fig_dir: Path) -> List[Dict]:
         },
         fig_dir / "fig_6_predicted_vs_observed.png",
         "Predicted against observed convergence",
-        "step",
-        "RMS state error",
+        "step k (from 0.99 u*)",
+        "RMS state error (q: rad, dq: rad/s)",
         logy=True,
+        styles={"predicted (spectral radius)^k": {"ls": "--", "color": "k", "zorder": 5}},
     )
     return [
         record(
@@ -141,8 +148,10 @@ def prediction_study(setup: Setup, fig_dir: Path) -> List[Dict]:
             "6.3",
             None,
             [round(observed, 4), round(nominal, 4)],
-            0.02,
-            abs(observed - nominal) < 0.02,
+            check=abs(observed - nominal) < 0.02,
+            what="the observed rate (steps 60-120 from 0.99 u*) within 0.02 of the predicted",
+            note="[observed, predicted]: the linearised learning loop predicts how fast "
+            "learning converges near the reference",
         )
     ]
 
@@ -164,9 +173,9 @@ def basin_study(setup: Setup, quick: bool = False) -> List[Dict]:
             "6.3",
             None,
             largest,
-            None,
-            largest >= 0.5,
-            "bisection; start at x*(1), feedforward only; converged = RMS state error "
+            check=largest >= 0.5,
+            what="learning still converges from an initial torque error of 50 % of u*",
+            note="bisection; start at x*(1), feedforward only; converged = RMS state error "
             "< 1e-8 in 600 steps without a fall",
         )
     ]
@@ -194,22 +203,22 @@ def model_free_study(setup: Setup, fig_dir: Path) -> List[Dict]:
                 if not mf.fell
                 else f"fell at step {mf.steps_completed}"
             ),
-            1e4,
-            mf.converged,
-            "learning needs no model: it converges on the wrong-mass robot",
+            check=mf.converged,
+            what="converged: the RMS state error fell >= 1e4-fold to < 1e-8, without a fall",
+            note="learning needs no model: it converges on the wrong-mass robot",
         ),
         record(
             "model-free: learned gait's largest multiplier (robot 15 % heavier)",
             "6.3",
             None,
             round(radius, 4),
-            1.0,
-            radius < 1.0,
-            "the wrong-mass robot's learned gait is stable too",
+            check=radius < 1.0,
+            what="every multiplier of the learned gait's step map inside the unit circle",
+            note="the wrong-mass robot's learned gait is stable too",
         ),
     ]
     plots.loglog(
-        {"state": mf.run.rms_state_error, "input": mf.run.rms_input_error},
+        rms_series(mf.run),
         fig_dir / "fig_6_14b_rms_model_free.png",
         "Model-free learning: masses 15 % off, RMS errors",
     )
@@ -231,18 +240,18 @@ def flat_start_study(setup: Setup) -> List[Dict]:
             "6.3",
             None,
             (f"fell at step {flat.steps_completed}" if flat.fell else "walked"),
-            None,
-            flat.fell,
-            "ok: it falls, which is why the headline uses a slope continuation",
+            check=flat.fell,
+            what="the walk falls within 200 steps",
+            note="it falls, which is why the headline uses a slope continuation",
         ),
         record(
             "designed gains from zero torque on flat ground with fading reference PD feedback",
             "6.3",
             None,
             f"fell at step {fade.steps_completed}" if fade.fell else "walked",
-            None,
-            fade.fell,
-            "ok: it falls too (feedback at full strength for 100 steps, then fading over 200)",
+            check=fade.fell,
+            what="the walk falls within 400 steps",
+            note="it falls too (feedback at full strength for 100 steps, then fading over 200)",
         ),
     ]
 

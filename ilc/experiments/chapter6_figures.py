@@ -9,16 +9,32 @@ from __future__ import annotations
 from pathlib import Path
 from typing import List, Optional
 
+import matplotlib.pyplot as plt
 import numpy as np
 
 from generated import compass_gait
 from ilc import plots
 from ilc.errors import InputError
 from ilc.learn import analysis
-from ilc.sim.hybrid import SimulationOptions, WalkResult, simulate_step
+from ilc.plots.animation import animate_walk
+from ilc.sim.hybrid import SimulationOptions, WalkResult, simulate_step, walk
 from ilc.sim.inputs import ZeroOrderHold
+from ilc.walker.job_settings import CONTINUATION_SLOPE_DEG, CONTINUATION_STEPS
 from ilc.walker.result import WalkLearnResult
 from ilc.walker.trials import run_trial
+
+# The reference in figs 6.6-6.9: dashed, on top of the learned curve it would hide under.
+REFERENCE_STYLE = {"ls": "--", "color": "k", "lw": 1.4, "zorder": 5}
+STATE_RMS = "state (q: rad, dq: rad/s)"
+INPUT_RMS = "input (N m)"
+# The learned torques stall about 1e-11 N m from u* (integration and event-location error):
+# rates from torque errors below this fraction of the largest are noise and are not drawn.
+WALKER_NOISE = 1e-9
+
+
+def rms_series(run) -> dict:
+    """The RMS state and input errors of a PD-ILC run, labelled with their units."""
+    return {STATE_RMS: run.rms_state_error, INPUT_RMS: run.rms_input_error}
 
 
 def impulse_figures(
@@ -28,6 +44,25 @@ def impulse_figures(
     fig_torque: str,
     fig_phase: Optional[str] = None,
 ) -> List[str]:
+    """Figures of a D-ILC impulse run: the impulses per step and the last 10 steps' phase portrait.
+
+    Parameters
+    ----------
+    result : WalkLearnResult
+        A ``"d-impulse"`` run computed with ``keep_run=True``.
+    fig_dir : Path
+        An existing folder.
+    tag : str
+        The run's name in the file names and titles (e.g. ``"flat"``).
+    fig_torque, fig_phase : str
+        Thesis figure numbers with ``_`` for ``.`` (e.g. ``"6_1"``); no phase portrait
+        without ``fig_phase``.
+
+    Returns
+    -------
+    list of str
+        The figure files written.
+    """
     res = result.run
     figs = [
         str(
@@ -35,8 +70,9 @@ def impulse_figures(
                 {"ankle impulse": res.torques[:, 0], "hip impulse": res.torques[:, 1]},
                 fig_dir / f"fig_{fig_torque}_torques_{tag}.png",
                 f"Fig. {fig_torque.replace('_', '.')}: cyclic D-ILC impulses, {tag}",
-                "step",
+                "step k",
                 "impulse (N m s)",
+                start=1,
             )
         )
     ]
@@ -85,6 +121,22 @@ def plot_walk_learn(result: WalkLearnResult, plot_dir) -> List[str]:
 
 
 def pd_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> List[str]:
+    """Figures of a PD-ILC run (figs 6.6-6.16): torques, angles, errors, rates, phase planes.
+
+    Parameters
+    ----------
+    result : WalkLearnResult
+        A ``"pd"`` run computed with ``keep_run=True`` (it holds the run and the reference).
+    fig_dir : Path
+        An existing folder.
+    suffix : str
+        Appended to every file name (``""`` for ``ilc walk-learn``).
+
+    Returns
+    -------
+    list of str
+        The figure files written.
+    """
     res, ref = result.run, result.reference
     figs = []
     m = ref.samples
@@ -97,15 +149,18 @@ def pd_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> List[str]
             str(
                 plots.series(
                     {
-                        "reference u*": ref.u[:, j],
                         "first step": res.u[0][:, j],
                         f"step {res.steps_completed}": last_u[:, j],
+                        "reference u*": ref.u[:, j],
                     },
                     fig_dir / f"fig_{f_torque}_{joint}_torque{suffix}.png",
                     f"Fig. {f_torque.replace('_', '.')}: tracking the {joint} torque",
-                    "sample i",
-                    "torque (N m)",
+                    "sample i within the step",
+                    f"{joint} torque u{j + 1} (N m)",
                     marker="o-",
+                    styles={"reference u*": REFERENCE_STYLE},
+                    integer_x=True,
+                    start=1,
                 )
             )
         )
@@ -118,21 +173,25 @@ def pd_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> List[str]
                     range(m),
                     fig_dir / f"fig_{f_err}_{joint}_input_error{suffix}.png",
                     f"Fig. {f_err.replace('_', '.')}: {joint} input error per sample",
-                    "|du(i, k)|",
+                    f"|du{j + 1}(i, k)| (N m)",
+                    xlabel="step k",
                 )
             )
         )
         figs.append(
             str(
-                plots.component_evolution(
+                plots.rate_evolution(
                     k[1:],
                     analysis.per_sample_rates(du),
+                    du,
                     range(0, m, 2),
                     fig_dir / f"fig_{f_rate}_{joint}_rates{suffix}.png",
                     f"Fig. {f_rate.replace('_', '.')}: {joint} input error rates",
-                    "rate",
-                    logy=False,
-                    hlines={"operator": result.learning_operator_spectral_radius},
+                    result.learning_operator_spectral_radius,
+                    "spectral radius of the learning operator "
+                    f"({result.learning_operator_spectral_radius:.4f})",
+                    xlabel="step k",
+                    noise=WALKER_NOISE,
                 )
             )
         )
@@ -145,21 +204,24 @@ def pd_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> List[str]
             str(
                 plots.series(
                     {
-                        "reference": ref.x[:, j],
                         f"step {res.steps_completed}": trial.x_samples[:, j],
+                        "reference": ref.x[:, j],
                     },
                     fig_dir / f"fig_{fig}_angle_q{j + 1}{suffix}.png",
                     f"Fig. {fig.replace('_', '.')}: tracking the {name}",
-                    "sample i",
-                    "rad",
+                    "sample i within the step",
+                    f"q{j + 1} (rad)",
                     marker="o-",
+                    styles={"reference": REFERENCE_STYLE},
+                    integer_x=True,
+                    start=1,
                 )
             )
         )
     figs.append(
         str(
             plots.loglog(
-                {"state": res.rms_state_error, "input": res.rms_input_error},
+                rms_series(res),
                 fig_dir / f"fig_6_14_rms_loglog{suffix}.png",
                 "Fig. 6.14: RMS state and input errors (log-log)",
             )
@@ -186,3 +248,82 @@ def pd_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> List[str]
             )
         )
     return figs
+
+
+def headline_figure(
+    result: WalkLearnResult,
+    path,
+    continuation_steps: int = CONTINUATION_STEPS,
+    slope_deg: float = CONTINUATION_SLOPE_DEG,
+) -> Path:
+    """The README's headline figure (docs/learning_to_walk.png): the RMS state and input
+    errors of an ``ilc walk-learn --method pd`` run per step, the slope continuation shaded.
+
+    Parameters
+    ----------
+    result : WalkLearnResult
+        A ``"pd"`` run computed with ``keep_run=True``.
+    path : str or Path
+        The PNG to write.
+    continuation_steps, slope_deg : int, float
+        The slope continuation of the run: the ground flattens from ``slope_deg`` to flat over
+        the first ``continuation_steps`` steps.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    if result.run is None:
+        raise InputError("headline_figure needs a result computed with keep_run=True")
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    for (label, y), colour in zip(rms_series(result.run).items(), ("tab:blue", "tab:orange")):
+        ax.semilogy(np.arange(1, len(y) + 1), y, lw=1.4, color=colour, label=label)
+    ax.axvspan(1, continuation_steps, color="0.88", zorder=0)
+    ax.text(
+        continuation_steps / 2,
+        0.5,
+        f"slope continuation:\nground flattens\nfrom {slope_deg:g} deg to flat",
+        transform=ax.get_xaxis_transform(),
+        ha="center",
+        va="center",
+        fontsize=9,
+        color="0.25",
+    )
+    ax.text(
+        continuation_steps + 0.5 * (len(result.run.rms_state_error) - continuation_steps),
+        0.5,
+        "flat ground",
+        transform=ax.get_xaxis_transform(),
+        ha="center",
+        va="center",
+        fontsize=9,
+        color="0.25",
+    )
+    ax.set_xlim(0, len(result.run.rms_state_error))
+    title = "A compass gait learns to walk on flat ground from zero torque (PD-ILC)"
+    return plots.finish(fig, ax, path, title, "step k", "RMS error per step")
+
+
+def learned_gait_animation(result: WalkLearnResult, path, steps: int = 4) -> Path:
+    """A GIF of the learned feedforward gait of a ``"pd"`` run walking ``steps`` steps on flat
+    ground: the final torques held (zero-order hold) every step, no feedback, from the learned
+    gait's fixed point (or the last step's start if it has none)."""
+    if result.run is None or result.reference is None:
+        raise InputError("learned_gait_animation needs a result computed with keep_run=True")
+    x0 = result.fixed_point if result.fixed_point is not None else result.run.x0[-1]
+    gait = walk(
+        compass_gait,
+        np.asarray(x0, dtype=float),
+        steps,
+        ZeroOrderHold(result.run.u[-1], result.reference.sample_time, after="hold"),
+        {"slope": 0.0},
+        SimulationOptions(record_trajectory=True),
+    )
+    return animate_walk(
+        compass_gait,
+        gait,
+        {"slope": 0.0},
+        path,
+        f"learned gait, flat ground, after {result.steps_completed} steps",
+    )

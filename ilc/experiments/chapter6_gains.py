@@ -76,10 +76,11 @@ def reference_study(setup: Setup) -> List[Dict]:
             "6.3",
             None,
             round(rho_ref, 4),
-            1.0,
-            rho_ref < 1.0,
-            "PD (5, 1) + gravity-difference feedforward at 0.1 s, tracking the passive "
-            "-3 deg gait; exactly periodic",
+            check=rho_ref < 1.0,
+            what="every closed-loop multiplier of the reference gait inside the unit circle",
+            note="the thesis: a reference 'obtained via a carefully tuned PD controller' (not "
+            "given); ours: PD (5, 1) + gravity-difference feedforward at 0.1 s, tracking the "
+            "passive -3 deg gait; exactly periodic and stable",
         )
     ]
 
@@ -96,11 +97,11 @@ def thesis_gains_study(setup: Setup) -> List[Dict]:
             "6.3",
             None,
             round(rho_th, 5),
-            None,
-            rho_th > 1.0,
-            "about our reference the full loop (state and both torques) sits just outside "
-            "the unit circle, so these gains cannot learn it (ok: that is what the run "
-            "below shows)",
+            check=rho_th > 1.0,
+            what="spectral radius > 1: the linearised loop does not contract",
+            note="about our reference the full loop (state and both torques) sits just "
+            "outside the unit circle, so these gains cannot learn it, as the run with them "
+            "shows",
         )
     ]
     for joint, printed, value in (("ankle", 0.9951, ankle_th), ("hip", 0.9952, hip_th)):
@@ -110,10 +111,11 @@ def thesis_gains_study(setup: Setup) -> List[Dict]:
                 "6.3",
                 printed,
                 round(value, 5),
-                None,
-                value < 1.0,
-                "differs on purpose: the thesis' value is about its own, unpublished "
-                "reference gait; ok: below 1, as in the thesis",
+                check=value < 1.0,
+                what=f"the {joint} block's spectral radius < 1, as the thesis' is",
+                note="same gains, another reference: the thesis' value is about its own "
+                "reference gait, which it does not publish; ours is about the reference of "
+                "docs/conventions.md. Below 1 like the thesis', though the whole loop is not",
             )
         )
     return out
@@ -128,8 +130,10 @@ def designed_gains_study(setup: Setup) -> List[Dict]:
             "6.3",
             None,
             [round(setup.nominal, 4), round(setup.worst, 4)],
-            1.0,
-            setup.worst < 1.0,
+            check=setup.worst < 1.0,
+            what="the worst spectral radius over the nominal and +-15 % masses < 1",
+            note="gains designed here (Nelder-Mead on the linearised loop) for our reference: "
+            "a contraction also for a robot whose masses are 15 % off",
         )
     ]
     op = learning_operator(cg, setup.reference, setup.kp, setup.kd)
@@ -143,10 +147,12 @@ def designed_gains_study(setup: Setup) -> List[Dict]:
                 "6.3",
                 printed,
                 round(five_tau, 1),
-                None,
-                five_tau < printed,
-                "differs on purpose: the designed gains converge much faster than the "
-                "section 6.3 ones",
+                check=five_tau < printed,
+                what=f"fewer steps than the thesis' {printed} with its gains",
+                note=f"not the same gains: the thesis' {printed} is 5 time constants at its "
+                f"eigenvalue {dict(ankle=0.9951, hip=0.9952)[joint]} (its section 6.3 gains, its "
+                f"reference); ours is for the designed gains about our reference (block radius "
+                f"{value:.4f}), which learn faster",
             )
         )
     return out

@@ -22,6 +22,7 @@ SLOPE_DEG = -3.0
 
 
 def largest_multiplier(result: WalkLearnResult, default=None):
+    """The largest modulus of the learned gait's step-map multipliers, or ``default`` if none."""
     mult = result.fixed_point_multipliers
     return max(math.hypot(*m) for m in mult) if mult else default
 
@@ -53,9 +54,14 @@ def impulse_study(fig_dir: Path) -> List[Dict]:
                     sec,
                     printed,
                     settled,
-                    None,
-                    res.converged,
-                    "the thesis reads 'steady state' off its figure; ours is measured (1 % band)",
+                    check=res.converged,
+                    what="D-ILC converged in 500 steps: torque and state change < 1e-9 over "
+                    "the last 5 steps",
+                    note="the thesis reads 'steady state' off its figure; its desired state x* "
+                    "and its impulsive torque are not given: here x* is the thesis' initial state "
+                    "and the torque an angular impulse at the start of a step (docs/"
+                    "conventions.md), so the learned gait and its transient differ; ours is the "
+                    "last step outside a 1 % band around the final torque",
                 )
             )
         radius = largest_multiplier(res)
@@ -65,11 +71,14 @@ def impulse_study(fig_dir: Path) -> List[Dict]:
                 "6.1",
                 None,
                 res.converged,
-                None,
-                res.converged,
-                f"final impulse {np.round(res.final_torque, 5).tolist()} N m s"
-                if res.final_torque
-                else "",
+                check=res.converged,
+                what="torque and state change < 1e-9 over the last 5 of 500 steps",
+                note="the thesis: a stable walking pattern (figs 6.2, 6.4, 6.5)"
+                + (
+                    f"; final impulse {np.round(res.final_torque, 5).tolist()} N m s"
+                    if res.final_torque
+                    else ""
+                ),
             )
         )
         if radius is not None:
@@ -79,9 +88,10 @@ def impulse_study(fig_dir: Path) -> List[Dict]:
                     "6.1",
                     None,
                     round(radius, 4),
-                    1.0,
-                    radius < 1.0,
-                    "a stable fixed point of the step map",
+                    check=radius < 1.0,
+                    what="every multiplier of the learned gait's step map inside the unit circle",
+                    note="a stable fixed point of the step map: the thesis' 'stable walking "
+                    "pattern'",
                 )
             )
     return out

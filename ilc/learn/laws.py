@@ -18,6 +18,7 @@ Q-filter around any law; and norm-optimal ILC with weights ``Q``, ``R``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import List, Optional, Sequence, Tuple
 
@@ -29,6 +30,18 @@ from ilc.learn.plants import LTIPlant, check_samples
 
 @dataclass(frozen=True)
 class LiftedLaw:
+    """A law's lifted matrices for one plant and ``M``: ``u(k+1) = R u(k) + G e(k) + a u(1)``.
+
+    Attributes
+    ----------
+    retain : ndarray, shape (M p, M p)
+        ``R``, acting on the stacked inputs ``u(1..M)``.
+    gain : ndarray, shape (M p, (M + 1) q)
+        ``G``, acting on the stacked errors ``e(1..M+1)``.
+    anchor : float
+        ``a``, the weight of the first trial's input (the forgetting factor; else 0).
+    """
+
     retain: np.ndarray
     gain: np.ndarray
     anchor: float = 0.0
@@ -93,6 +106,8 @@ class UpdateLaw:
 
 
 class P(UpdateLaw):
+    """Eq. 2.12: ``u(i) += Kp e(i)``."""
+
     name = "P"
 
     def __init__(self, kp):
@@ -279,23 +294,99 @@ class NormOptimal(UpdateLaw):
         return LiftedLaw(np.eye(m * p), g)
 
 
-LAW_NAMES = ("p", "d", "pd", "pdm")
+# Each law's options: (required, optional). ``kp`` is the anticipatory law's gain ``L``.
+LAW_OPTIONS = {
+    "p": (("kp",), ()),
+    "d": (("kd",), ()),
+    "pd": (("kp", "kd"), ()),
+    "pdm": (("kp", "kd"), ()),
+    "pi": (("kp", "ki"), ()),
+    "pid": (("kp", "ki", "kd"), ()),
+    "p-forgetting": (("kp", "gamma"), ()),
+    "anticipatory": (("kp", "shift"), ()),
+    "q-filter": ((), ("q_kernel", "inner")),  # plus the options of the inner law
+    "norm-optimal": ((), ("q_weight", "r_weight")),
+}
+LAW_NAMES = tuple(LAW_OPTIONS)
+DEFAULT_INNER_LAW = "pd"
+DEFAULT_Q_KERNEL = (0.25, 0.5, 0.25)
 
 
-def make_law(name: str, kp=None, kd=None) -> UpdateLaw:
-    """The laws by name: ``p``, ``d``, ``pd`` or ``pdm``; a gain the law does not use is refused."""
+def _law_uses(name: str, inner: str):
+    required, optional = LAW_OPTIONS[name]
+    if name == "q-filter":
+        inner_required, inner_optional = LAW_OPTIONS[inner]
+        required, optional = inner_required, optional + inner_optional
+    return required, optional
+
+
+def _kind(option: str) -> str:
+    return "gain" if option in ("kp", "kd", "ki") else "option"
+
+
+def _words(names) -> str:
+    return " and ".join(names) if names else "none"
+
+
+def make_law(name: str, kp=None, kd=None, **options) -> UpdateLaw:
+    """A law by name (:data:`LAW_NAMES`), with its options; anything it does not use is refused.
+
+    ``p``, ``d``, ``pd``, ``pdm`` take ``kp``/``kd``; ``pi`` ``kp, ki``; ``pid`` ``kp, ki, kd``;
+    ``p-forgetting`` ``kp, gamma``; ``anticipatory`` ``kp`` (its gain ``L``) and ``shift``;
+    ``q-filter`` wraps the law ``inner`` (default ``pd``, with that law's options) in the
+    zero-phase filter ``q_kernel`` (default 0.25, 0.5, 0.25); ``norm-optimal`` takes the
+    weights ``q_weight`` (default 1) and ``r_weight`` (default 1e-3). Options left ``None`` are
+    not given. Raises :class:`~ilc.errors.InputError` (one line) for an unknown law or option,
+    a missing option, or one the law does not use.
+    """
     name = str(name).lower()
     if name not in LAW_NAMES:
         raise InputError(f"unknown law {name!r}; choose one of {', '.join(LAW_NAMES)}")
-    uses = {"p": ("kp",), "d": ("kd",), "pd": ("kp", "kd"), "pdm": ("kp", "kd")}[name]
-    for gain, value in (("kp", kp), ("kd", kd)):
-        if gain in uses and value is None:
-            raise InputError(f"law {name} needs the gain {gain}")
-        if gain not in uses and value is not None:
-            raise InputError(f"law {name} has no gain {gain} (it uses {' and '.join(uses)})")
+    known = ("ki", "gamma", "shift", "q_kernel", "inner", "q_weight", "r_weight")
+    unknown = sorted(set(options) - set(known))
+    if unknown:
+        raise InputError(f"make_law has no option {unknown[0]!r}")
+    given = {"kp": kp, "kd": kd, **options}
+    given = {key: value for key, value in given.items() if value is not None}
+    inner = str(given.get("inner", DEFAULT_INNER_LAW)).lower()
+    if name == "q-filter" and (inner not in LAW_NAMES or inner == "q-filter"):
+        choices = ", ".join(n for n in LAW_NAMES if n != "q-filter")
+        raise InputError(f"unknown inner law {inner!r} for q-filter; choose one of {choices}")
+    required, optional = _law_uses(name, inner)
+    label = f"{name} around {inner}" if name == "q-filter" else name
+    for option in required:
+        if option not in given:
+            raise InputError(f"law {label} needs the {_kind(option)} {option}")
+    for option in given:
+        if option not in required + optional:
+            raise InputError(
+                f"law {label} has no {_kind(option)} {option} "
+                f"(it uses {_words(required + optional)})"
+            )
+    return _build_law(name, inner, given)
+
+
+def _build_law(name: str, inner: str, given: dict) -> UpdateLaw:
+    g = given.get
+    if name == "q-filter":
+        kernel = tuple(float(w) for w in g("q_kernel", DEFAULT_Q_KERNEL))
+        if not all(math.isfinite(w) and w >= 0 for w in kernel) or not sum(kernel) > 0:
+            raise InputError(f"q_kernel must be non-negative weights, not all 0, got {kernel}")
+        zero_phase_filter_matrix(len(kernel), kernel)  # refuse a bad kernel now, in one line
+        inner_options = {k: v for k, v in given.items() if k not in ("q_kernel", "inner")}
+        return QFiltered(_build_law(inner, "", inner_options), kernel)
+    if name == "norm-optimal":
+        qw, rw = float(g("q_weight", 1.0)), float(g("r_weight", 1e-3))
+        if not (math.isfinite(qw) and qw > 0 and math.isfinite(rw) and rw > 0):
+            raise InputError(f"norm-optimal weights must be positive, got Q {qw:g}, R {rw:g}")
+        return NormOptimal(qw, rw)
     return {
-        "p": lambda: P(kp),
-        "d": lambda: D(kd),
-        "pd": lambda: PD(kp, kd),
-        "pdm": lambda: PDModified(kp, kd),
+        "p": lambda: P(g("kp")),
+        "d": lambda: D(g("kd")),
+        "pd": lambda: PD(g("kp"), g("kd")),
+        "pdm": lambda: PDModified(g("kp"), g("kd")),
+        "pi": lambda: PI(g("kp"), g("ki")),
+        "pid": lambda: PID(g("kp"), g("ki"), g("kd")),
+        "p-forgetting": lambda: PForgetting(g("kp"), g("gamma")),
+        "anticipatory": lambda: Anticipatory(g("kp"), g("shift")),
     }[name]()

@@ -13,78 +13,37 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from ilc.errors import InputError, OutputPathError  # noqa: E402
+from ilc.plots._common import (  # noqa: E402
+    DPI,
+    finish,
+    ground_to_world,
+    log_ticks,
+    save,
+    with_unit,
+)
+from ilc.plots.stick import stick_diagram  # noqa: E402
 
-DPI = 110
-
-
-def _save(fig, path) -> Path:
-    """Save and close ``fig``; OS errors become :class:`~ilc.errors.OutputPathError`."""
-    path = Path(path)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    except OSError as exc:
-        raise OutputPathError(f"cannot write figure {path}: {exc.strerror or exc}") from None
-    finally:
-        plt.close(fig)
-    return path
-
-
-def _finish(fig, ax, path, title: str, xlabel: str, ylabel: str, legend: bool = True) -> Path:
-    """Labels, grid and legend, then save: the common tail of the line plots."""
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.grid(alpha=0.3, which="both")
-    if legend:
-        ax.legend(loc="best", fontsize=8)
-    return _save(fig, path)
-
-
-def ground_to_world(points: np.ndarray, slope: float) -> np.ndarray:
-    """Ground-frame points ``(..., 2)`` to world coordinates (x right, y up)."""
-    c, s = np.cos(slope), np.sin(slope)
-    return np.stack(
-        [c * points[..., 0] - s * points[..., 1], s * points[..., 0] + c * points[..., 1]], -1
-    )
-
-
-def stick_diagram(model, walk, params: Dict, path, title: str, snapshots_per_step: int = 6) -> Path:
-    """Snapshots of every recorded step.
-
-    Stance leg solid, swing leg dotted (thesis figs 3.3, 3.6).
-    """
-    slope = params.get("slope", 0.0)
-    fig, ax = plt.subplots(figsize=(11, 3.2))
-    origin = 0.0
-    colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(walk.steps), 1)))
-    for step, colour in zip(walk.steps, colours):
-        if step.x is None:
-            raise InputError("stick diagrams need recorded trajectories (record_trajectory=True)")
-        idx = np.unique(np.linspace(0, len(step.x) - 1, snapshots_per_step).astype(int))
-        q = step.x[idx, : model.n_q]
-        hip = model.hip_position(q, **params)
-        foot = model.swing_foot(q, **params)
-        stance = np.zeros_like(hip)
-        off = np.array([origin, 0.0])
-        for h, f, st in zip(
-            ground_to_world(hip + off, slope),
-            ground_to_world(foot + off, slope),
-            ground_to_world(stance + off, slope),
-        ):
-            ax.plot([st[0], h[0]], [st[1], h[1]], "-", color=colour, lw=1.6)
-            ax.plot([h[0], f[0]], [h[1], f[1]], ":", color=colour, lw=1.4)
-            ax.plot(h[0], h[1], "o", color=colour, ms=4)
-        origin += step.step_length
-    ends = ground_to_world(np.array([[-0.5, 0.0], [origin + 0.5, 0.0]]), slope)
-    ax.plot(ends[:, 0], ends[:, 1], "k-", lw=1)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(title)
-    return _save(fig, path)
+__all__ = [
+    "DPI",
+    "ground_to_world",
+    "stick_diagram",
+    "leg_phase",
+    "phase_portrait",
+    "phase_family",
+    "compare_trajectories",
+    "eigenvalue_map",
+    "series",
+    "tracking",
+    "component_evolution",
+    "rate_evolution",
+    "heat_map",
+    "loglog",
+    "phase_xy",
+    "finish",
+    "save",
+]
 
 
 def leg_phase(walk, n_q: int = 2) -> Tuple[np.ndarray, np.ndarray]:
@@ -117,7 +76,7 @@ def phase_portrait(walk, path, title: str, n_q: int = 2) -> Path:
 
 
 def _finish_phase(fig, ax, path, title):
-    return _finish(
+    return finish(
         fig, ax, path, title, "leg angle from ground normal (rad)", "leg angular velocity (rad/s)"
     )
 
@@ -134,18 +93,21 @@ def phase_family(walks: Sequence[Tuple[str, object]], path, title: str, n_q: int
 def compare_trajectories(
     t: np.ndarray, series: Dict[str, np.ndarray], names: Sequence[str], path, title: str
 ) -> Path:
-    """One panel per state component, one line per series (thesis fig. 3.8)."""
+    """One panel per state component, one line per series (thesis fig. 3.8).
+
+    Walker state names get their units (``q1 (rad)``, ``dq1 (rad/s)``).
+    """
     n = len(names)
     fig, axes = plt.subplots(n, 1, figsize=(7, 1.9 * n), sharex=True)
     for i, (ax, name) in enumerate(zip(np.atleast_1d(axes), names)):
         for (label, x), style in zip(series.items(), ("-", "--", ":", "-.")):
             ax.plot(t, x[:, i], style, label=label)
-        ax.set_ylabel(name)
+        ax.set_ylabel(with_unit(name))
         ax.grid(alpha=0.3)
     np.atleast_1d(axes)[0].legend(loc="best")
     np.atleast_1d(axes)[0].set_title(title)
-    np.atleast_1d(axes)[-1].set_xlabel("t (s)")
-    return _save(fig, path)
+    np.atleast_1d(axes)[-1].set_xlabel("time in the step t (s)")
+    return save(fig, path)
 
 
 def eigenvalue_map(eigs: np.ndarray, path, title: str, label: Optional[str] = None) -> Path:
@@ -155,12 +117,12 @@ def eigenvalue_map(eigs: np.ndarray, path, title: str, label: Optional[str] = No
     ax.plot(np.cos(th), np.sin(th), "k-", lw=0.8, label="unit circle")
     ax.plot(np.real(eigs), np.imag(eigs), "x", ms=9, mew=2, label=label or "eigenvalues")
     ax.set_aspect("equal")
-    ax.set_xlabel("Re")
-    ax.set_ylabel("Im")
+    ax.set_xlabel("real part")
+    ax.set_ylabel("imaginary part")
     ax.grid(alpha=0.3)
-    ax.legend(loc="best")
+    ax.legend(loc="best", fontsize=8)
     ax.set_title(title)
-    return _save(fig, path)
+    return save(fig, path)
 
 
 def series(
@@ -171,35 +133,58 @@ def series(
     ylabel: str,
     logy: bool = False,
     marker: str = "",
+    styles: Optional[Dict[str, Dict]] = None,
+    integer_x: bool = False,
+    start: int = 0,
 ) -> Path:
-    """Plain line plot of named series against their index."""
+    """Plain line plot of named series against their index (``start``, ``start + 1``, ...).
+
+    ``styles`` maps a series label to extra ``plot`` keywords (e.g. a dashed reference drawn
+    on top: ``{"ls": "--", "zorder": 5}``); ``integer_x`` ticks the x axis at integers only.
+    """
     fig, ax = plt.subplots(figsize=(6.5, 4))
     for label, y in xs.items():
-        ax.plot(np.arange(len(y)), y, marker or "-", label=label, lw=1.2)
+        kw = {"lw": 1.2, **(styles or {}).get(label, {})}
+        fmt = () if "ls" in kw or "linestyle" in kw else (marker or "-",)
+        ax.plot(np.arange(start, start + len(y)), y, *fmt, label=label, **kw)
     if logy:
         ax.set_yscale("log")
-    return _finish(fig, ax, path, title, xlabel, ylabel)
+    if integer_x:
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    return finish(fig, ax, path, title, xlabel, ylabel)
 
 
-def tracking(history, path, title: str) -> Path:
-    """Last kept trial against the reference: input and every state (thesis figs 4.10-4.11)."""
+def tracking(
+    history,
+    path,
+    title: str,
+    labels: Optional[Sequence[str]] = None,
+    trial: str = "trial",
+) -> Path:
+    """Last kept trial against the reference: input and every state (thesis figs 4.10-4.11).
+
+    ``labels`` name the input and the states with units (default ``input u``, ``x1``, ...);
+    ``trial`` is the word for a trial in the legend (``"swing"`` for the pendulum).
+    """
     ref, u, x = history.reference, history.u[-1], history.x[-1]
     first_u, first_x = history.u[0], history.x[0]
     n = ref.x.shape[1]
+    labels = list(labels or ["input u"] + [f"x{i + 1}" for i in range(n)])
     fig, axes = plt.subplots(n + 1, 1, figsize=(7, 2.0 * (n + 1)), sharex=True)
-    panels = [("input", ref.u[:, 0], first_u[:, 0], u[:, 0])] + [
-        (f"state {i + 1}", ref.x[:-1, i], first_x[:-1, i], x[:-1, i]) for i in range(n)
+    panels = [(labels[0], ref.u[:, 0], first_u[:, 0], u[:, 0])] + [
+        (labels[i + 1], ref.x[:-1, i], first_x[:-1, i], x[:-1, i]) for i in range(n)
     ]
     for ax, (label, desired, first, last) in zip(axes, panels):
-        ax.plot(desired, "kx", label="desired")
-        ax.plot(first, ":", label="first trial")
-        ax.plot(last, "-", label=f"trial {history.trials}")
+        ax.plot(first, ":", color="tab:orange", label=f"first {trial}")
+        ax.plot(last, "-", color="tab:blue", label=f"{trial} {history.trials}")
+        ax.plot(desired, "kx", ms=5, zorder=5, label="desired")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     axes[0].legend(loc="best", fontsize=8)
     axes[0].set_title(title)
-    axes[-1].set_xlabel("sample i")
-    return _save(fig, path)
+    axes[-1].set_xlabel(f"sample i within the {trial}")
+    return save(fig, path)
 
 
 def component_evolution(
@@ -211,23 +196,74 @@ def component_evolution(
     ylabel: str,
     logy: bool = True,
     hlines: Optional[Dict[str, float]] = None,
+    xlabel: str = "trial k",
 ) -> Path:
-    """Selected components (columns of ``values``) against the trial number."""
+    """Selected components (columns of ``values``) against the trial number.
+
+    ``hlines`` are dashed horizontal lines with a legend entry each.
+    """
     fig, ax = plt.subplots(figsize=(6.5, 4))
     for i in indices:
         y = np.abs(values[:, i]) if logy else values[:, i]
-        ax.plot(trials, y, lw=1.0, label=f"i = {i + 1}")
+        ax.plot(trials, y, lw=1.0, label=f"sample i = {i + 1}")
     for label, level in (hlines or {}).items():
-        ax.axhline(level, color="k", ls="--", lw=0.8)
-        ax.text(trials[0], level, f" {label}", va="bottom", fontsize=8)
+        ax.axhline(level, color="k", ls="--", lw=1.0, zorder=5, label=label)
     if logy:
         ax.set_yscale("log")
-    ax.set_xlabel("trial k")
+    return _finish_evolution(fig, ax, path, title, xlabel, ylabel)
+
+
+def _finish_evolution(fig, ax, path, title, xlabel, ylabel) -> Path:
+    ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(alpha=0.3)
+    log_ticks(ax)
     ax.legend(loc="best", fontsize=7, ncol=2)
-    return _save(fig, path)
+    return save(fig, path)
+
+
+def rate_evolution(
+    trials: np.ndarray,
+    rates: np.ndarray,
+    errors: np.ndarray,
+    indices: Sequence[int],
+    path,
+    title: str,
+    level: float,
+    level_label: str,
+    xlabel: str = "trial k",
+    noise: float = 1e-13,
+) -> Path:
+    """Per-sample convergence rates ``|du(i, k+1)| / |du(i, k)|`` (rows of ``rates``, computed
+    from consecutive rows of ``errors``) against the trial number, with the predicted rate
+    ``level`` as a dashed line in the legend.
+
+    Rates computed from an error below ``noise`` times the largest error are rounding noise
+    and are not drawn; the y axis is clipped to the bulk of the remaining rates, at most
+    ``1.5 level`` (the spikes where an error component crosses zero run off the axis).
+    """
+    a = np.abs(np.asarray(errors, dtype=float))
+    floor = noise * np.max(a)
+    r = np.array(rates, dtype=float)
+    r[(a[:-1] < floor) | (a[1:] < floor)] = np.nan
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    shown = []
+    for i in indices:
+        ax.plot(trials, r[:, i], lw=1.0, label=f"sample i = {i + 1}")
+        shown.append(r[:, i])
+    ax.axhline(level, color="k", ls="--", lw=1.2, zorder=5, label=level_label)
+    vals = np.concatenate(shown) if shown else np.array([])
+    vals = vals[np.isfinite(vals)]
+    if vals.size:
+        lo, hi = np.percentile(vals, [2, 98])
+        lo, hi = min(lo, level), max(hi, level)
+        pad = max(0.1 * (hi - lo), 0.02 * max(abs(level), 1e-3))
+        ax.set_ylim(max(lo - pad, 0.0), min(hi + pad, 1.5 * max(level, 1e-3)))
+    drawn = np.nonzero(np.any(np.isfinite(r[:, list(indices)]), axis=1))[0]
+    ax.set_xlim(trials[0], trials[drawn[-1]] if drawn.size and drawn[-1] > 0 else trials[-1])
+    ylabel = "rate |du(i, k+1)| / |du(i, k)|"
+    return _finish_evolution(fig, ax, path, title, xlabel, ylabel)
 
 
 def heat_map(
@@ -243,25 +279,47 @@ def heat_map(
     """``z`` over the grid with the ``level`` contour marked (thesis fig. 5.21)."""
     fig, ax = plt.subplots(figsize=(6, 4.8))
     mesh = ax.pcolormesh(x, y, np.minimum(z, 2.0), shading="auto", cmap="viridis")
-    fig.colorbar(mesh, ax=ax, label="spectral radius (clipped at 2)")
+    fig.colorbar(mesh, ax=ax, label="spectral radius of T (clipped at 2)")
     ax.contour(x, y, z, levels=[level], colors="w", linewidths=2)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title)
-    return _save(fig, path)
+    return save(fig, path)
 
 
-def loglog(xs: Dict[str, np.ndarray], path, title: str) -> Path:
+def loglog(
+    xs: Dict[str, np.ndarray],
+    path,
+    title: str,
+    ylabel: str = "RMS error",
+    xlabel: str = "step k",
+) -> Path:
     """RMS histories against the step number, both axes logarithmic (thesis figs 6.14, 6.17)."""
     fig, ax = plt.subplots(figsize=(6.5, 4))
     for label, y in xs.items():
         ax.loglog(np.arange(1, len(y) + 1), y, label=label, lw=1.2)
-    return _finish(fig, ax, path, title, "step k", "RMS error")
+    return finish(fig, ax, path, title, xlabel, ylabel)
 
 
 def phase_xy(x: np.ndarray, y: np.ndarray, path, title: str, xlabel: str, ylabel: str) -> Path:
+    """A phase-plane curve ``y`` against ``x``, start and impact marked; saved to ``path``.
+
+    Parameters
+    ----------
+    x, y : ndarray, shape (N,)
+        The coordinates, e.g. a joint angle and its rate over one step.
+    path : str or Path
+        The figure file.
+    title, xlabel, ylabel : str
+        The labels.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
     fig, ax = plt.subplots(figsize=(5.5, 4.5))
     ax.plot(x, y, "-")
     ax.plot(x[0], y[0], "go", label="start")
     ax.plot(x[-1], y[-1], "rs", label="impact")
-    return _finish(fig, ax, path, title, xlabel, ylabel)
+    return finish(fig, ax, path, title, xlabel, ylabel)

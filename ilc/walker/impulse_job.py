@@ -1,7 +1,9 @@
 """The d-impulse branch of the walk-learn job (thesis section 6.1, eq. 6.1-6.3).
 
 Converged: the torque and the post-impact state changed by less than 1e-9 over the last
-:data:`CONVERGED_TAIL` steps; the fixed point of the learned impulses is then reported.
+:data:`CONVERGED_TAIL` steps; the fixed point of the learned impulses is then reported. What
+converges is the torques (``converged_what="torques"``), to a periodic gait that need not be
+the reference ``x*``: the post-impact state error can settle at a nonzero value.
 """
 
 from __future__ import annotations
@@ -47,6 +49,7 @@ def run_impulse(model, steps, params, slope_deg, kd_scale, keep_run, show) -> Wa
         slope_deg=slope_deg or 0.0,
         kd_scale=kd_scale,
         converged=bool(converged),
+        converged_what="torques",
         run=res if keep_run else None,
     )
     if converged:

@@ -17,7 +17,8 @@
 
 Converged (pd): the RMS state error fell by at least 1e4 from the first step and is below
 1e-8 in the last step, without a fall. Converged (d-impulse): the torque and the post-impact
-state changed by less than 1e-9 over the last 5 steps.
+state changed by less than 1e-9 over the last 5 steps (a periodic gait, not necessarily
+``x*``). The record's ``converged_what`` says which: ``"state error"`` or ``"torques"``.
 
 The branches: :mod:`ilc.walker.pd_job` and :mod:`ilc.walker.impulse_job`; the settings
 helpers: :mod:`ilc.walker.job_settings`.
@@ -86,6 +87,7 @@ def run(
     continuation_steps: int = CONTINUATION_STEPS,
     prepared=None,
     max_memory: Optional[int] = None,
+    log: Optional[Callable[[str], None]] = None,
 ) -> WalkLearnResult:
     """Run one walk-learn job (see the ``ilc walk-learn`` contract).
 
@@ -104,6 +106,9 @@ def run(
         ending in ``/`` or an unwritable one is refused.
     max_memory : int, optional
         Memory budget in bytes for the history (default: a fraction of the available memory).
+    log : callable, optional
+        ``log(text)`` hears what the run does beyond its progress: pd, whether a checkpoint is
+        resumed ("resuming from checkpoint F at step k of N") or already holds every step.
     keep_run : bool
         Keep the whole history in :attr:`WalkLearnResult.run` (and, pd, the reference gait in
         :attr:`WalkLearnResult.reference`), for figures.
@@ -158,6 +163,7 @@ def run(
         prepared,
         max_memory,
         show,
+        log,
     )
 
 

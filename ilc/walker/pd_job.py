@@ -86,10 +86,12 @@ def run_pd(
     prepared,
     max_memory,
     show,
+    log=None,
 ) -> WalkLearnResult:
     """Run the pd learning loop (arguments checked by :func:`ilc.walker.job.run`).
 
-    ``path`` is the checked checkpoint path or ``None``; ``show`` the progress callback.
+    ``path`` is the checked checkpoint path or ``None``; ``show`` the progress callback;
+    ``log(text)``, if given, hears whether a checkpoint is resumed or already finished.
     """
     reference, kp, kd = prepared or reference_and_gains(model, gains, kd_scale)
     m = reference.samples
@@ -127,6 +129,11 @@ def run_pd(
             f"steps={steps}; ask for at least {state['k']} or use another "
             f"file"
         )
+    if state is not None and log is not None:
+        if state["k"] == steps:
+            log(f"checkpoint {path} already holds all {steps} steps; nothing to compute")
+        else:
+            log(f"resuming from checkpoint {path} at step {state['k']} of {steps}")
     # One state dict throughout (pd_ilc updates it in place), so an interrupt can save it.
     if state is None:
         state = {"k": 0, "x0": reference.x0, "u": np.zeros((m, model.n_u)), "n_prev": m}
@@ -210,6 +217,7 @@ def run_pd(
         kp=np.asarray(kp).tolist(),
         kd=np.asarray(kd).tolist(),
         converged=bool(converged),
+        converged_what="state error",
         run=res if keep_run else None,
         reference=reference if keep_run else None,
     )

@@ -17,6 +17,7 @@ _IMPULSE_KEYS = (
     "slope_deg",
     "kd_scale",
     "converged",
+    "converged_what",
     "fixed_point_multipliers",
 )
 _PD_KEYS = (
@@ -41,6 +42,7 @@ _PD_KEYS = (
     "kp",
     "kd",
     "converged",
+    "converged_what",
     "fixed_point_multipliers",
 )
 _OPTIONAL_KEYS = (
@@ -76,7 +78,10 @@ class WalkLearnResult:
     kd_scale : float
         The factor applied to ``Kd``.
     converged : bool
-        See the module docstring.
+        See :mod:`ilc.walker.job`.
+    converged_what : {"state error", "torques"} or None
+        What ``converged`` is about: pd, the state error vanished; d-impulse, the torques
+        settled (to a periodic gait that may differ from ``x*``).
     fixed_point_multipliers : list of [re, im], or None
         The learned gait's Floquet multipliers, when it was analysed.
     final_torque : list of float, length n_u, or None
@@ -123,6 +128,7 @@ class WalkLearnResult:
     rms_state_error: List[float]
     kd_scale: float
     converged: bool = False
+    converged_what: Optional[str] = None
     diverged: bool = False
     fixed_point_multipliers: Optional[List[List[float]]] = None
     final_torque: Optional[List[float]] = None

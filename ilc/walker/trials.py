@@ -91,11 +91,15 @@ def run_trial(
     Returns
     -------
     Trial
+        ``x_samples`` of shape ``(min(K, M) + 1, n_x)``, ``u_applied`` of shape ``(K, n_u)``
+        and the post-impact state ``x_post`` of shape ``(n_x,)``.
 
     Raises
     ------
     ilc.errors.WalkerFell
         The step ended in a fall.
+    ilc.errors.InputError
+        A state, torque sample or parameter is invalid.
     """
     m, ts = reference.samples, reference.sample_time
     seen: List[np.ndarray] = []

@@ -20,6 +20,7 @@ from conftest import ROOT
 import ilc
 from ilc.app import report, reproduce
 from ilc.errors import OutputPathError
+from ilc.experiments.records import STATUSES
 
 THESIS_FILE = "../shared/seed/000_67e58889e38340eb.txt"  # the thesis, as an OCR text
 THESIS_TEXT = [p for p in [ROOT / THESIS_FILE] if p.exists()]
@@ -45,6 +46,13 @@ def test_quick_reproduction_is_all_ok(quick_run):
         assert isinstance(r["ok"], bool) and isinstance(r["note"], str)
         assert r["thesis"] is None or isinstance(r["thesis"], (int, float, list))
         assert r["tolerance"] is None or isinstance(r["tolerance"], (int, float))
+        assert r["status"] in STATUSES
+        assert r["check"] is None or (
+            set(r["check"]) == {"passed", "what"}
+            and isinstance(r["check"]["passed"], bool)
+            and r["check"]["what"].strip()
+        )
+        assert r["ok"] == (r["check"] is None or r["check"]["passed"])
     assert "4/4 chapter6: done" in log  # progress across experiments
     for name in (
         "fig_3_3_stick_flat",
@@ -134,7 +142,11 @@ def test_a_failing_experiment_is_reported_and_the_rest_written(tmp_path):
         len(failed) == 1
         and "failed" in failed[0]["note"]
         and failed[0]["experiment"] == "no_such_chapter"
+        and failed[0]["check"]["passed"] is False
     )
+    md = (tmp_path / "out" / "report.md").read_text()
+    assert "checks pass (1 failed)" in md and "Failed checks:" in md
+    assert "- experiment no_such_chapter (" in md and "FAILED: the experiment runs" in md
     assert any(r["experiment"] == "chapter3" and r["ok"] for r in records)
     assert (tmp_path / "out" / "report.html").exists()
 
@@ -195,7 +207,7 @@ def test_html_report_renders_in_headless_chromium(quick_run, tmp_path):
         timeout=180,
     ).stdout
     body = re.search(r"<body[^>]*data-images-loaded=\"(\d+)\"[^>]*data-images-total=\"(\d+)\"", dom)
-    figures = len(list((out / "figures").glob("*.png")))
+    figures = len(list((out / "figures").glob("*.png")) + list((out / "figures").glob("*.gif")))
     assert body and int(body.group(1)) == int(body.group(2)) == figures > 20
     assert dom.count("<table") == 4 and dom.count("<tr>") > 50
     shot = tmp_path / "report.png"
@@ -239,7 +251,7 @@ def fake(monkeypatch):
     def run(fig_dir, quick=False):
         module.calls += 1
         (fig_dir / "fig_3_1_fake.png").write_bytes(b"\x89PNG\r\n\x1a\nfake")
-        return [record("fake quantity", "3.1", 1.0, 1.0, 0.0, True)]
+        return [record("fake quantity", "3.1", 1.0, 1.0, 0.0)]
 
     module.run = run
     monkeypatch.setitem(sys.modules, module.__name__, module)
@@ -489,3 +501,127 @@ def test_an_os_error_while_writing_is_one_line_and_keeps_the_old_report(
         _run(out)
     assert "\n" not in str(info.value) and "unchanged" in str(info.value)
     assert _snapshot(tmp_path) == before
+
+
+# --- statuses, checks, headline, captions: the report does not hide a difference -------------
+
+DIFFERS = (  # the rows whose number differs from the thesis' (each note says why)
+    "siso: rate of ||du|| at trial",
+    "pendulum: case 2 reaches RMS input error 1e-12 earlier",
+    "case 1: RMS input error settles at a constant offset",
+    "D-ILC impulses, flat: steps until",
+    "D-ILC impulses, slope: steps until",
+    "section 6.3 gains: spectral radius of the ankle",
+    "section 6.3 gains: spectral radius of the hip",
+    "designed gains: steps for 5 time constants of the ankle",
+    "designed gains: steps for 5 time constants of the hip",
+)
+
+
+def test_every_record_has_a_status_and_a_difference_says_why(quick_run):
+    _, records, _ = quick_run
+    for r in records:
+        assert r["status"] in STATUSES, r
+        assert (r["status"] == "observed") == (r["thesis"] is None), r
+        assert r["status"] == report.status_of(r)  # stored status = derived status
+        assert r["ok"] == (r["check"] is None or r["check"]["passed"]), r
+        if r["status"] == "differs":
+            assert len(r["note"].strip()) > 40, r  # an explanation, not a word
+        if r["status"] == "observed":  # the claim it supports, and the check behind it
+            assert r["note"].strip() and r["check"] is not None, r
+        if r["tolerance"] is not None:
+            assert r["thesis"] is not None, r  # a tolerance is against a thesis number
+    differs = [r["quantity"] for r in records if r["status"] == "differs"]
+    assert len(differs) == len(DIFFERS)
+    assert all(any(q.startswith(d) for q in differs) for d in DIFFERS), differs
+    assert sum(r["status"] == "match" for r in records) >= 15
+    assert all(r["check"] is not None for r in records)  # nothing unchecked, nothing literal
+
+
+def _headline_counts(text):
+    m = re.search(
+        r"(\d+) of (\d+) thesis numbers match; (\d+) differ \(explained\); (\d+) further results "
+        r"observed; all (\d+) checks pass",
+        text,
+    )
+    assert m, text[:500]
+    return tuple(int(g) for g in m.groups())
+
+
+def test_the_headline_counts_equal_the_records(quick_run):
+    out, records, _ = quick_run
+    by = {s: sum(r["status"] == s for r in records) for s in STATUSES}
+    checks = sum(r["check"] is not None for r in records)
+    expected = (by["match"], by["match"] + by["differs"], by["differs"], by["observed"], checks)
+    assert _headline_counts(report.headline(records)) == expected
+    for name in ("report.md", "report.html"):
+        assert _headline_counts((out / name).read_text()) == expected, name
+    assert "results reproduced" not in (out / "report.md").read_text()  # the old headline
+
+
+def test_the_html_has_one_status_class_per_row_and_a_caption_per_figure(quick_run):
+    out, records, _ = quick_run
+    page = (out / "report.html").read_text()
+    assert page.count("<td class='status status-") == len(records)
+    for s in STATUSES:
+        n = sum(r["status"] == s for r in records)
+        assert page.count(f"<td class='status status-{s}'>{s}</td>") == n, s
+    assert page.count("class='check check-pass'") == sum(r["ok"] for r in records)
+    assert "class='check check-fail'" not in page
+    figs = [
+        p
+        for p in (out / "figures").iterdir()
+        if re.match(r"(fig|anim)_[3-6]_", p.name) and p.suffix in (".png", ".gif")
+    ]
+    assert len(figs) > 20
+    assert page.count("<figure id=") == page.count("<figcaption>") == len(figs)
+    toc = page[page.index("<nav class='toc'>") : page.index("</nav>")]
+    for chapter in report.CHAPTERS:
+        assert f"href='#{chapter}'" in toc and f"<section class='chapter' id='{chapter}'>" in page
+    for p in figs:
+        assert f"href='#{p.stem}'" in toc and f"<figure id='{p.stem}'>" in page, p.name
+    for p in out.glob("figures/anim_*.gif"):
+        assert "data:image/gif;base64," in page
+    md = (out / "report.md").read_text()
+    assert md.count("| match |") == sum(r["status"] == "match" for r in records)
+    assert md.count("| **differs** |") == sum(r["status"] == "differs" for r in records)
+
+
+def test_figures_and_animations_go_into_their_chapter_with_captions(tmp_path, monkeypatch):
+    from ilc.experiments import captions
+    from ilc.experiments.records import record
+
+    figs = tmp_path / "figures"
+    figs.mkdir()
+    png, gif = b"\x89PNG\r\n\x1a\nfake", b"GIF89a-fake"
+    for name, data in (
+        ("fig_3_3_stick_flat.png", png),
+        ("fig_3_10_phase_leg_mass.png", png),
+        ("anim_3_passive_slope.gif", gif),
+        ("anim_6_learned_flat.gif", gif),
+        ("anim_9_nowhere.gif", gif),  # no such chapter
+        ("other.gif", gif),  # not an animation of a chapter
+    ):
+        (figs / name).write_bytes(data)
+    monkeypatch.setitem(captions.CAPTIONS, "anim_3_passive_slope", "The walker, animated.")
+    monkeypatch.setitem(captions.CAPTIONS, "fig_3_3_stick_flat", "Ten steps. Shorter each time.")
+    recs = [
+        {**record("a", "3.3", None, 1.0, check=True, what="x", note="y"), "experiment": "chapter3"},
+        {**record("b", "6.1", 20, 61, check=False, what="z", note="w"), "experiment": "chapter6"},
+    ]
+    page = report.html_page(recs, figs, False, {})
+    md = report.markdown(recs, figs, False, {})
+    ch3 = page[page.index("id='chapter3'") : page.index("id='chapter4'")]
+    ch6 = page[page.index("id='chapter6'") :]
+    assert ch3.index("fig_3_3_stick_flat") < ch3.index("fig_3_10") < ch3.index("anim_3_passive")
+    assert "<figure id='anim_3_passive_slope'><img alt='anim_3_passive_slope' " in ch3
+    assert "src='data:image/gif;base64," in ch3 and "anim_6_learned_flat" in ch6
+    assert "The walker, animated.</figcaption></figure>" in ch3
+    assert "nowhere" not in page and "other" not in page
+    assert page.count("<figcaption>") == 4 and page.count("<table>") == 4
+    assert "class='check check-fail'>FAILED: z</td>" in page
+    assert "1 of 2 checks pass (1 failed)" in page and "Failed checks:" in page
+    assert "![anim_3_passive_slope](figures/anim_3_passive_slope.gif)" in md
+    shown = md.index("![fig_3_3_stick_flat](figures/fig_3_3_stick_flat.png)")
+    assert md[shown:].split("\n")[2] == "*fig_3_3_stick_flat*: Ten steps. Shorter each time."
+    assert "  - [fig_3_3_stick_flat](#fig_3_3_stick_flat): Ten steps" in md  # contents

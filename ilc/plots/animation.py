@@ -1,0 +1,131 @@
+"""Animated GIFs of a walk: the compass gait stepping over the ground (matplotlib + Pillow)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Dict
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
+
+from ilc.errors import InputError, OutputPathError  # noqa: E402
+from ilc.plots._common import (  # noqa: E402
+    STANCE_COLOUR,
+    SWING_COLOUR,
+    ground_to_world,
+    step_origins,
+    step_positions,
+)
+
+__all__ = ["animate_walk"]
+GIF_DPI = 70
+
+
+def _frames(model, walk, params: Dict, frames_per_step: int):
+    """``(stance, hip, swing foot, step number)`` of every frame, world coordinates."""
+    origins = step_origins(walk)
+    out = []
+    for k, step in enumerate(walk.steps):
+        if step.x is None or step.t is None:
+            raise InputError(
+                "animate_walk needs a walk recorded with SimulationOptions(record_trajectory=True)"
+            )
+        # frames evenly spaced in time; the impact frame belongs to the next step's start
+        t = np.asarray(step.t, dtype=float)
+        times = np.linspace(t[0], t[-1], frames_per_step, endpoint=False)
+        idx = np.minimum(np.searchsorted(t, times), len(t) - 1)
+        stance, hip, foot = step_positions(model, step, params, origins[k], idx)
+        out.extend((st, h, f, k + 1) for st, h, f in zip(stance, hip, foot))
+    last = walk.steps[-1]
+    stance, hip, foot = step_positions(
+        model, last, params, origins[len(walk.steps) - 1], np.array([len(last.x) - 1])
+    )
+    out.append((stance[0], hip[0], foot[0], len(walk.steps)))
+    return out
+
+
+def animate_walk(
+    model, walk, params, path, title: str = "", frames_per_step: int = 8, fps: int = 20
+) -> Path:
+    """Write a GIF of the walker over the steps of ``walk``; return its path.
+
+    Parameters
+    ----------
+    model : generated walker model
+        Gives ``hip_position`` and ``swing_foot`` (stance-foot frame) and ``n_q``.
+    walk : ilc.sim.hybrid.WalkResult
+        Walked with ``SimulationOptions(record_trajectory=True)``: every step's ``x``
+        (states, ``(N, n_x)``) and ``t`` (times) are drawn.
+    params : dict
+        The model parameters of the walk (``slope`` in radians tilts the ground).
+    path : str or Path
+        The GIF file.
+    title : str
+        Shown above the walker, followed by the step number.
+    frames_per_step : int
+        Frames per step, evenly spaced in time.
+    fps : int
+        Frames per second of the GIF.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    InputError
+        If ``walk`` has no steps, a step has no recorded trajectory, or ``frames_per_step``
+        or ``fps`` is not a positive integer.
+    OutputPathError
+        If the file cannot be written.
+    """
+    if not walk.steps:
+        raise InputError("animate_walk needs a walk with at least one step")
+    for value, what in ((frames_per_step, "frames_per_step"), (fps, "fps")):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise InputError(f"{what} must be a positive integer, not {value!r}")
+    params = dict(params or {})
+    frames = _frames(model, walk, params, int(frames_per_step))
+    pts = np.array([p for st, h, f, _ in frames for p in (st, h, f)])
+    (x0, y0), (x1, y1) = pts.min(axis=0), pts.max(axis=0)
+    pad = 0.15 * max(x1 - x0, y1 - y0, 0.5)
+    fig, ax = plt.subplots(figsize=(6.4, 3.0))
+    ground = ground_to_world(
+        np.array([[x0 - 10 * pad, 0.0], [x1 + 10 * pad, 0.0]]), params.get("slope", 0.0)
+    )
+    ax.plot(ground[:, 0], ground[:, 1], "k-", lw=1.5)
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(min(y0, 0.0) - pad, y1 + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    (stance_line,) = ax.plot([], [], "-", color=STANCE_COLOUR, lw=3, label="stance leg")
+    (swing_line,) = ax.plot([], [], "--", color=SWING_COLOUR, lw=3, label="swing leg")
+    (hip_dot,) = ax.plot([], [], "ko", ms=7)
+    ax.legend(loc="upper right", fontsize=7)
+    heading = ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+
+    def draw(i):
+        st, h, f, k = frames[i]
+        stance_line.set_data([st[0], h[0]], [st[1], h[1]])
+        swing_line.set_data([h[0], f[0]], [h[1], f[1]])
+        hip_dot.set_data([h[0]], [h[1]])
+        heading.set_text(f"{title}  (step {k} of {len(walk.steps)})".strip())
+        return stance_line, swing_line, hip_dot, heading
+
+    anim = FuncAnimation(fig, draw, frames=len(frames), interval=1000 / fps, blit=False)
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        anim.save(path, writer=PillowWriter(fps=int(fps)), dpi=GIF_DPI)
+    except OSError as exc:
+        raise OutputPathError(f"cannot write animation {path}: {exc.strerror or exc}") from None
+    finally:
+        plt.close(fig)
+    return path

@@ -1,0 +1,42 @@
+"""Every figure (and animation) a run writes has a caption, and no caption is empty."""
+
+import importlib
+
+import pytest
+
+from ilc.experiments.captions import CAPTIONS, caption
+
+
+def _written_stems(folder):
+    return {p.stem for p in folder.iterdir() if p.suffix in (".png", ".gif")}
+
+
+@pytest.mark.parametrize("chapter", ["chapter3", "chapter4", "chapter5", "chapter6"])
+def test_a_quick_run_writes_only_captioned_figures(tmp_path, chapter):
+    importlib.import_module(f"ilc.experiments.{chapter}").run(tmp_path, quick=True)
+    stems = _written_stems(tmp_path)
+    assert stems, f"{chapter} wrote no figures"
+    missing = sorted(stems - set(CAPTIONS))
+    assert not missing, f"figures without a caption in ilc/experiments/captions.py: {missing}"
+    animation = ANIMATIONS.get(chapter)
+    if animation:
+        assert animation in stems
+        assert (tmp_path / f"{animation}.gif").stat().st_size < 1_500_000
+
+
+ANIMATIONS = {"chapter3": "anim_3_passive_slope", "chapter6": "anim_6_learned_flat"}
+
+
+def test_no_caption_is_empty():
+    assert CAPTIONS
+    empty = [stem for stem, text in CAPTIONS.items() if not text.strip()]
+    assert not empty
+    for stem, text in CAPTIONS.items():
+        assert stem.startswith(("fig_", "anim_")), stem
+        assert text.strip().endswith((".", ")")), stem
+        assert "  " not in text, stem
+
+
+def test_caption_names_a_missing_figure():
+    with pytest.raises(KeyError, match="fig_9_9_nothing"):
+        caption("fig_9_9_nothing")
