@@ -358,7 +358,10 @@ def test_a_project_folder_is_refused_even_with_a_marker(tmp_path, fake, project_
 def test_the_repository_and_the_installed_package_are_refused(tmp_path, monkeypatch, fake):
     monkeypatch.chdir(tmp_path)  # so that the rule tested is not "the current folder"
     for out in (ROOT, ROOT.parent, Path(ilc.__file__).parent, Path(ilc.__file__).parent / "x"):
-        with pytest.raises(OutputPathError, match="installed ilc package"):
+        reason = "installed ilc package"
+        if tmp_path.resolve().is_relative_to(out.resolve()):  # a clone beside the temp folders
+            reason += "|contains the current folder"
+        with pytest.raises(OutputPathError, match=reason):
             _run(out)
     assert fake.calls == 0
 
