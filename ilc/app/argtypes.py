@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import List, Optional
+from typing import List, Optional, Tuple
 
 from ilc.core.resources import parse_size
 from ilc.errors import InputError
@@ -106,20 +106,29 @@ def finite_float(text: str) -> float:
 
 
 def state_vector(text: str) -> List[float]:
-    """``q1,q2,dq1,dq2`` -> four finite floats."""
+    """``q1,q2,dq1,dq2`` (one number per state of the model) -> finite floats; the count is
+    checked against the model by the job."""
     try:
         values = [float(v) for v in text.split(",")]
     except ValueError:
         raise argparse.ArgumentTypeError(
-            f"must be 4 comma-separated numbers q1,q2,dq1,dq2, got {text!r}"
+            f"must be comma-separated numbers, one per state (q1,q2,dq1,dq2), got {text!r}"
         ) from None
-    if len(values) != 4:
-        raise argparse.ArgumentTypeError(
-            f"must have 4 entries q1,q2,dq1,dq2, got {len(values)} in {text!r}"
-        )
     if not all(math.isfinite(v) for v in values):
         raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
     return values
+
+
+def param_assignment(text: str) -> Tuple[str, float]:
+    """``NAME=VALUE`` -> ``(NAME, VALUE)``, a finite number (checked against the model later)."""
+    name, sep, value = text.partition("=")
+    try:
+        number = float(value)
+    except ValueError:
+        number = None
+    if not sep or not name.strip() or number is None or not math.isfinite(number):
+        raise argparse.ArgumentTypeError(f"must be NAME=VALUE with a finite number, got {text!r}")
+    return name.strip(), number
 
 
 def gain_list(text: str) -> List[float]:

@@ -15,6 +15,7 @@ import textwrap
 import threading
 from typing import List, Optional
 
+import generated
 from ilc.app import commands, commands_walk
 from ilc.app.argtypes import (
     LAWS_TEXT,
@@ -27,12 +28,12 @@ from ilc.app.argtypes import (
     memory_size,
     nonempty_path,
     nonnegative_int,
+    param_assignment,
     positive_int,
     state_vector,
 )
 from ilc.errors import InputError
 from ilc.experiments import EXPERIMENTS
-from ilc.sim import THESIS_X0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -60,7 +61,26 @@ def build_parser() -> argparse.ArgumentParser:
             ),
         )
 
+    def model_options(p):
+        walkers = [n for n in generated.MODEL_NAMES if generated.get(n).is_walker]
+        p.add_argument(
+            "--model",
+            choices=walkers,
+            default="compass_gait",
+            help="the walker (default compass_gait)",
+        )
+        p.add_argument(
+            "--param",
+            type=param_assignment,
+            action="append",
+            default=None,
+            metavar="NAME=VALUE",
+            help="set any parameter of the model (repeatable; see `ilc models`); "
+            "the slope is --slope-deg (default: the model's defaults)",
+        )
+
     def walker_options(p):
+        model_options(p)
         p.add_argument(
             "--slope-deg",
             type=finite_float,
@@ -90,8 +110,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--x0",
         type=state_vector,
-        default=THESIS_X0.tolist(),
-        help="post-impact initial state q1,q2,dq1,dq2 (default: the thesis' 0.2,-0.4,-0.8,2.1)",
+        default=None,
+        help="post-impact initial state, one number per state, e.g. q1,q2,dq1,dq2 (default for "
+        "the compass gait: the thesis' 0.2,-0.4,-0.8,2.1; other walkers need it)",
     )
     p.add_argument(
         "--plot-dir",
@@ -115,8 +136,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--guess",
         type=state_vector,
-        default=THESIS_X0.tolist(),
-        help="initial guess q1,q2,dq1,dq2 (default: the thesis initial state)",
+        default=None,
+        help="initial guess, one number per state (default for the compass gait: the thesis "
+        "initial state; other walkers need it)",
     )
     p.set_defaults(func=commands.cmd_fixed_point)
 
@@ -228,6 +250,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--method", choices=("d-impulse", "pd"), required=True, help="the learning method (above)"
     )
+    model_options(p)
     p.add_argument("--steps", type=positive_int, required=True, help="learning steps (trials)")
     p.add_argument(
         "--gains",

@@ -12,7 +12,7 @@ from __future__ import annotations
 import sys
 from typing import Callable, Dict, List, Optional
 
-from ilc.app import jobs
+from ilc.app import jobs, jobs_walk
 from ilc.core import paths
 from ilc.core.jsonio import dumps
 from ilc.core.progress import progress_bar
@@ -47,7 +47,9 @@ def _finish(command: str, out: Dict, figure_error: Optional[str], as_json: bool)
 
 def cmd_fixed_point(args) -> int:
     """``ilc fixed-point``: the periodic passive gait by Newton, with its multipliers."""
-    result = jobs.fixed_point_job(args.slope_deg, args.guess, args.g)
+    result = jobs_walk.fixed_point_job(
+        args.slope_deg, args.guess, args.g, model=args.model, params=dict(args.param or [])
+    )
     fp = result.fixed_point
     if args.json:
         print(dumps(result.to_json(), indent=2))
@@ -58,6 +60,8 @@ def cmd_fixed_point(args) -> int:
     )
     print("multipliers: " + ", ".join(f"{m:.6f}" for m in fp.multipliers))
     print(f"{'stable' if fp.stable else 'unstable'} (spectral radius {fp.spectral_radius:.6f})")
+    for event, t in result.event_times.items():
+        print(f"{event}: at {t:.6f} s, energy lost {result.energy_lost[event]:.6f} J")
     return 0
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import sys
 
-from ilc.app import jobs
+from ilc.app import jobs_walk
 from ilc.app.commands import _finish, _plot_dir, _write_figures
 from ilc.core import paths
 from ilc.core.jsonio import dumps
@@ -61,26 +61,29 @@ def _errors(*errors):
 def cmd_walk(args) -> int:
     """``ilc walk``: passive walking of the compass gait, a table of steps, optional figures
     and animation."""
-    import generated
     from ilc.core.resources import check_budget
     from ilc.sim.hybrid import SimulationOptions, walk, walk_memory_bytes
 
     plot_dir = _plot_dir(args)
     gif = _animation_path(args)
+    robot = jobs_walk.walker(args.model)
+    overrides = dict(args.param or [])
     options = SimulationOptions(record_trajectory=plot_dir is not None)
     check_budget(
-        walk_memory_bytes(generated.compass_gait, args.steps, options, args.keep),
+        walk_memory_bytes(robot, args.steps, options, args.keep),
         f"a walk of {args.steps} steps",
         args.max_memory,
         hint="use --keep last:N",
         limit_name="--max-memory",
     )
     show = progress_bar("walk") if args.steps >= 500 else None
-    result = jobs.walk_job(
+    result = jobs_walk.walk_job(
         args.slope_deg,
         args.steps,
         args.x0,
         args.g,
+        model=args.model,
+        params=overrides,
         keep=args.keep,
         record=plot_dir is not None,
         max_memory=args.max_memory,
@@ -96,11 +99,11 @@ def cmd_walk(args) -> int:
             out,
             lambda: [
                 plots.stick_diagram(
-                    generated.compass_gait,
+                    robot,
                     result.walk,
                     result.params,
                     plot_dir / "walk_stick.png",
-                    f"Passive compass gait, {tag}, {len(result.walk.steps)} steps",
+                    f"Passive {robot.name}, {tag}, {len(result.walk.steps)} steps",
                 ),
                 plots.phase_portrait(result.walk, plot_dir / "walk_phase.png", f"One leg, {tag}"),
             ],
@@ -110,10 +113,10 @@ def cmd_walk(args) -> int:
         recorded = last and last[0].x_start is not None
         clip = (
             walk(
-                generated.compass_gait,
+                robot,
                 last[0].x_start,
                 len(last),
-                params=jobs.walker_params(args.slope_deg, args.g),
+                params=jobs_walk.walker_params(args.slope_deg, args.g, robot, overrides),
                 options=SimulationOptions(record_trajectory=True),
             )
             if recorded
@@ -123,11 +126,11 @@ def cmd_walk(args) -> int:
             figure_error,
             _write_animation(
                 out,
-                generated.compass_gait,
+                robot,
                 clip,
                 result.params,
                 gif,
-                f"Passive compass gait, {tag}, last {len(clip.steps)} steps",
+                f"Passive {robot.name}, {tag}, last {len(clip.steps)} steps",
             ),
         )
     if args.json:
@@ -190,6 +193,12 @@ def cmd_walk_learn(args) -> int:
     if args.method == "d-impulse" and args.gains is not None:
         raise InputError(
             "--gains applies to --method pd (section 6.1 has one gain matrix, eq. 6.3)"
+        )
+    if args.model != "compass_gait" or args.param:
+        # Its reference gait, impulse model and gain design are the compass gait's (chapter 6).
+        raise InputError(
+            "walk-learn learns on the compass gait only (--model compass_gait, no --param; "
+            "use --mass-error for a robot that differs from its model)"
         )
     plot_dir = _plot_dir(args)
     if args.checkpoint is not None:

@@ -1,4 +1,5 @@
-"""The jobs behind ``ilc walk``, ``fixed-point``, ``analyse``, ``learn`` and ``models``.
+"""The jobs behind ``ilc analyse``, ``learn`` and ``models`` (the walker jobs, ``walk`` and
+``fixed-point``, are in :mod:`ilc.app.jobs_walk`).
 
 Each job validates its arguments, computes, and returns a typed result whose ``to_json()``
 is the command's JSON contract; the command line only formats it. Messages name the job's
@@ -7,152 +8,18 @@ parameters (``slope_deg``, ``kd``), so the jobs serve Python callers as well.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
-from typing import Callable, Dict, List, Optional, Sequence
+from typing import Callable, Dict, List, Optional
 
 import numpy as np
 
 import generated
 from ilc.core.resources import check_budget
-from ilc.core.spectra import complex_pairs, vector_json
+from ilc.core.spectra import vector_json
 from ilc.errors import InputError
-from ilc.sim import THESIS_X0
 
 DEFAULT_SAMPLES = {"siso": 20, "pendulum": 40}  # sections 4.6 and 4.7 (section 5.5 uses 20)
 PLANTS = ("pendulum", "siso")
-
-
-def walker_params(slope_deg: float, g: Optional[float] = None) -> Dict[str, float]:
-    """Compass-gait parameters for a slope in degrees (and gravity), range-checked."""
-    if not -45.0 < slope_deg < 45.0:
-        raise InputError(f"slope_deg must lie strictly between -45 and 45, got {slope_deg:g}")
-    params = {"slope": math.radians(slope_deg)}
-    if g is not None:
-        params["g"] = g
-    generated.compass_gait.param_vector(**params)  # range check with a clear message
-    return params
-
-
-# -- walk ----------------------------------------------------------------------------------
-
-
-@dataclass
-class WalkJobResult:
-    """A passive walk: the kept steps, the fall if any, and whether it was interrupted."""
-
-    slope_deg: float
-    params: Dict[str, float]
-    x0: List[float]
-    walk: object  # ilc.sim.hybrid.WalkResult
-    model: str = "compass_gait"
-
-    @property
-    def fell(self) -> bool:
-        return self.walk.fell
-
-    @property
-    def interrupted(self) -> bool:
-        return self.walk.interrupted
-
-    def to_json(self) -> Dict:
-        w = self.walk
-        return {
-            "model": self.model,
-            "slope_deg": self.slope_deg,
-            "params": self.params,
-            "x0": self.x0,
-            "steps": [
-                {
-                    "index": s.index,
-                    "post_impact": s.x_post.tolist(),
-                    "pre_impact": s.x_pre.tolist(),
-                    "t_impact": s.t_impact,
-                    "step_length": s.step_length,
-                    "energy_pre": s.energy_pre,
-                    "energy_post": s.energy_post,
-                }
-                for s in w.steps
-            ],
-            "steps_completed": w.steps_completed,
-            "interrupted": w.interrupted,
-            "fell": w.fell,
-            "fall_reason": w.fall_reason,
-            "fall": None
-            if w.fall is None
-            else {"step": w.fall.step_index, "time": w.fall.time, "reason": w.fall.reason},
-        }
-
-
-def walk_job(
-    slope_deg: float,
-    steps: int,
-    x0: Sequence[float] = tuple(THESIS_X0),
-    g: Optional[float] = None,
-    keep: Optional[int] = None,
-    record: bool = False,
-    progress: Optional[Callable[[int], None]] = None,
-    max_memory: Optional[int] = None,
-) -> WalkJobResult:
-    """Walk the compass gait passively down ``slope_deg`` for ``steps`` steps.
-
-    ``keep`` keeps only the last steps; ``record`` keeps trajectories (for figures).
-    """
-    from ilc.sim.hybrid import SimulationOptions, walk
-
-    params = walker_params(slope_deg, g)
-    result = walk(
-        generated.compass_gait,
-        np.array(x0, dtype=float),
-        steps,
-        params=params,
-        options=SimulationOptions(record_trajectory=record),
-        progress=progress,
-        keep=keep,
-        max_memory=max_memory,
-    )
-    return WalkJobResult(
-        slope_deg, generated.compass_gait.params(**params), [float(v) for v in x0], result
-    )
-
-
-# -- fixed point ---------------------------------------------------------------------------
-
-
-@dataclass
-class FixedPointJobResult:
-    """A periodic passive gait: its post-impact state, period and Floquet multipliers."""
-
-    slope_deg: float
-    fixed_point: object  # ilc.sim.poincare.FixedPoint
-
-    def to_json(self) -> Dict:
-        fp = self.fixed_point
-        return {
-            "state": fp.state.tolist(),
-            "period": fp.period,
-            "step_length": fp.step_length,
-            "residual": fp.residual,
-            "iterations": fp.iterations,
-            "multipliers": complex_pairs(fp.multipliers),
-            "spectral_radius": fp.spectral_radius,
-            "stable": fp.stable,
-            "slope_deg": self.slope_deg,
-        }
-
-
-def fixed_point_job(
-    slope_deg: float, guess: Sequence[float] = tuple(THESIS_X0), g: Optional[float] = None
-) -> FixedPointJobResult:
-    """The passive gait of a slope by Newton on the step map (residual <= 1e-10)."""
-    from ilc.sim.poincare import NoGaitError, fixed_point
-
-    params = walker_params(slope_deg, g)
-    try:
-        fp = fixed_point(generated.compass_gait, np.array(guess, dtype=float), params=params)
-    except NoGaitError as exc:
-        raise InputError(f"slope {slope_deg:g} deg: {exc}") from None
-    return FixedPointJobResult(slope_deg, fp)
 
 
 # -- ILC problems: analyse and learn ------------------------------------------------------
@@ -380,7 +247,9 @@ def models_job() -> ModelsJobResult:
                 "state": list(model.state_names),
                 "inputs": list(model.input_names),
                 "walker": model.is_walker,
-                "functions": list(model.function_names),
+                "functions": list(model.function_names)
+                + ["rollout", "rollout_sens"]
+                + (["walk_segment"] if model.is_walker else []),
                 "parameters": [
                     {
                         "name": p.name,

@@ -67,10 +67,16 @@ def check_state(model, x, what="state") -> np.ndarray:
     return finite_vector(x, model.state_names, what)
 
 
-def _min_hip_height(model, params, options) -> float:
-    if options.min_hip_height is not None:
-        return options.min_hip_height
-    return 0.5 * upright_hip_height(model, params)
+def _limits(model, params, options):
+    """``(max_step_time, min_step_length, min_hip_height)``: the options, or the model's scales."""
+    height = upright_hip_height(model, params)
+    g = model.params(**params).get("g", 9.81)  # every walker here declares g
+    max_time = (
+        10.0 * math.sqrt(height / g) if options.max_step_time is None else options.max_step_time
+    )
+    min_step = 1e-3 * height if options.min_step_length is None else options.min_step_length
+    min_hip = 0.5 * height if options.min_hip_height is None else options.min_hip_height
+    return max_time, min_step, min_hip
 
 
 def upright_hip_height(model, params) -> float:
@@ -141,9 +147,9 @@ def simulate_step(
     params = dict(params or {})
     model.param_vector(**params)  # validate once, with a clear error
     x_start = check_state(model, x0, "initial state")
-    step_input = step_input or Passive()
+    step_input = step_input or Passive(model.n_u)
     nx, nu, nq = model.n_x, model.n_u, model.n_q
-    hip_min = _min_hip_height(model, params, options)
+    max_time, min_step, hip_min = _limits(model, params, options)
 
     chain = _Chain(nx) if sensitivities else None
     x = x_start
@@ -171,9 +177,7 @@ def simulate_step(
         du_dx = step_input.sample_jacobian(k, t, x) if chain is not None else None
         inputs.append(u)
         sample_id = k if sample_time is not None else 0
-        traj, mon, event = model.walk_segment(
-            x, u, hh, n_seg, options.min_step_length, hip_min, **params
-        )
+        traj, mon, event = model.walk_segment(x, u, hh, n_seg, min_step, hip_min, **params)
         if event == WalkEvent.HEEL_STRIKE:
             break
         if event != WalkEvent.NONE:
@@ -187,7 +191,7 @@ def simulate_step(
         t += seg_t
         x = traj[-1]
         k += 1
-        if t >= options.max_step_time - 1e-12:
+        if t >= max_time - 1e-12:
             fall("no_heel_strike", t, x)
 
     # Heel strike inside (traj[i], traj[i + 1]]: Newton on the length s of the last RK4 step.

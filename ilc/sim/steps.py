@@ -34,12 +34,17 @@ class SimulationOptions:
     ``min_hip_height`` defaults to half the hip height at the upright equilibrium (so a
     falling walker reports ``hip_too_low`` before ``stance_leg_horizontal``, which then needs
     ``min_hip_height=0``).
+
+    The limits that depend on the robot's size default to its own scales, with ``l`` the
+    upright hip height and ``T = sqrt(l / g)``: ``max_step_time = 10 T`` (3.19 s for the
+    compass gait; 10 time units for the simplest walker, whose step takes 3.88) and
+    ``min_step_length = 1e-3 l``. Give a number to fix either.
     """
 
     h: float = 1e-3
     chunk_time: float = 1.0
-    max_step_time: float = 3.0
-    min_step_length: float = 1e-3
+    max_step_time: Optional[float] = None
+    min_step_length: Optional[float] = None
     min_hip_height: Optional[float] = None
     event_tol: float = 1e-13
     record_trajectory: bool = False
@@ -47,9 +52,11 @@ class SimulationOptions:
     def __post_init__(self):
         for name in ("h", "chunk_time", "max_step_time", "event_tol"):
             v = getattr(self, name)
+            if v is None and name == "max_step_time":
+                continue
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise InputError(f"SimulationOptions.{name} must be positive and finite, got {v!r}")
-        if self.min_step_length < 0:
+        if self.min_step_length is not None and not self.min_step_length >= 0:
             raise InputError("SimulationOptions.min_step_length must be >= 0")
 
 

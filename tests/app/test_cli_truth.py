@@ -66,9 +66,9 @@ def test_bad_animation_paths_fail_before_computing(
 ):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "FILE").write_text("x")
-    from ilc.app import jobs
+    from ilc.app import jobs_walk
 
-    monkeypatch.setattr(jobs, "walk_job", lambda *a, **k: pytest.fail("computed"))
+    monkeypatch.setattr(jobs_walk, "walk_job", lambda *a, **k: pytest.fail("computed"))
     monkeypatch.setattr("ilc.walker.job.run", lambda *a, **k: pytest.fail("computed"))
     assert main([*command, "--animate", target]) == 2
     err = capsys.readouterr().err

@@ -182,9 +182,22 @@ def test_guard_ignores_the_start_of_a_step_and_scuffing():
 def test_every_fall_reason_is_detected(x0, inputs, options, reason):
     result = walk(cg, x0, 3, inputs=inputs, options=options)
     assert result.fell and result.fall_reason == reason
-    assert result.fall.step_index == 0 and 0 < result.fall.time <= options.max_step_time + 1e-9
+    limit = options.max_step_time or 10 * math.sqrt(1.0 / 9.81)  # the default: 10 sqrt(l / g)
+    assert result.fall.step_index == 0 and 0 < result.fall.time <= limit + 1e-9
     with pytest.raises(WalkerFell, match=reason):
         simulate_step(cg, x0, inputs, options=options)
+
+
+def test_default_limits_follow_the_model_scale_the_simplest_walker():
+    """Garcia et al. 1998: m / m_h -> 0, masses at the feet, g = l = 1, slope -0.009. Its
+    step takes 3.88 time units, beyond a fixed 3 s limit; with limits scaled by sqrt(l / g)
+    the published fixed point (theta* = 0.20031, theta_dot* = -0.19983) is found."""
+    theta, theta_dot = 0.2, -0.2
+    guess = [theta, -2 * theta, theta_dot, -theta_dot * (1 - math.cos(2 * theta))]
+    garcia = dict(m=1e-6, m_h=1.0, a=1e-9, b=1.0, g=1.0, slope=-0.009)
+    fp = fixed_point(cg, guess, params=garcia)
+    assert abs(fp.state[0] - 0.20031) < 2e-5 and abs(fp.state[2] + 0.19983) < 2e-5
+    assert 3.8 < fp.period < 3.95 and fp.stable
 
 
 def test_falls_mid_walk_report_the_step_index():

@@ -1,0 +1,211 @@
+"""The jobs behind ``ilc walk`` and ``ilc fixed-point``, for any generated walker.
+
+A walker is named by its model (``compass_gait`` by default); any of its parameters can be
+set (``params={"m_h": 12.0}``, ``--param m_h=12``), and the slope is given in degrees. Only
+the compass gait has a default initial state (the thesis' ``[0.2, -0.4, -0.8, 2.1]``); other
+walkers need one.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable, Dict, List, Optional, Sequence
+
+import numpy as np
+
+import generated
+from ilc.core.spectra import complex_pairs
+from ilc.errors import InputError
+from ilc.sim import THESIS_X0
+
+DEFAULT_MODEL = "compass_gait"
+DEFAULT_STATES = {"compass_gait": THESIS_X0}  # thesis section 3.3.1
+
+
+def walker(name: str = DEFAULT_MODEL):
+    """The generated walker ``name``; an InputError for an unknown model or a non-walker."""
+    model = generated.get(name)
+    if not model.is_walker:
+        walkers = [n for n in generated.MODEL_NAMES if generated.get(n).is_walker]
+        raise InputError(f"model {name!r} is not a walker; walkers: {', '.join(walkers)}")
+    return model
+
+
+def walker_params(
+    slope_deg: float,
+    g: Optional[float] = None,
+    model=None,
+    params: Optional[Dict[str, float]] = None,
+) -> Dict[str, float]:
+    """A walker's parameters from a slope in degrees, gravity and overrides, range-checked."""
+    model = model or walker()
+    if not -45.0 < slope_deg < 45.0:
+        raise InputError(f"slope_deg must lie strictly between -45 and 45, got {slope_deg:g}")
+    out = dict(params or {})
+    if "slope" in out:
+        raise InputError("give the slope as slope_deg (--slope-deg), not as the parameter slope")
+    out["slope"] = math.radians(slope_deg)
+    if g is not None:
+        out["g"] = g
+    model.param_vector(**out)  # names and ranges, with a clear message
+    return out
+
+
+def initial_state(model, x0: Optional[Sequence[float]], what: str = "x0") -> List[float]:
+    """``x0`` checked against the model's state, or the model's default initial state."""
+    if x0 is None:
+        if model.name not in DEFAULT_STATES:
+            raise InputError(
+                f"model {model.name} has no default initial state; give {what} "
+                f"({model.n_x} numbers: {', '.join(model.state_names)})"
+            )
+        x0 = DEFAULT_STATES[model.name]
+    if len(x0) != model.n_x:
+        raise InputError(
+            f"{what} must have {model.n_x} entries ({', '.join(model.state_names)}) "
+            f"for model {model.name}, got {len(x0)}"
+        )
+    return [float(v) for v in x0]
+
+
+@dataclass
+class WalkJobResult:
+    """A passive walk: the kept steps, the fall if any, and whether it was interrupted."""
+
+    slope_deg: float
+    params: Dict[str, float]
+    x0: List[float]
+    walk: object  # ilc.sim.hybrid.WalkResult
+    model: str = DEFAULT_MODEL
+
+    @property
+    def fell(self) -> bool:
+        return self.walk.fell
+
+    @property
+    def interrupted(self) -> bool:
+        return self.walk.interrupted
+
+    def to_json(self) -> Dict:
+        w = self.walk
+        return {
+            "model": self.model,
+            "slope_deg": self.slope_deg,
+            "params": self.params,
+            "x0": self.x0,
+            "steps": [
+                {
+                    "index": s.index,
+                    "post_impact": s.x_post.tolist(),
+                    "pre_impact": s.x_pre.tolist(),
+                    "t_impact": s.t_impact,
+                    "step_length": s.step_length,
+                    "energy_pre": s.energy_pre,
+                    "energy_post": s.energy_post,
+                }
+                for s in w.steps
+            ],
+            "steps_completed": w.steps_completed,
+            "interrupted": w.interrupted,
+            "fell": w.fell,
+            "fall_reason": w.fall_reason,
+            "fall": None
+            if w.fall is None
+            else {"step": w.fall.step_index, "time": w.fall.time, "reason": w.fall.reason},
+        }
+
+
+def walk_job(
+    slope_deg: float,
+    steps: int,
+    x0: Optional[Sequence[float]] = None,
+    g: Optional[float] = None,
+    keep: Optional[int] = None,
+    record: bool = False,
+    progress: Optional[Callable[[int], None]] = None,
+    max_memory: Optional[int] = None,
+    model: str = DEFAULT_MODEL,
+    params: Optional[Dict[str, float]] = None,
+) -> WalkJobResult:
+    """Walk ``model`` passively down ``slope_deg`` for ``steps`` steps.
+
+    ``keep`` keeps only the last steps; ``record`` keeps trajectories (for figures);
+    ``params`` sets any other parameter of the model.
+    """
+    from ilc.sim.hybrid import SimulationOptions, walk
+
+    robot = walker(model)
+    full = walker_params(slope_deg, g, robot, params)
+    start = initial_state(robot, x0)
+    result = walk(
+        robot,
+        np.array(start),
+        steps,
+        params=full,
+        options=SimulationOptions(record_trajectory=record),
+        progress=progress,
+        keep=keep,
+        max_memory=max_memory,
+    )
+    return WalkJobResult(slope_deg, robot.params(**full), start, result, robot.name)
+
+
+@dataclass
+class FixedPointJobResult:
+    """A periodic passive gait: its post-impact state, period, multipliers and its events.
+
+    ``event_times`` and ``energy_lost`` are keyed by event (``heel_strike``): the time of the
+    event within the step (s) and the energy the impact takes (J).
+    """
+
+    slope_deg: float
+    fixed_point: object  # ilc.sim.poincare.FixedPoint
+    event_times: Dict[str, float]
+    energy_lost: Dict[str, float]
+    model: str = DEFAULT_MODEL
+
+    def to_json(self) -> Dict:
+        fp = self.fixed_point
+        return {
+            "state": fp.state.tolist(),
+            "period": fp.period,
+            "step_length": fp.step_length,
+            "residual": fp.residual,
+            "iterations": fp.iterations,
+            "multipliers": complex_pairs(fp.multipliers),
+            "spectral_radius": fp.spectral_radius,
+            "stable": fp.stable,
+            "slope_deg": self.slope_deg,
+            "model": self.model,
+            "event_times": self.event_times,
+            "energy_lost": self.energy_lost,
+        }
+
+
+def fixed_point_job(
+    slope_deg: float,
+    guess: Optional[Sequence[float]] = None,
+    g: Optional[float] = None,
+    model: str = DEFAULT_MODEL,
+    params: Optional[Dict[str, float]] = None,
+) -> FixedPointJobResult:
+    """The passive gait of a slope by Newton on the step map (residual <= 1e-10)."""
+    from ilc.sim.hybrid import simulate_step
+    from ilc.sim.poincare import NoGaitError, fixed_point
+
+    robot = walker(model)
+    full = walker_params(slope_deg, g, robot, params)
+    start = initial_state(robot, guess, "guess")
+    try:
+        fp = fixed_point(robot, np.array(start), params=full)
+    except NoGaitError as exc:
+        raise InputError(f"slope {slope_deg:g} deg: {exc}") from None
+    step = simulate_step(robot, fp.state, None, full)  # the periodic step itself, once more
+    return FixedPointJobResult(
+        slope_deg,
+        fp,
+        {"heel_strike": step.t_impact},
+        {"heel_strike": step.energy_pre - step.energy_post},
+        robot.name,
+    )
