@@ -193,3 +193,25 @@ def add_subcommand(sub, name: str, summary: str, description: str = "", epilog: 
         epilog=f"{epilog}\n\n{examples}" if epilog else examples,
         formatter_class=HelpFormatter,
     )
+
+
+def add_model_options(p) -> None:
+    """``--model`` (any generated walker) and ``--param NAME=VALUE`` (repeatable)."""
+    import generated
+
+    walkers = [n for n in generated.MODEL_NAMES if generated.get(n).is_walker]
+    p.add_argument(
+        "--model",
+        choices=walkers,
+        default="compass_gait",
+        help="the walker (default compass_gait)",
+    )
+    p.add_argument(
+        "--param",
+        type=param_assignment,
+        action="append",
+        default=None,
+        metavar="NAME=VALUE",
+        help="set any parameter of the model (repeatable; see `ilc models`); "
+        "the slope is --slope-deg (default: the model's defaults)",
+    )

@@ -15,12 +15,12 @@ import textwrap
 import threading
 from typing import List, Optional
 
-import generated
 from ilc.app import commands, commands_walk
 from ilc.app.argtypes import (
     LAWS_TEXT,
     HelpFormatter,
     Parser,
+    add_model_options,
     add_subcommand,
     finite_float,
     gain_list,
@@ -28,7 +28,6 @@ from ilc.app.argtypes import (
     memory_size,
     nonempty_path,
     nonnegative_int,
-    param_assignment,
     positive_int,
     state_vector,
 )
@@ -61,26 +60,8 @@ def build_parser() -> argparse.ArgumentParser:
             ),
         )
 
-    def model_options(p):
-        walkers = [n for n in generated.MODEL_NAMES if generated.get(n).is_walker]
-        p.add_argument(
-            "--model",
-            choices=walkers,
-            default="compass_gait",
-            help="the walker (default compass_gait)",
-        )
-        p.add_argument(
-            "--param",
-            type=param_assignment,
-            action="append",
-            default=None,
-            metavar="NAME=VALUE",
-            help="set any parameter of the model (repeatable; see `ilc models`); "
-            "the slope is --slope-deg (default: the model's defaults)",
-        )
-
     def walker_options(p):
-        model_options(p)
+        add_model_options(p)
         p.add_argument(
             "--slope-deg",
             type=finite_float,
@@ -250,7 +231,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--method", choices=("d-impulse", "pd"), required=True, help="the learning method (above)"
     )
-    model_options(p)
+    add_model_options(p)
     p.add_argument("--steps", type=positive_int, required=True, help="learning steps (trials)")
     p.add_argument(
         "--gains",

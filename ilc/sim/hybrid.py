@@ -44,6 +44,7 @@ from ilc.sim.steps import (
     Step,
     StepSensitivity,
     WalkResult,
+    upright_hip_height,
 )
 
 __all__ = [
@@ -65,25 +66,6 @@ __all__ = [
 def check_state(model, x, what="state") -> np.ndarray:
     """``x`` as a finite state vector, shape ``(n_x,)``; ``what`` names it in an InputError."""
     return finite_vector(x, model.state_names, what)
-
-
-def _limits(model, params, options):
-    """``(max_step_time, min_step_length, min_hip_height)``: the options, or the model's scales."""
-    height = upright_hip_height(model, params)
-    g = model.params(**params).get("g", 9.81)  # every walker here declares g
-    max_time = (
-        10.0 * math.sqrt(height / g) if options.max_step_time is None else options.max_step_time
-    )
-    min_step = 1e-3 * height if options.min_step_length is None else options.min_step_length
-    min_hip = 0.5 * height if options.min_hip_height is None else options.min_hip_height
-    return max_time, min_step, min_hip
-
-
-def upright_hip_height(model, params) -> float:
-    """Hip height above the ground line with the stance leg vertical in the world."""
-    q = np.zeros(model.n_q)
-    q[0] = -params.get("slope", 0.0)
-    return float(model.hip_position(q, **params)[1])
 
 
 class _Chain:
@@ -149,7 +131,7 @@ def simulate_step(
     x_start = check_state(model, x0, "initial state")
     step_input = step_input or Passive(model.n_u)
     nx, nu, nq = model.n_x, model.n_u, model.n_q
-    max_time, min_step, hip_min = _limits(model, params, options)
+    max_time, min_step, hip_min = options.limits(model, params)
 
     chain = _Chain(nx) if sensitivities else None
     x = x_start

@@ -59,6 +59,18 @@ class SimulationOptions:
         if self.min_step_length is not None and not self.min_step_length >= 0:
             raise InputError("SimulationOptions.min_step_length must be >= 0")
 
+    def limits(self, model, params: dict):
+        """``(max_step_time, min_step_length, min_hip_height)`` for ``model``: the values
+        given, or the defaults from its scales (above)."""
+        height = upright_hip_height(model, params)
+        g = model.params(**params).get("g", 9.81)  # every walker here declares g
+        max_time = self.max_step_time
+        if max_time is None:
+            max_time = 10.0 * math.sqrt(height / g)
+        min_step = 1e-3 * height if self.min_step_length is None else self.min_step_length
+        min_hip = 0.5 * height if self.min_hip_height is None else self.min_hip_height
+        return max_time, min_step, min_hip
+
 
 @dataclass
 class Fall:
@@ -156,3 +168,10 @@ class WalkResult:
 
     def post_impact_states(self) -> np.ndarray:
         return np.array([s.x_post for s in self.steps])
+
+
+def upright_hip_height(model, params) -> float:
+    """Hip height above the ground line with the stance leg vertical in the world."""
+    q = np.zeros(model.n_q)
+    q[0] = -params.get("slope", 0.0)
+    return float(model.hip_position(q, **params)[1])
