@@ -32,12 +32,28 @@ from functools import cached_property
 from typing import Tuple
 
 import sympy as sp
+from sympy.polys.matrices import DomainMatrix
+from sympy.simplify.fu import TR8
 
 from .mechanism import Link, Mechanism, PointMass
+
+# Above this many coordinates the linearisation is not passed through ``sp.simplify`` (which
+# takes over ten minutes on the 5 x 5 inverse of a parametric inertia); it is solved
+# fraction-free instead, with one shared denominator (see :attr:`Derivation.linearisation`).
+SIMPLIFY_MAX_COORDINATES = 3
 
 
 def _jacobian(vec, wrt) -> sp.Matrix:
     return sp.Matrix(vec).jacobian(sp.Matrix(wrt))
+
+
+def reduce_trig(expr: sp.Expr) -> sp.Expr:
+    """Products of sines and cosines rewritten as sums (``cos a cos b = (cos(a-b) + cos(a+b))/2``).
+
+    Expanded, this cancels what ``sp.trigsimp`` merges in planar energies (``sin^2 + cos^2``,
+    ``cos a cos b + sin a sin b``) in a fraction of the time, exactly.
+    """
+    return sp.expand(TR8(sp.expand(expr)))
 
 
 def tidy(expr: sp.Expr) -> sp.Expr:
@@ -114,7 +130,7 @@ class Derivation:
         for body in self.mechanism.bodies:
             px, py = body.position if isinstance(body, PointMass) else body.com
             pe -= body.mass * (gx * px + gy * py)
-        return tidy(sp.trigsimp(pe))
+        return tidy(reduce_trig(pe))
 
     @property
     def lagrangian(self) -> sp.Expr:
@@ -124,7 +140,7 @@ class Derivation:
     @cached_property
     def mass_matrix(self) -> sp.Matrix:
         hess = sp.hessian(self._kinetic(self.q, self.dq), list(self.dq))
-        return hess.applyfunc(lambda e: tidy(sp.trigsimp(sp.expand(e))))
+        return hess.applyfunc(lambda e: tidy(reduce_trig(e)))
 
     @cached_property
     def christoffel(self):
@@ -190,12 +206,37 @@ class Derivation:
         reduces to ``A = [[0, I], [-M0^-1 G0, -M0^-1 D]]``, ``B = [[0], [M0^-1 B(q*)]]``.
         """
         n = self.n
+        if n > SIMPLIFY_MAX_COORDINATES:
+            return self._linearisation_fraction_free()
         m_inv = self.linear_mass_matrix.inv()
         lower = sp.Matrix.hstack(-m_inv * self.linear_gravity_matrix, -m_inv * self.damping_matrix)
         a = sp.Matrix.vstack(sp.Matrix.hstack(sp.zeros(n, n), sp.eye(n)), lower)
         b_in = self.input_matrix.subs(self.equilibrium_substitution)
         b = sp.Matrix.vstack(sp.zeros(n, b_in.shape[1]), m_inv * b_in)
         return a.applyfunc(sp.simplify), b.applyfunc(sp.simplify)
+
+    def _linearisation_fraction_free(self) -> Tuple[sp.Matrix, sp.Matrix]:
+        """The same ``(A, B)``, as polynomials over the shared denominator ``det M0``.
+
+        ``M0``, ``G0``, ``D`` and ``B(q*)`` are polynomial in the parameters, so a fraction-free
+        solve over the polynomial ring gives exact numerators and one denominator without any
+        gcd or simplification (the C computes the denominator once).
+        """
+        n = self.n
+        b_in = self.input_matrix.subs(self.equilibrium_substitution)
+        rhs = sp.Matrix.hstack(self.linear_gravity_matrix, self.damping_matrix, b_in)
+        ring = sp.ZZ[self.params] if self.params else sp.ZZ
+        num, den = (
+            DomainMatrix.from_Matrix(self.linear_mass_matrix)
+            .convert_to(ring)
+            .solve_den(DomainMatrix.from_Matrix(rhs).convert_to(ring))
+        )
+        den = ring.to_sympy(den)
+        x = num.to_Matrix().applyfunc(lambda e: e / den)
+        lower = -x[:, : 2 * n]
+        a = sp.Matrix.vstack(sp.Matrix.hstack(sp.zeros(n, n), sp.eye(n)), lower)
+        b = sp.Matrix.vstack(sp.zeros(n, b_in.shape[1]), x[:, 2 * n :])
+        return a, b
 
     # -- walking: guard and impact --------------------------------------------------------
     def _require_walking(self):
@@ -226,7 +267,7 @@ class Derivation:
         dqe = sp.Matrix([sp.Symbol("d" + str(c), real=True) for c in qe])
         ke = self._kinetic(qe, dqe, offset=(qe[-2], qe[-1]))
         hess = sp.hessian(ke, list(dqe))
-        return hess.applyfunc(lambda e: sp.trigsimp(sp.expand(e)))
+        return hess.applyfunc(reduce_trig)
 
     @cached_property
     def extended_foot_jacobian(self) -> sp.Matrix:

@@ -183,13 +183,21 @@ def pvec(name, params) -> np.ndarray:
 
 
 def guard_state(name, rng, q1=None) -> np.ndarray:
-    """A pre-impact state of a walker: swing foot on the ground ahead (``q2 = -2 q1``)."""
+    """A pre-impact state of a walker: swing foot on the ground ahead.
+
+    The legs are mirror images about the hip, which puts the swing foot on the ground: the
+    relabelled first two coordinates are the negated ones (``q2 = -2 q1`` for the compass
+    gaits). The smallest change of ``q2..qn`` from their draw that makes ``(R q)[:2] = -q[:2]``
+    gives it for any walker's relabelling ``R``.
+    """
     n = model(name).n_q
     q1 = rng.uniform(-0.4, -0.1) if q1 is None else q1
     q = np.zeros(n)
-    q[0], q[1] = q1, -2 * q1
+    q[0] = q1
     if n > 2:
         q[2:] = rng.uniform(-0.3, 0.3, n - 2)
+    a = reference(name).relabel[:2] + np.eye(n)[:2]
+    q[1:] -= np.linalg.lstsq(a[:, 1:], a @ q, rcond=None)[0]
     return np.concatenate([q, rng.uniform(-2.0, 2.0, n)])
 
 

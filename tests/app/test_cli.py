@@ -6,6 +6,7 @@ import sys
 
 from conftest import ROOT, run_python
 
+import generated
 from ilc.app.cli import main
 
 
@@ -25,7 +26,8 @@ def test_runtime_does_not_import_sympy():
 def test_models_json(capsys):
     assert main(["models", "--json"]) == 0
     models = {m["name"]: m for m in json.loads(capsys.readouterr().out)["models"]}
-    assert set(models) == {"compass_gait", "pendulum", "compass_gait_torso"}
+    assert set(models) == set(generated.manifest()["models"])
+    assert {"compass_gait", "pendulum"} <= set(models)
     params = {p["name"]: p for p in models["compass_gait"]["parameters"]}
     assert params["m"]["default"] == 5.0 and params["m"]["range"] == "> 0"
     assert models["compass_gait"]["state"] == ["q1", "q2", "dq1", "dq2"]

@@ -105,13 +105,16 @@ def test_impact_conserves_angular_momentum_about_the_impact_point(name, rng):
         xp = gen.impact(xm, **params)
         before = ref.angular_momentum(xm, p, about=ref.foot(xm[:n], p))
         after = ref.angular_momentum(xp, p, about=np.zeros(2))  # new stance foot = impact point
-        assert abs(after - before) < 1e-12 * max(1.0, abs(before))
-        # The trailing leg (old stance leg, new swing leg) keeps its momentum about the hip.
-        hip_m = ref.body_state("hip", xm[:n], xm[n:], p)[1]
-        hip_p = ref.body_state("hip", xp[:n], xp[n:], p)[1]
-        lead = ref.angular_momentum(xm, p, about=hip_m, bodies=["stance_leg"])
-        trail = ref.angular_momentum(xp, p, about=hip_p, bodies=["swing_leg"])
-        assert abs(trail - lead) < 1e-12 * max(1.0, abs(lead))
+        tol = 1e-11 if name == "five_link" else 1e-12  # its impact solve: test_generated_vs_sympy
+        assert abs(after - before) < tol * max(1.0, abs(before))
+        # The trailing leg (old stance leg, new swing leg) keeps its momentum about the hip:
+        # the bodies named stance_* before the impact, swing_* after it.
+        hip_m, hip_p = gen.hip_position(xm[:n], **params), gen.hip_position(xp[:n], **params)
+        stance = [b for b in ref.bodies if b.startswith("stance_")]
+        swing = ["swing_" + b[len("stance_") :] for b in stance]
+        lead = ref.angular_momentum(xm, p, about=hip_m, bodies=stance)
+        trail = ref.angular_momentum(xp, p, about=hip_p, bodies=swing)
+        assert abs(trail - lead) < tol * max(1.0, abs(lead))
 
 
 @pytest.mark.parametrize("name", WALKERS)

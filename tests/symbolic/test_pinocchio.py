@@ -523,4 +523,12 @@ def test_impact_map(name, rng):
         columns = [
             walker.relabel @ pinocchio_impact(walker, params, q, e)[3][2:] for e in np.eye(n)
         ]
-        Worst.check(name, "reset_matrix", gen.reset_matrix(q, **params), np.array(columns).T, 1.0)
+        expected = np.array(columns).T
+        # Relative to the matrix's own size, like every other quantity here.
+        Worst.check(
+            name,
+            "reset_matrix",
+            gen.reset_matrix(q, **params),
+            expected,
+            max(1.0, float(np.abs(expected).max())),
+        )
