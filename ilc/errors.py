@@ -11,7 +11,7 @@ from __future__ import annotations
 # One class for the loader and the runtime, so that one ``except InputError`` covers both.
 from generated.errors import InputError
 
-__all__ = ["InputError", "OutputPathError", "MemoryBudgetError", "WalkerFell", "LearningDiverged"]
+__all__ = ["InputError", "OutputPathError", "MemoryBudgetError", "WalkerFell"]
 
 
 class OutputPathError(InputError):
@@ -32,7 +32,3 @@ class WalkerFell(RuntimeError):
     def __init__(self, fall):
         super().__init__(str(fall))
         self.fall = fall
-
-
-class LearningDiverged(RuntimeError):
-    """A learning run whose errors grew past its divergence bound."""

@@ -29,25 +29,20 @@ def int_at_least(value, minimum: int, name: str) -> int:
     return int(value)
 
 
+def nonnegative_int(value, name: str) -> int:
+    """``value`` as an ``int >= 0``; bools and floats are refused."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise InputError(f"{name} must be a non-negative integer, got {value!r}")
+    return int(value)
+
+
 def positive_finite(value, name: str) -> float:
-    """``value`` as a finite ``float > 0``."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a positive number, got {value!r}") from None
+    """``value`` as a finite ``float > 0``; bools, strings and other non-numbers are refused."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InputError(f"{name} must be a positive number, got {value!r}")
+    v = float(value)
     if not (math.isfinite(v) and v > 0):
-        raise InputError(f"{name} must be positive and finite, got {value!r}")
-    return v
-
-
-def finite(value, name: str) -> float:
-    """``value`` as a finite ``float``."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v):
-        raise InputError(f"{name} must be finite, got {value!r}")
+        raise InputError(f"{name} must be a positive number, got {value!r}")
     return v
 
 

@@ -24,6 +24,7 @@ from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from ilc.core.validation import nonnegative_int
 from ilc.errors import InputError
 from ilc.learn.plants import LTIPlant, check_samples
 
@@ -221,11 +222,8 @@ class Anticipatory(UpdateLaw):
     name = "anticipatory"
 
     def __init__(self, gain, shift: int):
-        if isinstance(shift, bool) or not isinstance(shift, (int, np.integer)) or shift < 0:
-            raise InputError(
-                f"anticipation shift Delta must be a non-negative integer, got {shift!r}"
-            )
-        self.gain, self.shift = gain, int(shift)
+        self.gain = gain
+        self.shift = nonnegative_int(shift, "anticipation shift Delta")
 
     def terms(self, p, q):
         return [(self.shift, gain_matrix(self.gain, p, q, "L"))]

@@ -10,14 +10,13 @@ with ``X`` the stacked states, ``U`` the stacked inputs and ``Cbar = I (x) C``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Optional, Tuple
 
 import numpy as np
 
 import generated
-from ilc.core.validation import int_at_least
+from ilc.core.validation import int_at_least, positive_finite
 from ilc.errors import InputError
 from ilc.sim.linearised import zero_order_hold
 
@@ -190,9 +189,7 @@ def from_model(
     InputError
         If ``ts`` is not positive and finite, or a matrix has the wrong shape.
     """
-    ts = float(ts)
-    if not (math.isfinite(ts) and ts > 0):
-        raise InputError(f"sample time must be positive and finite, got {ts}")
+    ts = positive_finite(ts, "sample time ts")
     a, b = model.linearize(**(params or {}))
     if input_matrix is not None:
         b = _matrix(input_matrix, "input_matrix", rows=a.shape[0])

@@ -19,7 +19,7 @@ from typing import Callable, Optional, Union
 import numpy as np
 
 from ilc.core.resources import check_budget
-from ilc.core.validation import positive_int
+from ilc.core.validation import positive_finite, positive_int, substeps
 from ilc.errors import InputError
 from ilc.learn.laws import UpdateLaw
 from ilc.learn.plants import LTIPlant, check_samples
@@ -101,6 +101,8 @@ class ModelPlant:
     C: Optional[np.ndarray] = None
 
     def __post_init__(self):
+        self.ts = positive_finite(self.ts, "ModelPlant.ts")
+        self.substeps = substeps(self.substeps, "ModelPlant.substeps")
         self.C = (
             np.eye(self.model.n_x) if self.C is None else np.atleast_2d(np.asarray(self.C, float))
         )

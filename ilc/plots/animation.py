@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 
+from ilc.core.validation import positive_int  # noqa: E402
 from ilc.errors import InputError, OutputPathError  # noqa: E402
 from ilc.plots._common import (  # noqa: E402
     STANCE_COLOUR,
@@ -86,9 +87,8 @@ def animate_walk(
     """
     if not walk.steps:
         raise InputError("animate_walk needs a walk with at least one step")
-    for value, what in ((frames_per_step, "frames_per_step"), (fps, "fps")):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-            raise InputError(f"{what} must be a positive integer, not {value!r}")
+    positive_int(frames_per_step, "frames_per_step")
+    positive_int(fps, "fps")
     params = dict(params or {})
     frames = _frames(model, walk, params, int(frames_per_step))
     pts = np.array([p for st, h, f, _ in frames for p in (st, h, f)])

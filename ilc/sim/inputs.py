@@ -7,11 +7,11 @@ samples stays in compiled code; Python is visited once per sample.
 
 from __future__ import annotations
 
-import math
 from typing import Callable, Optional
 
 import numpy as np
 
+from ilc.core.validation import positive_finite
 from ilc.errors import InputError
 
 
@@ -60,10 +60,7 @@ class Impulse(StepInput):
 
 
 def _check_sample_time(ts) -> float:
-    ts = float(ts)
-    if not (math.isfinite(ts) and ts > 0):
-        raise InputError(f"sample time must be positive and finite, got {ts}")
-    return ts
+    return positive_finite(ts, "sample time")
 
 
 class ZeroOrderHold(StepInput):

@@ -13,6 +13,7 @@ from typing import List, Optional
 import numpy as np
 
 from generated.events import WalkEvent
+from ilc.core.validation import positive_finite
 from ilc.errors import InputError
 
 # The compiled loop's falls (generated.events.WalkEvent), plus the one the simulator adds.
@@ -54,8 +55,7 @@ class SimulationOptions:
             v = getattr(self, name)
             if v is None and name == "max_step_time":
                 continue
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise InputError(f"SimulationOptions.{name} must be positive and finite, got {v!r}")
+            positive_finite(v, f"SimulationOptions.{name}")
         if self.min_step_length is not None and not self.min_step_length >= 0:
             raise InputError("SimulationOptions.min_step_length must be >= 0")
 

@@ -6,10 +6,10 @@ Used by :mod:`ilc.walker.job` (which re-exports the public names) and the method
 
 from __future__ import annotations
 
-import math
-from numbers import Integral, Real
+from numbers import Real
 from typing import Dict
 
+from ilc.core.validation import nonnegative_int, positive_finite, positive_int
 from ilc.errors import InputError
 from ilc.walker.learning_operator import THESIS_KD_PD, THESIS_KP_PD, design_gains
 from ilc.walker.pd_ilc import history_width
@@ -33,25 +33,12 @@ def check_arguments(method, steps, kd_scale, continuation_steps, gains) -> int:
     """
     if method not in METHODS:
         raise InputError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
-    if isinstance(steps, bool) or not isinstance(steps, Integral) or steps < 1:
-        raise InputError(f"steps must be a positive integer, got {steps!r}")
-    if (
-        isinstance(kd_scale, bool)
-        or not isinstance(kd_scale, Real)
-        or not (math.isfinite(kd_scale) and kd_scale > 0)
-    ):
-        raise InputError(f"kd_scale must be a positive number, got {kd_scale!r}")
-    if (
-        isinstance(continuation_steps, bool)
-        or not isinstance(continuation_steps, Integral)
-        or continuation_steps < 0
-    ):
-        raise InputError(
-            f"continuation_steps must be a non-negative integer, got {continuation_steps!r}"
-        )
+    steps = positive_int(steps, "steps")
+    positive_finite(kd_scale, "kd_scale")
+    nonnegative_int(continuation_steps, "continuation_steps")
     if method == "pd" and gains not in GAINS:
         raise InputError(f"unknown gains {gains!r}; choose 'thesis' or 'designed'")
-    return int(steps)
+    return steps
 
 
 def reference_and_gains(model, gains: str, kd_scale: float = 1.0):
