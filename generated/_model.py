@@ -19,7 +19,7 @@ from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
-from . import _build
+from . import _build, _phase_loop
 from ._backends import CasadiFunction, CFunction, CLibrary
 from ._function import ModelFunction, ParameterInfo, _as_real
 from .errors import InputError
@@ -48,6 +48,9 @@ class Model:
         self._default_vec = np.array([p.default for p in self.parameters])
         self._default_vec.setflags(write=False)
         self.function_names: Tuple[str, ...] = tuple(entry["functions"])
+        #: The hybrid cycle (walkers): one dict per phase, as ``symbolic.cycle_codegen`` writes.
+        self.cycle: Tuple[Dict, ...] = tuple(entry.get("cycle", ()))
+        self.default_state: Tuple[float, ...] = tuple(entry.get("initial_state", ()))
         self._lock = threading.Lock()
         self._library = None
         self.backend: Optional[str] = None  # "c" or "casadi" once loaded
@@ -218,16 +221,33 @@ class Model:
             raise InputError(f"{self.name}.{name}: step h must be positive and finite, got {h}")
         return x0, u, stride, h, int(n_steps)
 
-    def rollout_sens(self, x0, u, h: float, n_steps: int, **params):
+    def phase(self, name: str) -> Dict:
+        """The cycle entry of phase ``name``."""
+        for entry in self.cycle:
+            if entry["name"] == name:
+                return entry
+        raise InputError(
+            f"model {self.name!r} has no phase {name!r}; "
+            f"phases: {', '.join(e['name'] for e in self.cycle) or 'none'}"
+        )
+
+    @property
+    def multi_phase(self) -> bool:
+        return len(self.cycle) > 1
+
+    def rollout_sens(self, x0, u, h: float, n_steps: int, *, phase=None, **params):
         """Like :meth:`rollout` for a constant ``u``, also returning the sensitivities.
 
         Returns ``(trajectory, Phi, Gamma)`` with ``Phi = dx_N/dx_0`` (``n_x x n_x``) and
         ``Gamma = dx_N/du`` (``n_x x n_u``), chained step by step in compiled code.
         """
         x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, True, "rollout_sens")
-        return self.rk4_step_sens._backend().rollout_sens(
-            x0, u, h, self.param_vector(**params), n_steps
+        fn = (
+            self.rk4_step_sens
+            if phase is None
+            else getattr(self, self.phase(phase)["rk4_step_sens"])
         )
+        return fn._backend().rollout_sens(x0, u, h, self.param_vector(**params), n_steps)
 
     def walk_segment(
         self, x0, u, h: float, n_steps: int, min_step: float, min_hip: float, **params
@@ -249,4 +269,44 @@ class Model:
         step, monitor = self.rk4_step._backend(), self.walk_monitor._backend()
         return step.walk_segment(
             monitor, x0, u, h, self.param_vector(**params), n_steps, float(min_step), float(min_hip)
+        )
+
+    def walk_phase(
+        self, phase: str, x0, u, h: float, n_steps: int, arm_min, armed, min_hip: float, **params
+    ):
+        """RK4 steps of ``phase`` under constant ``u`` until one of its events or a fall.
+
+        After every step the compiled loop evaluates ``phase_monitor_<phase>`` (hip height,
+        then per event the falling guard and the arming value) and stops at: 1 an armed event
+        whose guard fell from above zero to at most zero (an event is armed, for the rest of
+        the phase, from the first state whose arming value exceeds ``arm_min[i]``), 2 the hip
+        below ``min_hip``, 3 the hip on the ground line, 4 a non-finite state.
+
+        Returns ``(trajectory, monitor_values, event, fired, armed)``: ``fired`` lists the
+        indices (in the phase's events) that fired, ``armed`` the flags to pass on to the next
+        segment of the same phase.
+        """
+        entry = self.phase(phase)
+        if entry["monitor"] is None:
+            raise InputError(f"model {self.name!r} has one phase: use walk_segment()")
+        x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, True, "walk_phase")
+        n_events = len(entry["events"])
+        arm_min = np.asarray(arm_min, dtype=float).reshape(-1)
+        armed = np.asarray(armed, dtype=bool).reshape(-1)
+        if arm_min.shape != (n_events,) or armed.shape != (n_events,):
+            raise InputError(f"{self.name}.walk_phase: arm_min and armed need {n_events} entries")
+        step = getattr(self, entry["rk4_step"])._backend()
+        monitor = getattr(self, entry["monitor"])._backend()
+        loop = _phase_loop.walk_phase_c if self.backend == "c" else _phase_loop.walk_phase_casadi
+        return loop(
+            step,
+            monitor,
+            x0,
+            u,
+            h,
+            self.param_vector(**params),
+            n_steps,
+            arm_min,
+            armed,
+            float(min_hip),
         )

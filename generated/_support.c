@@ -123,3 +123,55 @@ int ilc_walk_segment(casadi_fn step, casadi_fn monitor, cint n_steps, cint nx, c
   }
   return 0;
 }
+
+/* Walking phase of a multi-phase walker: up to n_steps RK4 steps of step(x, u, h, params),
+   stopping at the first event of the phase or a fall. monitor(x, params) -> [hip height,
+   s_1, a_1, ..., s_E, a_E], stored per state in mon (1 + 2 E per row). Event i fires in the
+   interval (k, k + 1] when it is armed and s_i falls from > 0 to <= 0; armed[i] (in/out)
+   latches once a_i > arm_min[i] at a state, and is checked before that state's interval.
+   *event: 0 none, 1 an event (*fired: bit i for event i), 2, 3, 4 the falls of
+   ilc_walk_segment. *n_done is the index of the last state written. */
+int ilc_walk_phase(casadi_fn step, casadi_fn monitor, cint n_steps, cint nx, cint n_events,
+                   const double* x0, const double* u, const double* h, const double* params,
+                   const double* arm_min, int* armed, double min_hip, double* traj,
+                   double* mon, cint* n_done, int* event, int* fired,
+                   const double** arg, double** res, cint* iw, double* w,
+                   const double** marg, double** mres, cint* miw, double* mw) {
+  const cint width = 1 + 2 * n_events;
+  memcpy(traj, x0, (size_t)nx * sizeof(double));
+  marg[0] = traj;
+  marg[1] = params;
+  mres[0] = mon;
+  if (monitor(marg, mres, miw, mw, 0)) return 1;
+  for (cint i = 0; i < n_events; ++i)
+    if (mon[2 + 2 * i] > arm_min[i]) armed[i] = 1;
+  arg[1] = u;
+  arg[2] = h;
+  arg[3] = params;
+  *event = 0;
+  *fired = 0;
+  *n_done = n_steps;
+  for (cint k = 0; k < n_steps; ++k) {
+    double* next = traj + (k + 1) * nx;
+    arg[0] = traj + k * nx;
+    res[0] = next;
+    if (step(arg, res, iw, w, 0)) return 1;
+    for (cint i = 0; i < nx; ++i) {
+      if (!isfinite(next[i])) { *event = 4; *n_done = k + 1; return 0; }
+    }
+    double* m = mon + width * (k + 1);
+    const double* m0 = m - width;
+    marg[0] = next;
+    mres[0] = m;
+    if (monitor(marg, mres, miw, mw, 0)) return 1;
+    for (cint i = 0; i < n_events; ++i)
+      if (armed[i] && m0[1 + 2 * i] > 0.0 && m[1 + 2 * i] <= 0.0) *fired |= 1 << i;
+    if (*fired) *event = 1;
+    else if (m[0] <= 0.0) *event = 3;
+    else if (m[0] < min_hip) *event = 2;
+    if (*event) { *n_done = k + 1; return 0; }
+    for (cint i = 0; i < n_events; ++i)
+      if (m[2 + 2 * i] > arm_min[i]) armed[i] = 1;
+  }
+  return 0;
+}

@@ -34,6 +34,7 @@
 #define casadi_f19 CASADI_PREFIX(f19)
 #define casadi_f2 CASADI_PREFIX(f2)
 #define casadi_f20 CASADI_PREFIX(f20)
+#define casadi_f21 CASADI_PREFIX(f21)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
 #define casadi_f5 CASADI_PREFIX(f5)
@@ -45,6 +46,7 @@
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s10 CASADI_PREFIX(s10)
 #define casadi_s11 CASADI_PREFIX(s11)
+#define casadi_s12 CASADI_PREFIX(s12)
 #define casadi_s2 CASADI_PREFIX(s2)
 #define casadi_s3 CASADI_PREFIX(s3)
 #define casadi_s4 CASADI_PREFIX(s4)
@@ -93,6 +95,7 @@ static const casadi_int casadi_s8[3] = {1, 1, 1};
 static const casadi_int casadi_s9[3] = {1, 10, 1};
 static const casadi_int casadi_s10[3] = {2, 1, 1};
 static const casadi_int casadi_s11[3] = {3, 1, 1};
+static const casadi_int casadi_s12[3] = {7, 2, 1};
 
 /* dynamics:(x[10],u[4],params[14])->(dx[10]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
@@ -85935,6 +85938,149 @@ CASADI_SYMBOL_EXPORT int rk4_guard_work(casadi_int *sz_arg, casadi_int* sz_res, 
 CASADI_SYMBOL_EXPORT int rk4_guard_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 2*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skeleton:(q[5],params[14])->(points[7x2]) */
+static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12;
+  a00=0.;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[1]? arg[1][9] : 0;
+  a02=arg[0]? arg[0][0] : 0;
+  a03=sin(a02);
+  a03=(a01*a03);
+  a04=(-a03);
+  if (res[0]!=0) res[0][1]=a04;
+  a04=arg[1]? arg[1][5] : 0;
+  a05=arg[0]? arg[0][1] : 0;
+  a05=(a02+a05);
+  a06=sin(a05);
+  a06=(a04*a06);
+  a07=(a06+a03);
+  a07=(-a07);
+  if (res[0]!=0) res[0][2]=a07;
+  a08=arg[1]? arg[1][1] : 0;
+  a09=arg[0]? arg[0][2] : 0;
+  a09=(a05+a09);
+  a10=sin(a09);
+  a10=(a08*a10);
+  a10=(a10+a06);
+  a10=(a10+a03);
+  a10=(-a10);
+  if (res[0]!=0) res[0][3]=a10;
+  if (res[0]!=0) res[0][4]=a07;
+  a07=arg[0]? arg[0][3] : 0;
+  a07=(a05+a07);
+  a10=sin(a07);
+  a10=(a04*a10);
+  a11=(a10-a06);
+  a11=(a11-a03);
+  if (res[0]!=0) res[0][5]=a11;
+  a11=arg[0]? arg[0][4] : 0;
+  a11=(a07+a11);
+  a12=sin(a11);
+  a12=(a01*a12);
+  a10=(a10+a12);
+  a10=(a10-a06);
+  a10=(a10-a03);
+  if (res[0]!=0) res[0][6]=a10;
+  if (res[0]!=0) res[0][7]=a00;
+  a02=cos(a02);
+  a02=(a01*a02);
+  if (res[0]!=0) res[0][8]=a02;
+  a05=cos(a05);
+  a05=(a04*a05);
+  a00=(a05+a02);
+  if (res[0]!=0) res[0][9]=a00;
+  a09=cos(a09);
+  a08=(a08*a09);
+  a08=(a08+a05);
+  a08=(a08+a02);
+  if (res[0]!=0) res[0][10]=a08;
+  if (res[0]!=0) res[0][11]=a00;
+  a07=cos(a07);
+  a04=(a04*a07);
+  a00=(a00-a04);
+  if (res[0]!=0) res[0][12]=a00;
+  a11=cos(a11);
+  a01=(a01*a11);
+  a00=(a00-a01);
+  if (res[0]!=0) res[0][13]=a00;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skeleton(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f21(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skeleton_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skeleton_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skeleton_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skeleton_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skeleton_n_in(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_int skeleton_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skeleton_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skeleton_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "params";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skeleton_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "points";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skeleton_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s5;
+    case 1: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skeleton_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s12;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skeleton_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skeleton_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;

@@ -92,6 +92,9 @@ def rk4_step(x: ArrayLike, u: ArrayLike, h: ArrayLike, *, m_T: float = 12.0, l_T
 def rk4_step_sens(x: ArrayLike, u: ArrayLike, h: ArrayLike, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Tuple[Array, Array, Array]:
     """x (10,), u (4,), h (1,) -> x_next (10,), jac_x (10, 10), jac_u (10, 4)."""
 
+def skeleton(q: ArrayLike, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Array:
+    """q (5,) -> points (7, 2)."""
+
 def swing_foot(q: ArrayLike, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Array:
     """q (5,) -> position (2,)."""
 

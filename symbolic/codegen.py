@@ -24,6 +24,7 @@ import casadi as ca
 import sympy as sp
 
 from . import stubs
+from .cycle_codegen import add_cycle_functions, cycle_manifest, phase_acceleration, primary_phase
 from .derivation import Derivation, derive
 from .mechanism import Mechanism
 from .models import MODEL_MODULES, load
@@ -31,7 +32,13 @@ from .to_casadi import SympyToCasadi
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 # Files whose content determines the generated output of every model.
-GENERATOR_FILES = ("mechanism.py", "derivation.py", "to_casadi.py", "codegen.py")
+GENERATOR_FILES = (
+    "mechanism.py",
+    "derivation.py",
+    "to_casadi.py",
+    "codegen.py",
+    "cycle_codegen.py",
+)
 
 
 @dataclass
@@ -62,7 +69,13 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
 
     mass, cor, grav = conv(d.mass_matrix), conv(d.coriolis_matrix), conv(d.gravity_vector)
     b_in, damp = conv(d.input_matrix), conv(d.damping_matrix)
-    ddq = ca.solve(mass, b_in @ u - cor @ dq - grav - damp @ dq)
+    force = b_in @ u - cor @ dq - grav - damp @ dq
+    multi_phase = mechanism.walking is not None and len(mechanism.walking.cycle) > 1
+    if multi_phase:  # the primary phase keeps the unsuffixed names (cycle_codegen)
+        primary = primary_phase(mechanism.walking.cycle)
+        ddq = phase_acceleration(mass, force, d.free_indices(primary.locked), n)
+    else:
+        ddq = ca.solve(mass, force)
     dx = ca.vertcat(dq, ddq)
 
     fns, matrices = [], set()
@@ -125,7 +138,12 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
         ["jac_x", "jac_u"],
     )
 
-    if mechanism.walking is not None:
+    if multi_phase:
+        add_cycle_functions(add, d, conv, dict(x=x, q=q, dq=dq, u=u, p=p, h=h), force)
+        foot, hip = conv(d.foot_position), conv(sp.Matrix(mechanism.walking.hip))
+        add("swing_foot", [q], ["q"], [foot], ["position"])
+        add("hip_position", [q], ["q"], [hip], ["position"])
+    elif mechanism.walking is not None:
         reset = _reset_matrix(d, conv)
         relabel = ca.DM(sp.matrix2numpy(d.relabel, dtype=float))
         height = conv(d.guard)
@@ -156,6 +174,9 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
             [g_next, ca.jacobian(g_next, h)],
             ["height", "dheight_dh"],
         )
+    if mechanism.walking is not None and mechanism.walking.skeleton:
+        points = ca.horzcat(*[ca.vertcat(*map(conv, pt)) for pt in mechanism.walking.skeleton])
+        add("skeleton", [q], ["q"], [points.T], ["points"], ["points"])
     return ModelFunctions(mechanism, fns, frozenset(matrices))
 
 
@@ -240,6 +261,8 @@ def manifest_entry(model: ModelFunctions, c_text: str, serialized: str) -> Dict:
         "state": coords + ["d" + c for c in coords],
         "inputs": list(mech.input_names),
         "walking": mech.walking is not None,
+        "cycle": cycle_manifest(mech) if mech.walking is not None else [],
+        "initial_state": list(mech.walking.initial_state) if mech.walking is not None else [],
         "parameters": [
             {
                 "name": p.name,

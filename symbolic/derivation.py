@@ -272,8 +272,11 @@ class Derivation:
     @cached_property
     def extended_foot_jacobian(self) -> sp.Matrix:
         """Jacobian of the swing-foot position in the extended coordinates."""
+        return self._contact_jacobian(self.foot_position)
+
+    def _contact_jacobian(self, contact) -> sp.Matrix:
         qe = self.extended_coordinates
-        foot = self.foot_position + sp.Matrix([qe[-2], qe[-1]])
+        foot = sp.Matrix(contact) + sp.Matrix([qe[-2], qe[-1]])
         return _jacobian(foot, qe)
 
     @cached_property
@@ -288,6 +291,48 @@ class Derivation:
     @property
     def relabel(self) -> sp.Matrix:
         return self._require_walking().relabel
+
+    # -- hybrid cycle: phases and events ---------------------------------------------------
+    @property
+    def phases(self):
+        return self._require_walking().cycle
+
+    def free_indices(self, locked) -> Tuple[int, ...]:
+        """Indices of the coordinates not in ``locked``."""
+        locked = set(locked)
+        return tuple(i for i, c in enumerate(self.mechanism.coordinates) if c not in locked)
+
+    def selection(self, locked) -> sp.Matrix:
+        """``E`` (``n x n_free``): the velocities that leave ``locked`` at rest, ``dq = E v``."""
+        free = self.free_indices(locked)
+        return sp.Matrix(self.n, len(free), lambda i, j: 1 if i == free[j] else 0)
+
+    def event_locks(self, phase, event) -> Tuple[sp.Symbol, ...]:
+        """Coordinates held rigid through ``event``: the phase's locks and the event's own."""
+        return tuple(dict.fromkeys(phase.locked + tuple(event.locks)))
+
+    def event_impact_matrices(self, phase, event) -> Tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+        """``(lhs, rhs, E)`` with ``dq+ = E lhs^-1 rhs dq-`` (pre-event labels) for ``event``.
+
+        The impulse equations of :attr:`impact_matrices`, reduced to the velocities ``dq = E v``
+        that keep the held coordinates at rest: ``T = [E; -Jq E]`` with a contact (``lhs`` the
+        SPD inertia of the robot pinned at the new contact, locks held), ``T = E`` without
+        (a lock alone: ``lhs = E^T M E``, ``rhs = E^T M``). The heel strike of a walker
+        without locks is exactly :attr:`impact_matrices`.
+        """
+        held = self.event_locks(phase, event)
+        if event.contact is not None and not held and event.name == "heel_strike":
+            if tuple(event.contact) == tuple(self._require_walking().swing_foot):
+                return (*self.impact_matrices, sp.eye(self.n))
+        e = self.selection(held)
+        if event.contact is None:
+            m = self.mass_matrix
+            return (e.T * m * e).applyfunc(tidy), (e.T * m).applyfunc(tidy), e
+        n, me = self.n, self.extended_mass_matrix
+        t = sp.Matrix.vstack(e, -self._contact_jacobian(event.contact)[:, :n] * e)
+        lhs = (t.T * me * t).applyfunc(tidy)
+        rhs = (t.T * me[:, :n]).applyfunc(tidy)
+        return lhs, rhs, e
 
 
 def derive(mechanism: Mechanism) -> Derivation:

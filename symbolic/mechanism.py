@@ -87,18 +87,127 @@ class Link:
 
 
 @dataclass(frozen=True)
+class Event:
+    """A transition of a walker's hybrid cycle: a guard, a reset and the next phase.
+
+    ``guard`` is an expression of ``q`` (and parameters); with ``direction=-1`` the event fires
+    when it falls from above zero to zero or below, with ``direction=+1`` when it rises through
+    zero. ``arm`` keeps it from firing too early: the event is armed from the first sample of
+    its phase at which ``arm > 0`` (it stays armed until the phase ends; ``None``: always
+    armed). The reset is a plastic impact: with a ``contact`` point (the striking foot, in the
+    ground frame of the current stance foot) a no-slip contact, and the coordinates ``locks``
+    (besides those locked in the phase itself) held rigid through it; then the relabelling
+    ``q+ = relabel @ q-`` (also applied to the velocities; ``None`` is the identity). The event
+    named ``heel_strike`` ends a step: its functions keep the names ``guard`` and ``impact``.
+    """
+
+    name: str
+    guard: sp.Expr
+    next_phase: str
+    direction: int = -1
+    arm: Optional[sp.Expr] = None
+    contact: Optional[Vector2] = None
+    locks: Tuple[sp.Symbol, ...] = ()
+    relabel: Optional[sp.Matrix] = None
+
+
+@dataclass(frozen=True)
+class Phase:
+    """One domain of a walker's cycle: the coordinates locked in it and its events.
+
+    A lock holds a coordinate at a constant (``locks = ((q3, 0),)``: a locked knee) with zero
+    velocity; the free coordinates follow the equations of motion restricted to them (rows
+    and columns of ``M``, ``C``, ``G``, ``B`` of the free coordinates), so an input acting only
+    on a locked coordinate does nothing. Holonomic locks of other forms are declared by
+    choosing coordinates in which they lock one coordinate (a relative joint angle).
+    """
+
+    name: str
+    events: Tuple[Event, ...]
+    locks: Tuple[Tuple[sp.Symbol, sp.Expr], ...] = ()
+
+    @property
+    def locked(self) -> Tuple[sp.Symbol, ...]:
+        return tuple(c for c, _ in self.locks)
+
+
+HEEL_STRIKE = "heel_strike"
+
+
+@dataclass(frozen=True)
 class Walking:
-    """Contact data of a biped: the swing foot, and the relabelling at heel strike.
+    """Contact data of a biped: the swing foot, the relabelling at heel strike, its phases.
 
     The stance foot is the origin of the ground frame. At heel strike the swing foot makes a
     plastic, no-slip impact and becomes the new stance foot; coordinates are then relabelled
     as ``q+ = relabel @ q-`` (a constant matrix: the same configuration, in the new labels).
     ``hip`` is the point whose height above the ground tells a fall (and draws stick figures).
+
+    ``phases`` is the hybrid cycle; the first phase follows heel strike. Left empty, the
+    walker has one phase, ``swing``, whose only event is the heel strike (the swing foot's
+    height falling through zero, with contact at the swing foot and this relabelling): the
+    compass gait's cycle. ``skeleton`` names the points that stick diagrams join, in order
+    (default: stance foot, hip, swing foot); ``initial_state`` is a default post-impact state
+    from which :func:`ilc.sim.poincare.fixed_point` finds the passive gait.
     """
 
     swing_foot: Vector2
     relabel: sp.Matrix
     hip: Vector2
+    phases: Tuple[Phase, ...] = ()
+    skeleton: Tuple[Vector2, ...] = ()
+    initial_state: Tuple[float, ...] = ()
+
+    @property
+    def cycle(self) -> Tuple[Phase, ...]:
+        """The phases, with the one-phase default made explicit."""
+        if self.phases:
+            return self.phases
+        heel = Event(
+            HEEL_STRIKE,
+            self.swing_foot[1],
+            "swing",
+            arm=self.swing_foot[0],
+            contact=self.swing_foot,
+            relabel=self.relabel,
+        )
+        return (Phase("swing", (heel,)),)
+
+    def check(self, model: str, coordinates) -> None:
+        """Raise ``ValueError`` for an inconsistent cycle (names, targets, heel strike)."""
+        cycle = self.cycle
+        names = [p.name for p in cycle]
+        if len(set(names)) != len(names) or not all(n.isidentifier() for n in names):
+            raise ValueError(f"model {model}: phase names must be distinct identifiers: {names}")
+        events = [e for p in cycle for e in p.events]
+        event_names = [e.name for e in events]
+        if len(set(event_names)) != len(event_names):
+            raise ValueError(f"model {model}: event names must be distinct: {event_names}")
+        if event_names.count(HEEL_STRIKE) != 1:
+            raise ValueError(f"model {model}: exactly one event must be named {HEEL_STRIKE!r}")
+        for e in events:
+            if not e.name.isidentifier() or e.next_phase not in names or e.direction not in (-1, 1):
+                raise ValueError(
+                    f"model {model}: event {e.name!r} needs an identifier name, a declared "
+                    f"next phase (got {e.next_phase!r}) and direction -1 or +1"
+                )
+            if e.relabel is not None and e.relabel.shape != (len(coordinates),) * 2:
+                raise ValueError(f"model {model}: event {e.name!r}: relabel must be n x n")
+        for p in cycle:
+            if not set(p.locked) <= set(coordinates):
+                raise ValueError(f"model {model}: phase {p.name!r} locks unknown coordinates")
+        if self.initial_state and len(self.initial_state) != 2 * len(coordinates):
+            raise ValueError(f"model {model}: initial_state must have 2n entries")
+
+    def expressions(self) -> Sequence[sp.Expr]:
+        out = list(self.swing_foot) + list(self.hip)
+        out += [c for point in self.skeleton for c in point]
+        for p in self.phases:
+            out += [v for _, v in p.locks]
+            for e in p.events:
+                out += [e.guard] + ([e.arm] if e.arm is not None else [])
+                out += list(e.contact or ())
+        return out
 
 
 @dataclass(frozen=True)
@@ -165,8 +274,10 @@ class Mechanism:
             )
         if self.damping is not None and self.damping.shape != (n, n):
             raise ValueError(f"model {self.name}: damping must be {n}x{n}")
-        if self.walking is not None and self.walking.relabel.shape != (n, n):
-            raise ValueError(f"model {self.name}: relabel matrix must be {n}x{n}")
+        if self.walking is not None:
+            if self.walking.relabel.shape != (n, n):
+                raise ValueError(f"model {self.name}: relabel matrix must be {n}x{n}")
+            self.walking.check(self.name, self.coordinates)
         known = set(self.coordinates) | {p.symbol for p in self.parameters}
         for expr in self._all_expressions():
             unknown = sp.sympify(expr).free_symbols - known
@@ -185,7 +296,7 @@ class Mechanism:
         if self.damping is not None:
             out += list(self.damping)
         if self.walking is not None:
-            out += list(self.walking.swing_foot) + list(self.walking.hip)
+            out += list(self.walking.expressions())
         return out
 
     @property

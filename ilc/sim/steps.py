@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import List, Optional
+from typing import List, Optional, Tuple
 
 import numpy as np
 
@@ -115,6 +115,35 @@ class StepSensitivity:
 
 
 @dataclass
+class EventRecord:
+    """One event of a step (a knee strike, the heel strike): when, and the states around it.
+
+    ``time`` is seconds since the start of the step; energies are in joules, the potential
+    about the stance foot of the step (the configuration does not change at an impact).
+    ``sensitivity`` is set on the heel strike of a step simulated with sensitivities.
+    """
+
+    name: str
+    time: float
+    x_pre: np.ndarray
+    x_post: np.ndarray
+    kinetic_pre: float
+    kinetic_post: float
+    potential: float
+    sensitivity: Optional["StepSensitivity"] = None
+
+    @property
+    def energy_lost(self) -> float:
+        return self.kinetic_pre - self.kinetic_post
+
+    @classmethod
+    def of(cls, model, name, time, x_pre, x_post, params) -> "EventRecord":
+        ke_pre, pe = model.energy(x_pre, **params)
+        ke_post, _ = model.energy(x_post, **params)
+        return cls(name, float(time), x_pre, x_post, float(ke_pre), float(ke_post), float(pe))
+
+
+@dataclass
 class Step:
     """One completed step. Energies are in joules; ``potential`` is taken about the old
     stance foot, so ``kinetic_pre + potential`` and ``kinetic_post + potential`` are the energy
@@ -134,6 +163,8 @@ class Step:
     t: Optional[np.ndarray] = None
     x: Optional[np.ndarray] = None
     sensitivity: Optional[StepSensitivity] = None
+    #: Every event of the step in order, the heel strike last (one-phase walkers: only it).
+    events: Tuple[EventRecord, ...] = ()
 
     @property
     def energy_pre(self) -> float:

@@ -2,7 +2,7 @@
 
 from importlib import import_module
 
-MODEL_MODULES = ("compass_gait", "pendulum", "compass_gait_torso", "five_link")
+MODEL_MODULES = ("compass_gait", "pendulum", "compass_gait_torso", "five_link", "kneed_walker")
 
 
 def load(name: str):

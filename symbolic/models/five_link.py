@@ -165,5 +165,10 @@ MODEL = Mechanism(
     ),
     input_names=("u_knee_stance", "u_hip_stance", "u_hip_swing", "u_knee_swing"),
     equilibrium=(-slope, sp.Integer(0), sp.Integer(0), sp.Integer(0), sp.Integer(0)),
-    walking=Walking(swing_foot=swing_foot, hip=hip, relabel=RELABEL),
+    walking=Walking(
+        swing_foot=swing_foot,
+        hip=hip,
+        relabel=RELABEL,
+        skeleton=(stance_foot, stance_knee, hip, head, hip, swing_knee, swing_foot),
+    ),
 )
