@@ -9,6 +9,7 @@ computed so far printed or checkpointed. Any other exception is a bug and shows 
 from __future__ import annotations
 
 import argparse
+import math
 import signal
 import sys
 import textwrap
@@ -62,11 +63,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     def walker_options(p):
         add_model_options(p)
+        p.set_defaults(walker_slope=True)
         p.add_argument(
             "--slope-deg",
             type=finite_float,
-            default=-3.0,
-            help="ground slope in degrees; negative is downhill (default -3, the thesis slope)",
+            default=None,
+            help="ground slope in degrees; negative is downhill (default -3, the thesis slope; "
+            "or give it in radians as --param slope=RAD)",
         )
         p.add_argument("--g", type=finite_float, default=None, help="gravity (default 9.81)")
         p.add_argument("--json", action="store_true", help="print JSON")
@@ -83,7 +86,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = add_subcommand(
         sub,
         "walk",
-        "passive walking of the compass gait (thesis chapter 3)",
+        "passive walking of any walker (the compass gait of thesis chapter 3 by default)",
         "Prints one row per step: impact time, step length, energy lost, post-impact state.",
     )
     walker_options(p)
@@ -93,7 +96,8 @@ def build_parser() -> argparse.ArgumentParser:
         type=state_vector,
         default=None,
         help="post-impact initial state, one number per state, e.g. q1,q2,dq1,dq2 (default for "
-        "the compass gait: the thesis' 0.2,-0.4,-0.8,2.1; other walkers need it)",
+        "the compass gait: the thesis' 0.2,-0.4,-0.8,2.1; for other walkers their declared "
+        "initial state, if any)",
     )
     p.add_argument(
         "--plot-dir",
@@ -326,6 +330,18 @@ def _sigterm_as_interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
+def resolve_walker_slope(args) -> None:
+    """``--param slope=RAD`` or ``--slope-deg DEG`` (not both) into ``args.slope_deg``."""
+    params = dict(args.param or [])
+    if "slope" in params:
+        if args.slope_deg is not None:
+            raise InputError("give the slope once: --slope-deg DEG or --param slope=RAD")
+        args.slope_deg = math.degrees(params.pop("slope"))
+        args.param = list(params.items())
+    elif args.slope_deg is None:
+        args.slope_deg = -3.0
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     """Run the ``ilc`` command line on ``argv`` (default ``sys.argv[1:]``).
 
@@ -346,6 +362,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         signal.signal(signal.SIGTERM, _sigterm_as_interrupt) if in_main else None
     )  # ends like ^C
     try:
+        if getattr(args, "walker_slope", False):
+            resolve_walker_slope(args)
         status = args.func(args)
         sys.stdout.flush()  # inside the try: a closed pipe is handled here, not at exit
         return status

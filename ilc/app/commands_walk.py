@@ -143,7 +143,8 @@ def cmd_walk(args) -> int:
         for s in result.walk.steps:
             print(
                 f"{s.index:>4} {s.t_impact:>12.6f} {s.step_length:>10.5f} "
-                f"{s.energy_pre - s.energy_post:>10.5f}  " + " ".join(f"{v:+.6f}" for v in s.x_post)
+                f"{sum(e.energy_lost for e in s.events):>10.5f}  "
+                + " ".join(f"{v:+.6f}" for v in s.x_post)
             )
         if result.fell:
             print(f"fell: {result.walk.fall}")

@@ -1,9 +1,9 @@
 """The jobs behind ``ilc walk`` and ``ilc fixed-point``, for any generated walker.
 
 A walker is named by its model (``compass_gait`` by default); any of its parameters can be
-set (``params={"m_h": 12.0}``, ``--param m_h=12``), and the slope is given in degrees. Only
-the compass gait has a default initial state (the thesis' ``[0.2, -0.4, -0.8, 2.1]``); other
-walkers need one.
+set (``params={"m_h": 12.0}``, ``--param m_h=12``), and the slope is given in degrees. The
+compass gait starts from the thesis' ``[0.2, -0.4, -0.8, 2.1]``; other walkers from the
+``initial_state`` their declaration gives (the kneed walker: Hsu Chen's gait), or need one.
 """
 
 from __future__ import annotations
@@ -55,12 +55,12 @@ def walker_params(
 def initial_state(model, x0: Optional[Sequence[float]], what: str = "x0") -> List[float]:
     """``x0`` checked against the model's state, or the model's default initial state."""
     if x0 is None:
-        if model.name not in DEFAULT_STATES:
+        if model.name not in DEFAULT_STATES and not model.default_state:
             raise InputError(
                 f"model {model.name} has no default initial state; give {what} "
                 f"({model.n_x} numbers: {', '.join(model.state_names)})"
             )
-        x0 = DEFAULT_STATES[model.name]
+        x0 = DEFAULT_STATES.get(model.name, model.default_state)
     if len(x0) != model.n_x:
         raise InputError(
             f"{what} must have {model.n_x} entries ({', '.join(model.state_names)}) "
@@ -103,6 +103,8 @@ class WalkJobResult:
                     "step_length": s.step_length,
                     "energy_pre": s.energy_pre,
                     "energy_post": s.energy_post,
+                    "event_times": {e.name: e.time for e in s.events},
+                    "energy_lost": {e.name: e.energy_lost for e in s.events},
                 }
                 for s in w.steps
             ],
@@ -155,8 +157,9 @@ def walk_job(
 class FixedPointJobResult:
     """A periodic passive gait: its post-impact state, period, multipliers and its events.
 
-    ``event_times`` and ``energy_lost`` are keyed by event (``heel_strike``): the time of the
-    event within the step (s) and the energy the impact takes (J).
+    ``event_times`` and ``energy_lost`` are keyed by event (``knee_strike``, ``heel_strike``,
+    in the order they happen): the time of the event within the step (s) and the kinetic
+    energy its impact takes (J).
     """
 
     slope_deg: float
@@ -205,7 +208,7 @@ def fixed_point_job(
     return FixedPointJobResult(
         slope_deg,
         fp,
-        {"heel_strike": step.t_impact},
-        {"heel_strike": step.energy_pre - step.energy_post},
+        {e.name: e.time for e in step.events},
+        {e.name: e.energy_lost for e in step.events},
         robot.name,
     )
