@@ -265,6 +265,10 @@ class Model:
             raise AttributeError(
                 f"model {self.name!r} declares no contacts, so it has no walk_segment()"
             )
+        if self.multi_phase:
+            raise AttributeError(
+                f"model {self.name!r} has {len(self.cycle)} phases: use walk_phase(phase, ...)"
+            )
         x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, True, "walk_segment")
         step, monitor = self.rk4_step._backend(), self.walk_monitor._backend()
         return step.walk_segment(

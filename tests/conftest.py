@@ -77,6 +77,20 @@ class Reference:
             self._Me = lam([qe, p], d.extended_mass_matrix)
             self._J = lam([qe, p], d.extended_foot_jacobian)
             self.relabel = np.array(d.relabel, dtype=float)
+            self.events = {}
+            for phase in d.phases:
+                for event in phase.events:
+                    held = d.event_locks(phase, event)
+                    contact = None
+                    if event.contact is not None:
+                        contact = lam([qe, p], d._contact_jacobian(event.contact))
+                    relabel = np.eye(d.n) if event.relabel is None else event.relabel
+                    self.events[event.name] = dict(
+                        phase=phase.name,
+                        held=[d.mechanism.coordinates.index(c) for c in held],
+                        contact=contact,
+                        relabel=np.array(relabel, dtype=float),
+                    )
 
     def mass_matrix(self, q, p):
         return np.array(self._M(q, p), dtype=float)
@@ -115,19 +129,57 @@ class Reference:
         return float(self._guard(x[: self.d.n], p))
 
     def reset_matrix(self, q, p):
-        """Solve the floating-base impulse equations with numpy, then relabel."""
-        n = self.d.n
-        qe = np.concatenate([q, [0.0, 0.0]])
-        me, jac = np.array(self._Me(qe, p), dtype=float), np.array(self._J(qe, p), dtype=float)
-        kkt = np.block([[me, -jac.T], [jac, np.zeros((2, 2))]])
-        # Columns: unit pre-impact velocities, stance foot at rest.
-        rhs = np.vstack([me[:, :n], np.zeros((2, n))])
-        sol = np.linalg.solve(kkt, rhs)
-        return self.relabel @ sol[:n]
+        """The heel strike's reset, by numpy (see :meth:`event_reset_matrix`)."""
+        return self.event_reset_matrix("heel_strike", q, p)
 
     def impact(self, x, p):
+        return self.event_impact("heel_strike", x, p)
+
+    def event_reset_matrix(self, name, q, p):
+        """Any event's reset by numpy: a KKT system with the contact (if any) and every held
+        coordinate as constraint rows, on the floating base when there is a contact."""
+        ev, n = self.events[name], self.d.n
+        if ev["contact"] is None:
+            me = self.mass_matrix(q, p)
+            cons = np.zeros((0, n))
+        else:
+            qe = np.concatenate([q, [0.0, 0.0]])
+            me = np.array(self._Me(qe, p), dtype=float)
+            cons = np.array(ev["contact"](qe, p), dtype=float)
+        size = me.shape[0]
+        locks = np.eye(size)[ev["held"]]
+        cons = np.vstack([cons, locks])
+        k = cons.shape[0]
+        kkt = np.block([[me, -cons.T], [cons, np.zeros((k, k))]])
+        rhs = np.vstack([me[:, :n], np.zeros((k, n))])
+        return ev["relabel"] @ np.linalg.solve(kkt, rhs)[:n]
+
+    def event_impact(self, name, x, p):
         n = self.d.n
-        return np.concatenate([self.relabel @ x[:n], self.reset_matrix(x[:n], p) @ x[n:]])
+        reset = self.event_reset_matrix(name, x[:n], p)
+        return np.concatenate([self.events[name]["relabel"] @ x[:n], reset @ x[n:]])
+
+    def phase_dynamics(self, phase, x, u, p):
+        """``[dq, ddq]`` with the phase's locked rows at zero acceleration."""
+        n = self.d.n
+        locked = [
+            self.d.mechanism.coordinates.index(c)
+            for ph in self.d.phases
+            if ph.name == phase
+            for c in ph.locked
+        ]
+        free = [i for i in range(n) if i not in locked]
+        q, dq = x[:n], x[n:]
+        rhs = (
+            self.input_matrix(q, p) @ u
+            - self.coriolis(q, dq, p) @ dq
+            - self.gravity(q, p)
+            - self.damping(p) @ dq
+        )
+        ddq = np.zeros(n)
+        m = self.mass_matrix(q, p)
+        ddq[free] = np.linalg.solve(m[np.ix_(free, free)], rhs[free])
+        return np.concatenate([dq, ddq])
 
     def body_state(self, body, q, dq, p):
         b = self.bodies[body]

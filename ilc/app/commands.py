@@ -75,6 +75,18 @@ def cmd_models(args) -> int:
         print(f"{m['name']}: {m['description']}")
         print(f"  state  {', '.join(m['state'])}")
         print(f"  inputs {', '.join(m['inputs'])}")
+        if len(m["phases"]) > 1:
+            cycle = " -> ".join(
+                f"{ph['name']}" + "".join(f" -> [{e['name']}]" for e in ph["events"])
+                for ph in m["phases"]
+            )
+            print(
+                f"  cycle  {cycle} (locks: "
+                + "; ".join(
+                    f"{ph['name']} {', '.join(ph['locks']) or 'none'}" for ph in m["phases"]
+                )
+                + ")"
+            )
         print(f"  {'parameter':<10} {'default':>9}  {'unit':<10} {'range':<26} description")
         for p in m["parameters"]:
             print(

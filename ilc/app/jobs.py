@@ -249,7 +249,18 @@ def models_job() -> ModelsJobResult:
                 "walker": model.is_walker,
                 "functions": list(model.function_names)
                 + ["rollout", "rollout_sens"]
-                + (["walk_segment"] if model.is_walker else []),
+                + (["walk_segment"] if model.is_walker and not model.multi_phase else [])
+                + (["walk_phase"] if model.multi_phase else []),
+                "phases": [
+                    {
+                        "name": ph["name"],
+                        "locks": ph["locks"],
+                        "events": [
+                            {"name": e["name"], "next_phase": e["next_phase"]} for e in ph["events"]
+                        ],
+                    }
+                    for ph in model.cycle
+                ],
                 "parameters": [
                     {
                         "name": p.name,

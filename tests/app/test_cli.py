@@ -32,6 +32,15 @@ def test_models_json(capsys):
     assert params["m"]["default"] == 5.0 and params["m"]["range"] == "> 0"
     assert models["compass_gait"]["state"] == ["q1", "q2", "dq1", "dq2"]
     assert not models["pendulum"]["walker"]
+    for m in models.values():  # every function a model has, whichever models are shipped
+        gen = generated.get(m["name"])
+        assert set(gen.function_names) <= set(m["functions"])
+        assert "rollout" in m["functions"] and "rollout_sens" in m["functions"]
+        if gen.is_walker:
+            loop = "walk_phase" if len(m["phases"]) > 1 else "walk_segment"
+            assert loop in m["functions"] and callable(getattr(gen, loop))
+            events = [e["name"] for ph in m["phases"] for e in ph["events"]]
+            assert events.count("heel_strike") == 1
 
 
 def test_models_table(capsys):
