@@ -30,7 +30,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     t0 = time.perf_counter()
     print(f"regenerating into {args.out}")
-    regenerate(args.out, args.model or MODEL_MODULES)
+    regenerate(args.out, args.model or MODEL_MODULES, log=lambda line: print(line, flush=True))
     print(f"done in {time.perf_counter() - t0:.1f} s")
     return 0
 

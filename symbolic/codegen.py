@@ -304,16 +304,17 @@ def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -
             for k, v in json.loads(existing.read_text())["models"].items()
             if k in MODEL_MODULES
         }
-    for name in names:
+    for i, name in enumerate(names, 1):
         t0 = time.perf_counter()
+        log(f"  [{i}/{len(names)}] {name}: deriving and writing C ...")
         model = build_functions(load(name))
         c_text, ser = c_source(model), serialized_functions(model)
         _write_if_changed(out_dir / f"{name}.c", c_text)
         _write_if_changed(out_dir / f"{name}.casadi", ser)
         manifest["models"][name] = manifest_entry(model, c_text, ser)
         log(
-            f"  {name}: {len(model.functions)} functions, {len(c_text) // 1024} KiB of C, "
-            f"{time.perf_counter() - t0:.1f} s"
+            f"  [{i}/{len(names)}] {name}: {len(model.functions)} functions, "
+            f"{len(c_text) // 1024} KiB of C, {time.perf_counter() - t0:.1f} s",
         )
     manifest["models"] = dict(sorted(manifest["models"].items()))
     _write_if_changed(out_dir / "manifest.json", _manifest_json(manifest))

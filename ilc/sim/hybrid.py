@@ -37,7 +37,7 @@ from ilc.core.resources import check_budget
 from ilc.core.validation import finite_vector, positive_int
 from ilc.errors import InputError, WalkerFell
 from ilc.sim.inputs import Passive, StepInput
-from ilc.sim.multiphase import SampleChain, simulate_phases
+from ilc.sim.multiphase import multi_phase_step
 from ilc.sim.steps import (
     FALL_REASONS,
     EventRecord,
@@ -136,7 +136,7 @@ def simulate_step(
     max_time, min_step, hip_min = options.limits(model, params)
 
     if model.multi_phase:
-        return _multi_phase_step(
+        return multi_phase_step(
             model, x_start, step_input, params, options, step_index, sensitivities
         )
     chain = _Chain(nx) if sensitivities else None
@@ -227,41 +227,6 @@ def simulate_step(
         rec_x,
         sens,
         (heel,),
-    )
-
-
-def _multi_phase_step(model, x_start, step_input, params, options, step_index, sensitivities):
-    """:func:`simulate_step` for a walker with several phases (:mod:`ilc.sim.multiphase`)."""
-    chain = SampleChain(model.n_x, model.n_u) if sensitivities else None
-    x = x_start
-    tau = step_input.impulse()
-    if tau is not None:
-        tau = _check_input(model, tau, "impulse")
-        x, jx, ju = model.velocity_impulse(x, tau, **params)
-        if chain is not None:
-            chain.phi = jx
-            chain.gam[-1] = ju  # the impulse is sample -1
-    events, inputs, (rec_t, rec_x) = simulate_phases(
-        model, x, step_input, params, options, step_index, chain, step_input.sample_time
-    )
-    heel = events[-1]
-    step_len = float(model.swing_foot(heel.x_pre[: model.n_q], **params)[0])
-    return Step(
-        step_index,
-        x_start,
-        heel.x_pre,
-        heel.x_post,
-        heel.time,
-        step_len,
-        heel.kinetic_pre,
-        heel.kinetic_post,
-        heel.potential,
-        np.array(inputs),
-        step_input.sample_time,
-        rec_t,
-        rec_x,
-        heel.sensitivity,
-        tuple(events),
     )
 
 

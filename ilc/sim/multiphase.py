@@ -27,7 +27,7 @@ import numpy as np
 from generated.events import WalkEvent
 from ilc.core.validation import finite_vector
 from ilc.errors import InputError, WalkerFell
-from ilc.sim.steps import EventRecord, Fall, StepSensitivity
+from ilc.sim.steps import EventRecord, Fall, Step, StepSensitivity
 
 HEEL_STRIKE = "heel_strike"
 
@@ -226,3 +226,39 @@ def simulate_phases(model, x, step_input, params, options, step_index, chain, sa
         k += 1
         if t >= max_time - 1e-12:
             fall("no_heel_strike", t, x)
+
+
+def multi_phase_step(model, x_start, step_input, params, options, step_index, sensitivities):
+    """:func:`ilc.sim.hybrid.simulate_step` for a walker with several phases: its
+    :class:`~ilc.sim.steps.Step`, the heel strike's values in the step's own fields."""
+    chain = SampleChain(model.n_x, model.n_u) if sensitivities else None
+    x = x_start
+    tau = step_input.impulse()
+    if tau is not None:
+        tau = finite_vector(tau, model.input_names, "impulse")
+        x, jx, ju = model.velocity_impulse(x, tau, **params)
+        if chain is not None:
+            chain.phi = jx
+            chain.gam[-1] = ju  # the impulse is sample -1
+    events, inputs, (rec_t, rec_x) = simulate_phases(
+        model, x, step_input, params, options, step_index, chain, step_input.sample_time
+    )
+    heel = events[-1]
+    step_len = float(model.swing_foot(heel.x_pre[: model.n_q], **params)[0])
+    return Step(
+        step_index,
+        x_start,
+        heel.x_pre,
+        heel.x_post,
+        heel.time,
+        step_len,
+        heel.kinetic_pre,
+        heel.kinetic_post,
+        heel.potential,
+        np.array(inputs),
+        step_input.sample_time,
+        rec_t,
+        rec_x,
+        heel.sensitivity,
+        tuple(events),
+    )
