@@ -1,261 +1,78 @@
 """The generated rigid-body quantities of every walker against Pinocchio.
 
-Pinocchio is an independent rigid-body library: the models below are built in the tests from
-the parameters alone, with Pinocchio's own revolute/prismatic joints and spatial inertias,
-never from our SymPy expressions. Each walker is a planar serial chain rooted at the stance
-foot, in the x-y plane of the ground frame (``x`` along the ground in the walking direction,
-``y`` along its normal), every revolute joint about ``+z`` (anticlockwise positive).
-
-Body frames are chosen so that Pinocchio's joint angles *are* our coordinates, no offsets,
-no sign flips: a stance-side link's frame has its ``+y`` along the link's "up" direction
-(foot -> knee -> hip), a swing-side link's frame too, but the link hangs along its ``-y``
-(hip -> knee -> foot); at ``q = 0`` every frame is aligned with the ground frame (standing
-straight). The kinematics test checks this mapping point by point.
-
-Gravity is declared in the (tilted) ground frame of a slope (docs/conventions.md: the
-potential carries ``q1 + slope``): ``g_ground = (-g sin(slope), -g cos(slope))``.
+Pinocchio is an independent rigid-body library: the models (``pinocchio_walkers.py``) are
+built in the tests from the parameters alone, with Pinocchio's own revolute/prismatic joints
+and spatial inertias, never from our SymPy expressions or the generated code.
 
 Compared, at random states and random parameters within their ranges, to 1e-10 relative to
 a physical scale of each quantity: the mass matrix (CRBA), the Christoffel Coriolis matrix
-and ``C dq + G`` (RNEA at zero acceleration), ``G``, the forward dynamics (ABA), the kinetic
-energy, potential-energy differences, the hip and swing-foot positions, and the heel-strike
-map: a plastic no-slip impact solved on a floating-base model (prismatic x, prismatic y,
-then the chain) as a KKT system, then relabelled, against ``impact`` and ``reset_matrix``.
+and ``C dq + G`` (RNEA at zero acceleration), ``G``, the forward dynamics (ABA, and ABA of
+the reduced model for a phase with locked joints), the kinetic energy, potential-energy
+differences, the hip, swing-foot and skeleton positions, and every impact map: the heel
+strike, a plastic no-slip impact solved on a floating-base model (prismatic x, prismatic y,
+then the chain) as a KKT system with the held joints locked, then relabelled, against
+``impact`` and ``reset_matrix``; a lock event (a knee strike), the fixed-base KKT system that
+brings the locked joints to rest, against ``impact_<event>`` and ``reset_matrix_<event>``.
+
+Every walker in ``generated/manifest.json`` is checked; one without a Pinocchio builder is
+skipped with the reason, and the shipped walkers are required to have theirs.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 import pinocchio as pin
 import pytest
+from pinocchio_walkers import (
+    WALKERS,
+    WORLD,
+    heel_strike,
+    length_scale,
+    mass_matrix,
+    plastic_impact,
+    point,
+)
 
 import generated
 
 TOL = 1e-10
 N_SAMPLES = 25
-WORLD = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+SHIPPED_WALKERS = ("compass_gait", "compass_gait_torso", "five_link", "kneed_walker")
 
 # -- the walkers ---------------------------------------------------------------------------
 
 _MANIFEST = generated.manifest()["models"]
 MANIFEST_WALKERS = tuple(n for n, e in _MANIFEST.items() if e["walking"])
-PENDING = ("five_link",)  # builder written ahead of its generated code
 
 
-def _cases():
-    names = list(MANIFEST_WALKERS) + [n for n in PENDING if n not in MANIFEST_WALKERS]
+def _param(name, *rest):
+    """A case of walker ``name``, skipped (with the reason) if it has no Pinocchio builder."""
+    if name in WALKERS:
+        return pytest.param(name, *rest)
+    reason = f"no Pinocchio builder for {name}: add one in tests/symbolic/pinocchio_walkers.py"
+    return pytest.param(name, *rest, marks=pytest.mark.skip(reason=reason))
+
+
+def _events(name, contact):
+    """``(phase, event)`` manifest entries of walker ``name``, with or without a contact."""
     return [
-        pytest.param(n)
-        if n in MANIFEST_WALKERS
-        else pytest.param(
-            n,
-            marks=pytest.mark.skip(
-                reason=f"{n} is not in generated/manifest.json yet (model being added)"
-            ),
-        )
-        for n in names
+        (phase, event)
+        for phase in _MANIFEST[name]["cycle"]
+        for event in phase["events"]
+        if event["contact"] == contact
     ]
 
 
-CASES = _cases()
+CASES = [_param(n) for n in MANIFEST_WALKERS]
+LOCKED_PHASES = [
+    _param(n, ph["name"]) for n in MANIFEST_WALKERS for ph in _MANIFEST[n]["cycle"] if ph["locks"]
+]
+LOCK_EVENTS = [_param(n, e["name"]) for n in MANIFEST_WALKERS for _, e in _events(n, False)]
 
 
-# -- planar chains in Pinocchio -------------------------------------------------------------
+def _indices(name, coordinates):
+    return tuple(_MANIFEST[name]["coordinates"].index(c) for c in coordinates)
 
-
-def _se3(x=0.0, y=0.0):
-    return pin.SE3(np.eye(3), np.array([x, y, 0.0]))
-
-
-@dataclass
-class Chain:
-    """A planar Pinocchio model under construction: revolute-z joints, masses, named points.
-
-    With ``floating``, the chain hangs from two massless prismatic joints (x then y): the
-    stance foot becomes free, and the generalised velocity is ``[vx, vy, dq]``.
-    """
-
-    floating: bool
-    model: pin.Model = field(default_factory=pin.Model)
-    base: int = 0
-
-    def __post_init__(self):
-        if self.floating:
-            jx = self.model.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), "base_x")
-            self.base = self.model.addJoint(jx, pin.JointModelPY(), pin.SE3.Identity(), "base_y")
-
-    def revolute(self, parent, name, x=0.0, y=0.0):
-        return self.model.addJoint(parent, pin.JointModelRZ(), _se3(x, y), name)
-
-    def body(self, joint, mass, y, inertia=0.0):
-        """A rigid body on ``joint``: ``mass`` at ``(0, y)`` in the joint frame, rotational
-        inertia ``inertia`` about its COM for rotations about z (a point mass if zero)."""
-        rot = np.diag([inertia, inertia, inertia])
-        self.model.appendBodyToJoint(
-            joint, pin.Inertia(mass, np.array([0.0, y, 0.0]), rot), pin.SE3.Identity()
-        )
-
-    def point(self, joint, name, y):
-        self.model.addFrame(pin.Frame(name, joint, _se3(0.0, y), pin.FrameType.OP_FRAME))
-
-    def finish(self, p):
-        s = p["slope"]
-        self.model.gravity = pin.Motion(
-            np.array([-p["g"] * np.sin(s), -p["g"] * np.cos(s), 0.0]), np.zeros(3)
-        )
-        return self.model
-
-
-@dataclass(frozen=True)
-class Walker:
-    """How a walker is built in Pinocchio, and its heel-strike bookkeeping."""
-
-    build: object  # (params, floating) -> pin.Model
-    relabel: np.ndarray  # q+ = relabel @ q- (derived from the geometry below, and tested)
-    swap: dict  # named point -> the point it becomes when the legs swap
-    guard_q: object  # (rng, params) -> a configuration with the swing foot on the ground
-
-
-def _compass_gait(p, floating, torso=False):
-    """Stance leg (joint q1 at the foot, mass m at a, hip mass m_h at l = a + b), swing leg
-    (joint q2 at the hip, mass m at b below it, foot at l below it), optional torso (joint q3
-    at the hip on the stance leg, mass m_t and inertia I_t at r above the hip)."""
-    c, l = Chain(floating), p["a"] + p["b"]
-    stance = c.revolute(c.base, "ankle")
-    c.body(stance, p["m"], p["a"])
-    c.body(stance, p["m_h"], l)
-    swing = c.revolute(stance, "hip_joint", y=l)
-    c.body(swing, p["m"], -p["b"])
-    c.point(stance, "stance_foot", 0.0)
-    c.point(stance, "stance_leg_mass", p["a"])
-    c.point(stance, "hip", l)
-    c.point(swing, "swing_leg_mass", -p["b"])
-    c.point(swing, "swing_foot", -l)
-    if torso:
-        t = c.revolute(stance, "waist", y=l)
-        c.body(t, p["m_t"], p["r"], p["I_t"])
-        c.point(t, "torso_com", p["r"])
-        c.point(t, "torso_tip", 2 * p["r"] + 0.1)
-    return c.finish(p)
-
-
-def _compass_guard(rng, p, n):
-    """Equal legs: the swing foot is on the ground ahead iff ``q2 = -2 q1`` with ``q1 < 0``."""
-    q1 = rng.uniform(-0.45, -0.08)
-    return np.concatenate([[q1, -2 * q1], rng.uniform(-0.4, 0.4, n - 2)])
-
-
-def _five_link(p, floating):
-    """RABBIT: stance tibia (joint q1 at the foot), stance femur (q2 at the knee), torso (q3
-    at the hip on the stance femur), swing femur (q4 at the hip on the stance femur), swing
-    tibia (q5 at the swing knee). COMs: ``c_T`` up the torso from the hip, ``c_f`` down the
-    femur from the hip, ``c_t`` down the tibia from the knee."""
-    c = Chain(floating)
-    st = c.revolute(c.base, "ankle")
-    c.body(st, p["m_t"], p["l_t"] - p["c_t"], p["I_t"])
-    sf = c.revolute(st, "stance_knee_joint", y=p["l_t"])
-    c.body(sf, p["m_f"], p["l_f"] - p["c_f"], p["I_f"])
-    torso = c.revolute(sf, "stance_hip_joint", y=p["l_f"])
-    c.body(torso, p["m_T"], p["c_T"], p["I_T"])
-    wf = c.revolute(sf, "swing_hip_joint", y=p["l_f"])
-    c.body(wf, p["m_f"], -p["c_f"], p["I_f"])
-    wt = c.revolute(wf, "swing_knee_joint", y=-p["l_f"])
-    c.body(wt, p["m_t"], -p["c_t"], p["I_t"])
-    c.point(st, "stance_foot", 0.0)
-    c.point(st, "stance_tibia_com", p["l_t"] - p["c_t"])
-    c.point(st, "stance_knee", p["l_t"])
-    c.point(sf, "stance_femur_com", p["l_f"] - p["c_f"])
-    c.point(sf, "hip", p["l_f"])
-    c.point(torso, "torso_com", p["c_T"])
-    c.point(torso, "head", p["l_T"])
-    c.point(wf, "swing_femur_com", -p["c_f"])
-    c.point(wf, "swing_knee", -p["l_f"])
-    c.point(wt, "swing_tibia_com", -p["c_t"])
-    c.point(wt, "swing_foot", -p["l_t"])
-    return c.finish(p)
-
-
-def _five_link_guard(rng, p):
-    """Random stance leg, torso and swing femur; the swing-tibia angle puts the foot down."""
-    lt, lf = p["l_t"], p["l_f"]
-    while True:
-        q1, q2, q3 = rng.uniform(-0.45, -0.08), rng.uniform(-0.3, 0.3), rng.uniform(-0.4, 0.4)
-        th_femur = rng.uniform(0.05, 0.6)  # swing femur, absolute: hanging forward
-        hip_y = lt * np.cos(q1) + lf * np.cos(q1 + q2)
-        cos_tibia = (hip_y - lf * np.cos(th_femur)) / lt  # swing foot height zero
-        if abs(cos_tibia) > 0.999:
-            continue
-        th_tibia = rng.choice([-1.0, 1.0]) * np.arccos(cos_tibia)
-        q = np.array([q1, q2, q3, th_femur - q1 - q2, th_tibia - th_femur])
-        foot_x = -lt * np.sin(q1) - lf * np.sin(q1 + q2) + lf * np.sin(th_femur)
-        foot_x += lt * np.sin(th_tibia)
-        if foot_x > 0.05:
-            return q
-
-
-_LEG_SWAP = {"stance_foot": "swing_foot", "swing_foot": "stance_foot", "hip": "hip"}
-WALKERS = {
-    "compass_gait": Walker(
-        build=_compass_gait,
-        # New stance leg = old swing leg (absolute angle q1 + q2); the inter-leg angle flips.
-        relabel=np.array([[1, 1], [0, -1]], dtype=float),
-        swap={
-            **_LEG_SWAP,
-            "stance_leg_mass": "swing_leg_mass",
-            "swing_leg_mass": "stance_leg_mass",
-        },
-        guard_q=lambda rng, p: _compass_guard(rng, p, 2),
-    ),
-    "compass_gait_torso": Walker(
-        build=lambda p, floating: _compass_gait(p, floating, torso=True),
-        # ... and the torso keeps its absolute angle q1 + q3 = (q1 + q2) + (q3 - q2).
-        relabel=np.array([[1, 1, 0], [0, -1, 0], [0, -1, 1]], dtype=float),
-        swap={
-            **_LEG_SWAP,
-            "stance_leg_mass": "swing_leg_mass",
-            "swing_leg_mass": "stance_leg_mass",
-            "torso_com": "torso_com",
-            "torso_tip": "torso_tip",
-        },
-        guard_q=lambda rng, p: _compass_guard(rng, p, 3),
-    ),
-    "five_link": Walker(
-        build=_five_link,
-        # Absolute angles: tibia q1, femur q1+q2, torso q1+q2+q3, swing femur q1+q2+q4, swing
-        # tibia q1+q2+q4+q5. New stance tibia = old swing tibia, new knee = -old swing knee,
-        # torso - new stance femur = q3 - q4, thighs -q4, new swing knee = -old stance knee.
-        relabel=np.array(
-            [
-                [1, 1, 0, 1, 1],
-                [0, 0, 0, 0, -1],
-                [0, 0, 1, -1, 0],
-                [0, 0, 0, -1, 0],
-                [0, -1, 0, 0, 0],
-            ],
-            dtype=float,
-        ),
-        swap={
-            **_LEG_SWAP,
-            "stance_knee": "swing_knee",
-            "swing_knee": "stance_knee",
-            "stance_tibia_com": "swing_tibia_com",
-            "swing_tibia_com": "stance_tibia_com",
-            "stance_femur_com": "swing_femur_com",
-            "swing_femur_com": "stance_femur_com",
-            "torso_com": "torso_com",
-            "head": "head",
-        },
-        guard_q=_five_link_guard,
-    ),
-}
-
-TOTAL_MASS = {
-    "compass_gait": lambda p: 2 * p["m"] + p["m_h"],
-    "compass_gait_torso": lambda p: 2 * p["m"] + p["m_h"] + p["m_t"],
-    "five_link": lambda p: p["m_T"] + 2 * p["m_f"] + 2 * p["m_t"],
-}
 
 # -- sampling and evaluation ----------------------------------------------------------------
 
@@ -292,14 +109,13 @@ def samples(name, rng, n=N_SAMPLES):
         yield gen, params, model, model.createData(), q, dq
 
 
-def point(model, data, name):
-    """Ground-frame position (x, y) of a named point, after forward kinematics."""
-    return data.oMf[model.getFrameId(name)].translation[:2].copy()
-
-
-def length_scale(model, data, q):
-    pin.framesForwardKinematics(model, data, q)
-    return float(np.linalg.norm(point(model, data, "hip")))
+def force_scale(model, data, q, dq, tau, params):
+    """Joint forces of these speeds, these torques and the robot leaning one length out."""
+    return (
+        np.linalg.norm(pin.rnea(model, data, q, dq, np.zeros(model.nv)))
+        + np.linalg.norm(tau)
+        + pin.computeTotalMass(model) * params["g"] * length_scale(model, data, q)
+    )
 
 
 class Worst:
@@ -323,14 +139,32 @@ def _report():
         print(f"  {name:20s} {what:34s} {err:.2e}")
 
 
-# -- tests ----------------------------------------------------------------------------------
+# -- coverage -------------------------------------------------------------------------------
 
 
-def test_every_walker_in_the_manifest_has_a_pinocchio_model():
-    assert MANIFEST_WALKERS, "no walkers in the manifest"
-    missing = [n for n in MANIFEST_WALKERS if n not in WALKERS]
-    assert not missing, f"no Pinocchio builder for walkers {missing}: add one here"
+def test_the_shipped_walkers_have_pinocchio_builders():
+    """Coverage cannot drop silently: a walker without a builder is only skipped."""
+    missing = [n for n in SHIPPED_WALKERS if n not in WALKERS]
+    assert not missing, f"no Pinocchio builder for shipped walkers {missing}"
+    absent = [n for n in SHIPPED_WALKERS if n not in MANIFEST_WALKERS]
+    assert not absent, f"shipped walkers {absent} are not walkers in generated/manifest.json"
     assert "pendulum" not in MANIFEST_WALKERS
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_the_builder_declares_every_lock(name):
+    """The joints a builder holds through each impact are the manifest's, none forgotten."""
+    walker = WALKERS[name]
+    for phase, event in _events(name, True):
+        assert walker.held == _indices(name, phase["locks"]), f"{event['name']} holds"
+    lock_events = {e["name"] for _, e in _events(name, False)}
+    assert set(walker.lock_events) == lock_events, "lock events without a Pinocchio check"
+    for phase, event in _events(name, False):
+        nxt = next(p for p in _MANIFEST[name]["cycle"] if p["name"] == event["next_phase"])
+        assert set(walker.lock_events[event["name"]]) <= set(_indices(name, nxt["locks"]))
+
+
+# -- rigid-body quantities ------------------------------------------------------------------
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -338,7 +172,8 @@ def test_chain_matches_the_coordinates(name, rng):
     """The joint layout is the declared one: one revolute joint per coordinate, masses right."""
     for gen, params, model, data, q, dq in samples(name, rng, 3):
         assert model.nq == model.nv == gen.n_q
-        assert np.isclose(pin.computeTotalMass(model), TOTAL_MASS[name](params), rtol=1e-14)
+        total = WALKERS[name].total_mass(params)
+        assert np.isclose(pin.computeTotalMass(model), total, rtol=1e-14)
         assert [model.joints[j].shortname() for j in range(1, model.njoints)] == [
             "JointModelRZ"
         ] * gen.n_q
@@ -346,7 +181,10 @@ def test_chain_matches_the_coordinates(name, rng):
 
 
 @pytest.mark.parametrize("name", CASES)
-def test_hip_and_swing_foot_positions(name, rng):
+def test_hip_swing_foot_and_skeleton_positions(name, rng):
+    skeleton = WALKERS[name].skeleton
+    if not skeleton:  # a generated skeleton needs its points named in the builder
+        assert not hasattr(generated.get(name), "skeleton"), "name the skeleton's points"
     for gen, params, model, data, q, dq in samples(name, rng):
         pin.framesForwardKinematics(model, data, q)
         scale = length_scale(model, data, q)
@@ -357,13 +195,15 @@ def test_hip_and_swing_foot_positions(name, rng):
             name, "swing_foot", gen.swing_foot(q, **params), point(model, data, "swing_foot"), scale
         )
         np.testing.assert_allclose(point(model, data, "stance_foot"), 0.0, atol=1e-15)
+        if skeleton:
+            expected = np.array([point(model, data, f) for f in skeleton])
+            Worst.check(name, "skeleton", gen.skeleton(q, **params), expected, scale)
 
 
 @pytest.mark.parametrize("name", CASES)
 def test_mass_matrix(name, rng):
     for gen, params, model, data, q, dq in samples(name, rng):
-        m_pin = pin.crba(model, data, q)
-        m_pin = np.triu(m_pin) + np.triu(m_pin, 1).T  # CRBA fills the upper triangle
+        m_pin = mass_matrix(model, data, q)
         m_gen = gen.mass_matrix(q, **params)
         scale = np.linalg.norm(m_pin, 2)
         Worst.check(name, "mass_matrix", m_gen, m_pin, scale)
@@ -402,16 +242,34 @@ def test_forward_dynamics(name, rng):
         ddq_pin = pin.aba(model, data, q, dq, tau)
         ddq_gen = gen.dynamics(np.concatenate([q, dq]), u, **params)
         np.testing.assert_allclose(ddq_gen[: gen.n_q], dq, rtol=0, atol=0)
-        m_pin = pin.crba(model, data, q)
-        m_pin = np.triu(m_pin) + np.triu(m_pin, 1).T
         # Accelerations are scaled by the force scale over the smallest inertia.
-        force = (
-            np.linalg.norm(pin.rnea(model, data, q, dq, np.zeros(model.nv)))
-            + np.linalg.norm(tau)
-            + pin.computeTotalMass(model) * params["g"] * length_scale(model, data, q)
-        )
-        scale = force / np.linalg.eigvalsh(m_pin)[0]
+        m_pin = mass_matrix(model, data, q)
+        scale = force_scale(model, data, q, dq, tau, params) / np.linalg.eigvalsh(m_pin)[0]
         Worst.check(name, "dynamics ddq (ABA)", ddq_gen[gen.n_q :], ddq_pin, scale)
+
+
+@pytest.mark.parametrize("name, phase", LOCKED_PHASES)
+def test_locked_phase_dynamics(name, phase, rng):
+    """A phase's dynamics with its locked joints at their values and at rest: Pinocchio's ABA
+    on the model reduced by those joints (``buildReducedModel``), the locked ones not moving."""
+    entry = next(p for p in _MANIFEST[name]["cycle"] if p["name"] == phase)
+    locked = _indices(name, entry["locks"])
+    free = [i for i in range(len(_MANIFEST[name]["coordinates"])) if i not in locked]
+    for gen, params, model, data, q, dq in samples(name, rng):
+        q[list(locked)], dq[list(locked)] = entry["lock_values"], 0.0
+        reduced = pin.buildReducedModel(model, [i + 1 for i in locked], q)  # joint i+1 is q_i
+        r_data = reduced.createData()
+        assert reduced.nv == len(free) and np.allclose(reduced.gravity, model.gravity)
+        u = rng.normal(size=gen.n_u) * 5.0
+        tau = gen.input_matrix(q, **params) @ u
+        ddq_pin = pin.aba(reduced, r_data, q[free], dq[free], tau[free])
+        dx_gen = getattr(gen, entry["dynamics"])(np.concatenate([q, dq]), u, **params)
+        np.testing.assert_allclose(dx_gen[: gen.n_q], dq, rtol=0, atol=0)
+        m_red = mass_matrix(reduced, r_data, q[free])
+        scale = force_scale(model, data, q, dq, tau, params) / np.linalg.eigvalsh(m_red)[0]
+        ddq = np.zeros(gen.n_q)
+        ddq[free] = ddq_pin
+        Worst.check(name, f"{phase} dynamics ddq (ABA)", dx_gen[gen.n_q :], ddq, scale)
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -433,8 +291,12 @@ def test_kinetic_and_potential_energy(name, rng):
         Worst.check(name, "potential energy (absolute)", pe_gen, pe_pin, pe_scale)
 
 
+# -- impacts --------------------------------------------------------------------------------
+
+
 def guard_samples(name, rng, n=N_SAMPLES):
-    """Pre-impact states: the swing foot on the ground, ahead of the stance foot."""
+    """Pre-impact states: the swing foot on the ground, ahead of the stance foot, the joints
+    held through the impact at rest (they are locked in the phase before it)."""
     gen = generated.get(name)
     walker = WALKERS[name]
     for _ in range(n):
@@ -446,30 +308,14 @@ def guard_samples(name, rng, n=N_SAMPLES):
         foot = point(fixed, data, "swing_foot")
         length = float(np.linalg.norm(point(fixed, data, "hip")))
         assert abs(foot[1]) < 1e-13 * length and foot[0] > 0, "not a pre-impact configuration"
-        yield gen, params, walker, fixed, q, rng.uniform(-2.5, 2.5, gen.n_q)
+        dq = rng.uniform(-2.5, 2.5, gen.n_q)
+        dq[list(walker.held)] = 0.0
+        yield gen, params, walker, fixed, q, dq
 
 
-def pinocchio_impact(walker, params, q, dq):
-    """Plastic, no-slip impact of the swing foot on the floating-base chain.
-
-    ``[[Me, -J^T], [J, 0]] [v+; lambda] = [Me v-; 0]`` with ``v- = [0, 0, dq-]`` (the stance
-    foot at rest before the impact) and ``J`` the swing foot's translational Jacobian, world
-    aligned. Returns ``v+`` (base velocity first: the old stance foot's velocity after the
-    impact) and the impulse ``lambda`` on the swing foot.
-    """
-    model = walker.build(params, True)
-    data = model.createData()
-    qe = np.concatenate([[0.0, 0.0], q])
-    me = pin.crba(model, data, qe)
-    me = np.triu(me) + np.triu(me, 1).T
-    pin.computeJointJacobians(model, data, qe)
-    pin.framesForwardKinematics(model, data, qe)
-    jac = pin.getFrameJacobian(model, data, model.getFrameId("swing_foot"), WORLD)[:2]
-    n_e = model.nv
-    kkt = np.block([[me, -jac.T], [jac, np.zeros((2, 2))]])
-    v_minus = np.concatenate([[0.0, 0.0], dq])
-    sol = np.linalg.solve(kkt, np.concatenate([me @ v_minus, np.zeros(2)]))
-    return model, data, qe, sol[:n_e], sol[n_e:], jac
+def reset_check(name, what, actual, expected):
+    """A reset matrix, relative to its own size, like every other quantity here."""
+    Worst.check(name, what, actual, expected, max(1.0, float(np.abs(expected).max())))
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -499,7 +345,7 @@ def test_relabelling_is_the_same_configuration(name, rng):
 def test_impact_map(name, rng):
     for gen, params, walker, fixed, q, dq in guard_samples(name, rng):
         n = gen.n_q
-        model, data, qe, v_plus, impulse, jac = pinocchio_impact(walker, params, q, dq)
+        model, data, qe, v_plus, impulse, jac = heel_strike(walker, params, q, dq)
         v_scale = float(np.linalg.norm(dq))
         length = length_scale(fixed, fixed.createData(), q)
         # The impacting foot stops dead (no slip, no rebound) ...
@@ -519,16 +365,33 @@ def test_impact_map(name, rng):
         x_gen = gen.impact(np.concatenate([q, dq]), **params)
         Worst.check(name, "impact q+", x_gen[:n], q_plus, 1.0)
         Worst.check(name, "impact dq+", x_gen[n:], dq_plus, v_scale)
-        # The reset matrix: dq+ = R(q-) dq-, column by column (unit pre-impact velocities).
-        columns = [
-            walker.relabel @ pinocchio_impact(walker, params, q, e)[3][2:] for e in np.eye(n)
-        ]
-        expected = np.array(columns).T
-        # Relative to the matrix's own size, like every other quantity here.
+        # The reset matrix: dq+ = R(q-) dq-, column by column (unit pre-impact velocities; a
+        # held joint's column is what its lock's impulse leaves of a unit velocity).
+        columns = [walker.relabel @ heel_strike(walker, params, q, e)[3][2:] for e in np.eye(n)]
+        reset_check(name, "reset_matrix", gen.reset_matrix(q, **params), np.array(columns).T)
+
+
+@pytest.mark.parametrize("name, event", LOCK_EVENTS)
+def test_lock_impact_map(name, event, rng):
+    """A joint locking (the knee strike): ``M (dq+ - dq-) = S^T lambda``, ``S dq+ = 0`` with
+    ``S`` the rows of the locked joints, on the fixed-base chain (the stance foot stays put)."""
+    locked = list(WALKERS[name].lock_events[event])
+    impact = next(e for _, e in _events(name, False) if e["name"] == event)["functions"]["impact"]
+    reset = "reset_matrix" + impact.removeprefix("impact")
+    for gen, params, model, data, q, dq in samples(name, rng):
+        n = gen.n_q
+        m_pin = mass_matrix(model, data, q)
+        select = np.eye(n)[locked]
+        dq_plus, _ = plastic_impact(m_pin, select, dq)
+        x_gen = getattr(gen, impact)(np.concatenate([q, dq]), **params)
+        Worst.check(name, f"{event} q+", x_gen[:n], q, 1.0)
+        Worst.check(name, f"{event} dq+", x_gen[n:], dq_plus, float(np.linalg.norm(dq)))
+        # Plastic: the locked joints stop, and kinetic energy is lost, never gained.
         Worst.check(
-            name,
-            "reset_matrix",
-            gen.reset_matrix(q, **params),
-            expected,
-            max(1.0, float(np.abs(expected).max())),
+            name, f"{event}: locked joints at rest", x_gen[n:][locked], 0.0, np.linalg.norm(dq)
+        )
+        assert x_gen[n:] @ m_pin @ x_gen[n:] <= dq @ m_pin @ dq * (1 + 1e-12)
+        columns = [plastic_impact(m_pin, select, e)[0] for e in np.eye(n)]
+        reset_check(
+            name, f"reset_matrix_{event}", getattr(gen, reset)(q, **params), np.array(columns).T
         )
