@@ -17,12 +17,14 @@ from typing import Callable, Dict, List, Optional
 
 from ilc.app.bench_learning import bench_ilc, bench_walk_learn
 from ilc.app.bench_models import bench_dynamics, bench_regenerate, bench_walking
+from ilc.app.bench_phases import bench_kneed_step
 from ilc.errors import InputError
 
 BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
     "regenerate": bench_regenerate,
     "dynamics": bench_dynamics,
     "walking": bench_walking,
+    "phases": bench_kneed_step,
     "ilc": bench_ilc,
     "walk_learn": bench_walk_learn,
 }
@@ -35,6 +37,7 @@ ENTRY_GROUPS = (
     ("dynamics", "dynamics"),
     ("rk4_rollout", "dynamics"),
     ("passive_step", "walking"),
+    ("kneed_step", "phases"),
     ("walk_learn", "walk_learn"),
     ("walk_", "walking"),
     ("learn_pendulum", "ilc"),

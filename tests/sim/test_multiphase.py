@@ -5,6 +5,7 @@ lambdified SymPy equations of each phase, with each impact solved by numpy as a 
 (:class:`conftest.Reference`).
 """
 
+import json
 import math
 
 import numpy as np
@@ -189,3 +190,31 @@ def test_casadi_phase_loop_matches_the_compiled_one():
         assert got[2] == want[2] and got[3] == want[3]
         assert len(got[0]) == len(want[0])
         assert np.abs(got[0] - want[0]).max() < 1e-12
+
+
+def test_without_a_compiler_the_casadi_fallback_gives_the_same_step(tmp_path):
+    from conftest import run_python
+
+    code = """
+import json, warnings
+import numpy as np
+from generated import kneed_walker as kw
+from ilc.sim.hybrid import simulate_step
+warnings.simplefilter("ignore")
+step = simulate_step(kw, np.array(kw.default_state), params={"slope": -0.0504}, sensitivities=True)
+print(json.dumps({"backend": kw.backend, "x": step.x_post.tolist(),
+                  "events": [[e.name, e.time] for e in step.events],
+                  "jac": step.sensitivity.post_x0.tolist()}))
+"""
+    proc = run_python(code, {"CC": "/nonexistent/cc", "ILC_CACHE_DIR": str(tmp_path / "c")})
+    assert proc.returncode == 0, proc.stderr
+    got = json.loads(proc.stdout.strip().splitlines()[-1])
+    step = simulate_step(kw, X0, params=PARAMS, sensitivities=True)
+    assert got["backend"] == "casadi"
+    assert [e[0] for e in got["events"]] == [e.name for e in step.events]
+    assert (
+        np.abs(np.array([e[1] for e in got["events"]]) - [e.time for e in step.events]).max()
+        < 1e-12
+    )
+    assert np.abs(np.array(got["x"]) - step.x_post).max() < 1e-12
+    assert np.abs(np.array(got["jac"]) - step.sensitivity.post_x0).max() < 1e-9

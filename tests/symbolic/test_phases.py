@@ -10,6 +10,7 @@ the generated code solves.
 
 import numpy as np
 import pytest
+import sympy as sp
 from conftest import WALKERS, model, pvec, random_params, random_state, reference, rel_err
 
 TOL = 1e-12
@@ -109,3 +110,64 @@ def test_phase_monitor_and_rk4_guard(name, rng):
                     - guard(step(x, u, h - e, **params), **params)
                 ) / (2 * e)
                 assert slope == pytest.approx(fd, rel=1e-6, abs=1e-8)
+
+
+def _central(f, x, eps=1e-6):
+    cols = []
+    for i in range(x.size):
+        e = np.zeros_like(x)
+        e[i] = eps
+        cols.append((np.atleast_1d(f(x + e)) - np.atleast_1d(f(x - e))) / (2 * eps))
+    return np.stack(cols, axis=-1)
+
+
+@pytest.mark.parametrize("name", WALKERS)
+def test_event_and_phase_jacobians_match_finite_differences(name, rng):
+    """AD Jacobians of every event's guard and reset and every phase's RK4 step."""
+    gen = model(name)
+    params = random_params(name, rng)
+    x, u, h = random_state(name, rng, 0.5), rng.normal(size=gen.n_u), 2e-3
+    for ph in gen.cycle:
+        x_next, jx, ju = getattr(gen, ph["rk4_step_sens"])(x, u, h, **params)
+        step = getattr(gen, ph["rk4_step"])
+        assert rel_err(x_next, step(x, u, h, **params)) < 1e-15
+        assert rel_err(jx, _central(lambda z: step(z, u, h, **params), x)) < 1e-7
+        # dx/du is O(h^2) small: central differences carry ~1e-7 of its scale in rounding.
+        assert rel_err(ju, _central(lambda v: step(x, v, h, **params), u, 1e-4)) < 1e-6
+        for ev in ph["events"]:
+            fns = {k: getattr(gen, v) for k, v in ev["functions"].items()}
+            # The five-link reset is good to ~1e-11 (test_generated_vs_sympy): wider steps.
+            fd = _central(lambda z: fns["impact"](z, **params), x, 1e-4)
+            assert rel_err(fns["impact_jac"](x, **params), fd) < 1e-6
+            fd_g = _central(lambda z: fns["guard"](z, **params), x).ravel()
+            assert rel_err(fns["guard_jac"](x, **params).ravel(), fd_g) < 1e-7
+
+
+BAD_CYCLES = {
+    "unknown next phase": lambda E, P, q, foot: (P("a", (E("heel_strike", foot[1], "b"),)),),
+    "two heel strikes": lambda E, P, q, foot: (
+        P("a", (E("heel_strike", foot[1], "b"),)),
+        P("b", (E("heel_strike", foot[1], "a"),)),
+    ),
+    "no heel strike": lambda E, P, q, foot: (P("a", (E("knee", -q[1], "a"),)),),
+    "bad direction": lambda E, P, q, foot: (P("a", (E("heel_strike", foot[1], "a", 0),)),),
+    "lock of an unknown coordinate": lambda E, P, q, foot: (
+        P("a", (E("heel_strike", foot[1], "a"),), locks=((sp.Symbol("z"), 0),)),
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_CYCLES))
+def test_inconsistent_cycles_are_refused_at_declaration(case):
+    import dataclasses
+
+    from symbolic.mechanism import Event, Phase
+    from symbolic.models import load
+
+    base = load("compass_gait")
+    walking = dataclasses.replace(
+        base.walking,
+        phases=BAD_CYCLES[case](Event, Phase, base.coordinates, base.walking.swing_foot),
+    )
+    with pytest.raises(ValueError, match="model compass_gait"):
+        dataclasses.replace(base, walking=walking)
