@@ -105,7 +105,15 @@ def cmd_walk(args) -> int:
                     plot_dir / "walk_stick.png",
                     f"Passive {robot.name}, {tag}, {len(result.walk.steps)} steps",
                 ),
-                plots.phase_portrait(result.walk, plot_dir / "walk_phase.png", f"One leg, {tag}"),
+                plots.phase_portrait(
+                    result.walk, plot_dir / "walk_phase.png", f"One leg, {tag}", n_q=robot.n_q
+                ),
+                plots.joint_phase_portraits(
+                    robot,
+                    result.walk,
+                    plot_dir / "walk_joints.png",
+                    f"Passive {robot.name}, every joint, {tag}, {len(result.walk.steps)} steps",
+                ),
             ],
         )
     if gif is not None:

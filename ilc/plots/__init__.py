@@ -1,4 +1,5 @@
-"""Figures as PNG (matplotlib, Agg backend): stick diagrams, phase portraits, comparisons.
+"""Figures as PNG (matplotlib, Agg backend): stick diagrams, phase portraits (per leg and per
+joint), comparisons.
 
 Every function takes the data to draw and a path, writes one PNG and returns the path.
 """
@@ -23,12 +24,14 @@ from ilc.plots._common import (  # noqa: E402
     save,
     with_unit,
 )
+from ilc.plots.joints import joint_phase_portraits  # noqa: E402
 from ilc.plots.stick import stick_diagram  # noqa: E402
 
 __all__ = [
     "DPI",
     "ground_to_world",
     "stick_diagram",
+    "joint_phase_portraits",
     "leg_phase",
     "phase_portrait",
     "phase_family",

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Optional, Tuple
+from typing import Dict, List, Optional, Tuple
 
 import matplotlib
 
@@ -18,6 +19,7 @@ from ilc.errors import InputError, OutputPathError  # noqa: E402
 DPI = 110
 STANCE_COLOUR = "tab:blue"  # the stance leg, solid, in stick diagrams and animations
 SWING_COLOUR = "tab:red"  # the swing leg, dotted (dashed in animations)
+TORSO_COLOUR = "0.25"  # a torso (hip to head), solid
 _NICE_DECADES = (1, 2, 5, 10, 20, 25, 50, 100, 200, 250, 500)
 
 
@@ -90,29 +92,81 @@ def ground_to_world(points: np.ndarray, slope: float) -> np.ndarray:
     )
 
 
-def step_positions(
-    model, step, params, origin: float, idx: Optional[np.ndarray] = None
-) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """World positions ``(stance foot, hip, swing foot)``, each ``(n, 2)``, of the recorded
-    samples ``idx`` (default all) of ``step``, whose stance foot is ``origin`` metres along the
-    ground from the first step's."""
-    if step.x is None:
-        raise InputError("walker drawings need recorded trajectories (record_trajectory=True)")
-    idx = np.arange(len(step.x)) if idx is None else idx
-    q = step.x[idx, : model.n_q]
-    slope = params.get("slope", 0.0)
-    off = np.array([origin, 0.0])
-    hip = model.hip_position(q, **params) + off
-    foot = model.swing_foot(q, **params) + off
-    stance = np.zeros_like(hip) + off
-    return (
-        ground_to_world(stance, slope),
-        ground_to_world(hip, slope),
-        ground_to_world(foot, slope),
-    )
-
-
 def step_origins(walk) -> np.ndarray:
     """Distance along the ground of every step's stance foot from the first step's."""
     lengths = np.array([s.step_length for s in walk.steps], dtype=float)
     return np.concatenate([[0.0], np.cumsum(lengths)])
+
+
+@dataclass(frozen=True)
+class StickFigure:
+    """One drawn configuration of a walker, world coordinates (metres), as polylines.
+
+    ``stance`` runs from the stance foot to the hip, ``swing`` from the hip to the swing foot
+    and ``torso`` from the hip to the head (``(0, 2)`` without a torso); ``hip`` is the hip
+    and ``knees`` the other joints drawn (``(0, 2)`` for the compass gait's straight legs).
+    """
+
+    stance: np.ndarray
+    swing: np.ndarray
+    torso: np.ndarray
+    hip: np.ndarray
+    knees: np.ndarray
+
+    @property
+    def points(self) -> np.ndarray:
+        """Every point of the figure, ``(k, 2)`` (for axis limits)."""
+        return np.concatenate([self.stance, self.swing, self.torso])
+
+
+def has_skeleton(model) -> bool:
+    """Whether ``model`` declares a skeleton (knees, torso) to draw."""
+    return "skeleton" in getattr(model, "function_names", ())
+
+
+def skeleton_points(model, q: np.ndarray, params: Dict) -> Tuple[np.ndarray, Tuple]:
+    """Ground-frame points ``(n, k, 2)`` of the configurations ``q`` ``(n, n_q)`` and their
+    layout ``(hip_row, torso_end)``: rows ``0..hip_row`` are the stance side, a torso
+    (rows ``hip_row..torso_end``, which end at the hip again) follows when ``torso_end`` is
+    not ``None``, then the swing side up to the last row.
+
+    Models without a skeleton get the straight-leg figure (stance foot, hip, swing foot).
+    """
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    hip = np.asarray(model.hip_position(q, **params), dtype=float).reshape(len(q), 2)
+    if not has_skeleton(model):
+        foot = np.asarray(model.swing_foot(q, **params), dtype=float).reshape(len(q), 2)
+        return np.stack([np.zeros_like(hip), hip, foot], axis=1), (1, None)
+    pts = np.asarray(model.skeleton(q, **params), dtype=float).reshape(len(q), -1, 2)
+    at_hip = np.nonzero(np.all(np.isclose(pts, hip[:, None, :], atol=1e-12), axis=(0, 2)))[0]
+    if at_hip.size == 0:
+        raise InputError(f"the skeleton of {model.name} does not pass through its hip")
+    hip_row = int(at_hip[0])
+    later = [int(r) for r in at_hip[1:] if r > hip_row + 1]
+    return pts, (hip_row, later[0] if later else None)
+
+
+def stick_figures(model, q: np.ndarray, params: Dict, origin: float = 0.0) -> List[StickFigure]:
+    """The :class:`StickFigure` of each configuration ``q`` ``(n, n_q)`` (or one ``(n_q,)``)
+    whose stance foot is ``origin`` metres along the ground; ``params["slope"]`` tilts it."""
+    pts, (hip_row, torso_end) = skeleton_points(model, q, params)
+    world = ground_to_world(pts + np.array([origin, 0.0]), params.get("slope", 0.0))
+    swing_from = hip_row if torso_end is None else torso_end
+    empty = np.zeros((0, 2))
+    out = []
+    for p in world:
+        stance, swing = p[: hip_row + 1], p[swing_from:]
+        torso = empty if torso_end is None else p[hip_row:torso_end]
+        knees = np.concatenate([stance[1:-1], swing[1:-1]])
+        out.append(StickFigure(stance, swing, torso, p[hip_row], knees))
+    return out
+
+
+def step_figures(
+    model, step, params, origin: float, idx: Optional[np.ndarray] = None
+) -> List[StickFigure]:
+    """:func:`stick_figures` of the recorded samples ``idx`` (default all) of ``step``."""
+    if step.x is None:
+        raise InputError("walker drawings need recorded trajectories (record_trajectory=True)")
+    idx = np.arange(len(step.x)) if idx is None else idx
+    return stick_figures(model, step.x[idx, : model.n_q], params, origin)

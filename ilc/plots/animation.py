@@ -1,4 +1,4 @@
-"""Animated GIFs of a walk: the compass gait stepping over the ground (matplotlib + Pillow)."""
+"""Animated GIFs of a walk: the walker stepping over the ground (matplotlib + Pillow)."""
 
 from __future__ import annotations
 
@@ -17,9 +17,10 @@ from ilc.errors import InputError, OutputPathError  # noqa: E402
 from ilc.plots._common import (  # noqa: E402
     STANCE_COLOUR,
     SWING_COLOUR,
+    TORSO_COLOUR,
     ground_to_world,
+    step_figures,
     step_origins,
-    step_positions,
 )
 
 __all__ = ["animate_walk"]
@@ -27,7 +28,7 @@ GIF_DPI = 70
 
 
 def _frames(model, walk, params: Dict, frames_per_step: int):
-    """``(stance, hip, swing foot, step number)`` of every frame, world coordinates."""
+    """``(StickFigure, step number)`` of every frame, world coordinates."""
     origins = step_origins(walk)
     out = []
     for k, step in enumerate(walk.steps):
@@ -39,13 +40,10 @@ def _frames(model, walk, params: Dict, frames_per_step: int):
         t = np.asarray(step.t, dtype=float)
         times = np.linspace(t[0], t[-1], frames_per_step, endpoint=False)
         idx = np.minimum(np.searchsorted(t, times), len(t) - 1)
-        stance, hip, foot = step_positions(model, step, params, origins[k], idx)
-        out.extend((st, h, f, k + 1) for st, h, f in zip(stance, hip, foot))
+        out.extend((f, k + 1) for f in step_figures(model, step, params, origins[k], idx))
     last = walk.steps[-1]
-    stance, hip, foot = step_positions(
-        model, last, params, origins[len(walk.steps) - 1], np.array([len(last.x) - 1])
-    )
-    out.append((stance[0], hip[0], foot[0], len(walk.steps)))
+    end = step_figures(model, last, params, origins[-2], np.array([len(last.x) - 1]))
+    out.append((end[0], len(walk.steps)))
     return out
 
 
@@ -57,7 +55,8 @@ def animate_walk(
     Parameters
     ----------
     model : generated walker model
-        Gives ``hip_position`` and ``swing_foot`` (stance-foot frame) and ``n_q``.
+        Gives ``hip_position`` and ``swing_foot`` (stance-foot frame) and ``n_q``; a model
+        with a ``skeleton`` is drawn with it (knees, torso).
     walk : ilc.sim.hybrid.WalkResult
         Walked with ``SimulationOptions(record_trajectory=True)``: every step's ``x``
         (states, ``(N, n_x)``) and ``t`` (times) are drawn.
@@ -91,7 +90,7 @@ def animate_walk(
     positive_int(fps, "fps")
     params = dict(params or {})
     frames = _frames(model, walk, params, int(frames_per_step))
-    pts = np.array([p for st, h, f, _ in frames for p in (st, h, f)])
+    pts = np.concatenate([f.points for f, _ in frames])
     (x0, y0), (x1, y1) = pts.min(axis=0), pts.max(axis=0)
     pad = 0.15 * max(x1 - x0, y1 - y0, 0.5)
     fig, ax = plt.subplots(figsize=(6.4, 3.0))
@@ -106,18 +105,30 @@ def animate_walk(
     ax.set_ylabel("y (m)")
     (stance_line,) = ax.plot([], [], "-", color=STANCE_COLOUR, lw=3, label="stance leg")
     (swing_line,) = ax.plot([], [], "--", color=SWING_COLOUR, lw=3, label="swing leg")
+    torso_line = knee_dots = None
+    if len(frames[0][0].torso):
+        (torso_line,) = ax.plot([], [], "-", color=TORSO_COLOUR, lw=3, label="torso")
     (hip_dot,) = ax.plot([], [], "ko", ms=7)
+    if len(frames[0][0].knees):
+        (knee_dots,) = ax.plot([], [], "o", mfc="w", mec="k", mew=1.2, ms=5, label="knee")
     ax.legend(loc="upper right", fontsize=7)
     heading = ax.set_title(title, fontsize=10)
     fig.tight_layout()
 
     def draw(i):
-        st, h, f, k = frames[i]
-        stance_line.set_data([st[0], h[0]], [st[1], h[1]])
-        swing_line.set_data([h[0], f[0]], [h[1], f[1]])
-        hip_dot.set_data([h[0]], [h[1]])
+        fig_k, k = frames[i]
+        stance_line.set_data(fig_k.stance[:, 0], fig_k.stance[:, 1])
+        swing_line.set_data(fig_k.swing[:, 0], fig_k.swing[:, 1])
+        hip_dot.set_data([fig_k.hip[0]], [fig_k.hip[1]])
+        drawn = [stance_line, swing_line, hip_dot, heading]
+        if torso_line is not None:
+            torso_line.set_data(fig_k.torso[:, 0], fig_k.torso[:, 1])
+            drawn.append(torso_line)
+        if knee_dots is not None:
+            knee_dots.set_data(fig_k.knees[:, 0], fig_k.knees[:, 1])
+            drawn.append(knee_dots)
         heading.set_text(f"{title}  (step {k} of {len(walk.steps)})".strip())
-        return stance_line, swing_line, hip_dot, heading
+        return drawn
 
     anim = FuncAnimation(fig, draw, frames=len(frames), interval=1000 / fps, blit=False)
     path = Path(path)

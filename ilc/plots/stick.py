@@ -13,11 +13,38 @@ from ilc.errors import InputError
 from ilc.plots._common import (
     STANCE_COLOUR,
     SWING_COLOUR,
+    TORSO_COLOUR,
     ground_to_world,
     save,
+    step_figures,
     step_origins,
-    step_positions,
+    stick_figures,
 )
+
+
+def _draw_figure(ax, fig, lw, alpha) -> None:
+    """One configuration: stance side solid, swing side dotted, torso solid; joints marked."""
+    ax.plot(fig.stance[:, 0], fig.stance[:, 1], "-", color=STANCE_COLOUR, lw=lw, alpha=alpha)
+    ax.plot(fig.swing[:, 0], fig.swing[:, 1], ":", color=SWING_COLOUR, lw=lw, alpha=alpha)
+    if len(fig.torso):
+        ax.plot(fig.torso[:, 0], fig.torso[:, 1], "-", color=TORSO_COLOUR, lw=lw, alpha=alpha)
+    ax.plot(fig.hip[0], fig.hip[1], "o", color="k", ms=3 if lw > 1 else 1.5, alpha=alpha)
+    if len(fig.knees):
+        ax.plot(
+            fig.knees[:, 0],
+            fig.knees[:, 1],
+            "o",
+            mfc="w",
+            mec="k",
+            mew=0.7 if lw > 1 else 0.4,
+            ms=3 if lw > 1 else 1.5,
+            alpha=alpha,
+        )
+
+
+def snapshot_indices(step, snapshots: int) -> np.ndarray:
+    """The recorded samples of ``step`` drawn as its ``snapshots`` snapshots."""
+    return np.unique(np.linspace(0, len(step.x) - 1, snapshots).astype(int))
 
 
 def _draw_steps(ax, model, walk, params, which, origins, snapshots, lw=1.6) -> None:
@@ -25,12 +52,10 @@ def _draw_steps(ax, model, walk, params, which, origins, snapshots, lw=1.6) -> N
     alphas = np.linspace(0.3, 1.0, snapshots)
     for k in which:
         step = walk.steps[k]
-        idx = np.unique(np.linspace(0, len(step.x) - 1, snapshots).astype(int))
-        stance, hip, foot = step_positions(model, step, params, origins[k], idx)
-        for st, h, f, a in zip(stance, hip, foot, alphas[-len(idx) :]):
-            ax.plot([st[0], h[0]], [st[1], h[1]], "-", color=STANCE_COLOUR, lw=lw, alpha=a)
-            ax.plot([h[0], f[0]], [h[1], f[1]], ":", color=SWING_COLOUR, lw=lw, alpha=a)
-            ax.plot(h[0], h[1], "o", color="k", ms=3 if lw > 1 else 1.5, alpha=a)
+        idx = snapshot_indices(step, snapshots)
+        figures = step_figures(model, step, params, origins[k], idx)
+        for fig, a in zip(figures, alphas[-len(idx) :]):
+            _draw_figure(ax, fig, lw, a)
 
 
 def _ground(ax, slope, start, end) -> None:
@@ -38,13 +63,21 @@ def _ground(ax, slope, start, end) -> None:
     ax.plot(ends[:, 0], ends[:, 1], "k-", lw=1)
 
 
-def _legend(ax) -> None:
+def _legend(ax, model, params) -> None:
+    handles = [
+        Line2D([], [], color=STANCE_COLOUR, ls="-", lw=1.6, label="stance leg"),
+        Line2D([], [], color=SWING_COLOUR, ls=":", lw=1.6, label="swing leg"),
+    ]
+    sample = stick_figures(model, np.linspace(0.1, 0.3, model.n_q), params)[0]
+    if len(sample.torso):
+        handles.append(Line2D([], [], color=TORSO_COLOUR, ls="-", lw=1.6, label="torso"))
+    handles.append(Line2D([], [], color="k", marker="o", ls="", ms=3, label="hip"))
+    if len(sample.knees):
+        handles.append(
+            Line2D([], [], color="k", marker="o", mfc="w", mew=0.7, ls="", ms=3, label="knee")
+        )
     ax.legend(
-        handles=[
-            Line2D([], [], color=STANCE_COLOUR, ls="-", lw=1.6, label="stance leg"),
-            Line2D([], [], color=SWING_COLOUR, ls=":", lw=1.6, label="swing leg"),
-            Line2D([], [], color="k", marker="o", ls="", ms=3, label="hip"),
-        ],
+        handles=handles,
         loc="upper left",
         fontsize=8,
         framealpha=0.9,
@@ -62,6 +95,9 @@ def stick_diagram(
     detail: str = "last",
 ) -> Path:
     """Snapshots of the recorded steps, stance leg solid (blue), swing leg dotted (red).
+
+    A model with a skeleton (``model.skeleton``) is drawn with it: knees (open circles) and a
+    torso (solid grey, hip to head) appear; otherwise each leg is one line from foot to hip.
 
     With more than ``detail_steps + 1`` steps, the top panel shows ``detail_steps`` steps
     (the ``"first"`` or ``"last"`` ones) large and the bottom panel every step as a strip, the
@@ -82,7 +118,7 @@ def stick_diagram(
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
         ax.set_title(title)
-        _legend(ax)
+        _legend(ax, model, params)
         return save(fig, path)
     which = range(detail_steps) if detail == "first" else range(n - detail_steps, n)
     fig, (top, strip) = plt.subplots(
@@ -96,7 +132,7 @@ def stick_diagram(
     top.set_ylabel("y (m)")
     top.set_title(f"{title}\nsteps {which[0] + 1}-{which[-1] + 1} of {n}", fontsize=10)
     top.grid(alpha=0.2)
-    _legend(top)
+    _legend(top, model, params)
     _draw_steps(strip, model, walk, params, range(n), origins, 3, lw=0.8)
     _ground(strip, slope, -0.3, origins[-1] + 0.3)
     band = ground_to_world(np.array([[lo, 0.0], [hi, 0.0]]), slope)

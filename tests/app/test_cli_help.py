@@ -58,8 +58,12 @@ def test_walk_learn_help_explains_the_methods(capsys):
 
 
 def test_walk_has_the_thesis_slope_by_default(capsys):
-    assert PARSER.parse_args(["walk", "--steps", "2"]).slope_deg == -3.0
-    assert PARSER.parse_args(["fixed-point"]).slope_deg == -3.0
+    from ilc.app.cli import resolve_walker_slope
+
+    for argv in (["walk", "--steps", "2"], ["fixed-point"]):
+        args = PARSER.parse_args(argv)
+        resolve_walker_slope(args)
+        assert args.slope_deg == -3.0
     with pytest.raises(SystemExit):
         main(["walk", "--help"])
     assert "default -3, the thesis slope" in " ".join(capsys.readouterr().out.split())

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 import generated
 from ilc.app.cli import main
 
@@ -35,8 +37,15 @@ def test_param_sets_any_parameter_and_is_checked(capsys):
     assert heavy["steps"][0]["t_impact"] != base["steps"][0]["t_impact"]
     assert main(["walk", "--steps", "2", "--param", "mass=3"]) == 2
     assert "unknown parameter 'mass'" in capsys.readouterr().err
-    assert main(["walk", "--steps", "2", "--param", "slope=0.1"]) == 2
-    assert "slope_deg" in capsys.readouterr().err
+    # The slope in radians as a parameter, or in degrees, but not both.
+    assert main(["walk", "--steps", "2", "--param", "slope=0.1", "--slope-deg", "-3"]) == 2
+    assert "give the slope once" in capsys.readouterr().err
+    by_param = _json(capsys, ["walk", "--steps", "1", "--param", "slope=-0.05", "--json"])
+    by_deg = _json(capsys, ["walk", "--steps", "1", "--slope-deg", "-2.8647889756541165", "--json"])
+    assert by_param["params"]["slope"] == pytest.approx(-0.05, abs=1e-15)
+    assert by_param["steps"][0]["t_impact"] == pytest.approx(by_deg["steps"][0]["t_impact"])
+    assert main(["walk", "--steps", "1", "--param", "slope=2"]) == 2  # outside |slope| < pi/4
+    capsys.readouterr()
 
 
 def test_other_walkers_need_an_initial_state(capsys):
@@ -57,6 +66,8 @@ def test_models_lists_every_function_including_the_loops(capsys):
     assert set(models) == set(generated.MODEL_NAMES)
     for name, m in models.items():
         assert {"rollout", "rollout_sens"} <= set(m["functions"])
-        assert ("walk_segment" in m["functions"]) == m["walker"]
+        multi = len(m["phases"]) > 1
+        assert ("walk_segment" in m["functions"]) == (m["walker"] and not multi)
+        assert ("walk_phase" in m["functions"]) == multi
         for f in m["functions"]:
             assert hasattr(generated.get(name), f), (name, f)

@@ -4,6 +4,7 @@ import math
 
 import pytest
 from PIL import Image
+from walks_to_draw import five_link_walk, kneed_walk
 
 from generated import compass_gait
 from ilc.errors import InputError
@@ -12,6 +13,7 @@ from ilc.sim import THESIS_X0
 from ilc.sim.hybrid import SimulationOptions, walk
 
 SLOPE = {"slope": math.radians(-3.0)}
+_REC = SimulationOptions(record_trajectory=True)
 
 
 def test_animate_walk_writes_a_gif_with_frames_of_every_step(tmp_path):
@@ -40,3 +42,24 @@ def test_animate_walk_refuses_bad_frame_counts(tmp_path, bad):
     )
     with pytest.raises(InputError):
         animate_walk(compass_gait, gait, SLOPE, tmp_path / "walk.gif", frames_per_step=bad)
+
+
+def test_animate_walk_draws_the_kneed_walkers_skeleton(tmp_path):
+    m, gait, params = kneed_walk()
+    path = animate_walk(m, gait, params, tmp_path / "kneed.gif", "kneed", frames_per_step=3)
+    with Image.open(path) as im:
+        assert im.n_frames == 2 * 3 + 1
+
+
+def test_animation_frames_are_the_stick_figures():
+    from ilc.plots.animation import _frames
+
+    m, gait, params = kneed_walk()
+    frames = _frames(m, gait, params, 4)
+    assert all(len(f.stance) == 3 and len(f.swing) == 3 and len(f.knees) == 2 for f, _ in frames)
+    m, gait, params = five_link_walk()
+    assert all(len(f.torso) == 2 for f, _ in _frames(m, gait, params, 4))
+    cg = _frames(
+        compass_gait, walk(compass_gait, THESIS_X0, 1, params=SLOPE, options=_REC), SLOPE, 2
+    )
+    assert all(len(f.stance) == 2 and len(f.swing) == 2 and not len(f.knees) for f, _ in cg)
