@@ -64,6 +64,17 @@ CHAPTERS = {
             "which we report as measured."
         ),
     ),
+    "walkers": (
+        "Beyond the thesis: walkers with knees",
+        (
+            "The thesis' future work names a kneed robot model. The passive kneed walker "
+            "(McGeer 1990, with Hsu Chen's 2007 masses) is declared as a cycle of two phases, "
+            "swing knee free until it locks at the knee strike, then straight legs until the heel "
+            "strike, and goes through the same derivation, generated code and simulator as the "
+            "compass gait. Newton finds its passive gait from the declared start; the two impacts "
+            "together take exactly the energy that the descent gives, and the gait is stable."
+        ),
+    ),
 }
 
 STATUS_LEGEND = {

@@ -1,4 +1,4 @@
-"""The thesis experiments, one module per chapter.
+"""The thesis experiments, one module per chapter, and the sections that go beyond it.
 
 Each chapter module's ``run(fig_dir, quick)`` writes its figures and returns result records
 (see :mod:`ilc.experiments.records`); it runs the module's ``STUDIES``, one function per
@@ -6,4 +6,5 @@ study, in order. :data:`EXPERIMENTS` names the chapter modules, in the order the
 and :mod:`ilc.app.reproduce` run them.
 """
 
-EXPERIMENTS = ("chapter3", "chapter4", "chapter5", "chapter6")
+EXPERIMENTS = ("chapter3", "chapter4", "chapter5", "chapter6", "walkers")
+"""The thesis chapters, then ``walkers``: beyond the thesis, the kneed walker of its future work."""

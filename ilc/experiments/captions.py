@@ -283,6 +283,28 @@ CAPTIONS: Dict[str, str] = {
         "feedforward torques alone (no feedback), from its fixed point. Stance leg blue, swing "
         "leg red dashed."
     ),
+    # beyond the thesis: walkers with knees
+    "fig_walkers_1_kneed_stick": (
+        "The passive kneed walker down a 0.0504 rad slope, from its gait with the hip and knee "
+        "rates kicked by 0.03 rad/s (12 steps, 6 in a quick run). Stance leg solid blue, swing "
+        "leg dotted red, knees as open circles. Look for the swing knee bending early in the "
+        "step and straightening before the heel strike, and the steps becoming identical."
+    ),
+    "fig_walkers_2_kneed_joints": (
+        "Each joint's angle against its rate over the same walk, one panel per coordinate: q1 "
+        "stance leg, q2 swing thigh, q3 swing knee. Triangles mark the knee strike (filled "
+        "before, open after), squares the heel strike; dashed segments are the velocity jumps. "
+        "Look for q3 leaving zero, returning to it at the knee strike and staying there."
+    ),
+    "fig_walkers_3_kneed_multipliers": (
+        "Floquet multipliers of the passive kneed gait's step map. All lie inside the unit "
+        "circle (stable); three are zero, because every post-impact state has both feet on the "
+        "ground and the new swing knee straight and at rest."
+    ),
+    "anim_walkers_kneed": (
+        "The last three steps of the kneed walk, animated: the swing knee folds, swings "
+        "through, locks, and the straight leg strikes the ground."
+    ),
 }
 
 

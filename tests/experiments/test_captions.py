@@ -4,6 +4,7 @@ import importlib
 
 import pytest
 
+from ilc.experiments import EXPERIMENTS
 from ilc.experiments.captions import CAPTIONS, caption
 
 
@@ -11,7 +12,7 @@ def _written_stems(folder):
     return {p.stem for p in folder.iterdir() if p.suffix in (".png", ".gif")}
 
 
-@pytest.mark.parametrize("chapter", ["chapter3", "chapter4", "chapter5", "chapter6"])
+@pytest.mark.parametrize("chapter", EXPERIMENTS)
 def test_a_quick_run_writes_only_captioned_figures(tmp_path, chapter):
     importlib.import_module(f"ilc.experiments.{chapter}").run(tmp_path, quick=True)
     stems = _written_stems(tmp_path)
@@ -24,7 +25,11 @@ def test_a_quick_run_writes_only_captioned_figures(tmp_path, chapter):
         assert (tmp_path / f"{animation}.gif").stat().st_size < 1_500_000
 
 
-ANIMATIONS = {"chapter3": "anim_3_passive_slope", "chapter6": "anim_6_learned_flat"}
+ANIMATIONS = {
+    "chapter3": "anim_3_passive_slope",
+    "chapter6": "anim_6_learned_flat",
+    "walkers": "anim_walkers_kneed",
+}
 
 
 def test_no_caption_is_empty():
