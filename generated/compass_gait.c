@@ -34,6 +34,8 @@
 #define casadi_f19 CASADI_PREFIX(f19)
 #define casadi_f2 CASADI_PREFIX(f2)
 #define casadi_f20 CASADI_PREFIX(f20)
+#define casadi_f21 CASADI_PREFIX(f21)
+#define casadi_f22 CASADI_PREFIX(f22)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
 #define casadi_f5 CASADI_PREFIX(f5)
@@ -5444,6 +5446,203 @@ CASADI_SYMBOL_EXPORT int rk4_guard_work(casadi_int *sz_arg, casadi_int* sz_res, 
 CASADI_SYMBOL_EXPORT int rk4_guard_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 2*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* center_of_mass:(q[2],params[6])->(position[2]) */
+static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10;
+  a00=arg[1]? arg[1][0] : 0;
+  a01=arg[1]? arg[1][3] : 0;
+  a02=arg[0]? arg[0][0] : 0;
+  a03=arg[0]? arg[0][1] : 0;
+  a03=(a02+a03);
+  a04=sin(a03);
+  a04=(a01*a04);
+  a05=arg[1]? arg[1][2] : 0;
+  a06=(a05+a01);
+  a07=sin(a02);
+  a08=(a06*a07);
+  a04=(a04-a08);
+  a04=(a00*a04);
+  a08=arg[1]? arg[1][1] : 0;
+  a09=(a08*a06);
+  a10=(a09*a07);
+  a04=(a04-a10);
+  a05=(a05*a00);
+  a07=(a05*a07);
+  a04=(a04-a07);
+  a07=(2.*a00);
+  a08=(a08+a07);
+  a04=(a04/a08);
+  if (res[0]!=0) res[0][0]=a04;
+  a02=cos(a02);
+  a06=(a06*a02);
+  a03=cos(a03);
+  a01=(a01*a03);
+  a06=(a06-a01);
+  a00=(a00*a06);
+  a05=(a05*a02);
+  a00=(a00+a05);
+  a09=(a09*a02);
+  a00=(a00+a09);
+  a00=(a00/a08);
+  if (res[0]!=0) res[0][1]=a00;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f21(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void center_of_mass_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void center_of_mass_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void center_of_mass_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int center_of_mass_n_in(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_int center_of_mass_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real center_of_mass_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* center_of_mass_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "params";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* center_of_mass_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "position";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* center_of_mass_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* center_of_mass_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* total_mass:(params[6])->(mass) */
+static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1;
+  a0=arg[0]? arg[0][1] : 0;
+  a1=arg[0]? arg[0][0] : 0;
+  a1=(2.*a1);
+  a0=(a0+a1);
+  if (res[0]!=0) res[0][0]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int total_mass(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f22(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int total_mass_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void total_mass_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void total_mass_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void total_mass_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int total_mass_n_in(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_int total_mass_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real total_mass_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* total_mass_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "params";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* total_mass_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "mass";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* total_mass_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* total_mass_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s6;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int total_mass_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int total_mass_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;

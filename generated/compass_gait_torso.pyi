@@ -38,6 +38,9 @@ def rollout_sens(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, *, m: floa
 def walk_segment(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, min_step: float, min_hip: float, *, m: float = 5.0, m_h: float = 10.0, m_t: float = 10.0, a: float = 0.5, b: float = 0.5, r: float = 0.4, I_t: float = 0.5, g: float = 9.81, slope: float = 0.0) -> Tuple[Array, Array, int]:
     """``(trajectory, monitor values, event)`` up to the first walking event."""
 
+def center_of_mass(q: ArrayLike, *, m: float = 5.0, m_h: float = 10.0, m_t: float = 10.0, a: float = 0.5, b: float = 0.5, r: float = 0.4, I_t: float = 0.5, g: float = 9.81, slope: float = 0.0) -> Array:
+    """q (3,) -> position (2,)."""
+
 def coriolis(q: ArrayLike, dq: ArrayLike, *, m: float = 5.0, m_h: float = 10.0, m_t: float = 10.0, a: float = 0.5, b: float = 0.5, r: float = 0.4, I_t: float = 0.5, g: float = 9.81, slope: float = 0.0) -> Array:
     """q (3,), dq (3,) -> C (3, 3)."""
 
@@ -94,6 +97,9 @@ def rk4_step_sens(x: ArrayLike, u: ArrayLike, h: ArrayLike, *, m: float = 5.0, m
 
 def swing_foot(q: ArrayLike, *, m: float = 5.0, m_h: float = 10.0, m_t: float = 10.0, a: float = 0.5, b: float = 0.5, r: float = 0.4, I_t: float = 0.5, g: float = 9.81, slope: float = 0.0) -> Array:
     """q (3,) -> position (2,)."""
+
+def total_mass(*, m: float = 5.0, m_h: float = 10.0, m_t: float = 10.0, a: float = 0.5, b: float = 0.5, r: float = 0.4, I_t: float = 0.5, g: float = 9.81, slope: float = 0.0) -> Union[float, Array]:
+    """no arrays -> mass (scalar)."""
 
 def velocity_impulse(x: ArrayLike, u: ArrayLike, *, m: float = 5.0, m_h: float = 10.0, m_t: float = 10.0, a: float = 0.5, b: float = 0.5, r: float = 0.4, I_t: float = 0.5, g: float = 9.81, slope: float = 0.0) -> Tuple[Array, Array, Array]:
     """x (6,), u (3,) -> x_plus (6,), jac_x (6, 6), jac_u (6, 3)."""

@@ -35,6 +35,8 @@
 #define casadi_f2 CASADI_PREFIX(f2)
 #define casadi_f20 CASADI_PREFIX(f20)
 #define casadi_f21 CASADI_PREFIX(f21)
+#define casadi_f22 CASADI_PREFIX(f22)
+#define casadi_f23 CASADI_PREFIX(f23)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
 #define casadi_f5 CASADI_PREFIX(f5)
@@ -85943,8 +85945,260 @@ CASADI_SYMBOL_EXPORT int rk4_guard_work_bytes(casadi_int *sz_arg, casadi_int* sz
   return 0;
 }
 
-/* skeleton:(q[5],params[14])->(points[7x2]) */
+/* center_of_mass:(q[5],params[14])->(position[2]) */
 static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17;
+  a00=arg[1]? arg[1][4] : 0;
+  a01=arg[1]? arg[1][7] : 0;
+  a02=arg[0]? arg[0][0] : 0;
+  a03=arg[0]? arg[0][1] : 0;
+  a03=(a02+a03);
+  a04=sin(a03);
+  a05=(a01*a04);
+  a06=arg[1]? arg[1][5] : 0;
+  a04=(a06*a04);
+  a05=(a05-a04);
+  a07=arg[1]? arg[1][9] : 0;
+  a08=sin(a02);
+  a09=(a07*a08);
+  a05=(a05-a09);
+  a05=(a00*a05);
+  a10=arg[1]? arg[1][0] : 0;
+  a11=arg[1]? arg[1][3] : 0;
+  a12=arg[0]? arg[0][2] : 0;
+  a12=(a03+a12);
+  a13=sin(a12);
+  a13=(a11*a13);
+  a13=(a13+a04);
+  a13=(a13+a09);
+  a13=(a10*a13);
+  a05=(a05-a13);
+  a13=arg[0]? arg[0][3] : 0;
+  a13=(a03+a13);
+  a14=sin(a13);
+  a15=(a01*a14);
+  a15=(a15-a04);
+  a15=(a15-a09);
+  a15=(a00*a15);
+  a05=(a05+a15);
+  a15=arg[1]? arg[1][8] : 0;
+  a16=arg[1]? arg[1][11] : 0;
+  a08=(a16*a08);
+  a08=(a08-a09);
+  a08=(a15*a08);
+  a05=(a05+a08);
+  a08=arg[0]? arg[0][4] : 0;
+  a08=(a13+a08);
+  a17=sin(a08);
+  a17=(a16*a17);
+  a14=(a06*a14);
+  a17=(a17+a14);
+  a17=(a17-a04);
+  a17=(a17-a09);
+  a17=(a15*a17);
+  a05=(a05+a17);
+  a17=(2.*a00);
+  a17=(a10+a17);
+  a09=(2.*a15);
+  a17=(a17+a09);
+  a05=(a05/a17);
+  if (res[0]!=0) res[0][0]=a05;
+  a12=cos(a12);
+  a11=(a11*a12);
+  a03=cos(a03);
+  a12=(a06*a03);
+  a11=(a11+a12);
+  a02=cos(a02);
+  a07=(a07*a02);
+  a11=(a11+a07);
+  a10=(a10*a11);
+  a12=(a12+a07);
+  a03=(a01*a03);
+  a03=(a12-a03);
+  a03=(a00*a03);
+  a10=(a10+a03);
+  a13=cos(a13);
+  a01=(a01*a13);
+  a01=(a12-a01);
+  a00=(a00*a01);
+  a10=(a10+a00);
+  a02=(a16*a02);
+  a07=(a07-a02);
+  a07=(a15*a07);
+  a10=(a10+a07);
+  a08=cos(a08);
+  a16=(a16*a08);
+  a12=(a12-a16);
+  a06=(a06*a13);
+  a12=(a12-a06);
+  a15=(a15*a12);
+  a10=(a10+a15);
+  a10=(a10/a17);
+  if (res[0]!=0) res[0][1]=a10;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f21(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void center_of_mass_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void center_of_mass_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void center_of_mass_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int center_of_mass_n_in(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_int center_of_mass_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real center_of_mass_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* center_of_mass_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "params";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* center_of_mass_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "position";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* center_of_mass_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s5;
+    case 1: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* center_of_mass_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s10;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* total_mass:(params[14])->(mass) */
+static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1;
+  a0=arg[0]? arg[0][0] : 0;
+  a1=arg[0]? arg[0][4] : 0;
+  a1=(2.*a1);
+  a0=(a0+a1);
+  a1=arg[0]? arg[0][8] : 0;
+  a1=(2.*a1);
+  a0=(a0+a1);
+  if (res[0]!=0) res[0][0]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int total_mass(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f22(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int total_mass_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void total_mass_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void total_mass_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void total_mass_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int total_mass_n_in(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_int total_mass_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real total_mass_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* total_mass_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "params";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* total_mass_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "mass";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* total_mass_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* total_mass_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int total_mass_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int total_mass_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skeleton:(q[5],params[14])->(points[7x2]) */
+static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12;
   a00=0.;
@@ -86014,7 +86268,7 @@ static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skeleton(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f21(arg, res, iw, w, mem);
+  return casadi_f23(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skeleton_checkout(void) {

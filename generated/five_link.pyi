@@ -38,6 +38,9 @@ def rollout_sens(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, *, m_T: fl
 def walk_segment(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, min_step: float, min_hip: float, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Tuple[Array, Array, int]:
     """``(trajectory, monitor values, event)`` up to the first walking event."""
 
+def center_of_mass(q: ArrayLike, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Array:
+    """q (5,) -> position (2,)."""
+
 def coriolis(q: ArrayLike, dq: ArrayLike, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Array:
     """q (5,), dq (5,) -> C (5, 5)."""
 
@@ -97,6 +100,9 @@ def skeleton(q: ArrayLike, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float 
 
 def swing_foot(q: ArrayLike, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Array:
     """q (5,) -> position (2,)."""
+
+def total_mass(*, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Union[float, Array]:
+    """no arrays -> mass (scalar)."""
 
 def velocity_impulse(x: ArrayLike, u: ArrayLike, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Tuple[Array, Array, Array]:
     """x (10,), u (4,) -> x_plus (10,), jac_x (10, 10), jac_u (10, 4)."""

@@ -46,6 +46,8 @@
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f30 CASADI_PREFIX(f30)
 #define casadi_f31 CASADI_PREFIX(f31)
+#define casadi_f32 CASADI_PREFIX(f32)
+#define casadi_f33 CASADI_PREFIX(f33)
 #define casadi_f4 CASADI_PREFIX(f4)
 #define casadi_f5 CASADI_PREFIX(f5)
 #define casadi_f6 CASADI_PREFIX(f6)
@@ -23308,8 +23310,238 @@ CASADI_SYMBOL_EXPORT int hip_position_work_bytes(casadi_int *sz_arg, casadi_int*
   return 0;
 }
 
-/* skeleton:(q[3],params[9])->(points[5x2]) */
+/* center_of_mass:(q[3],params[9])->(position[2]) */
 static int casadi_f31(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15;
+  a00=arg[1]? arg[1][2] : 0;
+  a01=arg[1]? arg[1][4] : 0;
+  a02=arg[0]? arg[0][0] : 0;
+  a03=arg[0]? arg[0][1] : 0;
+  a03=(a02+a03);
+  a04=arg[0]? arg[0][2] : 0;
+  a04=(a03+a04);
+  a05=sin(a04);
+  a05=(a01*a05);
+  a06=arg[1]? arg[1][5] : 0;
+  a07=arg[1]? arg[1][6] : 0;
+  a08=(a06+a07);
+  a09=sin(a03);
+  a10=(a08*a09);
+  a05=(a05+a10);
+  a10=arg[1]? arg[1][3] : 0;
+  a06=(a10+a06);
+  a06=(a06+a01);
+  a11=(a06+a07);
+  a12=sin(a02);
+  a13=(a11*a12);
+  a05=(a05-a13);
+  a05=(a00*a05);
+  a14=arg[1]? arg[1][1] : 0;
+  a09=(a07*a09);
+  a09=(a09-a13);
+  a09=(a14*a09);
+  a05=(a05+a09);
+  a09=arg[1]? arg[1][0] : 0;
+  a13=(a09*a11);
+  a15=(a13*a12);
+  a05=(a05-a15);
+  a06=(a14*a06);
+  a15=(a06*a12);
+  a05=(a05-a15);
+  a10=(a10*a00);
+  a12=(a10*a12);
+  a05=(a05-a12);
+  a12=(2.*a00);
+  a09=(a09+a12);
+  a12=(2.*a14);
+  a09=(a09+a12);
+  a05=(a05/a09);
+  if (res[0]!=0) res[0][0]=a05;
+  a02=cos(a02);
+  a11=(a11*a02);
+  a03=cos(a03);
+  a08=(a08*a03);
+  a08=(a11-a08);
+  a04=cos(a04);
+  a01=(a01*a04);
+  a08=(a08-a01);
+  a00=(a00*a08);
+  a07=(a07*a03);
+  a11=(a11-a07);
+  a14=(a14*a11);
+  a00=(a00+a14);
+  a10=(a10*a02);
+  a00=(a00+a10);
+  a13=(a13*a02);
+  a00=(a00+a13);
+  a06=(a06*a02);
+  a00=(a00+a06);
+  a00=(a00/a09);
+  if (res[0]!=0) res[0][1]=a00;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f31(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void center_of_mass_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void center_of_mass_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void center_of_mass_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int center_of_mass_n_in(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_int center_of_mass_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real center_of_mass_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* center_of_mass_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "params";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* center_of_mass_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "position";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* center_of_mass_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* center_of_mass_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int center_of_mass_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* total_mass:(params[9])->(mass) */
+static int casadi_f32(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1;
+  a0=arg[0]? arg[0][0] : 0;
+  a1=arg[0]? arg[0][2] : 0;
+  a1=(2.*a1);
+  a0=(a0+a1);
+  a1=arg[0]? arg[0][1] : 0;
+  a1=(2.*a1);
+  a0=(a0+a1);
+  if (res[0]!=0) res[0][0]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int total_mass(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f32(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int total_mass_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void total_mass_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void total_mass_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void total_mass_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int total_mass_n_in(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_int total_mass_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real total_mass_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* total_mass_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "params";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* total_mass_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "mass";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* total_mass_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* total_mass_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s6;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int total_mass_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int total_mass_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skeleton:(q[3],params[9])->(points[5x2]) */
+static int casadi_f33(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
   a0=0.;
   if (res[0]!=0) res[0][0]=a0;
@@ -23362,7 +23594,7 @@ static int casadi_f31(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skeleton(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f31(arg, res, iw, w, mem);
+  return casadi_f33(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skeleton_checkout(void) {

@@ -38,6 +38,9 @@ def rollout_sens(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, *, m_h: fl
 def walk_segment(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, min_step: float, min_hip: float, *, m_h: float = 0.5, m_t: float = 0.5, m_s: float = 0.05, a1: float = 0.375, b1: float = 0.125, a2: float = 0.175, b2: float = 0.325, g: float = 9.81, slope: float = 0.0) -> Tuple[Array, Array, int]:
     """``(trajectory, monitor values, event)`` up to the first walking event."""
 
+def center_of_mass(q: ArrayLike, *, m_h: float = 0.5, m_t: float = 0.5, m_s: float = 0.05, a1: float = 0.375, b1: float = 0.125, a2: float = 0.175, b2: float = 0.325, g: float = 9.81, slope: float = 0.0) -> Array:
+    """q (3,) -> position (2,)."""
+
 def coriolis(q: ArrayLike, dq: ArrayLike, *, m_h: float = 0.5, m_t: float = 0.5, m_s: float = 0.05, a1: float = 0.375, b1: float = 0.125, a2: float = 0.175, b2: float = 0.325, g: float = 9.81, slope: float = 0.0) -> Array:
     """q (3,), dq (3,) -> C (3, 3)."""
 
@@ -130,6 +133,9 @@ def skeleton(q: ArrayLike, *, m_h: float = 0.5, m_t: float = 0.5, m_s: float = 0
 
 def swing_foot(q: ArrayLike, *, m_h: float = 0.5, m_t: float = 0.5, m_s: float = 0.05, a1: float = 0.375, b1: float = 0.125, a2: float = 0.175, b2: float = 0.325, g: float = 9.81, slope: float = 0.0) -> Array:
     """q (3,) -> position (2,)."""
+
+def total_mass(*, m_h: float = 0.5, m_t: float = 0.5, m_s: float = 0.05, a1: float = 0.375, b1: float = 0.125, a2: float = 0.175, b2: float = 0.325, g: float = 9.81, slope: float = 0.0) -> Union[float, Array]:
+    """no arrays -> mass (scalar)."""
 
 def velocity_impulse(x: ArrayLike, u: ArrayLike, *, m_h: float = 0.5, m_t: float = 0.5, m_s: float = 0.05, a1: float = 0.375, b1: float = 0.125, a2: float = 0.175, b2: float = 0.325, g: float = 9.81, slope: float = 0.0) -> Tuple[Array, Array, Array]:
     """x (6,), u (3,) -> x_plus (6,), jac_x (6, 6), jac_u (6, 3)."""

@@ -174,6 +174,9 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
             [g_next, ca.jacobian(g_next, h)],
             ["height", "dheight_dh"],
         )
+    if mechanism.walking is not None:  # for ground reaction forces (gait optimisation)
+        add("center_of_mass", [q], ["q"], [conv(d.center_of_mass)], ["position"])
+        add("total_mass", [], [], [conv(sp.Matrix([d.total_mass]))], ["mass"])
     if mechanism.walking is not None and mechanism.walking.skeleton:
         points = ca.horzcat(*[ca.vertcat(*map(conv, pt)) for pt in mechanism.walking.skeleton])
         add("skeleton", [q], ["q"], [points.T], ["points"], ["points"])

@@ -132,6 +132,20 @@ class Derivation:
             pe -= body.mass * (gx * px + gy * py)
         return tidy(reduce_trig(pe))
 
+    @cached_property
+    def total_mass(self) -> sp.Expr:
+        return sp.Add(*[body.mass for body in self.mechanism.bodies])
+
+    @cached_property
+    def center_of_mass(self) -> sp.Matrix:
+        """Mass-weighted mean of the bodies' positions (ground frame): ground reaction forces
+        follow from its acceleration, ``F = m (d^2 com/dt^2 - g)``."""
+        total = sp.zeros(2, 1)
+        for body in self.mechanism.bodies:
+            pos = body.position if isinstance(body, PointMass) else body.com
+            total += body.mass * sp.Matrix(pos)
+        return total / self.total_mass
+
     @property
     def lagrangian(self) -> sp.Expr:
         return self.kinetic_energy - self.potential_energy

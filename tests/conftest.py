@@ -240,17 +240,27 @@ def guard_state(name, rng, q1=None) -> np.ndarray:
     The legs are mirror images about the hip, which puts the swing foot on the ground: the
     relabelled first two coordinates are the negated ones (``q2 = -2 q1`` for the compass
     gaits). The smallest change of ``q2..qn`` from their draw that makes ``(R q)[:2] = -q[:2]``
-    gives it for any walker's relabelling ``R``.
+    gives it for any walker's relabelling ``R``. Coordinates locked in the heel strike's phase
+    (a straight knee) sit at their lock values, at rest.
     """
-    n = model(name).n_q
+    gen = model(name)
+    n = gen.n_q
+    heel_phase = next(
+        ph for ph in gen.cycle if any(e["name"] == "heel_strike" for e in ph["events"])
+    )
+    locked = [gen.coordinates.index(c) for c in heel_phase["locks"]]
     q1 = rng.uniform(-0.4, -0.1) if q1 is None else q1
     q = np.zeros(n)
     q[0] = q1
     if n > 2:
         q[2:] = rng.uniform(-0.3, 0.3, n - 2)
+    q[locked] = heel_phase["lock_values"]
+    free = [i for i in range(1, n) if i not in locked]
     a = reference(name).relabel[:2] + np.eye(n)[:2]
-    q[1:] -= np.linalg.lstsq(a[:, 1:], a @ q, rcond=None)[0]
-    return np.concatenate([q, rng.uniform(-2.0, 2.0, n)])
+    q[free] -= np.linalg.lstsq(a[:, free], a @ q, rcond=None)[0]
+    dq = rng.uniform(-2.0, 2.0, n)
+    dq[locked] = 0.0
+    return np.concatenate([q, dq])
 
 
 def run_python(code: str, env_extra=None, timeout=300) -> subprocess.CompletedProcess:

@@ -124,6 +124,7 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             [round(fp.period, 6), round(knee.time, 6)],
             check=0 < knee.time < fp.period,
             what="the knee locks during the step, before the heel strike",
+            note="McGeer's kneed gait: the swing knee folds, swings through and locks",
         ),
         record(
             "kneed walker: step length (m)",
@@ -132,6 +133,7 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             round(fp.step_length, 6),
             check=abs(fp.step_length - chord) < 1e-12,
             what="it is the chord 2 L sin|q1-| of two straight legs of length L at heel strike",
+            note="the distance between the feet at heel strike, along the ground",
         ),
         record(
             "kneed walker: energy lost at knee and heel strike (J)",
@@ -143,6 +145,7 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
                 "together they equal m_total g sin|slope| x step length "
                 f"({gain:.9f} J) to 1e-9: over a period gravity pays for the impacts"
             ),
+            note="the knee strike takes about 4 % of what the heel strike does",
         ),
         record(
             "kneed walker: spectral radius of the step map",
@@ -151,6 +154,7 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             round(fp.spectral_radius, 6),
             check=fp.stable,
             what="the passive gait is stable: every multiplier inside the unit circle",
+            note="three multipliers are zero: the impact surface, and the released knee",
         ),
         record(
             "kneed walker: step-map Jacobian against finite differences",
@@ -159,6 +163,7 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             fd_gap,
             check=fd_gap < 1e-6,
             what="saltation at the knee strike and the heel strike, vs central differences",
+            note="the largest entry of the difference, over the 6 x 6 Jacobian",
         ),
         record(
             "kneed walker: steps walked from a kicked start",
@@ -167,6 +172,7 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             len(gait.steps),
             check=not gait.fell and len(gait.steps) == steps,
             what=f"all {steps} steps from the gait with dq1, dq2 kicked by 0.03 rad/s",
+            note="the walk settles back onto the gait (fig_walkers_1)",
         ),
     ]
 

@@ -153,6 +153,7 @@ def simulate_step(
     xs_rec: List[np.ndarray] = [x[None, :]]
     inputs: List[np.ndarray] = []
     sample_time = step_input.sample_time
+    breaks = getattr(step_input, "breakpoints", None)
     seg_t = sample_time if sample_time is not None else options.chunk_time
     n_seg = max(1, int(math.ceil(seg_t / options.h - 1e-9)))
     hh = seg_t / n_seg
@@ -164,7 +165,11 @@ def simulate_step(
         u = _check_input(model, step_input.sample(k, t, x), f"input sample {k}")
         du_dx = step_input.sample_jacobian(k, t, x) if chain is not None else None
         inputs.append(u)
-        sample_id = k if sample_time is not None else 0
+        sample_id = k if sample_time is not None or breaks is not None else 0
+        if breaks is not None:  # samples of their own lengths (PiecewiseConstant)
+            seg_t = step_input.sample_end(k, options.chunk_time) - t
+            n_seg = max(1, int(math.ceil(seg_t / options.h - 1e-9)))
+            hh = seg_t / n_seg
         traj, mon, event = model.walk_segment(x, u, hh, n_seg, min_step, hip_min, **params)
         if event == WalkEvent.HEEL_STRIKE:
             break

@@ -83,6 +83,42 @@ class ZeroOrderHold(StepInput):
         return self.samples[-1] if self.after == "hold" else np.zeros(self.n_u)
 
 
+class PiecewiseConstant(StepInput):
+    """Torque samples ``u[k]`` held over ``[t_k, t_{k+1})`` for increasing ``breakpoints``
+    ``t_0 = 0 < t_1 < ... < t_K`` (``K`` samples of their own lengths: the intervals of a
+    collocated gait, whose phases have different interval lengths). After ``t_K`` the last
+    sample is held (``after="hold"``) or the input is zero.
+
+    Parameters
+    ----------
+    breakpoints : array_like, shape (K + 1,)
+    samples : array_like, shape (K, n_u)
+    """
+
+    def __init__(self, breakpoints, samples, after: str = "hold"):
+        samples = np.atleast_2d(np.asarray(samples, dtype=float))
+        breaks = np.asarray(breakpoints, dtype=float).ravel()
+        super().__init__(samples.shape[1])
+        if breaks.size != len(samples) + 1 or breaks[0] != 0.0 or np.any(np.diff(breaks) <= 0):
+            raise InputError(
+                "breakpoints must start at 0, increase, and number one more than the samples"
+            )
+        if after not in ("zero", "hold"):
+            raise InputError(f"after must be 'zero' or 'hold', got {after!r}")
+        self.breakpoints, self.samples, self.after = breaks, samples, after
+
+    def sample(self, k, t, x):
+        if k < len(self.samples):
+            return self.samples[k]
+        return self.samples[-1] if self.after == "hold" else np.zeros(self.n_u)
+
+    def sample_end(self, k: int, chunk: float) -> float:
+        """The end time of sample ``k`` (``chunk`` seconds per segment past the last one)."""
+        if k + 1 < self.breakpoints.size:
+            return float(self.breakpoints[k + 1])
+        return float(self.breakpoints[-1] + (k + 2 - self.breakpoints.size) * chunk)
+
+
 class SampledFeedback(StepInput):
     """A feedback law ``u = law(k, t, x)`` evaluated once per sample and held (ZOH).
 

@@ -149,8 +149,9 @@ def simulate_phases(model, x, step_input, params, options, step_index, chain, sa
         u = finite_vector(step_input.sample(k, t, x), model.input_names, f"input sample {k}")
         du_dx = step_input.sample_jacobian(k, t, x) if chain is not None else None
         inputs.append(u)
-        sample_id = k if sample_time is not None else 0
-        t_end = t + seg_t
+        breaks = getattr(step_input, "breakpoints", None)
+        sample_id = k if sample_time is not None or breaks is not None else 0
+        t_end = t + seg_t if breaks is None else step_input.sample_end(k, options.chunk_time)
         while True:  # the phases within this sample
             rem = t_end - t
             n_seg = max(1, int(math.ceil(rem / options.h - 1e-9)))

@@ -53,7 +53,8 @@ def test_quick_reproduction_is_all_ok(quick_run):
             and r["check"]["what"].strip()
         )
         assert r["ok"] == (r["check"] is None or r["check"]["passed"])
-    assert "4/4 chapter6: done" in log  # progress across experiments
+    n = len(reproduce.EXPERIMENTS)
+    assert f"4/{n} chapter6: done" in log and f"{n}/{n} walkers: done" in log  # progress
     for name in (
         "fig_3_3_stick_flat",
         "fig_4_2_sv_eig_siso",
@@ -65,6 +66,7 @@ def test_quick_reproduction_is_all_ok(quick_run):
     assert (
         "QUICK run" in md
         and md.count("## Chapter") == 4
+        and md.count("## Beyond the thesis") == 1
         and "](figures/fig_3_3_stick_flat.png)" in md
     )
     assert "QUICK run" in (out / "report.html").read_text()
@@ -209,7 +211,7 @@ def test_html_report_renders_in_headless_chromium(quick_run, tmp_path):
     body = re.search(r"<body[^>]*data-images-loaded=\"(\d+)\"[^>]*data-images-total=\"(\d+)\"", dom)
     figures = len(list((out / "figures").glob("*.png")) + list((out / "figures").glob("*.gif")))
     assert body and int(body.group(1)) == int(body.group(2)) == figures > 20
-    assert dom.count("<table") == 4 and dom.count("<tr>") > 50
+    assert dom.count("<table") == len(report.CHAPTERS) and dom.count("<tr>") > 50
     shot = tmp_path / "report.png"
     subprocess.run(
         flags
@@ -621,7 +623,7 @@ def test_figures_and_animations_go_into_their_chapter_with_captions(tmp_path, mo
     assert "src='data:image/gif;base64," in ch3 and "anim_6_learned_flat" in ch6
     assert "The walker, animated.</figcaption></figure>" in ch3
     assert "nowhere" not in page and "other" not in page
-    assert page.count("<figcaption>") == 4 and page.count("<table>") == 4
+    assert page.count("<figcaption>") == 4 and page.count("<table>") == len(report.CHAPTERS)
     assert "class='check check-fail'>FAILED: z</td>" in page
     assert "1 of 2 checks pass (1 failed)" in page and "Failed checks:" in page
     assert "![anim_3_passive_slope](figures/anim_3_passive_slope.gif)" in md

@@ -1,0 +1,199 @@
+"""``optimise_gait``: a periodic gait of any walker by collocation and IPOPT, replayed.
+
+The guess, in order of preference: a warm start (an earlier :class:`GaitResult` with the same
+intervals: continuation in slope or speed), the passive gait at these parameters (Newton from
+the model's default state, then one recorded step), or configurations interpolated from a
+standing start with the target step length (:mod:`ilc.gait.guess`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Dict, List, Optional
+
+import numpy as np
+
+from ilc.errors import InputError, WalkerFell
+from ilc.gait.collocation import GaitNLP
+from ilc.gait.guess import from_step, interpolated_guess, passive_guess, standing_start
+from ilc.gait.result import GaitResult
+from ilc.gait.targets import GaitOptions, GaitTargets
+from ilc.sim.hybrid import simulate_step
+
+CONVERGED_VIOLATION = 1e-8
+INFEASIBLE = ("Infeasible_Problem_Detected", "Restoration_Failed", "Not_Enough_Degrees_Of_Freedom")
+THESIS_STATE = (0.2, -0.4, -0.8, 2.1)  # the compass gait's start (ilc.sim.THESIS_X0)
+
+
+class GaitInfeasible(InputError):
+    """IPOPT found the targets infeasible (its status is in the message)."""
+
+
+def _default_state(model):
+    if model.default_state:
+        return np.array(model.default_state)
+    if model.name == "compass_gait":
+        return np.array(THESIS_STATE)
+    return None
+
+
+def default_guess(model, params, targets: GaitTargets, intervals: int) -> List[Dict]:
+    """The passive gait where Newton finds one, else an interpolation (module docstring)."""
+    from ilc.sim.poincare import NoGaitError, fixed_point
+
+    state = _default_state(model)
+    if state is not None:
+        try:
+            fp = fixed_point(model, state, params=params)
+            return passive_guess(model, params, intervals, fp.state)
+        except (NoGaitError, WalkerFell, InputError):
+            pass
+        try:  # no passive gait here (flat ground): one passive step from the default state
+            return passive_guess(model, params, intervals, state)
+        except (WalkerFell, InputError):
+            pass
+    period = targets.period or 0.6
+    length = targets.step_length or (targets.speed * period)
+    q0 = standing_start(model, params, length)
+    return interpolated_guess(model, q0, period, intervals)
+
+
+def warm_start(result: GaitResult, intervals: int) -> List[Dict]:
+    """The per-phase guess of an earlier result (same number of intervals per phase)."""
+    if result.intervals != intervals:
+        raise InputError(
+            f"a warm start needs the same intervals per phase ({result.intervals} != {intervals})"
+        )
+    n_phase = len(result.x) // (intervals + 1)
+    out = []
+    for j in range(n_phase):
+        x = result.x[j * (intervals + 1) : (j + 1) * (intervals + 1)].T
+        u = result.u[j * intervals : (j + 1) * intervals].T
+        b = result.breakpoints[j * intervals : (j + 1) * intervals + 1]
+        out.append({"X": x, "Xm": (x[:, :-1] + x[:, 1:]) / 2, "U": u, "T": b[-1] - b[0]})
+    return out
+
+
+def optimise_gait(
+    model,
+    params: Optional[Dict[str, float]] = None,
+    targets: GaitTargets = GaitTargets(period=0.7, step_length=0.5),
+    options: GaitOptions = GaitOptions(),
+    guess=None,
+) -> GaitResult:
+    """The periodic gait of ``model`` that minimises ``options.cost`` for ``targets``.
+
+    Parameters
+    ----------
+    model : generated walker
+    params : dict, optional
+        Model parameters (default: the model's).
+    targets : GaitTargets
+    options : GaitOptions
+    guess : GaitResult, list of dict or Step, optional
+        A warm start, a per-phase guess (:mod:`ilc.gait.guess`), or a recorded step.
+
+    Returns
+    -------
+    GaitResult
+
+    Raises
+    ------
+    GaitInfeasible
+        If IPOPT reports the targets infeasible.
+    InputError
+        On bad input.
+    """
+    if not model.is_walker:
+        raise InputError(f"model {model.name!r} is not a walker")
+    params = dict(params or {})
+    model.param_vector(**params)
+    nlp = GaitNLP(model, params, targets, options)
+    if guess is None:
+        guess = default_guess(model, params, targets, options.intervals)
+    elif isinstance(guess, GaitResult):
+        guess = warm_start(guess, options.intervals)
+    elif hasattr(guess, "events"):
+        guess = from_step(model, guess, options.intervals)
+    nlp.set_guess(guess)
+    t0 = time.perf_counter()
+    try:
+        sol = nlp.opti.solve()
+        value = sol.value
+    except RuntimeError:
+        value = nlp.opti.debug.value
+    solve_time = time.perf_counter() - t0
+    stats = nlp.opti.stats()
+    status = str(stats.get("return_status", "unknown"))
+    if status in INFEASIBLE:
+        raise GaitInfeasible(
+            f"{model.name}: no gait meets the targets {targets.to_json()} (IPOPT: {status})"
+        )
+    g, lbg, ubg = (
+        np.asarray(value(e), dtype=float).ravel() for e in (nlp.opti.g, nlp.opti.lbg, nlp.opti.ubg)
+    )
+    violation = float(max(np.max(lbg - g, initial=0.0), np.max(g - ubg, initial=0.0)))
+    return _result(
+        model, nlp, value, params, targets, options, status, violation, stats, solve_time
+    )
+
+
+def _result(model, nlp, value, params, targets, options, status, violation, stats, solve_time):
+    n = options.intervals
+    t_parts, x_parts, u_parts, b_parts, names, events = [], [], [], [0.0], [], {}
+    start = 0.0
+    for ph in nlp.phases:
+        T = float(value(ph.T))
+        x = np.asarray(value(ph.X), dtype=float).reshape(model.n_x, n + 1)
+        u = np.asarray(value(ph.U), dtype=float).reshape(model.n_u, n)
+        t_parts.append(start + np.linspace(0.0, T, n + 1))
+        x_parts.append(x.T)
+        u_parts.append(u.T)
+        b_parts += list(start + np.linspace(0.0, T, n + 1)[1:])
+        names += [ph.name] * n
+        start += T
+        events[ph.event] = start
+    x0 = x_parts[0][0]
+    u_all = np.vstack(u_parts)
+    breaks = np.array(b_parts)
+    x_all = np.vstack(x_parts)
+    starts = np.vstack([xp[:-1] for xp in x_parts])
+    rates = np.array([np.asarray(nlp.joint_rates(s)).ravel() for s in starts])
+    work = float(np.sum(np.diff(breaks)[:, None] * np.maximum(0.0, u_all * rates)))
+    length = float(np.asarray(value(nlp.step_length)).ravel()[0])
+    g = nlp.params["g"]
+    result = GaitResult(
+        model.name,
+        model.params(**params),
+        targets,
+        options.cost,
+        float(np.asarray(value(nlp.cost)).ravel()[0]),
+        status == "Solve_Succeeded" and violation <= CONVERGED_VIOLATION,
+        status,
+        violation,
+        float(breaks[-1]),
+        length,
+        x0,
+        np.concatenate(t_parts),
+        x_all,
+        breaks,
+        u_all,
+        names,
+        events,
+        cost_of_transport=work / (nlp.mass * g * length) if length > 0 else math.nan,
+        iterations=int(stats.get("iter_count", 0)),
+        solve_time_s=solve_time,
+        intervals=n,
+    )
+    result.replay_error = replay_error(model, result)
+    return result
+
+
+def replay_error(model, result: GaitResult) -> float:
+    """``max |x_post - x0|`` of one simulated step under the gait's torques (inf on a fall)."""
+    try:
+        step = simulate_step(model, result.x0, result.step_input(), result.params)
+    except (WalkerFell, InputError):
+        return math.inf
+    return float(np.max(np.abs(step.x_post - result.x0)))

@@ -1,0 +1,180 @@
+"""An optimised gait: the reference that walking ILC learns towards, saved and reloaded as JSON.
+
+The step is a sequence of intervals (all phases, in order); the torque is constant on each.
+``breakpoints`` (``K + 1``, increasing) are the interval boundaries, ``u`` (``K x n_u``) the
+torques, and ``t``/``x`` the knot states: every phase's ``N + 1`` knots, so the time of an
+intermediate event appears twice, with the state before and after its impact.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, List
+
+import numpy as np
+
+from ilc.errors import InputError
+from ilc.gait.targets import GaitTargets
+from ilc.sim.inputs import PiecewiseConstant
+
+FORMAT = "ilc-gait/1"
+
+
+@dataclass
+class GaitResult:
+    """The outcome of :func:`ilc.gait.optimise_gait` (see the module docstring for arrays).
+
+    Attributes
+    ----------
+    model, params
+        The walker's name and every parameter value.
+    targets, cost_name, cost
+        What was asked, and the optimal value of the cost.
+    converged : bool
+        IPOPT reported success and the largest constraint violation is at most 1e-8.
+    status : str
+        IPOPT's return status.
+    constraint_violation : float
+    period, step_length : float
+    x0 : ndarray, shape (n_x,)
+        The post-heel-strike start state (periodic).
+    t : ndarray, shape (M,)
+    x : ndarray, shape (M, n_x)
+    breakpoints : ndarray, shape (K + 1,)
+    u : ndarray, shape (K, n_u)
+    phases : list of str
+        The phase of each interval.
+    event_times : dict
+        Each event's time in the step.
+    replay_error : float
+        ``max |x_end - x0|`` after the hybrid simulator replays ``u`` from ``x0`` (inf on a
+        fall).
+    cost_of_transport : float
+        Positive mechanical work over ``m g`` times the step length.
+    iterations : int
+    solve_time_s : float
+    """
+
+    model: str
+    params: Dict[str, float]
+    targets: GaitTargets
+    cost_name: str
+    cost: float
+    converged: bool
+    status: str
+    constraint_violation: float
+    period: float
+    step_length: float
+    x0: np.ndarray
+    t: np.ndarray
+    x: np.ndarray
+    breakpoints: np.ndarray
+    u: np.ndarray
+    phases: List[str]
+    event_times: Dict[str, float]
+    replay_error: float = math.inf
+    cost_of_transport: float = math.nan
+    iterations: int = 0
+    solve_time_s: float = 0.0
+    intervals: int = field(default=0)
+
+    def step_input(self) -> PiecewiseConstant:
+        """The torques as a simulator input, held on the optimiser's intervals."""
+        return PiecewiseConstant(self.breakpoints, self.u)
+
+    def to_json(self) -> Dict:
+        def num(v):
+            return None if not math.isfinite(v) else float(v)
+
+        return {
+            "format": FORMAT,
+            "model": self.model,
+            "params": self.params,
+            "targets": self.targets.to_json(),
+            "cost_name": self.cost_name,
+            "cost": float(self.cost),
+            "converged": bool(self.converged),
+            "status": self.status,
+            "constraint_violation": float(self.constraint_violation),
+            "period": float(self.period),
+            "step_length": float(self.step_length),
+            "x0": self.x0.tolist(),
+            "t": self.t.tolist(),
+            "x": self.x.tolist(),
+            "breakpoints": self.breakpoints.tolist(),
+            "u": self.u.tolist(),
+            "phases": list(self.phases),
+            "event_times": dict(self.event_times),
+            "replay_error": num(self.replay_error),
+            "cost_of_transport": num(self.cost_of_transport),
+            "iterations": int(self.iterations),
+            "solve_time_s": float(self.solve_time_s),
+            "intervals": int(self.intervals),
+        }
+
+    def save(self, path) -> Path:
+        path = Path(path)
+        path.write_text(json.dumps(self.to_json(), indent=1) + "\n")
+        return path
+
+    @classmethod
+    def load(cls, path, model=None) -> "GaitResult":
+        """Read a saved gait; with ``model``, check it belongs to it (name, parameters, shapes).
+
+        Raises
+        ------
+        InputError
+            For a file that is not a saved gait, or one of another model or parameters.
+        """
+        path = Path(path)
+        try:
+            data = json.loads(path.read_text())
+        except (OSError, ValueError) as exc:
+            raise InputError(f"{path}: not a readable gait file ({exc})") from None
+        if not isinstance(data, dict) or data.get("format") != FORMAT:
+            raise InputError(f"{path}: not a gait file (format {FORMAT!r} expected)")
+        try:
+            out = cls(
+                data["model"],
+                {k: float(v) for k, v in data["params"].items()},
+                GaitTargets(**data["targets"]),
+                data["cost_name"],
+                float(data["cost"]),
+                bool(data["converged"]),
+                str(data["status"]),
+                float(data["constraint_violation"]),
+                float(data["period"]),
+                float(data["step_length"]),
+                np.asarray(data["x0"], dtype=float),
+                np.asarray(data["t"], dtype=float),
+                np.asarray(data["x"], dtype=float),
+                np.asarray(data["breakpoints"], dtype=float),
+                np.asarray(data["u"], dtype=float),
+                list(data["phases"]),
+                {k: float(v) for k, v in data["event_times"].items()},
+                math.inf if data["replay_error"] is None else float(data["replay_error"]),
+                math.nan if data["cost_of_transport"] is None else float(data["cost_of_transport"]),
+                int(data["iterations"]),
+                float(data["solve_time_s"]),
+                int(data.get("intervals", 0)),
+            )
+        except (KeyError, TypeError, ValueError) as exc:
+            raise InputError(f"{path}: malformed gait file ({exc})") from None
+        if model is not None:
+            out.check(model)
+        return out
+
+    def check(self, model) -> None:
+        """Raise InputError unless this gait is of ``model`` with its current parameters."""
+        if model.name != self.model:
+            raise InputError(f"the gait is of model {self.model!r}, not {model.name!r}")
+        full = model.params(**self.params)
+        if any(not math.isclose(full[k], v, rel_tol=1e-12) for k, v in self.params.items()):
+            raise InputError(f"the gait's parameters do not match model {model.name!r}")
+        if self.x0.shape != (model.n_x,) or self.u.shape[1:] != (model.n_u,):
+            raise InputError(f"the gait's state or input size does not match {model.name!r}")
+        if len(self.breakpoints) != len(self.u) + 1:
+            raise InputError("the gait's breakpoints and torques do not match")
