@@ -1,7 +1,7 @@
 """The package's shape: data flows one way, and modules stay small.
 
 Layers, lowest first: ``generated`` (no ``ilc`` or ``symbolic``), then in ``ilc``:
-errors -> core -> sim -> learn -> walker -> plots -> experiments -> app. A module may import
+errors -> core -> sim -> gait -> learn -> walker -> plots -> experiments -> app. A module may import
 its own layer and the layers below it, never above; function-level imports count too.
 """
 
@@ -17,6 +17,7 @@ LAYERS = (
     "ilc.errors",
     "ilc.core",
     "ilc.sim",
+    "ilc.gait",
     "ilc.learn",
     "ilc.walker",
     "ilc.plots",
