@@ -105,6 +105,14 @@ def finite_float(text: str) -> float:
     return value
 
 
+def positive_float(text: str) -> float:
+    """A finite number above zero."""
+    value = finite_float(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
+    return value
+
+
 def state_vector(text: str) -> List[float]:
     """``q1,q2,dq1,dq2`` (one number per state of the model) -> finite floats; the count is
     checked against the model by the job."""
@@ -164,6 +172,11 @@ EXAMPLES = {
         "ilc walk --slope-deg -3 --steps 10 --plot-dir figs --animate figs/walk.gif",
     ],
     "fixed-point": ["ilc fixed-point", "ilc fixed-point --slope-deg -4 --json"],
+    "optimise-gait": [
+        "ilc optimise-gait --model compass_gait --period 0.7 --step-length 0.5",
+        "ilc optimise-gait --model five_link --period 0.6 --step-length 0.45 --out rabbit.json",
+        "ilc optimise-gait --model kneed_walker --speed 0.6 --cost cost-of-transport --json",
+    ],
     "analyse": [
         "ilc analyse --plant pendulum --law d --kd 0,0.5",
         "ilc analyse --plant siso --law q-filter --inner-law d --kd 0.5 --samples 5000",

@@ -30,6 +30,7 @@ import casadi as ca
 import numpy as np
 
 HEEL = "heel_strike"
+COT_REGULARISATION = 1e-3  # weight of the torque-squared term in the cost-of-transport cost
 SCUFF_SLOPE = 10.0  # behind the stance foot the foot may dip by 10 x its distance behind
 
 
@@ -118,7 +119,8 @@ class GaitNLP:
             mu = options.friction
             opti.subject_to(opti.bounded(-mu * forces[1, :], forces[0, :], mu * forces[1, :]))
             if options.torque_limit is not None:
-                opti.subject_to(opti.bounded(-options.torque_limit, U, options.torque_limit))
+                limit = options.torque_limit
+                opti.subject_to(opti.bounded(-limit, ca.vec(U), limit))
             # The event: on its guard at the end, on the armed side before.
             guard = fn(event["functions"]["guard"])
             opti.subject_to(guard(X[:, N], p) == 0)
@@ -132,11 +134,16 @@ class GaitNLP:
                 opti.subject_to(inside >= 0)
             torque_cost = torque_cost + h * ca.sumsqr(U)
             if options.cost == "cost-of-transport":
-                power = opti.variable(nu, N)  # slack: P >= u w and P >= 0 (interval starts)
-                rates = joint_rates.map(N)(X[:, :N])
-                opti.subject_to(power >= 0)
-                opti.subject_to(power >= U * rates)
-                work_cost = work_cost + h * ca.sum1(ca.sum2(power))
+                # Slacks P >= u w, P >= 0 at the start, middle and end of every interval
+                # (Simpson's weights): positive work cannot hide between sample points.
+                rate = joint_rates.map(N)
+                work = 0
+                for states, weight in ((X[:, :N], 1), (Xm, 4), (X[:, 1:], 1)):
+                    power = opti.variable(nu, N)
+                    opti.subject_to(ca.vec(power) >= 0)  # (matrix inequalities: not elementwise)
+                    opti.subject_to(ca.vec(power - U * rate(states)) >= 0)
+                    work = work + weight * ca.sum1(ca.sum2(power))
+                work_cost = work_cost + h / 6 * work
             self.phases.append(PhaseVariables(phase["name"], event["name"], X, Xm, U, T))
         # Resets between phases and periodicity through the heel strike.
         for cur, nxt in zip(self.phases, self.phases[1:] + self.phases[:1]):
@@ -160,8 +167,8 @@ class GaitNLP:
             opti.subject_to(self.step_length >= 0.05)
         if options.cost == "torque-squared":
             cost = torque_cost / self.period
-        else:
-            cost = work_cost / (mass * g * self.step_length)
+        else:  # a little torque-squared keeps the optimum away from bang-bang torques
+            cost = (work_cost + COT_REGULARISATION * torque_cost) / (mass * g * self.step_length)
         self.cost = cost
         opti.minimize(cost)
         opti.solver(

@@ -142,6 +142,7 @@ def optimise_gait(
 def _result(model, nlp, value, params, targets, options, status, violation, stats, solve_time):
     n = options.intervals
     t_parts, x_parts, u_parts, b_parts, names, events = [], [], [], [0.0], [], {}
+    work = 0.0
     start = 0.0
     for ph in nlp.phases:
         T = float(value(ph.T))
@@ -150,6 +151,8 @@ def _result(model, nlp, value, params, targets, options, status, violation, stat
         t_parts.append(start + np.linspace(0.0, T, n + 1))
         x_parts.append(x.T)
         u_parts.append(u.T)
+        xm = np.asarray(value(ph.Xm), dtype=float).reshape(model.n_x, n)
+        work += _positive_work(nlp, x, xm, u, T / n)
         b_parts += list(start + np.linspace(0.0, T, n + 1)[1:])
         names += [ph.name] * n
         start += T
@@ -158,9 +161,6 @@ def _result(model, nlp, value, params, targets, options, status, violation, stat
     u_all = np.vstack(u_parts)
     breaks = np.array(b_parts)
     x_all = np.vstack(x_parts)
-    starts = np.vstack([xp[:-1] for xp in x_parts])
-    rates = np.array([np.asarray(nlp.joint_rates(s)).ravel() for s in starts])
-    work = float(np.sum(np.diff(breaks)[:, None] * np.maximum(0.0, u_all * rates)))
     length = float(np.asarray(value(nlp.step_length)).ravel()[0])
     g = nlp.params["g"]
     result = GaitResult(
@@ -188,6 +188,16 @@ def _result(model, nlp, value, params, targets, options, status, violation, stat
     )
     result.replay_error = replay_error(model, result)
     return result
+
+
+def _positive_work(nlp, x, xm, u, h) -> float:
+    """Simpson's rule on ``sum_j max(0, u_j w_j)`` over every interval (J)."""
+
+    def power(states):
+        rates = np.asarray(nlp.joint_rates.map(states.shape[1])(states), dtype=float)
+        return np.sum(np.maximum(0.0, u * rates), axis=0)
+
+    return float(h / 6 * np.sum(power(x[:, :-1]) + 4 * power(xm) + power(x[:, 1:])))
 
 
 def replay_error(model, result: GaitResult) -> float:
