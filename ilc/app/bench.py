@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from typing import Callable, Dict, List, Optional
 
+from ilc.app.bench_gait import bench_gait
 from ilc.app.bench_learning import bench_ilc, bench_walk_learn
 from ilc.app.bench_models import bench_dynamics, bench_regenerate, bench_walking
 from ilc.app.bench_phases import bench_kneed_step
@@ -27,6 +28,7 @@ BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
     "phases": bench_kneed_step,
     "ilc": bench_ilc,
     "walk_learn": bench_walk_learn,
+    "gait": bench_gait,
 }
 
 
@@ -42,6 +44,7 @@ ENTRY_GROUPS = (
     ("walk_", "walking"),
     ("learn_pendulum", "ilc"),
     ("analyse_T_D", "ilc"),
+    ("gait_opt", "gait"),
 )
 
 
@@ -91,7 +94,13 @@ def format_table(results: List[Dict]) -> str:
     """The benchmark entries as a plain-text table: times, ratio, baseline and extras."""
     lines = [f"{'benchmark':<26} {'ours':>10} {'baseline':>10} {'ratio':>8}  baseline", "-" * 100]
     for r in results:
-        ratio = "-" if r["ratio"] is None else f"{r['ratio']:.1f}x"
+        ratio = (
+            "-"
+            if r["ratio"] is None
+            else f"{r['ratio']:.2g}x"
+            if r["ratio"] < 1
+            else f"{r['ratio']:.1f}x"
+        )
         extra = f"  [{r['states_per_s']:.3g} states/s]" if "states_per_s" in r else ""
         extra += f"  [{r['steps_per_s']:.0f} steps/s]" if "steps_per_s" in r else ""
         if "ours_error" in r:

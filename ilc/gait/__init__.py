@@ -6,7 +6,7 @@ the result (:class:`GaitResult`) is replayed through the hybrid simulator and ca
 and reloaded as the reference of walking ILC.
 """
 
-from ilc.gait.optimise import GaitInfeasible, optimise_gait, replay_error
+from ilc.gait.optimise import GaitInfeasible, continuation, optimise_gait, replay_error
 from ilc.gait.result import GaitResult
 from ilc.gait.targets import COSTS, GaitOptions, GaitTargets
 
@@ -16,6 +16,7 @@ __all__ = [
     "GaitOptions",
     "GaitResult",
     "GaitTargets",
+    "continuation",
     "optimise_gait",
     "replay_error",
 ]

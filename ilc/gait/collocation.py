@@ -15,7 +15,8 @@ per interval ``U_j`` (``n_u x N``, held constant: the replay applies it as
 * the next phase starts at the event's reset of the end state (the generated ``impact*``), and
   the first phase starts at the heel-strike reset of the last phase's end (periodicity);
 * the targets, the stance foot's normal force ``>= 0`` and friction cone at every knot (from
-  the centre-of-mass acceleration, ``F = m (a_com - g)``), torque limits.
+  the centre-of-mass acceleration, ``F = m (a_com - g)``), the hip above half its upright
+  height (where the simulator calls a fall), torque limits.
 
 Nothing is re-derived: every model quantity is a generated CasADi function, differentiated by
 CasADi (exact Hessians for IPOPT).
@@ -28,6 +29,8 @@ from typing import Dict, List
 
 import casadi as ca
 import numpy as np
+
+from ilc.sim.steps import upright_hip_height
 
 HEEL = "heel_strike"
 COT_REGULARISATION = 1e-3  # weight of the torque-squared term in the cost-of-transport cost
@@ -95,6 +98,7 @@ class GaitNLP:
         input_matrix = fn("input_matrix")
         joint_rates = ca.Function("w", [xs], [input_matrix(qs, p).T @ dqs])
         self.joint_rates = joint_rates
+        upright = upright_hip_height(model, self.params)
         torque_cost, work_cost = 0, 0
         for phase in cycle_order(model):
             event = phase["events"][0]
@@ -118,6 +122,9 @@ class GaitNLP:
             opti.subject_to(forces[1, :] >= 0)
             mu = options.friction
             opti.subject_to(opti.bounded(-mu * forces[1, :], forces[0, :], mu * forces[1, :]))
+            # The hip stays above the simulator's fall height (half its upright height).
+            hips = fn("hip_position").map(N + 1)(X[:nq, :], p)
+            opti.subject_to(hips[1, :] >= 0.5 * upright)
             if options.torque_limit is not None:
                 limit = options.torque_limit
                 opti.subject_to(opti.bounded(-limit, ca.vec(U), limit))
@@ -173,7 +180,7 @@ class GaitNLP:
         opti.minimize(cost)
         opti.solver(
             "ipopt",
-            {"print_time": False, "ipopt.sb": "yes"},
+            {"print_time": False, "ipopt.sb": "yes", "expand": True},
             {
                 "print_level": 0,
                 "max_iter": options.max_iter,

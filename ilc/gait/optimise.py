@@ -207,3 +207,20 @@ def replay_error(model, result: GaitResult) -> float:
     except (WalkerFell, InputError):
         return math.inf
     return float(np.max(np.abs(step.x_post - result.x0)))
+
+
+def continuation(model, problems, options: GaitOptions = GaitOptions(), guess=None) -> List:
+    """Solve ``problems`` (``(params, targets)`` pairs) in order, each warm-started from the
+    solution before it: a continuation in slope, speed or any parameter.
+
+    Returns
+    -------
+    list of GaitResult
+        One per problem; a problem that does not converge still warm-starts the next.
+    """
+    out = []
+    for params, targets in problems:
+        result = optimise_gait(model, params, targets, options, guess)
+        out.append(result)
+        guess = result
+    return out
