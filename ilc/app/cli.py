@@ -29,7 +29,6 @@ from ilc.app.argtypes import (
     memory_size,
     nonempty_path,
     nonnegative_int,
-    positive_float,
     positive_int,
     state_vector,
 )
@@ -128,37 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=commands.cmd_fixed_point)
 
-    p = add_subcommand(
-        sub,
-        "optimise-gait",
-        "a periodic gait of any walker by collocation through its impacts (IPOPT)",
-        "Targets: --period and --step-length, or --speed. Prints the gait; --out saves it.",
-    )
-    add_model_options(p)
-    p.add_argument("--period", type=positive_float, default=None, help="step period (s)")
-    p.add_argument("--step-length", type=positive_float, default=None, help="step length (m)")
-    p.add_argument("--speed", type=positive_float, default=None, help="mean speed (m/s)")
-    p.add_argument(
-        "--cost",
-        choices=("torque-squared", "cost-of-transport"),
-        default="torque-squared",
-        help="torque-squared: integral of |u|^2 dt per period; cost-of-transport: positive "
-        "work over m g times the distance (default torque-squared)",
-    )
-    p.add_argument(
-        "--intervals", type=positive_int, default=20, help="collocation intervals per phase"
-    )
-    p.add_argument(
-        "--out", type=nonempty_path, default=None, help="save the gait as JSON (default: none)"
-    )
-    p.add_argument(
-        "--plot-dir",
-        type=nonempty_path,
-        default=None,
-        help="write torques, joint angles, a stick diagram and phase portraits here",
-    )
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(func=commands_gait.cmd_optimise_gait)
+    commands_gait.add_parser(sub)
 
     def ilc_options(p):
         p.add_argument(

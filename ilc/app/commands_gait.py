@@ -10,6 +10,13 @@ converged, 1 not converged (the result is still printed), 2 bad input or infeasi
 from __future__ import annotations
 
 from ilc.app import jobs_walk
+from ilc.app.argtypes import (
+    add_model_options,
+    add_subcommand,
+    nonempty_path,
+    positive_float,
+    positive_int,
+)
 from ilc.app.commands import _finish, _plot_dir, _write_figures
 from ilc.core import paths
 from ilc.core.jsonio import dumps
@@ -57,3 +64,57 @@ def cmd_optimise_gait(args) -> int:
     if status:
         return status
     return 0 if result.converged else 1
+
+
+def add_parser(sub) -> None:
+    """The ``optimise-gait`` subcommand and its options."""
+    p = add_subcommand(
+        sub,
+        "optimise-gait",
+        "a periodic gait of any walker by collocation through its impacts (IPOPT)",
+        "Targets: --period and --step-length, or --speed. Prints the gait; --out saves it.",
+    )
+    add_model_options(p)
+    p.add_argument(
+        "--period",
+        type=positive_float,
+        default=None,
+        help="step period (s) (default: free, with --speed)",
+    )
+    p.add_argument(
+        "--step-length",
+        type=positive_float,
+        default=None,
+        help="step length (m) (default: free, with --speed)",
+    )
+    p.add_argument(
+        "--speed",
+        type=positive_float,
+        default=None,
+        help="mean speed (m/s) (default: none; or --period and --step-length)",
+    )
+    p.add_argument(
+        "--cost",
+        choices=("torque-squared", "cost-of-transport"),
+        default="torque-squared",
+        help="torque-squared: integral of |u|^2 dt per period; cost-of-transport: positive "
+        "work over m g times the distance (default torque-squared)",
+    )
+    p.add_argument(
+        "--intervals",
+        type=positive_int,
+        default=20,
+        help="collocation intervals per phase (default 20)",
+    )
+    p.add_argument(
+        "--out", type=nonempty_path, default=None, help="save the gait as JSON (default: none)"
+    )
+    p.add_argument(
+        "--plot-dir",
+        type=nonempty_path,
+        default=None,
+        help="write torques, joint angles, a stick diagram and phase portraits here "
+        "(default: no figures)",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_optimise_gait)

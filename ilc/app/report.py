@@ -72,7 +72,21 @@ CHAPTERS = {
             "swing knee free until it locks at the knee strike, then straight legs until the heel "
             "strike, and goes through the same derivation, generated code and simulator as the "
             "compass gait. Newton finds its passive gait from the declared start; the two impacts "
-            "together take exactly the energy that the descent gives, and the gait is stable."
+            "together take exactly the energy that the descent gives, and the gait is stable. "
+            "The five-link RABBIT has no passive gait; under a virtual-constraint PD controller "
+            "(phase variable the stance tibia angle) it walks on flat ground, and Newton through "
+            "the controlled step map finds a stable periodic gait with moderate torques, the "
+            "stance foot pressed on the ground throughout the step."
+        ),
+    ),
+    "gaits": (
+        "Beyond the thesis: optimised reference gaits",
+        (
+            "Walking ILC needs a reference gait, and the thesis lists optimality and energy as "
+            "future work. Direct collocation through the impacts (Hermite-Simpson on every "
+            "phase, the generated reset maps, IPOPT) finds the least-torque compass gait at the "
+            "chapter-6 reference's period and step length, with less torque than that PD "
+            "reference, and the cost of transport against speed by continuation."
         ),
     ),
 }

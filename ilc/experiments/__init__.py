@@ -6,5 +6,6 @@ study, in order. :data:`EXPERIMENTS` names the chapter modules, in the order the
 and :mod:`ilc.app.reproduce` run them.
 """
 
-EXPERIMENTS = ("chapter3", "chapter4", "chapter5", "chapter6", "walkers")
-"""The thesis chapters, then ``walkers``: beyond the thesis, the kneed walker of its future work."""
+EXPERIMENTS = ("chapter3", "chapter4", "chapter5", "chapter6", "walkers", "gaits")
+"""The thesis chapters, then beyond the thesis: ``walkers`` (the kneed walker of its future
+work, and RABBIT) and ``gaits`` (optimised reference gaits)."""

@@ -305,6 +305,52 @@ CAPTIONS: Dict[str, str] = {
         "The last three steps of the kneed walk, animated: the swing knee folds, swings "
         "through, locks, and the straight leg strikes the ground."
     ),
+    "fig_walkers_4_rabbit_stick": (
+        "The five-link RABBIT walking on flat ground under the virtual-constraint PD "
+        "controller, four steps of its periodic gait (0.37 m in 0.92 s). Stance leg solid blue, "
+        "swing leg dotted red, torso grey. Look for the stance knee staying slightly bent, the "
+        "torso leaning a little forward, the swing knee folding to clear the ground and "
+        "straightening just before the heel strike, and every step being the same."
+    ),
+    "fig_walkers_5_rabbit_joints": (
+        "RABBIT: each joint's angle against its rate (q1 stance tibia from the vertical, q2 "
+        "stance knee, q3 torso and q4 swing femur from the stance femur, q5 swing knee), "
+        "walking 20 steps (6 in a quick run) from the periodic gait with every rate "
+        "5 % faster; squares mark the heel strikes, dashed segments the jumps. Look for the "
+        "first steps off the orbit and the later ones on one closed curve; q1's rate stays "
+        "negative (the phase variable only decreases)."
+    ),
+    "fig_walkers_6_rabbit_torques": (
+        "RABBIT over one step of its periodic gait. Top: the four motor torques, held over "
+        "2 ms samples; the largest, under 40 N m, is the swing hip's right after the impact. "
+        "Bottom: the ground's force on the stance foot, m (a_com - g) from the centre of mass's "
+        "second differences. Look for the normal force staying well above zero (the foot does "
+        "not lift off), near the weight mid-step and lower at the step's ends, and the "
+        "tangential force small against it (a friction coefficient of 0.21 suffices)."
+    ),
+    "anim_walkers_rabbit": (
+        "RABBIT walking its periodic gait on flat ground, animated (the last steps of the "
+        "walk of fig_walkers_4): the swing knee folds and swings through while the torso stays "
+        "nearly upright."
+    ),
+    # beyond the thesis: optimised gaits
+    "fig_gaits_1_torques_optimised": (
+        "Ankle and hip torques of the least-torque compass gait on flat ground, at the period "
+        "and step length of the chapter-6 PD reference (20 collocation intervals, the torque "
+        "held on each). Compare with the next figure: the same kind of profile, with less "
+        "torque overall (the cost in the table)."
+    ),
+    "fig_gaits_2_torques_reference": (
+        "The chapter-6 PD reference's torque samples (0.1 s) over its step; the dashed line is "
+        "its heel strike. This is what walking ILC learns towards today; the optimised gait of "
+        "the previous figure meets the same period and step length with less torque."
+    ),
+    "fig_gaits_3_cost_of_transport": (
+        "Cost of transport (positive actuator work over m g times the distance) of the compass "
+        "gait on flat ground against speed, each speed warm-started from the one before; "
+        "squares (right axis): the step length the optimiser chose. Look for the cost rising "
+        "with speed while the steps lengthen."
+    ),
 }
 
 

@@ -4,8 +4,10 @@ The passive kneed walker (McGeer 1990; masses and lengths of Hsu Chen 2007) is a
 phases: the swing knee swings free until it straightens and locks (knee strike), then the legs
 are straight until the heel strike. Its gait is found by Newton from the declared initial
 state, checked against its own invariants (the impacts take exactly what gravity gives) and
-against finite differences of the step map. The five-link RABBIT has no passive gait; it is
-drawn over one step of a simple joint-space controller.
+against finite differences of the step map. The five-link RABBIT has no passive gait; under
+a virtual-constraint PD controller it walks on flat ground, and Newton finds its periodic gait
+with the controller in the loop (:mod:`ilc.experiments.five_link_gait`): stable, with
+moderate torques and the stance foot pressed on the ground throughout the step.
 
 Each study takes ``(fig_dir, quick)``, writes its figures and returns its records.
 """
@@ -20,6 +22,7 @@ import numpy as np
 
 from generated import kneed_walker
 from ilc import plots
+from ilc.experiments.five_link_gait import five_link_gait_study
 from ilc.experiments.records import record
 from ilc.plots.animation import animate_walk
 from ilc.plots.joints import joint_phase_portraits
@@ -177,7 +180,7 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     ]
 
 
-STUDIES = (kneed_gait_study,)
+STUDIES = (kneed_gait_study, five_link_gait_study)
 
 
 def run(fig_dir: Path, quick: bool = False) -> List[Dict]:
