@@ -30,6 +30,7 @@ from typing import Dict, List
 import casadi as ca
 import numpy as np
 
+from ilc.errors import InputError
 from ilc.sim.steps import upright_hip_height
 
 HEEL = "heel_strike"
@@ -55,6 +56,15 @@ def cycle_order(model) -> List[Dict]:
         name = event["next_phase"]
         if len(order) > len(by_name):
             raise ValueError(f"model {model.name!r}: the cycle never reaches the heel strike")
+
+
+def coordinate_index(model, name: str) -> int:
+    if name not in model.coordinates:
+        raise InputError(
+            f"joint limits: {model.name} has no coordinate {name!r}; "
+            f"coordinates: {', '.join(model.coordinates)}"
+        )
+    return model.coordinates.index(name)
 
 
 def _smooth_min0(v, eps=1e-4):
@@ -125,6 +135,9 @@ class GaitNLP:
             # The hip stays above the simulator's fall height (half its upright height).
             hips = fn("hip_position").map(N + 1)(X[:nq, :], p)
             opti.subject_to(hips[1, :] >= 0.5 * upright)
+            for name, (lo, hi) in (options.joint_limits or {}).items():
+                i = coordinate_index(model, name)
+                opti.subject_to(opti.bounded(lo, ca.vec(ca.horzcat(X[i, :], Xm[i, :])), hi))
             if options.torque_limit is not None:
                 limit = options.torque_limit
                 opti.subject_to(opti.bounded(-limit, ca.vec(U), limit))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Optional
+from typing import Dict, Optional, Tuple
 
 from ilc.core.validation import int_at_least, positive_finite
 from ilc.errors import InputError
@@ -56,6 +56,9 @@ class GaitOptions:
         Least swing-foot height once the foot is ahead of the stance foot (m).
     torque_limit : float, optional
         Bound on every input's magnitude (N m).
+    joint_limits : dict, optional
+        ``{coordinate: (lower, upper)}`` (rad) held at every knot and midpoint, e.g.
+        ``{"q5": (-1.5, 0.0)}`` for a knee that never hyperextends.
     max_iter, tol
         IPOPT's iteration limit and tolerance; ``converged`` also needs a constraint
         violation at most ``1e-8``.
@@ -66,6 +69,7 @@ class GaitOptions:
     friction: float = 0.8
     clearance: float = 0.0
     torque_limit: Optional[float] = None
+    joint_limits: Optional[Dict[str, Tuple[float, float]]] = None
     max_iter: int = 1000
     tol: float = 1e-10
 
@@ -78,5 +82,9 @@ class GaitOptions:
             raise InputError(f"clearance must be >= 0, got {self.clearance}")
         if self.torque_limit is not None:
             positive_finite(self.torque_limit, "the torque limit")
+        for name, bounds in (self.joint_limits or {}).items():
+            lo, hi = bounds
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+                raise InputError(f"joint limits of {name}: need finite lower < upper, got {bounds}")
         int_at_least(self.max_iter, 1, "max_iter")
         positive_finite(self.tol, "tol")

@@ -84,6 +84,18 @@ def test_cost_of_transport_with_a_speed_target():
     assert r.replay_error < 1e-3
 
 
+def test_joint_limits_bind():
+    # The step length fixes q1 at the start (asin(L / 2 l) = 0.2527): a bound below it cannot
+    # be met, one above it changes nothing.
+    free = optimise_gait(cg, {"slope": 0.0}, FLAT)
+    loose = optimise_gait(cg, {"slope": 0.0}, FLAT, GaitOptions(joint_limits={"q1": (-0.3, 0.3)}))
+    assert loose.converged and loose.cost == pytest.approx(free.cost, rel=1e-6)
+    with pytest.raises(GaitInfeasible):
+        optimise_gait(cg, {"slope": 0.0}, FLAT, GaitOptions(joint_limits={"q1": (-0.3, 0.24)}))
+    with pytest.raises(InputError, match="no coordinate 'knee'"):
+        optimise_gait(cg, {}, FLAT, GaitOptions(joint_limits={"knee": (-1.0, 1.0)}))
+
+
 def test_torque_limits_bind():
     r = optimise_gait(cg, {"slope": 0.0}, FLAT, GaitOptions(torque_limit=8.0))
     assert r.converged and np.abs(r.u).max() <= 8.0 + 1e-8
