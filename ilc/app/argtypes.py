@@ -228,3 +228,15 @@ def add_model_options(p) -> None:
         help="set any parameter of the model (repeatable; see `ilc models`); "
         "the slope is --slope-deg (default: the model's defaults)",
     )
+
+
+def resolve_walker_slope(args) -> None:
+    """``--param slope=RAD`` or ``--slope-deg DEG`` (not both) into ``args.slope_deg``."""
+    params = dict(args.param or [])
+    if "slope" in params:
+        if args.slope_deg is not None:
+            raise InputError("give the slope once: --slope-deg DEG or --param slope=RAD")
+        args.slope_deg = math.degrees(params.pop("slope"))
+        args.param = list(params.items())
+    elif args.slope_deg is None:
+        args.slope_deg = -3.0

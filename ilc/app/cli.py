@@ -9,7 +9,6 @@ computed so far printed or checkpointed. Any other exception is a bug and shows 
 from __future__ import annotations
 
 import argparse
-import math
 import signal
 import sys
 import textwrap
@@ -30,6 +29,7 @@ from ilc.app.argtypes import (
     nonempty_path,
     nonnegative_int,
     positive_int,
+    resolve_walker_slope,
     state_vector,
 )
 from ilc.errors import InputError
@@ -330,18 +330,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _sigterm_as_interrupt(signum, frame):
     raise KeyboardInterrupt
-
-
-def resolve_walker_slope(args) -> None:
-    """``--param slope=RAD`` or ``--slope-deg DEG`` (not both) into ``args.slope_deg``."""
-    params = dict(args.param or [])
-    if "slope" in params:
-        if args.slope_deg is not None:
-            raise InputError("give the slope once: --slope-deg DEG or --param slope=RAD")
-        args.slope_deg = math.degrees(params.pop("slope"))
-        args.param = list(params.items())
-    elif args.slope_deg is None:
-        args.slope_deg = -3.0
 
 
 def main(argv: Optional[List[str]] = None) -> int:

@@ -58,7 +58,7 @@ def test_walk_learn_help_explains_the_methods(capsys):
 
 
 def test_walk_has_the_thesis_slope_by_default(capsys):
-    from ilc.app.cli import resolve_walker_slope
+    from ilc.app.argtypes import resolve_walker_slope
 
     for argv in (["walk", "--steps", "2"], ["fixed-point"]):
         args = PARSER.parse_args(argv)
