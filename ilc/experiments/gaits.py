@@ -70,7 +70,7 @@ def reference_comparison_study(fig_dir: Path, quick: bool = False) -> List[Dict]
             gait.replay_error,
             check=gait.replay_error < 1e-3,
             what="its torques, replayed by the hybrid simulator, return to its start to 1e-3",
-            note=f"{gait.iterations} IPOPT iterations, {gait.solve_time_s:.2f} s",
+            note=f"{gait.iterations} IPOPT iterations, 20 Hermite-Simpson intervals",
         ),
     ]
 
