@@ -13,6 +13,7 @@ from ilc.app import jobs_walk
 from ilc.app.argtypes import (
     add_model_options,
     add_subcommand,
+    memory_size,
     nonempty_path,
     positive_float,
     positive_int,
@@ -33,7 +34,7 @@ def cmd_optimise_gait(args) -> int:
     robot.param_vector(**params)
     targets = GaitTargets(period=args.period, step_length=args.step_length, speed=args.speed)
     options = GaitOptions(intervals=args.intervals, cost=args.cost)
-    result = optimise_gait(robot, params, targets, options)
+    result = optimise_gait(robot, params, targets, options, max_memory=args.max_memory)
     out = result.to_json()
     if out_file is not None:
         result.save(out_file)
@@ -115,6 +116,13 @@ def add_parser(sub) -> None:
         default=None,
         help="write torques, joint angles, a stick diagram and phase portraits here "
         "(default: no figures)",
+    )
+    p.add_argument(
+        "--max-memory",
+        type=memory_size,
+        default=None,
+        metavar="SIZE",
+        help="refuse an NLP estimated above SIZE (e.g. 4G; default half the available memory)",
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_optimise_gait)

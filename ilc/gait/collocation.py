@@ -58,6 +58,22 @@ def cycle_order(model) -> List[Dict]:
             raise ValueError(f"model {model.name!r}: the cycle never reaches the heel strike")
 
 
+# Expanding the NLP to SX makes IPOPT's evaluations 4-5x faster for small walkers, but its
+# graph grows by megabytes per interval for large ones (RABBIT: 6 MB per interval, no faster).
+EXPAND_MAX_COORDINATES = 3
+
+
+def expand_graphs(model) -> bool:
+    return model.n_q <= EXPAND_MAX_COORDINATES
+
+
+def memory_estimate(model, options) -> float:
+    """Bytes the NLP needs, roughly (measured: kneed walker expanded 2.5 MB per interval,
+    RABBIT unexpanded 75 MB in all), for the budget check before building it."""
+    per_interval = 3e6 if expand_graphs(model) else 3e5
+    return 1e8 + per_interval * options.intervals * len(cycle_order(model))
+
+
 def coordinate_index(model, name: str) -> int:
     if name not in model.coordinates:
         raise InputError(
@@ -98,6 +114,7 @@ class GaitNLP:
         N = options.intervals
         opti = ca.Opti()
         self.opti = opti
+        self.expand = expand_graphs(model)
         self.phases: List[PhaseVariables] = []
         com, mass = fn("center_of_mass"), float(fn("total_mass")(p))
         self.mass = mass
@@ -193,7 +210,7 @@ class GaitNLP:
         opti.minimize(cost)
         opti.solver(
             "ipopt",
-            {"print_time": False, "ipopt.sb": "yes", "expand": True},
+            {"print_time": False, "ipopt.sb": "yes", "expand": self.expand},
             {
                 "print_level": 0,
                 "max_iter": options.max_iter,

@@ -14,8 +14,9 @@ from typing import Dict, List, Optional
 
 import numpy as np
 
+from ilc.core.resources import check_budget
 from ilc.errors import InputError, WalkerFell
-from ilc.gait.collocation import GaitNLP
+from ilc.gait.collocation import GaitNLP, memory_estimate
 from ilc.gait.guess import from_step, interpolated_guess, passive_guess, standing_start
 from ilc.gait.result import GaitResult
 from ilc.gait.targets import GaitOptions, GaitTargets
@@ -81,6 +82,7 @@ def optimise_gait(
     targets: GaitTargets = GaitTargets(period=0.7, step_length=0.5),
     options: GaitOptions = GaitOptions(),
     guess=None,
+    max_memory: Optional[int] = None,
 ) -> GaitResult:
     """The periodic gait of ``model`` that minimises ``options.cost`` for ``targets``.
 
@@ -93,6 +95,9 @@ def optimise_gait(
     options : GaitOptions
     guess : GaitResult, list of dict or Step, optional
         A warm start, a per-phase guess (:mod:`ilc.gait.guess`), or a recorded step.
+    max_memory : int, optional
+        Refuse (before building it) an NLP estimated above this many bytes (default: half
+        the available memory).
 
     Returns
     -------
@@ -104,11 +109,20 @@ def optimise_gait(
         If IPOPT reports the targets infeasible.
     InputError
         On bad input.
+    MemoryBudgetError
+        If the NLP would need more than ``max_memory``.
     """
     if not model.is_walker:
         raise InputError(f"model {model.name!r} is not a walker")
     params = dict(params or {})
     model.param_vector(**params)
+    check_budget(
+        memory_estimate(model, options),
+        f"a gait NLP of {options.intervals} intervals per phase",
+        max_memory,
+        hint="use fewer --intervals",
+        limit_name="--max-memory",
+    )
     nlp = GaitNLP(model, params, targets, options)
     if guess is None:
         guess = default_guess(model, params, targets, options.intervals)

@@ -175,6 +175,14 @@ def test_cli_infeasible_targets_and_bad_paths(capsys, tmp_path):
     assert "--out" in capsys.readouterr().err
 
 
+def test_huge_nlps_are_refused_before_they_are_built(capsys):
+    argv = ["optimise-gait", "--model", "five_link", "--period", "0.6", "--step-length", "0.45"]
+    assert main(argv + ["--intervals", "100000000"]) == 2
+    assert "needs about" in capsys.readouterr().err
+    assert main(argv + ["--intervals", "20", "--max-memory", "1M"]) == 2
+    assert "over the limit of 1.0 MiB" in capsys.readouterr().err
+
+
 def test_cli_json_has_the_issue_keys(capsys, tmp_path):
     out = tmp_path / "g.json"
     argv = ["optimise-gait", "--period", "0.7", "--step-length", "0.5", "--json", "--out", str(out)]
