@@ -295,10 +295,18 @@ class Model:
             raise InputError(f"model {self.name!r} has one phase: use walk_segment()")
         x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, True, "walk_phase")
         n_events = len(entry["events"])
-        arm_min = np.asarray(arm_min, dtype=float).reshape(-1)
+        where = f"{self.name}.walk_phase"
+        arm_min = np.asarray(_as_real(arm_min, where, "arm_min"), dtype=float).reshape(-1)
+        hip = np.asarray(_as_real(min_hip, where, "min_hip"), dtype=float).reshape(-1)
+        if armed is None or np.asarray(armed).dtype != bool:
+            raise InputError(f"{where}: armed must be an array of booleans")
         armed = np.asarray(armed, dtype=bool).reshape(-1)
         if arm_min.shape != (n_events,) or armed.shape != (n_events,):
-            raise InputError(f"{self.name}.walk_phase: arm_min and armed need {n_events} entries")
+            raise InputError(f"{where}: arm_min and armed need {n_events} entries")
+        if not np.all(np.isfinite(arm_min)) or hip.size != 1 or not np.isfinite(hip[0]):
+            raise InputError(f"{where}: arm_min and min_hip must be finite numbers")
+        if not np.all(np.isfinite(x0)):
+            raise InputError(f"{where}: x0 must be finite")
         step = getattr(self, entry["rk4_step"])._backend()
         monitor = getattr(self, entry["monitor"])._backend()
         loop = _phase_loop.walk_phase_c if self.backend == "c" else _phase_loop.walk_phase_casadi

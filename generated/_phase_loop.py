@@ -78,7 +78,8 @@ def walk_phase_casadi(step, monitor, x0, u, h, params, n_steps, arm_min, armed, 
     finite = np.all(np.isfinite(traj), axis=1)
     first_bad = int(np.argmin(finite)) if not finite.all() else n_steps + 1
     mon = np.full((n_steps + 1, 1 + 2 * n_events), np.nan)
-    mon[:first_bad] = monitor.batch([traj[:first_bad], params], [True, False], first_bad)[0]
+    if first_bad > 0:  # (the first state is checked finite by the caller)
+        mon[:first_bad] = monitor.batch([traj[:first_bad], params], [True, False], first_bad)[0]
     armed |= mon[0, 2::2] > arm_min
     for k in range(1, n_steps + 1):
         cut = traj[: k + 1], mon[: k + 1]

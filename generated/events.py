@@ -14,7 +14,9 @@ class WalkEvent(IntEnum):
 
     NONE = 0  #: no event within the requested steps
     HEEL_STRIKE = 1  #: guard fell from > 0 to <= 0, the swing foot ahead at both ends
-    PHASE_EVENT = 1  #: in ``ilc_walk_phase``: an armed event of the phase fired
+    #: In ``ilc_walk_phase``: an armed event of the phase fired (which one is returned beside
+    #: it). An alias of ``HEEL_STRIKE`` (the same code), so it prints as ``HEEL_STRIKE``.
+    PHASE_EVENT = 1
     HIP_TOO_LOW = 2  #: the hip height fell below ``min_hip``
     STANCE_LEG_HORIZONTAL = 3  #: the hip reached the ground line
     NON_FINITE_STATE = 4  #: the integration produced a non-finite state

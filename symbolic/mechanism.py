@@ -93,8 +93,12 @@ class Event:
     ``guard`` is an expression of ``q`` (and parameters); with ``direction=-1`` the event fires
     when it falls from above zero to zero or below, with ``direction=+1`` when it rises through
     zero. ``arm`` keeps it from firing too early: the event is armed from the first sample of
-    its phase at which ``arm > 0`` (it stays armed until the phase ends; ``None``: always
-    armed). The reset is a plastic impact: with a ``contact`` point (the striking foot, in the
+    its phase at which ``arm > 0`` (for the heel strike, whose ``arm`` is the swing foot's
+    ``x``: above the simulator's ``min_step_length``, ``1e-3 l`` by default); it stays armed
+    until the phase ends; ``None``: always armed. A phase's lock values are declarative: the
+    guards and resets must put the locked coordinates there (tests check it).
+
+    The reset is a plastic impact: with a ``contact`` point (the striking foot, in the
     ground frame of the current stance foot) a no-slip contact, and the coordinates ``locks``
     (besides those locked in the phase itself) held rigid through it; then the relabelling
     ``q+ = relabel @ q-`` (also applied to the velocities; ``None`` is the identity). The event
@@ -196,6 +200,9 @@ class Walking:
         for p in cycle:
             if not set(p.locked) <= set(coordinates):
                 raise ValueError(f"model {model}: phase {p.name!r} locks unknown coordinates")
+        for e in events:
+            if not set(e.locks) <= set(coordinates):
+                raise ValueError(f"model {model}: event {e.name!r} locks unknown coordinates")
         if self.initial_state and len(self.initial_state) != 2 * len(coordinates):
             raise ValueError(f"model {model}: initial_state must have 2n entries")
 

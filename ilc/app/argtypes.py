@@ -225,8 +225,8 @@ def add_model_options(p) -> None:
         action="append",
         default=None,
         metavar="NAME=VALUE",
-        help="set any parameter of the model (repeatable; see `ilc models`); "
-        "the slope is --slope-deg (default: the model's defaults)",
+        help="set any parameter of the model (repeatable; see `ilc models`), the slope in "
+        "radians too (default: the model's defaults)",
     )
 
 
@@ -236,7 +236,12 @@ def resolve_walker_slope(args) -> None:
     if "slope" in params:
         if args.slope_deg is not None:
             raise InputError("give the slope once: --slope-deg DEG or --param slope=RAD")
-        args.slope_deg = math.degrees(params.pop("slope"))
+        slope = params.pop("slope")
+        if not -math.pi / 4 < slope < math.pi / 4:
+            raise InputError(
+                f"--param slope must lie strictly between -pi/4 and pi/4, got {slope:g}"
+            )
+        args.slope_deg = math.degrees(slope)
         args.param = list(params.items())
     elif args.slope_deg is None:
         args.slope_deg = -3.0

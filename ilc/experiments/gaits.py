@@ -38,7 +38,8 @@ def reference_comparison_study(fig_dir: Path, quick: bool = False) -> List[Dict]
     """
     ref = make_reference(compass_gait)
     step = simulate_step(compass_gait, ref.x0, ZeroOrderHold(ref.u, ref.sample_time), FLAT)
-    held = np.minimum(ref.sample_time, step.t_impact - ref.sample_time * np.arange(ref.samples))
+    starts = ref.sample_time * np.arange(ref.samples)
+    held = np.clip(step.t_impact - starts, 0.0, ref.sample_time)
     ref_cost = float(np.sum(held * np.sum(ref.u**2, axis=1)) / step.t_impact)
     targets = GaitTargets(period=step.t_impact, step_length=step.step_length)
     gait = optimise_gait(compass_gait, FLAT, targets, GaitOptions(intervals=20))

@@ -8,10 +8,13 @@ per interval ``U_j`` (``n_u x N``, held constant: the replay applies it as
 * collocation defects of the phase's generated dynamics ``f(x, u, params)`` on every interval
   (``h = T_j / N``): ``Xm = (X_k + X_k+1)/2 + h/8 (f_k - f_k+1)``,
   ``X_k+1 = X_k + h/6 (f_k + 4 f_m + f_k+1)``;
-* each phase ends on its event's guard (``g(X_N) = 0``) and stays on the armed side of it
-  before: ``-direction * g >= 0`` at the interior knots, except the heel strike, whose guard is
-  the swing foot's height, which only has to clear ``clearance`` once the foot is ahead of the
-  stance foot (behind it, the legs are taken to retract, docs/conventions.md);
+* each phase ends on its event's guard (``g(X_N) = 0``), stays on the armed side of it before
+  (``-direction * g >= 0`` at the interior knots; the heel strike's guard is the swing foot's
+  height, below) and is armed, as the simulator arms it, by the last interior knot (the
+  arming value of ``phase_monitor_*``, or the swing foot ahead by ``1e-3 l``);
+* in every phase the swing foot clears ``clearance`` once it is ahead of the stance foot
+  (behind it, the legs are taken to retract, docs/conventions.md); no joint turns over
+  (``|q| <= pi``);
 * the next phase starts at the event's reset of the end state (the generated ``impact*``), and
   the first phase starts at the heel-strike reset of the last phase's end (periodicity);
 * the targets, the stance foot's normal force ``>= 0`` and friction cone at every knot (from
@@ -35,6 +38,8 @@ from ilc.sim.steps import upright_hip_height
 
 HEEL = "heel_strike"
 COT_REGULARISATION = 1e-3  # weight of the torque-squared term in the cost-of-transport cost
+MIN_STEP_FRACTION = 1e-3  # the simulator's default min_step_length, per upright hip height
+ARM_MARGIN = 1e-4  # armed strictly, as the simulator's latch needs
 SCUFF_SLOPE = 10.0  # behind the stance foot the foot may dip by 10 x its distance behind
 
 
@@ -49,13 +54,13 @@ def cycle_order(model) -> List[Dict]:
         phase = by_name[name]
         order.append(phase)
         if len(phase["events"]) != 1:
-            raise ValueError(f"phase {name!r}: gait optimisation needs one event per phase")
+            raise InputError(f"phase {name!r}: gait optimisation needs one event per phase")
         event = phase["events"][0]
         if event["name"] == HEEL:
             return order
         name = event["next_phase"]
         if len(order) > len(by_name):
-            raise ValueError(f"model {model.name!r}: the cycle never reaches the heel strike")
+            raise InputError(f"model {model.name!r}: the cycle never reaches the heel strike")
 
 
 # Expanding the NLP to SX makes IPOPT's evaluations 4-5x faster for small walkers, but its
@@ -158,17 +163,26 @@ class GaitNLP:
             if options.torque_limit is not None:
                 limit = options.torque_limit
                 opti.subject_to(opti.bounded(-limit, ca.vec(U), limit))
-            # The event: on its guard at the end, on the armed side before.
+            # The swing foot clears the ground once ahead of the stance foot, in every phase.
+            foot = fn("swing_foot").map(N - 1)(X[:nq, 1:N], p)
+            opti.subject_to(
+                foot[1, :] >= options.clearance + SCUFF_SLOPE * _smooth_min0(foot[0, :])
+            )
+            # The event: on its guard at the end, on the armed side before, and armed (as the
+            # simulator arms it) by the last interior knot.
             guard = fn(event["functions"]["guard"])
             opti.subject_to(guard(X[:, N], p) == 0)
-            if event["name"] == HEEL:
-                foot = fn("swing_foot").map(N - 1)(X[:nq, 1:N], p)
-                opti.subject_to(
-                    foot[1, :] >= options.clearance + SCUFF_SLOPE * _smooth_min0(foot[0, :])
-                )
-            else:
+            if event["name"] != HEEL:
                 inside = guard.map(N - 1)(X[:, 1:N], p) * (-event["direction"])
                 opti.subject_to(inside >= 0)
+            if phase["monitor"] is not None:
+                arm = fn(phase["monitor"])(X[:, N - 1], p)[2]
+            else:  # one-phase walkers: the heel strike arms with the swing foot ahead
+                arm = fn("swing_foot")(X[:nq, N - 1], p)[0]
+            threshold = MIN_STEP_FRACTION * upright if event["name"] == HEEL else 0.0
+            opti.subject_to(arm >= threshold + ARM_MARGIN)
+            # No joint turns over.
+            opti.subject_to(opti.bounded(-np.pi, ca.vec(X[:nq, :]), np.pi))
             torque_cost = torque_cost + h * ca.sumsqr(U)
             if options.cost == "cost-of-transport":
                 # Slacks P >= u w, P >= 0 at the start, middle and end of every interval

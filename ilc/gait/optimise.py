@@ -20,7 +20,7 @@ from ilc.gait.collocation import GaitNLP, memory_estimate
 from ilc.gait.guess import from_step, interpolated_guess, passive_guess, standing_start
 from ilc.gait.result import GaitResult
 from ilc.gait.targets import GaitOptions, GaitTargets
-from ilc.sim.hybrid import simulate_step
+from ilc.sim.hybrid import SimulationOptions, simulate_step
 
 CONVERGED_VIOLATION = 1e-8
 INFEASIBLE = ("Infeasible_Problem_Detected", "Restoration_Failed", "Not_Enough_Degrees_Of_Freedom")
@@ -60,8 +60,10 @@ def default_guess(model, params, targets: GaitTargets, intervals: int) -> List[D
     return interpolated_guess(model, q0, period, intervals)
 
 
-def warm_start(result: GaitResult, intervals: int) -> List[Dict]:
-    """The per-phase guess of an earlier result (same number of intervals per phase)."""
+def warm_start(model, result: GaitResult, intervals: int) -> List[Dict]:
+    """The per-phase guess of an earlier result (same model, same intervals per phase)."""
+    if result.model != model.name or result.x0.shape != (model.n_x,):
+        raise InputError(f"a warm start of model {result.model!r} cannot start {model.name!r}")
     if result.intervals != intervals:
         raise InputError(
             f"a warm start needs the same intervals per phase ({result.intervals} != {intervals})"
@@ -74,6 +76,21 @@ def warm_start(result: GaitResult, intervals: int) -> List[Dict]:
         b = result.breakpoints[j * intervals : (j + 1) * intervals + 1]
         out.append({"X": x, "Xm": (x[:, :-1] + x[:, 1:]) / 2, "U": u, "T": b[-1] - b[0]})
     return out
+
+
+def check_guess(model, nlp, guess, intervals: int) -> None:
+    """A per-phase guess of the right count and shapes, or an InputError."""
+    n = intervals
+    shapes = {"X": (model.n_x, n + 1), "Xm": (model.n_x, n), "U": (model.n_u, n)}
+    if not isinstance(guess, (list, tuple)) or len(guess) != len(nlp.phases):
+        raise InputError(f"the guess needs one entry per phase ({len(nlp.phases)})")
+    for j, part in enumerate(guess):
+        for key, shape in shapes.items():
+            value = np.asarray(part.get(key) if isinstance(part, dict) else None, dtype=float)
+            if value.shape != shape or not np.all(np.isfinite(value)):
+                raise InputError(f"guess of phase {j}: {key} must be finite, of shape {shape}")
+        if not (math.isfinite(float(part["T"])) and float(part["T"]) > 0):
+            raise InputError(f"guess of phase {j}: T must be a positive duration")
 
 
 def optimise_gait(
@@ -127,9 +144,10 @@ def optimise_gait(
     if guess is None:
         guess = default_guess(model, params, targets, options.intervals)
     elif isinstance(guess, GaitResult):
-        guess = warm_start(guess, options.intervals)
+        guess = warm_start(model, guess, options.intervals)
     elif hasattr(guess, "events"):
         guess = from_step(model, guess, options.intervals)
+    check_guess(model, nlp, guess, options.intervals)
     nlp.set_guess(guess)
     t0 = time.perf_counter()
     try:
@@ -201,6 +219,8 @@ def _result(model, nlp, value, params, targets, options, status, violation, stat
         intervals=n,
     )
     result.replay_error = replay_error(model, result)
+    # A gait the simulator cannot walk through one step (it falls) is no gait.
+    result.converged = result.converged and math.isfinite(result.replay_error)
     return result
 
 
@@ -216,8 +236,9 @@ def _positive_work(nlp, x, xm, u, h) -> float:
 
 def replay_error(model, result: GaitResult) -> float:
     """``max |x_post - x0|`` of one simulated step under the gait's torques (inf on a fall)."""
+    options = SimulationOptions(max_step_time=2.0 * result.period + 1.0)
     try:
-        step = simulate_step(model, result.x0, result.step_input(), result.params)
+        step = simulate_step(model, result.x0, result.step_input(), result.params, options)
     except (WalkerFell, InputError):
         return math.inf
     return float(np.max(np.abs(step.x_post - result.x0)))

@@ -121,8 +121,9 @@ class GaitResult:
         return path
 
     @classmethod
-    def load(cls, path, model=None) -> "GaitResult":
-        """Read a saved gait; with ``model``, check it belongs to it (name, parameters, shapes).
+    def load(cls, path, model=None, params=None) -> "GaitResult":
+        """Read a saved gait; with ``model``, check it belongs to it: its name, shapes and
+        every parameter against ``model.params(**params)`` (default: the model's defaults).
 
         Raises
         ------
@@ -161,19 +162,45 @@ class GaitResult:
                 float(data["solve_time_s"]),
                 int(data.get("intervals", 0)),
             )
-        except (KeyError, TypeError, ValueError) as exc:
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
             raise InputError(f"{path}: malformed gait file ({exc})") from None
+        out._validate(path)
         if model is not None:
-            out.check(model)
+            out.check(model, params)
         return out
 
-    def check(self, model) -> None:
-        """Raise InputError unless this gait is of ``model`` with its current parameters."""
+    def _validate(self, path) -> None:
+        arrays = {"x0": self.x0, "t": self.t, "x": self.x, "breakpoints": self.breakpoints}
+        arrays["u"] = self.u
+        for name, value in arrays.items():
+            if value.size == 0 or not np.all(np.isfinite(value)):
+                raise InputError(f"{path}: {name} must be non-empty and finite")
+        if self.x.ndim != 2 or self.x.shape[1] != self.x0.size or len(self.t) != len(self.x):
+            raise InputError(f"{path}: t and x must give one state of {self.x0.size} per time")
+        if self.u.ndim != 2 or len(self.breakpoints) != len(self.u) + 1:
+            raise InputError(f"{path}: u needs one row per interval between breakpoints")
+        if self.breakpoints[0] != 0 or np.any(np.diff(self.breakpoints) <= 0):
+            raise InputError(f"{path}: breakpoints must start at 0 and increase")
+        if len(self.phases) != len(self.u) or not all(isinstance(p, str) for p in self.phases):
+            raise InputError(f"{path}: phases must name the phase of every interval")
+
+    def check(self, model, params=None) -> None:
+        """Raise InputError unless this gait is of ``model`` with ``model.params(**params)``
+        (default: the model's defaults), parameter by parameter."""
         if model.name != self.model:
             raise InputError(f"the gait is of model {self.model!r}, not {model.name!r}")
-        full = model.params(**self.params)
-        if any(not math.isclose(full[k], v, rel_tol=1e-12) for k, v in self.params.items()):
-            raise InputError(f"the gait's parameters do not match model {model.name!r}")
+        want = model.params(**dict(params or {}))
+        if set(self.params) != set(want):
+            raise InputError(f"the gait's parameters are not those of model {model.name!r}")
+        wrong = [k for k, v in want.items() if not math.isclose(self.params[k], v, rel_tol=1e-12)]
+        if wrong:
+            raise InputError(
+                "the gait was made with other parameters: "
+                + ", ".join(f"{k} = {self.params[k]:g} (not {want[k]:g})" for k in wrong)
+            )
+        phases = {ph["name"] for ph in model.cycle}
+        if not set(self.phases) <= phases:
+            raise InputError(f"the gait's phases are not those of model {model.name!r}")
         if self.x0.shape != (model.n_x,) or self.u.shape[1:] != (model.n_u,):
             raise InputError(f"the gait's state or input size does not match {model.name!r}")
         if len(self.breakpoints) != len(self.u) + 1:

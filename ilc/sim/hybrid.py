@@ -37,7 +37,7 @@ from ilc.core.resources import check_budget
 from ilc.core.validation import finite_vector, positive_int
 from ilc.errors import InputError, WalkerFell
 from ilc.sim.inputs import Passive, StepInput
-from ilc.sim.multiphase import multi_phase_step
+from ilc.sim.multiphase import locate_event, multi_phase_step
 from ilc.sim.steps import (
     FALL_REASONS,
     EventRecord,
@@ -135,6 +135,14 @@ def simulate_step(
     nx, nu, nq = model.n_x, model.n_u, model.n_q
     max_time, min_step, hip_min = options.limits(model, params)
 
+    longest = step_input.sample_time
+    if getattr(step_input, "breakpoints", None) is not None:
+        longest = float(np.max(np.diff(step_input.breakpoints)))
+    if longest is not None and longest > max_time:
+        raise InputError(
+            f"an input sample of {longest:g} s is longer than the step-time limit "
+            f"({max_time:g} s, SimulationOptions.max_step_time)"
+        )
     if model.multi_phase:
         return multi_phase_step(
             model, x_start, step_input, params, options, step_index, sensitivities
@@ -190,7 +198,8 @@ def simulate_step(
     # Heel strike inside (traj[i], traj[i + 1]]: Newton on the length s of the last RK4 step.
     i = len(traj) - 2
     x_i = traj[i]
-    s = _locate_strike(model, x_i, u, hh, mon[i, 0], mon[i + 1, 0], params, options.event_tol)
+    heel = model.cycle[0]["events"][0]  # one phase, one event: the heel strike
+    s = locate_event(model, heel, x_i, u, hh, mon[i, 0], mon[i + 1, 0], params, options.event_tol)
     x_pre = model.rk4_step(x_i, u, s, **params)
     t_imp = t + i * hh + s
     x_post = model.impact(x_pre, **params)
@@ -262,31 +271,6 @@ def _event_corrected(model, chain: _Chain, x_pre, u, params) -> StepSensitivity:
     return StepSensitivity(
         d_impact @ pre_x0, [d_impact @ p for p in pre_u], pre_x0, pre_u, time_x0, time_u
     )
-
-
-def _locate_strike(model, x_i, u, hh, g_lo, g_hi, params, tol) -> float:
-    """Root of ``s -> guard(rk4_step(x_i, u, s))`` in ``(0, hh]``.
-
-    Newton, safeguarded by bisection.
-    """
-    lo, hi = 0.0, hh  # guard(lo) > 0 >= guard(hi)
-    s = hh * g_lo / (g_lo - g_hi)  # secant start
-    for _ in range(60):
-        val, slope = model.rk4_guard(x_i, u, s, **params)
-        if val > 0:
-            lo = s
-        else:
-            hi = s
-        if val == 0.0:
-            return s
-        step = val / slope if slope != 0 else math.inf
-        s_new = s - step
-        if not (lo < s_new < hi):
-            s_new = 0.5 * (lo + hi)
-        if abs(s_new - s) < tol or hi - lo < tol:
-            return s_new if s_new <= hh else hh
-        s = s_new
-    return s
 
 
 def _check_input(model, u, what) -> np.ndarray:

@@ -139,9 +139,34 @@ def test_a_saved_gait_reloads_and_is_checked_against_its_model(tmp_path, compass
     (tmp_path / "bad.json").write_text(json.dumps(data))
     with pytest.raises(InputError):
         GaitResult.load(tmp_path / "bad.json", cg)
+    with pytest.raises(InputError, match="other parameters: slope = 0"):
+        GaitResult.load(path, cg, {"slope": -0.05})
+    for key, value in (("params", [1, 2]), ("u", [[float("nan"), 0.0]]), ("phases", "abc")):
+        broken = dict(json.loads(path.read_text()), **{key: value})
+        (tmp_path / "broken.json").write_text(json.dumps(broken))
+        with pytest.raises(InputError):
+            GaitResult.load(tmp_path / "broken.json", cg)
     (tmp_path / "junk.json").write_text("{}")
     with pytest.raises(InputError, match="not a gait file"):
         GaitResult.load(tmp_path / "junk.json")
+
+
+def test_warm_starts_and_guesses_are_checked(compass_flat):
+    with pytest.raises(InputError, match="cannot start 'kneed_walker'"):
+        optimise_gait(kw, {"slope": 0.0}, FLAT, guess=compass_flat)
+    with pytest.raises(InputError, match="same intervals"):
+        optimise_gait(cg, {"slope": 0.0}, FLAT, GaitOptions(intervals=10), guess=compass_flat)
+    bad = [{"X": np.zeros((4, 3)), "Xm": np.zeros((4, 2)), "U": np.zeros((2, 2)), "T": 0.7}]
+    with pytest.raises(InputError, match="X must be finite, of shape"):
+        optimise_gait(cg, {"slope": 0.0}, FLAT, guess=bad)
+
+
+def test_a_gait_that_falls_on_replay_is_not_converged(monkeypatch):
+    import ilc.gait.optimise as opt
+
+    monkeypatch.setattr(opt, "replay_error", lambda model, result: math.inf)
+    r = optimise_gait(cg, {"slope": 0.0}, FLAT)
+    assert r.status == "Solve_Succeeded" and not r.converged
 
 
 def test_piecewise_constant_input():

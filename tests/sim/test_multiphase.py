@@ -218,3 +218,22 @@ print(json.dumps({"backend": kw.backend, "x": step.x_post.tolist(),
     )
     assert np.abs(np.array(got["x"]) - step.x_post).max() < 1e-12
     assert np.abs(np.array(got["jac"]) - step.sensitivity.post_x0).max() < 1e-9
+
+
+def test_bad_phase_loop_arguments_and_overlong_samples_are_refused():
+    from ilc.errors import InputError
+
+    args = (X0, np.zeros(3), 1e-3, 10)
+    for arm_min, armed, min_hip in (
+        (["a"], [False], 0.5),
+        ([np.nan], [False], 0.5),
+        ([0.0], None, 0.5),
+        ([0.0], [False], "x"),
+        ([0.0, 0.0], [False, False], 0.5),
+    ):
+        with pytest.raises(InputError):
+            kw.walk_phase("knee_free", *args, arm_min, armed, min_hip, **PARAMS)
+    with pytest.raises(InputError, match="no phase 'swing'"):
+        kw.walk_phase("swing", *args, [0.0], [False], 0.5)
+    with pytest.raises(InputError, match="longer than the step-time limit"):
+        simulate_step(kw, X0, ZeroOrderHold(np.zeros((2, 3)), 1e6), PARAMS)

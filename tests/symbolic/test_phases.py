@@ -151,6 +151,9 @@ BAD_CYCLES = {
     ),
     "no heel strike": lambda E, P, q, foot: (P("a", (E("knee", -q[1], "a"),)),),
     "bad direction": lambda E, P, q, foot: (P("a", (E("heel_strike", foot[1], "a", 0),)),),
+    "event lock of an unknown coordinate": lambda E, P, q, foot: (
+        P("a", (E("heel_strike", foot[1], "a", locks=(sp.Symbol("z"),)),)),
+    ),
     "lock of an unknown coordinate": lambda E, P, q, foot: (
         P("a", (E("heel_strike", foot[1], "a"),), locks=((sp.Symbol("z"), 0),)),
     ),
