@@ -3,11 +3,13 @@
 Output paths (``--out``, ``--plot-dir``) are checked before the solve. The JSON is
 :meth:`ilc.gait.GaitResult.to_json`; ``--out`` saves the same JSON, which
 :meth:`ilc.gait.GaitResult.load` reads back (and checks against its model). Exit status: 0
-converged, 1 not converged (the result is still printed), 2 bad input or infeasible targets
-(IPOPT's status in the one-line message).
+converged and replayed, 1 not converged or falling on replay (the result is still printed),
+2 bad input or infeasible targets (IPOPT's status in the one-line message).
 """
 
 from __future__ import annotations
+
+import sys
 
 from ilc.app import jobs_walk
 from ilc.app.argtypes import (
@@ -64,7 +66,13 @@ def cmd_optimise_gait(args) -> int:
     status = _finish("optimise-gait", out, figure_error, args.json)
     if status:
         return status
-    return 0 if result.converged else 1
+    if result.converged and not result.replays:
+        print(
+            "ilc optimise-gait: the optimised gait falls when the simulator replays it "
+            "(replay_error inf): not usable as a reference",
+            file=sys.stderr,
+        )
+    return 0 if result.converged and result.replays else 1
 
 
 def add_parser(sub) -> None:

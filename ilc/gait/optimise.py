@@ -219,8 +219,6 @@ def _result(model, nlp, value, params, targets, options, status, violation, stat
         intervals=n,
     )
     result.replay_error = replay_error(model, result)
-    # A gait the simulator cannot walk through one step (it falls) is no gait.
-    result.converged = result.converged and math.isfinite(result.replay_error)
     return result
 
 

@@ -34,7 +34,8 @@ class GaitResult:
     targets, cost_name, cost
         What was asked, and the optimal value of the cost.
     converged : bool
-        IPOPT reported success and the largest constraint violation is at most 1e-8.
+        IPOPT reported success and the largest constraint violation is at most 1e-8 (see
+        also :attr:`replays`).
     status : str
         IPOPT's return status.
     constraint_violation : float
@@ -81,6 +82,12 @@ class GaitResult:
     solve_time_s: float = 0.0
     intervals: int = field(default=0)
 
+    @property
+    def replays(self) -> bool:
+        """The hybrid simulator walks the gait's step from ``x0`` without falling (a finite
+        ``replay_error``). A converged NLP whose gait falls on replay is no usable gait."""
+        return math.isfinite(self.replay_error)
+
     def step_input(self) -> PiecewiseConstant:
         """The torques as a simulator input, held on the optimiser's intervals."""
         return PiecewiseConstant(self.breakpoints, self.u)
@@ -109,6 +116,7 @@ class GaitResult:
             "phases": list(self.phases),
             "event_times": dict(self.event_times),
             "replay_error": num(self.replay_error),
+            "replays": self.replays,
             "cost_of_transport": num(self.cost_of_transport),
             "iterations": int(self.iterations),
             "solve_time_s": float(self.solve_time_s),

@@ -161,12 +161,14 @@ def test_warm_starts_and_guesses_are_checked(compass_flat):
         optimise_gait(cg, {"slope": 0.0}, FLAT, guess=bad)
 
 
-def test_a_gait_that_falls_on_replay_is_not_converged(monkeypatch):
+def test_a_gait_that_falls_on_replay_is_flagged(monkeypatch, capsys):
     import ilc.gait.optimise as opt
 
     monkeypatch.setattr(opt, "replay_error", lambda model, result: math.inf)
     r = optimise_gait(cg, {"slope": 0.0}, FLAT)
-    assert r.status == "Solve_Succeeded" and not r.converged
+    assert r.converged and not r.replays and r.to_json()["replays"] is False
+    assert main(["optimise-gait", "--period", "0.7", "--step-length", "0.5"]) == 1
+    assert "falls when the simulator replays it" in capsys.readouterr().err
 
 
 def test_piecewise_constant_input():
