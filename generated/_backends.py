@@ -66,6 +66,7 @@ class CLibrary:
             _P,
             ctypes.c_double,
             ctypes.c_double,
+            ctypes.c_double,
             _P,
             _P,
             _P,
@@ -244,7 +245,9 @@ class CFunction:
             raise RuntimeError(f"generated function {self.name} reported an error")
         return traj, phi.reshape(nx, nx).T, gam.reshape(nu, nx).T
 
-    def walk_segment(self, monitor: "CFunction", x0, u, h, params, n_steps, min_step, min_hip):
+    def walk_segment(
+        self, monitor: "CFunction", x0, u, h, params, n_steps, min_step, min_hip, ground=0.0
+    ):
         """Chained steps until a walking event (see ``ilc_walk_segment`` in ``_support.c``).
 
         Returns ``(trajectory, monitor_values, event)`` cut at the event. Buffers and their
@@ -283,6 +286,7 @@ class CFunction:
                 *in_ptrs,
                 min_step,
                 min_hip,
+                ground,
                 traj_p,
                 mon_p,
                 n_done_ref,
@@ -362,7 +366,9 @@ class CasadiFunction:
             traj[k + 1], phi, gam = x_next, a @ phi, a @ gam + b
         return traj, phi, gam
 
-    def walk_segment(self, monitor: "CasadiFunction", x0, u, h, params, n_steps, min_step, min_hip):
+    def walk_segment(
+        self, monitor: "CasadiFunction", x0, u, h, params, n_steps, min_step, min_hip, ground=0.0
+    ):
         traj = self.rollout(x0, u, 0, h, params, n_steps)
         finite = np.all(np.isfinite(traj), axis=1)
         first_bad = int(np.argmin(finite)) if not finite.all() else n_steps + 1
@@ -372,7 +378,7 @@ class CasadiFunction:
             if k == first_bad:
                 return traj[: k + 1], mon[: k + 1], WalkEvent.NON_FINITE_STATE
             (g0, foot0, _), (g1, foot, hip) = mon[k - 1], mon[k]
-            if g0 > 0 >= g1 and foot0 > min_step and foot > min_step:
+            if g0 > ground >= g1 and foot0 > min_step and foot > min_step:
                 return traj[: k + 1], mon[: k + 1], WalkEvent.HEEL_STRIKE
             if hip <= 0:
                 return traj[: k + 1], mon[: k + 1], WalkEvent.STANCE_LEG_HORIZONTAL

@@ -250,13 +250,23 @@ class Model:
         return fn._backend().rollout_sens(x0, u, h, self.param_vector(**params), n_steps)
 
     def walk_segment(
-        self, x0, u, h: float, n_steps: int, min_step: float, min_hip: float, **params
+        self,
+        x0,
+        u,
+        h: float,
+        n_steps: int,
+        min_step: float,
+        min_hip: float,
+        *,
+        ground_height: float = 0.0,
+        **params,
     ):
         """RK4 steps from ``x0`` under constant ``u`` until the first walking event (walkers only).
 
         After every step the compiled loop evaluates ``walk_monitor`` (guard height, swing-foot
         x, hip height) and stops at: 1 a heel strike in the last interval (guard falls from
-        above zero to at most zero, the foot more than ``min_step`` ahead at both ends), 2 the
+        above ``ground_height`` to at most it, the foot more than ``min_step`` ahead at both
+        ends; ``ground_height`` is the next foothold's height above the ground line), 2 the
         hip below ``min_hip``, 3 the hip on the ground line, 4 a non-finite state; 0 means no
         event in ``n_steps``. Returns ``(trajectory, monitor_values, event)``, both cut at the
         event.
@@ -272,11 +282,30 @@ class Model:
         x0, u, _, h, n_steps = self._check_rollout(x0, u, h, n_steps, True, "walk_segment")
         step, monitor = self.rk4_step._backend(), self.walk_monitor._backend()
         return step.walk_segment(
-            monitor, x0, u, h, self.param_vector(**params), n_steps, float(min_step), float(min_hip)
+            monitor,
+            x0,
+            u,
+            h,
+            self.param_vector(**params),
+            n_steps,
+            float(min_step),
+            float(min_hip),
+            _finite_scalar(ground_height, f"{self.name}.walk_segment", "ground_height"),
         )
 
     def walk_phase(
-        self, phase: str, x0, u, h: float, n_steps: int, arm_min, armed, min_hip: float, **params
+        self,
+        phase: str,
+        x0,
+        u,
+        h: float,
+        n_steps: int,
+        arm_min,
+        armed,
+        min_hip: float,
+        *,
+        offsets=None,
+        **params,
     ):
         """RK4 steps of ``phase`` under constant ``u`` until one of its events or a fall.
 
@@ -285,6 +314,9 @@ class Model:
         whose guard fell from above zero to at most zero (an event is armed, for the rest of
         the phase, from the first state whose arming value exceeds ``arm_min[i]``), 2 the hip
         below ``min_hip``, 3 the hip on the ground line, 4 a non-finite state.
+
+        ``offsets`` (one per event, default zeros) shift the crossing levels: the heel strike's
+        is the next foothold's height above the ground line (rough ground).
 
         Returns ``(trajectory, monitor_values, event, fired, armed)``: ``fired`` lists the
         indices (in the phase's events) that fired, ``armed`` the flags to pass on to the next
@@ -307,6 +339,10 @@ class Model:
             raise InputError(f"{where}: arm_min and min_hip must be finite numbers")
         if not np.all(np.isfinite(x0)):
             raise InputError(f"{where}: x0 must be finite")
+        offsets = np.zeros(n_events) if offsets is None else _as_real(offsets, where, "offsets")
+        offsets = np.asarray(offsets, dtype=float).reshape(-1)
+        if offsets.shape != (n_events,) or not np.all(np.isfinite(offsets)):
+            raise InputError(f"{where}: offsets need {n_events} finite entries")
         step = getattr(self, entry["rk4_step"])._backend()
         monitor = getattr(self, entry["monitor"])._backend()
         loop = _phase_loop.walk_phase_c if self.backend == "c" else _phase_loop.walk_phase_casadi
@@ -321,4 +357,12 @@ class Model:
             arm_min,
             armed,
             float(min_hip),
+            offsets,
         )
+
+
+def _finite_scalar(value, where: str, name: str) -> float:
+    arr = np.asarray(_as_real(value, where, name), dtype=float)
+    if arr.size != 1 or not np.isfinite(arr).all():
+        raise InputError(f"{where}: {name} must be one finite number")
+    return float(arr.reshape(()))

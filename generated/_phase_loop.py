@@ -14,14 +14,14 @@ from .events import WalkEvent
 
 _P = ctypes.c_void_p
 _I = ctypes.c_longlong
-_ARGTYPES = [_P, _P, _I, _I, _I, _P, _P, _P, _P, _P, _P, ctypes.c_double] + [_P] * 13
+_ARGTYPES = [_P, _P, _I, _I, _I, _P, _P, _P, _P, _P, _P, _P, ctypes.c_double] + [_P] * 13
 
 
 def _ptr(a: np.ndarray) -> int:
     return a.ctypes.data
 
 
-def walk_phase_c(step, monitor, x0, u, h, params, n_steps, arm_min, armed, min_hip):
+def walk_phase_c(step, monitor, x0, u, h, params, n_steps, arm_min, armed, min_hip, offset):
     """C back end: ``step`` and ``monitor`` are :class:`generated._backends.CFunction`.
 
     Returns ``(trajectory, monitor_values, event, fired, armed)``: ``fired`` is the tuple of
@@ -34,7 +34,7 @@ def walk_phase_c(step, monitor, x0, u, h, params, n_steps, arm_min, armed, min_h
     nx, n_events = x0.size, len(arm_min)
     traj = np.empty((n_steps + 1, nx))
     mon = np.empty((n_steps + 1, 1 + 2 * n_events))
-    ins = [np.ascontiguousarray(a, dtype=float) for a in (x0, u, [h], params, arm_min)]
+    ins = [np.ascontiguousarray(a, dtype=float) for a in (x0, u, [h], params, arm_min, offset)]
     armed_c = np.ascontiguousarray(armed, dtype=np.intc)
     n_done, event, fired = _I(), ctypes.c_int(), ctypes.c_int()
     with step._lock, monitor._lock:
@@ -46,6 +46,7 @@ def walk_phase_c(step, monitor, x0, u, h, params, n_steps, arm_min, armed, min_h
             n_events,
             *[_ptr(a) for a in ins[:4]],
             _ptr(ins[4]),
+            _ptr(ins[5]),
             _ptr(armed_c),
             min_hip,
             _ptr(traj),
@@ -69,10 +70,11 @@ def walk_phase_c(step, monitor, x0, u, h, params, n_steps, arm_min, armed, min_h
     return traj[: k + 1], mon[: k + 1], WalkEvent(event.value), which, armed_c.astype(bool)
 
 
-def walk_phase_casadi(step, monitor, x0, u, h, params, n_steps, arm_min, armed, min_hip):
+def walk_phase_casadi(step, monitor, x0, u, h, params, n_steps, arm_min, armed, min_hip, offset):
     """CasADi back end of :func:`walk_phase_c`, in the same order of checks."""
     n_events = len(arm_min)
     arm_min = np.asarray(arm_min, dtype=float)
+    offset = np.asarray(offset, dtype=float)
     armed = np.array(armed, dtype=bool)
     traj = step.rollout(x0, u, 0, h, params, n_steps)
     finite = np.all(np.isfinite(traj), axis=1)
@@ -85,7 +87,7 @@ def walk_phase_casadi(step, monitor, x0, u, h, params, n_steps, arm_min, armed, 
         cut = traj[: k + 1], mon[: k + 1]
         if k == first_bad:
             return (*cut, WalkEvent.NON_FINITE_STATE, (), armed)
-        s0, s1 = mon[k - 1, 1::2], mon[k, 1::2]
+        s0, s1 = mon[k - 1, 1::2] - offset, mon[k, 1::2] - offset
         which = tuple(i for i in range(n_events) if armed[i] and s0[i] > 0 >= s1[i])
         if which:
             return (*cut, WalkEvent.HEEL_STRIKE, which, armed)

@@ -85,12 +85,14 @@ int ilc_rollout_sens(casadi_fn step_sens, cint n_steps, cint nx, cint nu, const 
 /* Walking segment: up to n_steps RK4 steps of step(x, u, h, params), stopping at the first
    event seen by monitor(x, params) -> (guard height, swing-foot x, hip height), stored per
    state in mon (3 per row). Events: 0 none, 1 heel strike in the last interval (guard falls
-   from > 0 to <= 0, the foot more than min_step ahead at both ends), 2 hip below min_hip, 3 hip on
+   from > ground to <= ground, ground the height of the next foothold above the stance foot's
+   ground line; the foot more than min_step ahead at both ends), 2 hip below min_hip, 3 hip on
    the ground line, 4 non-finite state (named by WalkEvent in generated/events.py: keep the two
    in step). *n_done is the index of the last state written. */
 int ilc_walk_segment(casadi_fn step, casadi_fn monitor, cint n_steps, cint nx, const double* x0,
                      const double* u, const double* h, const double* params, double min_step,
-                     double min_hip, double* traj, double* mon, cint* n_done, int* event,
+                     double min_hip, double ground, double* traj, double* mon, cint* n_done,
+                     int* event,
                      const double** arg, double** res, cint* iw, double* w,
                      const double** marg, double** mres, cint* miw, double* mw) {
   memcpy(traj, x0, (size_t)nx * sizeof(double));
@@ -116,7 +118,7 @@ int ilc_walk_segment(casadi_fn step, casadi_fn monitor, cint n_steps, cint nx, c
     mres[0] = m;
     if (monitor(marg, mres, miw, mw, 0)) return 1;
     /* Foot ahead at both ends: a scuffing crossing starts with the foot behind (x < 0). */
-    if (m[-3] > 0.0 && m[0] <= 0.0 && m[-2] > min_step && m[1] > min_step) *event = 1;
+    if (m[-3] > ground && m[0] <= ground && m[-2] > min_step && m[1] > min_step) *event = 1;
     else if (m[2] <= 0.0) *event = 3;
     else if (m[2] < min_hip) *event = 2;
     if (*event) { *n_done = k + 1; return 0; }
@@ -127,13 +129,15 @@ int ilc_walk_segment(casadi_fn step, casadi_fn monitor, cint n_steps, cint nx, c
 /* Walking phase of a multi-phase walker: up to n_steps RK4 steps of step(x, u, h, params),
    stopping at the first event of the phase or a fall. monitor(x, params) -> [hip height,
    s_1, a_1, ..., s_E, a_E], stored per state in mon (1 + 2 E per row). Event i fires in the
-   interval (k, k + 1] when it is armed and s_i falls from > 0 to <= 0; armed[i] (in/out)
+   interval (k, k + 1] when it is armed and s_i falls from > offset[i] to <= offset[i] (the
+   heel strike's offset: the next foothold's height); armed[i] (in/out)
    latches once a_i > arm_min[i] at a state, and is checked before that state's interval.
    *event: 0 none, 1 an event (*fired: bit i for event i), 2, 3, 4 the falls of
    ilc_walk_segment. *n_done is the index of the last state written. */
 int ilc_walk_phase(casadi_fn step, casadi_fn monitor, cint n_steps, cint nx, cint n_events,
                    const double* x0, const double* u, const double* h, const double* params,
-                   const double* arm_min, int* armed, double min_hip, double* traj,
+                   const double* arm_min, const double* offset, int* armed, double min_hip,
+                   double* traj,
                    double* mon, cint* n_done, int* event, int* fired,
                    const double** arg, double** res, cint* iw, double* w,
                    const double** marg, double** mres, cint* miw, double* mw) {
@@ -165,7 +169,7 @@ int ilc_walk_phase(casadi_fn step, casadi_fn monitor, cint n_steps, cint nx, cin
     mres[0] = m;
     if (monitor(marg, mres, miw, mw, 0)) return 1;
     for (cint i = 0; i < n_events; ++i)
-      if (armed[i] && m0[1 + 2 * i] > 0.0 && m[1 + 2 * i] <= 0.0) *fired |= 1 << i;
+      if (armed[i] && m0[1 + 2 * i] > offset[i] && m[1 + 2 * i] <= offset[i]) *fired |= 1 << i;
     if (*fired) *event = 1;
     else if (m[0] <= 0.0) *event = 3;
     else if (m[0] < min_hip) *event = 2;

@@ -105,6 +105,14 @@ def finite_float(text: str) -> float:
     return value
 
 
+def nonnegative_float(text: str) -> float:
+    """A finite number, zero or above."""
+    value = finite_float(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
+    return value
+
+
 def positive_float(text: str) -> float:
     """A finite number above zero."""
     value = finite_float(text)
@@ -205,6 +213,20 @@ def add_subcommand(sub, name: str, summary: str, description: str = "", epilog: 
         + (f"\n\n{description}" * bool(description)),
         epilog=f"{epilog}\n\n{examples}" if epilog else examples,
         formatter_class=HelpFormatter,
+    )
+
+
+def add_terrain_options(p) -> None:
+    """``--terrain-roughness H`` and ``--seed S``: rough ground (:mod:`ilc.sim.terrain`)."""
+    p.add_argument(
+        "--terrain-roughness",
+        type=nonnegative_float,
+        default=0.0,
+        metavar="H",
+        help="rough ground: each foothold H (m) or less above or below the last (default 0)",
+    )
+    p.add_argument(
+        "--seed", type=nonnegative_int, default=0, help="seed of the rough ground (default 0)"
     )
 
 

@@ -22,6 +22,7 @@ from ilc.app.argtypes import (
     Parser,
     add_model_options,
     add_subcommand,
+    add_terrain_options,
     finite_float,
     gain_list,
     keep_spec,
@@ -105,6 +106,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="write a stick diagram and a phase portrait here (default: no figures)",
     )
+    add_terrain_options(p)
     p.add_argument(
         "--keep",
         type=keep_spec,

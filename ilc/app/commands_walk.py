@@ -85,6 +85,8 @@ def cmd_walk(args) -> int:
         model=args.model,
         params=overrides,
         keep=args.keep,
+        roughness=args.terrain_roughness,
+        seed=args.seed,
         record=plot_dir is not None,
         max_memory=args.max_memory,
         progress=None if show is None else (lambda k: show(k + 1, args.steps)),

@@ -103,6 +103,7 @@ class WalkJobResult:
                     "step_length": s.step_length,
                     "energy_pre": s.energy_pre,
                     "energy_post": s.energy_post,
+                    "ground_height": s.ground_height,
                     "event_times": {e.name: e.time for e in s.events},
                     "energy_lost": {e.name: e.energy_lost for e in s.events},
                 }
@@ -129,13 +130,17 @@ def walk_job(
     max_memory: Optional[int] = None,
     model: str = DEFAULT_MODEL,
     params: Optional[Dict[str, float]] = None,
+    roughness: float = 0.0,
+    seed: int = 0,
 ) -> WalkJobResult:
     """Walk ``model`` passively down ``slope_deg`` for ``steps`` steps.
 
     ``keep`` keeps only the last steps; ``record`` keeps trajectories (for figures);
-    ``params`` sets any other parameter of the model.
+    ``params`` sets any other parameter of the model; ``roughness`` (m) and ``seed`` make
+    the ground rough (:class:`ilc.sim.terrain.RoughGround`).
     """
     from ilc.sim.hybrid import SimulationOptions, walk
+    from ilc.sim.terrain import RoughGround
 
     robot = walker(model)
     full = walker_params(slope_deg, g, robot, params)
@@ -149,6 +154,7 @@ def walk_job(
         progress=progress,
         keep=keep,
         max_memory=max_memory,
+        terrain=RoughGround(roughness, seed) if roughness else None,
     )
     return WalkJobResult(slope_deg, robot.params(**full), start, result, robot.name)
 

@@ -47,6 +47,7 @@ from ilc.sim.steps import (
     StepSensitivity,
     WalkResult,
     upright_hip_height,
+    walk_memory_bytes,
 )
 
 __all__ = [
@@ -92,6 +93,7 @@ def simulate_step(
     options: SimulationOptions = SimulationOptions(),
     step_index: int = 0,
     sensitivities: bool = False,
+    ground_height: float = 0.0,
 ) -> Step:
     """Simulate one step from ``x0`` (post-impact, in the model's coordinates).
 
@@ -113,6 +115,10 @@ def simulate_step(
         The step's number, stored in the :class:`Step` and in a :class:`Fall`.
     sensitivities : bool, optional
         Also compute the event-corrected derivatives of the step's outcome.
+    ground_height : float, optional
+        Height of the next foothold above the ground line through the stance foot (m, along
+        the ground's normal; rough ground, :mod:`ilc.sim.terrain`): the heel strike is where
+        the swing foot comes down to it.
 
     Returns
     -------
@@ -144,9 +150,11 @@ def simulate_step(
             f"({max_time:g} s, SimulationOptions.max_step_time)"
         )
     if model.multi_phase:
-        return multi_phase_step(
-            model, x_start, step_input, params, options, step_index, sensitivities
+        step = multi_phase_step(
+            model, x_start, step_input, params, options, step_index, sensitivities, ground_height
         )
+        step.ground_height = float(ground_height)
+        return step
     chain = _Chain(nx) if sensitivities else None
     x = x_start
     tau = step_input.impulse()
@@ -178,7 +186,9 @@ def simulate_step(
             seg_t = step_input.sample_end(k, options.chunk_time) - t
             n_seg = max(1, int(math.ceil(seg_t / options.h - 1e-9)))
             hh = seg_t / n_seg
-        traj, mon, event = model.walk_segment(x, u, hh, n_seg, min_step, hip_min, **params)
+        traj, mon, event = model.walk_segment(
+            x, u, hh, n_seg, min_step, hip_min, ground_height=ground_height, **params
+        )
         if event == WalkEvent.HEEL_STRIKE:
             break
         if event != WalkEvent.NONE:
@@ -199,7 +209,9 @@ def simulate_step(
     i = len(traj) - 2
     x_i = traj[i]
     heel = model.cycle[0]["events"][0]  # one phase, one event: the heel strike
-    s = locate_event(model, heel, x_i, u, hh, mon[i, 0], mon[i + 1, 0], params, options.event_tol)
+    s = locate_event(
+        model, heel, x_i, u, hh, mon[i, 0], mon[i + 1, 0], params, options.event_tol, ground_height
+    )
     x_pre = model.rk4_step(x_i, u, s, **params)
     t_imp = t + i * hh + s
     x_post = model.impact(x_pre, **params)
@@ -241,6 +253,7 @@ def simulate_step(
         rec_x,
         sens,
         (heel,),
+        float(ground_height),
     )
 
 
@@ -288,24 +301,6 @@ def _input_for(inputs: StepInputs, index: int, x: np.ndarray) -> Optional[StepIn
     return inputs[index]
 
 
-def walk_memory_bytes(
-    model,
-    n_steps: int,
-    options: SimulationOptions = SimulationOptions(),
-    keep: Optional[int] = None,
-) -> float:
-    """Bytes that :func:`walk` keeps for ``n_steps`` steps (all, or the last ``keep``).
-
-    A step holds a few state vectors and scalars (about 1 KiB with Python overhead) and,
-    with ``options.record_trajectory``, its samples: about ``3 / h`` RK4 steps of the state.
-    """
-    kept = n_steps if keep is None else min(keep, n_steps)
-    per_step = 1024.0
-    if options.record_trajectory:
-        per_step += 8.0 * (model.n_x + 1) * 3.0 / options.h
-    return kept * per_step
-
-
 def walk(
     model,
     x0,
@@ -316,6 +311,7 @@ def walk(
     progress: Optional[Callable[[int], None]] = None,
     keep: Optional[int] = None,
     max_memory: Optional[int] = None,
+    terrain: Optional[Callable[[int], float]] = None,
 ) -> WalkResult:
     """Walk up to ``n_steps`` steps from the post-impact state ``x0``; stops at a fall.
 
@@ -337,6 +333,9 @@ def walk(
     max_memory : int, optional
         Refuse (before walking) a walk whose kept steps need more bytes than this (default:
         half the available memory; see :func:`walk_memory_bytes`).
+    terrain : callable, optional
+        ``terrain(k)``: the height of step ``k``'s next foothold above its stance foot's
+        ground line (:class:`ilc.sim.terrain.RoughGround`); default flat.
 
     Returns
     -------
@@ -367,7 +366,13 @@ def walk(
         for k in range(int(n_steps)):
             try:
                 step = simulate_step(
-                    model, x, _input_for(inputs, k, x), params, options, step_index=k
+                    model,
+                    x,
+                    _input_for(inputs, k, x),
+                    params,
+                    options,
+                    step_index=k,
+                    ground_height=0.0 if terrain is None else terrain(k),
                 )
             except WalkerFell as exc:
                 result.fall = exc.fall

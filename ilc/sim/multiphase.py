@@ -45,18 +45,21 @@ def _fn(model, event, key):
     return getattr(model, event["functions"][key])
 
 
-def locate_event(model, event, x_i, u, hh, s_lo, s_hi, params, tol) -> float:
-    """Root in ``(0, hh]`` of the signed guard after an RK4 step of length ``s`` from ``x_i``.
+def locate_event(model, event, x_i, u, hh, s_lo, s_hi, params, tol, offset=0.0) -> float:
+    """Root in ``(0, hh]`` of the signed guard, less ``offset``, after an RK4 step of length
+    ``s`` from ``x_i``.
 
-    ``s_lo > 0 >= s_hi`` are the signed guard at both ends. Newton, safeguarded by bisection.
+    ``s_lo > offset >= s_hi`` are the signed guard at both ends (``offset``: the next
+    foothold's height for a heel strike on rough ground). Newton, safeguarded by bisection.
     """
     sign = -float(event["direction"])
     rk4_guard = _fn(model, event, "rk4_guard")
     lo, hi = 0.0, hh
+    s_lo, s_hi = s_lo - offset, s_hi - offset
     s = hh * s_lo / (s_lo - s_hi)
     for _ in range(60):
         val, slope = rk4_guard(x_i, u, s, **params)
-        val, slope = sign * float(val), sign * float(slope)
+        val, slope = sign * float(val) - offset, sign * float(slope)
         if val > 0:
             lo = s
         else:
@@ -124,7 +127,9 @@ class SampleChain:
         )
 
 
-def simulate_phases(model, x, step_input, params, options, step_index, chain, sample_time):
+def simulate_phases(
+    model, x, step_input, params, options, step_index, chain, sample_time, ground_height=0.0
+):
     """The phases of one step from the post-impulse state ``x``.
 
     Returns ``(events, inputs, t, x_rec)``: the :class:`EventRecord` of every event (the last
@@ -156,9 +161,11 @@ def simulate_phases(model, x, step_input, params, options, step_index, chain, sa
             rem = t_end - t
             n_seg = max(1, int(math.ceil(rem / options.h - 1e-9)))
             hh = rem / n_seg
-            arm_min = [min_step if e["name"] == HEEL_STRIKE else 0.0 for e in phase["events"]]
+            heel = [e["name"] == HEEL_STRIKE for e in phase["events"]]
+            arm_min = [min_step if h else 0.0 for h in heel]
+            offsets = [ground_height if h else 0.0 for h in heel]
             traj, mon, code, fired, armed = model.walk_phase(
-                phase["name"], x, u, hh, n_seg, arm_min, armed, hip_min, **params
+                phase["name"], x, u, hh, n_seg, arm_min, armed, hip_min, offsets=offsets, **params
             )
             if code == WalkEvent.NONE:
                 if chain is not None:
@@ -177,14 +184,10 @@ def simulate_phases(model, x, step_input, params, options, step_index, chain, sa
             for j in fired:
                 ev = phase["events"][j]
                 s_lo, s_hi = mon[i, 1 + 2 * j], mon[i + 1, 1 + 2 * j]
-                hits.append(
-                    (
-                        locate_event(
-                            model, ev, traj[i], u, hh, s_lo, s_hi, params, options.event_tol
-                        ),
-                        j,
-                    )
+                at = locate_event(
+                    model, ev, traj[i], u, hh, s_lo, s_hi, params, options.event_tol, offsets[j]
                 )
+                hits.append((at, j))
             s, j = min(hits)
             event = phase["events"][j]
             step_fn = getattr(model, phase["rk4_step"])
@@ -229,7 +232,9 @@ def simulate_phases(model, x, step_input, params, options, step_index, chain, sa
             fall("no_heel_strike", t, x)
 
 
-def multi_phase_step(model, x_start, step_input, params, options, step_index, sensitivities):
+def multi_phase_step(
+    model, x_start, step_input, params, options, step_index, sensitivities, ground_height=0.0
+):
     """:func:`ilc.sim.hybrid.simulate_step` for a walker with several phases: its
     :class:`~ilc.sim.steps.Step`, the heel strike's values in the step's own fields."""
     chain = SampleChain(model.n_x, model.n_u) if sensitivities else None
@@ -242,7 +247,15 @@ def multi_phase_step(model, x_start, step_input, params, options, step_index, se
             chain.phi = jx
             chain.gam[-1] = ju  # the impulse is sample -1
     events, inputs, (rec_t, rec_x) = simulate_phases(
-        model, x, step_input, params, options, step_index, chain, step_input.sample_time
+        model,
+        x,
+        step_input,
+        params,
+        options,
+        step_index,
+        chain,
+        step_input.sample_time,
+        ground_height,
     )
     heel = events[-1]
     step_len = float(model.swing_foot(heel.x_pre[: model.n_q], **params)[0])

@@ -165,6 +165,8 @@ class Step:
     sensitivity: Optional[StepSensitivity] = None
     #: Every event of the step in order, the heel strike last (one-phase walkers: only it).
     events: Tuple[EventRecord, ...] = ()
+    #: Height of the foothold it landed on above its stance foot's ground line (m).
+    ground_height: float = 0.0
 
     @property
     def energy_pre(self) -> float:
@@ -206,3 +208,21 @@ def upright_hip_height(model, params) -> float:
     q = np.zeros(model.n_q)
     q[0] = -params.get("slope", 0.0)
     return float(model.hip_position(q, **params)[1])
+
+
+def walk_memory_bytes(
+    model,
+    n_steps: int,
+    options: SimulationOptions = SimulationOptions(),
+    keep: Optional[int] = None,
+) -> float:
+    """Bytes that :func:`walk` keeps for ``n_steps`` steps (all, or the last ``keep``).
+
+    A step holds a few state vectors and scalars (about 1 KiB with Python overhead) and,
+    with ``options.record_trajectory``, its samples: about ``3 / h`` RK4 steps of the state.
+    """
+    kept = n_steps if keep is None else min(keep, n_steps)
+    per_step = 1024.0
+    if options.record_trajectory:
+        per_step += 8.0 * (model.n_x + 1) * 3.0 / options.h
+    return kept * per_step

@@ -183,13 +183,25 @@ def test_casadi_phase_loop_matches_the_compiled_one():
             outs = [int(np.prod(o["shape"])) for o in spec["outputs"]]
             return CasadiFunction(kw.casadi_function(fname), sizes, outs)
 
-        got = _phase_loop.walk_phase_casadi(
-            backend(phase["rk4_step"]), backend(phase["monitor"]), *args
-        )
-        want = kw.walk_phase(phase["name"], *args[:2], 1e-3, 900, args[5], args[6], 0.5, **PARAMS)
-        assert got[2] == want[2] and got[3] == want[3]
-        assert len(got[0]) == len(want[0])
-        assert np.abs(got[0] - want[0]).max() < 1e-12
+        for offset in (0.0, -0.01):  # flat, and a heel strike 1 cm below the ground line
+            offsets = np.full(n_ev, offset)
+            got = _phase_loop.walk_phase_casadi(
+                backend(phase["rk4_step"]), backend(phase["monitor"]), *args, offsets
+            )
+            want = kw.walk_phase(
+                phase["name"],
+                *args[:2],
+                1e-3,
+                900,
+                args[5],
+                args[6],
+                0.5,
+                offsets=offsets,
+                **PARAMS,
+            )
+            assert got[2] == want[2] and got[3] == want[3]
+            assert len(got[0]) == len(want[0])
+            assert np.abs(got[0] - want[0]).max() < 1e-12
 
 
 def test_without_a_compiler_the_casadi_fallback_gives_the_same_step(tmp_path):
