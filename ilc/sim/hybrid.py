@@ -36,6 +36,7 @@ from generated.events import WalkEvent
 from ilc.core.resources import check_budget
 from ilc.core.validation import finite_vector, positive_int
 from ilc.errors import InputError, WalkerFell
+from ilc.sim.energy import PositiveWork
 from ilc.sim.inputs import Passive, StepInput
 from ilc.sim.multiphase import locate_event, multi_phase_step
 from ilc.sim.steps import (
@@ -156,6 +157,7 @@ def simulate_step(
         step.ground_height = float(ground_height)
         return step
     chain = _Chain(nx) if sensitivities else None
+    work = PositiveWork(model, params) if options.measure_work else None
     x = x_start
     tau = step_input.impulse()
     if tau is not None:
@@ -196,6 +198,8 @@ def simulate_step(
         if chain is not None:
             _, phi_seg, gam_seg = model.rollout_sens(x, u, hh, n_seg, **params)
             _push_segment(chain, phi_seg, gam_seg, sample_id, du_dx)
+        if work is not None:
+            work.add(traj, u, hh)
         if options.record_trajectory:
             ts_rec.append(t + hh * np.arange(1, n_seg + 1))
             xs_rec.append(traj[1:])
@@ -213,6 +217,9 @@ def simulate_step(
         model, heel, x_i, u, hh, mon[i, 0], mon[i + 1, 0], params, options.event_tol, ground_height
     )
     x_pre = model.rk4_step(x_i, u, s, **params)
+    if work is not None:
+        work.add(traj[: i + 1], u, hh)
+        work.add_interval(x_i, x_pre, u, s)
     t_imp = t + i * hh + s
     x_post = model.impact(x_pre, **params)
     ke_pre, pe = model.energy(x_pre, **params)
@@ -254,6 +261,8 @@ def simulate_step(
         sens,
         (heel,),
         float(ground_height),
+        None if work is None else work.positive,
+        None if work is None else work.net,
     )
 
 

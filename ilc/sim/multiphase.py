@@ -27,6 +27,7 @@ import numpy as np
 from generated.events import WalkEvent
 from ilc.core.validation import finite_vector
 from ilc.errors import InputError, WalkerFell
+from ilc.sim.energy import PositiveWork
 from ilc.sim.steps import EventRecord, Fall, Step, StepSensitivity
 
 HEEL_STRIKE = "heel_strike"
@@ -128,7 +129,16 @@ class SampleChain:
 
 
 def simulate_phases(
-    model, x, step_input, params, options, step_index, chain, sample_time, ground_height=0.0
+    model,
+    x,
+    step_input,
+    params,
+    options,
+    step_index,
+    chain,
+    sample_time,
+    ground_height=0.0,
+    work=None,
 ):
     """The phases of one step from the post-impulse state ``x``.
 
@@ -168,6 +178,8 @@ def simulate_phases(
                 phase["name"], x, u, hh, n_seg, arm_min, armed, hip_min, offsets=offsets, **params
             )
             if code == WalkEvent.NONE:
+                if work is not None:
+                    work.add(traj, u, hh)
                 if chain is not None:
                     chain.flow(
                         *model.rollout_sens(x, u, hh, n_seg, phase=phase["name"], **params)[1:]
@@ -192,6 +204,9 @@ def simulate_phases(
             event = phase["events"][j]
             step_fn = getattr(model, phase["rk4_step"])
             x_pre = step_fn(traj[i], u, s, **params)
+            if work is not None:
+                work.add(traj[: i + 1], u, hh)
+                work.add_interval(traj[i], x_pre, u, s)
             x_post = _fn(model, event, "impact")(x_pre, **params)
             t_event = t + i * hh + s
             if chain is not None:
@@ -238,6 +253,7 @@ def multi_phase_step(
     """:func:`ilc.sim.hybrid.simulate_step` for a walker with several phases: its
     :class:`~ilc.sim.steps.Step`, the heel strike's values in the step's own fields."""
     chain = SampleChain(model.n_x, model.n_u) if sensitivities else None
+    work = PositiveWork(model, params) if options.measure_work else None
     x = x_start
     tau = step_input.impulse()
     if tau is not None:
@@ -256,6 +272,7 @@ def multi_phase_step(
         chain,
         step_input.sample_time,
         ground_height,
+        work,
     )
     heel = events[-1]
     step_len = float(model.swing_foot(heel.x_pre[: model.n_q], **params)[0])
@@ -275,4 +292,7 @@ def multi_phase_step(
         rec_x,
         heel.sensitivity,
         tuple(events),
+        float(ground_height),
+        None if work is None else work.positive,
+        None if work is None else work.net,
     )

@@ -49,6 +49,7 @@ class SimulationOptions:
     min_hip_height: Optional[float] = None
     event_tol: float = 1e-13
     record_trajectory: bool = False
+    measure_work: bool = False
 
     def __post_init__(self):
         for name in ("h", "chunk_time", "max_step_time", "event_tol"):
@@ -167,6 +168,11 @@ class Step:
     events: Tuple[EventRecord, ...] = ()
     #: Height of the foothold it landed on above its stance foot's ground line (m).
     ground_height: float = 0.0
+    #: Positive work of the inputs over the step (J), with ``SimulationOptions.measure_work``
+    #: (:mod:`ilc.sim.energy`; an impulse at the start of the step is not counted).
+    positive_work: Optional[float] = None
+    #: Net work of the inputs over the step (J), likewise.
+    net_work: Optional[float] = None
 
     @property
     def energy_pre(self) -> float:

@@ -1,0 +1,48 @@
+"""Actuator work over a step: the integral of ``sum_j max(0, u_j w_j)`` with ``w = B(q)^T dq``
+(the rates of the inputs' joints), by the trapezoidal rule on the simulator's RK4 states.
+
+The simulator adds each segment as it integrates (``SimulationOptions(measure_work=True)``),
+so nothing is recorded: one batched ``input_matrix`` call per segment. The error is that of
+the trapezoidal rule on the RK4 grid (``h = 1e-3`` s by default): O(h^2) where the power is
+smooth, larger where a joint's power changes sign inside an RK4 step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class PositiveWork:
+    """Accumulates the positive and the net work of the inputs over one step (J)."""
+
+    def __init__(self, model, params):
+        self.model, self.params = model, params
+        self.positive = 0.0
+        self.net = 0.0
+
+    def add(self, states: np.ndarray, u: np.ndarray, h: float) -> None:
+        """States ``(k, n_x)`` spaced ``h`` apart, under the constant input ``u``."""
+        if len(states) < 2:
+            return
+        nq = self.model.n_q
+        b = self.model.input_matrix(states[:, :nq], **self.params).reshape(len(states), nq, -1)
+        rates = np.einsum("kij,ki->kj", b, states[:, nq:])
+        power = rates * u[None, :]
+        self.positive += float(h * _trapezoid(np.maximum(power, 0.0).sum(axis=1)))
+        self.net += float(h * _trapezoid(power.sum(axis=1)))
+
+    def add_interval(self, x_a: np.ndarray, x_b: np.ndarray, u: np.ndarray, h: float) -> None:
+        """One interval of length ``h`` (the partial RK4 step up to an event)."""
+        self.add(np.vstack([x_a, x_b]), u, h)
+
+
+def _trapezoid(values: np.ndarray) -> float:
+    return float(values[0] / 2 + values[1:-1].sum() + values[-1] / 2)
+
+
+def cost_of_transport(model, params, positive_work: float, step_length: float) -> float:
+    """Positive work over ``m g`` times the distance (``nan`` for a step of no length)."""
+    if step_length <= 0:
+        return float("nan")
+    mass = float(np.asarray(model.total_mass(**params)).ravel()[0])
+    return positive_work / (mass * model.params(**params)["g"] * step_length)
