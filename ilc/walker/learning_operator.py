@@ -95,7 +95,8 @@ def operator_parts(model, reference: WalkerReference, params: Optional[dict] = N
     )
     p_u = np.zeros((n, m * p))
     for j, block in enumerate(step.sensitivity.post_u):
-        p_u[:, j * p : (j + 1) * p] = block
+        j = min(j, m - 1)  # a step longer than M Ts holds the last sample: the same torque
+        p_u[:, j * p : (j + 1) * p] += block
     nsub = max(1, int(math.ceil(ts / 1e-3 - 1e-9)))
     s_x = np.zeros(((m + 1) * n, n))
     s_u = np.zeros(((m + 1) * n, m * p))

@@ -206,3 +206,54 @@ def sample_states(model, x0, inputs, ts, m, params, h_max: float = 1e-3) -> np.n
         u = inputs[min(k, len(inputs) - 1)]
         out.append(model.rollout(out[-1], u, ts / n, n, **params)[-1])
     return np.array(out)
+
+
+def reference_from_gait(model, gait) -> WalkerReference:
+    """A learning reference from an optimised gait (:class:`ilc.gait.GaitResult`).
+
+    Walking ILC learns ZOH samples of one length, so the gait must have uniform intervals (a
+    one-phase walker's collocation grid: ``Ts = T / N``). The gait's own start state is
+    periodic only to its replay error; Newton on the open-loop step map under its torques
+    (held as ZOH samples) makes the reference exactly periodic, as :func:`make_reference` is.
+
+    Raises
+    ------
+    InputError
+        For a gait of another model, one with intervals of different lengths, or one whose
+        torques have no periodic step nearby.
+    """
+    from ilc.errors import InputError
+    from ilc.sim.inputs import ZeroOrderHold
+    from ilc.sim.poincare import NoGaitError
+
+    gait.check(model, gait.params)
+    steps = np.diff(gait.breakpoints)
+    ts = float(steps[0])
+    if not np.allclose(steps, ts, rtol=1e-9, atol=0.0):
+        raise InputError(
+            "walking ILC learns samples of one length; this gait's intervals differ "
+            "(a multi-phase gait): not usable as a reference yet"
+        )
+    try:
+        fp = fixed_point(model, gait.x0, ZeroOrderHold(gait.u, ts, after="hold"), gait.params)
+    except NoGaitError as exc:
+        raise InputError(f"the gait's torques have no periodic step near its start: {exc}")
+    inputs = fp.step.inputs
+    x = sample_states(model, fp.state, inputs, ts, inputs.shape[0], gait.params)
+    return WalkerReference(
+        x,
+        inputs,
+        fp.state,
+        fp.period,
+        ts,
+        fp.multipliers,
+        {
+            "type": "optimised gait (open loop)",
+            "cost": gait.cost_name,
+            "cost_value": gait.cost,
+            "period": gait.period,
+            "step_length": gait.step_length,
+            "sample_time": ts,
+            "start_shift": float(np.max(np.abs(fp.state - gait.x0))),
+        },
+    )

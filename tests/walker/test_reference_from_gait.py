@@ -1,0 +1,36 @@
+"""An optimised gait as a walking-ILC reference (toward walk-learn --reference optimised)."""
+
+import numpy as np
+import pytest
+from conftest import model
+
+from ilc.errors import InputError
+from ilc.gait import GaitOptions, GaitTargets, optimise_gait
+from ilc.sim.hybrid import simulate_step
+from ilc.sim.inputs import ZeroOrderHold
+from ilc.walker.learning_operator import design_gains
+from ilc.walker.reference import reference_from_gait
+
+cg, kw = model("compass_gait"), model("kneed_walker")
+
+
+def test_a_one_phase_gait_becomes_an_exactly_periodic_reference():
+    gait = optimise_gait(
+        cg, {"slope": 0.0}, GaitTargets(period=0.7, step_length=0.5), GaitOptions(intervals=7)
+    )
+    ref = reference_from_gait(cg, gait)
+    assert ref.sample_time == pytest.approx(0.1) and ref.samples == 7
+    step = simulate_step(cg, ref.x0, ZeroOrderHold(ref.u, ref.sample_time, after="hold"), {})
+    assert np.abs(step.x_post - ref.x0).max() < 1e-9  # periodic under its own torques
+    assert ref.period == pytest.approx(0.7, abs=1e-3)
+    assert np.abs(ref.x0 - gait.x0).max() < 1e-3  # a polish, not another gait
+    np.testing.assert_allclose(ref.x[0], ref.x0)
+    # The learning operator is built from it; a step that outlasts M Ts holds the last sample.
+    _, _, rho, _ = design_gains(cg, ref)
+    assert rho < 1.0
+
+
+def test_gaits_with_intervals_of_different_lengths_are_refused():
+    gait = optimise_gait(kw, {"slope": -0.0504}, GaitTargets(period=0.5643, step_length=0.4727))
+    with pytest.raises(InputError, match="samples of one length"):
+        reference_from_gait(kw, gait)
