@@ -34,3 +34,28 @@ def test_gaits_with_intervals_of_different_lengths_are_refused():
     gait = optimise_gait(kw, {"slope": -0.0504}, GaitTargets(period=0.5643, step_length=0.4727))
     with pytest.raises(InputError, match="samples of one length"):
         reference_from_gait(kw, gait)
+
+
+def test_the_compass_gait_learns_an_optimised_gait_from_zero_torque():
+    """Feedback about the reference carries the first steps and fades; learning takes over."""
+    from ilc.walker.pd_ilc import feedback_fade, pd_ilc
+
+    gait = optimise_gait(
+        cg, {"slope": 0.0}, GaitTargets(period=0.7, step_length=0.5), GaitOptions(intervals=7)
+    )
+    ref = reference_from_gait(cg, gait)
+    kp, kd, _, _ = design_gains(cg, ref)
+    run = pd_ilc(
+        cg,
+        ref,
+        1500,
+        kp,
+        kd,
+        params={"m": 5.5, "m_h": 11.0},  # the robot is 10 % heavier than the model
+        u_init=np.zeros_like(ref.u),
+        feedback=feedback_fade(300, 700),
+        fb_gains=(20.0, 4.0),
+    )
+    assert not run.fell
+    rms = run.rms_state_error
+    assert rms[-1] < 1e-3 * rms[0]  # and the feedback has faded to zero by step 1000
