@@ -53,6 +53,8 @@ class Model:
         self.default_state: Tuple[float, ...] = tuple(entry.get("initial_state", ()))
         self._lock = threading.Lock()
         self._library = None
+        self._serialized: Optional[Dict[str, str]] = None  # function name -> serialised text
+        self._serialized_lock = threading.Lock()  # (not _lock: _make_backend holds it)
         self.backend: Optional[str] = None  # "c" or "casadi" once loaded
         for fname, spec in entry["functions"].items():
             setattr(self, fname, ModelFunction(self, fname, spec))
@@ -159,12 +161,15 @@ class Model:
 
         if fname not in self.function_names:
             raise InputError(f"model {self.name!r} has no function {fname!r}")
-        text = self._verified("serialized", "serialized_sha256").read_text()
-        for line in text.splitlines():
-            name, _, payload = line.partition("\t")
-            if name == fname:
-                return ca.Function.deserialize(payload)
-        raise StaleGeneratedCode(f"{self.name}.casadi lacks {fname}; run `make regenerate`")
+        with self._serialized_lock:  # verified and split once per model (RABBIT's is 7 MB)
+            if self._serialized is None:
+                path = self._verified("serialized", "serialized_sha256")
+                lines = path.read_text().splitlines()
+                self._serialized = dict(line.partition("\t")[::2] for line in lines)
+            payload = self._serialized.get(fname)
+        if payload is None:
+            raise StaleGeneratedCode(f"{self.name}.casadi lacks {fname}; run `make regenerate`")
+        return ca.Function.deserialize(payload)  # a fresh Function: callers may use threads
 
     def _make_backend(self, fname: str, in_sizes: List[int], out_sizes: List[int]):
         with self._lock:
