@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from typing import Callable, Dict, List, Optional, Sequence, Union
+from typing import Callable, List, Optional, Sequence, Union
 
 import numpy as np
 
@@ -38,7 +38,7 @@ from ilc.core.validation import finite_vector, positive_int
 from ilc.errors import InputError, WalkerFell
 from ilc.sim.energy import PositiveWork
 from ilc.sim.inputs import Passive, StepInput
-from ilc.sim.multiphase import locate_event, multi_phase_step
+from ilc.sim.multiphase import SampleChain, locate_event, multi_phase_step
 from ilc.sim.steps import (
     FALL_REASONS,
     EventRecord,
@@ -70,20 +70,6 @@ __all__ = [
 def check_state(model, x, what="state") -> np.ndarray:
     """``x`` as a finite state vector, shape ``(n_x,)``; ``what`` names it in an InputError."""
     return finite_vector(x, model.state_names, what)
-
-
-class _Chain:
-    """Accumulates sensitivities segment by segment: ``x_end = f(x_start, u_0, u_1, ...)``."""
-
-    def __init__(self, nx):
-        self.phi = np.eye(nx)
-        self.gam: Dict[int, np.ndarray] = {}
-
-    def push(self, phi_seg, gam_seg, sample):
-        self.phi = phi_seg @ self.phi
-        for j in self.gam:
-            self.gam[j] = phi_seg @ self.gam[j]
-        self.gam[sample] = self.gam.get(sample, 0) + gam_seg
 
 
 def simulate_step(
@@ -156,7 +142,7 @@ def simulate_step(
         )
         step.ground_height = float(ground_height)
         return step
-    chain = _Chain(nx) if sensitivities else None
+    chain = SampleChain(nx, nu) if sensitivities else None
     work = PositiveWork(model, params) if options.measure_work else None
     x = x_start
     tau = step_input.impulse()
@@ -197,7 +183,8 @@ def simulate_step(
             fall(WalkEvent(event).fall_reason, t + (len(traj) - 1) * hh, traj[-1])
         if chain is not None:
             _, phi_seg, gam_seg = model.rollout_sens(x, u, hh, n_seg, **params)
-            _push_segment(chain, phi_seg, gam_seg, sample_id, du_dx)
+            chain.flow(phi_seg, gam_seg)
+            chain.end_sample(sample_id, du_dx)
         if work is not None:
             work.add(traj, u, hh)
         if options.record_trajectory:
@@ -235,12 +222,14 @@ def simulate_step(
     sens = None
     if chain is not None:
         if i > 0:
-            _, phi_i, gam_i = model.rollout_sens(x, u, hh, i, **params)
-        else:
-            phi_i, gam_i = np.eye(nx), np.zeros((nx, nu))
-        _, phi_s, gam_s = model.rk4_step_sens(x_i, u, s, **params)
-        _push_segment(chain, phi_s @ phi_i, phi_s @ gam_i + gam_s, sample_id, du_dx)
-        sens = _event_corrected(model, chain, x_pre, u, params)
+            chain.flow(*model.rollout_sens(x, u, hh, i, **params)[1:])
+        chain.flow(*model.rk4_step_sens(x_i, u, s, **params)[1:])
+        chain.end_sample(sample_id, du_dx)
+        sens = chain.heel_strike(
+            model.impact_jac(x_pre, **params),
+            model.dynamics(x_pre, u, **params),
+            model.guard_jac(x_pre, **params),
+        )
     heel = EventRecord(
         "heel_strike", float(t_imp), x_pre, x_post, float(ke_pre), float(ke_post), float(pe), sens
     )
@@ -263,35 +252,6 @@ def simulate_step(
         float(ground_height),
         None if work is None else work.positive,
         None if work is None else work.net,
-    )
-
-
-def _push_segment(chain: _Chain, phi_seg, gam_seg, sample_id, du_dx):
-    """Chain one segment.
-
-    A feedback input ``u = law(x_seg_start)`` adds ``gam du/dx`` to ``phi``.
-    """
-    if du_dx is not None:
-        phi_seg = phi_seg + gam_seg @ np.asarray(du_dx, dtype=float)
-    chain.push(phi_seg, gam_seg, sample_id)
-
-
-def _event_corrected(model, chain: _Chain, x_pre, u, params) -> StepSensitivity:
-    f = model.dynamics(x_pre, u, **params)
-    dg = model.guard_jac(x_pre, **params)
-    rate = float(dg @ f)
-    if abs(rate) < 1e-12:
-        raise InputError(
-            "heel strike is tangential to the ground (guard rate ~ 0): sensitivities undefined"
-        )
-    d_impact = model.impact_jac(x_pre, **params)
-    keys = sorted(chain.gam)
-    time_x0 = -(dg @ chain.phi) / rate
-    pre_x0 = chain.phi + np.outer(f, time_x0)
-    time_u = [-(dg @ chain.gam[j]) / rate for j in keys]
-    pre_u = [chain.gam[j] + np.outer(f, tu) for j, tu in zip(keys, time_u)]
-    return StepSensitivity(
-        d_impact @ pre_x0, [d_impact @ p for p in pre_u], pre_x0, pre_u, time_x0, time_u
     )
 
 
