@@ -53,6 +53,7 @@ import numpy as np
 
 from generated import five_link
 from ilc import plots
+from ilc.core.differences import central_differences
 from ilc.experiments.records import record
 from ilc.plots.animation import animate_walk
 from ilc.plots.joints import joint_phase_portraits
@@ -183,11 +184,8 @@ class VirtualConstraintPD:
         ``eps``), over the rows of ``states`` (shape ``(K, 10)``)."""
         gaps = []
         for x in np.atleast_2d(states):
-            fd = [
-                (self.law(0, 0, x + e) - self.law(0, 0, x - e)) / (2 * eps)
-                for e in eps * np.eye(10)
-            ]
-            gaps.append(np.max(np.abs(np.array(fd).T - self.jacobian(0, 0, x))))
+            fd = central_differences(lambda z: self.law(0, 0, z), x, eps)
+            gaps.append(np.max(np.abs(fd - self.jacobian(0, 0, x))))
         return float(max(gaps))
 
     def step_input(self) -> SampledFeedback:

@@ -18,7 +18,7 @@ import numpy as np
 from generated import compass_gait
 from ilc.experiments.records import record
 from ilc.gait import GaitOptions, GaitTargets, continuation, optimise_gait
-from ilc.plots.gait import gait_torques
+from ilc.plots.gait import gait_torques, torque_staircase
 from ilc.sim.hybrid import simulate_step
 from ilc.sim.inputs import ZeroOrderHold
 from ilc.walker.reference import make_reference
@@ -49,8 +49,14 @@ def reference_comparison_study(fig_dir: Path, quick: bool = False) -> List[Dict]
         fig_dir / "fig_gaits_1_torques_optimised.png",
         f"Least-torque flat gait, T = {gait.period:.3f} s, L = {gait.step_length:.3f} m",
     )
-    t_ref = ref.sample_time * np.arange(ref.samples + 1)
-    _reference_torques(ref, t_ref, step.t_impact, fig_dir / "fig_gaits_2_torques_reference.png")
+    torque_staircase(
+        compass_gait.input_names,
+        ref.sample_time * np.arange(ref.samples + 1),
+        ref.u,
+        fig_dir / "fig_gaits_2_torques_reference.png",
+        "Chapter-6 PD reference torques (0.1 s samples)",
+        {"heel_strike": step.t_impact},
+    )
     return [
         record(
             "least-torque flat gait: cost (N^2 m^2), ours vs the ch. 6 PD reference",
@@ -74,20 +80,6 @@ def reference_comparison_study(fig_dir: Path, quick: bool = False) -> List[Dict]
             note=f"{gait.iterations} IPOPT iterations, 20 Hermite-Simpson intervals",
         ),
     ]
-
-
-def _reference_torques(ref, t_ref, t_impact, path):
-    import matplotlib.pyplot as plt
-
-    from ilc.plots._common import finish
-
-    fig, ax = plt.subplots(figsize=(6.5, 4))
-    for j, name in enumerate(compass_gait.input_names):
-        ax.step(t_ref, np.append(ref.u[:, j], ref.u[-1, j]), where="post", lw=1.3, label=name)
-    ax.axvline(t_impact, color="0.5", lw=0.8, ls="--")
-    return finish(
-        fig, ax, path, "Chapter-6 PD reference torques (0.1 s samples)", "time (s)", "torque (N m)"
-    )
 
 
 def cost_of_transport_study(fig_dir: Path, quick: bool = False) -> List[Dict]:

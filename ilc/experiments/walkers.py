@@ -22,6 +22,7 @@ import numpy as np
 
 from generated import kneed_walker
 from ilc import plots
+from ilc.core.differences import central_differences
 from ilc.experiments.five_link_gait import five_link_gait_study
 from ilc.experiments.records import record
 from ilc.plots.animation import animate_walk
@@ -34,15 +35,6 @@ __all__ = ["KNEED_SLOPE", "STUDIES", "kneed_gait_study", "run"]
 KNEED_SLOPE = -0.0504  # rad, Hsu Chen (2007)
 SECTION = "kneed walker"
 RECORD = SimulationOptions(record_trajectory=True)
-
-
-def _fd_jacobian(f, x, eps=1e-6) -> np.ndarray:
-    cols = []
-    for i in range(x.size):
-        e = np.zeros_like(x)
-        e[i] = eps
-        cols.append((f(x + e) - f(x - e)) / (2 * eps))
-    return np.array(cols).T
 
 
 def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
@@ -71,7 +63,7 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     lost = knee.energy_lost + heel.energy_lost
     leg = full["a1"] + full["b1"] + full["a2"] + full["b2"]
     chord = 2 * leg * math.sin(abs(heel.x_pre[0]))
-    fd = _fd_jacobian(lambda x: step_map(model, x, params=params), fp.state)
+    fd = central_differences(lambda x: step_map(model, x, params=params), fp.state)
     fd_gap = float(np.max(np.abs(fd - fp.jacobian)))
 
     steps = 6 if quick else 12

@@ -34,11 +34,10 @@ import casadi as ca
 import numpy as np
 
 from ilc.errors import InputError
-from ilc.sim.steps import upright_hip_height
+from ilc.sim.multiphase import HEEL_STRIKE, first_phase
+from ilc.sim.steps import SimulationOptions
 
-HEEL = "heel_strike"
 COT_REGULARISATION = 1e-3  # weight of the torque-squared term in the cost-of-transport cost
-MIN_STEP_FRACTION = 1e-3  # the simulator's default min_step_length, per upright hip height
 ARM_MARGIN = 1e-4  # armed strictly, as the simulator's latch needs
 SCUFF_SLOPE = 10.0  # behind the stance foot the foot may dip by 10 x its distance behind
 
@@ -46,17 +45,14 @@ SCUFF_SLOPE = 10.0  # behind the stance foot the foot may dip by 10 x its distan
 def cycle_order(model) -> List[Dict]:
     """The phases in the order a step visits them, from the phase after the heel strike."""
     by_name = {ph["name"]: ph for ph in model.cycle}
-    heel_next = next(
-        e["next_phase"] for ph in model.cycle for e in ph["events"] if e["name"] == HEEL
-    )
-    order, name = [], heel_next
+    order, name = [], first_phase(model)
     while True:
         phase = by_name[name]
         order.append(phase)
         if len(phase["events"]) != 1:
             raise InputError(f"phase {name!r}: gait optimisation needs one event per phase")
         event = phase["events"][0]
-        if event["name"] == HEEL:
+        if event["name"] == HEEL_STRIKE:
             return order
         name = event["next_phase"]
         if len(order) > len(by_name):
@@ -130,7 +126,8 @@ class GaitNLP:
         input_matrix = fn("input_matrix")
         joint_rates = ca.Function("w", [xs], [input_matrix(qs, p).T @ dqs])
         self.joint_rates = joint_rates
-        upright = upright_hip_height(model, self.params)
+        # The simulator's own fall height and least step (SimulationOptions.limits).
+        _, min_step, min_hip = SimulationOptions().limits(model, self.params)
         torque_cost, work_cost = 0, 0
         for phase in cycle_order(model):
             event = phase["events"][0]
@@ -156,7 +153,7 @@ class GaitNLP:
             opti.subject_to(opti.bounded(-mu * forces[1, :], forces[0, :], mu * forces[1, :]))
             # The hip stays above the simulator's fall height (half its upright height).
             hips = fn("hip_position").map(N + 1)(X[:nq, :], p)
-            opti.subject_to(hips[1, :] >= 0.5 * upright)
+            opti.subject_to(hips[1, :] >= min_hip)
             for name, (lo, hi) in (options.joint_limits or {}).items():
                 i = coordinate_index(model, name)
                 opti.subject_to(opti.bounded(lo, ca.vec(ca.horzcat(X[i, :], Xm[i, :])), hi))
@@ -172,14 +169,14 @@ class GaitNLP:
             # simulator arms it) by the last interior knot.
             guard = fn(event["functions"]["guard"])
             opti.subject_to(guard(X[:, N], p) == 0)
-            if event["name"] != HEEL:
+            if event["name"] != HEEL_STRIKE:
                 inside = guard.map(N - 1)(X[:, 1:N], p) * (-event["direction"])
                 opti.subject_to(inside >= 0)
             if phase["monitor"] is not None:
                 arm = fn(phase["monitor"])(X[:, N - 1], p)[2]
             else:  # one-phase walkers: the heel strike arms with the swing foot ahead
                 arm = fn("swing_foot")(X[:nq, N - 1], p)[0]
-            threshold = MIN_STEP_FRACTION * upright if event["name"] == HEEL else 0.0
+            threshold = min_step if event["name"] == HEEL_STRIKE else 0.0
             opti.subject_to(arm >= threshold + ARM_MARGIN)
             # No joint turns over.
             opti.subject_to(opti.bounded(-np.pi, ca.vec(X[:nq, :]), np.pi))

@@ -22,11 +22,11 @@ from ilc.plots.joints import joint_phase_portraits  # noqa: E402
 from ilc.plots.stick import stick_diagram  # noqa: E402
 from ilc.sim.hybrid import SimulationOptions, walk  # noqa: E402
 
-__all__ = ["gait_figures", "gait_torques", "gait_angles"]
+__all__ = ["gait_figures", "gait_torques", "gait_angles", "torque_staircase"]
 
 
-def _events(ax, result) -> None:
-    for name, t in result.event_times.items():
+def _events(ax, event_times) -> None:
+    for name, t in event_times.items():
         ax.axvline(t, color="0.5", lw=0.8, ls="--")
         ax.annotate(
             name.replace("_", " "),
@@ -40,14 +40,21 @@ def _events(ax, result) -> None:
         )
 
 
-def gait_torques(model, result, path, title: str) -> Path:
-    """Each input's torque over the step, held on the optimiser's intervals (a staircase)."""
+def torque_staircase(names, breakpoints, u, path, title: str, event_times=None) -> Path:
+    """Held torques as staircases: ``u[k]`` (shape ``(K, n_u)``) on ``[t_k, t_k+1)`` of
+    ``breakpoints`` (shape ``(K + 1,)``), one line per input ``names``; events as dashed lines."""
     fig, ax = plt.subplots(figsize=(6.5, 4))
-    for j, name in enumerate(model.input_names):
-        u = np.append(result.u[:, j], result.u[-1, j])
-        ax.step(result.breakpoints, u, where="post", lw=1.3, label=name)
-    _events(ax, result)
+    for j, name in enumerate(names):
+        ax.step(breakpoints, np.append(u[:, j], u[-1, j]), where="post", lw=1.3, label=name)
+    _events(ax, event_times or {})
     return finish(fig, ax, path, title, "time in the step (s)", "torque (N m)")
+
+
+def gait_torques(model, result, path, title: str) -> Path:
+    """Each input's torque over the step, held on the optimiser's intervals."""
+    return torque_staircase(
+        model.input_names, result.breakpoints, result.u, path, title, result.event_times
+    )
 
 
 def gait_angles(model, result, path, title: str) -> Path:
@@ -55,7 +62,7 @@ def gait_angles(model, result, path, title: str) -> Path:
     fig, ax = plt.subplots(figsize=(6.5, 4))
     for i, name in enumerate(model.coordinates):
         ax.plot(result.t, result.x[:, i], "-", lw=1.3, marker=".", ms=3, label=name)
-    _events(ax, result)
+    _events(ax, result.event_times)
     return finish(fig, ax, path, title, "time in the step (s)", "angle (rad)")
 
 

@@ -28,16 +28,12 @@ class PositiveWork:
         b = self.model.input_matrix(states[:, :nq], **self.params).reshape(len(states), nq, -1)
         rates = np.einsum("kij,ki->kj", b, states[:, nq:])
         power = rates * u[None, :]
-        self.positive += float(h * _trapezoid(np.maximum(power, 0.0).sum(axis=1)))
-        self.net += float(h * _trapezoid(power.sum(axis=1)))
+        self.positive += float(np.trapezoid(np.maximum(power, 0.0).sum(axis=1), dx=h))
+        self.net += float(np.trapezoid(power.sum(axis=1), dx=h))
 
     def add_interval(self, x_a: np.ndarray, x_b: np.ndarray, u: np.ndarray, h: float) -> None:
         """One interval of length ``h`` (the partial RK4 step up to an event)."""
         self.add(np.vstack([x_a, x_b]), u, h)
-
-
-def _trapezoid(values: np.ndarray) -> float:
-    return float(values[0] / 2 + values[1:-1].sum() + values[-1] / 2)
 
 
 def cost_of_transport(model, params, positive_work: float, step_length: float) -> float:
