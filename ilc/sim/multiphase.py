@@ -84,6 +84,8 @@ class SampleChain:
         self.phi = np.eye(nx)
         self.gam = {}
         self.nx, self.nu = nx, nu
+        self.boundaries = []  # (phi, {j: gam_j}) at the end of every completed sample
+        self.local = []  # (A_k, B_k): each sample's own map from its start state and input
         self.start_sample()
 
     def start_sample(self):
@@ -110,6 +112,8 @@ class SampleChain:
         for j in self.gam:
             self.gam[j] = phi @ self.gam[j]
         self.gam[sample_id] = self.gam.get(sample_id, 0) + gam
+        self.boundaries.append((self.phi, dict(self.gam)))  # chained products: never mutated
+        self.local.append((phi, gam))
         self.start_sample()
 
     def heel_strike(self, d_impact, f_minus, dg) -> StepSensitivity:
@@ -123,8 +127,29 @@ class SampleChain:
         pre_x0 = self.phi + np.outer(f_minus, time_x0)
         time_u = [-(dg @ self.gam[j]) / rate for j in keys]
         pre_u = [self.gam[j] + np.outer(f_minus, tu) for j, tu in zip(keys, time_u)]
+        # The last sample's own map runs to the post-impact state (with its event-time term).
+        a_last, b_last = self.local[-1]
+        tau_a, tau_b = -(dg @ a_last) / rate, -(dg @ b_last) / rate
+        self.local[-1] = (
+            d_impact @ (a_last + np.outer(f_minus, tau_a)),
+            d_impact @ (b_last + np.outer(f_minus, tau_b)),
+        )
+        # The last boundary is the heel strike's own (partial) sample, not a sample instant.
+        samples = [
+            (phi, [g.get(j, np.zeros((self.nx, self.nu))) for j in keys])
+            for phi, g in self.boundaries[:-1]
+        ]
         return StepSensitivity(
-            d_impact @ pre_x0, [d_impact @ p for p in pre_u], pre_x0, pre_u, time_x0, time_u
+            d_impact @ pre_x0,
+            [d_impact @ p for p in pre_u],
+            pre_x0,
+            pre_u,
+            time_x0,
+            time_u,
+            [phi for phi, _ in samples],
+            [g for _, g in samples],
+            [a for a, _ in self.local],
+            [b for _, b in self.local],
         )
 
 

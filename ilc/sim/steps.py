@@ -104,7 +104,12 @@ class StepSensitivity:
 
     ``post_x0 = d x_post / d x_start``; ``post_u[j] = d x_post / d u_j`` for each input sample
     ``j`` (for a constant input, one entry); ``time_x0``, ``time_u[j]``: derivatives of the
-    impact time. ``pre_*`` are the same for the pre-impact state.
+    impact time. ``pre_*`` are the same for the pre-impact state. ``sample_x0[k]`` and
+    ``sample_u[k][j]`` are ``d x((k+1) Ts) / d x_start`` and ``d x((k+1) Ts) / d u_j`` at the
+    end of every input sample completed before the heel strike (sampled inputs: the measured
+    sample states of a learning trial). ``local_x[k]``, ``local_u[k]`` are sample ``k``'s own
+    map from its start state and its input (with its feedback folded in) to its end state;
+    the last one's end is the post-impact state (the heel strike with its event-time term).
     """
 
     post_x0: np.ndarray
@@ -113,6 +118,10 @@ class StepSensitivity:
     pre_u: List[np.ndarray]
     time_x0: np.ndarray
     time_u: List[np.ndarray]
+    sample_x0: List[np.ndarray] = field(default_factory=list)
+    sample_u: List[List[np.ndarray]] = field(default_factory=list)
+    local_x: List[np.ndarray] = field(default_factory=list)
+    local_u: List[np.ndarray] = field(default_factory=list)
 
 
 @dataclass

@@ -14,9 +14,8 @@ from typing import List, Optional
 import numpy as np
 
 from ilc.core.spectra import spectral_radius
-from ilc.learn.laws import PDModified
-from ilc.sim.hybrid import simulate_step
-from ilc.sim.inputs import ZeroOrderHold
+from ilc.learn.laws import LiftedLaw, PDModified, UpdateLaw
+from ilc.walker.lifted_step import lifted_step
 from ilc.walker.reference import WalkerReference
 from ilc.walker.trials import dims
 
@@ -25,25 +24,38 @@ THESIS_KD_PD = np.ones((2, 4))  # section 6.3
 
 
 def learning_operator(
-    model, reference: WalkerReference, kp, kd, params: Optional[dict] = None
+    model,
+    reference: WalkerReference,
+    kp=None,
+    kd=None,
+    params: Optional[dict] = None,
+    law: Optional[UpdateLaw] = None,
+    feedback_gain: float = 0.0,
+    k_fb: Optional[np.ndarray] = None,
 ) -> np.ndarray:
-    """Jacobian of one learning step ``[x0, U] -> [x0', U']`` at the reference.
+    """Jacobian of one learning step ``[x0, U] -> [x0', U']`` at the reference, any walker.
 
-    Feedforward only. ``x0' = P(x0, U)`` (post-impact state; sensitivities through the
-    compiled rollout and the impact, with the event-time correction) and ``U' = U + G (X* -
-    X(x0, U))`` (eq. 6.4 lifted), where ``X`` are the sample states (sensitivities of the swing
-    flow, chained per sample).
+    ``x0' = P(x0, U)`` (the post-impact state, through every phase and event) and
+    ``U' = R U + G (X* - X(x0, U))``, the lifted law (default eq. 6.4, ``PDModified(kp, kd)``)
+    on the sample states; all sensitivities come from :func:`ilc.walker.lifted_step.lifted_step`
+    (the closed loop's when ``feedback_gain`` is non-zero).
 
     Parameters
     ----------
     model
-        The compass gait (``n_x`` states, ``n_u`` inputs).
+        A walker (``n_x`` states, ``n_u`` inputs).
     reference : WalkerReference
         ``M`` samples.
-    kp, kd : ndarray, shape (n_u, n_x)
-        The gains of eq. 6.4.
+    kp, kd : ndarray, shape (n_u, n_x), optional
+        The gains of eq. 6.4 (when no ``law`` is given).
     params : dict, optional
-        Model parameters (the slope is set to 0).
+        Model parameters (the slope is set to 0 unless given).
+    law : ilc.learn.laws.UpdateLaw, optional
+        Any law of the lifted family (``NormOptimal`` uses the lifted step itself).
+    feedback_gain : float
+        The reference feedback's scale.
+    k_fb : ndarray, shape (n_u, n_x), optional
+        The reference feedback's gain.
 
     Returns
     -------
@@ -56,23 +68,21 @@ def learning_operator(
     WalkerFell
         If the reference step falls under these parameters.
     InputError
-        If a gain does not have shape ``(n_u, n_x)``, or a parameter is invalid.
+        If a gain has the wrong shape, or a parameter is invalid.
     """
-    g = PDModified(kp, kd).lifted(dims(model.n_x, model.n_u, model.n_x), reference.samples).gain
-    return _assemble(operator_parts(model, reference, params), g)
+    law = law if law is not None else PDModified(kp, kd)
+    step = lifted_step(model, reference, params, feedback_gain, k_fb)
+    return assemble(step, law.lifted(step, reference.samples))
 
 
 def operator_parts(model, reference: WalkerReference, params: Optional[dict] = None):
-    """The gain-independent pieces of :func:`learning_operator`.
+    """The gain-independent pieces of :func:`learning_operator` for a one-phase walker, as
+    chapter 6's gain design (:func:`design_gains`) uses them.
 
-    Parameters
-    ----------
-    model
-        The compass gait.
-    reference : WalkerReference
-        ``M`` samples.
-    params : dict, optional
-        Model parameters (the slope is set to 0).
+    The post-impact responses come from the step of the model ``params`` describe; the sample
+    states' responses are chained along the *nominal* reference's samples ``x*(k)`` (for
+    the nominal model this equals :func:`ilc.walker.lifted_step.lifted_step` bit for bit; for
+    a mass variant it is the thesis-reproducing design choice).
 
     Returns
     -------
@@ -86,17 +96,7 @@ def operator_parts(model, reference: WalkerReference, params: Optional[dict] = N
     params = dict(params or {}, slope=0.0)
     m, ts = reference.samples, reference.sample_time
     n, p = model.n_x, model.n_u
-    step = simulate_step(
-        model,
-        reference.x0,
-        ZeroOrderHold(reference.u, ts, after="hold"),
-        params,
-        sensitivities=True,
-    )
-    p_u = np.zeros((n, m * p))
-    for j, block in enumerate(step.sensitivity.post_u):
-        j = min(j, m - 1)  # a step longer than M Ts holds the last sample: the same torque
-        p_u[:, j * p : (j + 1) * p] += block
+    top = lifted_step(model, reference, params).post
     nsub = max(1, int(math.ceil(ts / 1e-3 - 1e-9)))
     s_x = np.zeros(((m + 1) * n, n))
     s_u = np.zeros(((m + 1) * n, m * p))
@@ -107,14 +107,19 @@ def operator_parts(model, reference: WalkerReference, params: Optional[dict] = N
         phi, gam = a @ phi, a @ gam
         gam[:, k * p : (k + 1) * p] += b
         s_x[(k + 1) * n : (k + 2) * n], s_u[(k + 1) * n : (k + 2) * n] = phi, gam
-    return np.hstack([step.sensitivity.post_x0, p_u]), s_x, s_u
+    return top, s_x, s_u
+
+
+def assemble(step, lifted: LiftedLaw) -> np.ndarray:
+    """The learning operator ``[[P_x, P_u], [-G S_x, R - G S_u]]`` of a lifted step (or its
+    :func:`operator_parts`) under a lifted law."""
+    top, s_x, s_u = (step.post, step.s_x, step.s_u) if hasattr(step, "post") else step
+    return np.vstack([top, np.hstack([-lifted.gain @ s_x, lifted.retain - lifted.gain @ s_u])])
 
 
 def _assemble(parts, g):
-    """The learning operator from :func:`operator_parts` and the lifted gain ``g``
-    (shape (M n_u, (M + 1) n_x))."""
-    top, s_x, s_u = parts
-    return np.vstack([top, np.hstack([-g @ s_x, np.eye(s_u.shape[1]) - g @ s_u])])
+    """The operator of eq. 6.4's lifted gain ``g`` (shape (M n_u, (M + 1) n_x)), ``R = I``."""
+    return assemble(parts, LiftedLaw(np.eye(parts[2].shape[1]), g))
 
 
 def input_block_radii(op: np.ndarray, n_x: int, p: int) -> List[float]:

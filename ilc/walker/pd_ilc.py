@@ -22,11 +22,26 @@ from typing import Callable, Dict, Optional
 import numpy as np
 
 from ilc.learn.laws import PDModified
-from ilc.sim.hybrid import WalkerFell
+from ilc.sim.hybrid import SimulationOptions, WalkerFell
+from ilc.walker.feedback import joint_pd
 from ilc.walker.reference import REFERENCE_PD, WalkerReference
 from ilc.walker.trials import dims, run_trial
+from ilc.walker.walker_law import WalkerLaw
 
-HISTORY_SCALARS = ("rms_state", "rms_input", "torque", "alpha")  # after u and x0, per row
+# After u and x0, per row: the errors, |u|, the feedback's scale, then the step's effort:
+# sum of squared feedback and total torque samples, positive actuator work (J), step length
+# (m) and the kinetic energy its impacts took (J).
+HISTORY_SCALARS = (
+    "rms_state",
+    "rms_input",
+    "torque",
+    "alpha",
+    "feedback_square",
+    "torque_square",
+    "positive_work",
+    "step_length",
+    "impact_loss",
+)
 
 
 def slope_continuation(start: float, steps: int) -> Callable[[int], float]:
@@ -75,6 +90,11 @@ class PDRun:
     rms_state_error, rms_input_error, torque_norm, feedback_gain : ndarray, shape (S,)
         Per step: RMS of ``x* - x`` over the trial's samples, RMS of ``u* - u``, ``|u|`` and the
         feedback's scale.
+    feedback_square, torque_square : ndarray, shape (S,)
+        Per step: the sums of squared feedback and applied torque samples (N^2 m^2).
+    positive_work, step_length, impact_loss : ndarray, shape (S,)
+        Per step: the actuators' positive work (J), the step length (m) and the kinetic
+        energy the step's impacts took (J).
     fell : bool
         Whether the run ended in a fall.
     fall : ilc.sim.hybrid.Fall or None
@@ -91,6 +111,11 @@ class PDRun:
     rms_input_error: np.ndarray
     torque_norm: np.ndarray
     feedback_gain: np.ndarray
+    feedback_square: np.ndarray
+    torque_square: np.ndarray
+    positive_work: np.ndarray
+    step_length: np.ndarray
+    impact_loss: np.ndarray
     fell: bool = False
     fall: Optional[object] = None
     message: str = ""
@@ -100,6 +125,11 @@ class PDRun:
     def steps_completed(self) -> int:
         """``S``."""
         return len(self.rms_state_error)
+
+    def feedback_share(self, last: int = 10) -> float:
+        """RMS feedback torque over RMS total torque in the ``last`` steps (0 if no torque)."""
+        total = float(np.sum(self.torque_square[-last:]))
+        return float(np.sqrt(np.sum(self.feedback_square[-last:]) / total)) if total > 0 else 0.0
 
 
 def history_width(model, samples: int) -> int:
@@ -124,8 +154,12 @@ def pd_ilc(
     progress: Optional[Callable[[int, float, float], None]] = None,
     state: Optional[Dict] = None,
     on_step: Optional[Callable[[int, Dict], None]] = None,
+    law: Optional[WalkerLaw] = None,
+    fb_matrix: Optional[np.ndarray] = None,
+    terrain: Optional[Callable[[int], float]] = None,
 ) -> PDRun:
-    """Modified cyclic PD-ILC (eq. 6.4) over whole steps, cyclic through the impacts.
+    """Cyclic ILC over whole steps, through the impacts: eq. 6.4 (modified PD) by default,
+    any lifted law with ``law``.
 
     ``state`` is one dict updated by a single ``dict.update``: at any instant (say, on
     ``KeyboardInterrupt``) it holds the last completed step, ready to checkpoint.
@@ -133,13 +167,13 @@ def pd_ilc(
     Parameters
     ----------
     model
-        The compass gait (``n_q`` joints, ``n_x`` states, ``n_u`` inputs).
+        A walker with inputs (``n_q`` joints, ``n_x`` states, ``n_u`` inputs, any phases).
     reference : WalkerReference
         ``M`` samples ``x*``, shape (M + 1, n_x), and ``u*``, shape (M, n_u).
     steps : int
         Steps in total (counting those a resumed ``state`` already holds).
     kp, kd : ndarray, shape (n_u, n_x)
-        The gains of eq. 6.4.
+        The gains of eq. 6.4 (unused with ``law``).
     params : dict, optional
         Model parameters (``slope`` defaults to 0).
     u_init : ndarray, shape (M, n_u), optional
@@ -150,7 +184,7 @@ def pd_ilc(
         ``feedback(k)`` scales the reference PD feedback around ``x*(i)`` in step ``k``
         (default: none).
     fb_gains : (float, float)
-        The feedback's ``(Kp, Kd)`` per joint.
+        The feedback's ``(Kp, Kd)`` per actuated joint (:func:`ilc.walker.feedback.joint_pd`).
     slope : callable, optional
         ``slope(k)`` sets the ground slope (rad) of step ``k`` (default: the ``params`` slope).
     divergence_bound : float
@@ -162,6 +196,12 @@ def pd_ilc(
         :func:`history_width` columns). Updated in place.
     on_step : callable, optional
         ``on_step(k, state)`` after every step.
+    law : WalkerLaw, optional
+        Any lifted law (:mod:`ilc.walker.walker_law`); default ``PDModified(kp, kd)``.
+    fb_matrix : ndarray, shape (n_u, n_x) or (M, n_u, n_x), optional
+        The feedback gain itself (a periodic LQR's), instead of ``fb_gains``.
+    terrain : callable, optional
+        ``terrain(k)``: the foothold height (m) of step ``k`` (rough ground); default flat.
 
     Returns
     -------
@@ -185,7 +225,11 @@ def pd_ilc(
             laws_by_length[length] = PDModified(kp, kd).lifted(dims(n_x, n_u, n_x), max(length, 2))
         return laws_by_length[length]
 
-    k_fb = np.hstack([fb_gains[0] * np.eye(model.n_q), fb_gains[1] * np.eye(model.n_q)])
+    if fb_matrix is not None:
+        k_fb = np.asarray(fb_matrix, dtype=float)
+    else:
+        k_fb = joint_pd(model, fb_gains[0], fb_gains[1], reference)
+    options = SimulationOptions(measure_work=True)
     if state is None:
         state = {
             "k": 0,
@@ -205,7 +249,19 @@ def pd_ilc(
         alpha = feedback(k) if feedback else 0.0
         step_params = params if slope is None else dict(params, slope=slope(k))
         try:
-            trial = run_trial(model, x0, u, reference, step_params, alpha, k_fb, step_index=k)
+            ground = terrain(k) if terrain is not None else 0.0
+            trial = run_trial(
+                model,
+                x0,
+                u,
+                reference,
+                step_params,
+                alpha,
+                k_fb,
+                options,
+                step_index=k,
+                ground_height=ground,
+            )
         except WalkerFell as exc:
             fall = exc.fall
             message = f"the walker fell in step {k}: {exc.fall.reason} at t = {exc.fall.time:.3f} s"
@@ -215,13 +271,27 @@ def pd_ilc(
         rms_x = float(np.sqrt(np.mean(e**2)))
         rms_u = float(np.sqrt(np.mean((reference.u - u) ** 2)))
         hist[k, : m * n_u], hist[k, m * n_u : m * n_u + n_x] = u.ravel(), x0
-        hist[k, m * n_u + n_x :] = rms_x, rms_u, float(np.linalg.norm(u)), alpha
+        step = trial.step
+        hist[k, m * n_u + n_x :] = (
+            rms_x,
+            rms_u,
+            float(np.linalg.norm(u)),
+            alpha,
+            trial.feedback_square,
+            float(np.sum(trial.u_applied**2)),
+            step.positive_work,
+            step.step_length,
+            float(sum(event.energy_lost for event in step.events)),
+        )
         rows = k + 1
         if not math.isfinite(rms_x) or rms_x > divergence_bound:
             message = f"learning diverged in step {k}: RMS state error {rms_x:.3g}"
             diverged = True
             break
-        if length >= 2:
+        if length >= 2 and law is not None:
+            u = u.copy()
+            u[:length] = law.update(u[:length], e, trial.x_post - x0)
+        elif length >= 2:
             u = u.copy()
             u[:length] = law_for(length).update(u[:length].ravel(), e.ravel()).reshape(length, n_u)
         x0 = trial.x_post

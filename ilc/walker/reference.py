@@ -208,38 +208,65 @@ def sample_states(model, x0, inputs, ts, m, params, h_max: float = 1e-3) -> np.n
     return np.array(out)
 
 
-def reference_from_gait(model, gait) -> WalkerReference:
-    """A learning reference from an optimised gait (:class:`ilc.gait.GaitResult`).
+def resample_zoh(breakpoints, u, samples: int) -> np.ndarray:
+    """Piecewise-constant inputs on any grid, averaged onto ``samples`` equal intervals.
 
-    Walking ILC learns ZOH samples of one length, so the gait must have uniform intervals (a
-    one-phase walker's collocation grid: ``Ts = T / N``). The gait's own start state is
-    periodic only to its replay error; Newton on the open-loop step map under its torques
-    (held as ZOH samples) makes the reference exactly periodic, as :func:`make_reference` is.
+    Parameters
+    ----------
+    breakpoints : ndarray, shape (N + 1,)
+        The grid ``0 = t_0 < ... < t_N = T`` (s).
+    u : ndarray, shape (N, n_u)
+        The input on each interval.
+    samples : int
+        ``M``, the equal intervals of ``T / M``.
+
+    Returns
+    -------
+    ndarray, shape (M, n_u)
+        The mean of ``u`` over each equal interval (the same impulse per sample).
+    """
+    t = np.asarray(breakpoints, dtype=float)
+    u = np.asarray(u, dtype=float)
+    edges = np.linspace(t[0], t[-1], samples + 1)
+    # The integral of u, exact at every breakpoint and linear between them.
+    cum = np.vstack([np.zeros(u.shape[1]), np.cumsum(u * np.diff(t)[:, None], axis=0)])
+    at = np.column_stack([np.interp(edges, t, cum[:, j]) for j in range(u.shape[1])])
+    return np.diff(at, axis=0) / np.diff(edges)[:, None]
+
+
+def reference_from_gait(model, gait, samples: Optional[int] = None) -> WalkerReference:
+    """A learning reference from an optimised gait (:class:`ilc.gait.GaitResult`), any walker.
+
+    Walking ILC learns ZOH samples of one length ``Ts = T / M``. A gait on a uniform grid (a
+    one-phase walker's collocation) keeps its samples (``M = N``). A multi-phase gait has
+    intervals of different lengths in each phase: its torques are averaged onto ``M`` equal
+    samples (default ``N``, its interval count; :func:`resample_zoh`), and an input sample
+    then runs on across the intermediate events, as it does on the robot. Either way, the
+    gait's start state is periodic only to its replay error; Newton on the open-loop step map
+    under the ZOH samples makes the reference exactly periodic, as :func:`make_reference` is.
+    An unstable gait (RABBIT's) is still a fixed point: the learner then needs feedback.
 
     Raises
     ------
     InputError
-        For a gait of another model, one with intervals of different lengths, or one whose
-        torques have no periodic step nearby.
+        For a gait of another model, or one whose torques have no periodic step nearby.
     """
     from ilc.errors import InputError
     from ilc.sim.inputs import ZeroOrderHold
     from ilc.sim.poincare import NoGaitError
 
     gait.check(model, gait.params)
-    steps = np.diff(gait.breakpoints)
-    ts = float(steps[0])
-    if not np.allclose(steps, ts, rtol=1e-9, atol=0.0):
-        raise InputError(
-            "walking ILC learns samples of one length; this gait's intervals differ "
-            "(a multi-phase gait): not usable as a reference yet"
-        )
+    intervals = np.diff(gait.breakpoints)
+    m = len(intervals) if samples is None else int(samples)
+    ts = float(gait.breakpoints[-1] - gait.breakpoints[0]) / m
+    uniform = m == len(intervals) and np.allclose(intervals, ts, rtol=1e-9, atol=0.0)
+    u = np.asarray(gait.u, dtype=float) if uniform else resample_zoh(gait.breakpoints, gait.u, m)
     try:
-        fp = fixed_point(model, gait.x0, ZeroOrderHold(gait.u, ts, after="hold"), gait.params)
+        fp = fixed_point(model, gait.x0, ZeroOrderHold(u, ts, after="hold"), gait.params)
     except NoGaitError as exc:
         raise InputError(f"the gait's torques have no periodic step near its start: {exc}")
     inputs = fp.step.inputs
-    x = sample_states(model, fp.state, inputs, ts, inputs.shape[0], gait.params)
+    x = reference_states(model, fp.step, fp.state, inputs, ts, gait.params)
     return WalkerReference(
         x,
         inputs,
@@ -254,6 +281,28 @@ def reference_from_gait(model, gait) -> WalkerReference:
             "period": gait.period,
             "step_length": gait.step_length,
             "sample_time": ts,
+            "resampled": not uniform,
             "start_shift": float(np.max(np.abs(fp.state - gait.x0))),
         },
     )
+
+
+def reference_states(model, step, x0, inputs, ts, params) -> np.ndarray:
+    """``x*(0..M)`` of a periodic step: the sample states through its events, and the last
+    one (past the heel strike) from the dynamics of the phase it started in.
+
+    A one-phase walker's samples come from :func:`sample_states` (bit for bit as before).
+
+    Returns
+    -------
+    ndarray, shape (M + 1, n_x)
+    """
+    from ilc.walker.trials import run_trial
+
+    m = inputs.shape[0]
+    if not model.multi_phase:
+        return sample_states(model, x0, inputs, ts, m, params)
+    placeholder = WalkerReference(
+        np.zeros((m + 1, model.n_x)), inputs, x0, step.t_impact, ts, np.zeros(0), {}
+    )
+    return run_trial(model, x0, inputs, placeholder, dict(params)).x_samples

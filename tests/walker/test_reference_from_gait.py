@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 from conftest import model
 
-from ilc.errors import InputError
 from ilc.gait import GaitOptions, GaitTargets, optimise_gait
 from ilc.sim.hybrid import simulate_step
 from ilc.sim.inputs import ZeroOrderHold
@@ -30,10 +29,28 @@ def test_a_one_phase_gait_becomes_an_exactly_periodic_reference():
     assert rho < 1.0
 
 
-def test_gaits_with_intervals_of_different_lengths_are_refused():
+def test_a_multi_phase_gait_is_resampled_onto_equal_samples():
+    """The kneed gait's two phases have intervals of different lengths: its torques are
+    averaged onto equal samples (same impulse), which run across the knee strike."""
+    from ilc.walker.reference import resample_zoh
+
     gait = optimise_gait(kw, {"slope": -0.0504}, GaitTargets(period=0.5643, step_length=0.4727))
-    with pytest.raises(InputError, match="samples of one length"):
-        reference_from_gait(kw, gait)
+    assert np.ptp(np.diff(gait.breakpoints)) > 1e-3  # not one length
+    ref = reference_from_gait(kw, gait)
+    assert ref.samples == len(gait.u) and ref.controller["resampled"]
+    impulse = np.diff(gait.breakpoints) @ gait.u
+    ts = gait.period / ref.samples
+    np.testing.assert_allclose(
+        ts * resample_zoh(gait.breakpoints, gait.u, ref.samples).sum(0),
+        impulse,
+        rtol=1e-12,
+        atol=1e-12,
+    )
+    step = simulate_step(kw, ref.x0, ZeroOrderHold(ref.u, ts, after="hold"), {"slope": -0.0504})
+    assert np.abs(step.x_post - ref.x0).max() < 1e-9
+    assert [e.name for e in step.events] == ["knee_strike", "heel_strike"]
+    assert ref.period == pytest.approx(gait.period, abs=5e-3)
+    np.testing.assert_allclose(ref.x[0], ref.x0)
 
 
 def test_the_compass_gait_learns_an_optimised_gait_from_zero_torque():
