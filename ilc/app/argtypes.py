@@ -196,6 +196,10 @@ EXAMPLES = {
     "walk-learn": [
         "ilc walk-learn --method d-impulse --steps 40",
         "ilc walk-learn --method pd --steps 3000 --checkpoint run.ckpt --animate gait.gif",
+        "ilc walk-learn --method pd --model five_link --reference optimised --period 0.6 "
+        "--step-length 0.45 --steps 1000 --json",
+        "ilc walk-learn --method pd --law norm-optimal --steps 200",
+        "ilc walk-learn --method pd --terrain-roughness 0.005 --seed 1 --steps 2000",
     ],
     "reproduce": ["ilc reproduce --out out --quick", "ilc reproduce --out out"],
     "experiment": ["ilc experiment chapter4 --plot-dir figs", "ilc experiment chapter3 --json"],

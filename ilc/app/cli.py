@@ -33,6 +33,7 @@ from ilc.app.argtypes import (
     resolve_walker_slope,
     state_vector,
 )
+from ilc.app.walk_learn_args import add_walk_learn_options
 from ilc.errors import InputError
 from ilc.experiments import EXPERIMENTS
 
@@ -228,13 +229,17 @@ def build_parser() -> argparse.ArgumentParser:
     p = add_subcommand(
         sub,
         "walk-learn",
-        "cyclic ILC teaches the compass gait to walk (thesis chapter 6)",
+        "cyclic ILC teaches a walker to walk (thesis chapter 6, any walker and law)",
         "methods:\n"
         "  d-impulse  section 6.1: an angular impulse at the start of each step, learned by\n"
         "             D-type ILC from the post-impact state error (eq. 6.1-6.3); it converges\n"
         "             when the torques settle, to a periodic gait that may differ from x*\n"
         "  pd         sections 6.2-6.3: a torque profile over the whole step, learned by the\n"
-        "             modified PD law (eq. 6.4); it converges when the state error vanishes",
+        "             modified PD law (eq. 6.4) or any --law; it converges when the state\n"
+        "             error vanishes\n"
+        "defaults: compass_gait learns chapter 6's PD reference by eq. 6.4 without feedback;\n"
+        "other walkers learn an optimised gait (--period, --step-length) by norm-optimal ILC\n"
+        "under a periodic LQR feedback that is kept (--feedback-fade fades it)",
     )
     p.add_argument(
         "--method", choices=("d-impulse", "pd"), required=True, help="the learning method (above)"
@@ -246,8 +251,8 @@ def build_parser() -> argparse.ArgumentParser:
         choices=("thesis", "designed"),
         default=None,
         help=(
-            "pd: the section 6.3 gains or gains designed on the linearised learning loop "
-            "(default designed)"
+            "pd: the section 6.3 gains (compass gait, eq. 6.4) or gains designed on the "
+            "linearised learning loop over +-15 %% masses (default designed)"
         ),
     )
     p.add_argument(
@@ -266,6 +271,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=0.0,
         help="the simulated robot's masses are (1 + F) times the model's (model-free learning)",
     )
+    add_walk_learn_options(p)
     p.add_argument(
         "--checkpoint",
         type=nonempty_path,

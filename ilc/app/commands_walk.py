@@ -169,23 +169,26 @@ def cmd_walk(args) -> int:
     return 0
 
 
-def learned_walk(model, result, mass_error: float = 0.0, steps: int = LEARNED_STEPS):
+def learned_walk(model, result, mass_error: float = 0.0, steps: int = LEARNED_STEPS, params=None):
     """``steps`` steps with the final learned torques from the last post-impact state, with
     trajectories (``result`` from ``run(..., keep_run=True)``).
 
-    pd: the last step's torque samples held (``ZeroOrderHold(..., after="hold")``) on flat
-    ground; d-impulse: the last impulse, on the slope it was learned on. Returns the
-    ``WalkResult`` and the parameters it was walked with.
+    pd: the last step's torque samples held (``ZeroOrderHold(..., after="hold")``), with the
+    feedback the run ended with (``result.learned_input``), on flat ground; d-impulse: the
+    last impulse, on the slope it was learned on. Returns the ``WalkResult`` and the
+    parameters it was walked with.
     """
     from ilc.sim.hybrid import SimulationOptions, walk
     from ilc.sim.inputs import Impulse, ZeroOrderHold
     from ilc.walker.job import true_params
 
     run = result.run
-    params = true_params(model, mass_error)
+    params = true_params(model, mass_error, params)
     if result.method == "pd":
         x0, slope = run.x0[-1], 0.0
-        inputs = ZeroOrderHold(run.u[-1], result.reference.sample_time, after="hold")
+        inputs = result.learned_input or ZeroOrderHold(
+            run.u[-1], result.reference.sample_time, after="hold"
+        )
     else:
         x0, slope = run.post_impact[-1], math.radians(result.slope_deg or 0.0)
         inputs = Impulse(result.final_torque)
@@ -199,25 +202,29 @@ def learned_walk(model, result, mass_error: float = 0.0, steps: int = LEARNED_ST
 def cmd_walk_learn(args) -> int:
     """``ilc walk-learn``: cyclic ILC teaches the compass gait to walk (thesis chapter 6)."""
     import generated
+    from ilc.app.walk_learn_args import learn_choices
     from ilc.walker.job import Interrupted, run
 
     if args.method == "d-impulse" and args.gains is not None:
         raise InputError(
             "--gains applies to --method pd (section 6.1 has one gain matrix, eq. 6.3)"
         )
-    if args.model != "compass_gait" or args.param:
-        # Its reference gait, impulse model and gain design are the compass gait's (chapter 6).
+    params = dict(args.param or [])
+    if "slope" in params:
         raise InputError(
-            "walk-learn learns on the compass gait only (--model compass_gait, no --param; "
-            "use --mass-error for a robot that differs from its model)"
+            "walk-learn learns on flat ground; --slope-deg sets where a slope continuation "
+            "starts (not --param slope)"
         )
+    choices = learn_choices(args, args.model)
+    model = generated.get(args.model)
+    model.param_vector(**params)  # names and ranges, before any computation
     plot_dir = _plot_dir(args)
     if args.checkpoint is not None:
         paths.output_file(args.checkpoint, "--checkpoint")
     gif = _animation_path(args)
     try:
         result = run(
-            generated.compass_gait,
+            model,
             args.method,
             args.steps,
             gains=args.gains or "designed",
@@ -229,6 +236,8 @@ def cmd_walk_learn(args) -> int:
             keep_run=plot_dir is not None or gif is not None,
             max_memory=args.max_memory,
             log=lambda text: print(f"ilc walk-learn: {text}", file=sys.stderr),
+            choices=choices,
+            params=params,
         )
     except Interrupted as exc:
         print(f"ilc walk-learn: {exc}", file=sys.stderr)
@@ -241,12 +250,12 @@ def cmd_walk_learn(args) -> int:
         figure_error = _write_figures(out, lambda: chapter6.plot_walk_learn(result, plot_dir))
     if gif is not None:
         if result.steps_completed:
-            clip, params = learned_walk(generated.compass_gait, result, args.mass_error)
+            clip, walked = learned_walk(model, result, args.mass_error, params=params)
             error = _write_animation(
                 out,
-                generated.compass_gait,
+                model,
                 clip,
-                params,
+                walked,
                 gif,
                 f"walk-learn {args.method}: learned torques, {len(clip.steps)} steps",
             )

@@ -52,6 +52,7 @@ from ilc.walker.job_settings import (
     reference_and_gains,
     true_params,
 )
+from ilc.walker.learn_setup import THESIS_MODEL, LearnChoices
 from ilc.walker.pd_job import Interrupted, run_pd
 from ilc.walker.result import WalkLearnResult
 
@@ -88,13 +89,15 @@ def run(
     prepared=None,
     max_memory: Optional[int] = None,
     log: Optional[Callable[[str], None]] = None,
+    choices: Optional[LearnChoices] = None,
+    params: Optional[dict] = None,
 ) -> WalkLearnResult:
     """Run one walk-learn job (see the ``ilc walk-learn`` contract).
 
     Parameters
     ----------
     model
-        The compass gait (``generated.compass_gait``).
+        A walker with inputs (``d-impulse``: the compass gait only).
     method : {"d-impulse", "pd"}
     steps : int
         Learning steps (trials) in total, counting those a resumed checkpoint already holds.
@@ -112,6 +115,11 @@ def run(
     keep_run : bool
         Keep the whole history in :attr:`WalkLearnResult.run` (and, pd, the reference gait in
         :attr:`WalkLearnResult.reference`), for figures.
+    choices : LearnChoices, optional
+        pd: the law, reference, feedback and ground (:mod:`ilc.walker.learn_setup`); default
+        chapter 6's (``gains`` and ``kd_scale`` are then taken from the arguments above).
+    params : dict, optional
+        The model's parameters (the learner's; ``mass_error`` scales the simulated robot's).
 
     Returns
     -------
@@ -136,7 +144,17 @@ def run(
         is: nothing was computed that could be kept.
     """
     steps = check_arguments(method, steps, kd_scale, continuation_steps, gains)
-    params = true_params(model, mass_error)
+    model_params = dict(params or {})
+    params = true_params(model, mass_error, model_params)
+    if method == "d-impulse" and (model.name != THESIS_MODEL or model_params or choices):
+        raise InputError(
+            "method d-impulse is section 6.1's impulse learning of the compass gait (no "
+            "--param, --law, --reference, --feedback-gains or rough ground); use method pd"
+        )
+    if not model.n_u:
+        raise InputError(f"model {model.name} has no inputs: there is nothing to learn")
+    if choices is None:
+        choices = LearnChoices(gains=gains, kd_scale=kd_scale)
     if checkpoint is not None and method != "pd":
         raise InputError(
             "checkpoint applies to method 'pd' only (a d-impulse run takes well under a second)"
@@ -164,6 +182,8 @@ def run(
         max_memory,
         show,
         log,
+        choices,
+        model_params,
     )
 
 

@@ -7,7 +7,7 @@ Used by :mod:`ilc.walker.job` (which re-exports the public names) and the method
 from __future__ import annotations
 
 from numbers import Real
-from typing import Dict
+from typing import Dict, Optional
 
 from ilc.core.validation import nonnegative_int, positive_finite, positive_int
 from ilc.errors import InputError
@@ -23,7 +23,6 @@ CHECKPOINT_EVERY = 200
 # Refuse gains whose linearised learning loop clearly expands; the section 6.3 gains (1.0002
 # about our reference) still run, so that what they do can be reported.
 DIVERGENCE_RADIUS = 1.01
-MASS_PARAMETERS = ("m", "m_h")  # the compass gait's leg and hip masses
 
 
 def check_arguments(method, steps, kd_scale, continuation_steps, gains) -> int:
@@ -41,7 +40,7 @@ def check_arguments(method, steps, kd_scale, continuation_steps, gains) -> int:
     return steps
 
 
-def reference_and_gains(model, gains: str, kd_scale: float = 1.0):
+def reference_and_gains(model, gains: str, kd_scale: float = 1.0):  # chapter 6's
     """The reference gait and ``(kp, kd)``: the section 6.3 gains or the designed ones."""
     if gains not in GAINS:
         raise InputError(f"unknown gains {gains!r}; choose 'thesis' or 'designed'")
@@ -53,10 +52,11 @@ def reference_and_gains(model, gains: str, kd_scale: float = 1.0):
     return reference, kp, kd * kd_scale
 
 
-def true_params(model, mass_error: float) -> Dict[str, float]:
-    """The simulated robot's parameters: both masses ``(1 + mass_error)`` times the model's.
+def true_params(model, mass_error: float, params: Optional[Dict[str, float]] = None):
+    """The simulated robot's parameters: the model's (``params`` over its defaults) with every
+    mass and inertia ``(1 + mass_error)`` times the model's (compass gait: ``m``, ``m_h``).
 
-    The nominal masses are the model's defaults (``model.parameters``), not copies of them.
+    Without a mass error, ``params`` itself (the nominal masses are the model's defaults).
     """
     if (
         isinstance(mass_error, bool)
@@ -64,15 +64,17 @@ def true_params(model, mass_error: float) -> Dict[str, float]:
         or not -0.5 < mass_error < 1.0
     ):
         raise InputError(f"mass_error must lie in (-0.5, 1), got {mass_error!r}")
+    params = dict(params or {})
     if not mass_error:
-        return {}
+        return params
     defaults = {p.name: float(p.default) for p in model.parameters}
-    missing = [name for name in MASS_PARAMETERS if name not in defaults]
-    if missing:
-        raise InputError(
-            f"mass_error needs the model's masses {MASS_PARAMETERS}; it has no {missing}"
-        )
-    return {name: defaults[name] * (1 + mass_error) for name in MASS_PARAMETERS}
+    if not any(getattr(p, "unit", None) == "kg" for p in model.parameters):
+        raise InputError(f"mass_error needs the model's masses; {model.name} declares none (kg)")
+    out = dict(params)
+    for p in model.parameters:
+        if getattr(p, "unit", None) in ("kg", "kg m^2"):
+            out[p.name] = float(params.get(p.name, defaults[p.name])) * (1 + mass_error)
+    return out
 
 
 def memory_estimate(model, method: str, steps: int, samples: int = 1) -> float:

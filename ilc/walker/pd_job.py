@@ -17,21 +17,29 @@ from typing import Optional
 import numpy as np
 
 from ilc.core.resources import check_budget
-from ilc.core.spectra import complex_pairs, eigenvalues_by_modulus, spectral_radius
+from ilc.core.spectra import spectral_radius
 from ilc.errors import InputError
-from ilc.sim.inputs import ZeroOrderHold
-from ilc.sim.poincare import NoGaitError, fixed_point
+from ilc.learn.laws import PDModified
 from ilc.walker import checkpoint as ckpt
 from ilc.walker.job_settings import (
     CHECKPOINT_EVERY,
     CONTINUATION_SLOPE_DEG,
     DIVERGENCE_RADIUS,
     memory_estimate,
-    reference_and_gains,
 )
-from ilc.walker.learning_operator import input_block_radii, learning_operator
+from ilc.walker.learn_result import learned_result
+from ilc.walker.learn_setup import (
+    THESIS_MODEL,
+    LearnChoices,
+    LearnSetup,
+    prepare,
+    terrain_of,
+)
+from ilc.walker.learning_operator import learning_operator
+from ilc.walker.lifted_step import lifted_step
 from ilc.walker.pd_ilc import history_width, pd_ilc, slope_continuation
 from ilc.walker.result import WalkLearnResult
+from ilc.walker.walker_law import WalkerLaw
 
 
 class Interrupted(KeyboardInterrupt):
@@ -87,36 +95,53 @@ def run_pd(
     max_memory,
     show,
     log=None,
+    choices: Optional[LearnChoices] = None,
+    model_params: Optional[dict] = None,
 ) -> WalkLearnResult:
-    """Run the pd learning loop (arguments checked by :func:`ilc.walker.job.run`).
+    """Run the whole-step learning loop (arguments checked by :func:`ilc.walker.job.run`).
 
-    ``path`` is the checked checkpoint path or ``None``; ``show`` the progress callback;
-    ``log(text)``, if given, hears whether a checkpoint is resumed or already finished.
+    ``params`` are the simulated robot's parameters, ``model_params`` the learner's model's;
+    ``choices`` the law, reference, feedback and ground (default chapter 6's); ``prepared`` a
+    :class:`~ilc.walker.learn_setup.LearnSetup`, or ``(reference, kp, kd)`` for chapter 6's
+    law, to skip the preparation. ``path`` is the checked checkpoint path or ``None``;
+    ``show`` the progress callback; ``log(text)``, if given, hears whether a checkpoint is
+    resumed or already finished.
     """
-    reference, kp, kd = prepared or reference_and_gains(model, gains, kd_scale)
+    choices = choices or LearnChoices(gains=gains, kd_scale=kd_scale)
+    setup = _setup(model, choices, prepared, model_params)
+    reference = setup.reference
     m = reference.samples
     check_budget(
         memory_estimate(model, "pd", steps, m), f"walk-learn with {steps} steps", max_memory
     )
-    operator = learning_operator(model, reference, kp, kd)
-    op_radius = spectral_radius(operator)
+    chapter6 = setup.k_fb is None and choices.law == "pdm" and choices.reference == "pd"
+    if chapter6:  # the thesis quantity, as before
+        operator = learning_operator(model, reference, setup.kp, setup.kd)
+        op_radius = spectral_radius(operator)
+    else:
+        operator = setup.law.operator()
+        op_radius = setup.rates["worst"]
     if op_radius > DIVERGENCE_RADIUS:
         raise InputError(
             f"these gains make learning diverge: the linearised learning loop has "
-            f"spectral radius {op_radius:.4f} > 1 (kd_scale {kd_scale:g}); lower the "
-            f"gains or use gains='designed'"
+            f"spectral radius {op_radius:.4f} > 1 (law {choices.law}, kd_scale "
+            f"{choices.kd_scale:g}); lower the gains, use gains='designed' or another law"
         )
-    start = CONTINUATION_SLOPE_DEG if slope_deg is None else slope_deg
+    default_start = CONTINUATION_SLOPE_DEG if model.name == THESIS_MODEL else 0.0
+    start = default_start if slope_deg is None else slope_deg
     schedule = slope_continuation(math.radians(start), continuation_steps) if start else None
     settings = {
         "method": "pd",
-        "gains": gains,
+        "gains": choices.gains,
         "slope_deg": start,
-        "kd_scale": kd_scale,
+        "kd_scale": choices.kd_scale,
         "mass_error": mass_error,
         "continuation_steps": continuation_steps,
-        "kp": np.asarray(kp).tolist(),
-        "kd": np.asarray(kd).tolist(),
+        "kp": None if setup.kp is None else np.asarray(setup.kp).tolist(),
+        "kd": None if setup.kd is None else np.asarray(setup.kd).tolist(),
+        "model": model.name,
+        "model_params": dict(model_params or {}),
+        **choices.settings(),
     }
     state = None
     if path is not None:
@@ -152,13 +177,17 @@ def run_pd(
             model,
             reference,
             steps,
-            kp,
-            kd,
+            setup.kp,
+            setup.kd,
             params,
             slope=schedule,
             progress=show,
             state=state,
             on_step=on_step,
+            law=setup.law,
+            feedback=setup.feedback,
+            fb_matrix=setup.k_fb,
+            terrain=terrain_of(choices),
         )
         if path is not None and state["k"] > saved[0]:
             save()  # a fall or divergence: keep the last completed step too
@@ -175,64 +204,25 @@ def run_pd(
             f"{exc}; the run stopped after {state['k']} steps and "
             f"checkpoint {path} still holds {saved[0]}"
         ) from None
-    rms = res.rms_state_error
-    reduction = float(rms[0] / rms[-1]) if len(rms) and rms[-1] > 0 else float("inf")
-    converged = (
-        not res.fell and not res.message and len(rms) > 1 and reduction >= 1e4 and rms[-1] < 1e-8
-    )
     strategy = (
         f"slope continuation from {start:g} deg to flat over {continuation_steps} steps"
         if start
         else "flat ground from the start"
     )
-    summary = {
-        "period": reference.period,
-        "samples": reference.samples,
-        "sample_time": reference.sample_time,
-        "x0": reference.x0.tolist(),
-        "closed_loop_multipliers": complex_pairs(reference.multipliers),
-        **reference.controller,
-    }
-    out = WalkLearnResult(
-        method="pd",
-        gains=gains,
-        fell=res.fell,
-        diverged=res.diverged,
-        steps_completed=res.steps_completed,
-        fall_reason=None if res.fall is None else res.fall.reason,
-        message=res.message or None,
-        final_rms_input_error=float(res.rms_input_error[-1]) if len(rms) else None,
-        rms_state_error=rms.tolist(),
-        rms_input_error=res.rms_input_error.tolist(),
-        state_error_reduction=reduction,
-        learning_operator_spectral_radius=op_radius,
-        learning_operator_eigenvalues=complex_pairs(eigenvalues_by_modulus(operator)[:10]),
-        input_block_spectral_radii=dict(
-            zip(("ankle", "hip"), input_block_radii(operator, model.n_x, model.n_u))
-        ),
-        strategy=strategy,
-        mass_error=mass_error,
-        kd_scale=kd_scale,
-        reference_summary=summary,
-        kp=np.asarray(kp).tolist(),
-        kd=np.asarray(kd).tolist(),
-        converged=bool(converged),
-        converged_what="state error",
-        run=res if keep_run else None,
-        reference=reference if keep_run else None,
+    return learned_result(
+        model, setup, choices, res, params, operator, op_radius, strategy, mass_error, keep_run
     )
-    if not res.fell and len(rms):
-        u_final = res.u[-1]
-        try:
-            fp = fixed_point(
-                model,
-                res.x0[-1],
-                ZeroOrderHold(u_final, reference.sample_time, after="hold"),
-                dict(params, slope=0.0),
-            )
-            out.fixed_point_multipliers = complex_pairs(fp.multipliers)
-            out.fixed_point, out.fixed_point_stable = fp.state.tolist(), fp.stable
-            out.fixed_point_distance = float(np.max(np.abs(fp.state - res.x0[-1])))
-        except NoGaitError as exc:
-            out.fixed_point_error = str(exc)
-    return out
+
+
+def _setup(model, choices, prepared, model_params) -> LearnSetup:
+    """The run's :class:`LearnSetup`: prepared, or from chapter 6's ``(reference, kp, kd)``."""
+    if isinstance(prepared, LearnSetup):
+        return prepared
+    if prepared is None:
+        return prepare(model, choices, model_params)
+    reference, kp, kd = prepared
+    law = WalkerLaw(PDModified(kp, kd), lifted_step(model, reference, {"slope": 0.0}))
+    rate = law.rate()
+    rates = {"initial": rate, "final": rate, "worst": rate}
+    design = {"kp": np.asarray(kp).tolist(), "kd": np.asarray(kd).tolist()}
+    return LearnSetup(reference, law, kp, kd, None, None, rates, design)

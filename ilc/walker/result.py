@@ -39,11 +39,29 @@ _PD_KEYS = (
     "mass_error",
     "kd_scale",
     "reference",
+    "reference_gait",
     "kp",
     "kd",
     "converged",
     "converged_what",
     "fixed_point_multipliers",
+    "model",
+    "law",
+    "law_design",
+    "learning_spectral_radius",
+    "predicted_rates",
+    "feedback",
+    "feedback_share",
+    "initial_feedback_share",
+    "cost_of_transport",
+    "positive_work",
+    "impact_energy_lost",
+    "step_lengths",
+    "terrain",
+    "falls",
+    "reference_cost_of_transport",
+    "final_cost_of_transport",
+    "gait_cost_of_transport",
 )
 _OPTIONAL_KEYS = (
     "fixed_point",
@@ -52,7 +70,8 @@ _OPTIONAL_KEYS = (
     "fixed_point_distance",
     "fixed_point_error",
 )
-_ATTRIBUTE = {"reference": "reference_summary"}  # JSON key -> field, where they differ
+# JSON key -> field, where they differ
+_ATTRIBUTE = {"reference": "reference_source", "reference_gait": "reference_summary"}
 
 
 @dataclass
@@ -109,7 +128,35 @@ class WalkLearnResult:
     mass_error : float or None
         pd: the simulated robot's relative mass error.
     reference_summary : dict or None
-        pd: the reference gait, JSON-ready (the record's ``"reference"`` key).
+        pd: the reference gait, JSON-ready (the record's ``"reference_gait"`` key).
+    reference_source : str or None
+        pd: ``"pd"``, ``"optimised"`` or the gait file (the record's ``"reference"`` key).
+    model : str or None
+        pd: the walker.
+    law : str or None
+        pd: the update law (``pdm`` is eq. 6.4).
+    law_design : dict or None
+        pd: the designed gains, or the norm-optimal weights and plant.
+    learning_spectral_radius : float or None
+        pd: the predicted per-step rate (the learning operator's spectral radius over the
+        torque samples that act; for chapter 6's law, the same as
+        ``learning_operator_spectral_radius``), worst over the feedback schedule.
+    predicted_rates : dict or None
+        pd: the rates with the first and the last step's feedback, and the worst.
+    feedback : dict or None
+        pd: ``{"kind": "none" | "pd" | "lqr", "fade": [hold, fade] or None, "gains"}``.
+    feedback_share, initial_feedback_share : float or None
+        pd: RMS feedback torque over RMS total torque in the final (first) 10 steps.
+    cost_of_transport, positive_work, impact_energy_lost, step_lengths : list or None
+        pd, per step: positive actuator work over ``m g`` times the step length; the work (J);
+        the kinetic energy the step's impacts took (J); the step length (m).
+    terrain : dict or None
+        pd: ``{"roughness": H, "seed": S}`` on rough ground.
+    falls : int or None
+        pd: 1 if the run ended in a fall, else 0.
+    reference_cost_of_transport, final_cost_of_transport, gait_cost_of_transport
+        pd: the reference step's cost of transport under ``u*``, the mean over the final 10
+        steps, and the optimiser's own value for an optimised reference.
     kp, kd : list of list of float, shape (n_u, n_x), or None
         pd: the gains used.
     fixed_point, fixed_point_stable, fixed_point_distance, period, fixed_point_error
@@ -119,6 +166,9 @@ class WalkLearnResult:
         The whole history (``keep_run=True`` only); not in the record.
     reference : WalkerReference or None
         pd: the reference gait (``keep_run=True`` only); not in the record.
+    learned_input : StepInput or None
+        pd: the learned gait's step input, the final feedforward and the feedback the run
+        ended with (``keep_run=True`` only); not in the record.
     """
 
     method: str
@@ -151,8 +201,27 @@ class WalkLearnResult:
     period: Optional[float] = None
     fixed_point_distance: Optional[float] = None
     fixed_point_error: Optional[str] = None
+    model: Optional[str] = None
+    law: Optional[str] = None
+    reference_source: Optional[str] = None
+    law_design: Optional[Dict[str, Any]] = None
+    learning_spectral_radius: Optional[float] = None
+    predicted_rates: Optional[Dict[str, float]] = None
+    feedback: Optional[Dict[str, Any]] = None
+    feedback_share: Optional[float] = None
+    initial_feedback_share: Optional[float] = None
+    cost_of_transport: Optional[List[float]] = None
+    positive_work: Optional[List[float]] = None
+    impact_energy_lost: Optional[List[float]] = None
+    step_lengths: Optional[List[float]] = None
+    terrain: Optional[Dict[str, float]] = None
+    falls: Optional[int] = None
+    reference_cost_of_transport: Optional[float] = None
+    final_cost_of_transport: Optional[float] = None
+    gait_cost_of_transport: Optional[float] = None
     run: Any = None
     reference: Any = None
+    learned_input: Any = None
 
     def to_json(self) -> Dict[str, Any]:
         """The ``ilc walk-learn --json`` record: the method's keys, in a fixed order, then the

@@ -55,7 +55,7 @@ def no_computation(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("computation started before the input was checked")
 
-    monkeypatch.setattr(pd_job, "reference_and_gains", refuse)
+    monkeypatch.setattr(pd_job, "prepare", refuse)
     monkeypatch.setattr(impulse_job, "impulse_dilc", refuse)
 
 
@@ -349,12 +349,21 @@ def test_true_params_reads_the_models_masses():
         (),
         {
             "parameters": [
-                type("P", (), {"name": "m", "default": 2.0})(),
-                type("P", (), {"name": "m_h", "default": 3.0})(),
+                type("P", (), {"name": "m", "default": 2.0, "unit": "kg"})(),
+                type("P", (), {"name": "m_h", "default": 3.0, "unit": "kg"})(),
+                type("P", (), {"name": "I", "default": 0.5, "unit": "kg m^2"})(),
+                type("P", (), {"name": "a", "default": 0.5, "unit": "m"})(),
             ]
         },
     )()
-    assert WL.true_params(fake, 0.5) == {"m": 3.0, "m_h": 4.5}
+    # Every mass and inertia, on top of the model's own parameters; lengths are left alone.
+    assert WL.true_params(fake, 0.5) == {"m": 3.0, "m_h": 4.5, "I": 0.75}
+    assert WL.true_params(fake, 0.5, {"m": 4.0, "a": 0.6}) == {
+        "m": 6.0,
+        "m_h": 4.5,
+        "I": 0.75,
+        "a": 0.6,
+    }
 
 
 @pytest.mark.parametrize(
