@@ -69,8 +69,18 @@ def add_walk_learn_options(p) -> None:
         "default), an optimised one (--period, --step-length; the others' default), or a "
         "gait saved by `ilc optimise-gait --out FILE`",
     )
-    p.add_argument("--period", type=positive_float, default=None, help="optimised: T (s)")
-    p.add_argument("--step-length", type=positive_float, default=None, help="optimised: L (m)")
+    p.add_argument(
+        "--period",
+        type=positive_float,
+        default=None,
+        help="--reference optimised: the step period T (s; no default, it is needed)",
+    )
+    p.add_argument(
+        "--step-length",
+        type=positive_float,
+        default=None,
+        help="--reference optimised: the step length L (m; no default, it is needed)",
+    )
     p.add_argument(
         "--feedback-gains",
         type=feedback_gains,
