@@ -155,6 +155,14 @@ class Model:
             )
             return None
 
+    @property
+    def input_matrix_constant(self) -> bool:
+        """Whether ``B`` does not depend on ``q`` (structurally: its Jacobian is empty)."""
+        if "_b_constant" not in self.__dict__:
+            fn = self.casadi_function("input_matrix")
+            self.__dict__["_b_constant"] = fn.jac_sparsity(0, 0).nnz() == 0
+        return self.__dict__["_b_constant"]
+
     def casadi_function(self, fname: str):
         """The CasADi ``Function`` behind ``fname``, deserialised from ``<model>.casadi``."""
         import casadi as ca

@@ -19,6 +19,7 @@ from ilc.app.bench_gait import bench_gait
 from ilc.app.bench_learning import bench_ilc, bench_walk_learn
 from ilc.app.bench_models import bench_dynamics, bench_regenerate, bench_walking
 from ilc.app.bench_phases import bench_kneed_step
+from ilc.app.bench_walkers import bench_walkers
 from ilc.errors import InputError
 
 BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
@@ -29,6 +30,7 @@ BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
     "ilc": bench_ilc,
     "walk_learn": bench_walk_learn,
     "gait": bench_gait,
+    "walkers": bench_walkers,
 }
 
 
@@ -40,6 +42,7 @@ ENTRY_GROUPS = (
     ("rk4_rollout", "dynamics"),
     ("passive_step", "walking"),
     ("kneed_step", "phases"),
+    ("walk_learn_five_link", "walkers"),
     ("walk_learn", "walk_learn"),
     ("walk_", "walking"),
     ("learn_pendulum", "ilc"),

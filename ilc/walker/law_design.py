@@ -74,9 +74,14 @@ def gain_law(name: str, gains: dict):
 
 
 def design_law(
-    name: str, steps: Sequence[LiftedStep], iterations: int = 600, plant: str = "trial"
+    name: str,
+    steps: Sequence[LiftedStep],
+    iterations: int = 600,
+    plant: str = "trial",
+    bases: Sequence[LiftedStep] = (),
 ) -> Design:
-    """The law ``name`` designed on ``steps`` (nominal first; see the module docstring).
+    """The law ``name`` designed on ``steps`` (nominal first; see the module docstring);
+    ``bases``: other steps a norm-optimal law may be built on.
 
     Raises
     ------
@@ -85,7 +90,7 @@ def design_law(
     """
     name = check_law(name)
     if name == "norm-optimal":
-        law, worst, nominal = design_norm_optimal(steps)
+        law, worst, nominal = design_norm_optimal(steps, bases=bases)
         weights = {"q_weight": law.law.q_weight, "r_weight": law.law.r_weight, "plant": law.plant}
         return Design(law, worst, nominal, weights)
     return _design_gains(name, list(steps), iterations, plant)

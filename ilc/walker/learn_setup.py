@@ -6,8 +6,13 @@
   the gait optimiser's gait for ``period`` and ``step_length``; or a saved gait file);
 * the reference feedback (none, a per-joint PD ``(Kp, Kd)``, or a periodic LQR) and its
   schedule (kept, or held then faded to zero);
-* the law, designed on the lifted step over the nominal and ``1 +- mass margin`` masses and
-  the feedback scales the schedule passes through (:mod:`ilc.walker.law_design`). The
+* the law, designed on the lifted step (:mod:`ilc.walker.law_design`) over the nominal and
+  ``1 +- mass margin`` masses, as chapter 6 designs. A fading feedback changes the plant the
+  learner sees, so the law is scheduled: one is designed at each scale the schedule passes
+  through (1, 0.5, 0) and the nearest acts (:class:`~ilc.walker.walker_law.ScheduledLaw`).
+  Where no law is robust to the masses at a scale (without feedback an optimised gait is
+  often unstable), that scale's law is designed for the nominal model; the predicted rate
+  over the masses is reported either way. The
   compass gait's chapter-6 default (``pdm``, PD reference, no feedback) keeps its own design
   (:func:`ilc.walker.learning_operator.design_gains`), so its results are unchanged;
 * the ground: flat, or rough (:class:`ilc.sim.terrain.RoughGround`).
@@ -30,7 +35,7 @@ from ilc.walker.learning_operator import THESIS_KD_PD, THESIS_KP_PD, design_gain
 from ilc.walker.lifted_step import LiftedStep, lifted_step
 from ilc.walker.pd_ilc import feedback_fade
 from ilc.walker.reference import WalkerReference, make_reference, reference_from_gait
-from ilc.walker.walker_law import WalkerLaw
+from ilc.walker.walker_law import ScheduledLaw, WalkerLaw
 
 DESIGN_MASS_MARGIN = 0.15
 THESIS_MODEL = "compass_gait"  # chapter 6's reference, impulse model and gains are its own
@@ -205,21 +210,30 @@ def prepare(model, choices: LearnChoices, params: Optional[dict] = None) -> Lear
         kd = kd * choices.kd_scale
         law = WalkerLaw(PDModified(kp, kd), nominal)
         design = {"kp": np.asarray(kp).tolist(), "kd": np.asarray(kd).tolist()}
+        rates = {"initial": law.rate(), "final": law.rate(), "worst": law.rate()}
     else:
         if choices.kd_scale != 1.0:
             raise InputError("--kd-scale applies to the compass gait's chapter-6 gains only")
-        variants = [nominal] + [
-            step_at(s, f)
-            for s in scales
-            for f in (1.0, 1.0 - DESIGN_MASS_MARGIN, 1.0 + DESIGN_MASS_MARGIN)
-            if (s, f) != (scales[0], 1.0)
-        ]
-        found: Design = design_law(law_name, variants)
-        law, design = found.law, found.gains
-        if law_name == "pdm":
+        laws, design, masses = [], {}, []
+        for s in scales:
+            base = nominal if s == scales[0] else step_at(s)
+            variants = [step_at(s, f) for f in (1 - DESIGN_MASS_MARGIN, 1 + DESIGN_MASS_MARGIN)]
+            found: Design = design_law(law_name, [base] + variants)
+            if found.worst_rate > 1.0 and len(scales) > 1:
+                # No law is robust to the masses at this scale of a fading feedback (without
+                # feedback an optimised gait is often unstable): design for the nominal model.
+                found = design_law(law_name, [base])
+            laws.append(found.law)
+            masses.append(max(found.law.rate(v) for v in variants))
+            design[f"feedback_scale_{s:g}"] = found.gains
+        law = laws[0] if len(laws) == 1 else ScheduledLaw(tuple(scales), tuple(laws))
+        if len(laws) == 1:
+            design = design[f"feedback_scale_{scales[0]:g}"]
+        if law_name == "pdm" and len(laws) == 1:
             kp, kd = np.asarray(design["kp"]), np.asarray(design["kd"])
-    by_scale = [law.rate(nominal if s == scales[0] else step_at(s)) for s in scales]
-    rates = {"initial": by_scale[0], "final": by_scale[-1], "worst": max(by_scale)}
+        by_scale = [sub.rate() for sub in laws]
+        rates = {"initial": by_scale[0], "final": by_scale[-1], "worst": max(by_scale)}
+        rates.update(mass_margin=DESIGN_MASS_MARGIN, worst_over_masses=max(masses))
     return LearnSetup(reference, law, kp, kd, k_fb, feedback, rates, design, gait)
 
 

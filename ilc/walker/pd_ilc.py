@@ -196,8 +196,9 @@ def pd_ilc(
         :func:`history_width` columns). Updated in place.
     on_step : callable, optional
         ``on_step(k, state)`` after every step.
-    law : WalkerLaw, optional
-        Any lifted law (:mod:`ilc.walker.walker_law`); default ``PDModified(kp, kd)``.
+    law : WalkerLaw or ScheduledLaw, optional
+        Any lifted law (:mod:`ilc.walker.walker_law`; a scheduled one follows the feedback's
+        scale); default ``PDModified(kp, kd)``.
     fb_matrix : ndarray, shape (n_u, n_x) or (M, n_u, n_x), optional
         The feedback gain itself (a periodic LQR's), instead of ``fb_gains``.
     terrain : callable, optional
@@ -290,7 +291,8 @@ def pd_ilc(
             break
         if length >= 2 and law is not None:
             u = u.copy()
-            u[:length] = law.update(u[:length], e, trial.x_post - x0)
+            active = law.at(alpha) if hasattr(law, "at") else law  # a scheduled law
+            u[:length] = active.update(u[:length], e, trial.x_post - x0)
         elif length >= 2:
             u = u.copy()
             u[:length] = law_for(length).update(u[:length].ravel(), e.ravel()).reshape(length, n_u)

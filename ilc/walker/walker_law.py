@@ -147,11 +147,14 @@ def design_norm_optimal(
     steps: Sequence[LiftedStep],
     q_weight: float = 1.0,
     r_weights: Sequence[float] = (1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1),
+    bases: Sequence[LiftedStep] = (),
 ):
-    """The norm-optimal plant and ``R`` with the smallest worst rate over ``steps``.
+    """The norm-optimal plant, ``R`` and base step with the smallest worst rate over ``steps``.
 
-    ``steps[0]`` is the nominal model's lifted step (the law is built on it); the others are
-    the mass variants it must also tolerate.
+    ``steps[0]`` is the nominal model's lifted step; the others are the variants the law must
+    also tolerate (masses, feedback scales). The law's lifted plant is built on ``steps[0]``
+    or on one of ``bases`` (say, the nominal model under the last feedback scale of a fading
+    schedule), whichever predicts the smallest worst rate.
 
     Returns
     -------
@@ -162,10 +165,43 @@ def design_norm_optimal(
         The nominal model's rate.
     """
     best = None
-    for plant in PLANTS:
-        for r in r_weights:
-            law = WalkerLaw(NormOptimal(q_weight, r), steps[0], plant)
-            rates = [learning_rate(law.operator(s), s) for s in steps]
-            if best is None or max(rates) < best[1]:
-                best = (law, max(rates), rates[0])
+    for base in [steps[0], *bases]:
+        for plant in PLANTS:
+            for r in r_weights:
+                law = WalkerLaw(NormOptimal(q_weight, r), base, plant)
+                rates = [learning_rate(law.operator(s), s) for s in steps]
+                if best is None or max(rates) < best[1]:
+                    best = (law, max(rates), rates[0])
     return best
+
+
+@dataclass
+class ScheduledLaw:
+    """Laws designed at several feedback scales; the one designed nearest the current scale
+    acts (gain scheduling along a fading feedback, whose plant changes with the scale).
+
+    Attributes
+    ----------
+    scales : tuple of float
+        The scales the laws were designed at.
+    laws : tuple of WalkerLaw
+        One per scale.
+    """
+
+    scales: tuple
+    laws: tuple
+
+    def at(self, scale: float) -> WalkerLaw:
+        """The law designed nearest ``scale``."""
+        return self.laws[int(np.argmin(np.abs(np.asarray(self.scales) - scale)))]
+
+    @property
+    def step(self) -> LiftedStep:
+        return self.laws[0].step
+
+    def operator(self, step: LiftedStep = None) -> np.ndarray:
+        """The first law's operator (the run's start)."""
+        return self.laws[0].operator(step)
+
+    def rate(self, step: LiftedStep = None) -> float:
+        return self.laws[0].rate(step)
