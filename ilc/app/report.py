@@ -89,6 +89,19 @@ CHAPTERS = {
             "reference, and the cost of transport against speed by continuation."
         ),
     ),
+    "learning": (
+        "Beyond the thesis: learning to walk, any walker, any law, rough ground",
+        (
+            "Chapter 6's learning loop, generalised: each step of any declared walker is one "
+            "trial, its sensitivities come from the compiled step through every phase and "
+            "impact, and any lifted law runs on it. RABBIT and the kneed walker learn optimised "
+            "gaits that are unstable open loop: RABBIT keeps a periodic LQR feedback whose "
+            "effort learning removes; the kneed walker learns from zero feedforward and its "
+            "feedback fades to nothing. Norm-optimal ILC converges on the compass gait at the "
+            "rate its learning operator predicts, and learning on the way lets the compass gait "
+            "walk far rougher ground than its passive or replayed gait."
+        ),
+    ),
 }
 
 STATUS_LEGEND = {

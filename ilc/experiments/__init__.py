@@ -6,6 +6,7 @@ study, in order. :data:`EXPERIMENTS` names the chapter modules, in the order the
 and :mod:`ilc.app.reproduce` run them.
 """
 
-EXPERIMENTS = ("chapter3", "chapter4", "chapter5", "chapter6", "walkers", "gaits")
+EXPERIMENTS = ("chapter3", "chapter4", "chapter5", "chapter6", "walkers", "gaits", "learning")
 """The thesis chapters, then beyond the thesis: ``walkers`` (the kneed walker of its future
-work, and RABBIT) and ``gaits`` (optimised reference gaits)."""
+work, and RABBIT), ``gaits`` (optimised reference gaits) and ``learning`` (learning to walk
+for any walker, with any law, on rough ground)."""

@@ -12,7 +12,7 @@ import numpy as np
 
 from ilc.core.spectra import complex_pairs, eigenvalues_by_modulus
 from ilc.sim.energy import cost_of_transport
-from ilc.sim.hybrid import SimulationOptions, simulate_step
+from ilc.sim.hybrid import SimulationOptions, WalkerFell, simulate_step
 from ilc.sim.inputs import ZeroOrderHold
 from ilc.sim.poincare import NoGaitError, fixed_point
 from ilc.walker.learning_operator import input_block_radii
@@ -24,15 +24,19 @@ FEEDBACK_SHARE_STEPS = 10  # feedback_share: over the final steps
 
 def reference_energy(model, setup, params) -> dict:
     """The reference step's own positive work and cost of transport (flat ground, the
-    learner's feedforward ``u*`` with zero feedback)."""
+    model's parameters, the feedforward ``u*`` with zero feedback; ``nan`` if the model does
+    not walk it, as a gait from another model's file may not)."""
     ref = setup.reference
-    step = simulate_step(
-        model,
-        ref.x0,
-        trial_input(np.asarray(ref.u), ref, 0.0, None),
-        dict(params, slope=0.0),
-        SimulationOptions(measure_work=True),
-    )
+    try:
+        step = simulate_step(
+            model,
+            ref.x0,
+            trial_input(np.asarray(ref.u), ref, 0.0, None),
+            dict(params, slope=0.0),
+            SimulationOptions(measure_work=True),
+        )
+    except WalkerFell:
+        return {"positive_work": math.nan, "cost_of_transport": math.nan}
     return {
         "positive_work": step.positive_work,
         "cost_of_transport": cost_of_transport(
@@ -42,9 +46,23 @@ def reference_energy(model, setup, params) -> dict:
 
 
 def learned_result(
-    model, setup, choices, res, params, operator, op_radius, strategy, mass_error, keep_run
+    model,
+    setup,
+    choices,
+    res,
+    params,
+    operator,
+    op_radius,
+    strategy,
+    mass_error,
+    keep_run,
+    model_params=None,
 ) -> WalkLearnResult:
-    """The :class:`WalkLearnResult` of a finished (or fallen) :func:`pd_ilc` run ``res``."""
+    """The :class:`WalkLearnResult` of a finished (or fallen) :func:`pd_ilc` run ``res``.
+
+    ``params`` are the simulated robot's parameters, ``model_params`` the model's (the
+    reference's cost is the model's).
+    """
     reference = setup.reference
     rms = res.rms_state_error
     reduction = float(rms[0] / rms[-1]) if len(rms) and rms[-1] > 0 else float("inf")
@@ -64,7 +82,7 @@ def learned_result(
         cost_of_transport(model, dict(params, slope=0.0), w, s)
         for w, s in zip(res.positive_work, res.step_length)
     ]
-    ref_energy = reference_energy(model, setup, params)
+    ref_energy = reference_energy(model, setup, dict(model_params or {}))
     out = WalkLearnResult(
         method="pd",
         gains=choices.gains,

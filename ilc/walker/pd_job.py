@@ -210,7 +210,17 @@ def run_pd(
         else "flat ground from the start"
     )
     return learned_result(
-        model, setup, choices, res, params, operator, op_radius, strategy, mass_error, keep_run
+        model,
+        setup,
+        choices,
+        res,
+        params,
+        operator,
+        op_radius,
+        strategy,
+        mass_error,
+        keep_run,
+        model_params,
     )
 
 

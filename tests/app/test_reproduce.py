@@ -54,7 +54,7 @@ def test_quick_reproduction_is_all_ok(quick_run):
         )
         assert r["ok"] == (r["check"] is None or r["check"]["passed"])
     n = len(reproduce.EXPERIMENTS)
-    assert f"4/{n} chapter6: done" in log and f"{n}/{n} gaits: done" in log  # progress
+    assert f"4/{n} chapter6: done" in log and f"{n}/{n} learning: done" in log  # progress
     for name in (
         "fig_3_3_stick_flat",
         "fig_4_2_sv_eig_siso",
@@ -66,7 +66,7 @@ def test_quick_reproduction_is_all_ok(quick_run):
     assert (
         "QUICK run" in md
         and md.count("## Chapter") == 4
-        and md.count("## Beyond the thesis") == 2
+        and md.count("## Beyond the thesis") == 3
         and "](figures/fig_3_3_stick_flat.png)" in md
     )
     assert "QUICK run" in (out / "report.html").read_text()
