@@ -5,9 +5,13 @@ Ours: :func:`ilc.walker.job.run` (norm-optimal law, periodic LQR feedback, the g
 gait), prepared once outside the timing. The baseline integrates every ZOH torque sample with
 ``solve_ivp`` RK45 on the generated dynamics called from Python (the sample's torque from the
 same feedback law at the sample start), a terminal heel-strike event, the generated impact
-map, the missing sample by one more sample without the event, and the same law update. Its
-tolerance is the loosest whose post-impact error, against a DOP853 rtol 1e-13 run of the same
-baseline, is no worse than ours. It is timed over a few steps and extrapolated.
+map, the missing sample by one more sample without the event, and the same law update. It is
+timed over a few steps and extrapolated.
+
+The headline baseline runs at ``rtol = atol = 1e-12``, as the compass gait's ``walk_learn_<n>``
+entries do (both sides' post-impact errors against a DOP853 rtol 1e-13 run are reported). The
+entry also gives ``matched_ratio``: against the loosest tolerance whose error is no worse than
+ours, the ratio a user who tunes ``solve_ivp`` down to our accuracy would see.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ CHOICES = dict(
 PARAMS = {"slope": 0.0}
 MIN_FOOT_AHEAD = 1e-3  # m: the heel strike counts once the swing foot is ahead
 MAX_SAMPLES = 100
+BASELINE_TOL = 1e-12  # as the compass gait's walk_learn_<n> baseline
 
 
 def solve_ivp_trial(model, x0, u_ff, setup, method="RK45", tol=1e-10, params=PARAMS):
@@ -121,14 +126,20 @@ def bench_walkers(quick: bool) -> List[Dict]:
     exact = solve_ivp_trial(fl, ref.x0, ref.u, setup, "DOP853", 1e-13)[0]
     ours_x = run_trial(fl, ref.x0, ref.u, ref, PARAMS, 1.0, setup.k_fb).x_post
     ours_err = float(np.max(np.abs(ours_x - exact)))
-    tol, err = None, None
-    for tol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
-        err = float(np.max(np.abs(solve_ivp_trial(fl, ref.x0, ref.u, setup, tol=tol)[0] - exact)))
-        if err <= ours_err:
+
+    def error_at(tol):
+        return float(np.max(np.abs(solve_ivp_trial(fl, ref.x0, ref.u, setup, tol=tol)[0] - exact)))
+
+    matched_tol, matched_err = None, None
+    for matched_tol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
+        matched_err = error_at(matched_tol)
+        if matched_err <= ours_err:
             break
-    matched = "matched" if err <= ours_err else "closest reachable"
+    tol = BASELINE_TOL
+    err = error_at(tol)
     n_base = 2 if quick else 4
     per_step = best(lambda: baseline_steps(fl, setup, n_base, tol), 1) / n_base
+    matched_step = best(lambda: baseline_steps(fl, setup, 2, matched_tol), 1) / 2
     t0 = time.perf_counter()
     res = walk_learn(fl, "pd", STEPS, choices=choices, prepared=setup)
     ours = time.perf_counter() - t0
@@ -139,11 +150,14 @@ def bench_walkers(quick: bool) -> List[Dict]:
             f"walk_learn_five_link_{STEPS}",
             ours,
             f"the same learning loop with solve_ivp RK45 steps on the generated dynamics, "
-            f"rtol=atol={tol:g} ({matched} accuracy), extrapolated from {n_base} steps",
+            f"rtol=atol={tol:g} (as walk_learn_<n>), extrapolated from {n_base} steps",
             per_step * STEPS,
             ours_error=ours_err,
             baseline_error=err,
             baseline_step_s=per_step,
+            matched_tolerance=matched_tol,
+            matched_error=matched_err,
+            matched_ratio=matched_step * STEPS / ours,
             steps_per_s=STEPS / ours,
             state_error_reduction=res.state_error_reduction,
             feedback_share=res.feedback_share,

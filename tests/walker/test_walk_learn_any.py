@@ -139,7 +139,11 @@ def test_kneed_walker_learns_to_walk_without_feedback(kneed_faded_setup, kneed_f
 
 CHECKPOINT_CASES = {
     "compass_gait": (cg, LearnChoices(), "compass_setup"),
-    "compass_gait_rough": (cg, LearnChoices(roughness=0.005, seed=1), "compass_setup"),
+    "compass_gait_rough": (
+        cg,
+        LearnChoices(law="norm-optimal", roughness=0.005, seed=1),
+        "compass_no_setup",
+    ),
     "kneed_walker": (kw, KNEED, "kneed_setup"),
     "five_link": (fl, FIVE_LINK, "five_link_setup"),
     "compass_gait_torso": (cgt, TORSO, "torso_setup"),
@@ -201,24 +205,7 @@ WALKERS_MASS = {
     "five_link": (fl, FIVE_LINK, "five_link_setup"),
 }
 
-# Bug (see the report): for five_link at -15 % the run learns (RMS drop ~1e7), then
-# ilc/walker/learn_result.py::reference_energy replays the reference step open loop (u*, no
-# feedback) on the *simulated* robot's masses, that replay falls, and WalkerFell escapes
-# run() (a traceback from the CLI).
-MASS_CASES = [
-    ("kneed_walker", 0.15),
-    ("kneed_walker", -0.15),
-    ("five_link", 0.15),
-    pytest.param(
-        "five_link",
-        -0.15,
-        marks=pytest.mark.xfail(
-            raises=WalkerFell,
-            strict=True,
-            reason="reference_energy replays u* open loop on the perturbed robot, which falls",
-        ),
-    ),
-]
+MASS_CASES = [(name, error) for name in WALKERS_MASS for error in (0.15, -0.15)]
 
 
 @pytest.mark.parametrize("name, error", MASS_CASES)
@@ -236,6 +223,8 @@ def test_learning_absorbs_a_15_percent_mass_error(name, error, request):
     assert rel_err(r.run.u[-1], (1 + error) * u_star) < 1e-2  # u* itself is 15 % off
     nominal = reference_energy(walker, setup, {})["cost_of_transport"]
     assert r.final_cost_of_transport == pytest.approx(nominal, rel=0.01)
+    # The reference's cost is the model's (nominal masses), not the simulated robot's.
+    assert r.reference_cost_of_transport == pytest.approx(nominal, rel=1e-9)
 
 
 @pytest.mark.xfail(
