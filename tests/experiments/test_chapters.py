@@ -14,7 +14,9 @@ def test_chapter_experiments_quick(capsys, tmp_path, chapter):
     assert code == 0 and all(r["ok"] for r in data["results"]), [
         r for r in data["results"] if not r["ok"]
     ]
-    assert len(list(tmp_path.glob("fig_*.png"))) >= {"walkers": 6, "gaits": 3, "learning": 4}.get(chapter, 6)
+    assert len(list(tmp_path.glob("fig_*.png"))) >= {"walkers": 6, "gaits": 3, "learning": 4}.get(
+        chapter, 6
+    )
 
 
 def test_chapter3_experiment_writes_the_thesis_figures(capsys, tmp_path):
