@@ -15,7 +15,7 @@ import math
 
 from ilc.app.argtypes import add_terrain_options, positive_float
 from ilc.errors import InputError
-from ilc.walker.law_design import WALKER_LAWS
+from ilc.walker.law_design import Q_FILTER_INNERS, WALKER_LAWS
 from ilc.walker.learn_setup import THESIS_MODEL, LearnChoices
 
 
@@ -60,6 +60,12 @@ def add_walk_learn_options(p) -> None:
         default=None,
         help="pd: the update law, designed for the walker (default pdm, eq. 6.4, for the "
         "compass gait; norm-optimal for the others)",
+    )
+    p.add_argument(
+        "--inner-law",
+        choices=Q_FILTER_INNERS,
+        default=None,
+        help="--law q-filter: the law inside the zero-phase filter (default pdm)",
     )
     p.add_argument(
         "--reference",
@@ -109,6 +115,7 @@ def learn_choices(args, model_name: str) -> LearnChoices:
             flag
             for flag, value in (
                 ("--law", args.law),
+                ("--inner-law", args.inner_law),
                 ("--reference", args.reference),
                 ("--period", args.period),
                 ("--step-length", args.step_length),
@@ -122,6 +129,8 @@ def learn_choices(args, model_name: str) -> LearnChoices:
         if extras:
             raise InputError(f"{', '.join(extras)} apply to --method pd")
         return None
+    if args.inner_law is not None and args.law != "q-filter":
+        raise InputError("--inner-law goes with --law q-filter")
     reference = args.reference or ("pd" if thesis else "optimised")
     feedback = args.feedback_gains or ("none" if thesis else "lqr")
     if feedback == "none" and args.feedback_fade is not None:
@@ -137,4 +146,5 @@ def learn_choices(args, model_name: str) -> LearnChoices:
         fade=args.feedback_fade,
         roughness=args.terrain_roughness,
         seed=args.seed,
+        inner_law=args.inner_law or "pdm",
     )

@@ -6,7 +6,7 @@ every feedback scale the run's schedule passes through, since a fading feedback 
 plant the learner sees). It minimises the worst predicted rate
 (:meth:`~ilc.walker.walker_law.WalkerLaw.rate`) over them.
 
-* Gain laws (``d``, ``pd``, ``pdm``, ``pi``, and ``q-filter`` around ``pdm``): per-joint gains,
+* Gain laws (``d``, ``pd``, ``pdm``, ``pi``, and ``q-filter`` around any of them): per-joint gains,
   ``K = diag(theta) K0`` for each of the law's gain matrices, with ``K0 = pinv(CB)`` the
   inverse of the mean one-sample response ``dx(i+1)/du(i)`` (so each input's gain is a scale
   on its own joint's error), by Nelder-Mead over the ``theta`` (``n_u`` per gain matrix).
@@ -32,9 +32,9 @@ _GAIN_NAMES = {
     "pd": ("kd", "kp"),
     "pdm": ("kp", "kd"),
     "pi": ("kp", "ki"),
-    "q-filter": ("kp", "kd"),
 }
-Q_FILTER_INNER = "pdm"
+Q_FILTER_INNERS = ("d", "pd", "pdm", "pi")
+Q_FILTER_INNER = "pdm"  # the default: eq. 6.4 inside the filter
 
 
 @dataclass
@@ -66,10 +66,11 @@ def check_law(name: str) -> str:
     return name
 
 
-def gain_law(name: str, gains: dict):
-    """The :class:`~ilc.learn.laws.UpdateLaw` ``name`` with gain matrices ``gains``."""
+def gain_law(name: str, gains: dict, inner: str = Q_FILTER_INNER):
+    """The :class:`~ilc.learn.laws.UpdateLaw` ``name`` with gain matrices ``gains``
+    (``q-filter``: the zero-phase filter around the law ``inner``)."""
     if name == "q-filter":
-        return make_law("q-filter", inner=Q_FILTER_INNER, **gains)
+        return make_law("q-filter", inner=inner, **gains)
     return make_law(name, **gains)
 
 
@@ -79,9 +80,11 @@ def design_law(
     iterations: int = 600,
     plant: str = "trial",
     bases: Sequence[LiftedStep] = (),
+    inner: str = Q_FILTER_INNER,
 ) -> Design:
     """The law ``name`` designed on ``steps`` (nominal first; see the module docstring);
-    ``bases``: other steps a norm-optimal law may be built on.
+    ``bases``: other steps a norm-optimal law may be built on; ``inner``: the law a
+    ``q-filter`` wraps.
 
     Raises
     ------
@@ -93,22 +96,28 @@ def design_law(
         law, worst, nominal = design_norm_optimal(steps, bases=bases)
         weights = {"q_weight": law.law.q_weight, "r_weight": law.law.r_weight, "plant": law.plant}
         return Design(law, worst, nominal, weights)
-    return _design_gains(name, list(steps), iterations, plant)
+    if name == "q-filter" and inner not in Q_FILTER_INNERS:
+        raise InputError(
+            f"unknown inner law {inner!r} for q-filter; choose one of {', '.join(Q_FILTER_INNERS)}"
+        )
+    return _design_gains(name, list(steps), iterations, plant, inner)
 
 
-def _design_gains(name: str, steps: List[LiftedStep], iterations: int, plant: str) -> Design:
+def _design_gains(
+    name: str, steps: List[LiftedStep], iterations: int, plant: str, inner: str
+) -> Design:
     from scipy.optimize import minimize
 
     nominal = steps[0]
     base = np.linalg.pinv(nominal.markov())  # (n_u, n_x)
-    names = _GAIN_NAMES[name]
+    names = _GAIN_NAMES[inner if name == "q-filter" else name]
     p = base.shape[0]
 
     def gains_of(theta):
         return {g: theta[i * p : (i + 1) * p, None] * base for i, g in enumerate(names)}
 
     def law_of(theta):
-        return WalkerLaw(gain_law(name, gains_of(theta)), nominal, plant)
+        return WalkerLaw(gain_law(name, gains_of(theta), inner), nominal, plant)
 
     def worst(theta):
         law = law_of(theta)
@@ -124,4 +133,6 @@ def _design_gains(name: str, steps: List[LiftedStep], iterations: int, plant: st
     )
     law = law_of(res.x)
     gains = {g: m.tolist() for g, m in gains_of(res.x).items()}
+    if name == "q-filter":
+        gains["inner"] = inner
     return Design(law, float(res.fun), law.rate(nominal), gains)

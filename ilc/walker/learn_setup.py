@@ -55,6 +55,7 @@ class LearnChoices:
     fade: Optional[Tuple[int, int]] = None
     roughness: float = 0.0
     seed: int = 0
+    inner_law: str = "pdm"
 
     def settings(self) -> Dict:
         """The choices as JSON (checkpoints compare them)."""
@@ -68,6 +69,7 @@ class LearnChoices:
             "fade": None if self.fade is None else list(self.fade),
             "roughness": self.roughness,
             "seed": self.seed,
+            "inner_law": self.inner_law,
         }
 
 
@@ -218,11 +220,12 @@ def prepare(model, choices: LearnChoices, params: Optional[dict] = None) -> Lear
         for s in scales:
             base = nominal if s == scales[0] else step_at(s)
             variants = [step_at(s, f) for f in (1 - DESIGN_MASS_MARGIN, 1 + DESIGN_MASS_MARGIN)]
-            found: Design = design_law(law_name, [base] + variants)
+            inner = choices.inner_law
+            found: Design = design_law(law_name, [base] + variants, inner=inner)
             if found.worst_rate > 1.0 and len(scales) > 1:
                 # No law is robust to the masses at this scale of a fading feedback (without
                 # feedback an optimised gait is often unstable): design for the nominal model.
-                found = design_law(law_name, [base])
+                found = design_law(law_name, [base], inner=inner)
             laws.append(found.law)
             masses.append(max(found.law.rate(v) for v in variants))
             design[f"feedback_scale_{s:g}"] = found.gains
