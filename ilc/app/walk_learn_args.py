@@ -127,7 +127,8 @@ def learn_choices(args, model_name: str) -> LearnChoices:
         if args.terrain_roughness:
             extras.append("--terrain-roughness")
         if extras:
-            raise InputError(f"{', '.join(extras)} apply to --method pd")
+            verb = "applies" if len(extras) == 1 else "apply"
+            raise InputError(f"{', '.join(extras)} {verb} to --method pd")
         return None
     if args.inner_law is not None and args.law != "q-filter":
         raise InputError("--inner-law goes with --law q-filter")

@@ -77,7 +77,7 @@ def gain_law(name: str, gains: dict, inner: str = Q_FILTER_INNER):
 def design_law(
     name: str,
     steps: Sequence[LiftedStep],
-    iterations: int = 600,
+    iterations: int = 300,
     plant: str = "trial",
     bases: Sequence[LiftedStep] = (),
     inner: str = Q_FILTER_INNER,

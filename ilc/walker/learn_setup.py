@@ -27,7 +27,7 @@ from typing import Callable, Dict, Optional, Tuple, Union
 
 import numpy as np
 
-from ilc.errors import InputError
+from ilc.errors import InputError, WalkerFell
 from ilc.learn.laws import PDModified
 from ilc.walker.feedback import joint_pd, periodic_lqr
 from ilc.walker.law_design import Design, check_law, design_law
@@ -180,6 +180,20 @@ def prepare(model, choices: LearnChoices, params: Optional[dict] = None) -> Lear
     """
     params = dict(params or {})
     law_name = check_law(choices.law)
+    no_feedback = choices.feedback is None or choices.feedback == "none"
+    chapter6 = (
+        model.name == THESIS_MODEL
+        and choices.reference == "pd"
+        and law_name == "pdm"
+        and no_feedback
+    )
+    if choices.gains == "thesis" and not chapter6:
+        raise InputError(
+            "--gains thesis are section 6.3's eq. 6.4 gains for the compass gait's PD "
+            "reference without feedback; use --gains designed"
+        )
+    if choices.kd_scale != 1.0 and not chapter6:
+        raise InputError("--kd-scale applies to the compass gait's chapter-6 gains only")
     reference, gait = choose_reference(model, choices, params)
     k_fb = feedback_gain(model, choices, reference, params)
     feedback = None
@@ -191,19 +205,13 @@ def prepare(model, choices: LearnChoices, params: Optional[dict] = None) -> Lear
     def step_at(scale, factor=1.0) -> LiftedStep:
         return lifted_step(model, reference, mass_scaled(model, flat, factor), scale, k_fb)
 
-    nominal = step_at(scales[0])
-    kp = kd = None
-    chapter6 = (
-        model.name == THESIS_MODEL
-        and choices.reference == "pd"
-        and law_name == "pdm"
-        and k_fb is None
-    )
-    if choices.gains == "thesis" and not chapter6:
+    try:
+        nominal = step_at(scales[0])
+    except WalkerFell as exc:
         raise InputError(
-            "--gains thesis are section 6.3's eq. 6.4 gains for the compass gait's PD "
-            "reference without feedback; use --gains designed"
-        )
+            f"the reference step falls under its own torques and this feedback ({exc})"
+        ) from None
+    kp = kd = None
     if chapter6:
         if choices.gains == "thesis":
             kp, kd = THESIS_KP_PD, THESIS_KD_PD
@@ -214,20 +222,23 @@ def prepare(model, choices: LearnChoices, params: Optional[dict] = None) -> Lear
         design = {"kp": np.asarray(kp).tolist(), "kd": np.asarray(kd).tolist()}
         rates = {"initial": law.rate(), "final": law.rate(), "worst": law.rate()}
     else:
-        if choices.kd_scale != 1.0:
-            raise InputError("--kd-scale applies to the compass gait's chapter-6 gains only")
-        laws, design, masses = [], {}, []
+        laws, design, masses, falling = [], {}, [], []
         for s in scales:
             base = nominal if s == scales[0] else step_at(s)
-            variants = [step_at(s, f) for f in (1 - DESIGN_MASS_MARGIN, 1 + DESIGN_MASS_MARGIN)]
+            variants = []
+            for f in (1 - DESIGN_MASS_MARGIN, 1 + DESIGN_MASS_MARGIN):
+                try:
+                    variants.append(step_at(s, f))
+                except WalkerFell:  # this robot does not even walk the reference step
+                    falling.append({"feedback_scale": s, "mass_factor": f})
             inner = choices.inner_law
             found: Design = design_law(law_name, [base] + variants, inner=inner)
-            if found.worst_rate > 1.0 and len(scales) > 1:
+            if (found.worst_rate > 1.0 or len(variants) < 2) and len(scales) > 1:
                 # No law is robust to the masses at this scale of a fading feedback (without
                 # feedback an optimised gait is often unstable): design for the nominal model.
                 found = design_law(law_name, [base], inner=inner)
             laws.append(found.law)
-            masses.append(max(found.law.rate(v) for v in variants))
+            masses += [found.law.rate(v) for v in variants]
             design[f"feedback_scale_{s:g}"] = found.gains
         law = laws[0] if len(laws) == 1 else ScheduledLaw(tuple(scales), tuple(laws))
         if len(laws) == 1:
@@ -236,7 +247,9 @@ def prepare(model, choices: LearnChoices, params: Optional[dict] = None) -> Lear
             kp, kd = np.asarray(design["kp"]), np.asarray(design["kd"])
         by_scale = [sub.rate() for sub in laws]
         rates = {"initial": by_scale[0], "final": by_scale[-1], "worst": max(by_scale)}
-        rates.update(mass_margin=DESIGN_MASS_MARGIN, worst_over_masses=max(masses))
+        rates.update(mass_margin=DESIGN_MASS_MARGIN, worst_over_masses=max(masses, default=None))
+        if falling:
+            rates["masses_that_fall"] = falling
     return LearnSetup(reference, law, kp, kd, k_fb, feedback, rates, design, gait)
 
 

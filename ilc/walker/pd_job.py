@@ -122,10 +122,19 @@ def run_pd(
         operator = setup.law.operator()
         op_radius = setup.rates["worst"]
     if op_radius > DIVERGENCE_RADIUS:
+        if setup.k_fb is not None:
+            n = model.n_x
+            step_radius = spectral_radius(setup.law.step.post[:, :n])
+            if step_radius > 1:
+                raise InputError(
+                    f"the feedback makes the reference step unstable (closed-loop step map "
+                    f"spectral radius {step_radius:.4g} > 1), so learning would diverge; use "
+                    f"--feedback-gains lqr or other gains"
+                )
         raise InputError(
             f"these gains make learning diverge: the linearised learning loop has "
             f"spectral radius {op_radius:.4f} > 1 (law {choices.law}, kd_scale "
-            f"{choices.kd_scale:g}); lower the gains, use gains='designed' or another law"
+            f"{choices.kd_scale:g}); lower the gains, use the designed gains or another law"
         )
     default_start = CONTINUATION_SLOPE_DEG if model.name == THESIS_MODEL else 0.0
     start = default_start if slope_deg is None else slope_deg

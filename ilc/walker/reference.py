@@ -276,6 +276,7 @@ def reference_from_gait(model, gait, samples: Optional[int] = None) -> WalkerRef
         fp.multipliers,
         {
             "type": "optimised gait (open loop)",
+            "multipliers": "open loop: the gait under its own torques, no feedback",
             "cost": gait.cost_name,
             "cost_value": gait.cost,
             "period": gait.period,

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from conftest import model, rel_err
 
-from ilc.errors import InputError, WalkerFell
+from ilc.errors import InputError
 from ilc.walker.job import run as walk_learn
 from ilc.walker.learn_result import reference_energy
 from ilc.walker.learn_setup import LearnChoices, prepare
@@ -182,17 +182,18 @@ def test_checkpoint_and_resume_are_bit_exact(case, request, tmp_path):
     assert resumed.terrain == whole.terrain
 
 
-def test_checkpoint_resumes_a_fading_feedback_bit_exactly(tmp_path):
-    # The resume lands inside the fade (hold 10, fade over 20 steps: 10..29).
-    choices = optimised(0.56, 0.47, fade=(10, 20))
-    setup = prepare(kw, choices)
-    whole = walk_learn(kw, "pd", 60, choices=choices, prepared=setup)
+def test_checkpoint_resumes_a_fading_feedback_bit_exactly(kneed_faded_setup, tmp_path):
+    # The checkpoint is taken, and the run resumed, inside the fade (steps 300..999).
+    kwargs = dict(choices=KNEED_FADED, prepared=kneed_faded_setup)
+    whole = walk_learn(kw, "pd", 320, **kwargs)
     path = tmp_path / "fade.json"
-    walk_learn(kw, "pd", 20, choices=choices, prepared=setup, checkpoint=path)
-    resumed = walk_learn(kw, "pd", 60, choices=choices, prepared=setup, checkpoint=path)
+    walk_learn(kw, "pd", 305, checkpoint=path, **kwargs)
+    resumed = walk_learn(kw, "pd", 320, checkpoint=path, **kwargs)
+    assert 0 < kneed_faded_setup.feedback(310) < 1
     assert resumed.rms_state_error == whole.rms_state_error
     assert resumed.cost_of_transport == whole.cost_of_transport
-    assert resumed.feedback_share == whole.feedback_share == 0.0  # no feedback at the end
+    assert resumed.feedback_share == whole.feedback_share
+    assert resumed.initial_feedback_share == whole.initial_feedback_share
 
 
 # --- Mass mismatch: the simulated robot's masses and inertias off by +-15 % ----------------
@@ -227,15 +228,9 @@ def test_learning_absorbs_a_15_percent_mass_error(name, error, request):
     assert r.reference_cost_of_transport == pytest.approx(nominal, rel=1e-9)
 
 
-@pytest.mark.xfail(
-    raises=WalkerFell,
-    strict=True,
-    reason="prepare simulates the 0.85-mass robot without feedback; that step falls",
-)
 def test_a_fading_feedback_on_rabbit_is_prepared_or_refused_in_one_line(five_link_setup, tmp_path):
-    # Bug (see the report): the design of the scale-0 law (feedback faded out) simulates the
-    # open-loop step of the -15 % robot, which falls; WalkerFell escapes prepare() instead of
-    # the design falling back to the nominal model (as the module says) or an InputError.
+    # The design simulates the -15 % robot with the feedback faded out: that step falls. The
+    # design then goes on without it (and says so), or refuses in one line.
     path = tmp_path / "rabbit.json"
     five_link_setup.gait.save(path)
     choices = LearnChoices(law="norm-optimal", reference=str(path), feedback="lqr", fade=(100, 100))
@@ -245,6 +240,7 @@ def test_a_fading_feedback_on_rabbit_is_prepared_or_refused_in_one_line(five_lin
         assert "\n" not in str(exc)
     else:
         assert setup.rates["initial"] < 1
+        assert {"feedback_scale": 0.0, "mass_factor": 0.85} in setup.rates["masses_that_fall"]
 
 
 def test_a_faded_feedback_is_not_robust_to_a_lighter_robot(kneed_faded_setup):
