@@ -44,6 +44,7 @@ RATE_FLOOR = 1e-10  # RMS errors below this are near the rounding floor: no rate
 RATE_SPAN = 40  # steps the observed rate is read over, ending at the last one above the floor
 ROUGH_H = 0.005  # m: the rough-ground walk
 ROUGH_SEED = 1
+LIMIT_HIGH, LIMIT_RESOLUTION = 0.03, 5e-4  # m: the bisection's range and resolution
 ROUGHNESS = (0.0, 0.001, 0.002, 0.003, 0.005, 0.008, 0.012, 0.016)
 
 
@@ -131,7 +132,7 @@ def rough_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     grid = ROUGHNESS[::2] if quick else ROUGHNESS
     curves = {name: roughness_curve(g, grid, steps, ROUGH_SEED) for name, g in gaits.items()}
     limits = {
-        name: roughness_limit(g, steps, ROUGH_SEED, high=0.03, resolution=5e-4)
+        name: roughness_limit(g, steps, ROUGH_SEED, high=LIMIT_HIGH, resolution=LIMIT_RESOLUTION)
         for name, g in gaits.items()
     }
     roughness_curves(
@@ -161,16 +162,20 @@ def rough_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             f"{walk.rms_state_error[-1]:.2e} (the ground never repeats, so it cannot vanish)",
         )
     ]
-    for name in gaits:
+    for name, gait in gaits.items():
         rms = {round(w.roughness * 1e3, 3): w.rms_state_error for w in curves[name] if not w.fell}
+        limit = limits[name]
+        bracket = not gait(limit, ROUGH_SEED, steps).fell and (
+            limit >= LIMIT_HIGH or gait(limit + LIMIT_RESOLUTION, ROUGH_SEED, steps).fell
+        )
         out.append(
             record(
                 f"rough ground, {name}: largest H walked {steps} steps (mm)",
                 SECTION,
                 None,
-                round(limits[name] * 1e3, 2),
-                check=None,
-                what="",
+                round(limit * 1e3, 2),
+                check=bracket,
+                what="it walks at the limit and falls half a millimetre above it",
                 note="bisection to 0.5 mm; RMS post-impact error by H (mm) where it walked: "
                 + ", ".join(f"{h:g}: {e:.1e}" for h, e in rms.items()),
             )

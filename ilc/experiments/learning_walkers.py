@@ -143,14 +143,11 @@ def _walker_records(name, setup, res, steps, choices) -> List[Dict]:
             SECTION,
             None,
             [round(open_loop, 3), round(alone, 4)],
-            check=None,
-            what="",
-            note=("the gait is unstable open loop" if open_loop > 1 else "the gait is stable")
-            + (
-                "; learning alone cannot hold it (rate > 1): it needs feedback"
-                if alone > 1
-                else "; learning alone can hold it (rate < 1): the feedback can fade"
-            ),
+            check=alone > 1 if choices.fade is None else alone < 1,
+            what="learning alone cannot hold the gait (rate > 1): the feedback stays"
+            if choices.fade is None
+            else "learning alone can hold the gait (rate < 1): the feedback may fade",
+            note="the gait is unstable open loop" if open_loop > 1 else "the gait is stable",
         ),
     ]
     if choices.fade is None:
@@ -245,8 +242,8 @@ def _mass_record(name: str, error: float, res) -> Dict:
         SECTION,
         None,
         where,
-        check=None,
-        what="",
+        check=res.state_error_reduction >= 1e3 or res.fell or res.diverged,
+        what="it converges (the error falls by 1e3), or the row says where it stops",
         note=f"{res.steps_completed} steps; predicted rate over +-15 % masses "
         f"{res.predicted_rates.get('worst_over_masses', res.learning_spectral_radius):.3g}",
     )

@@ -576,7 +576,8 @@ def test_the_html_has_one_status_class_per_row_and_a_caption_per_figure(quick_ru
     figs = [
         p
         for p in (out / "figures").iterdir()
-        if re.match(r"(fig|anim)_([3-6]|walkers|gaits)_", p.name) and p.suffix in (".png", ".gif")
+        if re.match(r"(fig|anim)_([3-6]|walkers|gaits|learning)_", p.name)
+        and p.suffix in (".png", ".gif")
     ]
     assert len(figs) > 20
     assert page.count("<figure id=") == page.count("<figcaption>") == len(figs)
