@@ -35,7 +35,7 @@ from ilc.walker.pd_ilc import pd_ilc
 from ilc.walker.roughness import learning_gait, replay_gait, roughness_curve, roughness_limit
 from ilc.walker.walker_law import WalkerLaw
 
-__all__ = ["STUDIES", "norm_optimal_study", "rough_ground_study", "run"]
+__all__ = ["STUDIES", "norm_optimal_study", "rough_ground_study"]
 
 SECTION = "learning to walk"
 FLAT = {"slope": 0.0}
@@ -197,10 +197,3 @@ def rough_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
 STUDIES = (norm_optimal_study, rough_ground_study)
 
-
-def run(fig_dir: Path, quick: bool = False) -> List[Dict]:
-    """Run every study of this section; returns the records."""
-    records: List[Dict] = []
-    for study in STUDIES:
-        records += study(Path(fig_dir), quick)
-    return records

@@ -32,7 +32,7 @@ from ilc.plots.learning import convergence_with_rates, feedback_share
 from ilc.walker.job import run as walk_learn
 from ilc.walker.learn_setup import LearnChoices, prepare
 
-__all__ = ["STUDIES", "WALKERS", "walkers_learning_study", "mass_mismatch_study", "run"]
+__all__ = ["STUDIES", "WALKERS", "walkers_learning_study", "mass_mismatch_study"]
 
 SECTION = "learning to walk"
 WALKERS = {  # name: (choices, steps, quick steps)
@@ -251,10 +251,3 @@ def _mass_record(name: str, error: float, res) -> Dict:
 
 STUDIES = (walkers_learning_study, mass_mismatch_study)
 
-
-def run(fig_dir: Path, quick: bool = False) -> List[Dict]:
-    """Run every study of this section; returns the records."""
-    records: List[Dict] = []
-    for study in STUDIES:
-        records += study(Path(fig_dir), quick)
-    return records
