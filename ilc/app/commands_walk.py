@@ -246,8 +246,13 @@ def cmd_walk_learn(args) -> int:
     figure_error = None
     if plot_dir is not None:
         from ilc.experiments import chapter6
+        from ilc.experiments.learning_figures import walker_learning_figures
 
-        figure_error = _write_figures(out, lambda: chapter6.plot_walk_learn(result, plot_dir))
+        if model.name == "compass_gait":  # chapter 6's figures
+            figures = lambda: chapter6.plot_walk_learn(result, plot_dir)  # noqa: E731
+        else:
+            figures = lambda: walker_learning_figures(model, result, plot_dir, params)  # noqa: E731
+        figure_error = _write_figures(out, figures)
     if gif is not None:
         if result.steps_completed:
             clip, walked = learned_walk(model, result, args.mass_error, params=params)

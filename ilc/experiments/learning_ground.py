@@ -196,4 +196,3 @@ def rough_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
 
 STUDIES = (norm_optimal_study, rough_ground_study)
-

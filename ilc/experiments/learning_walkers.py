@@ -250,4 +250,3 @@ def _mass_record(name: str, error: float, res) -> Dict:
 
 
 STUDIES = (walkers_learning_study, mass_mismatch_study)
-

@@ -97,3 +97,26 @@ def roughness_curves(
         "roughness H (mm): each foothold within +-H of the last",
         "RMS post-impact state error",
     )
+
+
+def torque_profiles(names, sample_time: float, profiles: Dict[str, np.ndarray], path, title: str):
+    """Each input's torque samples within the step, one panel per input, as staircases.
+
+    ``profiles`` maps a label (``"first step"``, ``"reference u*"`` ...) to samples of shape
+    (M, n_u), held for ``sample_time`` each.
+    """
+    from ilc.plots._common import save
+
+    n_u = len(names)
+    fig, axes = plt.subplots(n_u, 1, figsize=(6.5, 1.9 * n_u + 0.6), sharex=True, squeeze=False)
+    for j, ax in enumerate(axes[:, 0]):
+        for label, u in profiles.items():
+            u = np.asarray(u, dtype=float)
+            t = sample_time * np.arange(len(u) + 1)
+            ax.stairs(u[:, j], t, label=label, lw=1.3, baseline=None)
+        ax.set_ylabel(f"{names[j]} (N m)")
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_title(title)
+    axes[0, 0].legend(fontsize=8)
+    axes[-1, 0].set_xlabel("time within the step (s)")
+    return save(fig, path)

@@ -99,6 +99,19 @@ def test_kneed_walker_json_has_every_new_key(capsys):
     assert d["rms_state_error"][-1] < d["rms_state_error"][0]
 
 
+def test_plot_dir_writes_the_walker_figures(capsys, tmp_path):
+    status, d = walk_learn(capsys, *KNEED, "--steps", "10", "--plot-dir", str(tmp_path))
+    assert status == 0
+    written = {p.name for p in tmp_path.iterdir()}
+    assert written == {
+        "walk_learn_rms.png",
+        "walk_learn_torques.png",
+        "walk_learn_feedback_share.png",
+        "walk_learn_joints.png",
+    }
+    assert all((tmp_path / name).stat().st_size > 10_000 for name in written)
+
+
 def test_learning_from_a_saved_gait_file(capsys, tmp_path):
     gait = tmp_path / "kneed gait.json"
     argv = ["optimise-gait", *KNEED, "--out", str(gait)]
