@@ -244,7 +244,9 @@ def cmd_walk_learn(args) -> int:
         return 130
     out = result.to_json()
     figure_error = None
-    if plot_dir is not None:
+    if plot_dir is not None and not result.steps_completed:
+        figure_error = "--plot-dir: no learning step completed, nothing to draw"
+    elif plot_dir is not None:
         from ilc.experiments import chapter6
         from ilc.experiments.learning_figures import walker_learning_figures
 

@@ -18,6 +18,7 @@ import re
 from pathlib import Path
 from typing import Dict, List, Sequence
 
+from ilc.core.jsonio import finite_or_none
 from ilc.experiments import captions
 from ilc.experiments.records import status_of
 
@@ -280,7 +281,8 @@ def html_page(records: List[Dict], fig_dir: Path, quick: bool, durations: Dict[s
 
 
 def results_json(records: Sequence[Dict]) -> str:
-    """Deterministic JSON of the records (sorted keys, numpy scalars as Python numbers)."""
+    """Deterministic, strict JSON of the records (sorted keys, numpy scalars as Python
+    numbers, a non-finite number as ``null``)."""
 
     def default(o):
         if hasattr(o, "tolist"):
@@ -289,4 +291,13 @@ def results_json(records: Sequence[Dict]) -> str:
             return o.item()
         raise TypeError(type(o).__name__)
 
-    return json.dumps(list(records), indent=1, sort_keys=True, default=default) + "\n"
+    return (
+        json.dumps(
+            finite_or_none(list(records)),
+            indent=1,
+            sort_keys=True,
+            default=default,
+            allow_nan=False,
+        )
+        + "\n"
+    )

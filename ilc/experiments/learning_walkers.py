@@ -151,7 +151,7 @@ def _walker_records(name, setup, res, steps, choices) -> List[Dict]:
         ),
     ]
     if choices.fade is None:
-        removed = 1.0 - res.feedback_share / res.initial_feedback_share
+        removed = 1.0 - res.feedback_share / max(res.initial_feedback_share, 1e-300)
         out.append(
             record(
                 f"{name}: feedback effort removed by learning (share of the torque, first 10 "
@@ -245,8 +245,13 @@ def _mass_record(name: str, error: float, res) -> Dict:
         check=res.state_error_reduction >= 1e3 or res.fell or res.diverged,
         what="it converges (the error falls by 1e3), or the row says where it stops",
         note=f"{res.steps_completed} steps; predicted rate over +-15 % masses "
-        f"{res.predicted_rates.get('worst_over_masses', res.learning_spectral_radius):.3g}",
+        f"{_worst_over_masses(res)}",
     )
+
+
+def _worst_over_masses(res) -> str:
+    worst = res.predicted_rates.get("worst_over_masses", res.learning_spectral_radius)
+    return "none: every variant falls" if worst is None else f"{worst:.3g}"
 
 
 STUDIES = (walkers_learning_study, mass_mismatch_study)

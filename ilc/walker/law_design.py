@@ -1,10 +1,9 @@
 """Update laws designed for any walker on its lifted step: robust over masses and feedback.
 
 A design sees a list of lifted steps (:class:`~ilc.walker.lifted_step.LiftedStep`): the
-nominal model's, then the variants the law must also tolerate (masses ``1 +- margin``, and
-every feedback scale the run's schedule passes through, since a fading feedback changes the
-plant the learner sees). It minimises the worst predicted rate
-(:meth:`~ilc.walker.walker_law.WalkerLaw.rate`) over them.
+nominal model's, then the variants the law must also tolerate (masses ``1 +- margin``). It
+minimises the worst predicted rate (:meth:`~ilc.walker.walker_law.WalkerLaw.rate`) over them.
+A fading feedback gets one design per feedback scale (:mod:`ilc.walker.learn_setup`).
 
 * Gain laws (``d``, ``pd``, ``pdm``, ``pi``, and ``q-filter`` around any of them): per-joint gains,
   ``K = diag(theta) K0`` for each of the law's gain matrices, with ``K0 = pinv(CB)`` the

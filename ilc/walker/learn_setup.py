@@ -88,7 +88,10 @@ class LearnSetup:
     feedback : callable or None
         ``feedback(k)``: its scale in step ``k``.
     rates : dict
-        The predicted rates: ``{"initial": ..., "final": ..., "worst": ...}``.
+        The nominal model's predicted rates under the first and the last step's feedback,
+        and the worst over the schedule's scales (``"initial"``, ``"final"``, ``"worst"``:
+        what a run is refused on); designed laws add ``"worst_over_masses"`` (``None`` if
+        every mass variant falls) and ``"masses_that_fall"``.
     design : dict
         What the design chose (gains or weights), JSON-ready.
     gait : object or None
@@ -130,6 +133,8 @@ def choose_reference(model, choices: LearnChoices, params: dict):
     flat = dict(params, slope=0.0)
     kind = choices.reference
     if kind == "pd":
+        if choices.period is not None or choices.step_length is not None:
+            raise InputError("--period and --step-length go with --reference optimised")
         if model.name != THESIS_MODEL:
             raise InputError(
                 f"--reference pd is chapter 6's PD-tracked passive gait of the compass gait; "

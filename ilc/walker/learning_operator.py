@@ -18,6 +18,7 @@ from ilc.learn.laws import LiftedLaw, PDModified, UpdateLaw
 from ilc.walker.lifted_step import lifted_step
 from ilc.walker.reference import WalkerReference
 from ilc.walker.trials import dims
+from ilc.walker.walker_law import WalkerLaw
 
 THESIS_KP_PD = np.array([[0.1, 0.0, 0.0, 0.0], [0.0, 0.1, 0.0, 0.0]])  # section 6.3
 THESIS_KD_PD = np.ones((2, 4))  # section 6.3
@@ -51,7 +52,9 @@ def learning_operator(
     params : dict, optional
         Model parameters (the slope is set to 0 unless given).
     law : ilc.learn.laws.UpdateLaw, optional
-        Any law of the lifted family (``NormOptimal`` uses the lifted step itself).
+        Any law of the lifted family, applied as walk-learn applies it
+        (:class:`ilc.walker.walker_law.WalkerLaw`: ``NormOptimal`` on the trial's lifted plant,
+        with the next start state compensated).
     feedback_gain : float
         The reference feedback's scale.
     k_fb : ndarray, shape (n_u, n_x), optional
@@ -72,7 +75,7 @@ def learning_operator(
     """
     law = law if law is not None else PDModified(kp, kd)
     step = lifted_step(model, reference, params, feedback_gain, k_fb)
-    return assemble(step, law.lifted(step, reference.samples))
+    return WalkerLaw(law, step).operator()
 
 
 def operator_parts(model, reference: WalkerReference, params: Optional[dict] = None):
@@ -195,8 +198,9 @@ def design_gains(
     from scipy.optimize import minimize
 
     params = dict(params or {})
+    masses = {name: float(params.get(name, model.defaults[name])) for name in ("m", "m_h")}
     variants = [params] + [
-        dict(params, m=model.defaults["m"] * s, m_h=model.defaults["m_h"] * s)
+        dict(params, **{name: value * s for name, value in masses.items()})
         for s in (1 - mass_margin, 1 + mass_margin)
     ]
     parts = [operator_parts(model, reference, v) for v in variants]

@@ -33,9 +33,10 @@ class LiftedStep:
         The sample states' ``x(0..M)`` derivatives by ``x0``.
     s_u : ndarray, shape ((M + 1) n, M p)
         Their derivatives by ``u_ff(1..M)`` (causal: block ``(i, j)`` is zero for ``j >= i``).
-    local_a, local_b : ndarray, shapes (M, n, n) and (M, n, p)
-        Each sample's own map ``x(k+1) = A_k x(k) + B_k u(k)`` (closed loop when the step had
-        feedback); the last one's ``x(M)`` is the post-impact state starting the next step.
+    local_a, local_b : ndarray, shapes (K, n, n) and (K, n, p)
+        Each of the ``K`` samples started before the heel strike (``K = M`` for the reference
+        model): its own map ``x(k+1) = A_k x(k) + B_k u(k)`` (closed loop when the step had
+        feedback); the last one's ``x(K)`` is the post-impact state starting the next step.
     """
 
     post: np.ndarray
@@ -85,6 +86,8 @@ def lifted_step(
 ) -> LiftedStep:
     """The responses of the reference step, from one compiled simulation with sensitivities.
 
+    Sampled inputs only (no impulse): the torque samples are indexed by their position.
+
     Parameters
     ----------
     model
@@ -113,10 +116,11 @@ def lifted_step(
     m, ts = reference.samples, reference.sample_time
     n, p = model.n_x, model.n_u
     u_ff = np.asarray(reference.u, dtype=float)
+    seen = []  # the sample states of this step (another model's differ from the reference's)
     step = simulate_step(
         model,
         reference.x0,
-        trial_input(u_ff, reference, feedback_gain, k_fb),
+        trial_input(u_ff, reference, feedback_gain, k_fb, seen),
         params,
         options,
         sensitivities=True,
@@ -138,7 +142,7 @@ def lifted_step(
             s_u[(k + 1) * n : (k + 2) * n, j * p : (j + 1) * p] += block
     if rows < m:  # the missing sample x(M): one more sample of the last phase's dynamics
         k = k_seen - 1
-        x_k, u_k = np.asarray(reference.x[k], dtype=float), step.inputs[k]
+        x_k, u_k = seen[k], step.inputs[k]
         _, a, b = continue_sample(model, step, k, x_k, u_k, ts, options.h, params, sens=True)
         dx = s_x[k * n : (k + 1) * n]
         du = s_u[k * n : (k + 1) * n]

@@ -133,8 +133,9 @@ class PDRun:
 
 
 def history_width(model, samples: int) -> int:
-    """Float64 columns of one history row: ``u`` (``samples * n_u``), ``x0`` and 4 scalars
-    (:data:`HISTORY_SCALARS`)."""
+    """Float64 columns of one history row: ``u`` (``samples * n_u``), ``x0`` and the
+    :data:`HISTORY_SCALARS` (9; checkpoints written with the 4 of earlier versions are
+    refused by their width)."""
     return samples * model.n_u + model.n_x + len(HISTORY_SCALARS)
 
 

@@ -116,7 +116,8 @@ def run_pd(
     )
     chapter6 = setup.k_fb is None and choices.law == "pdm" and choices.reference == "pd"
     if chapter6:  # the thesis quantity, as before
-        operator = learning_operator(model, reference, setup.kp, setup.kd)
+        flat = dict(model_params or {}, slope=0.0)
+        operator = learning_operator(model, reference, setup.kp, setup.kd, flat)
         op_radius = spectral_radius(operator)
     else:
         operator = setup.law.operator()
@@ -150,6 +151,7 @@ def run_pd(
         "kd": None if setup.kd is None else np.asarray(setup.kd).tolist(),
         "model": model.name,
         "model_params": dict(model_params or {}),
+        "reference_digest": reference_digest(reference),
         **choices.settings(),
     }
     state = None
@@ -231,6 +233,15 @@ def run_pd(
         keep_run,
         model_params,
     )
+
+
+def reference_digest(reference) -> str:
+    """SHA-256 of the reference's start state and torques: a checkpoint resumes only against
+    the same reference (a gait file edited between runs is refused)."""
+    import hashlib
+
+    data = np.ascontiguousarray(np.concatenate([reference.x0.ravel(), reference.u.ravel()]))
+    return hashlib.sha256(data.astype("<f8").tobytes()).hexdigest()
 
 
 def _setup(model, choices, prepared, model_params) -> LearnSetup:

@@ -265,7 +265,9 @@ def reference_from_gait(model, gait, samples: Optional[int] = None) -> WalkerRef
         fp = fixed_point(model, gait.x0, ZeroOrderHold(u, ts, after="hold"), gait.params)
     except NoGaitError as exc:
         raise InputError(f"the gait's torques have no periodic step near its start: {exc}")
-    inputs = fp.step.inputs
+    # A step whose heel strike lands a hair past M Ts starts a sample of microseconds: it
+    # holds u(M-1) anyway, so the reference keeps M samples (x(M) is then a measured state).
+    inputs = fp.step.inputs[:m]
     x = reference_states(model, fp.step, fp.state, inputs, ts, gait.params)
     return WalkerReference(
         x,

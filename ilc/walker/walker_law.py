@@ -107,7 +107,7 @@ class WalkerLaw:
     def rate(self, step: LiftedStep = None) -> float:
         """The predicted per-step rate: :func:`learning_rate` of :meth:`operator`."""
         step = step or self.step
-        return learning_rate(self.operator(step), step)
+        return learning_rate(self.operator(step), step, self.lifted(step.samples).retain)
 
     def operator(self, step: LiftedStep = None) -> np.ndarray:
         """The learning operator on ``[x0; U]`` about the reference (``step``: another
@@ -118,7 +118,9 @@ class WalkerLaw:
         g, r = lifted.gain, lifted.retain
         px, pu = step.post[:, :n], step.post[:, n:]
         if self.compensates_start:
-            bottom = np.hstack([-g @ step.s_x @ px, r - g @ (step.s_x @ pu + step.s_u)])
+            # U' = U + G (X* - X(x0, U) - S0 (x0' - x0)), S0 the law's own (nominal) S_x
+            s0 = self.step.s_x
+            bottom = np.hstack([-g @ (step.s_x - s0 + s0 @ px), r - g @ (step.s_u + s0 @ pu)])
         else:
             bottom = np.hstack([-g @ step.s_x, r - g @ step.s_u])
         return np.vstack([step.post, bottom])
@@ -131,15 +133,24 @@ def live_inputs(step: LiftedStep, rtol: float = DEAD_INPUT_RTOL) -> np.ndarray:
     return response > rtol * response.max()
 
 
-def learning_rate(op: np.ndarray, step: LiftedStep) -> float:
+def learning_rate(op: np.ndarray, step: LiftedStep, retain: np.ndarray = None) -> float:
     """The operator's spectral radius over the torque samples that act.
 
     A torque sample that acts nowhere (a knee torque while the knee is locked: its column of
     the lifted step is zero, or a few 1e-8 of the largest) neither learns nor grows, so its
     eigenvalue 1 (``R = I``) is not a learning rate: the operator is restricted to the start
-    state and the live samples (:func:`live_inputs`).
+    state and the live samples (:func:`live_inputs`). Where the law's ``retain`` matrix
+    couples dead samples into live ones (a Q-filter's ``R = Q``) the restriction would be
+    wrong, and the whole operator's radius is returned.
     """
-    keep = np.concatenate([np.ones(step.n, dtype=bool), live_inputs(step)])
+    live = live_inputs(step)
+    keep = np.concatenate([np.ones(step.n, dtype=bool), live])
+    if keep.all():
+        return spectral_radius(op)
+    # Exact only when the law's R does not carry dead samples into live ones (R = I): a
+    # Q-filter's R = Q couples them, and then the whole operator's radius is the rate.
+    if retain is not None and np.any(retain[np.ix_(live, ~live)] != 0):
+        return spectral_radius(op)
     return spectral_radius(op[np.ix_(keep, keep)])
 
 
@@ -169,7 +180,7 @@ def design_norm_optimal(
         for plant in PLANTS:
             for r in r_weights:
                 law = WalkerLaw(NormOptimal(q_weight, r), base, plant)
-                rates = [learning_rate(law.operator(s), s) for s in steps]
+                rates = [law.rate(s) for s in steps]
                 if best is None or max(rates) < best[1]:
                     best = (law, max(rates), rates[0])
     return best

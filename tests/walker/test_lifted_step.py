@@ -30,31 +30,39 @@ def kneed_reference():
     return reference_from_gait(kw, gait)
 
 
-def _trial_map(robot, reference, alpha, k_fb, m):
-    """``[x0; U] -> [x_post; x(0..m-1)]`` of one simulated trial."""
+def _trial_map(robot, reference, alpha, k_fb, m, params=FLAT):
+    """``[x0; U] -> [x_post; x(0..m)]`` of one simulated trial (``x(m)``: the missing
+    sample, or a measured one when the step outlasts ``m Ts``: the same flow either way)."""
     n, p = robot.n_x, robot.n_u
 
     def f(z):
         u = z[n:].reshape(reference.samples, p)
-        trial = run_trial(robot, z[:n], u, reference, FLAT, alpha, k_fb)
-        return np.concatenate([trial.x_post, trial.x_samples[:m].ravel()])
+        trial = run_trial(robot, z[:n], u, reference, params, alpha, k_fb)
+        return np.concatenate([trial.x_post, trial.x_samples[: m + 1].ravel()])
 
     return f
 
 
-@pytest.mark.parametrize("case", ["compass, PD feedback", "kneed, LQR feedback", "kneed, none"])
+HEAVY = {"slope": 0.0, "m": 5.75, "m_h": 11.5}  # the compass gait 15 % heavier
+
+
+@pytest.mark.parametrize(
+    "case",
+    ["compass, PD feedback", "compass, 15 % heavier", "kneed, LQR feedback", "kneed, none"],
+)
 def test_lifted_step_matches_central_differences(case, kneed_reference):
+    params = HEAVY if "heavier" in case else FLAT
     if case.startswith("compass"):
         robot, ref = cg, make_reference(cg)
-        alpha, k_fb = 0.7, joint_pd(cg, 20.0, 4.0, ref)
+        alpha, k_fb = (0.7, joint_pd(cg, 20.0, 4.0, ref)) if "PD" in case else (0.0, None)
     else:
         robot, ref = kw, kneed_reference
         alpha, k_fb = (1.0, periodic_lqr(kw, ref)) if "LQR" in case else (0.0, None)
     n, p, m = robot.n_x, robot.n_u, ref.samples
-    step = lifted_step(robot, ref, FLAT, alpha, k_fb)
+    step = lifted_step(robot, ref, params, alpha, k_fb)
     z0 = np.concatenate([ref.x0, ref.u.ravel()])
-    fd = central_differences(_trial_map(robot, ref, alpha, k_fb, m), z0, 1e-6)
-    analytic = np.vstack([step.post, np.hstack([step.s_x, step.s_u])[: m * n]])
+    fd = central_differences(_trial_map(robot, ref, alpha, k_fb, m, params), z0, 1e-6)
+    analytic = np.vstack([step.post, np.hstack([step.s_x, step.s_u])])
     scale = 1.0 + np.abs(fd).max()
     assert np.abs(fd - analytic).max() < 1e-5 * scale
     # The last sample's own map ends at the post-impact state: the chain of local maps is P_x.
@@ -63,6 +71,25 @@ def test_lifted_step_matches_central_differences(case, kneed_reference):
         chained = a @ chained
     np.testing.assert_allclose(chained, step.post[:, :n], atol=1e-9 * scale)
     assert step.local_b.shape == (m, n, p)
+
+
+def test_norm_optimal_operator_is_the_jacobian_of_the_learning_step_on_another_model():
+    """The law is built on the nominal model; on a 15 % heavier robot its operator must still
+    be the derivative of what one learning step does: run the trial, then ``update``."""
+    ref = make_reference(cg)
+    law = WalkerLaw(NormOptimal(1.0, 1e-5), lifted_step(cg, ref, FLAT))
+    n, p, m = cg.n_x, cg.n_u, ref.samples
+
+    def learning_step(z):
+        x0, u = z[:n], z[n:].reshape(m, p)
+        trial = run_trial(cg, x0, u, ref, HEAVY)
+        e = ref.x[: m + 1] - trial.x_samples[: m + 1]
+        return np.concatenate([trial.x_post, law.update(u, e, trial.x_post - x0).ravel()])
+
+    z0 = np.concatenate([ref.x0, ref.u.ravel()])
+    fd = central_differences(learning_step, z0, 1e-6)
+    op = law.operator(lifted_step(cg, ref, HEAVY))
+    assert np.abs(fd - op).max() < 1e-5 * (1 + np.abs(fd).max())
 
 
 def test_periodic_lqr_stabilises_an_unstable_gait(kneed_reference):
