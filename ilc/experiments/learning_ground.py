@@ -44,7 +44,7 @@ RATE_FLOOR = 1e-10  # RMS errors below this are near the rounding floor: no rate
 RATE_SPAN = 40  # steps the observed rate is read over, ending at the last one above the floor
 ROUGH_H = 0.005  # m: the rough-ground walk
 ROUGH_SEED = 1
-LIMIT_HIGH, LIMIT_RESOLUTION = 0.03, 5e-4  # m: the bisection's range and resolution
+LIMIT_HIGH, LIMIT_RESOLUTION = 0.08, 5e-4  # m: the bisection's range and resolution
 ROUGHNESS = (0.0, 0.001, 0.002, 0.003, 0.005, 0.008, 0.012, 0.016)
 
 

@@ -251,7 +251,7 @@ def _mass_record(name: str, error: float, res) -> Dict:
 
 def _worst_over_masses(res) -> str:
     worst = res.predicted_rates.get("worst_over_masses", res.learning_spectral_radius)
-    return "none: every variant falls" if worst is None else f"{worst:.3g}"
+    return "none: every variant falls" if worst is None else f"{worst:.4f}"
 
 
 STUDIES = (walkers_learning_study, mass_mismatch_study)
