@@ -122,6 +122,7 @@ def learned_result(
         cost_of_transport=cot,
         positive_work=res.positive_work.tolist(),
         impact_energy_lost=res.impact_loss.tolist(),
+        energy_lost_by_impact={name: v.tolist() for name, v in res.energy_lost.items()},
         step_lengths=res.step_length.tolist(),
         terrain=None
         if not choices.roughness

@@ -16,8 +16,8 @@ and the basin of initial torque errors from which learning converges (:func:`tor
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Callable, Dict, Optional
+from dataclasses import dataclass, field
+from typing import Callable, Dict, Optional, Tuple
 
 import numpy as np
 
@@ -95,6 +95,9 @@ class PDRun:
     positive_work, step_length, impact_loss : ndarray, shape (S,)
         Per step: the actuators' positive work (J), the step length (m) and the kinetic
         energy the step's impacts took (J).
+    energy_lost : dict of str to ndarray, shape (S,)
+        Per impact (``knee_strike``, ``heel_strike`` ...), per step: the kinetic energy it
+        took (J; 0 in a step where it did not happen).
     fell : bool
         Whether the run ended in a fall.
     fall : ilc.sim.hybrid.Fall or None
@@ -120,6 +123,7 @@ class PDRun:
     fall: Optional[object] = None
     message: str = ""
     diverged: bool = False
+    energy_lost: Dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def steps_completed(self) -> int:
@@ -132,11 +136,19 @@ class PDRun:
         return float(np.sqrt(np.sum(self.feedback_square[-last:]) / total)) if total > 0 else 0.0
 
 
+def impact_names(model) -> Tuple[str, ...]:
+    """The model's events (its impacts), in cycle order: one history column each."""
+    names = []
+    for phase in model.cycle:
+        names += [e["name"] for e in phase["events"] if e["name"] not in names]
+    return tuple(names)
+
+
 def history_width(model, samples: int) -> int:
-    """Float64 columns of one history row: ``u`` (``samples * n_u``), ``x0`` and the
+    """Float64 columns of one history row: ``u`` (``samples * n_u``), ``x0``, the
     :data:`HISTORY_SCALARS` (9; checkpoints written with the 4 of earlier versions are
-    refused by their width)."""
-    return samples * model.n_u + model.n_x + len(HISTORY_SCALARS)
+    refused by their width) and the energy each impact took (:func:`impact_names`)."""
+    return samples * model.n_u + model.n_x + len(HISTORY_SCALARS) + len(impact_names(model))
 
 
 def pd_ilc(
@@ -232,6 +244,7 @@ def pd_ilc(
     else:
         k_fb = joint_pd(model, fb_gains[0], fb_gains[1], reference)
     options = SimulationOptions(measure_work=True)
+    impacts = impact_names(model)
     if state is None:
         state = {
             "k": 0,
@@ -284,6 +297,7 @@ def pd_ilc(
             step.positive_work,
             step.step_length,
             float(sum(event.energy_lost for event in step.events)),
+            *(sum(ev.energy_lost for ev in step.events if ev.name == name) for name in impacts),
         )
         rows = k + 1
         if not math.isfinite(rms_x) or rms_x > divergence_bound:
@@ -304,6 +318,7 @@ def pd_ilc(
         if on_step:
             on_step(k, state)
     used = hist[:rows]  # copies, so that the preallocated rows can be freed
+    first_impact = m * n_u + n_x + len(HISTORY_SCALARS)
     return PDRun(
         used[:, : m * n_u].reshape(rows, m, n_u).copy(),
         used[:, m * n_u : m * n_u + n_x].copy(),
@@ -312,6 +327,7 @@ def pd_ilc(
         fall,
         message,
         diverged,
+        {name: used[:, first_impact + i].copy() for i, name in enumerate(impacts)},
     )
 
 

@@ -56,6 +56,7 @@ _PD_KEYS = (
     "cost_of_transport",
     "positive_work",
     "impact_energy_lost",
+    "energy_lost_by_impact",
     "step_lengths",
     "terrain",
     "falls",
@@ -150,6 +151,9 @@ class WalkLearnResult:
     cost_of_transport, positive_work, impact_energy_lost, step_lengths : list or None
         pd, per step: positive actuator work over ``m g`` times the step length; the work (J);
         the kinetic energy the step's impacts took (J); the step length (m).
+    energy_lost_by_impact : dict of str to list, or None
+        pd: per impact (``knee_strike``, ``heel_strike`` ...), per step, the kinetic energy it
+        took (J).
     terrain : dict or None
         pd: ``{"roughness": H, "seed": S}`` on rough ground.
     falls : int or None
@@ -213,6 +217,7 @@ class WalkLearnResult:
     cost_of_transport: Optional[List[float]] = None
     positive_work: Optional[List[float]] = None
     impact_energy_lost: Optional[List[float]] = None
+    energy_lost_by_impact: Optional[Dict[str, List[float]]] = None
     step_lengths: Optional[List[float]] = None
     terrain: Optional[Dict[str, float]] = None
     falls: Optional[int] = None

@@ -75,6 +75,10 @@ def check_record(d, steps):
     assert d["terrain"] is None  # flat ground
     assert type(d["falls"]) is int and d["falls"] == int(d["fell"])
     assert d["gait_cost_of_transport"] is None or isinstance(d["gait_cost_of_transport"], float)
+    by_impact = d["energy_lost_by_impact"]
+    assert by_impact and all(len(v) == steps for v in by_impact.values())
+    totals = [sum(v) for v in zip(*by_impact.values())]
+    assert totals == pytest.approx(d["impact_energy_lost"], rel=1e-12, abs=1e-15)
 
 
 def test_defaults_depend_on_the_walker():
@@ -92,6 +96,8 @@ def test_kneed_walker_json_has_every_new_key(capsys):
     assert status == 0 and not d["fell"]
     check_record(d, 30)
     assert d["model"] == "kneed_walker"
+    assert list(d["energy_lost_by_impact"]) == ["knee_strike", "heel_strike"]
+    assert all(v > 0 for v in d["energy_lost_by_impact"]["knee_strike"])  # it locks each step
     assert d["law"] == "norm-optimal" and d["reference"] == "optimised"
     assert d["feedback"] == {"kind": "lqr", "fade": None}
     assert isinstance(d["gait_cost_of_transport"], float)  # an optimised reference has one

@@ -18,7 +18,7 @@ from ilc.walker import history_file, impulse_job, pd_job
 from ilc.walker import job as WL
 from ilc.walker import pd_ilc as PD
 from ilc.walker.learning_operator import design_gains
-from ilc.walker.pd_ilc import HISTORY_SCALARS, history_width
+from ilc.walker.pd_ilc import history_width
 from ilc.walker.reference import make_reference
 
 cg = model("compass_gait")
@@ -153,7 +153,7 @@ MALFORMED = [  # (case, new contents of the state file, part of the message)
     ("chain wrong", _edit_history(chain="0" * 64), "does not match the state"),
     (
         "more chunks than the file",
-        _edit_history(chunks=2, bytes=2 * 56 + 50 * (8 * 2 + 4 + len(HISTORY_SCALARS)) * 8),
+        _edit_history(chunks=2, bytes=2 * 56 + 50 * history_width(cg, 8) * 8),
         "is truncated (chunk 1 of 2)",
     ),
 ]
