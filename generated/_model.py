@@ -55,6 +55,7 @@ class Model:
         self._library = None
         self._serialized: Optional[Dict[str, str]] = None  # function name -> serialised text
         self._serialized_lock = threading.Lock()  # (not _lock: _make_backend holds it)
+        self._b_constant: Optional[bool] = None
         self.backend: Optional[str] = None  # "c" or "casadi" once loaded
         for fname, spec in entry["functions"].items():
             setattr(self, fname, ModelFunction(self, fname, spec))
@@ -158,10 +159,10 @@ class Model:
     @property
     def input_matrix_constant(self) -> bool:
         """Whether ``B`` does not depend on ``q`` (structurally: its Jacobian is empty)."""
-        if "_b_constant" not in self.__dict__:
+        if self._b_constant is None:
             fn = self.casadi_function("input_matrix")
-            self.__dict__["_b_constant"] = fn.jac_sparsity(0, 0).nnz() == 0
-        return self.__dict__["_b_constant"]
+            self._b_constant = fn.jac_sparsity(0, 0).nnz() == 0
+        return self._b_constant
 
     def casadi_function(self, fname: str):
         """The CasADi ``Function`` behind ``fname``, deserialised from ``<model>.casadi``."""

@@ -250,10 +250,11 @@ def cmd_walk_learn(args) -> int:
         from ilc.experiments import chapter6
         from ilc.experiments.learning_figures import walker_learning_figures
 
-        if model.name == "compass_gait":  # chapter 6's figures
-            figures = lambda: chapter6.plot_walk_learn(result, plot_dir)  # noqa: E731
-        else:
-            figures = lambda: walker_learning_figures(model, result, plot_dir, params)  # noqa: E731
+        def figures():
+            if model.name == "compass_gait":  # chapter 6's figures
+                return chapter6.plot_walk_learn(result, plot_dir)
+            return walker_learning_figures(model, result, plot_dir, params)
+
         figure_error = _write_figures(out, figures)
     if gif is not None:
         if result.steps_completed:

@@ -40,6 +40,7 @@ __all__ = ["STUDIES", "norm_optimal_study", "rough_ground_study"]
 SECTION = "learning to walk"
 FLAT = {"slope": 0.0}
 RATE_STEPS = 600
+NORM_OPTIMAL_STEPS = 3000
 RATE_FLOOR = 1e-10  # RMS errors below this are near the rounding floor: no rate is read there
 RATE_SPAN = 40  # steps the observed rate is read over, ending at the last one above the floor
 ROUGH_H = 0.005  # m: the issue's rough-ground walk
@@ -58,10 +59,31 @@ def observed_rate(rms, floor: float = RATE_FLOOR, span: int = RATE_SPAN):
     return float((rms[b] / rms[a]) ** (1.0 / (b - a))), a, b
 
 
+_NORM_OPTIMAL: Dict[str, object] = {}
+
+
+def norm_optimal_run():
+    """The compass gait's chapter-6 run (slope continuation, zero torque) under the designed
+    norm-optimal law, :data:`NORM_OPTIMAL_STEPS` steps: ``(setup, result)``, computed once per
+    process (both studies use it)."""
+    if not _NORM_OPTIMAL:
+        setup = prepare(cg, LearnChoices(law="norm-optimal"))
+        result = walk_learn(
+            cg,
+            "pd",
+            NORM_OPTIMAL_STEPS,
+            choices=LearnChoices(law="norm-optimal"),
+            prepared=setup,
+            keep_run=True,
+        )
+        _NORM_OPTIMAL.update(setup=setup, result=result)
+    return _NORM_OPTIMAL["setup"], _NORM_OPTIMAL["result"]
+
+
 def norm_optimal_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     """Predicted and observed rates of eq. 6.4 (designed) and norm-optimal ILC."""
     pd_setup = prepare(cg, LearnChoices())
-    no_setup = prepare(cg, LearnChoices(law="norm-optimal"))
+    no_setup, learned = norm_optimal_run()
     ref = pd_setup.reference
     fast = WalkerLaw(NormOptimal(1.0, 1e-5), lifted_step(cg, ref, FLAT))
     laws = {
@@ -71,9 +93,9 @@ def norm_optimal_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     }
     runs, predicted, observed = {}, {}, {}
     for label, law in laws.items():
-        res = pd_ilc(cg, ref, RATE_STEPS, None, None, FLAT, u_init=0.99 * ref.u, law=law)
-        runs[label], predicted[label] = res.rms_state_error, law.rate()
-        observed[label] = observed_rate(res.rms_state_error)
+        run = pd_ilc(cg, ref, RATE_STEPS, None, None, FLAT, u_init=0.99 * ref.u, law=law)
+        runs[label], predicted[label] = run.rms_state_error, law.rate()
+        observed[label] = observed_rate(run.rms_state_error)
     convergence_with_rates(
         runs,
         predicted,
@@ -97,17 +119,17 @@ def norm_optimal_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
                 "masses",
             )
         )
-    res = walk_learn(cg, "pd", 1500 if quick else 3000, choices=LearnChoices(law="norm-optimal"))
     out.append(
         record(
             "compass gait, norm-optimal (robust) from zero torque: RMS error first / last",
             SECTION,
             None,
-            [res.rms_state_error[0], res.rms_state_error[-1]],
-            check=not res.fell and (quick or res.converged),
+            [learned.rms_state_error[0], learned.rms_state_error[-1]],
+            check=not learned.fell and learned.converged,
             what="chapter 6's run (slope continuation from -3 deg) converges: the error falls "
             "by 1e4 to below 1e-8",
-            note=f"{res.steps_completed} steps; predicted rate {res.learning_spectral_radius:.4f}",
+            note=f"{learned.steps_completed} steps; predicted rate "
+            f"{learned.learning_spectral_radius:.4f}",
         )
     )
     return out
@@ -116,9 +138,7 @@ def norm_optimal_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 def rough_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     """The compass gait on rough ground: learning gait against the passive and replayed ones."""
     steps = 500 if quick else 2000
-    choices = LearnChoices(law="norm-optimal")
-    setup = prepare(cg, choices)
-    learned = walk_learn(cg, "pd", 3000, choices=choices, prepared=setup, keep_run=True)
+    setup, learned = norm_optimal_run()
     ref, u = setup.reference, learned.run.u[-1]
     slope = {"slope": math.radians(-3.0)}
     passive = fixed_point(cg, THESIS_X0, params=slope)

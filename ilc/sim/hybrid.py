@@ -137,11 +137,9 @@ def simulate_step(
             f"({max_time:g} s, SimulationOptions.max_step_time)"
         )
     if model.multi_phase:
-        step = multi_phase_step(
+        return multi_phase_step(
             model, x_start, step_input, params, options, step_index, sensitivities, ground_height
         )
-        step.ground_height = float(ground_height)
-        return step
     chain = SampleChain(nx, nu) if sensitivities else None
     work = PositiveWork(model, params) if options.measure_work else None
     x = x_start

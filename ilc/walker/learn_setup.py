@@ -96,6 +96,9 @@ class LearnSetup:
         What the design chose (gains or weights), JSON-ready.
     gait : object or None
         The optimised or loaded :class:`~ilc.gait.GaitResult`, if any.
+    chapter6 : bool
+        Chapter 6's run: the compass gait's PD reference, eq. 6.4, no feedback (its rate is
+        the whole learning operator's spectral radius, the thesis' quantity).
     """
 
     reference: WalkerReference
@@ -107,6 +110,7 @@ class LearnSetup:
     rates: Dict[str, float]
     design: Dict = field(default_factory=dict)
     gait: object = None
+    chapter6: bool = False
 
     def feedback_scales(self, steps: int) -> Tuple[float, float]:
         """The feedback's scale in the first and the last step."""
@@ -255,7 +259,7 @@ def prepare(model, choices: LearnChoices, params: Optional[dict] = None) -> Lear
         rates.update(mass_margin=DESIGN_MASS_MARGIN, worst_over_masses=max(masses, default=None))
         if falling:
             rates["masses_that_fall"] = falling
-    return LearnSetup(reference, law, kp, kd, k_fb, feedback, rates, design, gait)
+    return LearnSetup(reference, law, kp, kd, k_fb, feedback, rates, design, gait, chapter6)
 
 
 def terrain_of(choices: LearnChoices):

@@ -232,12 +232,8 @@ def pd_ilc(
     params = dict(params or {})
     params.setdefault("slope", 0.0)
     m, n_u, n_x = reference.samples, model.n_u, model.n_x
-    laws_by_length = {}
-
-    def law_for(length):
-        if length not in laws_by_length:
-            laws_by_length[length] = PDModified(kp, kd).lifted(dims(n_x, n_u, n_x), max(length, 2))
-        return laws_by_length[length]
+    if law is None:  # eq. 6.4: a gain law needs only the plant's dimensions
+        law = WalkerLaw(PDModified(kp, kd), dims(n_x, n_u, n_x))
 
     if fb_matrix is not None:
         k_fb = np.asarray(fb_matrix, dtype=float)
@@ -304,13 +300,9 @@ def pd_ilc(
             message = f"learning diverged in step {k}: RMS state error {rms_x:.3g}"
             diverged = True
             break
-        if length >= 2 and law is not None:
+        if length >= 2:
             u = u.copy()
-            active = law.at(alpha) if hasattr(law, "at") else law  # a scheduled law
-            u[:length] = active.update(u[:length], e, trial.x_post - x0)
-        elif length >= 2:
-            u = u.copy()
-            u[:length] = law_for(length).update(u[:length].ravel(), e.ravel()).reshape(length, n_u)
+            u[:length] = law.at(alpha).update(u[:length], e, trial.x_post - x0)
         x0 = trial.x_post
         state.update(k=k + 1, x0=x0, u=u, n_prev=trial.length)
         if progress:

@@ -35,7 +35,6 @@ from ilc.walker.learn_setup import (
     prepare,
     terrain_of,
 )
-from ilc.walker.learning_operator import learning_operator
 from ilc.walker.lifted_step import lifted_step
 from ilc.walker.pd_ilc import history_width, pd_ilc, slope_continuation
 from ilc.walker.result import WalkLearnResult
@@ -114,14 +113,8 @@ def run_pd(
     check_budget(
         memory_estimate(model, "pd", steps, m), f"walk-learn with {steps} steps", max_memory
     )
-    chapter6 = setup.k_fb is None and choices.law == "pdm" and choices.reference == "pd"
-    if chapter6:  # the thesis quantity, as before
-        flat = dict(model_params or {}, slope=0.0)
-        operator = learning_operator(model, reference, setup.kp, setup.kd, flat)
-        op_radius = spectral_radius(operator)
-    else:
-        operator = setup.law.operator()
-        op_radius = setup.rates["worst"]
+    operator = setup.law.operator()
+    op_radius = spectral_radius(operator) if setup.chapter6 else setup.rates["worst"]
     if op_radius > DIVERGENCE_RADIUS:
         if setup.k_fb is not None:
             n = model.n_x
@@ -255,4 +248,4 @@ def _setup(model, choices, prepared, model_params) -> LearnSetup:
     rate = law.rate()
     rates = {"initial": rate, "final": rate, "worst": rate}
     design = {"kp": np.asarray(kp).tolist(), "kd": np.asarray(kd).tolist()}
-    return LearnSetup(reference, law, kp, kd, None, None, rates, design)
+    return LearnSetup(reference, law, kp, kd, None, None, rates, design, chapter6=True)

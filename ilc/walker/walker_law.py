@@ -56,7 +56,8 @@ class WalkerLaw:
     law : ilc.learn.laws.UpdateLaw
         The law.
     step : LiftedStep
-        The reference step's responses (with the feedback the run starts with).
+        The reference step's responses (with the feedback the run starts with); a gain law
+        that is only applied (not analysed) needs only its dimensions ``n``, ``p``, ``q``.
     plant : {"trial", "cyclic"}
         The norm-optimal law's lifted plant (see the module docstring); others ignore it.
     """
@@ -74,6 +75,11 @@ class WalkerLaw:
     def compensates_start(self) -> bool:
         """Whether the update subtracts the next start state's predicted effect."""
         return isinstance(self.law, NormOptimal) and self.plant == "trial"
+
+    def at(self, scale: float) -> "WalkerLaw":
+        """The law acting under the feedback scale ``scale``: itself (see
+        :class:`ScheduledLaw`)."""
+        return self
 
     def lifted(self, length: int) -> LiftedLaw:
         """The law's matrices for a trial of ``length`` samples (at least 2)."""
