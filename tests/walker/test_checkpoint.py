@@ -462,6 +462,9 @@ def _raise_interrupt(signum, frame):
 def test_an_interrupt_during_a_save_lands_after_it(sig):
     sig = getattr(signal, sig)
     previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    # Python's own SIGINT handler, as in a terminal: a job started in the background by a
+    # shell without job control inherits SIGINT ignored, which the deferral rightly keeps.
+    previous_int = signal.signal(signal.SIGINT, signal.default_int_handler)
     done = []
     try:
         with pytest.raises(KeyboardInterrupt):
@@ -471,4 +474,5 @@ def test_an_interrupt_during_a_save_lands_after_it(sig):
                 done.append("saved")  # not cut short
     finally:
         signal.signal(signal.SIGTERM, previous)
-    assert done == ["saved"] and signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        restored_int = signal.signal(signal.SIGINT, previous_int)
+    assert done == ["saved"] and restored_int is signal.default_int_handler
