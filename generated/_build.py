@@ -37,6 +37,8 @@ from typing import Dict, Iterable, List, Optional, Tuple
 
 HERE = Path(__file__).resolve().parent
 SUPPORT_C = HERE / "_support.c"
+#: Every support source compiled with each model (the build key covers them all).
+SUPPORT_SOURCES = (SUPPORT_C, HERE / "_walk_trial.c")
 CFLAGS = ("-O2", "-fno-math-errno", "-fPIC", "-shared", "-std=c99")
 COMPILE_TIMEOUT_S = 600
 SIDECAR_FORMAT = "ilc-walking-library/2"
@@ -131,7 +133,7 @@ def build_key(c_source: Path, cc: List[str]) -> str:
     h = hashlib.sha256()
     for part in (
         c_source.read_bytes(),
-        SUPPORT_C.read_bytes(),
+        *(src.read_bytes() for src in SUPPORT_SOURCES),
         " ".join(CFLAGS).encode(),
         " ".join(cc).encode(),
         _compiler_identity(tuple(cc)).encode(),
@@ -293,7 +295,7 @@ def _compile(c_source: Path, lib: Path, key: str, cc: List[str]) -> None:
         *CFLAGS,
         f'-DILC_BUILD_KEY="{key}"',
         str(c_source),
-        str(SUPPORT_C),
+        *(str(src) for src in SUPPORT_SOURCES),
         "-o",
         str(tmp),
         "-lm",

@@ -40,6 +40,12 @@ class SimulationOptions:
     upright hip height and ``T = sqrt(l / g)``: ``max_step_time = 10 T`` (3.19 s for the
     compass gait; 10 time units for the simplest walker, whose step takes 3.88) and
     ``min_step_length = 1e-3 l``. Give a number to fix either.
+
+    ``rtol`` (with ``atol``, default ``rtol``) asks for error-controlled integration instead
+    of the fixed-step RK4: Dormand-Prince 5(4) with events located on its dense output, a
+    whole step in one compiled call (``generated/_walk_trial.c``). It serves the learning
+    trials (:func:`ilc.walker.trials.run_trial`); the default stays the RK4, which every
+    chapter-3-6 result and checkpoint was computed with, bit for bit.
     """
 
     h: float = 1e-3
@@ -50,13 +56,19 @@ class SimulationOptions:
     event_tol: float = 1e-13
     record_trajectory: bool = False
     measure_work: bool = False
+    rtol: Optional[float] = None
+    atol: Optional[float] = None
 
     def __post_init__(self):
-        for name in ("h", "chunk_time", "max_step_time", "event_tol"):
+        for name in ("h", "chunk_time", "max_step_time", "event_tol", "rtol", "atol"):
             v = getattr(self, name)
-            if v is None and name == "max_step_time":
+            if v is None and name in ("max_step_time", "rtol", "atol"):
                 continue
             positive_finite(v, f"SimulationOptions.{name}")
+        if self.atol is not None and self.rtol is None:
+            raise InputError("SimulationOptions.atol needs rtol (error-controlled integration)")
+        if self.rtol is not None and not 1e-14 <= self.rtol <= 1e-2:
+            raise InputError(f"SimulationOptions.rtol must lie in [1e-14, 1e-2], got {self.rtol:g}")
         if self.min_step_length is not None and not self.min_step_length >= 0:
             raise InputError("SimulationOptions.min_step_length must be >= 0")
 

@@ -56,11 +56,16 @@ class LearnChoices:
     roughness: float = 0.0
     seed: int = 0
     inner_law: str = "pdm"
+    #: Error-controlled integration of every trial (``None``: the fixed-step RK4).
+    rtol: Optional[float] = None
 
     def settings(self) -> Dict:
-        """The choices as JSON (checkpoints compare them)."""
+        """The choices as JSON (checkpoints compare them; ``rtol`` only when set, so that
+        checkpoints written before it existed still resume)."""
         fb = list(self.feedback) if isinstance(self.feedback, tuple) else self.feedback
+        extra = {} if self.rtol is None else {"rtol": self.rtol}
         return {
+            **extra,
             "law": self.law,
             "reference": self.reference,
             "period": self.period,

@@ -170,6 +170,7 @@ def pd_ilc(
     law: Optional[WalkerLaw] = None,
     fb_matrix: Optional[np.ndarray] = None,
     terrain: Optional[Callable[[int], float]] = None,
+    rtol: Optional[float] = None,
 ) -> PDRun:
     """Cyclic ILC over whole steps, through the impacts: eq. 6.4 (modified PD) by default,
     any lifted law with ``law``.
@@ -216,6 +217,9 @@ def pd_ilc(
         The feedback gain itself (a periodic LQR's), instead of ``fb_gains``.
     terrain : callable, optional
         ``terrain(k)``: the foothold height (m) of step ``k`` (rough ground); default flat.
+    rtol : float, optional
+        Integrate every trial with error control (``atol = rtol``; one compiled call per
+        step, :class:`~ilc.sim.steps.SimulationOptions`); default the fixed-step RK4.
 
     Returns
     -------
@@ -239,7 +243,7 @@ def pd_ilc(
         k_fb = np.asarray(fb_matrix, dtype=float)
     else:
         k_fb = joint_pd(model, fb_gains[0], fb_gains[1], reference)
-    options = SimulationOptions(measure_work=True)
+    options = SimulationOptions(measure_work=True, rtol=rtol)
     impacts = impact_names(model)
     if state is None:
         state = {

@@ -192,6 +192,7 @@ def run_pd(
             feedback=setup.feedback,
             fb_matrix=setup.k_fb,
             terrain=terrain_of(choices),
+            rtol=choices.rtol,
         )
         if path is not None and state["k"] > saved[0]:
             save()  # a fall or divergence: keep the last completed step too

@@ -17,6 +17,7 @@ from typing import List, Optional
 
 import numpy as np
 
+from ilc.sim.compiled_step import compiled_step
 from ilc.sim.hybrid import SimulationOptions, simulate_step
 from ilc.sim.inputs import SampledFeedback
 from ilc.sim.multiphase import first_phase
@@ -165,7 +166,9 @@ def run_trial(
         The feedback gain (one, or one per sample); needed when ``feedback_gain`` is non-zero.
     options : ilc.sim.hybrid.SimulationOptions
         Integration options (``options.h`` also sets the missing sample's step); with
-        ``measure_work`` the step carries its positive work.
+        ``measure_work`` the step carries its positive work. With ``options.rtol`` the
+        whole trial runs in one compiled, error-controlled call
+        (:func:`ilc.sim.compiled_step.compiled_step`), missing sample included.
     step_index : int
         The step's index, for fall reports.
     ground_height : float
@@ -185,6 +188,16 @@ def run_trial(
         A state, torque sample or parameter is invalid.
     """
     m, ts = reference.samples, reference.sample_time
+    if options.rtol is not None:  # the whole step in one compiled call
+        gain = None if k_fb is None or not feedback_gain else k_fb
+        step, out = compiled_step(
+            model, x0, u_ff, ts, reference.x, gain, feedback_gain, params, options,
+            step_index, ground_height,
+        )
+        return Trial(
+            out.samples, out.u_applied, step.x_post, step.t_impact, len(out.u_applied),
+            out.fb_square, step,
+        )
     seen: List[np.ndarray] = []
     fb = [0.0]
     step_input = trial_input(u_ff, reference, feedback_gain, k_fb, seen, fb)
