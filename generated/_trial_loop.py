@@ -159,8 +159,9 @@ def _own(cfun, keep: list) -> _Fun:
     arg, res = (_P * sz_arg)(), (_P * sz_res)()
     iw, w = np.zeros(sz_iw, dtype=np.int64), np.zeros(sz_w)
     keep += [arg, res, iw, w]
-    return _Fun(cfun._fptr, ctypes.addressof(arg), ctypes.addressof(res), iw.ctypes.data,
-                w.ctypes.data)
+    return _Fun(
+        cfun._fptr, ctypes.addressof(arg), ctypes.addressof(res), iw.ctypes.data, w.ctypes.data
+    )
 
 
 def _first_phase(model) -> int:
@@ -191,8 +192,9 @@ class TrialLoop:
         The largest step (s).
     """
 
-    def __init__(self, model, params, min_step, min_hip, max_time, rtol, atol, event_tol,
-                 max_h=math.inf):
+    def __init__(
+        self, model, params, min_step, min_hip, max_time, rtol, atol, event_tol, max_h=math.inf
+    ):
         if not model.is_walker:
             raise InputError(f"model {model.name!r} declares no contacts: no trial loop")
         if model.load() != "c":
@@ -253,20 +255,33 @@ class TrialLoop:
             return ctypes.addressof(a)
 
         self._walker = _Walker(
-            nx, nu, nq, len(phases), _first_phase(model),
-            addr(arrays["dyn"]), addr(arrays["mon"]), addr(arrays["kinds"]),
-            addr(arrays["n_ev"]), addr(arrays["start"]), addr(arrays["imp"]),
-            addr(arrays["nxt"]), self.params.ctypes.data,
+            nx,
+            nu,
+            nq,
+            len(phases),
+            _first_phase(model),
+            addr(arrays["dyn"]),
+            addr(arrays["mon"]),
+            addr(arrays["kinds"]),
+            addr(arrays["n_ev"]),
+            addr(arrays["start"]),
+            addr(arrays["imp"]),
+            addr(arrays["nxt"]),
+            self.params.ctypes.data,
             None if b_const is None else b_const.ctypes.data,
             None if b_fun is None else ctypes.addressof(b_fun),
-            float(min_step), float(min_hip), float(max_time), float(rtol), float(atol),
-            float(event_tol), float(max_h),
+            float(min_step),
+            float(min_hip),
+            float(max_time),
+            float(rtol),
+            float(atol),
+            float(event_tol),
+            float(max_h),
         )
         self.max_time = float(max_time)
         self._fn = model.dynamics._backend()._library.lib.ilc_walk_trial
         self._fn.restype, self._fn.argtypes = _INT, [_P, _P]
         self._bufs = {}
-        self.h = 0.0  # the last step size: the next trial starts from it
 
     def _buffers(self, m, ts):
         key = (m, ts)
@@ -338,16 +353,19 @@ class TrialLoop:
         tr.event_id, tr.event_t = b["eid"].ctypes.data, b["et"].ctypes.data
         tr.event_pre, tr.event_post = b["epre"].ctypes.data, b["epost"].ctypes.data
         tr.fall_x = b["fall"].ctypes.data
+        tr.h = 0.0  # each trial chooses its first step: a trial depends on its inputs alone
         with self._lock:
-            tr.h = self.h
             if self._fn(ctypes.byref(self._walker), ctypes.byref(tr)):
                 raise RuntimeError(f"{model.name}: a generated function reported an error")
-            self.h = tr.h
         k = int(tr.k_started)
         n_ev = int(tr.n_events_out)
         events = [
-            (self.event_names[int(b["eid"][i])], float(b["et"][i]), b["epre"][i].copy(),
-             b["epost"][i].copy())
+            (
+                self.event_names[int(b["eid"][i])],
+                float(b["et"][i]),
+                b["epre"][i].copy(),
+                b["epost"][i].copy(),
+            )
             for i in range(n_ev)
         ]
         ok = tr.status == 0

@@ -72,7 +72,8 @@ typedef struct {
   double fall_t;
   double* fall_x;           /* nx */
   cint n_evals, n_accepted, n_rejected;
-  double h;                 /* in: first step guess (<= 0: choose); out: the last step size */
+  double h;                 /* in: the first step (<= 0: Hairer's choice, as scipy's); out: the
+                               last step size */
 } ilc_trial;
 
 /* Dormand-Prince 5(4) (Dormand & Prince 1980) with Shampine's quartic dense output: the
@@ -172,25 +173,24 @@ static int crossed(int kind, int i, const double* m0, const double* m1, double o
   return armed[i] && m0[1 + 2 * i] > offset && m1[1 + 2 * i] <= offset;
 }
 
-static double guard_value(int kind, int i, const double* row, double offset) {
-  return (kind == 0 ? row[0] : row[1 + 2 * i]) - offset;
-}
+/* The monitor column of event i's guard. */
+static int guard_col(int kind, int i) { return kind == 0 ? 0 : 1 + 2 * i; }
 
-/* The event's theta in (0, 1] on the dense output: Illinois regula falsi, g(0) > 0 >= g(1). */
-static int locate(const ilc_walker* wk, int phase, int i, const double* y, double h,
+/* Where monitor column col falls to offset inside the step (y, h, K), on the dense output:
+   Illinois regula falsi on g(theta) = row[col] - offset, g(0) = g0 > 0 >= g(1) = g1.
+   theta (the first point found on or past the level) and the state there. */
+static int locate(const ilc_walker* wk, int phase, int col, const double* y, double h,
                   double K[7][ILC_MAX_NX], double g0, double g1, double offset, double* theta,
                   double* x_at) {
-  const int kind = wk->monitor_kind[phase];
   double lo = 0.0, hi = 1.0, glo = g0, ghi = g1, row[ILC_MAX_MON];
   int side = 0;
   const double tol = wk->event_tol / (h > 0 ? h : 1.0);
-  double t = hi;
   for (int it = 0; it < 100 && hi - lo > tol; ++it) {
-    t = (glo * hi - ghi * lo) / (glo - ghi);
+    double t = (glo * hi - ghi * lo) / (glo - ghi);
     if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
     dense(wk->nx, y, h, K, t, x_at);
     if (call2(&wk->monitor[phase], x_at, wk->params, row)) return 1;
-    double g = guard_value(kind, i, row, offset);
+    double g = row[col] - offset;
     if (g > 0) {
       lo = t, glo = g;
       if (side == -1) ghi *= 0.5;
@@ -202,7 +202,7 @@ static int locate(const ilc_walker* wk, int phase, int i, const double* y, doubl
       if (g == 0) break;
     }
   }
-  *theta = hi; /* on or past the guard, as the RK4 loop's root */
+  *theta = hi;
   dense(wk->nx, y, h, K, hi, x_at);
   return 0;
 }
@@ -275,6 +275,36 @@ static int free_flight(const ilc_walker* wk, ilc_trial* tr, int phase, const dou
   return 0;
 }
 
+/* Hairer's initial step (scipy's select_initial_step, error order 4) for (x, u) over span;
+   f0 = f(x, u). One more evaluation. */
+static int initial_step(const ilc_walker* wk, ilc_trial* tr, const ilc_fun* f, const double* x,
+                        const double* u, const double* f0, double span, double* h_out) {
+  const cint nx = wk->nx;
+  double y1[ILC_MAX_NX], f1[ILC_MAX_NX], d0 = 0.0, d1 = 0.0, d2 = 0.0;
+  for (cint i = 0; i < nx; ++i) {
+    double sc = wk->atol + fabs(x[i]) * wk->rtol;
+    d0 += (x[i] / sc) * (x[i] / sc);
+    d1 += (f0[i] / sc) * (f0[i] / sc);
+  }
+  d0 = sqrt(d0 / (double)nx);
+  d1 = sqrt(d1 / (double)nx);
+  double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+  if (h0 > span) h0 = span;
+  for (cint i = 0; i < nx; ++i) y1[i] = x[i] + h0 * f0[i];
+  if (call3(f, y1, u, wk->params, f1)) return 1;
+  tr->n_evals++;
+  for (cint i = 0; i < nx; ++i) {
+    double sc = wk->atol + fabs(x[i]) * wk->rtol;
+    d2 += ((f1[i] - f0[i]) / sc) * ((f1[i] - f0[i]) / sc);
+  }
+  d2 = sqrt(d2 / (double)nx) / h0;
+  double h1 = (d1 <= 1e-15 && d2 <= 1e-15) ? fmax(1e-6, h0 * 1e-3)
+                                            : pow(0.01 / fmax(d1, d2), 0.2);
+  double h = fmin(100 * h0, h1);
+  *h_out = fmin(h, fmin(span, wk->max_h));
+  return 0;
+}
+
 /* One step from x0 until the heel strike (status 0) or a fall (status > 0). Returns nonzero
    only when a generated function reports an error. */
 int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
@@ -284,7 +314,7 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
   double K[7][ILC_MAX_NX], m0[ILC_MAX_MON], m1[ILC_MAX_MON];
   int armed[16];
   int phase = wk->first_phase;
-  double t = 0.0, h = tr->h > 0 ? tr->h : 1e-3;
+  double t = 0.0, h = tr->h;
   memcpy(x, tr->x0, (size_t)nx * sizeof(double));
   tr->fb_square = tr->positive_work = tr->net_work = 0.0;
   tr->n_events_out = tr->n_evals = tr->n_accepted = tr->n_rejected = 0;
@@ -315,6 +345,9 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
     const double t_end = (double)(k + 1) * tr->ts;
     if (call3(&wk->dynamics[phase], x, u, wk->params, K[0])) return 1;
     tr->n_evals++;
+    if (k == 0 && !(h > 0) &&
+        initial_step(wk, tr, &wk->dynamics[phase], x, u, K[0], tr->ts, &h))
+      return 1;
     int heel = 0;
     while (t < t_end) {
       const ilc_fun* f = &wk->dynamics[phase];
@@ -369,8 +402,8 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
         const double off = is_heel ? tr->ground : 0.0;
         if (!crossed(kind, i, m0, m1, off, wk->min_step, armed)) continue;
         double th;
-        if (locate(wk, phase, i, x, hs, K, guard_value(kind, i, m0, off),
-                   guard_value(kind, i, m1, off), off, &th, xe))
+        const int col = guard_col(kind, i);
+        if (locate(wk, phase, col, x, hs, K, m0[col] - off, m1[col] - off, off, &th, xe))
           return 1;
         if (th < theta_hit) theta_hit = th, hit = i;
       }
@@ -408,10 +441,17 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
         continue;
       }
       int code = fall_code(kind, m1, wk->min_hip);
-      if (code) {
-        tr->status = code;
-        t += hs;
-        memcpy(x, ynew, (size_t)nx * sizeof(double));
+      if (code) { /* located like an event: the hip's first crossing of its limit */
+        const int col = kind == 0 ? 2 : 0;
+        const double level = (wk->min_hip > 0 && m0[col] > wk->min_hip) ? wk->min_hip : 0.0;
+        double th = 1.0;
+        memcpy(xe, ynew, (size_t)nx * sizeof(double));
+        if (m0[col] > level && m1[col] <= level &&
+            locate(wk, phase, col, x, hs, K, m0[col] - level, m1[col] - level, level, &th, xe))
+          return 1;
+        tr->status = level > 0 ? 2 : code;
+        t += th * hs;
+        memcpy(x, xe, (size_t)nx * sizeof(double));
         goto fell;
       }
       if (add_work(wk, tr, x, hs, K, 1.0, ynew, u)) return 1;

@@ -121,6 +121,17 @@ def positive_float(text: str) -> float:
     return value
 
 
+def tolerance(text: str) -> float:
+    """An integration tolerance: a number in ``[1e-14, 1e-2]``."""
+    value = finite_float(text)
+    if not 1e-14 <= value <= 1e-2:
+        raise argparse.ArgumentTypeError(
+            f"a tolerance must lie in [1e-14, 1e-2] (double precision cannot deliver less), "
+            f"got {text!r}"
+        )
+    return value
+
+
 def state_vector(text: str) -> List[float]:
     """``q1,q2,dq1,dq2`` (one number per state of the model) -> finite floats; the count is
     checked against the model by the job."""

@@ -2,7 +2,9 @@
 against the same learning loop built on ``solve_ivp`` steps, the loop a user would write.
 
 Ours: :func:`ilc.walker.job.run` (norm-optimal law, periodic LQR feedback, the gait optimiser's
-gait), prepared once outside the timing. The baseline integrates every ZOH torque sample with
+gait), prepared once outside the timing, every trial one compiled call with error control at
+``rtol = atol = 1e-9`` (``--rtol``: Dormand-Prince 5(4), the method of ``solve_ivp``'s RK45,
+:mod:`ilc.sim.compiled_step`). The baseline integrates every ZOH torque sample with
 ``solve_ivp`` RK45 on the generated dynamics called from Python (the sample's torque from the
 same feedback law at the sample start), a terminal heel-strike event, the generated impact
 map, the missing sample by one more sample without the event, and the same law update. It is
@@ -11,7 +13,9 @@ timed over a few steps and extrapolated.
 The headline baseline runs at ``rtol = atol = 1e-12``, as the compass gait's ``walk_learn_<n>``
 entries do (both sides' post-impact errors against a DOP853 rtol 1e-13 run are reported). The
 entry also gives ``matched_ratio``: against the loosest tolerance whose error is no worse than
-ours, the ratio a user who tunes ``solve_ivp`` down to our accuracy would see.
+ours, the ratio a user who tunes ``solve_ivp`` down to our accuracy would see, and
+``same_tolerance_ratio``: against ``solve_ivp`` RK45 at our own tolerance, the same method and
+the same error control, so the ratio is the implementation's alone.
 """
 
 from __future__ import annotations
@@ -24,8 +28,14 @@ import numpy as np
 from ilc.app.bench_timing import best, entry
 
 STEPS = 1000
+OURS_RTOL = 1e-9
 CHOICES = dict(
-    law="norm-optimal", reference="optimised", period=0.6, step_length=0.45, feedback="lqr"
+    law="norm-optimal",
+    reference="optimised",
+    period=0.6,
+    step_length=0.45,
+    feedback="lqr",
+    rtol=OURS_RTOL,
 )
 PARAMS = {"slope": 0.0}
 MIN_FOOT_AHEAD = 1e-3  # m: the heel strike counts once the swing foot is ahead
@@ -115,6 +125,7 @@ def bench_walkers(quick: bool) -> List[Dict]:
         state error reduction and final feedback share, and the baseline's tolerance.
     """
     import generated
+    from ilc.sim.steps import SimulationOptions
     from ilc.walker.job import run as walk_learn
     from ilc.walker.learn_setup import LearnChoices, prepare
     from ilc.walker.trials import run_trial
@@ -124,7 +135,8 @@ def bench_walkers(quick: bool) -> List[Dict]:
     setup = prepare(fl, choices)
     ref = setup.reference
     exact = solve_ivp_trial(fl, ref.x0, ref.u, setup, "DOP853", 1e-13)[0]
-    ours_x = run_trial(fl, ref.x0, ref.u, ref, PARAMS, 1.0, setup.k_fb).x_post
+    options = SimulationOptions(rtol=OURS_RTOL)
+    ours_x = run_trial(fl, ref.x0, ref.u, ref, PARAMS, 1.0, setup.k_fb, options).x_post
     ours_err = float(np.max(np.abs(ours_x - exact)))
 
     def error_at(tol):
@@ -140,6 +152,7 @@ def bench_walkers(quick: bool) -> List[Dict]:
     n_base = 2 if quick else 4
     per_step = best(lambda: baseline_steps(fl, setup, n_base, tol), 1) / n_base
     matched_step = best(lambda: baseline_steps(fl, setup, 2, matched_tol), 1) / 2
+    same_step = best(lambda: baseline_steps(fl, setup, 2, OURS_RTOL), 1) / 2
     t0 = time.perf_counter()
     res = walk_learn(fl, "pd", STEPS, choices=choices, prepared=setup)
     ours = time.perf_counter() - t0
@@ -158,6 +171,9 @@ def bench_walkers(quick: bool) -> List[Dict]:
             matched_tolerance=matched_tol,
             matched_error=matched_err,
             matched_ratio=matched_step * STEPS / ours,
+            same_tolerance_ratio=same_step * STEPS / ours,
+            same_tolerance_error=error_at(OURS_RTOL),
+            ours_rtol=OURS_RTOL,
             steps_per_s=STEPS / ours,
             state_error_reduction=res.state_error_reduction,
             feedback_share=res.feedback_share,

@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from ilc.app.argtypes import add_terrain_options, positive_float
+from ilc.app.argtypes import add_terrain_options, positive_float, tolerance
 from ilc.errors import InputError
 from ilc.walker.law_design import Q_FILTER_INNERS, WALKER_LAWS
 from ilc.walker.learn_setup import THESIS_MODEL, LearnChoices
@@ -104,6 +104,14 @@ def add_walk_learn_options(p) -> None:
         help="pd: keep the feedback (none, the default) or hold it HOLD steps, then fade it "
         "to zero over FADE steps",
     )
+    p.add_argument(
+        "--rtol",
+        type=tolerance,
+        default=None,
+        help="integrate every trial with error control at this relative (and absolute) "
+        "tolerance: Dormand-Prince 5(4), one compiled call per step (default: the fixed-step "
+        "RK4, h = 1 ms, which every published result and checkpoint used)",
+    )
     add_terrain_options(p)
 
 
@@ -121,6 +129,7 @@ def learn_choices(args, model_name: str) -> LearnChoices:
                 ("--step-length", args.step_length),
                 ("--feedback-gains", args.feedback_gains),
                 ("--feedback-fade", args.feedback_fade),
+                ("--rtol", args.rtol),
             )
             if value is not None
         ]
@@ -148,4 +157,5 @@ def learn_choices(args, model_name: str) -> LearnChoices:
         roughness=args.terrain_roughness,
         seed=args.seed,
         inner_law=args.inner_law or "pdm",
+        rtol=args.rtol,
     )

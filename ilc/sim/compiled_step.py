@@ -7,10 +7,12 @@ events are located on the dense output, and the step comes back as the same
 :class:`~ilc.sim.steps.Step` the RK4 simulator returns, plus the trial's sample states and its
 missing sample (:class:`generated._trial_loop.TrialOutcome`).
 
-What differs from the RK4 path, on purpose: the step size adapts (one step size is carried
-from trial to trial, so a learning run does not restart the controller every step), and the
-positive work is Simpson's rule on the dense output. Sensitivities are not computed here: the
-lifted operators of a learning law come from the RK4 simulator once, before the run.
+What differs from the RK4 path, on purpose: the step size adapts (chosen afresh at the start
+of each step, as ``solve_ivp`` does, and carried across the samples within it, so that a
+trial depends on its inputs alone and a resumed run repeats the uninterrupted one bit for
+bit), and the positive work is Simpson's rule on the dense output. Sensitivities are not
+computed here: the lifted operators of a learning law come from the RK4 simulator once,
+before the run.
 """
 
 from __future__ import annotations

@@ -133,6 +133,7 @@ def learned_result(
         gait_cost_of_transport=None
         if setup.gait is None
         else float(getattr(setup.gait, "cost_of_transport", math.nan)),
+        integrator=integrator_record(choices.rtol),
     )
     if len(rms):
         learned = _learned_input(setup, res)
@@ -140,6 +141,14 @@ def learned_result(
         if not res.fell:
             _analyse_learned_gait(model, learned, res, params, out)
     return out
+
+
+def integrator_record(rtol) -> dict:
+    """How the trials were integrated: the fixed-step RK4 (``h``, s) or Dormand-Prince 5(4)
+    with error control (``rtol = atol``)."""
+    if rtol is None:
+        return {"method": "rk4", "h": SimulationOptions().h}
+    return {"method": "dopri5", "rtol": rtol, "atol": rtol}
 
 
 def _feedback_record(setup, choices) -> dict:

@@ -63,6 +63,7 @@ _PD_KEYS = (
     "reference_cost_of_transport",
     "final_cost_of_transport",
     "gait_cost_of_transport",
+    "integrator",
 )
 _OPTIONAL_KEYS = (
     "fixed_point",
@@ -161,6 +162,9 @@ class WalkLearnResult:
     reference_cost_of_transport, final_cost_of_transport, gait_cost_of_transport
         pd: the reference step's cost of transport under ``u*``, the mean over the final 10
         steps, and the optimiser's own value for an optimised reference.
+    integrator : dict or None
+        pd: how the trials were integrated: ``{"method": "rk4", "h": ...}`` (the default) or
+        ``{"method": "dopri5", "rtol": ..., "atol": ...}`` (``--rtol``).
     kp, kd : list of list of float, shape (n_u, n_x), or None
         pd: the gains used.
     fixed_point, fixed_point_stable, fixed_point_distance, period, fixed_point_error
@@ -224,6 +228,7 @@ class WalkLearnResult:
     reference_cost_of_transport: Optional[float] = None
     final_cost_of_transport: Optional[float] = None
     gait_cost_of_transport: Optional[float] = None
+    integrator: Optional[Dict[str, Any]] = None
     run: Any = None
     reference: Any = None
     learned_input: Any = None

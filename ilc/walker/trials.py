@@ -191,12 +191,26 @@ def run_trial(
     if options.rtol is not None:  # the whole step in one compiled call
         gain = None if k_fb is None or not feedback_gain else k_fb
         step, out = compiled_step(
-            model, x0, u_ff, ts, reference.x, gain, feedback_gain, params, options,
-            step_index, ground_height,
+            model,
+            x0,
+            u_ff,
+            ts,
+            reference.x,
+            gain,
+            feedback_gain,
+            params,
+            options,
+            step_index,
+            ground_height,
         )
         return Trial(
-            out.samples, out.u_applied, step.x_post, step.t_impact, len(out.u_applied),
-            out.fb_square, step,
+            out.samples,
+            out.u_applied,
+            step.x_post,
+            step.t_impact,
+            len(out.u_applied),
+            out.fb_square,
+            step,
         )
     seen: List[np.ndarray] = []
     fb = [0.0]

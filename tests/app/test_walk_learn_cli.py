@@ -103,6 +103,15 @@ def test_kneed_walker_json_has_every_new_key(capsys):
     assert isinstance(d["gait_cost_of_transport"], float)  # an optimised reference has one
     assert d["reference_gait"]["period"] == pytest.approx(0.56, rel=1e-6)
     assert d["rms_state_error"][-1] < d["rms_state_error"][0]
+    assert d["integrator"] == {"method": "rk4", "h": 1e-3}
+
+
+def test_rtol_integrates_every_trial_with_error_control(capsys):
+    status, d = walk_learn(capsys, *KNEED, "--steps", "30", "--rtol", "1e-9")
+    assert status == 0 and not d["fell"]
+    check_record(d, 30)
+    assert d["integrator"] == {"method": "dopri5", "rtol": 1e-9, "atol": 1e-9}
+    assert d["rms_state_error"][-1] < d["rms_state_error"][0]
 
 
 def test_plot_dir_writes_the_walker_figures(capsys, tmp_path):
@@ -143,6 +152,8 @@ def test_learning_from_a_saved_gait_file(capsys, tmp_path):
         (["--feedback-gains", "1,x"], ["--feedback-gains", "'1,x'"]),
         (["--param", "slope=0.1"], ["--param slope", "flat ground"]),
         (["--law", "bogus"], ["--law", "'bogus'"]),
+        (["--rtol", "1e-20"], ["--rtol", "[1e-14, 1e-2]"]),
+        (["--rtol", "abc"], ["--rtol", "'abc'"]),
     ],
 )
 def test_bad_walk_learn_options_fail_in_one_line(capsys, argv, words):

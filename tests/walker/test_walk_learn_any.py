@@ -147,6 +147,9 @@ CHECKPOINT_CASES = {
     "kneed_walker": (kw, KNEED, "kneed_setup"),
     "five_link": (fl, FIVE_LINK, "five_link_setup"),
     "compass_gait_torso": (cgt, TORSO, "torso_setup"),
+    # Error-controlled trials (--rtol): the step size is chosen afresh in every trial.
+    "five_link_rtol": (fl, optimised(0.6, 0.45, rtol=1e-9), "five_link_setup"),
+    "kneed_walker_rtol": (kw, optimised(0.56, 0.47, rtol=1e-8), "kneed_setup"),
 }
 
 
