@@ -37,6 +37,9 @@ typedef struct {
   const double* b_const;    /* nq x nu row-major input matrix, or NULL: b_fun(q, params) */
   const ilc_fun* b_fun;     /* column-major nq x nu */
   double min_step, min_hip, max_time, rtol, atol, event_tol, max_h;
+  int method;               /* 5: Dormand-Prince 5(4); 8: Dormand-Prince 8(5,3) */
+  const ilc_fun* energy;    /* (x, params) -> (kinetic, potential) */
+  const ilc_fun* swing_foot; /* (q, params) -> (x, y) */
 } ilc_walker;
 
 /* What one trial does (inputs) and what it returned (outputs). */
@@ -74,6 +77,9 @@ typedef struct {
   cint n_evals, n_accepted, n_rejected;
   double h;                 /* in: the first step (<= 0: Hairer's choice, as scipy's); out: the
                                last step size */
+  int missing;              /* compute the missing sample (learning trials) */
+  double* event_energy;     /* max_events x 3: kinetic before, after, potential */
+  double step_length;       /* the swing foot's x at the heel strike */
 } ilc_trial;
 
 /* Dormand-Prince 5(4) (Dormand & Prince 1980) with Shampine's quartic dense output: the
@@ -101,8 +107,42 @@ static const double DP_P[7][4] = {
     {0, -282668133.0 / 205662961, 2019193451.0 / 616988883, -1453857185.0 / 822651844},
     {0, 40617522.0 / 29380423, -110615467.0 / 29380423, 69997945.0 / 29380423}};
 
+/* Dormand-Prince 8(5,3) (Hairer, Norsett & Wanner, DOP853): the 12 stages, weights and the
+   5th- and 3rd-order error estimators, as in scipy.integrate's dop853_coefficients. */
+static const double D8_A[12][12] = {
+    {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.05260015195876773, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.0197250569845379, 0.0591751709536137, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.02958758547680685, 0.0, 0.08876275643042054, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.2413651341592667, 0.0, -0.8845494793282861, 0.924834003261792, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.037037037037037035, 0.0, 0.0, 0.17082860872947386, 0.12546768756682242, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.037109375, 0.0, 0.0, 0.17025221101954405, 0.06021653898045596, -0.017578125, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.03709200011850479, 0.0, 0.0, 0.17038392571223998, 0.10726203044637328, -0.015319437748624402, 0.008273789163814023, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.6241109587160757, 0.0, 0.0, -3.3608926294469414, -0.868219346841726, 27.59209969944671, 20.154067550477894, -43.48988418106996, 0.0, 0.0, 0.0, 0.0},
+    {0.47766253643826434, 0.0, 0.0, -2.4881146199716677, -0.590290826836843, 21.230051448181193, 15.279233632882423, -33.28821096898486, -0.020331201708508627, 0.0, 0.0, 0.0},
+    {-0.9371424300859873, 0.0, 0.0, 5.186372428844064, 1.0914373489967295, -8.149787010746927, -18.52006565999696, 22.739487099350505, 2.4936055526796523, -3.0467644718982196, 0.0, 0.0},
+    {2.273310147516538, 0.0, 0.0, -10.53449546673725, -2.0008720582248625, -17.9589318631188, 27.94888452941996, -2.8589982771350235, -8.87285693353063, 12.360567175794303, 0.6433927460157636, 0.0}};
+static const double D8_B[12] = {0.054293734116568765, 0.0, 0.0, 0.0, 0.0, 4.450312892752409, 1.8915178993145003, -5.801203960010585, 0.3111643669578199, -0.1521609496625161, 0.20136540080403034, 0.04471061572777259};
+static const double D8_C[12] = {0.0, 0.05260015195876773, 0.0789002279381516, 0.1183503419072274, 0.2816496580927726, 0.3333333333333333, 0.25, 0.3076923076923077, 0.6512820512820513, 0.6, 0.8571428571428571, 1.0};
+static const double D8_E3[13] = {-0.18980075407240762, 0.0, 0.0, 0.0, 0.0, 4.450312892752409, 1.8915178993145003, -5.801203960010585, -0.4226823213237919, -0.1521609496625161, 0.20136540080403034, 0.02265179219836082, 0.0};
+static const double D8_E5[13] = {0.01312004499419488, 0.0, 0.0, 0.0, 0.0, -1.2251564463762044, -0.4957589496572502, 1.6643771824549864, -0.35032884874997366, 0.3341791187130175, 0.08192320648511571, -0.022355307863886294, 0.0};
+/* DOP853's dense output: three more stages (rows 13-15 of its tableau) and the 7th-order
+   interpolant's coefficients D, as in scipy's dop853_coefficients. */
+static const double D8_A_EXTRA[3][16] = {
+    {0.056167502283047954, 0.0, 0.0, 0.0, 0.0, 0.0, 0.25350021021662483, -0.2462390374708025, -0.12419142326381637, 0.15329179827876568, 0.00820105229563469, 0.007567897660545699, -0.008298, 0.0, 0.0, 0.0},
+    {0.03183464816350214, 0.0, 0.0, 0.0, 0.0, 0.028300909672366776, 0.053541988307438566, -0.05492374857139099, 0.0, 0.0, -0.00010834732869724932, 0.0003825710908356584, -0.00034046500868740456, 0.1413124436746325, 0.0, 0.0},
+    {-0.42889630158379194, 0.0, 0.0, 0.0, 0.0, -4.697621415361164, 7.683421196062599, 4.06898981839711, 0.3567271874552811, 0.0, 0.0, 0.0, -0.0013990241651590145, 2.9475147891527724, -9.15095847217987, 0.0}};
+static const double D8_C_EXTRA[3] = {0.1, 0.2, 0.7777777777777778};
+static const double D8_D[4][16] = {
+    {-8.428938276109013, 0.0, 0.0, 0.0, 0.0, 0.5667149535193777, -3.0689499459498917, 2.38466765651207, 2.117034582445028, -0.871391583777973, 2.2404374302607883, 0.6315787787694688, -0.08899033645133331, 18.148505520854727, -9.194632392478356, -4.436036387594894},
+    {10.427508642579134, 0.0, 0.0, 0.0, 0.0, 242.28349177525817, 165.20045171727028, -374.5467547226902, -22.113666853125306, 7.733432668472264, -30.674084731089398, -9.332130526430229, 15.697238121770845, -31.139403219565178, -9.35292435884448, 35.81684148639408},
+    {19.985053242002433, 0.0, 0.0, 0.0, 0.0, -387.0373087493518, -189.17813819516758, 527.8081592054236, -11.57390253995963, 6.8812326946963, -1.0006050966910838, 0.7777137798053443, -2.778205752353508, -60.19669523126412, 84.32040550667716, 11.99229113618279},
+    {-25.69393346270375, 0.0, 0.0, 0.0, 0.0, -154.18974869023643, -231.5293791760455, 357.6391179106141, 93.40532418362432, -37.45832313645163, 104.0996495089623, 29.8402934266605, -43.53345659001114, 96.32455395918828, -39.17726167561544, -149.72683625798564}};
+
 #define ILC_MAX_NX 64
 #define ILC_MAX_MON 33
+#define ILC_STAGES 16 /* DOP853's 12 stages, f at the new point, 3 for its dense output */
+typedef double stages_t[ILC_STAGES][ILC_MAX_NX];
 
 static int call2(const ilc_fun* fn, const double* a0, const double* a1, double* r0) {
   fn->arg[0] = a0;
@@ -120,9 +160,8 @@ static int call3(const ilc_fun* fn, const double* a0, const double* a1, const do
   return fn->f(fn->arg, fn->res, fn->iw, fn->w, 0);
 }
 
-/* The dense output at theta in [0, 1] of the step (y, h, K[7]). */
-static void dense(cint nx, const double* y, double h, double K[7][ILC_MAX_NX], double theta,
-                  double* out) {
+/* The state at theta in [0, 1] of the step (y, h, K) by DP5's quartic dense output. */
+static void dense5(cint nx, const double* y, double h, stages_t K, double theta, double* out) {
   double p[4] = {theta, theta * theta, theta * theta * theta, theta * theta * theta * theta};
   for (cint i = 0; i < nx; ++i) {
     double s = 0.0;
@@ -132,6 +171,124 @@ static void dense(cint nx, const double* y, double h, double K[7][ILC_MAX_NX], d
     }
     out[i] = y[i] + h * s;
   }
+}
+
+/* Cubic Hermite through (y0, f0) and (y1, f1) at theta: DOP853's cheap in-step state for the
+   work integral (its own dense output needs three more evaluations per step). */
+static void hermite(cint nx, const double* y0, const double* f0, const double* y1,
+                    const double* f1, double h, double theta, double* out) {
+  const double t2 = theta * theta, t3 = t2 * theta;
+  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + theta, h01 = -2 * t3 + 3 * t2,
+               h11 = t3 - t2;
+  for (cint i = 0; i < nx; ++i) out[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i];
+}
+
+/* One embedded Runge-Kutta step of length h from x, K[0] = f(x) given: ynew, the stages
+   (K[last] = f(ynew): the next step's K[0]) and scipy's error norm of the method. */
+static int rk_step(const ilc_walker* wk, ilc_trial* tr, const ilc_fun* f, const double* x,
+                   const double* u, double h, stages_t K, double* ynew, double* err) {
+  const cint nx = wk->nx;
+  double tmp[ILC_MAX_NX];
+  const int eight = wk->method == 8, ns = eight ? 12 : 6;
+  for (int s = 1; s < ns; ++s) {
+    for (cint i = 0; i < nx; ++i) {
+      double d = 0.0;
+      for (int j = 0; j < s; ++j) d += (eight ? D8_A[s][j] : DP_A[s][j]) * K[j][i];
+      tmp[i] = x[i] + h * d;
+    }
+    if (call3(f, tmp, u, wk->params, K[s])) return 1;
+  }
+  for (cint i = 0; i < nx; ++i) {
+    double d = 0.0;
+    for (int j = 0; j < ns; ++j) d += (eight ? D8_B[j] : DP_B[j]) * K[j][i];
+    ynew[i] = x[i] + h * d;
+  }
+  if (call3(f, ynew, u, wk->params, K[ns])) return 1;
+  tr->n_evals += ns;
+  double e5 = 0.0, e3 = 0.0;
+  for (cint i = 0; i < nx; ++i) {
+    const double sc = wk->atol + wk->rtol * fmax(fabs(x[i]), fabs(ynew[i]));
+    double a = 0.0, b = 0.0;
+    if (eight) {
+      for (int j = 0; j <= ns; ++j) a += D8_E5[j] * K[j][i], b += D8_E3[j] * K[j][i];
+      b /= sc;
+    } else {
+      for (int j = 0; j <= ns; ++j) a += DP_E[j] * K[j][i];
+    }
+    a /= sc;
+    e5 += a * a;
+    e3 += b * b;
+  }
+  if (eight) {
+    *err = (e5 == 0.0 && e3 == 0.0) ? 0.0 : fabs(h) * e5 / sqrt((e5 + 0.01 * e3) * (double)nx);
+  } else {
+    *err = fabs(h) * sqrt(e5 / (double)nx);
+  }
+  return 0;
+}
+
+/* The step-size factor after a step of error err (accepted when err <= 1). */
+static double step_factor(const ilc_walker* wk, double err, int accepted) {
+  const double exponent = wk->method == 8 ? -1.0 / 8.0 : -0.2;
+  if (!isfinite(err)) return 0.2;
+  if (accepted) return err == 0.0 ? 10.0 : fmin(10.0, 0.9 * pow(err, exponent));
+  return fmax(0.2, 0.9 * pow(err, exponent));
+}
+
+/* One accepted step, for states inside it: DP5's quartic dense output from its stages, or
+   DOP853's 7th-order interpolant (three more evaluations, made the first time it is asked). */
+typedef struct {
+  const ilc_fun* f;
+  const double* x;
+  const double* ynew;
+  const double* u;
+  double h;
+  double (*K)[ILC_MAX_NX];
+  double F[7][ILC_MAX_NX];
+  int ready;
+} ilc_step;
+
+static int state_at(const ilc_walker* wk, ilc_trial* tr, ilc_step* st, double theta,
+                    double* out) {
+  const cint nx = wk->nx;
+  if (wk->method != 8) {
+    dense5(nx, st->x, st->h, st->K, theta, out);
+    return 0;
+  }
+  double (*K)[ILC_MAX_NX] = st->K;
+  if (!st->ready) {
+    double tmp[ILC_MAX_NX];
+    for (int s = 13; s < 16; ++s) {
+      for (cint i = 0; i < nx; ++i) {
+        double d = 0.0;
+        for (int j = 0; j < s; ++j) d += D8_A_EXTRA[s - 13][j] * K[j][i];
+        tmp[i] = st->x[i] + st->h * d;
+      }
+      if (call3(st->f, tmp, st->u, wk->params, K[s])) return 1;
+    }
+    tr->n_evals += 3;
+    for (cint i = 0; i < nx; ++i) {
+      const double dy = st->ynew[i] - st->x[i];
+      st->F[0][i] = dy;
+      st->F[1][i] = st->h * K[0][i] - dy;
+      st->F[2][i] = 2 * dy - st->h * (K[12][i] + K[0][i]);
+      for (int r = 0; r < 4; ++r) {
+        double d = 0.0;
+        for (int j = 0; j < 16; ++j) d += D8_D[r][j] * K[j][i];
+        st->F[3 + r][i] = st->h * d;
+      }
+    }
+    st->ready = 1;
+  }
+  for (cint i = 0; i < nx; ++i) {
+    double y = 0.0;
+    for (int r = 6, k = 0; r >= 0; --r, ++k) {
+      y += st->F[r][i];
+      y *= (k % 2 == 0) ? theta : 1.0 - theta;
+    }
+    out[i] = st->x[i] + y;
+  }
+  return 0;
 }
 
 /* sum_j max(0, u_j w_j) and sum_j u_j w_j at x, w = B(q)^T dq. */
@@ -153,16 +310,30 @@ static int power(const ilc_walker* wk, const double* x, const double* u, double*
   return 0;
 }
 
-/* Simpson's rule for the work over [0, theta h] of the step, on the dense output. */
-static int add_work(const ilc_walker* wk, ilc_trial* tr, const double* y, double h,
-                    double K[7][ILC_MAX_NX], double theta, const double* y_end, const double* u) {
-  double mid[ILC_MAX_NX], p0, n0, p1, n1, p2, n2;
-  dense(wk->nx, y, h, K, 0.5 * theta, mid);
-  if (power(wk, y, u, &p0, &n0) || power(wk, mid, u, &p1, &n1) || power(wk, y_end, u, &p2, &n2))
-    return 1;
-  double span = theta * h / 6.0;
-  tr->positive_work += span * (p0 + 4 * p1 + p2);
-  tr->net_work += span * (n0 + 4 * n1 + n2);
+/* Composite Simpson's rule for the work over [0, theta h] of the step (y, h, K), on the
+   states inside the step: DP5's dense output, or for DOP853 the cubic Hermite of the whole
+   step (y_full and K[12] = f at its end). Several panels per step, because a joint's positive
+   power has a kink where it changes sign. */
+static int add_work(const ilc_walker* wk, ilc_trial* tr, const double* y, double h, stages_t K,
+                    double theta, const double* y_end, const double* y_full, const double* u) {
+  const int panels = wk->method == 8 ? 8 : 2;
+  double z[ILC_MAX_NX], pos = 0.0, net = 0.0;
+  for (int j = 0; j <= 2 * panels; ++j) {
+    const double th = theta * (double)j / (2.0 * panels);
+    const double* at = z;
+    if (j == 0) at = y;
+    else if (j == 2 * panels) at = y_end;
+    else if (wk->method == 8) hermite(wk->nx, y, K[0], y_full, K[12], h, th, z);
+    else dense5(wk->nx, y, h, K, th, z);
+    double p, n;
+    if (power(wk, at, u, &p, &n)) return 1;
+    const double wgt = (j == 0 || j == 2 * panels) ? 1.0 : (j % 2 ? 4.0 : 2.0);
+    pos += wgt * p;
+    net += wgt * n;
+  }
+  const double span = theta * h / (6.0 * panels);
+  tr->positive_work += span * pos;
+  tr->net_work += span * net;
   return 0;
 }
 
@@ -179,16 +350,15 @@ static int guard_col(int kind, int i) { return kind == 0 ? 0 : 1 + 2 * i; }
 /* Where monitor column col falls to offset inside the step (y, h, K), on the dense output:
    Illinois regula falsi on g(theta) = row[col] - offset, g(0) = g0 > 0 >= g(1) = g1.
    theta (the first point found on or past the level) and the state there. */
-static int locate(const ilc_walker* wk, int phase, int col, const double* y, double h,
-                  double K[7][ILC_MAX_NX], double g0, double g1, double offset, double* theta,
-                  double* x_at) {
+static int locate(const ilc_walker* wk, ilc_trial* tr, ilc_step* st, int phase, int col,
+                  double g0, double g1, double offset, double* theta, double* x_at) {
   double lo = 0.0, hi = 1.0, glo = g0, ghi = g1, row[ILC_MAX_MON];
   int side = 0;
-  const double tol = wk->event_tol / (h > 0 ? h : 1.0);
+  const double tol = wk->event_tol / (st->h > 0 ? st->h : 1.0);
   for (int it = 0; it < 100 && hi - lo > tol; ++it) {
     double t = (glo * hi - ghi * lo) / (glo - ghi);
     if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
-    dense(wk->nx, y, h, K, t, x_at);
+    if (state_at(wk, tr, st, t, x_at)) return 1;
     if (call2(&wk->monitor[phase], x_at, wk->params, row)) return 1;
     double g = row[col] - offset;
     if (g > 0) {
@@ -203,8 +373,7 @@ static int locate(const ilc_walker* wk, int phase, int col, const double* y, dou
     }
   }
   *theta = hi;
-  dense(wk->nx, y, h, K, hi, x_at);
-  return 0;
+  return state_at(wk, tr, st, hi, x_at);
 }
 
 /* One phase's arming flags from a monitor row. */
@@ -224,53 +393,28 @@ static int fall_code(int kind, const double* row, double min_hip) {
   return 0;
 }
 
-/* Integrate phase `phase` under u from (t, x) to t_end without events (the missing sample). */
+/* Integrate phase `phase` under u from x over span without events (the missing sample). */
 static int free_flight(const ilc_walker* wk, ilc_trial* tr, int phase, const double* u,
                        double* x, double span, double h) {
   const cint nx = wk->nx;
-  double K[7][ILC_MAX_NX], ynew[ILC_MAX_NX], tmp[ILC_MAX_NX];
-  double t = 0.0;
+  const int last = wk->method == 8 ? 12 : 6;
+  stages_t K;
+  double ynew[ILC_MAX_NX], err, t = 0.0;
   const ilc_fun* f = &wk->dynamics[phase];
   if (call3(f, x, u, wk->params, K[0])) return 1;
   tr->n_evals++;
   while (t < span) {
-    double hs = h, left = span - t;
-    if (hs >= left) hs = left;
-    for (int s = 1; s < 6; ++s) {
-      for (cint i = 0; i < nx; ++i) {
-        double d = 0.0;
-        for (int j = 0; j < s; ++j) d += DP_A[s][j] * K[j][i];
-        tmp[i] = x[i] + hs * d;
-      }
-      if (call3(f, tmp, u, wk->params, K[s])) return 1;
-    }
-    for (cint i = 0; i < nx; ++i) {
-      double d = 0.0;
-      for (int j = 0; j < 6; ++j) d += DP_B[j] * K[j][i];
-      ynew[i] = x[i] + hs * d;
-    }
-    if (call3(f, ynew, u, wk->params, K[6])) return 1;
-    tr->n_evals += 6;
-    double err = 0.0;
-    for (cint i = 0; i < nx; ++i) {
-      double e = 0.0;
-      for (int j = 0; j < 7; ++j) e += DP_E[j] * K[j][i];
-      double sc = wk->atol + wk->rtol * fmax(fabs(x[i]), fabs(ynew[i]));
-      e *= hs / sc;
-      err += e * e;
-    }
-    err = sqrt(err / (double)nx);
-    if (!isfinite(err)) return 2;
-    if (err > 1.0) {
-      h = hs * fmax(0.2, 0.9 * pow(err, -0.2));
+    const double left = span - t, hs = h < left ? h : left;
+    if (rk_step(wk, tr, f, x, u, hs, K, ynew, &err)) return 1;
+    if (!isfinite(err) || err > 1.0) {
+      h = hs * step_factor(wk, err, 0);
       if (h < 1e-14) return 2;
       continue;
     }
     t = (hs == left) ? span : t + hs;
     memcpy(x, ynew, (size_t)nx * sizeof(double));
-    memcpy(K[0], K[6], (size_t)nx * sizeof(double));
-    double grow = err == 0.0 ? 10.0 : fmin(10.0, 0.9 * pow(err, -0.2));
-    h = fmin(hs * grow, wk->max_h);
+    memcpy(K[0], K[last], (size_t)nx * sizeof(double));
+    h = fmin(hs * step_factor(wk, err, 1), wk->max_h);
   }
   return 0;
 }
@@ -299,7 +443,8 @@ static int initial_step(const ilc_walker* wk, ilc_trial* tr, const ilc_fun* f, c
   }
   d2 = sqrt(d2 / (double)nx) / h0;
   double h1 = (d1 <= 1e-15 && d2 <= 1e-15) ? fmax(1e-6, h0 * 1e-3)
-                                            : pow(0.01 / fmax(d1, d2), 0.2);
+                                            : pow(0.01 / fmax(d1, d2),
+                                                  1.0 / (wk->method == 8 ? 8.0 : 5.0));
   double h = fmin(100 * h0, h1);
   *h_out = fmin(h, fmin(span, wk->max_h));
   return 0;
@@ -310,8 +455,10 @@ static int initial_step(const ilc_walker* wk, ilc_trial* tr, const ilc_fun* f, c
 int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
   const cint nx = wk->nx, nu = wk->nu;
   if (nx > ILC_MAX_NX || wk->nu > 16) return 1;
-  double x[ILC_MAX_NX], ynew[ILC_MAX_NX], tmp[ILC_MAX_NX], xe[ILC_MAX_NX], u[16];
-  double K[7][ILC_MAX_NX], m0[ILC_MAX_MON], m1[ILC_MAX_MON];
+  double x[ILC_MAX_NX], ynew[ILC_MAX_NX], xe[ILC_MAX_NX], u[16];
+  double m0[ILC_MAX_MON], m1[ILC_MAX_MON];
+  stages_t K;
+  ilc_step st; /* the accepted step, for states inside it (F filled on demand) */
   int armed[16];
   int phase = wk->first_phase;
   double t = 0.0, h = tr->h;
@@ -352,35 +499,12 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
     while (t < t_end) {
       const ilc_fun* f = &wk->dynamics[phase];
       const double left = t_end - t;
-      double hs = h < left ? h : left;
+      double hs = h < left ? h : left, err;
       if (hs < 1e-14 * (1.0 + fabs(t))) { tr->status = 6; goto fell; }
-      for (int s = 1; s < 6; ++s) {
-        for (cint i = 0; i < nx; ++i) {
-          double d = 0.0;
-          for (int j = 0; j < s; ++j) d += DP_A[s][j] * K[j][i];
-          tmp[i] = x[i] + hs * d;
-        }
-        if (call3(f, tmp, u, wk->params, K[s])) return 1;
-      }
-      for (cint i = 0; i < nx; ++i) {
-        double d = 0.0;
-        for (int j = 0; j < 6; ++j) d += DP_B[j] * K[j][i];
-        ynew[i] = x[i] + hs * d;
-      }
-      if (call3(f, ynew, u, wk->params, K[6])) return 1;
-      tr->n_evals += 6;
-      double err = 0.0;
-      for (cint i = 0; i < nx; ++i) {
-        double e = 0.0;
-        for (int j = 0; j < 7; ++j) e += DP_E[j] * K[j][i];
-        double sc = wk->atol + wk->rtol * fmax(fabs(x[i]), fabs(ynew[i]));
-        e *= hs / sc;
-        err += e * e;
-      }
-      err = sqrt(err / (double)nx);
+      if (rk_step(wk, tr, f, x, u, hs, K, ynew, &err)) return 1;
       if (!isfinite(err) || err > 1.0) {
         tr->n_rejected++;
-        h = hs * (isfinite(err) ? fmax(0.2, 0.9 * pow(err, -0.2)) : 0.2);
+        h = hs * step_factor(wk, err, 0);
         continue;
       }
       tr->n_accepted++;
@@ -393,9 +517,10 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
         }
       const int kind = wk->monitor_kind[phase];
       if (call2(&wk->monitor[phase], ynew, wk->params, m1)) return 1;
-      /* The earliest event that fired in this interval, located on the dense output. */
+      st.f = f, st.x = x, st.ynew = ynew, st.u = u, st.h = hs, st.K = K, st.ready = 0;
+      /* The earliest event that fired in this interval, located inside the step. */
       const int ne = wk->n_events[phase], e0 = wk->event_start[phase];
-      int hit = -1;
+      int hit = -1, located = -1;
       double theta_hit = 2.0;
       for (int i = 0; i < ne; ++i) {
         const int is_heel = wk->next_phase[e0 + i] < 0;
@@ -403,28 +528,44 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
         if (!crossed(kind, i, m0, m1, off, wk->min_step, armed)) continue;
         double th;
         const int col = guard_col(kind, i);
-        if (locate(wk, phase, col, x, hs, K, m0[col] - off, m1[col] - off, off, &th, xe))
+        if (locate(wk, tr, &st, phase, col, m0[col] - off, m1[col] - off, off, &th, xe))
           return 1;
         if (th < theta_hit) theta_hit = th, hit = i;
+        located = i;
       }
-      const double grow = err == 0.0 ? 10.0 : fmin(10.0, 0.9 * pow(err, -0.2));
+      const double grow = step_factor(wk, err, 1);
       const double h_next = fmin(fmax(hs * grow, hs == left ? h : 0.0), wk->max_h);
       if (hit >= 0) {
         const int ev = e0 + hit;
-        dense(nx, x, hs, K, theta_hit, xe);
-        if (add_work(wk, tr, x, hs, K, theta_hit, xe, u)) return 1;
+        if (located != hit && state_at(wk, tr, &st, theta_hit, xe)) return 1;
+        if (add_work(wk, tr, x, hs, K, theta_hit, xe, ynew, u)) return 1;
         if (tr->n_events_out >= tr->max_events) { tr->status = 7; break; }
         const cint r = tr->n_events_out++;
         tr->event_id[r] = ev;
         tr->event_t[r] = t + theta_hit * hs;
         memcpy(tr->event_pre + r * nx, xe, (size_t)nx * sizeof(double));
         if (call2(&wk->impact[ev], xe, wk->params, tr->event_post + r * nx)) return 1;
+        {
+          double* en = tr->event_energy + 3 * r;
+          wk->energy->arg[0] = xe, wk->energy->arg[1] = wk->params;
+          wk->energy->res[0] = en, wk->energy->res[1] = en + 2;
+          if (wk->energy->f(wk->energy->arg, wk->energy->res, wk->energy->iw, wk->energy->w, 0))
+            return 1;
+          double pe_after;
+          wk->energy->arg[0] = tr->event_post + r * nx;
+          wk->energy->res[0] = en + 1, wk->energy->res[1] = &pe_after;
+          if (wk->energy->f(wk->energy->arg, wk->energy->res, wk->energy->iw, wk->energy->w, 0))
+            return 1;
+        }
         t = t + theta_hit * hs;
         h = h_next;
         if (wk->next_phase[ev] < 0) {
           memcpy(tr->x_pre, xe, (size_t)nx * sizeof(double));
           memcpy(tr->x_post, tr->event_post + r * nx, (size_t)nx * sizeof(double));
           tr->t_end = t;
+          double foot[2];
+          if (call2(wk->swing_foot, xe, wk->params, foot)) return 1;
+          tr->step_length = foot[0];
           heel = 1;
           break;
         }
@@ -447,17 +588,17 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
         double th = 1.0;
         memcpy(xe, ynew, (size_t)nx * sizeof(double));
         if (m0[col] > level && m1[col] <= level &&
-            locate(wk, phase, col, x, hs, K, m0[col] - level, m1[col] - level, level, &th, xe))
+            locate(wk, tr, &st, phase, col, m0[col] - level, m1[col] - level, level, &th, xe))
           return 1;
         tr->status = level > 0 ? 2 : code;
         t += th * hs;
         memcpy(x, xe, (size_t)nx * sizeof(double));
         goto fell;
       }
-      if (add_work(wk, tr, x, hs, K, 1.0, ynew, u)) return 1;
+      if (add_work(wk, tr, x, hs, K, 1.0, ynew, ynew, u)) return 1;
       t = hs == left ? t_end : t + hs;
       memcpy(x, ynew, (size_t)nx * sizeof(double));
-      memcpy(K[0], K[6], (size_t)nx * sizeof(double));
+      memcpy(K[0], K[wk->method == 8 ? 12 : 6], (size_t)nx * sizeof(double));
       memcpy(m0, m1, sizeof m1);
       arm(wk, phase, m0, armed);
       h = h_next;
@@ -468,7 +609,9 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
       /* The missing sample: x at k_started Ts from the last sample's start, by the phase it
          started in, with no event. */
       const cint kk = tr->k_started;
-      if (kk <= tr->m) {
+      if (!tr->missing) {
+        tr->n_samples = kk <= tr->m ? kk : tr->m + 1;
+      } else if (kk <= tr->m) {
         double xm[ILC_MAX_NX];
         memcpy(xm, tr->samples + (kk - 1) * nx, (size_t)nx * sizeof(double));
         int rc = free_flight(wk, tr, tr->sample_phase[kk - 1], tr->u_applied + (kk - 1) * nu,
@@ -489,4 +632,58 @@ fell:
   memcpy(tr->fall_x, x, (size_t)nx * sizeof(double));
   tr->h = h;
   return 0;
+}
+
+/* A walk: n_steps trials in a row, each from the last one's post-impact state, the same
+   input every step; with impulse_fn, velocity_impulse(x, tau) first (an impulse at the start
+   of every step). ground: per-step foothold heights, or NULL (flat). Per step k: its start
+   state, pre- and post-impact states, time, work, and up to ev_max events (ids, times, states);
+   *n_done steps completed. A fall ends the walk with tr->status set (0 when none). */
+int ilc_walk_many(const ilc_walker* wk, ilc_trial* tr, cint n_steps, const double* ground,
+                  const ilc_fun* impulse_fn, const double* tau, double* starts, double* pres,
+                  double* posts, double* times, double* work, double* net, cint* n_events,
+                  int* ev_id, double* ev_t, double* ev_pre, double* ev_post, cint ev_max,
+                  cint* n_done, cint* n_evals, double* ev_energy, double* lengths) {
+  const cint nx = wk->nx;
+  const double* x0_given = tr->x0; /* restored on return: tr points into x meanwhile */
+  double x[ILC_MAX_NX];
+  int rc = 0;
+  memcpy(x, tr->x0, (size_t)nx * sizeof(double));
+  *n_done = 0;
+  *n_evals = 0;
+  for (cint k = 0; k < n_steps; ++k) {
+    memcpy(starts + k * nx, x, (size_t)nx * sizeof(double));
+    if (impulse_fn) {
+      double xi[ILC_MAX_NX];
+      if (call3(impulse_fn, x, tau, wk->params, xi)) { rc = 1; break; }
+      memcpy(x, xi, (size_t)nx * sizeof(double));
+    }
+    tr->x0 = x;
+    tr->ground = ground ? ground[k] : 0.0;
+    tr->h = 0.0;
+    if (ilc_walk_trial(wk, tr)) { rc = 1; break; }
+    *n_evals += tr->n_evals;
+    if (tr->status) break;
+    if (tr->n_events_out > ev_max) { tr->status = 7; break; }
+    memcpy(pres + k * nx, tr->x_pre, (size_t)nx * sizeof(double));
+    memcpy(posts + k * nx, tr->x_post, (size_t)nx * sizeof(double));
+    times[k] = tr->t_end;
+    work[k] = tr->positive_work;
+    net[k] = tr->net_work;
+    n_events[k] = tr->n_events_out;
+    lengths[k] = tr->step_length;
+    memcpy(ev_energy + 3 * k * ev_max, tr->event_energy,
+           (size_t)(3 * tr->n_events_out) * sizeof(double));
+    for (cint e = 0; e < tr->n_events_out; ++e) {
+      ev_id[k * ev_max + e] = tr->event_id[e];
+      ev_t[k * ev_max + e] = tr->event_t[e];
+      memcpy(ev_pre + (k * ev_max + e) * nx, tr->event_pre + e * nx, (size_t)nx * sizeof(double));
+      memcpy(ev_post + (k * ev_max + e) * nx, tr->event_post + e * nx,
+             (size_t)nx * sizeof(double));
+    }
+    memcpy(x, tr->x_post, (size_t)nx * sizeof(double));
+    *n_done = k + 1;
+  }
+  tr->x0 = x0_given;
+  return rc;
 }

@@ -231,6 +231,19 @@ def add_subcommand(sub, name: str, summary: str, description: str = "", epilog: 
     )
 
 
+def add_tolerance_option(p, what: str) -> None:
+    """``--rtol``: error-controlled integration of ``what``."""
+    p.add_argument(
+        "--rtol",
+        type=tolerance,
+        default=None,
+        help=f"integrate {what} with error control at this relative (and absolute) "
+        "tolerance: Dormand-Prince 5(4), or 8(5,3) below 1e-8, one compiled call per step "
+        "or per walk (default: the fixed-step RK4, h = 1 ms, which every published result "
+        "and checkpoint used)",
+    )
+
+
 def add_terrain_options(p) -> None:
     """``--terrain-roughness H`` and ``--seed S``: rough ground (:mod:`ilc.sim.terrain`)."""
     p.add_argument(

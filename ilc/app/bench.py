@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from typing import Callable, Dict, List, Optional
 
+from ilc.app.bench_adaptive import bench_adaptive
 from ilc.app.bench_gait import bench_gait
 from ilc.app.bench_learning import bench_ilc, bench_walk_learn
 from ilc.app.bench_models import bench_dynamics, bench_regenerate, bench_walking
@@ -26,6 +27,7 @@ BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
     "regenerate": bench_regenerate,
     "dynamics": bench_dynamics,
     "walking": bench_walking,
+    "adaptive": bench_adaptive,
     "phases": bench_kneed_step,
     "ilc": bench_ilc,
     "walk_learn": bench_walk_learn,
@@ -40,6 +42,7 @@ ENTRY_GROUPS = (
     ("compile", "regenerate"),
     ("dynamics", "dynamics"),
     ("rk4_rollout", "dynamics"),
+    ("passive_step_adaptive", "adaptive"),
     ("passive_step", "walking"),
     ("kneed_step", "phases"),
     ("walk_learn_five_link", "walkers"),

@@ -23,6 +23,7 @@ from ilc.app.argtypes import (
     add_model_options,
     add_subcommand,
     add_terrain_options,
+    add_tolerance_option,
     finite_float,
     gain_list,
     keep_spec,
@@ -117,6 +118,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     animate_option(p, "the walk (its last 10 steps at most)")
     memory_option(p)
+    add_tolerance_option(p, "the walk")
     p.set_defaults(func=commands_walk.cmd_walk)
 
     p = add_subcommand(sub, "fixed-point", "periodic passive gait by Newton, with its multipliers")

@@ -64,11 +64,16 @@ def cmd_walk(args) -> int:
     from ilc.core.resources import check_budget
     from ilc.sim.hybrid import SimulationOptions, walk, walk_memory_bytes
 
+    if args.rtol is not None and (args.plot_dir is not None or args.animate is not None):
+        raise InputError(
+            "--plot-dir and --animate record trajectories, which the fixed-step RK4 does: "
+            "drop --rtol for figures"
+        )
     plot_dir = _plot_dir(args)
     gif = _animation_path(args)
     robot = jobs_walk.walker(args.model)
     overrides = dict(args.param or [])
-    options = SimulationOptions(record_trajectory=plot_dir is not None)
+    options = SimulationOptions(record_trajectory=plot_dir is not None, rtol=args.rtol)
     check_budget(
         walk_memory_bytes(robot, args.steps, options, args.keep),
         f"a walk of {args.steps} steps",
@@ -89,6 +94,7 @@ def cmd_walk(args) -> int:
         seed=args.seed,
         record=plot_dir is not None,
         max_memory=args.max_memory,
+        rtol=args.rtol,
         progress=None if show is None else (lambda k: show(k + 1, args.steps)),
     )
     out = result.to_json()

@@ -78,6 +78,9 @@ class WalkJobResult:
     x0: List[float]
     walk: object  # ilc.sim.hybrid.WalkResult
     model: str = DEFAULT_MODEL
+    #: How the walk was integrated: ``{"method": "rk4", "h": ...}`` or the error-controlled
+    #: integrator with its ``rtol``/``atol`` (``ilc walk --rtol``).
+    integrator: Optional[Dict] = None
 
     @property
     def fell(self) -> bool:
@@ -116,6 +119,7 @@ class WalkJobResult:
             "fall": None
             if w.fall is None
             else {"step": w.fall.step_index, "time": w.fall.time, "reason": w.fall.reason},
+            "integrator": self.integrator,
         }
 
 
@@ -132,12 +136,14 @@ def walk_job(
     params: Optional[Dict[str, float]] = None,
     roughness: float = 0.0,
     seed: int = 0,
+    rtol: Optional[float] = None,
 ) -> WalkJobResult:
     """Walk ``model`` passively down ``slope_deg`` for ``steps`` steps.
 
     ``keep`` keeps only the last steps; ``record`` keeps trajectories (for figures);
     ``params`` sets any other parameter of the model; ``roughness`` (m) and ``seed`` make
-    the ground rough (:class:`ilc.sim.terrain.RoughGround`).
+    the ground rough (:class:`ilc.sim.terrain.RoughGround`); ``rtol`` integrates with error
+    control, the walk in compiled calls of many steps (``record`` then is refused).
     """
     from ilc.sim.hybrid import SimulationOptions, walk
     from ilc.sim.terrain import RoughGround
@@ -145,18 +151,24 @@ def walk_job(
     robot = walker(model)
     full = walker_params(slope_deg, g, robot, params)
     start = initial_state(robot, x0)
+    options = SimulationOptions(record_trajectory=record, rtol=rtol)
     result = walk(
         robot,
         np.array(start),
         steps,
         params=full,
-        options=SimulationOptions(record_trajectory=record),
+        options=options,
         progress=progress,
         keep=keep,
         max_memory=max_memory,
         terrain=RoughGround(roughness, seed) if roughness else None,
     )
-    return WalkJobResult(slope_deg, robot.params(**full), start, result, robot.name)
+    integrator = (
+        {"method": "rk4", "h": options.h}
+        if rtol is None
+        else {"method": options.method, "rtol": rtol, "atol": rtol}
+    )
+    return WalkJobResult(slope_deg, robot.params(**full), start, result, robot.name, integrator)
 
 
 @dataclass

@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from ilc.app.argtypes import add_terrain_options, positive_float, tolerance
+from ilc.app.argtypes import add_terrain_options, add_tolerance_option, positive_float
 from ilc.errors import InputError
 from ilc.walker.law_design import Q_FILTER_INNERS, WALKER_LAWS
 from ilc.walker.learn_setup import THESIS_MODEL, LearnChoices
@@ -104,14 +104,7 @@ def add_walk_learn_options(p) -> None:
         help="pd: keep the feedback (none, the default) or hold it HOLD steps, then fade it "
         "to zero over FADE steps",
     )
-    p.add_argument(
-        "--rtol",
-        type=tolerance,
-        default=None,
-        help="integrate every trial with error control at this relative (and absolute) "
-        "tolerance: Dormand-Prince 5(4), one compiled call per step (default: the fixed-step "
-        "RK4, h = 1 ms, which every published result and checkpoint used)",
-    )
+    add_tolerance_option(p, "every trial")
     add_terrain_options(p)
 
 

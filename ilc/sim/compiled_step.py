@@ -17,35 +17,63 @@ before the run.
 
 from __future__ import annotations
 
-from collections import OrderedDict
+from collections import OrderedDict, deque
 from typing import Optional, Tuple
 
 import numpy as np
 
 from generated._trial_loop import STATUS_REASON, TrialLoop, TrialOutcome
-from ilc.errors import WalkerFell
-from ilc.sim.steps import EventRecord, Fall, SimulationOptions, Step
+from ilc.core.validation import finite_vector
+from ilc.errors import InputError, WalkerFell
+from ilc.sim.inputs import Impulse, Passive, StepInput, ZeroOrderHold
+from ilc.sim.steps import (
+    EventRecord,
+    Fall,
+    SimulationOptions,
+    Step,
+    StepSensitivity,
+    WalkResult,
+)
 
 _LOOPS: "OrderedDict[tuple, TrialLoop]" = OrderedDict()
 _CACHED = 8  # trial loops kept (each holds a few kB of buffers)
 
 
 def trial_loop(model, params: dict, options: SimulationOptions) -> TrialLoop:
-    """The compiled trial loop for ``model`` at ``params`` and ``options`` (cached)."""
-    vec = model.param_vector(**params)
-    key = (id(model), vec.tobytes(), options)
+    """The compiled trial loop for ``model`` and ``options`` (cached), set to ``params``.
+
+    One loop per model and options: new parameters (a slope schedule, a mass error) are
+    copied into it, with the limits that depend on them, instead of building another.
+    """
+    key = (id(model), options)
     loop = _LOOPS.get(key)
+    pkey = tuple(sorted(params.items()))
     if loop is None:
+        vec = model.param_vector(**params)
         max_time, min_step, min_hip = options.limits(model, params)
         atol = options.atol if options.atol is not None else options.rtol
         loop = TrialLoop(
-            model, vec, min_step, min_hip, max_time, options.rtol, atol, options.event_tol
+            model,
+            vec,
+            min_step,
+            min_hip,
+            max_time,
+            options.rtol,
+            atol,
+            options.event_tol,
+            method=options.method,
         )
+        loop.params_key = pkey
         _LOOPS[key] = loop
         while len(_LOOPS) > _CACHED:
             _LOOPS.popitem(last=False)
     else:
         _LOOPS.move_to_end(key)
+        if loop.params_key != pkey:
+            vec = model.param_vector(**params)
+            max_time, min_step, min_hip = options.limits(model, params)
+            loop.set_params(vec, min_step, min_hip, max_time)
+            loop.params_key = pkey
     return loop
 
 
@@ -103,11 +131,9 @@ def compiled_step(
     if out.status:
         reason = STATUS_REASON[out.status]
         raise WalkerFell(Fall(step_index, out.t_end, reason, out.fall_state))
-    records = []
-    for name, time, pre, post in out.events:
-        records.append(EventRecord.of(model, name, time, pre, post, params))
+    records = [EventRecord(*event) for event in out.events]
     heel = records[-1]
-    step_len = float(model.swing_foot(heel.x_pre[: model.n_q], **params)[0])
+    step_len = out.step_length
     step = Step(
         step_index,
         np.asarray(x0, dtype=float),
@@ -126,3 +152,234 @@ def compiled_step(
         net_work=out.net_work if options.measure_work else None,
     )
     return step, out
+
+
+def compiled_input(model, step_input, max_time: float):
+    """``(u_ff, ts, tau)`` of a step input the compiled loop runs: passive, an impulse at the
+    start of the step, or zero-order-hold samples (``after="zero"`` adds a zero sample).
+
+    Raises
+    ------
+    InputError
+        For inputs computed in Python per sample (a feedback law, piecewise-constant samples
+        of their own lengths): they need the fixed-step RK4 simulator.
+    """
+    n_u = model.n_u
+    if step_input is None or type(step_input) in (Passive, StepInput):
+        return _zeros(n_u), max_time, None
+    if isinstance(step_input, Impulse):
+        tau = finite_vector(step_input.impulse(), model.input_names, "impulse")
+        return _zeros(n_u), max_time, tau
+    if isinstance(step_input, ZeroOrderHold):
+        if step_input.sample_time > max_time:
+            raise InputError(
+                f"an input sample of {step_input.sample_time:g} s is longer than the step-time "
+                f"limit ({max_time:g} s, SimulationOptions.max_step_time)"
+            )
+        samples = np.asarray(step_input.samples, dtype=float)
+        if samples.shape[1] != n_u or not np.all(np.isfinite(samples)):
+            raise InputError(f"the torque samples must be finite, {n_u} per sample")
+        if step_input.after == "zero":
+            samples = np.vstack([samples, np.zeros(n_u)])
+        return samples, float(step_input.sample_time), None
+    raise InputError(
+        f"error-controlled integration (rtol) takes passive, impulse and zero-order-hold "
+        f"inputs; a {type(step_input).__name__} needs the fixed-step RK4 (no rtol)"
+    )
+
+
+def _zeros(n_u: int) -> np.ndarray:
+    """One zero input sample, shape (1, n_u), shared and read-only."""
+    z = _ZEROS.get(n_u)
+    if z is None:
+        z = _ZEROS[n_u] = np.zeros((1, n_u))
+        z.setflags(write=False)
+    return z
+
+
+_ZEROS: dict = {}
+
+
+def compiled_walk(
+    model,
+    x0,
+    n_steps,
+    step_input,
+    params,
+    options,
+    progress=None,
+    keep=None,
+    terrain=None,
+    first_index=0,
+) -> WalkResult:
+    """:func:`ilc.sim.hybrid.walk` with ``options.rtol``: the same input every step, the walk
+    in compiled calls of up to :data:`CHUNK_STEPS` steps (progress and ``KeyboardInterrupt``
+    between them), the kept steps' records built from batched energy calls.
+
+    Parameters are those of :func:`~ilc.sim.hybrid.walk` (``step_input`` one
+    :class:`~ilc.sim.inputs.StepInput` or ``None``). Returns a :class:`WalkResult`.
+    """
+    if options.record_trajectory:
+        raise InputError(
+            "record_trajectory needs the fixed-step RK4 simulator: leave rtol unset to record"
+        )
+    loop = trial_loop(model, params, options)
+    u_ff, ts, tau = compiled_input(model, step_input, loop.max_time)
+    sample_time = getattr(step_input, "sample_time", None)
+    result = WalkResult()
+    kept = deque(maxlen=keep)
+    x, k = np.asarray(x0, dtype=float), 0
+    try:
+        while k < n_steps:
+            n = min(CHUNK_STEPS, n_steps - k)
+            grounds = None
+            if terrain is not None:
+                grounds = np.array([terrain(first_index + k + i) for i in range(n)], dtype=float)
+            out = loop.walk(x, n, u_ff, ts, grounds, tau)
+            first = max(0, out.steps - (keep or out.steps))
+            kept.extend(
+                _steps_of(
+                    model,
+                    params,
+                    options,
+                    out,
+                    u_ff,
+                    ts,
+                    sample_time,
+                    grounds,
+                    k + first_index,
+                    first,
+                )
+            )
+            k += out.steps
+            result.steps_completed = k
+            if progress is not None:
+                for i in range(k - out.steps, k):
+                    progress(i)
+            if out.status:
+                result.fall = Fall(
+                    first_index + k, out.fall_time, STATUS_REASON[out.status], out.fall_state
+                )
+                break
+            x = out.posts[-1]
+    except KeyboardInterrupt:
+        result.interrupted = True
+    result.steps = list(kept)
+    return result
+
+
+CHUNK_STEPS = 500  # steps per compiled call of a walk: progress at least every 0.1 s or so
+
+
+def _steps_of(model, params, options, out, u_ff, ts, sample_time, grounds, index0, first):
+    """The :class:`Step` records of ``out``'s steps ``first..`` (energies from the C loop)."""
+    n = out.steps - first
+    if n <= 0:
+        return []
+    steps = []
+    for i in range(first, out.steps):
+        records = [EventRecord(*event) for event in out.events[i]]
+        heel = records[-1]
+        k_started = min(int(heel.time // ts) + 1, len(u_ff))
+        steps.append(
+            Step(
+                index0 + i,
+                out.starts[i].copy(),
+                heel.x_pre,
+                heel.x_post,
+                heel.time,
+                float(out.step_lengths[i]),
+                heel.kinetic_pre,
+                heel.kinetic_post,
+                heel.potential,
+                u_ff[:k_started].copy(),
+                sample_time,
+                events=tuple(records),
+                ground_height=0.0 if grounds is None else float(grounds[i]),
+                positive_work=float(out.positive_work[i]) if options.measure_work else None,
+                net_work=float(out.net_work[i]) if options.measure_work else None,
+            )
+        )
+    return steps
+
+
+def compiled_simulate_step(
+    model,
+    x_start,
+    step_input,
+    params,
+    options,
+    step_index=0,
+    sensitivities=False,
+    ground_height=0.0,
+) -> Step:
+    """:func:`ilc.sim.hybrid.simulate_step` with ``options.rtol``: one compiled call.
+
+    With ``sensitivities`` the step carries ``post_x0``, ``pre_x0`` and ``time_x0`` (the
+    Poincare map's Jacobian and its pre-impact and time rows) by central differences of the
+    compiled step map, with steps ``rtol^(1/3)`` (relative, at least that absolute): accurate
+    to about ``rtol^(2/3)``, since the adaptive step sequence makes the map smooth only to
+    ``rtol``. The input sensitivities need the RK4 simulator's chain (leave rtol unset).
+    """
+    loop = trial_loop(model, params, options)
+    u_ff, ts, tau = compiled_input(model, step_input, loop.max_time)
+    x = x_start
+    if tau is not None:
+        x = model.velocity_impulse(x_start, tau, **params)[0]
+    status, events, t_end, work, net, length, fall_state = loop.step(
+        x, u_ff, ts, float(ground_height)
+    )
+    if status:
+        raise WalkerFell(Fall(step_index, t_end, STATUS_REASON[status], fall_state))
+    records = tuple(EventRecord(*event) for event in events)
+    heel = records[-1]
+    k_started = min(int(heel.time // ts) + 1, len(u_ff))
+    step = Step(
+        step_index,
+        x_start,
+        heel.x_pre,
+        heel.x_post,
+        heel.time,
+        length,
+        heel.kinetic_pre,
+        heel.kinetic_post,
+        heel.potential,
+        u_ff[:k_started].copy(),
+        getattr(step_input, "sample_time", None),
+        events=records,
+        ground_height=float(ground_height),
+        positive_work=work if options.measure_work else None,
+        net_work=net if options.measure_work else None,
+    )
+    if sensitivities:
+        grounds = None if not ground_height else np.array([float(ground_height)])
+        step.sensitivity = _differenced(loop, x_start, u_ff, ts, grounds, tau, options, step)
+        heel.sensitivity = step.sensitivity
+    return step
+
+
+def _differenced(loop, x, u_ff, ts, grounds, tau, options, step) -> StepSensitivity:
+    """Central differences of (x_post, x_pre, t_impact) by the start state."""
+    n = x.size
+    eps = options.rtol ** (1.0 / 3.0) * np.maximum(1.0, np.abs(x))
+    cols = []
+    for i in range(n):
+        plus, minus = x.copy(), x.copy()
+        plus[i] += eps[i]
+        minus[i] -= eps[i]
+        a, b = (loop.walk(z, 1, u_ff, ts, grounds, tau) for z in (plus, minus))
+        if a.status or b.status:
+            raise InputError(
+                "a perturbed step fell: the step's sensitivities are undefined at this state"
+            )
+        cols.append(
+            [
+                (a.posts[0] - b.posts[0]) / (2 * eps[i]),
+                (a.pres[0] - b.pres[0]) / (2 * eps[i]),
+                (a.times[0] - b.times[0]) / (2 * eps[i]),
+            ]
+        )
+    post = np.column_stack([c[0] for c in cols])
+    pre = np.column_stack([c[1] for c in cols])
+    time = np.array([c[2] for c in cols])
+    return StepSensitivity(post, [], pre, [], time, [])

@@ -36,6 +36,7 @@ from generated.events import WalkEvent
 from ilc.core.resources import check_budget
 from ilc.core.validation import finite_vector, positive_int
 from ilc.errors import InputError, WalkerFell
+from ilc.sim.compiled_step import compiled_simulate_step, compiled_walk
 from ilc.sim.energy import PositiveWork
 from ilc.sim.inputs import Passive, StepInput
 from ilc.sim.multiphase import SampleChain, locate_event, multi_phase_step
@@ -124,6 +125,10 @@ def simulate_step(
     params = dict(params or {})
     model.param_vector(**params)  # validate once, with a clear error
     x_start = check_state(model, x0, "initial state")
+    if options.rtol is not None:  # error-controlled: the whole step in one compiled call
+        return compiled_simulate_step(
+            model, x_start, step_input, params, options, step_index, sensitivities, ground_height
+        )
     step_input = step_input or Passive(model.n_u)
     nx, nu, nq = model.n_x, model.n_u, model.n_q
     max_time, min_step, hip_min = options.limits(model, params)
@@ -327,6 +332,13 @@ def walk(
         max_memory,
         hint="keep only the last steps (keep=N, --keep last:N)",
     )
+    if options.rtol is not None and (inputs is None or isinstance(inputs, StepInput)):
+        # One input for every step: the walk runs in compiled calls of many steps.
+        params = dict(params or {})
+        model.param_vector(**params)
+        return compiled_walk(
+            model, x, int(n_steps), inputs, params, options, progress, keep, terrain
+        )
     result = WalkResult()
     steps = result.steps if keep is None else deque(maxlen=int(keep))
     try:

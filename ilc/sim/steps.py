@@ -25,6 +25,10 @@ FALL_REASONS = (
 )
 
 
+INTEGRATORS = ("dopri5", "dop853")
+DOP853_BELOW = 1e-8  # rtol under which the 8th-order pair needs fewer evaluations (measured)
+
+
 @dataclass(frozen=True)
 class SimulationOptions:
     """Numerical settings of the hybrid simulator.
@@ -42,8 +46,9 @@ class SimulationOptions:
     ``min_step_length = 1e-3 l``. Give a number to fix either.
 
     ``rtol`` (with ``atol``, default ``rtol``) asks for error-controlled integration instead
-    of the fixed-step RK4: Dormand-Prince 5(4) with events located on its dense output, a
-    whole step in one compiled call (``generated/_walk_trial.c``). It serves the learning
+    of the fixed-step RK4: Dormand-Prince 5(4), or 8(5,3) for tight tolerances
+    (``integrator``, default by :attr:`method`), events located inside the step, a whole step
+    in one compiled call (``generated/_walk_trial.c``). It serves the learning
     trials (:func:`ilc.walker.trials.run_trial`); the default stays the RK4, which every
     chapter-3-6 result and checkpoint was computed with, bit for bit.
     """
@@ -58,6 +63,7 @@ class SimulationOptions:
     measure_work: bool = False
     rtol: Optional[float] = None
     atol: Optional[float] = None
+    integrator: Optional[str] = None
 
     def __post_init__(self):
         for name in ("h", "chunk_time", "max_step_time", "event_tol", "rtol", "atol"):
@@ -67,10 +73,27 @@ class SimulationOptions:
             positive_finite(v, f"SimulationOptions.{name}")
         if self.atol is not None and self.rtol is None:
             raise InputError("SimulationOptions.atol needs rtol (error-controlled integration)")
+        if self.integrator is not None and self.integrator not in INTEGRATORS:
+            raise InputError(
+                f"SimulationOptions.integrator must be one of {', '.join(INTEGRATORS)}, "
+                f"got {self.integrator!r}"
+            )
+        if self.integrator is not None and self.rtol is None:
+            raise InputError("SimulationOptions.integrator needs rtol (error-controlled)")
         if self.rtol is not None and not 1e-14 <= self.rtol <= 1e-2:
             raise InputError(f"SimulationOptions.rtol must lie in [1e-14, 1e-2], got {self.rtol:g}")
         if self.min_step_length is not None and not self.min_step_length >= 0:
             raise InputError("SimulationOptions.min_step_length must be >= 0")
+
+    @property
+    def method(self) -> Optional[str]:
+        """The error-controlled integrator (``None`` for the RK4): ``integrator``, or by
+        default Dormand-Prince 8(5,3) below ``rtol`` :data:`DOP853_BELOW`, 5(4) above."""
+        if self.rtol is None:
+            return None
+        if self.integrator is not None:
+            return self.integrator
+        return "dop853" if self.rtol < DOP853_BELOW else "dopri5"
 
     def limits(self, model, params: dict):
         """``(max_step_time, min_step_length, min_hip_height)`` for ``model``: the values

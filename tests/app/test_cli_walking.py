@@ -26,6 +26,19 @@ def test_cli_walk_json(capsys, tmp_path):
     assert (tmp_path / "walk_phase.png").stat().st_size > 1000
 
 
+def test_cli_walk_rtol_integrates_with_error_control(capsys):
+    argv = ["walk", "--slope-deg", "-3", "--steps", "20", "--json"]
+    code, out, _ = run_cli(capsys, [*argv, "--rtol", "1e-11"])
+    adaptive = json.loads(out)
+    code_rk4, out, _ = run_cli(capsys, argv)
+    rk4 = json.loads(out)
+    assert code == code_rk4 == 0 and not adaptive["fell"]
+    assert adaptive["integrator"] == {"method": "dop853", "rtol": 1e-11, "atol": 1e-11}
+    assert rk4["integrator"] == {"method": "rk4", "h": 1e-3}
+    for a, b in zip(adaptive["steps"], rk4["steps"]):  # the same gait, to 1e-9
+        assert max(abs(u - v) for u, v in zip(a["post_impact"], b["post_impact"])) < 1e-9
+
+
 def test_cli_walk_reports_a_fall(capsys):
     code, out, _ = run_cli(
         capsys, ["walk", "--slope-deg", "0", "--steps", "3", "--x0", "0.2,-0.4,3,0", "--json"]
@@ -56,6 +69,11 @@ def test_cli_fixed_point_json(capsys):
         (["walk", "--slope-deg", "50", "--steps", "3"], "slope_deg must lie strictly between"),
         (["fixed-point", "--slope-deg", "0"], "no periodic gait"),
         (["fixed-point", "--slope-deg", "-3", "--g", "-1"], "parameter g"),
+        (["walk", "--slope-deg", "-3", "--steps", "3", "--rtol", "0"], "[1e-14, 1e-2]"),
+        (
+            ["walk", "--slope-deg", "-3", "--steps", "3", "--rtol", "1e-9", "--plot-dir", "x"],
+            "drop --rtol for figures",
+        ),
     ],
 )
 def test_cli_bad_input_is_a_clear_error(capsys, argv, message):
