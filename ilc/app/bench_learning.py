@@ -98,8 +98,15 @@ def bench_ilc(quick: bool) -> List[Dict]:
     return out
 
 
+OURS_RTOL = 1e-12  # error-controlled trials (DOP853), as tight as the baseline's tolerance
+
+
 def bench_walk_learn(quick: bool) -> List[Dict]:
     """The walker's PD learning loop against the same loop built on ``solve_ivp`` steps.
+
+    Ours runs every trial as one compiled, error-controlled call at ``rtol = 1e-12`` (the
+    baseline's tolerance); the default fixed-step RK4 run is timed too (``rk4_s``,
+    ``rk4_ratio``, ``rk4_error``).
 
     Returns one ``walk_learn_<steps>`` entry per run length, with both sides' errors.
     """
@@ -107,18 +114,24 @@ def bench_walk_learn(quick: bool) -> List[Dict]:
 
     from generated import compass_gait as cg
     from ilc.learn.laws import PDModified
+    from ilc.sim.steps import SimulationOptions
     from ilc.walker.job import run as walk_learn
+    from ilc.walker.learn_setup import LearnChoices
     from ilc.walker.learning_operator import design_gains
     from ilc.walker.reference import make_reference
     from ilc.walker.trials import dims, run_trial
 
     reference = make_reference(cg)
     kp, kd, _, _ = design_gains(cg, reference)
-    ours_x = run_trial(cg, reference.x0, reference.u, reference, {"slope": 0.0}).x_post
+    adaptive = SimulationOptions(rtol=OURS_RTOL)
+    flat = {"slope": 0.0}
+    ours_x = run_trial(cg, reference.x0, reference.u, reference, flat, options=adaptive).x_post
+    rk4_x = run_trial(cg, reference.x0, reference.u, reference, flat).x_post
     exact = baselines.solve_ivp_zoh_step(
         reference.x0, reference.u, reference.sample_time, 1e-13, 1e-13
     )[0]
     ours_err = float(np.max(np.abs(ours_x - exact)))
+    rk4_err = float(np.max(np.abs(rk4_x - exact)))
 
     def baseline_steps(n):
         # The same algorithm, from zero torque on the -3 degree slope: trial length min(K, M),
@@ -158,11 +171,13 @@ def bench_walk_learn(quick: bool) -> List[Dict]:
     )
     out = []
     for n in (500,) if quick else (500, 4000):
+        kwargs = dict(continuation_steps=min(1000, n // 2), prepared=(reference, kp, kd))
         t0 = time.perf_counter()
-        res = walk_learn(
-            cg, "pd", n, continuation_steps=min(1000, n // 2), prepared=(reference, kp, kd)
-        )
+        res = walk_learn(cg, "pd", n, choices=LearnChoices(rtol=OURS_RTOL), **kwargs)
         ours = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        rk4 = walk_learn(cg, "pd", n, **kwargs)  # the default: the published results' RK4
+        rk4_s = time.perf_counter() - t0
         out.append(
             entry(
                 f"walk_learn_{n}",
@@ -173,7 +188,11 @@ def bench_walk_learn(quick: bool) -> List[Dict]:
                 ours_error=ours_err,
                 baseline_error=base_err,
                 steps_per_s=n / ours,
-                converged=res.converged,
+                converged=res.converged and rk4.converged,
+                ours_rtol=OURS_RTOL,
+                rk4_s=rk4_s,
+                rk4_ratio=per_step * n / rk4_s,
+                rk4_error=rk4_err,
             )
         )
     return out
