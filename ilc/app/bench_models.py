@@ -83,6 +83,7 @@ def bench_dynamics(quick: bool) -> List[Dict]:
     the ``dynamics_*`` and ``rk4_rollout_step`` entries.
     """
     from generated import compass_gait as cg
+    from generated._backends import batch_threads
 
     p = baselines.THESIS_PARAMS
     pv = [p[k] for k in ("m", "m_h", "a", "b", "g", "slope")]
@@ -116,6 +117,7 @@ def bench_dynamics(quick: bool) -> List[Dict]:
     cols = [X[:, i] for i in range(4)] + [U[:, 0], U[:, 1]]
     lam_b = best(lambda: lam(*cols, *pv), breps)
     rate = BATCH_STATES / ours_b
+    threads = batch_threads()  # how many threads our batch call splits across
     out.append(
         entry(
             "dynamics_batch",
@@ -123,6 +125,7 @@ def bench_dynamics(quick: bool) -> List[Dict]:
             f"hand-written vectorised numpy, {BATCH_STATES} states",
             numpy_b,
             states_per_s=rate,
+            threads=threads,
         )
     )
     out.append(
@@ -132,6 +135,7 @@ def bench_dynamics(quick: bool) -> List[Dict]:
             f"sympy lambdify on numpy arrays, {BATCH_STATES} states",
             lam_b,
             states_per_s=rate,
+            threads=threads,
         )
     )
 
@@ -151,24 +155,34 @@ def bench_dynamics(quick: bool) -> List[Dict]:
     return out
 
 
+PASSIVE_RTOL = 1e-12  # ours: DOP853, post-impact error 6e-13 (the default RK4's: 1.7e-12)
+
+
 def bench_walking(quick: bool) -> List[Dict]:
     """One passive step and a passive walk against ``solve_ivp`` RK45 with events.
 
-    The baseline's tolerance is the loosest that matches our post-impact error. Returns the
-    entries ``passive_step`` and ``walk_<steps>``.
+    Ours is the error-controlled compiled step at ``rtol = 1e-12`` (Dormand-Prince 8(5,3),
+    one compiled call per step, one per walk); the default fixed-step RK4 is timed too
+    (``rk4_s``, ``rk4_ratio``, ``rk4_error``). The baseline's tolerance is the loosest whose
+    post-impact error is no worse than ours. Returns the entries ``passive_step`` and
+    ``walk_<steps>``.
     """
     import math
 
     from generated import compass_gait as cg
-    from ilc.sim.hybrid import simulate_step, walk
+    from ilc.sim.hybrid import SimulationOptions, simulate_step, walk
     from ilc.sim.poincare import fixed_point
 
     slope = math.radians(-3.0)
-    x0 = fixed_point(cg, np.array([0.2, -0.4, -0.8, 2.1]), params={"slope": slope}).state
-    reference = baselines.solve_ivp_step(x0, slope, "DOP853", 1e-13, 1e-13)[0]
-    ours_x = simulate_step(cg, x0, params={"slope": slope}).x_post
+    params = {"slope": slope}
+    adaptive = SimulationOptions(rtol=PASSIVE_RTOL)
+    x0 = fixed_point(cg, np.array([0.2, -0.4, -0.8, 2.1]), params=params).state
+    reference = baselines.solve_ivp_step(x0, slope, "DOP853", 2.3e-14, 2.3e-14)[0]
+    ours_x = simulate_step(cg, x0, params=params, options=adaptive).x_post
     ours_err = float(np.max(np.abs(ours_x - reference)))
-    ours = best(lambda: simulate_step(cg, x0, params={"slope": slope}), 5 if quick else 20)
+    ours = best(lambda: simulate_step(cg, x0, params=params, options=adaptive), 5 if quick else 50)
+    rk4_err = float(np.max(np.abs(simulate_step(cg, x0, params=params).x_post - reference)))
+    rk4 = best(lambda: simulate_step(cg, x0, params=params), 5 if quick else 20)
     # The loosest RK45 tolerance whose post-impact error is no worse than ours.
     tol, err = None, None
     for tol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13):
@@ -187,13 +201,20 @@ def bench_walking(quick: bool) -> List[Dict]:
             base,
             ours_error=ours_err,
             baseline_error=err,
+            ours_rtol=PASSIVE_RTOL,
+            rk4_s=rk4,
+            rk4_ratio=base / rk4,
+            rk4_error=rk4_err,
         )
     ]
     n = 200 if quick else 1000
     t0 = time.perf_counter()
-    result = walk(cg, x0, n, params={"slope": slope})
+    result = walk(cg, x0, n, params=params, options=adaptive)
     ours_walk = time.perf_counter() - t0
-    assert not result.fell
+    t0 = time.perf_counter()
+    rk4_walk = walk(cg, x0, n, params=params)
+    rk4_walk_s = time.perf_counter() - t0
+    assert not result.fell and not rk4_walk.fell
     out.append(
         entry(
             f"walk_{n}",
@@ -201,6 +222,9 @@ def bench_walking(quick: bool) -> List[Dict]:
             f"the passive_step baseline x {n} (extrapolated)",
             base * n,
             steps_per_s=n / ours_walk,
+            ours_rtol=PASSIVE_RTOL,
+            rk4_s=rk4_walk_s,
+            rk4_ratio=base * n / rk4_walk_s,
         )
     )
     return out
