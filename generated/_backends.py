@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import _ctypes
 import ctypes
+import os
 import threading
+from concurrent.futures import ThreadPoolExecutor
 from typing import List, Sequence
 
 import numpy as np
@@ -25,6 +27,43 @@ def _ptr(a: np.ndarray) -> int:
     return a.ctypes.data
 
 
+#: Fewest items per thread in :meth:`CFunction.batch`: a hand-off costs ~50 us, ~1000 items.
+CHUNK_MIN_ITEMS = 2000
+_pool: List[ThreadPoolExecutor] = []  # made on first use; emptied in a forked child
+
+
+def batch_threads() -> int:
+    """Number of threads :meth:`CFunction.batch` splits a large batch across.
+
+    Returns
+    -------
+    int
+        ``$ILC_THREADS`` if set (``1`` disables threading), else the number of usable CPUs.
+
+    Raises
+    ------
+    ValueError
+        If ``$ILC_THREADS`` is not a positive integer.
+    """
+    env = os.environ.get("ILC_THREADS", "").strip()
+    if not env:
+        affinity = getattr(os, "sched_getaffinity", None)  # the CPUs this process may use
+        return len(affinity(0)) if affinity else os.cpu_count() or 1
+    if not (env.isascii() and env.isdigit() and int(env) > 0):
+        raise ValueError(f"ILC_THREADS must be a positive integer, got {env!r}")
+    return int(env)
+
+
+def _executor() -> ThreadPoolExecutor:
+    if not _pool:  # list.append is atomic: a racing second pool is harmless, and unused
+        _pool.append(ThreadPoolExecutor(thread_name_prefix="ilc-batch"))
+    return _pool[0]
+
+
+if hasattr(os, "register_at_fork"):  # a child inherits the pool but not its threads
+    os.register_at_fork(after_in_child=_pool.clear)
+
+
 class CLibrary:
     """A loaded model library plus the generic loops of ``_support.c``."""
 
@@ -37,68 +76,14 @@ class CLibrary:
             # Unload it, or dlopen would hand back this stale image after the rebuild.
             _ctypes.dlclose(self.lib._handle)
             raise OSError(f"library {path} was built for key {found[:12]}, expected {key[:12]}")
-        self.lib.ilc_batch.restype = ctypes.c_int
-        self.lib.ilc_batch.argtypes = [
-            _P,
-            _I,
-            ctypes.c_int,
-            _P,
-            _P,
-            ctypes.c_int,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-        ]
-        self.lib.ilc_rollout.restype = ctypes.c_int
-        self.lib.ilc_rollout.argtypes = [_P, _I, _I, _P, _P, _I, _P, _P, _P, _P, _P, _P, _P]
-        self.lib.ilc_walk_segment.restype = ctypes.c_int
-        self.lib.ilc_walk_segment.argtypes = [
-            _P,
-            _P,
-            _I,
-            _I,
-            _P,
-            _P,
-            _P,
-            _P,
-            ctypes.c_double,
-            ctypes.c_double,
-            ctypes.c_double,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-        ]
-        self.lib.ilc_rollout_sens.restype = ctypes.c_int
-        self.lib.ilc_rollout_sens.argtypes = [
-            _P,
-            _I,
-            _I,
-            _I,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-            _P,
-        ]
+        for name, argtypes in (
+            ("ilc_batch", [_P, _I, ctypes.c_int, _P, _P, ctypes.c_int] + [_P] * 6),
+            ("ilc_rollout", [_P, _I, _I, _P, _P, _I] + [_P] * 7),
+            ("ilc_walk_segment", [_P, _P, _I, _I] + [_P] * 4 + [ctypes.c_double] * 3 + [_P] * 12),
+            ("ilc_rollout_sens", [_P, _I, _I, _I] + [_P] * 12),
+        ):
+            getattr(self.lib, name).restype = ctypes.c_int
+            getattr(self.lib, name).argtypes = argtypes
 
     def function(self, name: str, in_sizes: Sequence[int], out_sizes: Sequence[int]) -> "CFunction":
         return CFunction(self, name, in_sizes, out_sizes)
@@ -133,6 +118,7 @@ class CFunction:
         self._lock = threading.Lock()
         self._last_params = None
         self._walk_buffers = {}
+        self._spare_work = []  # work buffers of batch chunks (see _take_work)
 
     def single(self, inputs: Sequence[np.ndarray]) -> List[np.ndarray]:
         """Inputs are flat float arrays (parameters last); returns copies of the outputs."""
@@ -150,31 +136,58 @@ class CFunction:
     def batch(
         self, inputs: Sequence[np.ndarray], batched: Sequence[bool], n: int
     ) -> List[np.ndarray]:
-        """Inputs are ``(n, size)`` where ``batched`` else ``(size,)``; outputs ``(n, size)``."""
+        """Evaluate on ``n`` items, split across threads from ``2 * CHUNK_MIN_ITEMS`` items on.
+
+        Each thread (:func:`batch_threads`) runs ``ilc_batch`` on its own chunk and work buffers
+        (ctypes releases the GIL); items are independent, so chunking changes no bit.
+
+        Parameters
+        ----------
+        inputs : sequence of ndarray
+            Per input, ``(n, size)`` where ``batched``, else ``(size,)`` (shared by all items).
+        batched : sequence of bool
+            Which inputs hold one row per item.
+        n : int
+            Number of items.
+
+        Returns
+        -------
+        list of ndarray
+            One ``(n, size)`` array per output.
+        """
         ins = [np.ascontiguousarray(a, dtype=float) for a in inputs]
         outs = [np.empty((n, s)) for s in self._out_sizes]
-        in_base = (_P * len(ins))(*[_ptr(a) for a in ins])
-        in_stride = (_I * len(ins))(*[s if b else 0 for s, b in zip(self._in_sizes, batched)])
-        out_base = (_P * len(outs))(*[_ptr(o) for o in outs])
-        out_stride = (_I * len(outs))(*self._out_sizes)
-        with self._lock:
-            rc = self._library.lib.ilc_batch(
-                self._fptr,
-                n,
-                len(ins),
-                in_base,
-                in_stride,
-                len(outs),
-                out_base,
-                out_stride,
-                self._barg,
-                self._bres,
-                self._iw_p.value,
-                self._w_p.value,
-            )
+        in_step = [s if b else 0 for s, b in zip(self._in_sizes, batched)]
+        in_stride, out_stride = (_I * len(ins))(*in_step), (_I * len(outs))(*self._out_sizes)
+        chunks = min(batch_threads(), n // CHUNK_MIN_ITEMS) if n >= 2 * CHUNK_MIN_ITEMS else 1
+        bounds = [n * k // chunks for k in range(chunks + 1)]
+
+        def run(k: int) -> int:
+            first, work = bounds[k], self._take_work()
+            in_base = (_P * len(ins))(*[_ptr(a) + 8 * first * d for a, d in zip(ins, in_step)])
+            out_base = (_P * len(outs))(*[_ptr(o[first:]) for o in outs])
+            try:
+                return self._library.lib.ilc_batch(
+                    self._fptr, bounds[k + 1] - first, len(ins), in_base, in_stride,
+                    len(outs), out_base, out_stride, *work[:4],
+                )  # fmt: skip
+            finally:
+                self._spare_work.append(work)
+
+        # The calling thread runs the first chunk itself (the only one below the threshold).
+        futures = [_executor().submit(run, k) for k in range(1, chunks)]
+        rc = max([run(0)] + [f.result() for f in futures])
         if rc:
             raise RuntimeError(f"generated function {self.name} reported an error")
         return outs
+
+    def _take_work(self) -> tuple:
+        """A free ``(arg, res, iw_ptr, w_ptr, iw, w)`` work-buffer set, made if none is."""
+        try:
+            return self._spare_work.pop()  # atomic: concurrent chunks never share a set
+        except IndexError:
+            iw, w = np.zeros_like(self._iw), np.zeros_like(self._w)
+            return (_P * len(self._barg))(), (_P * len(self._bres))(), _ptr(iw), _ptr(w), iw, w
 
     def rollout(
         self,
