@@ -123,12 +123,13 @@ def simulate_step(
         On bad input (a ``ValueError``) or, with ``sensitivities``, a tangential heel strike.
     """
     params = dict(params or {})
-    model.param_vector(**params)  # validate once, with a clear error
     x_start = check_state(model, x0, "initial state")
     if options.rtol is not None:  # error-controlled: the whole step in one compiled call
+        # (its loop validates the parameters whenever they change)
         return compiled_simulate_step(
             model, x_start, step_input, params, options, step_index, sensitivities, ground_height
         )
+    model.param_vector(**params)  # validate once, with a clear error
     step_input = step_input or Passive(model.n_u)
     nx, nu, nq = model.n_x, model.n_u, model.n_q
     max_time, min_step, hip_min = options.limits(model, params)
