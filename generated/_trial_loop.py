@@ -123,10 +123,18 @@ class TrialLoop(TrialSetup):
             the fall's time, ``fall_state`` ``None`` unless it fell.
         """
         with self._lock:
-            b = self._trial(u_ff, ts, None, None, 0.0, False)
+            last = self._last_step
+            same = last is not None and last[0] is u_ff and last[1] == ts
+            if same and last[2]["u_given"] is u_ff:
+                b = last[2]  # the same read-only input, still in the slot (a passive walk)
+                tr = b["trial"]
+                tr.alpha, tr.missing = 0.0, 0
+            else:
+                b = self._trial(u_ff, ts, None, None, 0.0, False)
+                tr = b["trial"]
+                self._last_step = None if u_ff.flags.writeable else (u_ff, ts, b)
             np.copyto(b["x0"], x0)
-            tr = b["trial"]
-            tr.ground = ground
+            tr.ground, tr.h = ground, 0.0
             if self._fn(self._walker_ref, b["trial_ref"]):
                 raise RuntimeError(f"{self.model.name}: a generated function reported an error")
             names, ids, times = self.event_names, b["eid"], b["et"]

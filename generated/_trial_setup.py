@@ -189,6 +189,7 @@ class TrialSetup:
         self._fn_many.argtypes = [_P, _P, _I, _P, _P, _P] + [_P] * 11 + [_I, _P, _P, _P, _P]
         self._impulse = None
         self._slots, self._outs = {}, {}
+        self._last_step = None  # (u_ff, ts, slot) of the last plain step
         self._walker_ref = ctypes.byref(self._walker)
 
     def set_params(self, params, min_step, min_hip, max_time) -> None:
@@ -206,6 +207,7 @@ class TrialSetup:
             if float(max_time) != self.max_time:
                 self.max_time = w.max_time = float(max_time)
                 self._slots.clear()  # their sample buffers are sized by max_time
+                self._last_step = None
 
     def _slot(self, m, ts, n_gain):
         """Buffers for trials of ``m`` samples of ``ts`` and ``n_gain`` gains, with a ``_Trial``
@@ -247,6 +249,7 @@ class TrialSetup:
             slot["trial"], slot["trial_ref"] = tr, ctypes.byref(tr)
             if len(self._slots) >= 4:
                 self._slots.clear()
+                self._last_step = None
             self._slots[key] = slot
         return slot
 

@@ -66,6 +66,6 @@ def finite_vector(value, names: Sequence[str], what: str) -> np.ndarray:
         raise InputError(
             f"{what} must have {len(names)} entries ({', '.join(names)}), got shape {v.shape}"
         )
-    if not np.all(np.isfinite(v)):
+    if not np.isfinite(v).all():  # (the method: np.all costs a microsecond more)
         raise InputError(f"{what} is not finite: {v.tolist()}")
     return v

@@ -158,3 +158,20 @@ def test_rabbit_learns_with_error_control(setups):
     assert not res.fell and res.steps_completed == 300
     assert res.rms_state_error[-1] < 1e-3 * res.rms_state_error[0]
     assert res.feedback_share < 1e-3 * res.initial_feedback_share
+
+
+def test_a_plain_step_after_a_trial_on_the_same_loop_is_unchanged(setups):
+    # The plain step's fast path reuses its buffers only while they still hold its input.
+    from ilc.sim.compiled_step import trial_loop
+
+    walker, ref, params, gain = case("compass_gait", setups)
+    loop = trial_loop(walker, params, SimulationOptions(rtol=1e-9))
+    zeros = np.zeros((1, walker.n_u))
+    zeros.setflags(write=False)
+    ts = loop.max_time
+    first = loop.step(ref.x0, zeros, ts)
+    pushed = np.full((1, walker.n_u), 0.5)
+    loop.run(ref.x0, pushed, ts, np.zeros((2, walker.n_x)), gain[None] * 0 + 1.0, 1.0)
+    again = loop.step(ref.x0, zeros, ts)
+    assert first[0] == again[0] == 0
+    assert np.array_equal(first[1][-1][3], again[1][-1][3])  # the same post-impact state
