@@ -17,11 +17,12 @@ function, then our impact map), in our coordinates. Ours is matched to each Drak
 loosest of our settings whose error is no worse than Drake's; the ratio is Drake's time over
 ours. Times are ``time.perf_counter``, the best of ``--repeats``.
 
-Which of ours: ``SimulationOptions(rtol=...)`` (Dormand-Prince 5(4)) when ``simulate_step``
-honours ``rtol`` for a passive step, detected at run time (it must not raise and must change
-the result); otherwise the fixed-step RK4, ``SimulationOptions(h=...)``. ``--ours rk4`` forces
-the RK4, ``--ours trial`` uses the compiled error-controlled trial loop
-(:func:`ilc.sim.compiled_step.compiled_step`, zero torque) directly.
+Which of ours: ``SimulationOptions(rtol=...)`` (Dormand-Prince 5(4), or 8(5,3) below rtol
+1e-8) when ``simulate_step`` honours ``rtol`` for a passive step, detected at run time (it
+must not raise and must change the result); otherwise the fixed-step RK4,
+``SimulationOptions(h=...)``. ``--ours rk4`` forces the RK4, ``--ours trial`` uses the
+compiled error-controlled trial loop (:func:`ilc.sim.compiled_step.compiled_step`, zero
+torque) directly.
 
 Running it. Drake goes in a virtualenv of its own, so that the project's stays untouched::
 
@@ -361,7 +362,7 @@ def our_integrators(model, SimulationOptions, simulate_step, x0, params):
         return None, f"simulate_step refused rtol: {type(exc).__name__}: {exc}"
     if np.array_equal(rk4.x_post, dp5.x_post) and rk4.t_impact == dp5.t_impact:
         return None, "simulate_step ignores rtol for a passive step (same result as the RK4)"
-    return "rtol", "simulate_step honours rtol (Dormand-Prince 5(4))"
+    return "rtol", "simulate_step honours rtol (Dormand-Prince 5(4), or 8(5,3) below rtol 1e-8)"
 
 
 def ours_side(job):
@@ -396,7 +397,7 @@ def ours_side(job):
             return compiled_step(model, x0, u_ff, max_time, x_ref, None, 0.0, params, opts)[0]
 
         walk_options = None  # the trial loop has no walk
-        ladder, method = RTOLS, "the compiled trial loop, Dormand-Prince 5(4), zero torque"
+        ladder, method = RTOLS, "the compiled trial loop (Dormand-Prince), zero torque"
     elif choice == "rtol":
 
         def run(value):
@@ -407,7 +408,8 @@ def ours_side(job):
 
         ladder, method = (
             RTOLS,
-            "`simulate_step`, `SimulationOptions(rtol=...)` (Dormand-Prince 5(4))",
+            "`simulate_step`, `SimulationOptions(rtol=...)` (Dormand-Prince 5(4), "
+            "or 8(5,3) below rtol 1e-8)",
         )
     else:
 
