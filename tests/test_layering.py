@@ -1,8 +1,8 @@
 """The package's shape: data flows one way, and modules stay small.
 
 Layers, lowest first: ``generated`` (no ``ilc`` or ``symbolic``), then in ``ilc``:
-errors -> core -> sim -> gait -> learn -> walker -> plots -> experiments -> app. A module may import
-its own layer and the layers below it, never above; function-level imports count too.
+errors -> core -> sim -> gait -> learn -> walker -> sweep -> plots -> experiments -> app. A module
+may import its own layer and the layers below it, never above; function-level imports count too.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ LAYERS = (
     "ilc.gait",
     "ilc.learn",
     "ilc.walker",
+    "ilc.sweep",
     "ilc.plots",
     "ilc.experiments",
     "ilc.app",

@@ -215,6 +215,34 @@ EXAMPLES = {
     "reproduce": ["ilc reproduce --out out --quick", "ilc reproduce --out out"],
     "experiment": ["ilc experiment chapter4 --plot-dir figs", "ilc experiment chapter3 --json"],
     "bench": ["ilc bench --quick", "ilc bench --only dynamics_batch --json"],
+    "sweep": [
+        "ilc sweep gains --plant pendulum --law pd --kp 0:2:21 --kd 0.02:2:21 --cyclic "
+        "--out map.parquet",
+        "ilc sweep walk-gains --kp-scale 0.8,1.0 --kd-scale 0.5:1.5:5 --steps 400 --out w.parquet",
+        "ilc sweep uncertainty --vary m_h=-20%:+20% --vary m=-20%:+20% --points 200 --seed 1 "
+        "--out mc.parquet --executor dask --workers 2",
+    ],
+    "gains": [
+        "ilc sweep gains --plant pendulum --law pd --kp 0.05,0.5 --kd 0:2:21 --samples 20 "
+        "--cyclic --out map.parquet",
+        "ilc sweep gains --plant siso --law d --kp 0 --kd 0:2.5:51 --out siso.parquet",
+    ],
+    "walk-gains": [
+        "ilc sweep walk-gains --model compass_gait --kp-scale 0.8,1.0 --kd-scale 0.5:1.5:5 "
+        "--steps 400 --out walk.parquet",
+        "ilc sweep walk-gains --kp-scale 0.5:1.5:9 --kd-scale 0.5:1.5:9 --steps 600 --rtol 1e-10 "
+        "--executor dask --scheduler tcp://127.0.0.1:8786 --out walk.parquet",
+    ],
+    "uncertainty": [
+        "ilc sweep uncertainty --model compass_gait --vary m_h=-20%:+20% --vary m=-20%:+20% "
+        "--points 200 --seed 1 --out mc.parquet",
+        "ilc sweep uncertainty --vary a=-20%:+20% --grid 9 --terrain-roughness 0,0.002 --steps 0 "
+        "--out split.parquet",
+    ],
+    "plot-sweep": [
+        "ilc plot-sweep map.parquet --out map.png",
+        "ilc plot-sweep walk.parquet --out walk.png --z steps_to_converge",
+    ],
 }
 
 

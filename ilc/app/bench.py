@@ -20,6 +20,7 @@ from ilc.app.bench_gait import bench_gait
 from ilc.app.bench_learning import bench_ilc, bench_walk_learn
 from ilc.app.bench_models import bench_dynamics, bench_regenerate, bench_walking
 from ilc.app.bench_phases import bench_kneed_step
+from ilc.app.bench_sweeps import bench_sweeps
 from ilc.app.bench_walkers import bench_walkers
 from ilc.errors import InputError
 
@@ -33,6 +34,7 @@ BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
     "walk_learn": bench_walk_learn,
     "gait": bench_gait,
     "walkers": bench_walkers,
+    "sweeps": bench_sweeps,
 }
 
 
@@ -51,6 +53,7 @@ ENTRY_GROUPS = (
     ("learn_pendulum", "ilc"),
     ("analyse_T_D", "ilc"),
     ("gait_opt", "gait"),
+    ("sweep_", "sweeps"),
 )
 
 

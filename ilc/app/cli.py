@@ -15,7 +15,7 @@ import textwrap
 import threading
 from typing import List, Optional
 
-from ilc.app import commands, commands_gait, commands_walk
+from ilc.app import commands, commands_gait, commands_sweep, commands_walk
 from ilc.app.argtypes import (
     LAWS_TEXT,
     HelpFormatter,
@@ -133,6 +133,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=commands.cmd_fixed_point)
 
     commands_gait.add_parser(sub)
+    commands_sweep.add_parser(sub)
 
     def ilc_options(p):
         p.add_argument(
@@ -372,7 +373,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 2
     except OSError as exc:  # the environment (disk, permissions), not a bug: one line
         if isinstance(exc, BrokenPipeError):
-            return _quiet_broken_pipe()
+            return commands.quiet_broken_pipe()
         where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
         print(f"ilc {args.command}: error:{where} {exc.strerror or exc}", file=sys.stderr)
         return 2
@@ -382,18 +383,6 @@ def main(argv: Optional[List[str]] = None) -> int:
     finally:
         if in_main:
             signal.signal(signal.SIGTERM, previous)
-
-
-def _quiet_broken_pipe() -> int:
-    """A reader that closed the pipe early (``ilc ... | head``) is not an error."""
-    import os
-
-    try:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-    except (OSError, ValueError):
-        pass
-    return 0
 
 
 if __name__ == "__main__":

@@ -356,3 +356,15 @@ def _file_times(folder) -> Dict:
     return {
         f: (f.stat().st_mtime_ns, f.stat().st_size) for f in sorted(root.rglob("*")) if f.is_file()
     }
+
+
+def quiet_broken_pipe() -> int:
+    """A reader that closed the pipe early (``ilc ... | head``) is not an error."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+    return 0

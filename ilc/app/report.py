@@ -103,6 +103,20 @@ CHAPTERS = {
             "walk far rougher ground than its passive or replayed gait."
         ),
     ),
+    "sweeps": (
+        "Beyond the thesis: sweeps, gain maps and robustness",
+        (
+            "Questions one run cannot answer, each answered by one sweep of many independent "
+            "runs on local processes (the same command runs on a Dask cluster), its rows "
+            "streamed to a Parquet file kept beside the figures. A walking gain map runs "
+            "chapter 6's learning at every point of a grid of gain scalings and marks where "
+            "the linearised learning loop's prediction and the nonlinear outcome disagree. The "
+            "section 3.7 question, how model errors affect walking, becomes a Monte Carlo "
+            "study of the hip and leg masses and the leg's split within 20 percent: does the "
+            "robot keep a stable passive gait, and does learning designed on the nominal "
+            "model still converge on it?"
+        ),
+    ),
 }
 
 STATUS_LEGEND = {

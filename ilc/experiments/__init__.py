@@ -6,7 +6,17 @@ study, in order. :data:`EXPERIMENTS` names the chapter modules, in the order the
 and :mod:`ilc.app.reproduce` run them.
 """
 
-EXPERIMENTS = ("chapter3", "chapter4", "chapter5", "chapter6", "walkers", "gaits", "learning")
+EXPERIMENTS = (
+    "chapter3",
+    "chapter4",
+    "chapter5",
+    "chapter6",
+    "walkers",
+    "gaits",
+    "learning",
+    "sweeps",
+)
 """The thesis chapters, then beyond the thesis: ``walkers`` (the kneed walker of its future
-work, and RABBIT), ``gaits`` (optimised reference gaits) and ``learning`` (learning to walk
-for any walker, with any law, on rough ground)."""
+work, and RABBIT), ``gaits`` (optimised reference gaits), ``learning`` (learning to walk
+for any walker, with any law, on rough ground) and ``sweeps`` (a walking gain map and the
+section 3.7 uncertainty study, each one sweep of many runs)."""

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from typing import Dict
 
+from ilc.experiments.captions_sweeps import SWEEP_CAPTIONS
+
 _RATES = (
     "Rates computed from errors below 1e-13 of the largest (rounding noise) are not drawn; the "
     "y axis is clipped (at most 1.5 times the dashed line), so the spikes where a component "
@@ -378,6 +380,7 @@ CAPTIONS: Dict[str, str] = {
         "limit, dashed: H = 5 mm. Look for the learning gait's error staying low and its limit "
         "lying far to the right of the others'."
     ),
+    **SWEEP_CAPTIONS,
 }
 
 

@@ -54,7 +54,7 @@ def test_quick_reproduction_is_all_ok(quick_run):
         )
         assert r["ok"] == (r["check"] is None or r["check"]["passed"])
     n = len(reproduce.EXPERIMENTS)
-    assert f"4/{n} chapter6: done" in log and f"{n}/{n} learning: done" in log  # progress
+    assert f"4/{n} chapter6: done" in log and f"{n}/{n} sweeps: done" in log  # progress
     for name in (
         "fig_3_3_stick_flat",
         "fig_4_2_sv_eig_siso",
@@ -576,7 +576,7 @@ def test_the_html_has_one_status_class_per_row_and_a_caption_per_figure(quick_ru
     figs = [
         p
         for p in (out / "figures").iterdir()
-        if re.match(r"(fig|anim)_([3-6]|walkers|gaits|learning)_", p.name)
+        if re.match(r"(fig|anim)_([3-6]|walkers|gaits|learning|sweep)_", p.name)
         and p.suffix in (".png", ".gif")
     ]
     assert len(figs) > 20

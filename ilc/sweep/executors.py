@@ -1,0 +1,361 @@
+"""Running a sweep's points in parallel: local processes, or a Dask cluster.
+
+``local`` runs the points in a :class:`concurrent.futures.ProcessPoolExecutor` of spawned
+processes (spawn, not fork: the parent may hold threads, such as a Dask client's or a BLAS
+pool's). ``dask`` submits them to a :mod:`dask.distributed` cluster: an existing one given its
+scheduler's address, or a :class:`distributed.LocalCluster` of one-threaded worker processes
+started (and closed) here.
+
+Either way a point runs in :func:`call_point`, which times it and turns an exception into one
+line of text, so a failing point is a result, not the end of the sweep. Points are submitted a
+few per worker at a time: an interrupt stops the submitting at once, and a sweep of a million
+points holds a few futures, not a million. A worker process that dies (a crash in compiled
+code, the out-of-memory killer) costs only its point: with ``local`` the points that were
+running are run again one at a time, and the one that kills its worker alone is recorded as
+an error; Dask does the same (``distributed.scheduler.allowed-failures``). Workers exit when
+the sweep's process dies, however it dies: a killed sweep leaves no processes behind.
+"""
+
+from __future__ import annotations
+
+import collections
+import math
+import multiprocessing
+import os
+import pickle
+import signal
+import threading
+import time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any, Callable, Dict, Iterator, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from ilc.errors import InputError
+
+EXECUTORS = ("local", "dask")
+STATUSES = ("ok", "fell", "diverged", "error")
+RESERVED = ("point", "status", "error", "wall_time_s")  # columns no point or result may name
+IN_FLIGHT_PER_WORKER = 2
+CONNECT_TIMEOUT_S = 30
+WORKER_WAIT_S = 120
+ORPHAN_POLL_S = 1.0
+DIED = "WorkerDied: the worker process died running this point (crash or out of memory?)"
+
+Outcome = Tuple[int, Union[Dict[str, Any], str], float]  # (point, result or error text, s)
+
+
+def error_text(exc: BaseException) -> str:
+    """``TypeName: message`` on one line (at most 1000 characters)."""
+    message = " ".join(str(exc).split())
+    text = f"{type(exc).__name__}: {message}" if message else type(exc).__name__
+    return text[:1000]
+
+
+def _plain(name: str, value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    elif isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, tuple):
+        value = list(value)
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    if isinstance(value, list):
+        items = [v.item() if isinstance(v, np.generic) else v for v in value]
+        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in items):
+            return items
+    raise TypeError(
+        f"result field {name!r} is a {type(value).__name__}; a point's results must be "
+        "numbers, booleans, strings, None or flat lists of numbers"
+    )
+
+
+def clean_result(result: Any, point: Dict[str, Any]) -> Dict[str, Any]:
+    """A point function's result checked and made plain (numpy values become Python ones),
+    with its ``status`` (default ``ok``) and ``error`` text (default empty)."""
+    if not isinstance(result, dict):
+        raise TypeError(f"a point function must return a dict, got {type(result).__name__}")
+    out = {}
+    for name, value in result.items():
+        if not isinstance(name, str) or name in ("point", "wall_time_s") or name in point:
+            raise ValueError(f"result field {name!r} clashes with a column of the sweep")
+        out[name] = _plain(name, value)
+    status = out.setdefault("status", "ok")
+    if status not in STATUSES[:3]:
+        raise ValueError(f"a point's status must be ok, fell or diverged, got {status!r}")
+    if not isinstance(out.setdefault("error", ""), str):
+        raise TypeError("a point's error field must be text")
+    return out
+
+
+def call_point(fn: Callable, settings: Dict, point: Dict) -> Tuple[Optional[Dict], str, float]:
+    """``fn(settings, point)`` in a worker: ``(result, "", seconds)`` or, if it raised,
+    ``(None, "TypeName: message", seconds)``."""
+    start = time.perf_counter()
+    try:
+        result, error = clean_result(fn(settings, point), point), ""
+    except Exception as exc:  # a point's failure is its result, not the sweep's end
+        result, error = None, error_text(exc)
+    return result, error, time.perf_counter() - start
+
+
+def _outcome(i: int, result: Optional[Dict], error: str, wall: float) -> Outcome:
+    return i, (error if result is None else result), wall
+
+
+def _load(blob: bytes) -> str:
+    """Unpickle the point function in a worker: empty text, or why it cannot be loaded."""
+    try:
+        pickle.loads(blob)
+    except Exception as exc:
+        return error_text(exc)
+    return ""
+
+
+def _orphan_watch(parent: int) -> None:
+    while True:
+        time.sleep(ORPHAN_POLL_S)
+        if os.getppid() != parent:
+            os._exit(1)
+
+
+def _worker_setup(parent: int) -> None:
+    """In each local worker: leave Ctrl-C to the parent (it reaches the whole process group;
+    the parent stops us), and exit when the parent dies (a killed sweep leaves no workers)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if os.getppid() != parent:  # killed while we started
+        os._exit(1)
+    threading.Thread(target=_orphan_watch, args=(parent,), daemon=True).start()
+
+
+def check_executor(
+    executor: str, workers: Optional[int], scheduler: Optional[str]
+) -> Tuple[str, Optional[int]]:
+    """Validate the execution choices; returns the executor and the worker count (``None``
+    for a cluster joined through its scheduler). Raises :class:`InputError`."""
+    if executor not in EXECUTORS:
+        raise InputError(f"executor must be one of {', '.join(EXECUTORS)}, got {executor!r}")
+    if scheduler is not None:
+        if executor != "dask":
+            raise InputError("a scheduler address needs executor 'dask'")
+        if not isinstance(scheduler, str) or "://" not in scheduler:
+            raise InputError(
+                f"scheduler must be an address like tcp://HOST:PORT, got {scheduler!r}"
+            )
+        if workers is not None:
+            raise InputError(
+                "workers applies to local processes and a LocalCluster, not to a "
+                "cluster joined through its scheduler"
+            )
+        return executor, None
+    if workers is None:
+        return executor, os.cpu_count() or 1
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise InputError(f"workers must be a positive integer, got {workers!r}")
+    return executor, int(workers)
+
+
+def function_blob(fn: Callable) -> bytes:
+    """``fn`` pickled, as workers receive it; :class:`InputError` if it cannot be."""
+    try:
+        return pickle.dumps(fn)
+    except (pickle.PicklingError, AttributeError, TypeError) as exc:
+        raise InputError(
+            f"the point function {fn!r} cannot be sent to workers (it must be a top-level "
+            f"function of an importable module): {error_text(exc)}"
+        ) from None
+
+
+def _check_loads(why: str, fn: Callable) -> None:
+    if why:
+        name = f"{getattr(fn, '__module__', '?')}.{getattr(fn, '__qualname__', fn)}"
+        raise InputError(f"the point function {name} cannot be loaded in a worker: {why}")
+
+
+def run_points(
+    fn: Callable,
+    settings: Dict,
+    points: Sequence[Dict],
+    executor: str = "local",
+    workers: Optional[int] = None,
+    scheduler: Optional[str] = None,
+    done=(),
+    started: Optional[Callable[[int], None]] = None,
+) -> Iterator[Outcome]:
+    """Run ``fn(settings, point)`` for the points not in ``done``, in parallel.
+
+    Parameters
+    ----------
+    fn : callable
+        A top-level function of an importable module (workers import it by name), returning
+        a dict of numbers, booleans, strings or flat lists of numbers.
+    settings : dict
+        Passed to every call.
+    points : list of dict
+        The points; their indices identify them.
+    executor : {"local", "dask"}
+    workers : int, optional
+        Worker processes (``local`` or a LocalCluster); default ``os.cpu_count()``.
+    scheduler : str, optional
+        ``dask`` only: the address of a running scheduler to join, ``tcp://HOST:PORT``.
+    done : set of int
+        Indices not to run.
+    started : callable, optional
+        ``started(slots)`` once the workers are up, with the number of points they run at once.
+
+    Yields
+    ------
+    (int, dict or str, float)
+        In completion order: the point's index; its cleaned result (with ``status`` and
+        ``error``) or, if it raised, the error text ``TypeName: message``; its run time in
+        seconds (``nan`` if its worker died).
+
+    Raises
+    ------
+    InputError
+        For bad choices, an unreachable scheduler, or a function the workers cannot load.
+    """
+    executor, workers = check_executor(executor, workers, scheduler)
+    done = set(done)
+    todo = collections.deque(i for i in range(len(points)) if i not in done)
+    if not todo:
+        return
+    workers = None if workers is None else min(workers, len(todo))  # no idle processes
+    blob = function_blob(fn)
+    if executor == "local":
+        yield from _local(fn, blob, settings, points, todo, workers, started)
+    else:
+        yield from _dask(fn, blob, settings, points, todo, workers, scheduler, started)
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    context = multiprocessing.get_context("spawn")
+    return ProcessPoolExecutor(
+        workers, mp_context=context, initializer=_worker_setup, initargs=(os.getpid(),)
+    )
+
+
+def _stop(pool: ProcessPoolExecutor, running: Dict, clean: bool) -> None:
+    """Shut the pool down; after an interrupt or an error, kill its busy workers first."""
+    for future in running:
+        future.cancel()
+    if not clean:
+        # Python < 3.14 has no public way to stop a worker in the middle of a task.
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            if process.is_alive():
+                process.terminate()
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _local(fn, blob, settings, points, todo, workers, started) -> Iterator[Outcome]:
+    pool = _pool(workers)
+    running: Dict[Any, Tuple[int, bool]] = {}  # future -> (point, run alone)
+    alone: collections.deque = collections.deque()  # points to run again one at a time
+    clean = False
+    try:
+        try:
+            _check_loads(pool.submit(_load, blob).result(), fn)
+        except BrokenProcessPool:
+            raise InputError(
+                "the local worker processes died on start-up (a script that runs a sweep "
+                "needs `if __name__ == '__main__':`, as spawned processes import it)"
+            ) from None
+        if started:
+            started(workers)
+        while todo or alone or running:
+            source, cap = (alone, 1) if alone else (todo, IN_FLIGHT_PER_WORKER * workers)
+            broken: List[Tuple[int, bool]] = []
+            try:
+                while source and len(running) < cap:
+                    future = pool.submit(call_point, fn, settings, points[source[0]])
+                    running[future] = (source.popleft(), source is alone)
+            except BrokenProcessPool:  # a worker died since the last wait
+                broken.append((source.popleft(), source is alone))
+            finished, _ = wait(running, return_when=FIRST_COMPLETED)
+            for future in finished:
+                i, isolated = running.pop(future)
+                try:
+                    yield _outcome(i, *future.result())
+                except BrokenProcessPool:
+                    broken.append((i, isolated))
+            if broken:  # every other running point failed with it: collect, restart the pool
+                broken += [running.pop(f) for f in list(running)]
+                for i, isolated in sorted(broken):
+                    if isolated:
+                        yield i, DIED, math.nan
+                    else:
+                        alone.append(i)
+                _stop(pool, running, clean=False)
+                pool = _pool(workers)
+        clean = True
+    finally:
+        _stop(pool, running, clean)
+
+
+def _connect(distributed, scheduler: str):
+    try:
+        client = distributed.Client(scheduler, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as exc:
+        why = error_text(exc)
+        raise InputError(f"cannot reach the dask scheduler at {scheduler}: {why}") from None
+    try:
+        client.wait_for_workers(1, timeout=WORKER_WAIT_S)
+    except (TimeoutError, OSError) as exc:
+        client.close()
+        raise InputError(
+            f"no dask worker joined the scheduler at {scheduler} within {WORKER_WAIT_S} s"
+        ) from exc
+    return client
+
+
+def _dask(fn, blob, settings, points, todo, workers, scheduler, started) -> Iterator[Outcome]:
+    import distributed  # a second to import: only for dask sweeps
+
+    cluster = client = None
+    running: Dict[str, Tuple[Any, int]] = {}  # future key -> (future, point)
+    try:
+        if scheduler is None:
+            cluster = distributed.LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=True
+            )
+            client = distributed.Client(cluster, set_as_default=False)
+        else:
+            client = _connect(distributed, scheduler)
+        _check_loads(client.submit(_load, blob, pure=False).result(), fn)
+        slots, checked = _slots(client), time.monotonic()
+        if started:
+            started(slots)
+        queue = distributed.as_completed(loop=client.loop)
+
+        def refill():
+            while todo and len(running) < IN_FLIGHT_PER_WORKER * slots:
+                i = todo.popleft()
+                future = client.submit(call_point, fn, settings, points[i], pure=False)
+                running[future.key] = (future, i)
+                queue.add(future)
+
+        refill()
+        for future in queue:
+            _, i = running.pop(future.key)
+            try:
+                outcome = _outcome(i, *future.result())
+            except distributed.KilledWorker:
+                outcome = (i, DIED, math.nan)
+            yield outcome
+            if time.monotonic() - checked > 5.0:  # a cluster may grow or shrink
+                slots, checked = _slots(client), time.monotonic()
+            refill()
+    finally:
+        if client is not None:
+            if running:
+                client.cancel([f for f, _ in running.values()])
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _slots(client) -> int:
+    """The points a cluster runs at once: its worker threads (at least one)."""
+    return max(1, sum(client.nthreads().values()))

@@ -1,0 +1,136 @@
+"""The points of a linear gain map (``ilc sweep gains``): one lifted error operator each.
+
+A point ``{"kp": a, "kd": b}`` is the law with the gain vectors ``a [1, ..., 1]`` and
+``b [1, ..., 1]`` (one entry per output, as in thesis fig. 5.21) on a linear plant: the
+pendulum of section 4.7, the first-order plant of section 4.6, or a generated model
+linearised about its equilibrium and discretised at a sample time (``model:NAME``). Its
+result is what ``ilc analyse`` prints for the same problem: the error operator's spectral
+radius and largest singular value, and its transient growth ``max_k ||T^k||``.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from typing import Dict
+
+from ilc.errors import InputError
+from ilc.learn import analysis, laws, plants
+from ilc.learn.operators import input_error_operator
+
+PLANTS = ("pendulum", "siso")
+MODEL_PREFIX = "model:"
+DEFAULT_MAX_POWER = 3000  # as ``ilc analyse``
+
+
+def linear_settings(
+    plant: str,
+    law: str,
+    samples: int,
+    cyclic: bool,
+    input_convention: str = "thesis",
+    sample_time=None,
+    law_options=None,
+    max_power: int = DEFAULT_MAX_POWER,
+) -> Dict:
+    """The JSON settings of a gain map (what defines it), checked by building its plant.
+
+    Raises
+    ------
+    InputError
+        For an unknown plant or model, a model without a sample time, or bad samples.
+    """
+    settings = {
+        "plant": plant,
+        "law": law,
+        "samples": int(samples),
+        "cyclic": bool(cyclic),
+        "input_convention": input_convention,
+        "sample_time": None if sample_time is None else float(sample_time),
+        "law_options": {k: v for k, v in (law_options or {}).items() if v is not None},
+        "max_power": int(max_power),
+    }
+    plant_of(settings)
+    plants.check_samples(settings["samples"])
+    return settings
+
+
+def plant_of(settings: Dict) -> plants.LTIPlant:
+    """The settings' plant (built once per process)."""
+    return _plant(json.dumps(settings, sort_keys=True))
+
+
+@functools.lru_cache(maxsize=8)
+def _plant(key: str) -> plants.LTIPlant:
+    settings = json.loads(key)
+    name = settings["plant"]
+    if name == "siso":
+        return plants.siso()
+    if name == "pendulum":
+        return plants.pendulum(settings["input_convention"])
+    if name.startswith(MODEL_PREFIX):
+        import generated
+
+        model_name = name[len(MODEL_PREFIX) :]
+        if settings["sample_time"] is None:
+            raise InputError(f"--plant {name} needs --sample-time (s)")
+        try:
+            model = generated.get(model_name)
+        except Exception as exc:
+            raise InputError(f"--plant {name}: {exc}") from None
+        return plants.from_model(model, settings["sample_time"])
+    raise InputError(
+        f"unknown plant {name!r}; choose {', '.join(PLANTS)} or {MODEL_PREFIX}NAME "
+        f"(a generated model, linearised)"
+    )
+
+
+def law_gains(settings: Dict):
+    """The gains of ``kp, kd`` that the settings' law takes (e.g. ``("kd",)`` for ``d``).
+
+    Raises
+    ------
+    InputError
+        If the law takes neither.
+    """
+    inner = settings["law_options"].get("inner", laws.DEFAULT_INNER_LAW)
+    required, optional = laws._law_uses(settings["law"], inner)
+    used = tuple(g for g in ("kp", "kd") if g in required + optional)
+    if not used:
+        raise InputError(f"law {settings['law']} takes no kp or kd: it has no gain map")
+    return used
+
+
+def law_at(settings: Dict, kp: float, kd: float) -> laws.UpdateLaw:
+    """The law at gain scales ``(kp, kd)``: each a vector of one value per output (a gain
+    the law does not take is left out)."""
+    q = plant_of(settings).q
+    given = {"kp": [float(kp)] * q, "kd": [float(kd)] * q}
+    gains = {g: given[g] for g in law_gains(settings)}
+    return laws.make_law(settings["law"], **gains, **settings["law_options"])
+
+
+def gains_point(settings: Dict, point: Dict) -> Dict:
+    """One point of the map: the error operator's spectrum and transient growth.
+
+    Returns
+    -------
+    dict
+        ``spectral_radius``, ``sigma_max``, ``transient_growth`` (``max_k ||T^k||_2``),
+        ``transient_growth_power`` (its ``k``) and ``status``: ``ok`` if the spectral
+        radius is below 1, else ``diverged``.
+    """
+    plant = plant_of(settings)
+    law = law_at(settings, point["kp"], point["kd"])
+    cyclic = settings["cyclic"]
+    t = input_error_operator(plant, law, settings["samples"], cyclic=cyclic)
+    rep = analysis.analyse(t, block=plant.p, first_input=plant.n if cyclic else 0)
+    growth, at_power = analysis.transient_growth(t, max_power=settings["max_power"])
+    radius = float(rep.spectral_radius)
+    return {
+        "spectral_radius": radius,
+        "sigma_max": float(rep.sigma_max),
+        "transient_growth": float(growth),
+        "transient_growth_power": int(at_power),
+        "status": "ok" if radius < 1.0 else "diverged",
+    }

@@ -1,0 +1,186 @@
+"""A sweep from start to end: check, resume, run the missing points, store their rows.
+
+:func:`run_sweep` opens the sweep file (refusing a bad path or another sweep's file before any
+work), skips the points a previous run of the same sweep finished, runs the others
+(:func:`ilc.sweep.executors.run_points`) and journals each row as it arrives
+(:class:`ilc.sweep.store.SweepStore`). A row is the point's index, its coordinates, its result
+fields, then ``status``, ``error`` and ``wall_time_s``.
+
+What identifies a sweep is its kind, its settings and its points; how it runs (executor,
+workers, scheduler) does not, so a sweep started on a laptop may be finished on a cluster.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import hashlib
+import json
+import math
+import time
+from typing import Any, Callable, Dict, List, Optional, Sequence, Union
+
+from ilc.errors import InputError
+from ilc.sweep.executors import RESERVED, STATUSES, check_executor, function_blob, run_points
+from ilc.sweep.store import SweepStore, canonical
+
+Progress = Callable[[int, int, int, float], None]
+
+
+@dataclasses.dataclass
+class SweepResult:
+    """What a sweep did. ``done`` counts every row in the file (``skipped`` of them from an
+    earlier run), ``failed`` those with status ``error``; ``workers`` is the number of points
+    run at once (``None`` for a joined cluster with nothing left to run)."""
+
+    kind: str
+    out: str
+    points: int
+    done: int
+    failed: int
+    skipped: int
+    statuses: Dict[str, int]
+    wall_time_s: float
+    executor: str
+    workers: Optional[int]
+
+    def to_json(self) -> Dict[str, Any]:
+        """The result as a JSON-ready dict, in field order."""
+        return dataclasses.asdict(self)
+
+
+def check_points(points: Sequence[Dict[str, Any]]) -> List[Dict[str, Any]]:
+    """The points as a list of dicts with the same coordinate names, each a finite number,
+    none named like a column of the sweep (``point``, ``status``, ``error``, ``wall_time_s``)."""
+    points = list(points)
+    if not points:
+        raise InputError("a sweep needs at least one point")
+    names = list(points[0]) if isinstance(points[0], dict) else []
+    clash = [n for n in names if n in RESERVED]
+    if clash:
+        raise InputError(f"a coordinate may not be named {clash[0]!r}: it is a column of the sweep")
+    for index, point in enumerate(points):
+        if not isinstance(point, dict) or list(point) != names:
+            raise InputError(f"point {index} must be a dict of the coordinates {names}")
+        for name, value in point.items():
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise InputError(f"point {index}: {name} must be a number, got {value!r}")
+            if not math.isfinite(value):
+                raise InputError(f"point {index}: {name} must be finite, got {value!r}")
+    return points
+
+
+def sweep_settings(kind: str, settings: Dict[str, Any], points: List[Dict]) -> Dict[str, Any]:
+    """The stored identity of a sweep: ``kind``, the settings, the number of points and a
+    SHA-256 of them (so a file of other points is refused even if the settings agree)."""
+    if not isinstance(kind, str) or not kind:
+        raise InputError(f"a sweep's kind must be a non-empty string, got {kind!r}")
+    ours = ("kind", "points", "points_sha256")
+    taken = [
+        key for key in ours if key in settings and not (key == "kind" and settings[key] == kind)
+    ]
+    if taken:
+        raise InputError(
+            f"sweep settings may not hold the key {taken[0]!r}: it is set by the sweep"
+        )
+    text = json.dumps(points, allow_nan=False, separators=(",", ":"))
+    digest = hashlib.sha256(text.encode()).hexdigest()
+    return canonical({**settings, "kind": kind, "points": len(points), "points_sha256": digest})
+
+
+def _row(i: int, point: Dict, outcome: Union[Dict, str], wall: float) -> Dict[str, Any]:
+    fields = dict(outcome) if isinstance(outcome, dict) else {"status": "error", "error": outcome}
+    status, error = fields.pop("status"), fields.pop("error")
+    return {"point": i, **point, **fields, "status": status, "error": error, "wall_time_s": wall}
+
+
+def run_sweep(
+    kind: str,
+    settings: Dict[str, Any],
+    points: Sequence[Dict[str, Any]],
+    fn: Callable,
+    out,
+    executor: str = "local",
+    workers: Optional[int] = None,
+    scheduler: Optional[str] = None,
+    progress: Optional[Progress] = None,
+    flush_every: float = 5.0,
+) -> SweepResult:
+    """Run a sweep (or finish one killed or interrupted), streaming its rows to ``out``.
+
+    Parameters
+    ----------
+    kind : str
+        What the sweep is (``"gains"``, ...), part of its identity.
+    settings : dict
+        JSON settings defining the sweep, passed to every ``fn(settings, point)`` call.
+    points : list of dict
+        The points, ``{coordinate: number}``, all with the same coordinates.
+    fn : callable
+        ``fn(settings, point) -> dict``, a top-level function of an importable module; a
+        result may set ``status`` to ``fell`` or ``diverged`` (default ``ok``) and ``error``.
+    out : str or Path
+        The Parquet file, in an existing folder; ``out.journal.jsonl`` beside it while running.
+    executor, workers, scheduler
+        How to run (:func:`ilc.sweep.executors.run_points`).
+    progress : callable, optional
+        ``progress(done, failed, total, rate_per_s)`` at the start and after every point:
+        rows so far (resumed ones included), rows with status ``error``, the number of
+        points, and this run's points per second.
+    flush_every : float
+        Seconds between rewrites of ``out``.
+
+    Returns
+    -------
+    SweepResult
+
+    Raises
+    ------
+    InputError
+        Before any work, for bad arguments, a bad output path or another sweep's file.
+    KeyboardInterrupt
+        Re-raised after the workers are stopped and ``out`` holds every finished row; the
+        journal stays, and the same call resumes the sweep.
+    """
+    start = time.monotonic()
+    executor, workers = check_executor(executor, workers, scheduler)
+    points = check_points(points)
+    function_blob(fn)
+    store = SweepStore.open(out, sweep_settings(kind, settings, points), flush_every)
+    total, skipped = len(points), len(store)
+    slots: List[int] = []
+    try:
+        failed = sum(row["status"] == "error" for row in store.rows())
+        if progress:
+            progress(skipped, failed, total, 0.0)
+        outcomes = run_points(
+            fn, settings, points, executor, workers, scheduler, store.done, slots.append
+        )
+        with contextlib.closing(outcomes):  # stops the workers however the loop ends
+            for i, outcome, wall in outcomes:
+                row = _row(i, points[i], outcome, wall)
+                store.add(row)
+                failed += row["status"] == "error"
+                if progress:
+                    rate = (len(store) - skipped) / (time.monotonic() - start)
+                    progress(len(store), failed, total, rate)
+    except BaseException:
+        with contextlib.suppress(Exception):  # the journal keeps the rows if this fails
+            store.close(complete=False)
+        raise
+    store.close(complete=len(store) == total)
+    counts = dict.fromkeys(STATUSES, 0)
+    for row in store.rows():
+        counts[row["status"]] += 1
+    return SweepResult(
+        kind=kind,
+        out=str(store.path),
+        points=total,
+        done=len(store),
+        failed=counts["error"],
+        skipped=skipped,
+        statuses=counts,
+        wall_time_s=time.monotonic() - start,
+        executor=executor,
+        workers=slots[0] if slots else workers,
+    )

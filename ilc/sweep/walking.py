@@ -1,0 +1,158 @@
+"""The points of a walking gain map (``ilc sweep walk-gains``): one walk-learn run each.
+
+The walker's run is prepared once per process (its reference, feedback and designed eq. 6.4
+gains, :func:`ilc.walker.learn_setup.prepare`); a point ``{"kp_scale": a, "kd_scale": b}``
+then learns with the gains ``a Kp`` and ``b Kd`` for ``steps`` steps
+(:func:`ilc.walker.pd_ilc.pd_ilc`, the loop of ``ilc walk-learn --method pd``, including
+chapter 6's slope continuation for the compass gait). Unlike ``walk-learn``, gains whose
+linearised learning loop is predicted to diverge are run, not refused: the map is where the
+linear prediction and the nonlinear outcome are compared.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+import math
+from typing import Dict, Optional
+
+import numpy as np
+
+from ilc.errors import InputError
+from ilc.learn.laws import PDModified
+from ilc.walker.job_settings import CONTINUATION_SLOPE_DEG, CONTINUATION_STEPS
+from ilc.walker.learn_setup import THESIS_MODEL, LearnChoices, prepare
+from ilc.walker.pd_ilc import pd_ilc, slope_continuation
+from ilc.walker.walker_law import WalkerLaw
+
+CONVERGED_RMS = 1e-8  # as walk-learn's "converged": below it, and 1e4 below the first step
+
+
+def walk_settings(
+    model: str,
+    steps: int,
+    choices: Optional[LearnChoices] = None,
+    params: Optional[Dict] = None,
+    continuation_steps: Optional[int] = None,
+) -> Dict:
+    """The JSON settings of a walking gain map, checked by preparing the run once.
+
+    ``choices`` must use the eq. 6.4 law (``pdm``): the map scales its designed gains.
+    ``continuation_steps`` (compass gait: the slope continuation) defaults to
+    ``min(1000, steps // 2)``.
+
+    Raises
+    ------
+    InputError
+        For a model without inputs, another law, or a run that cannot be prepared.
+    """
+    choices = choices or LearnChoices()
+    if choices.law != "pdm":
+        raise InputError(
+            f"walk-gains scales the designed eq. 6.4 gains: use --law pdm, not {choices.law}"
+        )
+    if continuation_steps is None:
+        continuation_steps = min(CONTINUATION_STEPS, steps // 2)
+    settings = {
+        "model": model,
+        "steps": int(steps),
+        "choices": dataclasses.asdict(choices),
+        "params": dict(params or {}),
+        "continuation_steps": int(continuation_steps),
+    }
+    setup = _prepared(json.dumps(settings, sort_keys=True))
+    settings["kp"] = np.asarray(setup.kp).tolist()
+    settings["kd"] = np.asarray(setup.kd).tolist()
+    return settings
+
+
+@functools.lru_cache(maxsize=4)
+def _prepared(key: str):
+    """The run's :class:`~ilc.walker.learn_setup.LearnSetup`, once per process.
+
+    With the designed gains in the settings (``kp``, ``kd``: every point's worker), chapter 6's
+    run skips their design, the costly part of preparing it: the reference and the lifted
+    step are rebuilt (a tenth of a second) and the law takes the given gains.
+    """
+    import generated
+
+    settings = json.loads(key)
+    model = generated.get(settings["model"])
+    choices = LearnChoices(**_choices(settings["choices"]))
+    given = settings.get("kp") is not None and settings.get("kd") is not None
+    fast = given and model.name == THESIS_MODEL and choices.reference == "pd"
+    fast = fast and choices.feedback in (None, "none") and choices.gains == "designed"
+    if fast:
+        base = prepare(model, dataclasses.replace(choices, gains="thesis"), settings["params"])
+        kp, kd = np.asarray(settings["kp"]), np.asarray(settings["kd"])
+        law = WalkerLaw(PDModified(kp, kd), base.law.step)
+        return dataclasses.replace(base, law=law, kp=kp, kd=kd)
+    setup = prepare(model, choices, settings["params"])
+    if setup.kp is None or setup.kd is None:
+        raise InputError(f"{model.name}: the design gave no eq. 6.4 gains to scale")
+    return setup
+
+
+def _choices(raw: Dict) -> Dict:
+    out = dict(raw)
+    for key in ("feedback", "fade"):  # JSON turned tuples into lists
+        if isinstance(out.get(key), list):
+            out[key] = tuple(out[key])
+    return out
+
+
+def walk_gains_point(settings: Dict, point: Dict) -> Dict:
+    """One walk-learn run at the point's gain scales.
+
+    Returns
+    -------
+    dict
+        ``fell``, ``fall_step`` (-1 if none), ``converged``, ``steps_to_converge`` (-1 if
+        never), ``final_rms_state_error``, ``final_rms_input_error``,
+        ``learning_spectral_radius`` (the linearised learning loop's, at these gains),
+        ``steps_completed`` and ``status`` (``ok``, ``fell`` or ``diverged``).
+    """
+    import generated
+
+    setup = _prepared(json.dumps(settings, sort_keys=True))
+    model = generated.get(settings["model"])
+    kp = np.asarray(setup.kp) * float(point["kp_scale"])
+    kd = np.asarray(setup.kd) * float(point["kd_scale"])
+    law = WalkerLaw(PDModified(kp, kd), setup.law.step)
+    choices = LearnChoices(**_choices(settings["choices"]))
+    start = CONTINUATION_SLOPE_DEG if model.name == THESIS_MODEL else 0.0
+    steps = settings["steps"]
+    schedule = None
+    if start and settings["continuation_steps"]:
+        schedule = slope_continuation(math.radians(start), settings["continuation_steps"])
+    run = pd_ilc(
+        model,
+        setup.reference,
+        steps,
+        kp,
+        kd,
+        settings["params"],
+        law=law,
+        feedback=setup.feedback,
+        fb_matrix=setup.k_fb,
+        slope=schedule,
+        rtol=choices.rtol,
+    )
+    rms = run.rms_state_error
+    below = np.flatnonzero(rms < CONVERGED_RMS)
+    reduction = rms[0] / rms[-1] if len(rms) and rms[-1] > 0 else math.inf
+    converged = bool(not run.fell and not run.diverged and len(rms) == steps)
+    converged = converged and bool(len(below) and rms[-1] < CONVERGED_RMS and reduction >= 1e4)
+    status = "fell" if run.fell else ("diverged" if run.diverged else "ok")
+    return {
+        "fell": bool(run.fell),
+        "fall_step": int(run.fall.step_index) if run.fell else -1,
+        "converged": converged,
+        "steps_to_converge": int(below[0]) if len(below) else -1,
+        "final_rms_state_error": float(rms[-1]) if len(rms) else math.nan,
+        "final_rms_input_error": float(run.rms_input_error[-1]) if len(rms) else math.nan,
+        "learning_spectral_radius": float(law.rate()),
+        "steps_completed": int(run.steps_completed),
+        "status": status,
+    }
