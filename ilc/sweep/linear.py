@@ -1,7 +1,8 @@
 """The points of a linear gain map (``ilc sweep gains``): one lifted error operator each.
 
 A point ``{"kp": a, "kd": b}`` is the law with the gain vectors ``a [1, ..., 1]`` and
-``b [1, ..., 1]`` (one entry per output, as in thesis fig. 5.21) on a linear plant: the
+``b [1, ..., 1]`` (one entry per output, as in thesis fig. 5.21; a plant of several inputs
+takes ``a pinv(C B)`` and ``b pinv(C B)``) on a linear plant: the
 pendulum of section 4.7, the first-order plant of section 4.6, or a generated model
 linearised about its equilibrium and discretised at a sample time (``model:NAME``). Its
 result is what ``ilc analyse`` prints for the same problem: the error operator's spectral
@@ -13,6 +14,8 @@ from __future__ import annotations
 import functools
 import json
 from typing import Dict
+
+import numpy as np
 
 from ilc.errors import InputError
 from ilc.learn import analysis, laws, plants
@@ -101,11 +104,20 @@ def law_gains(settings: Dict):
     return used
 
 
+def gain_direction(plant: plants.LTIPlant):
+    """The gain at scale 1: ``[1, ..., 1]`` (one per output) for one input, as thesis fig.
+    5.21; for several inputs ``pinv(C B)``, the inverse of the first-sample response, shape
+    (p, q)."""
+    if plant.p == 1:
+        return [1.0] * plant.q
+    return np.linalg.pinv(plant.C @ plant.B)
+
+
 def law_at(settings: Dict, kp: float, kd: float) -> laws.UpdateLaw:
-    """The law at gain scales ``(kp, kd)``: each a vector of one value per output (a gain
-    the law does not take is left out)."""
-    q = plant_of(settings).q
-    given = {"kp": [float(kp)] * q, "kd": [float(kd)] * q}
+    """The law at gain scales ``(kp, kd)``: each times :func:`gain_direction` (a gain the
+    law does not take is left out)."""
+    unit = np.asarray(gain_direction(plant_of(settings)))
+    given = {"kp": (float(kp) * unit).tolist(), "kd": (float(kd) * unit).tolist()}
     gains = {g: given[g] for g in law_gains(settings)}
     return laws.make_law(settings["law"], **gains, **settings["law_options"])
 

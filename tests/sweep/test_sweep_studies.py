@@ -5,6 +5,7 @@ the perturbed robot), and the command line's contracts (flags, columns, one-line
 import json
 import math
 
+import numpy as np
 import pytest
 
 from ilc.app.cli import main
@@ -197,3 +198,36 @@ def test_an_output_folder_that_does_not_exist_is_refused(capsys, tmp_path):
     out = tmp_path / "missing" / "map.parquet"
     assert main([*GAINS, "--kp", "1", "--kd", "1", "--out", str(out)]) == 2
     assert "missing" in capsys.readouterr().err and not out.parent.exists()
+
+
+def test_a_linearised_generated_model_is_a_plant(capsys, tmp_path):
+    # model:NAME at a sample time: the map's point is the operator of plants.from_model's LTI.
+    import generated
+    from ilc.learn import analysis, laws, plants
+    from ilc.learn.operators import input_error_operator
+
+    out = tmp_path / "model.parquet"
+    argv = ["sweep", "gains", "--plant", "model:compass_gait", "--sample-time", "0.01"]
+    status, _ = sweep(
+        capsys,
+        *argv,
+        "--law",
+        "pd",
+        "--kp",
+        "0.1",
+        "--kd",
+        "0.5",
+        "--samples",
+        "10",
+        "--max-power",
+        "10",
+        "--out",
+        str(out),
+    )
+    assert status == 0
+    (row,) = rows_of(out)[1]
+    plant = plants.from_model(generated.get("compass_gait"), 0.01)
+    unit = np.linalg.pinv(plant.C @ plant.B)  # several inputs: the scale times pinv(CB)
+    law = laws.make_law("pd", kp=0.1 * unit, kd=0.5 * unit)
+    t = input_error_operator(plant, law, 10)
+    assert row["spectral_radius"] == pytest.approx(analysis.analyse(t, block=2).spectral_radius)
