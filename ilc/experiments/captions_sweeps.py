@@ -1,7 +1,7 @@
 """Captions of the sweeps section's figures, merged into ``ilc.experiments.captions``."""
 
 SWEEP_CAPTIONS = {
-    "fig_sweep_1_walk_gains": (
+    "fig_sweeps_1_walk_gains": (
         "Walking gain map of the compass gait: chapter 6's learning (600 steps, slope "
         "continuation) at every scaling of the designed Kp and Kd; colour: log10 of the final "
         "RMS state error; red crosses: falls; white rings: points where the linearised "
@@ -10,7 +10,7 @@ SWEEP_CAPTIONS = {
         "converged region around the designed gains (1, 1) and for where it ends: the rings "
         "show the linear analysis' blind spots."
     ),
-    "fig_sweep_2_uncertainty": (
+    "fig_sweeps_2_uncertainty": (
         "Section 3.7 as a Monte Carlo study: hip mass, leg mass and the leg's split a/b each "
         "within +-20 % of the model, one robot per point, plotted by its hip and leg masses. "
         "Green: the robot keeps a passive gait and walks all 1000 steps while learning with "

@@ -59,7 +59,7 @@ def walk_gain_map(fig_dir: Path, quick: bool = False) -> List[Dict]:
     )
     stored, table = read_sweep(out)
     rows = table.to_pylist()
-    plot_sweep(stored, rows, Path(fig_dir) / "fig_sweep_1_walk_gains.png")
+    plot_sweep(stored, rows, Path(fig_dir) / "fig_sweeps_1_walk_gains.png")
     converged = [r for r in rows if r["converged"]]
     predicted = [r for r in rows if r["learning_spectral_radius"] < 1.0]
     disagree = [r for r in rows if disagrees(r)]
@@ -71,6 +71,8 @@ def walk_gain_map(fig_dir: Path, quick: bool = False) -> List[Dict]:
             len(converged),
             check=result.failed == 0 and 0 < len(converged) <= len(rows),
             what="every point ran; the designed gains' neighbourhood converges",
+            note="converged: the RMS state error below 1e-8 and 1e4 below the first step, as "
+            "walk-learn judges it; figure fig_sweeps_1 shows where",
         ),
         record(
             "walking gain map: points where the linear prediction disagrees with the outcome",
@@ -107,7 +109,7 @@ def uncertainty_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     result = run_sweep("uncertainty", settings, points, uncertainty_point, out, workers=WORKERS)
     stored, table = read_sweep(out)
     rows = table.to_pylist()
-    plot_sweep(stored, rows, Path(fig_dir) / "fig_sweep_2_uncertainty.png", x="m_h", y="m")
+    plot_sweep(stored, rows, Path(fig_dir) / "fig_sweeps_2_uncertainty.png", x="m_h", y="m")
     gait = sum(bool(r["gait_exists"]) for r in rows)
     stable = sum(bool(r["gait_stable"]) for r in rows)
     walked = [r for r in rows if r["learning_succeeded"]]
@@ -120,6 +122,7 @@ def uncertainty_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             stable,
             check=result.failed == 0 and 0 < stable <= gait <= len(rows),
             what="a passive gait survives parameter errors",
+            note="Newton on each perturbed robot's step map from the nominal gait, -3 degrees",
         ),
         record(
             f"masses and leg split +-20 %: robots of {len(rows)} that walk all {MC_STEPS} "
@@ -129,6 +132,7 @@ def uncertainty_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             len(walked),
             check=result.failed == 0,
             what="every robot of the study ran",
+            note="the falls are the robots with light hips and heavy legs (fig_sweeps_2)",
         ),
         record(
             "masses and leg split +-20 %: median final RMS state error of those that walk",

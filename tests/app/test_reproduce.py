@@ -66,7 +66,7 @@ def test_quick_reproduction_is_all_ok(quick_run):
     assert (
         "QUICK run" in md
         and md.count("## Chapter") == 4
-        and md.count("## Beyond the thesis") == 3
+        and md.count("## Beyond the thesis") == 4
         and "](figures/fig_3_3_stick_flat.png)" in md
     )
     assert "QUICK run" in (out / "report.html").read_text()
@@ -576,7 +576,7 @@ def test_the_html_has_one_status_class_per_row_and_a_caption_per_figure(quick_ru
     figs = [
         p
         for p in (out / "figures").iterdir()
-        if re.match(r"(fig|anim)_([3-6]|walkers|gaits|learning|sweep)_", p.name)
+        if re.match(r"(fig|anim)_([3-6]|walkers|gaits|learning|sweeps)_", p.name)
         and p.suffix in (".png", ".gif")
     ]
     assert len(figs) > 20
