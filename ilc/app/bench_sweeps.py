@@ -3,7 +3,8 @@
 ``sweep_gains_400``: a 20 x 20 cyclic PD map of the pendulum (``ilc sweep gains``, transient
 growth over 100 powers);
 ``sweep_walk_16``: a 4 x 4 walking gain map of the compass gait (``ilc sweep walk-gains``,
-``WALK_STEPS`` learning steps a point). Ours is the sweep on 2 local worker processes, the
+``WALK_STEPS`` learning steps a point, scales 0.8-1.2 where every point walks: points of one
+cost). Ours is the sweep on 2 local worker processes, the
 baseline the same sweep on 1, so ``ratio`` is the speed-up; each entry also times 2 Dask
 workers (a ``LocalCluster``) and reports Dask's overhead per point against local processes.
 Every time includes starting the workers and each worker's one-off preparation (the walking
@@ -21,7 +22,7 @@ import numpy as np
 
 from ilc.app.bench_timing import entry
 
-WALK_STEPS = 1200
+WALK_STEPS = 2000
 
 
 def _timed(kind, settings, points, fn, executor, workers, folder: Path, tag: str) -> float:
@@ -79,7 +80,7 @@ def bench_sweeps(quick: bool) -> List[Dict]:
         )
         steps = WALK_STEPS // 4 if quick else WALK_STEPS
         settings = walk_settings("compass_gait", steps)
-        scales = list(np.linspace(0.6, 1.4, 4))
+        scales = list(np.linspace(0.8, 1.2, 4))  # all walk: points of one cost
         points = grid.grid_points({"kp_scale": scales, "kd_scale": scales})
         out.append(
             _entry(

@@ -11,7 +11,6 @@ from typing import Optional, Tuple
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
 
 
 def zero_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> Tuple[np.ndarray, np.ndarray]:
@@ -51,6 +50,8 @@ def simulate_linear(
         if u is None
         else np.broadcast_to(np.asarray(u, float), (n_steps, model.n_u))
     )
+    import scipy.signal  # (here: importing it costs half a second, and only this needs it)
+
     system = (ad, bd, np.eye(model.n_x), np.zeros((model.n_x, model.n_u)), dt)
     _, _, states = scipy.signal.dlsim(
         system, np.vstack([us, us[-1:]]), x0=np.asarray(x0, dtype=float) - x_star

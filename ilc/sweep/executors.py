@@ -19,6 +19,7 @@ the sweep's process dies, however it dies: a killed sweep leaves no processes be
 from __future__ import annotations
 
 import collections
+import contextlib
 import math
 import multiprocessing
 import os
@@ -249,7 +250,33 @@ def _stop(pool: ProcessPoolExecutor, running: Dict, clean: bool) -> None:
     pool.shutdown(wait=True, cancel_futures=True)
 
 
+#: Each worker process runs one point at a time on one core: its BLAS and our batch threads
+#: use one thread (as Dask's nanny sets for its workers), so N workers are N cores.
+SINGLE_THREADED = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "ILC_THREADS")
+
+
+@contextlib.contextmanager
+def _single_threaded_children():
+    """Spawned children inherit ``os.environ``: set the variables (unless the user did) for
+    as long as the pool may start processes, then restore the parent's own."""
+    saved = {name: os.environ.get(name) for name in SINGLE_THREADED}
+    for name, value in saved.items():
+        if value is None:
+            os.environ[name] = "1"
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+
+
 def _local(fn, blob, settings, points, todo, workers, started) -> Iterator[Outcome]:
+    with _single_threaded_children():
+        yield from _local_pool(fn, blob, settings, points, todo, workers, started)
+
+
+def _local_pool(fn, blob, settings, points, todo, workers, started) -> Iterator[Outcome]:
     pool = _pool(workers)
     running: Dict[Any, Tuple[int, bool]] = {}  # future -> (point, run alone)
     alone: collections.deque = collections.deque()  # points to run again one at a time
