@@ -17,6 +17,7 @@ from ilc.app.argtypes import (
     positive_int,
     tolerance,
 )
+from ilc.app.walk_learn_args import feedback_gains
 from ilc.core.jsonio import dumps
 from ilc.core.progress import progress_bar
 from ilc.errors import InputError
@@ -55,6 +56,16 @@ def add_parser(sub) -> None:
     w.add_argument("--kd-scale", type=_grid, required=True, help="scales of the designed Kd")
     w.add_argument("--steps", type=positive_int, required=True, help="learning steps per point")
     w.add_argument("--rtol", type=tolerance, default=None, help="error-controlled trials")
+    w.add_argument("--reference", default=None, help="pd (compass gait), optimised or FILE")
+    w.add_argument("--period", type=float, default=None, help="--reference optimised: T (s)")
+    w.add_argument("--step-length", type=float, default=None, help="... and L (m)")
+    w.add_argument(
+        "--feedback-gains",
+        type=feedback_gains,
+        default=None,
+        metavar="none|lqr|KP,KD",
+        help="feedback about the reference (default none for the compass gait, lqr otherwise)",
+    )
     u = add_subcommand(kinds, "uncertainty", "passive gaits and learning on perturbed robots")
     u.add_argument("--model", default="compass_gait", help="any walker")
     u.add_argument(
@@ -116,13 +127,22 @@ def sweep_plan(args):
     params = dict(args.param or [])
     if kind == "walk-gains":
         from ilc.sweep.walking import walk_gains_point, walk_settings
-        from ilc.walker.learn_setup import LearnChoices
+        from ilc.walker.learn_setup import THESIS_MODEL, LearnChoices
 
         axes = {
             "kp_scale": grid.parse_values(args.kp_scale, "--kp-scale"),
             "kd_scale": grid.parse_values(args.kd_scale, "--kd-scale"),
         }
-        settings = walk_settings(args.model, args.steps, LearnChoices(rtol=args.rtol), params)
+        thesis = args.model == THESIS_MODEL  # walk-learn's defaults, with eq. 6.4's law
+        feedback = args.feedback_gains or ("none" if thesis else "lqr")
+        choices = LearnChoices(
+            reference=args.reference or ("pd" if thesis else "optimised"),
+            period=args.period,
+            step_length=args.step_length,
+            feedback=None if feedback == "none" else feedback,
+            rtol=args.rtol,
+        )
+        settings = walk_settings(args.model, args.steps, choices, params)
         return kind, settings, grid.grid_points(axes), walk_gains_point
     import generated
     from ilc.sweep.uncertainty import ROUGHNESS, uncertainty_point, uncertainty_settings

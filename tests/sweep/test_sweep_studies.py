@@ -231,3 +231,30 @@ def test_a_linearised_generated_model_is_a_plant(capsys, tmp_path):
     law = laws.make_law("pd", kp=0.1 * unit, kd=0.5 * unit)
     t = input_error_operator(plant, law, 10)
     assert row["spectral_radius"] == pytest.approx(analysis.analyse(t, block=2).spectral_radius)
+
+
+def test_walk_gains_runs_any_walker(capsys, tmp_path):
+    # The kneed walker (two phases, an optimised reference, the periodic LQR kept).
+    out = tmp_path / "kneed.parquet"
+    argv = ["sweep", "walk-gains", "--model", "kneed_walker", "--period", "0.56"]
+    status, summary = sweep(
+        capsys,
+        *argv,
+        "--step-length",
+        "0.47",
+        "--kp-scale",
+        "1",
+        "--kd-scale",
+        "1",
+        "--steps",
+        "5",
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+    )
+    assert status == 0 and summary["statuses"]["ok"] == 1
+    settings, (row,) = rows_of(out)
+    assert settings["choices"]["reference"] == "optimised" and settings["choices"]["feedback"]
+    assert not row["fell"] and row["steps_completed"] == 5
+    assert 0 < row["learning_spectral_radius"] < 1
