@@ -5,12 +5,17 @@ SymPy. Its layers read in the order data flows, and nothing imports upward:
 
 * :mod:`ilc.core` and :mod:`ilc.errors`: validation, spectra, strict JSON, output paths,
   memory budgets, progress bars, and the exceptions;
-* :mod:`ilc.sim`: step inputs, the hybrid walking simulator, Poincare analysis, linear models;
+* :mod:`ilc.sim`: step inputs, the hybrid walking simulator (fixed-step RK4, or whole steps
+  and walks in one compiled error-controlled call), Poincare analysis, linear models;
+* :mod:`ilc.gait`: optimised reference gaits (direct collocation through the impacts);
 * :mod:`ilc.learn`: plants, update laws, learning runs, references, lifted error operators and
   their eigen-analysis;
 * :mod:`ilc.walker`: learning to walk, each step one trial (the ``walk-learn`` job);
+* :mod:`ilc.sweep`: many independent runs (gain maps, robustness studies) on local processes
+  or a Dask cluster, streamed to a resumable Parquet file;
 * :mod:`ilc.plots`: figures;
-* :mod:`ilc.experiments`: the thesis' chapters, one function per study;
+* :mod:`ilc.experiments`: the thesis' chapters and the sections beyond it, one function per
+  study;
 * :mod:`ilc.app`: the ``ilc`` command line, the main job ``reproduce`` with its report, and
   the benchmark.
 """
