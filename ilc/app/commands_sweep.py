@@ -133,6 +133,11 @@ def sweep_plan(args):
             "kp_scale": grid.parse_values(args.kp_scale, "--kp-scale"),
             "kd_scale": grid.parse_values(args.kd_scale, "--kd-scale"),
         }
+        import generated
+
+        robot = generated.get(args.model)
+        if not robot.is_walker or not robot.n_u:
+            raise InputError(f"walk-gains needs a walker with inputs; {args.model} is not one")
         thesis = args.model == THESIS_MODEL  # walk-learn's defaults, with eq. 6.4's law
         feedback = args.feedback_gains or ("none" if thesis else "lqr")
         choices = LearnChoices(
