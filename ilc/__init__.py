@@ -16,8 +16,9 @@ SymPy. Its layers read in the order data flows, and nothing imports upward:
 * :mod:`ilc.plots`: figures;
 * :mod:`ilc.experiments`: the thesis' chapters and the sections beyond it, one function per
   study;
-* :mod:`ilc.app`: the ``ilc`` command line, the main job ``reproduce`` with its report, and
-  the benchmark.
+* :mod:`ilc.report`: the main job ``reproduce`` and its report;
+* :mod:`ilc.cli`: the ``ilc`` command line (the benchmarks live outside the package, in the
+  top-level ``benchmarks``; ``ilc bench`` is a thin entry to them).
 """
 
 __version__ = "0.1.0"

@@ -1,5 +1,5 @@
 import sys
 
-from ilc.app.cli import main
+from ilc.cli.main import main
 
 sys.exit(main())

@@ -1,7 +1,9 @@
 """The package's shape: data flows one way, and modules stay small.
 
 Layers, lowest first: ``generated`` (no ``ilc`` or ``symbolic``), then in ``ilc``:
-errors -> core -> sim -> gait -> learn -> walker -> sweep -> plots -> experiments -> app. A module
+errors -> core -> sim -> gait -> learn -> walker -> sweep -> plots -> experiments -> report ->
+cli. The top-level ``benchmarks`` may import all of them; nothing in ``ilc`` imports it except
+the thin ``ilc bench`` entry. A module
 may import its own layer and the layers below it, never above; function-level imports count too.
 """
 
@@ -23,7 +25,8 @@ LAYERS = (
     "ilc.sweep",
     "ilc.plots",
     "ilc.experiments",
-    "ilc.app",
+    "ilc.report",
+    "ilc.cli",
 )
 MAX_LINES = 400
 MAX_TOP_LEVEL_MODULES = 8
@@ -94,7 +97,7 @@ def test_symbolic_does_not_import_the_runtime():
 
 def test_hand_written_modules_stay_small():
     big = []
-    for folder in ("ilc", "generated", "symbolic"):
+    for folder in ("ilc", "generated", "symbolic", "benchmarks"):
         for path in (ROOT / folder).rglob("*.py"):
             n = len(path.read_text().splitlines())
             if n > MAX_LINES:
@@ -105,3 +108,14 @@ def test_hand_written_modules_stay_small():
 def test_the_top_of_ilc_holds_few_modules():
     top = sorted(p.name for p in (ROOT / "ilc").glob("*.py"))
     assert len(top) <= MAX_TOP_LEVEL_MODULES, top
+
+
+def test_only_the_bench_entry_imports_the_benchmarks():
+    """Benchmarks are not runtime: ``ilc`` reaches them only through ``ilc bench``."""
+    for path in _runtime_modules():
+        if path.parent.name == "cli":
+            continue
+        for name, line in _imports(path):
+            assert name.split(".")[0] != "benchmarks", (
+                f"{path.relative_to(ROOT)}:{line} imports {name}"
+            )

@@ -3,7 +3,7 @@
 Each chapter module's ``run(fig_dir, quick)`` writes its figures and returns result records
 (see :mod:`ilc.experiments.records`); it runs the module's ``STUDIES``, one function per
 study, in order. :data:`EXPERIMENTS` names the chapter modules, in the order the command line
-and :mod:`ilc.app.reproduce` run them.
+and :mod:`ilc.report.reproduce` run them.
 """
 
 EXPERIMENTS = (

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from ilc.app.cli import main
+from ilc.cli.main import main
 
 
 @pytest.mark.parametrize("chapter", ["chapter4", "chapter5", "walkers", "gaits", "learning"])

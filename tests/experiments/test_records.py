@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from conftest import ROOT
 
-from ilc.app.report import failed_checks, headline
 from ilc.experiments.records import STATUSES, derive_status, record, status_of
+from ilc.report.report import failed_checks, headline
 
 EXPERIMENT_FILES = sorted((ROOT / "ilc" / "experiments").glob("chapter*.py"))
 

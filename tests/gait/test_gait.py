@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from conftest import model
 
-from ilc.app.cli import main
+from ilc.cli.main import main
 from ilc.errors import InputError
 from ilc.gait import GaitInfeasible, GaitOptions, GaitResult, GaitTargets, optimise_gait
 from ilc.gait.collocation import GaitNLP

@@ -2,7 +2,7 @@
 
 import pytest
 
-from ilc.app.cli import main
+from ilc.cli.main import main
 
 
 @pytest.mark.parametrize(

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from conftest import model
 
-from ilc.app import baselines
+from benchmarks import baselines
 from ilc.errors import InputError
 from ilc.sim.hybrid import simulate_step, walk
 from ilc.sim.inputs import Impulse, SampledFeedback, ZeroOrderHold

@@ -96,7 +96,7 @@ def test_a_walk_on_rough_ground_records_its_footholds():
 def test_walk_cli_on_rough_ground_is_reproducible(capsys):
     import json
 
-    from ilc.app.cli import main
+    from ilc.cli.main import main
 
     argv = ["walk", "--steps", "4", "--terrain-roughness", "0.005", "--seed", "11", "--json"]
     runs = []

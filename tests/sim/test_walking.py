@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from conftest import model
 
-from ilc.app import baselines
+from benchmarks import baselines
 from ilc.sim.hybrid import SimulationOptions, WalkerFell, simulate_step, walk
 from ilc.sim.inputs import Impulse, SampledFeedback, ZeroOrderHold
 from ilc.sim.linearised import simulate_linear, zero_order_hold

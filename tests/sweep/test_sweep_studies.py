@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from ilc.app.cli import main
-from ilc.app.jobs import analyse_job, ilc_problem
+from ilc.cli.jobs import analyse_job, ilc_problem
+from ilc.cli.main import main
 from ilc.sweep.store import read_sweep
 
 GAINS = ["sweep", "gains", "--plant", "pendulum", "--law", "pd", "--samples", "20", "--cyclic"]

@@ -1,6 +1,6 @@
 """The generated models against the thesis equations docs/conventions.md marks as right.
 
-Thesis transcriptions of eqs. 3.12, 3.14 and 3.28 live in :mod:`ilc.app.baselines` (they are
+Thesis transcriptions of eqs. 3.12, 3.14 and 3.28 live in :mod:`benchmarks.baselines` (they are
 also the benchmark baseline); the others are written out here.
 """
 
@@ -10,7 +10,7 @@ import scipy.linalg
 import sympy as sp
 from conftest import derivation, model, rel_err
 
-from ilc.app import baselines
+from benchmarks import baselines
 
 cg = model("compass_gait")
 

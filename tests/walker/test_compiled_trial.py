@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from conftest import model
 
-from ilc.app.bench_walkers import solve_ivp_trial
+from benchmarks.walkers import solve_ivp_trial
 from ilc.errors import InputError, WalkerFell
 from ilc.sim.compiled_step import compiled_step
 from ilc.sim.steps import SimulationOptions

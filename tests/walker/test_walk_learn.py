@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from conftest import model
 
-from ilc.app import baselines
+from benchmarks import baselines
 from ilc.learn.laws import PDModified
 from ilc.sim.hybrid import simulate_step
 from ilc.walker import checkpoint as ckpt
@@ -208,7 +208,7 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
         "    save(*a, **k)\n"
         "    os.kill(os.getpid(), signal.SIGKILL)\n"
         "checkpoint.save = save_and_die\n"
-        "from ilc.app.cli import main\n"
+        "from ilc.cli.main import main\n"
         f"sys.exit(main({argv!r}))\n"
     )
     proc = subprocess.run(

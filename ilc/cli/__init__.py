@@ -1,0 +1,1 @@
+"""The ``ilc`` command line: argument parsing, one handler per command, exit codes."""

@@ -1,0 +1,276 @@
+"""The jobs behind ``ilc analyse``, ``learn`` and ``models`` (the walker jobs, ``walk`` and
+``fixed-point``, are in :mod:`ilc.cli.jobs_walk`).
+
+Each job validates its arguments, computes, and returns a typed result whose ``to_json()``
+is the command's JSON contract; the command line only formats it. Messages name the job's
+parameters (``slope_deg``, ``kd``), so the jobs serve Python callers as well.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Optional
+
+import numpy as np
+
+import generated
+from ilc.core.resources import check_budget
+from ilc.core.spectra import vector_json
+from ilc.errors import InputError
+
+DEFAULT_SAMPLES = {"siso": 20, "pendulum": 40}  # sections 4.6 and 4.7 (section 5.5 uses 20)
+PLANTS = ("pendulum", "siso")
+
+
+# -- ILC problems: analyse and learn ------------------------------------------------------
+
+
+@dataclass
+class ILCProblem:
+    """A plant, a law, the samples per trial and the reference of an ILC study."""
+
+    plant: object
+    law: object
+    samples: int
+    reference: object
+    cyclic: bool
+
+
+def keep_every(trials: int) -> int:
+    """Store the full arrays of about 500 trials (the RMS errors of all)."""
+    return max(1, trials // 500)
+
+
+def ilc_problem(
+    plant: str,
+    law: str,
+    kp=None,
+    kd=None,
+    samples: Optional[int] = None,
+    cyclic: bool = False,
+    input_convention: str = "thesis",
+    trials: Optional[int] = None,
+    max_memory: Optional[int] = None,
+    limit_name: str = "max_memory",
+    law_options: Optional[Dict] = None,
+) -> ILCProblem:
+    """Build the plant (``pendulum`` or ``siso``), law and reference; refuse what won't fit.
+
+    ``law_options`` are the law's further options (``ki``, ``gamma``, ``shift``, ``q_kernel``,
+    ``inner``, ``q_weight``, ``r_weight``; see :func:`ilc.learn.laws.make_law`). The memory
+    estimate (operator and, with ``trials``, the learning history) is checked before anything
+    large is built.
+    """
+    from ilc.learn import laws, plants
+    from ilc.learn.operators import operator_memory_bytes
+    from ilc.learn.references import pd_tracking_reference
+    from ilc.learn.runs import Reference, learn_memory_bytes
+
+    if plant not in PLANTS:
+        raise InputError(f"unknown plant {plant!r}; choose one of {', '.join(PLANTS)}")
+    lti = plants.siso() if plant == "siso" else plants.pendulum(input_convention)
+    if samples is None:
+        samples = 20 if cyclic and plant == "pendulum" else DEFAULT_SAMPLES[plant]
+    plants.check_samples(samples)
+    need = operator_memory_bytes(lti.n, lti.p, lti.q, samples, cyclic)
+    what = f"an operator for {samples} samples"
+    if trials is not None:
+        need = max(
+            need, learn_memory_bytes(lti.n, lti.p, lti.q, samples, trials, keep_every(trials))
+        )
+        what = f"learning {trials} trials of {samples} samples"
+    check_budget(need, what, max_memory, limit_name=limit_name)
+    law_options = {k: v for k, v in (law_options or {}).items() if v is not None}
+    for name, value in (("kp", kp), ("kd", kd), ("ki", law_options.get("ki"))):
+        if value is not None and len(value) != lti.q:
+            raise InputError(
+                f"{name} needs {lti.q} value(s) for plant {plant} (one per output), "
+                f"got {len(value)}"
+            )
+    rule = laws.make_law(law, kp=kp, kd=kd, **law_options)
+    if plant == "pendulum":
+        reference = pd_tracking_reference(lti, samples)
+    else:  # section 4.6: unit step of the input, from rest
+        u = np.ones((samples, 1))
+        reference = Reference(lti.simulate(np.zeros(1), u), u)
+    return ILCProblem(lti, rule, samples, reference, cyclic)
+
+
+@dataclass
+class AnalysisJobResult:
+    """The spectrum of a law's error operator and what follows from it."""
+
+    problem: ILCProblem
+    operator_shape: List[int]
+    report: object  # ilc.learn.analysis.SpectralReport
+    transient_growth: Dict
+    theorem_5_1_distance: Optional[float] = None
+    high_precision_max_deviation: Optional[float] = None
+
+    def to_json(self) -> Dict:
+        from ilc.learn import analysis
+
+        rep, pr = self.report, self.problem
+        out = {
+            "plant": pr.plant.name,
+            "law": pr.law.name,
+            "samples": pr.samples,
+            "cyclic": pr.cyclic,
+            "operator_shape": self.operator_shape,
+            "spectral_radius": rep.spectral_radius,
+            "eigenvalues": analysis.top(rep.eigenvalues, 10),
+            "sigma_max": rep.sigma_max,
+            "dominant_eigenvector": vector_json(rep.dominant_eigenvector),
+            "second_ratio": rep.second_ratio,
+            "trials_to_1e-10": rep.trials_to(1e-10),
+            "trials_to_align_1e-10": rep.trials_to_align(1e-10),
+            "eigenvalues_from_diagonal_blocks": rep.structured,
+            "eigenvector_condition": rep.eigenvector_condition,
+            "transient_growth": self.transient_growth,
+        }
+        if self.theorem_5_1_distance is not None:
+            out["theorem_5_1_distance"] = self.theorem_5_1_distance
+        if self.high_precision_max_deviation is not None:
+            out["high_precision_max_deviation"] = self.high_precision_max_deviation
+        return out
+
+
+def analyse_job(
+    problem: ILCProblem,
+    max_power: int = 3000,
+    log: Callable[[str], None] = None,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> AnalysisJobResult:
+    """Eigen-analysis of the problem's input-error operator (reset or cyclic).
+
+    ``log`` reports the stages of a large analysis; ``progress(done, total)`` the powers of
+    the transient growth.
+    """
+    from ilc.learn import analysis
+    from ilc.learn.operators import input_error_operator, theorem_5_1_eigenvector
+
+    plant, samples, cyclic = problem.plant, problem.samples, problem.cyclic
+    log = log or (lambda text: None)
+    log(f"building the {'cyclic' if cyclic else 'reset'} operator for M = {samples}")
+    t = input_error_operator(plant, problem.law, samples, cyclic=cyclic)
+    slow = " (the longest stage: minutes at this size)" if t.shape[0] >= 2000 else ""
+    log(f"eigen-decomposition of a {t.shape[0]} x {t.shape[1]} operator{slow}")
+    rep = analysis.analyse(t, block=plant.p, first_input=plant.n if cyclic else 0)
+    method = analysis.transient_growth_method(t.shape[0], max_power)
+    log(f"transient growth over {max_power} powers ({method})")
+    growth, growth_k = analysis.transient_growth(t, max_power=max_power, progress=progress)
+    result = AnalysisJobResult(
+        problem, list(t.shape), rep, {"max_norm": growth, "at_power": growth_k, "method": method}
+    )
+    if cyclic and plant.p == 1:
+        v51, v = theorem_5_1_eigenvector(plant, samples), np.real(rep.dominant_eigenvector)
+        result.theorem_5_1_distance = float(min(np.linalg.norm(v51 - v), np.linalg.norm(v51 + v)))
+    if not rep.structured and t.shape[0] <= 40:  # structured eigenvalues are exact already
+        hp = analysis.high_precision_eigenvalues(t)
+        result.high_precision_max_deviation = float(
+            np.max(np.abs(np.abs(hp[:10]) - np.abs(rep.eigenvalues[:10])))
+        )
+    return result
+
+
+@dataclass
+class LearnJobResult:
+    """A learning run: RMS errors per trial and whether it diverged."""
+
+    problem: ILCProblem
+    history: object  # ilc.learn.runs.LearningHistory
+
+    @property
+    def diverged(self) -> bool:
+        return self.history.diverged
+
+    def to_json(self) -> Dict:
+        h, pr = self.history, self.problem
+        return {
+            "plant": pr.plant.name,
+            "law": pr.law.name,
+            "samples": pr.samples,
+            "cyclic": pr.cyclic,
+            "trials_completed": h.trials,
+            "rms_input_error": h.rms_input_error.tolist(),
+            "rms_state_error": h.rms_state_error.tolist(),
+            "rms_initial_state_error": h.rms_initial_state_error.tolist(),
+            "diverged": h.diverged,
+            "message": h.message or None,
+        }
+
+
+def learn_job(
+    problem: ILCProblem,
+    trials: int,
+    max_memory: Optional[int] = None,
+    progress: Optional[Callable[[int, float], None]] = None,
+) -> LearnJobResult:
+    """Simulate ``trials`` trials of the problem's law (reset or cyclic, eq. 5.34)."""
+    from ilc.learn.runs import learn
+
+    hist = learn(
+        problem.plant,
+        problem.law,
+        problem.reference,
+        trials,
+        cyclic=problem.cyclic,
+        keep_every=keep_every(trials),
+        max_memory=max_memory,
+        progress=progress,
+    )
+    return LearnJobResult(problem, hist)
+
+
+# -- models --------------------------------------------------------------------------------
+
+
+@dataclass
+class ModelsJobResult:
+    """The generated models with their state, inputs, functions and parameters."""
+
+    models: List[Dict] = field(default_factory=list)
+
+    def to_json(self) -> Dict:
+        return {"models": self.models}
+
+
+def models_job() -> ModelsJobResult:
+    """Describe every generated model (from the manifest; nothing is compiled)."""
+    out = ModelsJobResult()
+    for name in generated.MODEL_NAMES:
+        model = generated.get(name)
+        out.models.append(
+            {
+                "name": name,
+                "description": model.description,
+                "state": list(model.state_names),
+                "inputs": list(model.input_names),
+                "walker": model.is_walker,
+                "functions": list(model.function_names)
+                + ["rollout", "rollout_sens"]
+                + (["walk_segment"] if model.is_walker and not model.multi_phase else [])
+                + (["walk_phase"] if model.multi_phase else []),
+                "phases": [
+                    {
+                        "name": ph["name"],
+                        "locks": ph["locks"],
+                        "events": [
+                            {"name": e["name"], "next_phase": e["next_phase"]} for e in ph["events"]
+                        ],
+                    }
+                    for ph in model.cycle
+                ],
+                "parameters": [
+                    {
+                        "name": p.name,
+                        "default": p.default,
+                        "unit": p.unit,
+                        "range": p.range_text(),
+                        "description": p.description,
+                    }
+                    for p in model.parameters
+                ],
+            }
+        )
+    return out
