@@ -10,39 +10,16 @@ reproduced), 2 bad input (raised as :class:`~ilc.errors.InputError`), 130 interr
 from __future__ import annotations
 
 import sys
-from typing import Callable, Dict, List, Optional
+from typing import Callable, Dict
 
 from ilc.cli import jobs, jobs_walk
+from ilc.cli.output import finish as _finish
+from ilc.cli.output import plot_dir as _plot_dir
+from ilc.cli.output import write_figures as _write_figures
 from ilc.core import paths
 from ilc.core.jsonio import dumps
 from ilc.core.progress import progress_bar
 from ilc.errors import InputError
-
-
-def _plot_dir(args):
-    return None if args.plot_dir is None else paths.output_dir(args.plot_dir, "--plot-dir")
-
-
-def _write_figures(out: Dict, make: Callable[[], List]) -> Optional[str]:
-    """``out["figures"] = make()``; a failure is returned, not raised, so that the computed
-    result is still printed."""
-    try:
-        out["figures"] = [str(p) for p in make()]
-    except (InputError, OSError) as exc:
-        out["figures"] = []
-        return str(exc)
-    return None
-
-
-def _finish(command: str, out: Dict, figure_error: Optional[str], as_json: bool) -> Optional[int]:
-    """Say which figures were written (in JSON they are listed already); exit 2 if one failed."""
-    if not as_json:
-        for f in out.get("figures", []) + [out.get("animation")] * bool(out.get("animation")):
-            print(f"wrote {f}")
-    if figure_error:
-        print(f"ilc {command}: error: {figure_error}", file=sys.stderr)
-        return 2
-    return None
 
 
 def cmd_fixed_point(args) -> int:

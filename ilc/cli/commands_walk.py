@@ -14,7 +14,9 @@ import math
 import sys
 
 from ilc.cli import jobs_walk
-from ilc.cli.commands import _finish, _plot_dir, _write_figures
+from ilc.cli.output import finish as _finish
+from ilc.cli.output import plot_dir as _plot_dir
+from ilc.cli.output import write_figures as _write_figures
 from ilc.core import paths
 from ilc.core.jsonio import dumps
 from ilc.core.progress import progress_bar
