@@ -113,7 +113,7 @@ def test_the_top_of_ilc_holds_few_modules():
 def test_only_the_bench_entry_imports_the_benchmarks():
     """Benchmarks are not runtime: ``ilc`` reaches them only through ``ilc bench``."""
     for path in _runtime_modules():
-        if path.parent.name == "cli":
+        if path.relative_to(ROOT).parts[:2] == ("ilc", "cli"):
             continue
         for name, line in _imports(path):
             assert name.split(".")[0] != "benchmarks", (

@@ -11,11 +11,11 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
-import textwrap
 import threading
 from typing import List, Optional
 
-from ilc.cli import commands, commands_gait, commands_sweep, commands_walk
+from ilc.cli import commands_gait, commands_sweep, commands_walk
+from ilc.cli import handlers as commands
 from ilc.cli.argtypes import (
     LAWS_TEXT,
     HelpFormatter,
@@ -34,9 +34,9 @@ from ilc.cli.argtypes import (
     resolve_walker_slope,
     state_vector,
 )
+from ilc.cli.commands import command_modules
 from ilc.cli.walk_learn_args import add_walk_learn_options
 from ilc.errors import InputError
-from ilc.experiments import EXPERIMENTS
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -292,50 +292,8 @@ def build_parser() -> argparse.ArgumentParser:
     animate_option(p, "4 steps on flat ground with the learned torques")
     p.set_defaults(func=commands_walk.cmd_walk_learn)
 
-    p = add_subcommand(
-        sub, "reproduce", "the main job: every thesis experiment of chapters 3-6, with a report"
-    )
-    p.add_argument(
-        "--out",
-        type=nonempty_path,
-        required=True,
-        help=(
-            "output folder: new, empty, or an earlier report of this program (replaced atomically)"
-        ),
-    )
-    p.add_argument("--quick", action="store_true", help="fewer trials and steps (under a minute)")
-    p.set_defaults(func=commands.cmd_reproduce)
-
-    p = add_subcommand(
-        sub, "experiment", "run one chapter's thesis experiments: figures and results"
-    )
-    p.add_argument("name", choices=EXPERIMENTS, help=f"the chapter: {', '.join(EXPERIMENTS)}")
-    p.add_argument(
-        "--plot-dir",
-        type=nonempty_path,
-        default=None,
-        help="where the figures go, named after the thesis figures (default: they are drawn "
-        "in a temporary folder that is removed afterwards)",
-    )
-    p.add_argument("--quick", action="store_true", help="fewer steps")
-    p.add_argument("--json", action="store_true", help="print the result records as JSON")
-    p.set_defaults(func=commands.cmd_experiment)
-
-    p = add_subcommand(
-        sub,
-        "bench",
-        "time compiled code against the baselines a user would write",
-        epilog=textwrap.fill("benchmark names (--only): " + commands.bench_names(), 78),
-    )
-    p.add_argument("--json", action="store_true", help='print JSON: {"benchmarks": [...]}')
-    p.add_argument("--quick", action="store_true", help="fewer repetitions (for smoke tests)")
-    p.add_argument(
-        "--only",
-        action="append",
-        metavar="NAME",
-        help="run only this group or entry (repeatable; names below; default: all)",
-    )
-    p.set_defaults(func=commands.cmd_bench)
+    for command in command_modules():
+        command.add_arguments(sub)
     return parser
 
 

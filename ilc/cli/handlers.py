@@ -10,16 +10,14 @@ reproduced), 2 bad input (raised as :class:`~ilc.errors.InputError`), 130 interr
 from __future__ import annotations
 
 import sys
-from typing import Callable, Dict
+from typing import Callable
 
 from ilc.cli import jobs, jobs_walk
 from ilc.cli.output import finish as _finish
 from ilc.cli.output import plot_dir as _plot_dir
 from ilc.cli.output import write_figures as _write_figures
-from ilc.core import paths
 from ilc.core.jsonio import dumps
 from ilc.core.progress import progress_bar
-from ilc.errors import InputError
 
 
 def cmd_fixed_point(args) -> int:
@@ -73,36 +71,6 @@ def cmd_models(args) -> int:
         print(f"  functions: {', '.join(m['functions'])}")
         print()
     return 0
-
-
-def cmd_bench(args) -> int:
-    """``ilc bench``: compiled code timed against the baselines, as a table or JSON."""
-    from benchmarks import suite as bench
-
-    for name in args.only or ():
-        try:
-            bench.group_of(name)
-        except InputError:
-            raise InputError(f"unknown benchmark {name!r}; {bench_names()}") from None
-    results = bench.run(
-        quick=args.quick, only=args.only, log=(lambda s: None) if args.json else print
-    )
-    if args.json:
-        print(dumps({"benchmarks": results}, indent=2))
-    else:
-        print(bench.format_table(results))
-    return 0
-
-
-def bench_names() -> str:
-    """The names ``ilc bench --only`` takes: its groups, and the entries' names or stems."""
-    from benchmarks.suite import BENCHMARKS, ENTRY_GROUPS
-
-    stems = ", ".join(f"{stem}*" for stem, _ in ENTRY_GROUPS if stem not in BENCHMARKS)
-    return (
-        f"choose a group ({', '.join(BENCHMARKS)}) or an entry, whose name starts with a "
-        f"group's or with one of: {stems} (e.g. dynamics_batch, walk_100)"
-    )
 
 
 def _problem(args, trials=None):
@@ -231,108 +199,6 @@ def cmd_learn(args) -> int:
         print(f"ilc learn: {hist.message}", file=sys.stderr)
         return 1
     return 0
-
-
-def cmd_reproduce(args) -> int:
-    """``ilc reproduce``: every thesis experiment of chapters 3-6, with a report.
-
-    Prints the headline (:func:`ilc.report.report.headline`, when the report has one), the
-    report's paths and every failed check.
-    """
-    from ilc.report import report as report
-    from ilc.report.reproduce import run
-
-    out_dir = paths.output_dir(args.out, "--out")
-    records = run(out_dir, quick=args.quick)
-    ok = sum(r["ok"] for r in records)
-    headline = getattr(report, "headline", None)
-    files = f"{out_dir / 'report.html'}, {out_dir / 'report.md'}, {out_dir / 'results.json'}"
-    if headline is not None:
-        print(headline(records))
-        print(f"report: {files}")
-    else:
-        print(f"{ok} of {len(records)} results reproduced; report: {files}")
-    for r in records:
-        if _failed(r):
-            print(
-                f"  FAILED [{r['section']}] {r['quantity']}: {r['reproduced']} "
-                f"({_check_what(r) or r.get('note', '')})"
-            )
-    return 0 if ok == len(records) else 1
-
-
-def _failed(record: Dict) -> bool:
-    """A failed check, or (records without checks) a result that is not ``ok``."""
-    check = record.get("check")
-    if isinstance(check, dict) and "passed" in check:
-        return not check["passed"]
-    return not record["ok"]
-
-
-def _check_what(record: Dict) -> str:
-    check = record.get("check")
-    return str(check.get("what") or "") if isinstance(check, dict) else ""
-
-
-def _status_tag(record: Dict) -> str:
-    """``[match]``, ``[differs]``, ``[observed]``, or ``[FAILED]`` for a failed check; records
-    without a ``status`` fall back to ``[ok]`` / ``[FAIL]``."""
-    if _failed(record):
-        return "[FAILED]" if "status" in record else "[FAIL]"
-    return f"[{record.get('status') or 'ok'}]"
-
-
-def cmd_experiment(args) -> int:
-    """``ilc experiment``: one chapter's thesis experiments, their figures and results.
-
-    Without ``--plot-dir`` the figures are drawn in a temporary folder that is removed
-    afterwards; with it, every file written there is listed ("wrote F"; in JSON, "figures").
-    """
-    import importlib
-    import tempfile
-    from pathlib import Path
-
-    plot_dir = None if args.plot_dir is None else paths.output_dir(args.plot_dir, "--plot-dir")
-    module = importlib.import_module(f"ilc.experiments.{args.name}")
-    if plot_dir is None:
-        with tempfile.TemporaryDirectory(prefix="ilc-experiment-") as tmp:
-            records = module.run(Path(tmp), quick=args.quick)
-        written = None
-    else:
-        before = _file_times(plot_dir)
-        paths.ensure_dir(plot_dir, "--plot-dir")
-        records = module.run(plot_dir, quick=args.quick)
-        written = [str(f) for f, t in _file_times(plot_dir).items() if before.get(f) != t]
-    if args.json:
-        out = {"experiment": args.name, "results": records}
-        if written is not None:
-            out["figures"] = written
-        print(dumps(out, indent=2))
-    else:
-        for r in records:
-            thesis = "-" if r["thesis"] is None else r["thesis"]
-            failed = f" -- check failed: {_check_what(r)}" if _check_what(r) and _failed(r) else ""
-            print(
-                f"{_status_tag(r)} {r['section']:>6}  {r['quantity']}: "
-                f"{r['reproduced']} (thesis: {thesis}){failed}"
-            )
-        for f in written or ():
-            print(f"wrote {f}")
-        if written is None:
-            print("figures not kept (drawn in a temporary folder; give --plot-dir to keep them)")
-    return 0 if all(r["ok"] for r in records) else 1
-
-
-def _file_times(folder) -> Dict:
-    """``{path: (mtime_ns, size)}`` of the files under ``folder`` (none if it is missing)."""
-    from pathlib import Path
-
-    root = Path(folder)
-    if not root.is_dir():
-        return {}
-    return {
-        f: (f.stat().st_mtime_ns, f.stat().st_size) for f in sorted(root.rglob("*")) if f.is_file()
-    }
 
 
 def quiet_broken_pipe() -> int:

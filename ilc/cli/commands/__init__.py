@@ -1,0 +1,33 @@
+"""The command registry: one module per ``ilc`` subcommand, found by discovery.
+
+A command module declares
+
+* ``NAME`` (str): the subcommand, as typed (``"walk-learn"``);
+* ``SUMMARY`` (str): the one-line help;
+* ``ORDER`` (int): its place in ``ilc --help`` (ascending);
+* ``add_arguments(sub) -> argparse.ArgumentParser``: adds the subcommand to the subparsers
+  ``sub`` (usually through :func:`ilc.cli.argtypes.add_subcommand`), with every option, and
+  binds the handler with ``set_defaults(func=run)``;
+* ``run(args) -> int``: the handler. It checks output paths, runs the job and prints; it
+  returns the exit status (0 done, 1 the run failed) and raises
+  :class:`~ilc.errors.InputError` for bad input (``main`` turns it into exit 2).
+
+Adding a command is one module in this package: nothing else lists the commands.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+from types import ModuleType
+from typing import List
+
+
+def command_modules() -> List[ModuleType]:
+    """Every command module of this package, in ``ORDER``."""
+    found = [
+        importlib.import_module(f"{__name__}.{info.name}")
+        for info in pkgutil.iter_modules(__path__)
+        if not info.name.startswith("_")
+    ]
+    return sorted(found, key=lambda m: (m.ORDER, m.NAME))
