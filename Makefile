@@ -17,7 +17,7 @@ build: $(STAMP)
 	$(PY) -m generated build
 
 test: build
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto --dist worksteal
 
 # The main job: every thesis experiment of chapters 3-6, figures and a report in out/.
 run: build
