@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import List, Optional, Tuple
+from collections.abc import Sequence
 
 from ilc.core.resources import parse_size
 from ilc.errors import InputError
@@ -63,7 +63,7 @@ def memory_size(text: str) -> int:
         raise argparse.ArgumentTypeError(str(exc).replace("max_memory", "must be")) from None
 
 
-def keep_spec(text: str) -> Optional[int]:
+def keep_spec(text: str) -> int | None:
     """``all`` -> ``None``; ``last:N`` -> ``N``."""
     if text == "all":
         return None
@@ -132,7 +132,7 @@ def tolerance(text: str) -> float:
     return value
 
 
-def state_vector(text: str) -> List[float]:
+def state_vector(text: str) -> list[float]:
     """``q1,q2,dq1,dq2`` (one number per state of the model) -> finite floats; the count is
     checked against the model by the job."""
     try:
@@ -146,7 +146,7 @@ def state_vector(text: str) -> List[float]:
     return values
 
 
-def param_assignment(text: str) -> Tuple[str, float]:
+def param_assignment(text: str) -> tuple[str, float]:
     """``NAME=VALUE`` -> ``(NAME, VALUE)``, a finite number (checked against the model later)."""
     name, sep, value = text.partition("=")
     try:
@@ -158,7 +158,7 @@ def param_assignment(text: str) -> Tuple[str, float]:
     return name.strip(), number
 
 
-def gain_list(text: str) -> List[float]:
+def gain_list(text: str) -> list[float]:
     """``a`` or ``a,b``: a gain row (one entry per output)."""
     try:
         values = [float(v) for v in text.split(",")]
@@ -184,34 +184,8 @@ LAWS_TEXT = """laws (--law) and the options each needs:
   norm-optimal  min ||e||_Q^2 + ||du||_R^2 (lifted plant)       [--q-weight] [--r-weight]
 A gain or option the law does not use is refused, and so is a missing one."""
 
+# The examples of the subcommands that do not list their own (``add_subcommand(examples=)``).
 EXAMPLES = {
-    "models": ["ilc models", "ilc models --json"],
-    "walk": [
-        "ilc walk --steps 20",
-        "ilc walk --slope-deg -3 --steps 10 --plot-dir figs --animate figs/walk.gif",
-    ],
-    "fixed-point": ["ilc fixed-point", "ilc fixed-point --slope-deg -4 --json"],
-    "optimise-gait": [
-        "ilc optimise-gait --model compass_gait --period 0.7 --step-length 0.5",
-        "ilc optimise-gait --model five_link --period 0.6 --step-length 0.45 --out rabbit.json",
-        "ilc optimise-gait --model kneed_walker --speed 0.6 --cost cost-of-transport --json",
-    ],
-    "analyse": [
-        "ilc analyse --plant pendulum --law d --kd 0,0.5",
-        "ilc analyse --plant siso --law q-filter --inner-law d --kd 0.5 --samples 5000",
-    ],
-    "learn": [
-        "ilc learn --plant pendulum --law d --kd 0,0.5 --trials 50",
-        "ilc learn --plant siso --law norm-optimal --r-weight 0.01 --trials 20 --plot-dir figs",
-    ],
-    "walk-learn": [
-        "ilc walk-learn --method d-impulse --steps 40",
-        "ilc walk-learn --method pd --steps 3000 --checkpoint run.ckpt --animate gait.gif",
-        "ilc walk-learn --method pd --model five_link --reference optimised --period 0.6 "
-        "--step-length 0.45 --steps 1000 --json",
-        "ilc walk-learn --method pd --law norm-optimal --steps 200",
-        "ilc walk-learn --method pd --terrain-roughness 0.005 --seed 1 --steps 2000",
-    ],
     "reproduce": ["ilc reproduce --out out --quick", "ilc reproduce --out out"],
     "experiment": ["ilc experiment chapter4 --plot-dir figs", "ilc experiment chapter3 --json"],
     "bench": ["ilc bench --quick", "ilc bench --only dynamics_batch --json"],
@@ -246,9 +220,34 @@ EXAMPLES = {
 }
 
 
-def add_subcommand(sub, name: str, summary: str, description: str = "", epilog: str = ""):
-    """A subcommand with its summary, a description and an epilog ending in examples."""
-    examples = "examples:\n" + "\n".join(f"  {line}" for line in EXAMPLES[name])
+def add_subcommand(
+    sub,
+    name: str,
+    summary: str,
+    description: str = "",
+    epilog: str = "",
+    examples: Sequence[str] | None = None,
+) -> argparse.ArgumentParser:
+    """A subcommand with its summary, a description and an epilog ending in examples.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers to add it to.
+    name, summary : str
+        The subcommand as typed, and its one-line help (the description's first line).
+    description, epilog : str, optional
+        More text before and after the options.
+    examples : sequence of str, optional
+        Command lines shown last (default: those of :data:`EXAMPLES` under ``name``).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The subcommand's parser.
+    """
+    lines = EXAMPLES[name] if examples is None else examples
+    examples = "examples:\n" + "\n".join(f"  {line}" for line in lines)
     return sub.add_parser(
         name,
         help=summary,

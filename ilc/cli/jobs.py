@@ -8,8 +8,8 @@ parameters (``slope_deg``, ``kd``), so the jobs serve Python callers as well.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable, Dict, List, Optional
 
 import numpy as np
 
@@ -46,13 +46,13 @@ def ilc_problem(
     law: str,
     kp=None,
     kd=None,
-    samples: Optional[int] = None,
+    samples: int | None = None,
     cyclic: bool = False,
     input_convention: str = "thesis",
-    trials: Optional[int] = None,
-    max_memory: Optional[int] = None,
+    trials: int | None = None,
+    max_memory: int | None = None,
     limit_name: str = "max_memory",
-    law_options: Optional[Dict] = None,
+    law_options: dict | None = None,
 ) -> ILCProblem:
     """Build the plant (``pendulum`` or ``siso``), law and reference; refuse what won't fit.
 
@@ -101,13 +101,13 @@ class AnalysisJobResult:
     """The spectrum of a law's error operator and what follows from it."""
 
     problem: ILCProblem
-    operator_shape: List[int]
+    operator_shape: list[int]
     report: object  # ilc.learn.analysis.SpectralReport
-    transient_growth: Dict
-    theorem_5_1_distance: Optional[float] = None
-    high_precision_max_deviation: Optional[float] = None
+    transient_growth: dict
+    theorem_5_1_distance: float | None = None
+    high_precision_max_deviation: float | None = None
 
-    def to_json(self) -> Dict:
+    def to_json(self) -> dict:
         from ilc.learn import analysis
 
         rep, pr = self.report, self.problem
@@ -139,7 +139,7 @@ def analyse_job(
     problem: ILCProblem,
     max_power: int = 3000,
     log: Callable[[str], None] = None,
-    progress: Optional[Callable[[int, int], None]] = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> AnalysisJobResult:
     """Eigen-analysis of the problem's input-error operator (reset or cyclic).
 
@@ -184,7 +184,7 @@ class LearnJobResult:
     def diverged(self) -> bool:
         return self.history.diverged
 
-    def to_json(self) -> Dict:
+    def to_json(self) -> dict:
         h, pr = self.history, self.problem
         return {
             "plant": pr.plant.name,
@@ -203,8 +203,8 @@ class LearnJobResult:
 def learn_job(
     problem: ILCProblem,
     trials: int,
-    max_memory: Optional[int] = None,
-    progress: Optional[Callable[[int, float], None]] = None,
+    max_memory: int | None = None,
+    progress: Callable[[int, float], None] | None = None,
 ) -> LearnJobResult:
     """Simulate ``trials`` trials of the problem's law (reset or cyclic, eq. 5.34)."""
     from ilc.learn.runs import learn
@@ -229,9 +229,9 @@ def learn_job(
 class ModelsJobResult:
     """The generated models with their state, inputs, functions and parameters."""
 
-    models: List[Dict] = field(default_factory=list)
+    models: list[dict] = field(default_factory=list)
 
-    def to_json(self) -> Dict:
+    def to_json(self) -> dict:
         return {"models": self.models}
 
 

@@ -1,9 +1,10 @@
-"""What every command does with its output: figure folders, figures, and the closing lines."""
+"""What every command does with its output: figure folders, figures, the closing lines, and
+a reader that closed the pipe early."""
 
 from __future__ import annotations
 
 import sys
-from typing import Callable, Dict, List, Optional
+from collections.abc import Callable
 
 from ilc.core import paths
 from ilc.errors import InputError
@@ -14,7 +15,7 @@ def plot_dir(args):
     return None if args.plot_dir is None else paths.output_dir(args.plot_dir, "--plot-dir")
 
 
-def write_figures(out: Dict, make: Callable[[], List]) -> Optional[str]:
+def write_figures(out: dict, make: Callable[[], list]) -> str | None:
     """``out["figures"] = make()``; a failure is returned, not raised, so that the computed
     result is still printed."""
     try:
@@ -25,7 +26,7 @@ def write_figures(out: Dict, make: Callable[[], List]) -> Optional[str]:
     return None
 
 
-def finish(command: str, out: Dict, figure_error: Optional[str], as_json: bool) -> Optional[int]:
+def finish(command: str, out: dict, figure_error: str | None, as_json: bool) -> int | None:
     """Say which figures were written (in JSON they are listed already); exit 2 if one failed."""
     if not as_json:
         for f in out.get("figures", []) + [out.get("animation")] * bool(out.get("animation")):
@@ -34,3 +35,19 @@ def finish(command: str, out: Dict, figure_error: Optional[str], as_json: bool) 
         print(f"ilc {command}: error: {figure_error}", file=sys.stderr)
         return 2
     return None
+
+
+def quiet_broken_pipe() -> int:
+    """A reader that closed the pipe early (``ilc ... | head``) is not an error: exit 0.
+
+    Standard output is pointed at ``os.devnull`` so that the interpreter's final flush does
+    not fail again.
+    """
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+    return 0

@@ -20,10 +20,9 @@ from __future__ import annotations
 import importlib
 import pkgutil
 from types import ModuleType
-from typing import List
 
 
-def command_modules() -> List[ModuleType]:
+def command_modules() -> list[ModuleType]:
     """Every command module of this package, in ``ORDER``."""
     found = [
         importlib.import_module(f"{__name__}.{info.name}")

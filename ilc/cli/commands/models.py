@@ -1,0 +1,56 @@
+"""``ilc models``: the generated models, their states, inputs, cycle and parameters."""
+
+from __future__ import annotations
+
+import argparse
+
+from ilc.cli.argtypes import add_subcommand
+from ilc.core.jsonio import dumps
+
+NAME = "models"
+SUMMARY = "list the generated models and their parameters"
+ORDER = 10
+EXAMPLES = ["ilc models", "ilc models --json"]
+
+
+def add_arguments(sub) -> argparse.ArgumentParser:
+    """Add ``ilc models`` to the subparsers ``sub``."""
+    p = add_subcommand(sub, NAME, SUMMARY, examples=EXAMPLES)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    """``ilc models``: every generated model (:func:`ilc.cli.jobs.models_job`), as text or JSON."""
+    from ilc.cli import jobs
+
+    result = jobs.models_job()
+    if args.json:
+        print(dumps(result.to_json(), indent=2))
+        return 0
+    for m in result.models:
+        _print_model(m)
+    return 0
+
+
+def _print_model(m: dict) -> None:
+    """One model of :func:`ilc.cli.jobs.models_job`, then a blank line."""
+    print(f"{m['name']}: {m['description']}")
+    print(f"  state  {', '.join(m['state'])}")
+    print(f"  inputs {', '.join(m['inputs'])}")
+    if len(m["phases"]) > 1:
+        cycle = " -> ".join(
+            f"{ph['name']}" + "".join(f" -> [{e['name']}]" for e in ph["events"])
+            for ph in m["phases"]
+        )
+        locks = "; ".join(f"{ph['name']} {', '.join(ph['locks']) or 'none'}" for ph in m["phases"])
+        print(f"  cycle  {cycle} (locks: {locks})")
+    print(f"  {'parameter':<10} {'default':>9}  {'unit':<10} {'range':<26} description")
+    for p in m["parameters"]:
+        print(
+            f"  {p['name']:<10} {p['default']:>9g}  {p['unit']:<10} {p['range']:<26} "
+            f"{p['description']}"
+        )
+    print(f"  functions: {', '.join(m['functions'])}")
+    print()
