@@ -1,5 +1,5 @@
 """Argument types of the ``ilc`` command line, a parser whose errors take one line, and the
-help texts (each subcommand's examples, the laws).
+help texts' shape (a subcommand's description, epilog and examples).
 
 Each type turns a command-line word into a value or raises ``ArgumentTypeError``, which
 argparse reports as ``ilc CMD: error: argument --flag: ...`` with exit status 2.
@@ -170,19 +170,6 @@ def gain_list(text: str) -> list[float]:
 
 
 # -- help texts ----------------------------------------------------------------------------
-
-LAWS_TEXT = """laws (--law) and the options each needs:
-  p             Kp e(i) (eq. 2.12)                              --kp
-  d             Kd (e(i+1) - e(i)) (eq. 4.4)                    --kd
-  pd            Kp e(i) + Kd (e(i+1) - e(i)) (eq. 5.21)         --kp --kd
-  pdm           Kp e(i+1) + Kd (e(i+1) - e(i)) (eq. 6.4)        --kp --kd
-  pi            Kp e(i) + Ki sum e(j) (eq. 2.15)                --kp --ki
-  pid           PI plus Kd (e(i+1) - e(i)) (eq. 2.16)           --kp --ki --kd
-  p-forgetting  (1 - gamma) u + gamma u(1) + Kp e (eq. 2.13)    --kp --gamma
-  anticipatory  L e(i + shift) (eq. 2.17), L given as --kp      --kp --shift
-  q-filter      zero-phase Q (u + L e) around --inner-law       [--q-kernel] + the inner law's
-  norm-optimal  min ||e||_Q^2 + ||du||_R^2 (lifted plant)       [--q-weight] [--r-weight]
-A gain or option the law does not use is refused, and so is a missing one."""
 
 # The examples of the subcommands that do not list their own (``add_subcommand(examples=)``).
 EXAMPLES = {

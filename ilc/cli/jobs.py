@@ -4,12 +4,22 @@
 Each job validates its arguments, computes, and returns a typed result whose ``to_json()``
 is the command's JSON contract; the command line only formats it. Messages name the job's
 parameters (``slope_deg``, ``kd``), so the jobs serve Python callers as well.
+
+Why they stay in ``ilc.cli`` and not in :mod:`ilc.learn`: a job is a command's Python face,
+not a computation. What it computes is already in the lower layers (plants, laws,
+operators, analysis and learning runs in :mod:`ilc.learn`, the manifest in
+:mod:`generated`); a job adds what only the command line decides: its plants by name
+(``pendulum``, ``siso``) and their default samples, the memory check named after
+``--max-memory``, and the JSON a command prints. ``models_job`` describes the generated
+models, which is not learning at all. The command modules (:mod:`ilc.cli.commands`) compute
+nothing themselves: they parse, call a job and print.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,6 +27,12 @@ import generated
 from ilc.core.resources import check_budget
 from ilc.core.spectra import vector_json
 from ilc.errors import InputError
+
+if TYPE_CHECKING:
+    from ilc.learn.analysis import SpectralReport
+    from ilc.learn.laws import UpdateLaw
+    from ilc.learn.plants import LTIPlant
+    from ilc.learn.runs import LearningHistory, Reference
 
 DEFAULT_SAMPLES = {"siso": 20, "pendulum": 40}  # sections 4.6 and 4.7 (section 5.5 uses 20)
 PLANTS = ("pendulum", "siso")
@@ -27,12 +43,25 @@ PLANTS = ("pendulum", "siso")
 
 @dataclass
 class ILCProblem:
-    """A plant, a law, the samples per trial and the reference of an ILC study."""
+    """A plant, a law, the samples per trial and the reference of an ILC study.
 
-    plant: object
-    law: object
+    Attributes
+    ----------
+    plant : LTIPlant
+        ``n`` states, ``p`` inputs, ``q`` outputs.
+    law : UpdateLaw
+    samples : int
+        ``M``, the samples per trial.
+    reference : Reference
+        ``x*`` of shape (M + 1, n) and ``u*`` of shape (M, p).
+    cyclic : bool
+        Errors carry over between trials (eq. 5.34) instead of a reset.
+    """
+
+    plant: LTIPlant
+    law: UpdateLaw
     samples: int
-    reference: object
+    reference: Reference
     cyclic: bool
 
 
@@ -61,7 +90,7 @@ def ilc_problem(
     estimate (operator and, with ``trials``, the learning history) is checked before anything
     large is built.
     """
-    from ilc.learn import laws, plants
+    from ilc.learn import law_registry, laws, plants
     from ilc.learn.operators import operator_memory_bytes
     from ilc.learn.references import pd_tracking_reference
     from ilc.learn.runs import Reference, learn_memory_bytes
@@ -81,7 +110,9 @@ def ilc_problem(
         what = f"learning {trials} trials of {samples} samples"
     check_budget(need, what, max_memory, limit_name=limit_name)
     law_options = {k: v for k, v in (law_options or {}).items() if v is not None}
-    for name, value in (("kp", kp), ("kd", kd), ("ki", law_options.get("ki"))):
+    gains = {"kp": kp, "kd": kd, **law_options}
+    for name in (o.name for o in law_registry.GAIN_OPTIONS):
+        value = gains.get(name)
         if value is not None and len(value) != lti.q:
             raise InputError(
                 f"{name} needs {lti.q} value(s) for plant {plant} (one per output), "
@@ -102,12 +133,13 @@ class AnalysisJobResult:
 
     problem: ILCProblem
     operator_shape: list[int]
-    report: object  # ilc.learn.analysis.SpectralReport
+    report: SpectralReport
     transient_growth: dict
     theorem_5_1_distance: float | None = None
     high_precision_max_deviation: float | None = None
 
     def to_json(self) -> dict:
+        """The ``ilc analyse --json`` object (eigenvalues as ``[re, im]`` pairs)."""
         from ilc.learn import analysis
 
         rep, pr = self.report, self.problem
@@ -178,13 +210,15 @@ class LearnJobResult:
     """A learning run: RMS errors per trial and whether it diverged."""
 
     problem: ILCProblem
-    history: object  # ilc.learn.runs.LearningHistory
+    history: LearningHistory
 
     @property
     def diverged(self) -> bool:
+        """Whether learning stopped at a divergence."""
         return self.history.diverged
 
     def to_json(self) -> dict:
+        """The ``ilc learn --json`` object (RMS errors of every trial, shape (K,))."""
         h, pr = self.history, self.problem
         return {
             "plant": pr.plant.name,
@@ -232,6 +266,7 @@ class ModelsJobResult:
     models: list[dict] = field(default_factory=list)
 
     def to_json(self) -> dict:
+        """The ``ilc models --json`` object."""
         return {"models": self.models}
 
 

@@ -24,6 +24,9 @@ from ilc.cli.argtypes import (
 if TYPE_CHECKING:
     from ilc.cli.jobs import ILCProblem
 
+# What each kind of law option (``ilc.learn.law_registry.LawOption.kind``) is parsed by.
+OPTION_TYPES = {"numbers": gain_list, "number": finite_float, "count": nonnegative_int, "law": None}
+
 
 def memory_option(p: argparse.ArgumentParser, what: str = "requests") -> None:
     """``--max-memory SIZE``: refuse ``what`` estimated above SIZE."""
@@ -75,48 +78,7 @@ def add_ilc_options(p: argparse.ArgumentParser) -> None:
         help="pendulum: the linearised pendulum of section 4.7 (2 outputs); siso: the "
         "first-order plant of section 4.6",
     )
-    p.add_argument("--law", required=True, help="the update law: one of the laws below")
-    gain = "gain row, one entry per output, e.g. 0.5 (siso) or 0,0.5 (pendulum)"
-    p.add_argument("--kp", type=gain_list, default=None, help=f"P {gain} (default: none)")
-    p.add_argument("--kd", type=gain_list, default=None, help=f"D {gain} (default: none)")
-    p.add_argument("--ki", type=gain_list, default=None, help=f"I {gain}; pi, pid (default: none)")
-    p.add_argument(
-        "--gamma",
-        type=finite_float,
-        default=None,
-        help="p-forgetting: forgetting factor in [0, 1) (default: none)",
-    )
-    p.add_argument(
-        "--shift",
-        type=nonnegative_int,
-        default=None,
-        help="anticipatory: the shift Delta in samples, >= 0 (default: none)",
-    )
-    p.add_argument(
-        "--inner-law",
-        default=None,
-        metavar="LAW",
-        help="q-filter: the law inside the filter (default pd)",
-    )
-    p.add_argument(
-        "--q-kernel",
-        type=gain_list,
-        default=None,
-        metavar="W,...",
-        help="q-filter: symmetric odd-length filter weights (default 0.25,0.5,0.25)",
-    )
-    p.add_argument(
-        "--q-weight",
-        type=finite_float,
-        default=None,
-        help="norm-optimal: error weight Q > 0 (default 1)",
-    )
-    p.add_argument(
-        "--r-weight",
-        type=finite_float,
-        default=None,
-        help="norm-optimal: input-change weight R > 0 (default 1e-3)",
-    )
+    add_law_options(p)
     p.add_argument(
         "--samples",
         type=positive_int,
@@ -134,28 +96,52 @@ def add_ilc_options(p: argparse.ArgumentParser) -> None:
     memory_option(p)
 
 
+def add_law_options(p: argparse.ArgumentParser) -> None:
+    """``--law`` and a flag for every option of every registered law (gains first)."""
+    from ilc.learn.law_registry import law_options
+
+    p.add_argument("--law", required=True, help="the update law: one of the laws below")
+    for option in law_options():
+        kwargs = {"default": None, "help": option.help}
+        if OPTION_TYPES[option.kind] is not None:
+            kwargs["type"] = OPTION_TYPES[option.kind]
+        if option.metavar:
+            kwargs["metavar"] = option.metavar
+        p.add_argument(option.flag, **kwargs)
+
+
+def laws_text() -> str:
+    """The help's list of the registered laws: name, formula, and the options each needs."""
+    from ilc.learn.law_registry import law_options, registered_laws
+
+    flags = {option.name: option.flag for option in law_options()}
+    lines = ["laws (--law) and the options each needs:"]
+    for name, cls in registered_laws().items():
+        usage = cls.cli_usage or " ".join(
+            [flags[o] for o in cls.required] + [f"[{flags[o]}]" for o in cls.optional]
+        )
+        lines.append(f"  {name:<13} {cls.formula:<47} {usage}".rstrip())
+    lines.append("A gain or option the law does not use is refused, and so is a missing one.")
+    return "\n".join(lines)
+
+
 def ilc_problem(args: argparse.Namespace, trials: int | None = None) -> ILCProblem:
     """The :class:`~ilc.cli.jobs.ILCProblem` of :func:`add_ilc_options`' parsed arguments."""
     from ilc.cli import jobs
+    from ilc.learn.law_registry import law_options
 
+    given = {option.name: getattr(args, option.dest) for option in law_options()}
+    kp, kd = given.pop("kp"), given.pop("kd")
     return jobs.ilc_problem(
         args.plant,
         args.law,
-        args.kp,
-        args.kd,
+        kp,
+        kd,
         args.samples,
         args.cyclic,
         args.input_convention,
         trials=trials,
         max_memory=args.max_memory,
         limit_name="--max-memory",
-        law_options={
-            "ki": args.ki,
-            "gamma": args.gamma,
-            "shift": args.shift,
-            "q_kernel": args.q_kernel,
-            "inner": args.inner_law,
-            "q_weight": args.q_weight,
-            "r_weight": args.r_weight,
-        },
+        law_options=given,
     )

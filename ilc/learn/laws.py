@@ -14,92 +14,74 @@ the modified PD ``Kp e(i+1) + Kd (e(i+1) - e(i))`` (6.4); PI and PID with the ru
 ``Ki sum_{j<=i} e(j)`` as the sampled integral (2.15-2.16; fold the sample time into ``Ki``);
 P with forgetting factor ``gamma`` (2.13); anticipatory ``L e(i + Delta)`` (2.17); a zero-phase
 Q-filter around any law; and norm-optimal ILC with weights ``Q``, ``R``.
+
+Each law class declares its name, options and design needs, and registers itself
+(:mod:`ilc.learn.law_registry`): :func:`make_law` builds any of them by name, and the command
+line and the walker's law design read the same declarations.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import List, Optional, Sequence, Tuple
+from collections.abc import Sequence
+from typing import ClassVar
 
 import numpy as np
 
 from ilc.core.validation import nonnegative_int
 from ilc.errors import InputError
+from ilc.learn.law_registry import LAWS as _REGISTERED
+from ilc.learn.law_registry import LawOption, law_class, law_uses, register_law
+from ilc.learn.law_registry import make_law as make_law  # re-exported: the laws by name
+from ilc.learn.lifting import LiftedLaw as LiftedLaw  # re-exported: a law's matrices
+from ilc.learn.lifting import running_sum, stencil, gain_matrix
+from ilc.learn.lifting import zero_phase_filter_matrix as zero_phase_filter_matrix
 from ilc.learn.plants import LTIPlant, check_samples
 
 
-@dataclass(frozen=True)
-class LiftedLaw:
-    """A law's lifted matrices for one plant and ``M``: ``u(k+1) = R u(k) + G e(k) + a u(1)``.
-
-    Attributes
-    ----------
-    retain : ndarray, shape (M p, M p)
-        ``R``, acting on the stacked inputs ``u(1..M)``.
-    gain : ndarray, shape (M p, (M + 1) q)
-        ``G``, acting on the stacked errors ``e(1..M+1)``.
-    anchor : float
-        ``a``, the weight of the first trial's input (the forgetting factor; else 0).
-    """
-
-    retain: np.ndarray
-    gain: np.ndarray
-    anchor: float = 0.0
-
-    def update(
-        self, u: np.ndarray, e: np.ndarray, u_first: Optional[np.ndarray] = None
-    ) -> np.ndarray:
-        """Next trial's stacked input from this trial's stacked input and errors."""
-        out = self.retain @ u + self.gain @ e
-        if self.anchor:
-            out = out + self.anchor * u_first
-        return out
-
-
-def gain_matrix(value, p: int, q: int, name: str) -> np.ndarray:
-    """A learning gain as a ``p x q`` matrix.
-
-    A scalar or a length-``q`` list is accepted for ``p = 1``.
-    """
-    k = np.asarray(value, dtype=float)
-    if k.ndim == 0:
-        k = np.full((p, q), float(k)) if (p, q) == (1, 1) else k * np.ones((p, q))
-    elif k.ndim == 1 and p == 1:
-        k = k[None, :]
-    if k.shape != (p, q):
-        raise InputError(f"gain {name} must be {p}x{q} (inputs x outputs), got shape {k.shape}")
-    if not np.all(np.isfinite(k)):
-        raise InputError(f"gain {name} has non-finite entries")
-    return k
-
-
-def _stencil(m: int, p: int, q: int, terms: Sequence[Tuple[int, np.ndarray]]) -> np.ndarray:
-    """``G`` with ``u(i) += K e(i + offset)`` for each ``(offset, K)``.
-
-    Out-of-trial errors are dropped.
-    """
-    g = np.zeros((m * p, (m + 1) * q))
-    for offset, k in terms:
-        for i in range(m):
-            j = i + offset
-            if 0 <= j <= m:
-                g[i * p : (i + 1) * p, j * q : (j + 1) * q] += k
-    return g
-
-
 class UpdateLaw:
-    """Base class. Subclasses define :meth:`terms` (stencil laws) or override :meth:`lifted`."""
+    """Base class. Subclasses define :meth:`terms` (stencil laws) or override :meth:`lifted`.
+
+    A subclass that sets ``cli_name`` is registered under it; its other class attributes
+    (``formula``, ``required``, ``optional``, ``options``, ``cli_usage``, ``wraps``,
+    ``walker_design``, ``design_gains``) are described in :mod:`ilc.learn.law_registry`.
+    """
 
     name = "law"
+    cli_name: ClassVar[str | None] = None
+    formula: ClassVar[str] = ""
+    required: ClassVar[tuple[str, ...]] = ()
+    optional: ClassVar[tuple[str, ...]] = ()
+    options: ClassVar[tuple[LawOption, ...]] = ()
+    cli_usage: ClassVar[str | None] = None
+    wraps: ClassVar[bool] = False
+    default_inner: ClassVar[str | None] = None
+    walker_design: ClassVar[str | None] = None
+    design_gains: ClassVar[tuple[str, ...]] = ()
+    #: The update is built from the plant's lifted response ``H`` (not only its dimensions).
+    needs_plant_response: ClassVar[bool] = False
 
-    def terms(self, p: int, q: int) -> List[Tuple[int, np.ndarray]]:
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if "cli_name" in cls.__dict__ and cls.cli_name:
+            register_law(cls)
+
+    @classmethod
+    def from_options(cls, given: dict) -> UpdateLaw:
+        """The law from options checked by :func:`make_law`: ``required`` in order, then
+        ``optional`` by keyword."""
+        optional = {key: given[key] for key in cls.optional if key in given}
+        return cls(*(given[key] for key in cls.required), **optional)
+
+    def terms(self, p: int, q: int) -> list[tuple[int, np.ndarray]]:
+        """The stencil ``[(offset, K), ...]``: ``u(i) += K e(i + offset)``, ``K`` (p, q)."""
         raise NotImplementedError
 
     def lifted(self, plant: LTIPlant, m: int) -> LiftedLaw:
+        """The law's lifted matrices for ``plant`` and ``m`` samples per trial."""
         m = check_samples(m)
         return LiftedLaw(
-            np.eye(m * plant.p), _stencil(m, plant.p, plant.q, self.terms(plant.p, plant.q))
+            np.eye(m * plant.p), stencil(m, plant.p, plant.q, self.terms(plant.p, plant.q))
         )
 
     def __repr__(self):
@@ -110,6 +92,9 @@ class P(UpdateLaw):
     """Eq. 2.12: ``u(i) += Kp e(i)``."""
 
     name = "P"
+    cli_name = "p"
+    formula = "Kp e(i) (eq. 2.12)"
+    required = ("kp",)
 
     def __init__(self, kp):
         self.kp = kp
@@ -122,6 +107,11 @@ class D(UpdateLaw):
     """Forward-difference D-ILC, eq. 4.4."""
 
     name = "D"
+    cli_name = "d"
+    formula = "Kd (e(i+1) - e(i)) (eq. 4.4)"
+    required = ("kd",)
+    walker_design = "gains"
+    design_gains = ("kd",)
 
     def __init__(self, kd):
         self.kd = kd
@@ -135,6 +125,11 @@ class PD(UpdateLaw):
     """Eq. 5.21: ``Kp e(i) + Kd (e(i+1) - e(i))``."""
 
     name = "PD"
+    cli_name = "pd"
+    formula = "Kp e(i) + Kd (e(i+1) - e(i)) (eq. 5.21)"
+    required = ("kp", "kd")
+    walker_design = "gains"
+    design_gains = ("kd", "kp")
     p_offset = 0  # the proportional term acts on e(i + p_offset)
 
     def __init__(self, kp, kd):
@@ -152,6 +147,9 @@ class PDModified(PD):
     """
 
     name = "PD (modified, eq. 6.4)"
+    cli_name = "pdm"
+    formula = "Kp e(i+1) + Kd (e(i+1) - e(i)) (eq. 6.4)"
+    design_gains = ("kp", "kd")
     p_offset = 1
 
 
@@ -159,6 +157,11 @@ class PI(UpdateLaw):
     """Eq. 2.15 with the sampled integral ``Ki sum_{j <= i} e(j)``."""
 
     name = "PI"
+    cli_name = "pi"
+    formula = "Kp e(i) + Ki sum e(j) (eq. 2.15)"
+    required = ("kp", "ki")
+    walker_design = "gains"
+    design_gains = ("kp", "ki")
 
     def __init__(self, kp, ki):
         self.kp, self.ki = kp, ki
@@ -167,22 +170,17 @@ class PI(UpdateLaw):
         m = check_samples(m)
         p, q = plant.p, plant.q
         kp, ki = gain_matrix(self.kp, p, q, "Kp"), gain_matrix(self.ki, p, q, "Ki")
-        g = _stencil(m, p, q, [(0, kp)]) + _running_sum(m, p, q, ki)
+        g = stencil(m, p, q, [(0, kp)]) + running_sum(m, p, q, ki)
         return LiftedLaw(np.eye(m * p), g)
-
-
-def _running_sum(m, p, q, ki) -> np.ndarray:
-    g = np.zeros((m * p, (m + 1) * q))
-    for i in range(m):
-        for j in range(i + 1):
-            g[i * p : (i + 1) * p, j * q : (j + 1) * q] = ki
-    return g
 
 
 class PID(UpdateLaw):
     """Eq. 2.16: ``Kp e(i) + Ki sum_{j<=i} e(j) + Kd (e(i+1) - e(i))``."""
 
     name = "PID"
+    cli_name = "pid"
+    formula = "PI plus Kd (e(i+1) - e(i)) (eq. 2.16)"
+    required = ("kp", "ki", "kd")
 
     def __init__(self, kp, ki, kd):
         self.kp, self.ki, self.kd = kp, ki, kd
@@ -193,7 +191,7 @@ class PID(UpdateLaw):
         kp, ki, kd = (
             gain_matrix(v, p, q, n) for v, n in ((self.kp, "Kp"), (self.ki, "Ki"), (self.kd, "Kd"))
         )
-        g = _stencil(m, p, q, [(0, kp), (1, kd), (0, -kd)]) + _running_sum(m, p, q, ki)
+        g = stencil(m, p, q, [(0, kp), (1, kd), (0, -kd)]) + running_sum(m, p, q, ki)
         return LiftedLaw(np.eye(m * p), g)
 
 
@@ -204,6 +202,12 @@ class PForgetting(UpdateLaw):
     """
 
     name = "P with forgetting"
+    cli_name = "p-forgetting"
+    formula = "(1 - gamma) u + gamma u(1) + Kp e (eq. 2.13)"
+    required = ("kp", "gamma")
+    options = (
+        LawOption("gamma", "--gamma", "number", "forgetting factor in [0, 1) (default: none)"),
+    )
 
     def __init__(self, kp, gamma):
         if not 0.0 <= float(gamma) < 1.0:
@@ -212,7 +216,7 @@ class PForgetting(UpdateLaw):
 
     def lifted(self, plant, m):
         m = check_samples(m)
-        g = _stencil(m, plant.p, plant.q, [(0, gain_matrix(self.kp, plant.p, plant.q, "Kp"))])
+        g = stencil(m, plant.p, plant.q, [(0, gain_matrix(self.kp, plant.p, plant.q, "Kp"))])
         return LiftedLaw((1.0 - self.gamma) * np.eye(m * plant.p), g, self.gamma)
 
 
@@ -220,6 +224,12 @@ class Anticipatory(UpdateLaw):
     """Eq. 2.17: ``u(i) += L e(i + Delta)`` with an integer shift ``Delta >= 0``."""
 
     name = "anticipatory"
+    cli_name = "anticipatory"
+    formula = "L e(i + shift) (eq. 2.17), L given as --kp"
+    required = ("kp", "shift")
+    options = (
+        LawOption("shift", "--shift", "count", "the shift Delta in samples, >= 0 (default: none)"),
+    )
 
     def __init__(self, gain, shift: int):
         self.gain = gain
@@ -229,23 +239,26 @@ class Anticipatory(UpdateLaw):
         return [(self.shift, gain_matrix(self.gain, p, q, "L"))]
 
 
-def zero_phase_filter_matrix(m: int, kernel: Sequence[float]) -> np.ndarray:
-    """Lifted symmetric FIR filter (non-causal, zero phase); rows renormalised at the trial ends."""
-    kernel = np.asarray(kernel, dtype=float)
-    if kernel.ndim != 1 or kernel.size % 2 == 0 or not np.allclose(kernel, kernel[::-1]):
-        raise InputError("a zero-phase Q-filter needs a symmetric kernel of odd length")
-    half = kernel.size // 2
-    q = np.zeros((m, m))
-    for i in range(m):
-        for j, w in enumerate(kernel):
-            col = i + j - half
-            if 0 <= col < m:
-                q[i, col] = w
-    return q / q.sum(axis=1, keepdims=True)
-
-
 class QFiltered(UpdateLaw):
     """``u(k+1) = Q (u(k) + L e(k))`` around any stencil law, with a zero-phase lifted ``Q``."""
+
+    cli_name = "q-filter"
+    formula = "zero-phase Q (u + L e) around --inner-law"
+    optional = ("q_kernel", "inner")  # plus the options of the inner law
+    options = (
+        LawOption("inner", "--inner-law", "law", "the law inside the filter (default pd)", "LAW"),
+        LawOption(
+            "q_kernel",
+            "--q-kernel",
+            "numbers",
+            "symmetric odd-length filter weights (default 0.25,0.5,0.25)",
+            "W,...",
+        ),
+    )
+    cli_usage = "[--q-kernel] + the inner law's"
+    wraps = True
+    default_inner = "pd"
+    walker_design = "filter"
 
     def __init__(self, inner: UpdateLaw, kernel: Sequence[float] = (0.25, 0.5, 0.25)):
         self.inner, self.kernel = inner, tuple(kernel)
@@ -255,6 +268,18 @@ class QFiltered(UpdateLaw):
         base = self.inner.lifted(plant, m)
         qf = np.kron(zero_phase_filter_matrix(check_samples(m), self.kernel), np.eye(plant.p))
         return LiftedLaw(qf @ base.retain, qf @ base.gain, base.anchor)
+
+    @classmethod
+    def from_options(cls, given: dict) -> QFiltered:
+        """The filter ``q_kernel`` (checked here, in one line) around the law ``inner``, built
+        from the remaining options."""
+        kernel = tuple(float(w) for w in given.get("q_kernel", DEFAULT_Q_KERNEL))
+        if not all(math.isfinite(w) and w >= 0 for w in kernel) or not sum(kernel) > 0:
+            raise InputError(f"q_kernel must be non-negative weights, not all 0, got {kernel}")
+        zero_phase_filter_matrix(len(kernel), kernel)  # refuse a bad kernel now, in one line
+        inner = law_class(given.get("inner", cls.default_inner))
+        inner_options = {k: v for k, v in given.items() if k not in ("q_kernel", "inner")}
+        return cls(inner.from_options(inner_options), kernel)
 
 
 class NormOptimal(UpdateLaw):
@@ -266,9 +291,26 @@ class NormOptimal(UpdateLaw):
     """
 
     name = "norm-optimal"
+    cli_name = "norm-optimal"
+    formula = "min ||e||_Q^2 + ||du||_R^2 (lifted plant)"
+    optional = ("q_weight", "r_weight")
+    options = (
+        LawOption("q_weight", "--q-weight", "number", "error weight Q > 0 (default 1)"),
+        LawOption("r_weight", "--r-weight", "number", "input-change weight R > 0 (default 1e-3)"),
+    )
+    walker_design = "lifted-plant"
+    needs_plant_response = True
 
     def __init__(self, q_weight=1.0, r_weight=1e-3):
         self.q_weight, self.r_weight = q_weight, r_weight
+
+    @classmethod
+    def from_options(cls, given: dict) -> NormOptimal:
+        """The law with the scalar weights ``q_weight``, ``r_weight`` (positive; checked)."""
+        qw, rw = float(given.get("q_weight", 1.0)), float(given.get("r_weight", 1e-3))
+        if not (math.isfinite(qw) and qw > 0 and math.isfinite(rw) and rw > 0):
+            raise InputError(f"norm-optimal weights must be positive, got Q {qw:g}, R {rw:g}")
+        return cls(qw, rw)
 
     def lifted(self, plant, m):
         m = check_samples(m)
@@ -292,99 +334,10 @@ class NormOptimal(UpdateLaw):
         return LiftedLaw(np.eye(m * p), g)
 
 
-# Each law's options: (required, optional). ``kp`` is the anticipatory law's gain ``L``.
-LAW_OPTIONS = {
-    "p": (("kp",), ()),
-    "d": (("kd",), ()),
-    "pd": (("kp", "kd"), ()),
-    "pdm": (("kp", "kd"), ()),
-    "pi": (("kp", "ki"), ()),
-    "pid": (("kp", "ki", "kd"), ()),
-    "p-forgetting": (("kp", "gamma"), ()),
-    "anticipatory": (("kp", "shift"), ()),
-    "q-filter": ((), ("q_kernel", "inner")),  # plus the options of the inner law
-    "norm-optimal": ((), ("q_weight", "r_weight")),
-}
-LAW_NAMES = tuple(LAW_OPTIONS)
-DEFAULT_INNER_LAW = "pd"
+# The shipped laws by name (``law_registry.law_names()`` lists laws registered since too),
+# and each one's (required, optional) options; ``kp`` is the anticipatory law's gain ``L``.
+LAW_NAMES = tuple(_REGISTERED)
+LAW_OPTIONS = {name: (cls.required, cls.optional) for name, cls in _REGISTERED.items()}
+DEFAULT_INNER_LAW = QFiltered.default_inner
 DEFAULT_Q_KERNEL = (0.25, 0.5, 0.25)
-
-
-def _law_uses(name: str, inner: str):
-    required, optional = LAW_OPTIONS[name]
-    if name == "q-filter":
-        inner_required, inner_optional = LAW_OPTIONS[inner]
-        required, optional = inner_required, optional + inner_optional
-    return required, optional
-
-
-def _kind(option: str) -> str:
-    return "gain" if option in ("kp", "kd", "ki") else "option"
-
-
-def _words(names) -> str:
-    return " and ".join(names) if names else "none"
-
-
-def make_law(name: str, kp=None, kd=None, **options) -> UpdateLaw:
-    """A law by name (:data:`LAW_NAMES`), with its options; anything it does not use is refused.
-
-    ``p``, ``d``, ``pd``, ``pdm`` take ``kp``/``kd``; ``pi`` ``kp, ki``; ``pid`` ``kp, ki, kd``;
-    ``p-forgetting`` ``kp, gamma``; ``anticipatory`` ``kp`` (its gain ``L``) and ``shift``;
-    ``q-filter`` wraps the law ``inner`` (default ``pd``, with that law's options) in the
-    zero-phase filter ``q_kernel`` (default 0.25, 0.5, 0.25); ``norm-optimal`` takes the
-    weights ``q_weight`` (default 1) and ``r_weight`` (default 1e-3). Options left ``None`` are
-    not given. Raises :class:`~ilc.errors.InputError` (one line) for an unknown law or option,
-    a missing option, or one the law does not use.
-    """
-    name = str(name).lower()
-    if name not in LAW_NAMES:
-        raise InputError(f"unknown law {name!r}; choose one of {', '.join(LAW_NAMES)}")
-    known = ("ki", "gamma", "shift", "q_kernel", "inner", "q_weight", "r_weight")
-    unknown = sorted(set(options) - set(known))
-    if unknown:
-        raise InputError(f"make_law has no option {unknown[0]!r}")
-    given = {"kp": kp, "kd": kd, **options}
-    given = {key: value for key, value in given.items() if value is not None}
-    inner = str(given.get("inner", DEFAULT_INNER_LAW)).lower()
-    if name == "q-filter" and (inner not in LAW_NAMES or inner == "q-filter"):
-        choices = ", ".join(n for n in LAW_NAMES if n != "q-filter")
-        raise InputError(f"unknown inner law {inner!r} for q-filter; choose one of {choices}")
-    required, optional = _law_uses(name, inner)
-    label = f"{name} around {inner}" if name == "q-filter" else name
-    for option in required:
-        if option not in given:
-            raise InputError(f"law {label} needs the {_kind(option)} {option}")
-    for option in given:
-        if option not in required + optional:
-            raise InputError(
-                f"law {label} has no {_kind(option)} {option} "
-                f"(it uses {_words(required + optional)})"
-            )
-    return _build_law(name, inner, given)
-
-
-def _build_law(name: str, inner: str, given: dict) -> UpdateLaw:
-    g = given.get
-    if name == "q-filter":
-        kernel = tuple(float(w) for w in g("q_kernel", DEFAULT_Q_KERNEL))
-        if not all(math.isfinite(w) and w >= 0 for w in kernel) or not sum(kernel) > 0:
-            raise InputError(f"q_kernel must be non-negative weights, not all 0, got {kernel}")
-        zero_phase_filter_matrix(len(kernel), kernel)  # refuse a bad kernel now, in one line
-        inner_options = {k: v for k, v in given.items() if k not in ("q_kernel", "inner")}
-        return QFiltered(_build_law(inner, "", inner_options), kernel)
-    if name == "norm-optimal":
-        qw, rw = float(g("q_weight", 1.0)), float(g("r_weight", 1e-3))
-        if not (math.isfinite(qw) and qw > 0 and math.isfinite(rw) and rw > 0):
-            raise InputError(f"norm-optimal weights must be positive, got Q {qw:g}, R {rw:g}")
-        return NormOptimal(qw, rw)
-    return {
-        "p": lambda: P(g("kp")),
-        "d": lambda: D(g("kd")),
-        "pd": lambda: PD(g("kp"), g("kd")),
-        "pdm": lambda: PDModified(g("kp"), g("kd")),
-        "pi": lambda: PI(g("kp"), g("ki")),
-        "pid": lambda: PID(g("kp"), g("ki"), g("kd")),
-        "p-forgetting": lambda: PForgetting(g("kp"), g("gamma")),
-        "anticipatory": lambda: Anticipatory(g("kp"), g("shift")),
-    }[name]()
+_law_uses = law_uses  # the old name (``ilc.sweep.linear`` uses it)

@@ -5,34 +5,49 @@ nominal model's, then the variants the law must also tolerate (masses ``1 +- mar
 minimises the worst predicted rate (:meth:`~ilc.walker.walker_law.WalkerLaw.rate`) over them.
 A fading feedback gets one design per feedback scale (:mod:`ilc.walker.learn_setup`).
 
-* Gain laws (``d``, ``pd``, ``pdm``, ``pi``, and ``q-filter`` around any of them): per-joint gains,
-  ``K = diag(theta) K0`` for each of the law's gain matrices, with ``K0 = pinv(CB)`` the
-  inverse of the mean one-sample response ``dx(i+1)/du(i)`` (so each input's gain is a scale
-  on its own joint's error), by Nelder-Mead over the ``theta`` (``n_u`` per gain matrix).
-* ``norm-optimal``: the lifted plant and the weight ``R`` (:func:`design_norm_optimal`).
+Which laws a walker can learn with, and how each is designed, is what the law classes
+declare (``walker_design`` and ``design_gains``, :mod:`ilc.learn.law_registry`):
+
+* ``"gains"`` laws (``d``, ``pd``, ``pdm``, ``pi``), and ``"filter"`` laws (``q-filter``)
+  around any of them: per-joint gains, ``K = diag(theta) K0`` for each of the law's gain
+  matrices ``design_gains``, with ``K0 = pinv(CB)`` the inverse of the mean one-sample
+  response ``dx(i+1)/du(i)`` (so each input's gain is a scale on its own joint's error), by
+  Nelder-Mead over the ``theta`` (``n_u`` per gain matrix).
+* ``"lifted-plant"`` laws (``norm-optimal``): the lifted plant and the weight ``R``
+  (:func:`~ilc.walker.walker_law.design_norm_optimal`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import List, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc.errors import InputError
+from ilc.learn.law_registry import law_class, registered_laws
 from ilc.learn.laws import make_law
 from ilc.walker.lifted_step import LiftedStep
 from ilc.walker.walker_law import WalkerLaw, design_norm_optimal
 
-WALKER_LAWS = ("d", "pd", "pdm", "pi", "q-filter", "norm-optimal")
-# Each gain law's gain matrices, the one multiplying e(i+1) first (it starts larger).
-_GAIN_NAMES = {
-    "d": ("kd",),
-    "pd": ("kd", "kp"),
-    "pdm": ("kp", "kd"),
-    "pi": ("kp", "ki"),
-}
-Q_FILTER_INNERS = ("d", "pd", "pdm", "pi")
+if TYPE_CHECKING:
+    from ilc.learn.laws import UpdateLaw
+
+
+def walker_laws() -> tuple[str, ...]:
+    """The registered laws a walker can learn with: those that declare a ``walker_design``."""
+    return tuple(name for name, cls in registered_laws().items() if cls.walker_design)
+
+
+def gain_design_laws() -> tuple[str, ...]:
+    """The laws designed by their gains, which a ``"filter"`` law (``q-filter``) may wrap."""
+    return tuple(name for name, cls in registered_laws().items() if cls.walker_design == "gains")
+
+
+# The shipped ones (the functions above also list laws registered later).
+WALKER_LAWS = walker_laws()
+Q_FILTER_INNERS = gain_design_laws()
 Q_FILTER_INNER = "pdm"  # the default: eq. 6.4 inside the filter
 
 
@@ -59,17 +74,17 @@ class Design:
 
 def check_law(name: str) -> str:
     """The law's name, or a one-line InputError listing the walker's laws."""
-    name = str(name).lower()
-    if name not in WALKER_LAWS:
-        raise InputError(f"unknown walking law {name!r}; choose one of {', '.join(WALKER_LAWS)}")
+    name, laws = str(name).lower(), walker_laws()
+    if name not in laws:
+        raise InputError(f"unknown walking law {name!r}; choose one of {', '.join(laws)}")
     return name
 
 
-def gain_law(name: str, gains: dict, inner: str = Q_FILTER_INNER):
-    """The :class:`~ilc.learn.laws.UpdateLaw` ``name`` with gain matrices ``gains``
-    (``q-filter``: the zero-phase filter around the law ``inner``)."""
-    if name == "q-filter":
-        return make_law("q-filter", inner=inner, **gains)
+def gain_law(name: str, gains: dict, inner: str = Q_FILTER_INNER) -> UpdateLaw:
+    """The :class:`~ilc.learn.laws.UpdateLaw` ``name`` with gain matrices ``gains`` (each
+    shape (n_u, n_x)); a ``"filter"`` law (``q-filter``) wraps the law ``inner``."""
+    if law_class(name).walker_design == "filter":
+        return make_law(name, inner=inner, **gains)
     return make_law(name, **gains)
 
 
@@ -91,25 +106,27 @@ def design_law(
         For an unknown law.
     """
     name = check_law(name)
-    if name == "norm-optimal":
-        law, worst, nominal = design_norm_optimal(steps, bases=bases)
-        weights = {"q_weight": law.law.q_weight, "r_weight": law.law.r_weight, "plant": law.plant}
-        return Design(law, worst, nominal, weights)
-    if name == "q-filter" and inner not in Q_FILTER_INNERS:
+    cls = law_class(name)
+    if cls.walker_design == "lifted-plant":
+        law, worst, nominal = design_norm_optimal(steps, bases=bases, law_class=cls)
+        weights = {option: getattr(law.law, option) for option in cls.optional}
+        return Design(law, worst, nominal, {**weights, "plant": law.plant})
+    if cls.walker_design == "filter" and inner not in gain_design_laws():
         raise InputError(
-            f"unknown inner law {inner!r} for q-filter; choose one of {', '.join(Q_FILTER_INNERS)}"
+            f"unknown inner law {inner!r} for {name}; choose one of {', '.join(gain_design_laws())}"
         )
     return _design_gains(name, list(steps), iterations, plant, inner)
 
 
 def _design_gains(
-    name: str, steps: List[LiftedStep], iterations: int, plant: str, inner: str
+    name: str, steps: list[LiftedStep], iterations: int, plant: str, inner: str
 ) -> Design:
     from scipy.optimize import minimize
 
     nominal = steps[0]
     base = np.linalg.pinv(nominal.markov())  # (n_u, n_x)
-    names = _GAIN_NAMES[inner if name == "q-filter" else name]
+    filtered = law_class(name).walker_design == "filter"
+    names = law_class(inner if filtered else name).design_gains
     p = base.shape[0]
 
     def gains_of(theta):
@@ -132,6 +149,6 @@ def _design_gains(
     )
     law = law_of(res.x)
     gains = {g: m.tolist() for g, m in gains_of(res.x).items()}
-    if name == "q-filter":
+    if filtered:
         gains["inner"] = inner
     return Design(law, float(res.fun), law.rate(nominal), gains)

@@ -20,8 +20,8 @@ predicted rate over the mass variants.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Dict, Sequence
 
 import numpy as np
 
@@ -65,7 +65,7 @@ class WalkerLaw:
     law: UpdateLaw
     step: LiftedStep
     plant: str = "trial"
-    _cache: Dict[int, LiftedLaw] = field(default_factory=dict, repr=False)
+    _cache: dict[int, LiftedLaw] = field(default_factory=dict, repr=False)
 
     def __post_init__(self):
         if self.plant not in PLANTS:
@@ -74,9 +74,9 @@ class WalkerLaw:
     @property
     def compensates_start(self) -> bool:
         """Whether the update subtracts the next start state's predicted effect."""
-        return isinstance(self.law, NormOptimal) and self.plant == "trial"
+        return getattr(self.law, "needs_plant_response", False) and self.plant == "trial"
 
-    def at(self, scale: float) -> "WalkerLaw":
+    def at(self, scale: float) -> WalkerLaw:
         """The law acting under the feedback scale ``scale``: itself (see
         :class:`ScheduledLaw`)."""
         return self
@@ -165,13 +165,16 @@ def design_norm_optimal(
     q_weight: float = 1.0,
     r_weights: Sequence[float] = (1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1),
     bases: Sequence[LiftedStep] = (),
+    law_class: type = NormOptimal,
 ):
     """The norm-optimal plant, ``R`` and base step with the smallest worst rate over ``steps``.
 
     ``steps[0]`` is the nominal model's lifted step; the others are the variants the law must
     also tolerate (masses, feedback scales). The law's lifted plant is built on ``steps[0]``
     or on one of ``bases`` (say, the nominal model under the last feedback scale of a fading
-    schedule), whichever predicts the smallest worst rate.
+    schedule), whichever predicts the smallest worst rate. ``law_class`` is the law, built
+    by its ``from_options`` from the weights ``q_weight`` and ``r_weight`` (a
+    ``"lifted-plant"`` law of :mod:`ilc.learn.law_registry`).
 
     Returns
     -------
@@ -185,7 +188,8 @@ def design_norm_optimal(
     for base in [steps[0], *bases]:
         for plant in PLANTS:
             for r in r_weights:
-                law = WalkerLaw(NormOptimal(q_weight, r), base, plant)
+                weights = {"q_weight": q_weight, "r_weight": r}
+                law = WalkerLaw(law_class.from_options(weights), base, plant)
                 rates = [law.rate(s) for s in steps]
                 if best is None or max(rates) < best[1]:
                     best = (law, max(rates), rates[0])

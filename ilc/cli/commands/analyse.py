@@ -7,8 +7,8 @@ import sys
 import time
 from collections.abc import Callable
 
-from ilc.cli.argtypes import LAWS_TEXT, add_subcommand, positive_int
-from ilc.cli.options import add_ilc_options, ilc_problem
+from ilc.cli.argtypes import add_subcommand, positive_int
+from ilc.cli.options import add_ilc_options, ilc_problem, laws_text
 from ilc.core.jsonio import dumps
 from ilc.core.progress import progress_bar
 
@@ -29,7 +29,7 @@ def add_arguments(sub) -> argparse.ArgumentParser:
         NAME,
         SUMMARY,
         "Large operators (M p >= 300) report their stages and a progress bar on stderr.",
-        LAWS_TEXT,
+        laws_text(),
         examples=EXAMPLES,
     )
     add_ilc_options(p)

@@ -6,8 +6,8 @@ import argparse
 import sys
 from typing import TYPE_CHECKING
 
-from ilc.cli.argtypes import LAWS_TEXT, add_subcommand, nonempty_path, positive_int
-from ilc.cli.options import add_ilc_options, ilc_problem
+from ilc.cli.argtypes import add_subcommand, nonempty_path, positive_int
+from ilc.cli.options import add_ilc_options, ilc_problem, laws_text
 from ilc.cli.output import finish, plot_dir, write_figures
 from ilc.core.jsonio import dumps
 from ilc.core.progress import progress_bar
@@ -29,7 +29,7 @@ PROGRESS_TRIALS = 20000  # runs of this many trials show a progress bar
 
 def add_arguments(sub) -> argparse.ArgumentParser:
     """Add ``ilc learn`` to the subparsers ``sub``."""
-    p = add_subcommand(sub, NAME, SUMMARY, epilog=LAWS_TEXT, examples=EXAMPLES)
+    p = add_subcommand(sub, NAME, SUMMARY, epilog=laws_text(), examples=EXAMPLES)
     add_ilc_options(p)
     p.add_argument("--trials", type=positive_int, required=True, help="number of trials")
     p.add_argument(
