@@ -19,6 +19,7 @@ class Parser(argparse.ArgumentParser):
     """argparse with one-line errors (``ilc walk: error: ...``) and exit status 2."""
 
     def error(self, message):
+        """Exit 2 with ``PROG: error: MESSAGE (see PROG --help)`` on one line."""
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 

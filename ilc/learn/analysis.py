@@ -20,8 +20,8 @@ fast for the first sample and tends to ``|lambda|`` for all (docs/conventions.md
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable, List, Optional
 
 import numpy as np
 import scipy.linalg
@@ -67,7 +67,7 @@ def block_lower_triangular(t: np.ndarray, block: int) -> bool:
     return True
 
 
-def eigenvalues(t: np.ndarray, block: Optional[int] = None) -> np.ndarray:
+def eigenvalues(t: np.ndarray, block: int | None = None) -> np.ndarray:
     """All eigenvalues by decreasing modulus; exact from diagonal blocks when block triangular."""
     if block is not None and block_lower_triangular(t, block):
         eig = np.concatenate(
@@ -214,7 +214,7 @@ def _spectral_norm(a: np.ndarray) -> float:
 
 
 def transient_growth(
-    t: np.ndarray, max_power: int = 5000, progress: Optional[Callable[[int, int], None]] = None
+    t: np.ndarray, max_power: int = 5000, progress: Callable[[int, int], None] | None = None
 ) -> tuple:
     """The largest ``||T^k||_2`` over ``k = 1..max_power`` (stops once it decays far).
 
@@ -334,7 +334,7 @@ def scaled_norms(v: np.ndarray) -> np.ndarray:
     return np.linalg.norm(v / safe[:, None], axis=1) * scale
 
 
-def per_sample_rates(du: np.ndarray, trials: Optional[np.ndarray] = None) -> np.ndarray:
+def per_sample_rates(du: np.ndarray, trials: np.ndarray | None = None) -> np.ndarray:
     """``|Delta u_i(k+1)| / |Delta u_i(k)|`` per trial and sample (nan where the error is zero).
 
     With ``trials`` (the trial numbers of the rows, e.g. a strided history) the ratio between
@@ -357,6 +357,6 @@ def stability_map(operator_for, kp_scales, kd_scales) -> np.ndarray:
     return out
 
 
-def top(values: np.ndarray, count: int = 10) -> List[List[float]]:
+def top(values: np.ndarray, count: int = 10) -> list[list[float]]:
     """The ``count`` largest by modulus, as ``[re, im]`` pairs."""
     return [[float(np.real(v)), float(np.imag(v))] for v in values[:count]]

@@ -34,7 +34,7 @@ from ilc.learn.law_registry import LAWS as _REGISTERED
 from ilc.learn.law_registry import LawOption, law_class, law_uses, register_law
 from ilc.learn.law_registry import make_law as make_law  # re-exported: the laws by name
 from ilc.learn.lifting import LiftedLaw as LiftedLaw  # re-exported: a law's matrices
-from ilc.learn.lifting import running_sum, stencil, gain_matrix
+from ilc.learn.lifting import gain_matrix, running_sum, stencil
 from ilc.learn.lifting import zero_phase_filter_matrix as zero_phase_filter_matrix
 from ilc.learn.plants import LTIPlant, check_samples
 
@@ -100,6 +100,7 @@ class P(UpdateLaw):
         self.kp = kp
 
     def terms(self, p, q):
+        """The stencil: ``[(offset, K)]`` with ``K`` of shape (p, q)."""
         return [(0, gain_matrix(self.kp, p, q, "Kp"))]
 
 
@@ -117,6 +118,7 @@ class D(UpdateLaw):
         self.kd = kd
 
     def terms(self, p, q):
+        """The stencil: ``[(offset, K)]`` with ``K`` of shape (p, q)."""
         kd = gain_matrix(self.kd, p, q, "Kd")
         return [(1, kd), (0, -kd)]
 
@@ -136,6 +138,7 @@ class PD(UpdateLaw):
         self.kp, self.kd = kp, kd
 
     def terms(self, p, q):
+        """The stencil: ``[(offset, K)]`` with ``K`` of shape (p, q)."""
         kd = gain_matrix(self.kd, p, q, "Kd")
         return [(self.p_offset, gain_matrix(self.kp, p, q, "Kp")), (1, kd), (0, -kd)]
 
@@ -167,6 +170,7 @@ class PI(UpdateLaw):
         self.kp, self.ki = kp, ki
 
     def lifted(self, plant, m):
+        """The lifted matrices for ``plant`` and ``m`` samples per trial."""
         m = check_samples(m)
         p, q = plant.p, plant.q
         kp, ki = gain_matrix(self.kp, p, q, "Kp"), gain_matrix(self.ki, p, q, "Ki")
@@ -186,6 +190,7 @@ class PID(UpdateLaw):
         self.kp, self.ki, self.kd = kp, ki, kd
 
     def lifted(self, plant, m):
+        """The lifted matrices for ``plant`` and ``m`` samples per trial."""
         m = check_samples(m)
         p, q = plant.p, plant.q
         kp, ki, kd = (
@@ -215,6 +220,7 @@ class PForgetting(UpdateLaw):
         self.kp, self.gamma = kp, float(gamma)
 
     def lifted(self, plant, m):
+        """The lifted matrices for ``plant`` and ``m`` samples per trial."""
         m = check_samples(m)
         g = stencil(m, plant.p, plant.q, [(0, gain_matrix(self.kp, plant.p, plant.q, "Kp"))])
         return LiftedLaw((1.0 - self.gamma) * np.eye(m * plant.p), g, self.gamma)
@@ -236,6 +242,7 @@ class Anticipatory(UpdateLaw):
         self.shift = nonnegative_int(shift, "anticipation shift Delta")
 
     def terms(self, p, q):
+        """The stencil: ``[(offset, K)]`` with ``K`` of shape (p, q)."""
         return [(self.shift, gain_matrix(self.gain, p, q, "L"))]
 
 
@@ -265,6 +272,7 @@ class QFiltered(UpdateLaw):
         self.name = f"Q-filtered {inner.name}"
 
     def lifted(self, plant, m):
+        """The lifted matrices for ``plant`` and ``m`` samples per trial."""
         base = self.inner.lifted(plant, m)
         qf = np.kron(zero_phase_filter_matrix(check_samples(m), self.kernel), np.eye(plant.p))
         return LiftedLaw(qf @ base.retain, qf @ base.gain, base.anchor)
@@ -313,6 +321,7 @@ class NormOptimal(UpdateLaw):
         return cls(qw, rw)
 
     def lifted(self, plant, m):
+        """The lifted matrices for ``plant`` and ``m`` samples per trial."""
         m = check_samples(m)
         p, q = plant.p, plant.q
         qw = np.kron(

@@ -11,7 +11,7 @@ with ``X`` the stacked states, ``U`` the stacked inputs and ``Cbar = I (x) C``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional, Tuple
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,6 +19,9 @@ import generated
 from ilc.core.validation import int_at_least, positive_finite
 from ilc.errors import InputError
 from ilc.sim.linearised import zero_order_hold
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 
 def _matrix(value, name, rows=None, cols=None) -> np.ndarray:
@@ -78,9 +81,9 @@ class LTIPlant:
     A: np.ndarray
     B: np.ndarray
     C: np.ndarray
-    ts: Optional[float] = None
+    ts: float | None = None
     name: str = "lti"
-    state_names: Tuple[str, ...] = field(default=())
+    state_names: tuple[str, ...] = field(default=())
 
     def __post_init__(self):
         a = _matrix(self.A, "A")
@@ -100,14 +103,17 @@ class LTIPlant:
 
     @property
     def n(self) -> int:
+        """The number of states."""
         return self.A.shape[0]
 
     @property
     def p(self) -> int:
+        """The number of inputs."""
         return self.B.shape[1]
 
     @property
     def q(self) -> int:
+        """The number of outputs."""
         return self.C.shape[0]
 
     def markov(self, count: int) -> np.ndarray:
@@ -132,6 +138,7 @@ class LTIPlant:
         return out
 
     def lifted(self, m: int) -> Lifted:
+        """The lifted trial map for ``m`` samples (built once per ``m``)."""
         m = check_samples(m)
         if m not in self._lift_cache:
             self._lift_cache[m] = _lifted(self, m)
@@ -144,7 +151,7 @@ class LTIPlant:
         return (lift.phi @ np.asarray(x1, dtype=float) + lift.gamma @ u.ravel()).reshape(-1, self.n)
 
 
-def _lifted(plant: "LTIPlant", m: int) -> Lifted:
+def _lifted(plant: LTIPlant, m: int) -> Lifted:
     n, p = plant.n, plant.p
     powers = [np.eye(n)]
     for _ in range(m):
@@ -158,7 +165,7 @@ def _lifted(plant: "LTIPlant", m: int) -> Lifted:
 
 
 def from_model(
-    model, ts: float, params: Optional[dict] = None, c=None, input_matrix=None, name=None
+    model: WalkerModel, ts: float, params: dict | None = None, c=None, input_matrix=None, name=None
 ) -> LTIPlant:
     """A generated model's ``linearize()``, discretised exactly by zero-order hold at ``ts``.
 
@@ -213,7 +220,7 @@ def siso() -> LTIPlant:
 PENDULUM_TS = 0.05  # thesis section 4.7
 
 
-def pendulum(convention: str = "thesis", params: Optional[dict] = None) -> LTIPlant:
+def pendulum(convention: str = "thesis", params: dict | None = None) -> LTIPlant:
     """The damped pendulum of section 4.7, discretised at 0.05 s, ``C = I``.
 
     ``convention="thesis"`` uses the input matrix ``[0, 1]^T`` that reproduces the printed

@@ -13,8 +13,9 @@ LTI trials run as lifted matrix-vector products; any plant with ``simulate(x1, u
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable, Optional, Union
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -23,6 +24,9 @@ from ilc.core.validation import positive_finite, positive_int, substeps
 from ilc.errors import InputError
 from ilc.learn.laws import UpdateLaw
 from ilc.learn.plants import LTIPlant, check_samples
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 
 @dataclass(frozen=True)
@@ -46,6 +50,7 @@ class Reference:
 
     @property
     def samples(self) -> int:
+        """``M``, the samples (inputs) per trial."""
         return self.u.shape[0]
 
 
@@ -70,6 +75,7 @@ class LearningHistory:
 
     @property
     def trials(self) -> int:
+        """The trials completed (``K``)."""
         return self.rms_input_error.shape[0]
 
     @property
@@ -79,6 +85,7 @@ class LearningHistory:
 
     @property
     def state_error(self) -> np.ndarray:
+        """``Delta x = x* - x`` for the kept trials, shape ``(K_kept, M + 1, n)``."""
         return self.reference.x[None] - self.x
 
     def augmented_error(self, cyclic: bool) -> np.ndarray:
@@ -94,11 +101,11 @@ class LearningHistory:
 class ModelPlant:
     """A generated model as a learning plant: inputs held for ``ts`` (``substeps`` RK4 steps)."""
 
-    model: object
+    model: WalkerModel
     ts: float
     substeps: int = 10
     params: dict = field(default_factory=dict)
-    C: Optional[np.ndarray] = None
+    C: np.ndarray | None = None
 
     def __post_init__(self):
         self.ts = positive_finite(self.ts, "ModelPlant.ts")
@@ -108,18 +115,25 @@ class ModelPlant:
         )
 
     @property
-    def n(self):
+    def n(self) -> int:
+        """The number of states."""
         return self.model.n_x
 
     @property
-    def p(self):
+    def p(self) -> int:
+        """The number of inputs."""
         return self.model.n_u
 
     @property
-    def q(self):
+    def q(self) -> int:
+        """The number of outputs (rows of ``C``)."""
         return self.C.shape[0]
 
     def simulate(self, x1, u) -> np.ndarray:
+        """States at the sample times, shape (M + 1, n), from ``x1`` (n,) under ``u`` (M, p).
+
+        Each input is held for ``ts`` (``substeps`` RK4 steps), in one compiled rollout.
+        """
         u = np.asarray(u, dtype=float).reshape(-1, self.p)
         traj = self.model.rollout(
             x1,
@@ -131,7 +145,7 @@ class ModelPlant:
         return traj[:: self.substeps]
 
 
-Transfer = Union[str, Callable[[np.ndarray, int], np.ndarray]]
+Transfer = str | Callable[[np.ndarray, int], np.ndarray]
 
 
 def learn_memory_bytes(n: int, p: int, q: int, m: int, trials: int, keep_every: int = 1) -> float:
@@ -147,18 +161,18 @@ def learn_memory_bytes(n: int, p: int, q: int, m: int, trials: int, keep_every: 
 
 
 def learn(
-    plant,
+    plant: LTIPlant | ModelPlant,
     law: UpdateLaw,
     reference: Reference,
     trials: int,
     cyclic: bool = False,
-    u_first: Optional[np.ndarray] = None,
+    u_first: np.ndarray | None = None,
     transfer: Transfer = "error",
     divergence_bound: float = 1e6,
-    lifted_plant: Optional[LTIPlant] = None,
-    progress: Optional[Callable[[int, float], None]] = None,
+    lifted_plant: LTIPlant | None = None,
+    progress: Callable[[int, float], None] | None = None,
     keep_every: int = 1,
-    max_memory: Optional[int] = None,
+    max_memory: int | None = None,
 ) -> LearningHistory:
     """Run ``trials`` trials and return the full history (also when learning diverges).
 
@@ -215,6 +229,94 @@ def learn(
     """
     trials = positive_int(trials, "the number of trials")
     keep_every = positive_int(keep_every, "keep_every")
+    m = _check_run(plant, reference, trials, keep_every, transfer, max_memory)
+    lifted_law = law.lifted(lifted_plant or plant, m)
+    u = _first_input(u_first, m, plant.p)
+    u_first = u.copy()
+    lift = plant.lifted(m) if isinstance(plant, LTIPlant) else None
+    x_star = reference.x.reshape(-1)
+    c_bar = lift.cbar if lift is not None else np.kron(np.eye(m + 1), plant.C)
+    kept = _KeptTrials()
+    rms = np.empty((trials, 3))
+    u_star = reference.u.reshape(-1)
+    x1 = reference.x[0].copy()
+    diverged, message, done = False, "", trials
+    with np.errstate(over="ignore", invalid="ignore"):  # divergence is detected below
+        for k in range(trials):
+            x = (
+                lift.phi @ x1 + lift.gamma @ u
+                if lift is not None
+                else plant.simulate(x1, u).ravel()
+            )
+            dx = x_star - x
+            e = c_bar @ dx
+            rms_u, rms_x, rms[k, 2] = _rms_errors(dx, u_star - u, plant.n)
+            rms[k, :2] = rms_u, rms_x
+            message = _divergence(k, rms_u, rms_x, divergence_bound)
+            if k % keep_every == 0 or k == trials - 1 or message:
+                kept.add(k, u, x, e)
+            if message:
+                diverged, done = True, k + 1
+                break
+            if progress is not None:
+                progress(k, rms_x)
+            u = lifted_law.update(u, e, u_first)
+            x1 = _next_start(reference, x[-plant.n :], k, cyclic, transfer)
+    return kept.history(plant, m, rms[:done], reference, diverged, message)
+
+
+class _KeptTrials:
+    """The trials whose full arrays a :class:`LearningHistory` keeps."""
+
+    def __init__(self):
+        self.trials, self.u, self.x, self.e = [], [], [], []
+
+    def add(self, k: int, u: np.ndarray, x: np.ndarray, e: np.ndarray) -> None:
+        """Keep trial ``k``: its stacked input, states and errors."""
+        self.trials.append(k)
+        self.u.append(u.copy())
+        self.x.append(x)
+        self.e.append(e)
+
+    def history(self, plant, m: int, rms: np.ndarray, reference, diverged, message):
+        """The :class:`LearningHistory` of these trials and the RMS errors ``rms`` (K, 3)."""
+        n_kept = len(self.trials)
+        return LearningHistory(
+            np.array(self.u).reshape(n_kept, m, plant.p),
+            np.array(self.x).reshape(n_kept, m + 1, plant.n),
+            np.array(self.e).reshape(n_kept, m + 1, plant.q),
+            np.array(self.trials),
+            rms[:, 0],
+            rms[:, 1],
+            rms[:, 2],
+            reference,
+            diverged,
+            message,
+        )
+
+
+def _rms_errors(dx: np.ndarray, du: np.ndarray, n: int) -> tuple[float, float, float]:
+    """RMS input, state and initial-state errors of a trial: ``du`` (M p,), ``dx`` ((M+1) n,)."""
+    return (
+        math.sqrt(float(du @ du) / du.size),
+        math.sqrt(float(dx @ dx) / dx.size),
+        math.sqrt(float(dx[:n] @ dx[:n]) / n),
+    )
+
+
+def _divergence(k: int, rms_u: float, rms_x: float, bound: float) -> str:
+    """Why trial ``k`` diverged (a non-finite RMS error, or one above ``bound``), or ``""``."""
+    if math.isfinite(rms_x) and math.isfinite(rms_u) and max(rms_x, rms_u) <= bound:
+        return ""
+    return (
+        f"learning diverged at trial {k + 1}: RMS state error {rms_x:.3g}, "
+        f"RMS input error {rms_u:.3g} (bound {bound:g})"
+    )
+
+
+def _check_run(plant, reference: Reference, trials: int, keep_every: int, transfer, max_memory):
+    """``M`` of a run :func:`learn` can make: within the memory budget, with a reference that
+    fits the plant and a known ``transfer``."""
     m = check_samples(reference.samples)
     check_budget(
         learn_memory_bytes(plant.n, plant.p, plant.q, m, int(trials), int(keep_every)),
@@ -229,72 +331,25 @@ def learn(
         )
     if transfer not in ("error", "state") and not callable(transfer):
         raise InputError(f"transfer must be 'error', 'state' or a callable, got {transfer!r}")
-    lifted_law = law.lifted(lifted_plant or plant, m)
-    u = (
-        np.zeros(m * plant.p)
-        if u_first is None
-        else np.asarray(u_first, dtype=float).reshape(-1).copy()
-    )
-    if u.shape != (m * plant.p,):
-        raise InputError(f"first-trial input must have {m} x {plant.p} entries")
-    u_first = u.copy()
-    lift = plant.lifted(m) if isinstance(plant, LTIPlant) else None
-    x_star = reference.x.reshape(-1)
-    c_bar = lift.cbar if lift is not None else np.kron(np.eye(m + 1), plant.C)
-    kept, us, xs, es = [], [], [], []
-    rms = np.empty((trials, 3))
-    u_star = reference.u.reshape(-1)
-    x1 = reference.x[0].copy()
-    diverged, message, done = False, "", trials
-    with np.errstate(over="ignore", invalid="ignore"):  # divergence is detected below
-        for k in range(trials):
-            x = (
-                lift.phi @ x1 + lift.gamma @ u
-                if lift is not None
-                else plant.simulate(x1, u).reshape(-1)
-            )
-            dx = x_star - x
-            e = c_bar @ dx
-            rms_x = math.sqrt(float(dx @ dx) / dx.size)
-            rms_u = math.sqrt(float((u_star - u) @ (u_star - u)) / u.size)
-            rms[k] = rms_u, rms_x, math.sqrt(float(dx[: plant.n] @ dx[: plant.n]) / plant.n)
-            bad = (
-                not (math.isfinite(rms_x) and math.isfinite(rms_u))
-                or max(rms_x, rms_u) > divergence_bound
-            )
-            if k % keep_every == 0 or k == trials - 1 or bad:
-                kept.append(k)
-                us.append(u.copy())
-                xs.append(x)
-                es.append(e)
-            if bad:
-                diverged, done = True, k + 1
-                message = (
-                    f"learning diverged at trial {k + 1}: RMS state error {rms_x:.3g}, "
-                    f"RMS input error {rms_u:.3g} (bound {divergence_bound:g})"
-                )
-                break
-            if progress is not None:
-                progress(k, rms_x)
-            u = lifted_law.update(u, e, u_first)
-            if not cyclic:
-                x1 = reference.x[0].copy()
-            elif transfer == "error":
-                x1 = reference.x[0] + (x[-plant.n :] - reference.x[-1])
-            elif transfer == "state":
-                x1 = x[-plant.n :].copy()
-            else:
-                x1 = np.asarray(transfer(x[-plant.n :], k), dtype=float)
-    n_kept = len(kept)
-    return LearningHistory(
-        np.array(us).reshape(n_kept, m, plant.p),
-        np.array(xs).reshape(n_kept, m + 1, plant.n),
-        np.array(es).reshape(n_kept, m + 1, plant.q),
-        np.array(kept),
-        rms[:done, 0],
-        rms[:done, 1],
-        rms[:done, 2],
-        reference,
-        diverged,
-        message,
-    )
+    return m
+
+
+def _first_input(u_first, m: int, p: int) -> np.ndarray:
+    """The first trial's stacked input, shape (M p,): zero, or ``u_first`` (M, p) flattened."""
+    u = np.zeros(m * p) if u_first is None else np.asarray(u_first, dtype=float).reshape(-1).copy()
+    if u.shape != (m * p,):
+        raise InputError(f"first-trial input must have {m} x {p} entries")
+    return u
+
+
+def _next_start(
+    reference: Reference, x_end: np.ndarray, k: int, cyclic: bool, transfer: Transfer
+) -> np.ndarray:
+    """Trial ``k + 1``'s initial state, shape (n,), from trial ``k``'s final state ``x_end``."""
+    if not cyclic:
+        return reference.x[0].copy()
+    if transfer == "error":
+        return reference.x[0] + (x_end - reference.x[-1])
+    if transfer == "state":
+        return x_end.copy()
+    return np.asarray(transfer(x_end, k), dtype=float)

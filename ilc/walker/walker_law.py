@@ -218,6 +218,7 @@ class ScheduledLaw:
 
     @property
     def step(self) -> LiftedStep:
+        """The first law's reference step."""
         return self.laws[0].step
 
     def operator(self, step: LiftedStep = None) -> np.ndarray:
@@ -225,4 +226,5 @@ class ScheduledLaw:
         return self.laws[0].operator(step)
 
     def rate(self, step: LiftedStep = None) -> float:
+        """The first law's predicted per-step rate (the run's start)."""
         return self.laws[0].rate(step)
