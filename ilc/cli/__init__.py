@@ -1,1 +1,17 @@
-"""The ``ilc`` command line: argument parsing, one handler per command, exit codes."""
+"""The ``ilc`` command line: one module per command, the parser assembly, exit codes.
+
+* :mod:`ilc.cli.main`: ``build_parser`` (every command module, in order) and ``main`` (errors
+  to exit codes: bad input 2, interrupted 130, a closed pipe quietly 0);
+* :mod:`ilc.cli.commands`: the command registry; each module holds one subcommand's parser
+  and handler (``NAME``, ``SUMMARY``, ``ORDER``, ``add_arguments``, ``run``);
+* :mod:`ilc.cli.argtypes` (argument types, the one-line-error parser, help layout),
+  :mod:`ilc.cli.options` (option groups several commands share, the law flags from the law
+  registry), :mod:`ilc.cli.output` (figures and closing lines);
+* the jobs commands call (:mod:`ilc.cli.jobs`, :mod:`ilc.cli.jobs_walk`) and the walker
+  commands' handlers and options (:mod:`ilc.cli.commands_walk`,
+  :mod:`ilc.cli.commands_sweep`, :mod:`ilc.cli.walk_learn_args`), which the command modules
+  delegate to.
+
+A new command is one module in :mod:`ilc.cli.commands`; a new law is one class in
+:mod:`ilc.learn.laws` (its flags and help follow from :mod:`ilc.learn.law_registry`).
+"""

@@ -12,6 +12,11 @@ A command module declares
   returns the exit status (0 done, 1 the run failed) and raises
   :class:`~ilc.errors.InputError` for bad input (``main`` turns it into exit 2).
 
+and, by convention, ``EXAMPLES`` (list of str): the command lines its help ends with, passed
+as ``add_subcommand(..., examples=EXAMPLES)``. Options several commands share are in
+:mod:`ilc.cli.options`; what a command computes is a job's (:mod:`ilc.cli.jobs`,
+:mod:`ilc.cli.jobs_walk`), never the module's.
+
 Adding a command is one module in this package: nothing else lists the commands.
 """
 
