@@ -20,6 +20,9 @@ class _OneSubcommand:
         self._scratch = argparse.ArgumentParser(add_help=False).add_subparsers()
         self.parser = None
 
+    def __getattr__(self, attribute):
+        return getattr(self._sub, attribute)  # anything else is the real subparsers'
+
     def add_parser(self, name: str, **kwargs) -> argparse.ArgumentParser:
         """Add ``name`` to the real subparsers if it is the one kept, else to the scratch."""
         if name != self._name:

@@ -59,3 +59,15 @@ def test_a_subclass_without_its_own_name_is_not_registered():
 
     assert law_registry.law_class("pd") is laws.PD
     assert Tweaked not in law_registry.registered_laws().values()
+
+
+def test_the_walker_law_tables_keep_their_values():
+    from ilc.walker import law_design
+
+    assert law_design.WALKER_LAWS == ("d", "pd", "pdm", "pi", "q-filter", "norm-optimal")
+    assert law_design.Q_FILTER_INNERS == ("d", "pd", "pdm", "pi")
+    assert law_design.Q_FILTER_INNER == "pdm"
+    gains = {n: law_registry.law_class(n).design_gains for n in law_design.Q_FILTER_INNERS}
+    assert gains == {"d": ("kd",), "pd": ("kd", "kp"), "pdm": ("kp", "kd"), "pi": ("kp", "ki")}
+    with pytest.raises(Exception, match="unknown walking law 'pid'; choose one of d, pd, pdm"):
+        law_design.check_law("pid")
