@@ -44,7 +44,8 @@ class UpdateLaw:
 
     A subclass that sets ``cli_name`` is registered under it; its other class attributes
     (``formula``, ``required``, ``optional``, ``options``, ``cli_usage``, ``wraps``,
-    ``walker_design``, ``design_gains``) are described in :mod:`ilc.learn.law_registry`.
+    ``default_inner``, ``walker_design``, ``design_gains``, ``needs_plant_response``) and
+    :meth:`from_options` are described in :mod:`ilc.learn.law_registry`.
     """
 
     name = "law"
