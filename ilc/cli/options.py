@@ -1,0 +1,147 @@
+"""Option groups that several ``ilc`` commands share, and the arguments they turn into.
+
+A command module (:mod:`ilc.cli.commands`) adds its own options and takes the shared ones from
+here: the memory budget, a walker's model and ground, an animation, and the linear ILC
+problem of ``analyse`` and ``learn`` (plant, law and the law's options, read from the law
+registry :mod:`ilc.learn.law_registry`). Single option types live in :mod:`ilc.cli.argtypes`.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import TYPE_CHECKING
+
+from ilc.cli.argtypes import (
+    add_model_options,
+    finite_float,
+    gain_list,
+    memory_size,
+    nonempty_path,
+    nonnegative_int,
+    positive_int,
+)
+
+if TYPE_CHECKING:
+    from ilc.cli.jobs import ILCProblem
+
+# What each kind of law option (``ilc.learn.law_registry.LawOption.kind``) is parsed by.
+OPTION_TYPES = {"numbers": gain_list, "number": finite_float, "count": nonnegative_int, "law": None}
+
+
+def memory_option(p: argparse.ArgumentParser, what: str = "requests") -> None:
+    """``--max-memory SIZE``: refuse ``what`` estimated above SIZE."""
+    p.add_argument(
+        "--max-memory",
+        type=memory_size,
+        default=None,
+        metavar="SIZE",
+        help=f"refuse {what} estimated above SIZE (e.g. 4G; default half the available memory)",
+    )
+
+
+def walker_options(p: argparse.ArgumentParser) -> None:
+    """A passive walker's model, parameters, slope, gravity and ``--json``.
+
+    The slope is resolved by ``main`` (:func:`ilc.cli.argtypes.resolve_walker_slope`), since
+    ``--param slope=RAD`` may give it too.
+    """
+    add_model_options(p)
+    p.set_defaults(walker_slope=True)
+    p.add_argument(
+        "--slope-deg",
+        type=finite_float,
+        default=None,
+        help="ground slope in degrees; negative is downhill (default -3, the thesis slope; "
+        "or give it in radians as --param slope=RAD)",
+    )
+    p.add_argument("--g", type=finite_float, default=None, help="gravity (default 9.81)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+
+def animate_option(p: argparse.ArgumentParser, what: str) -> None:
+    """``--animate FILE.gif``: a GIF of ``what``."""
+    p.add_argument(
+        "--animate",
+        type=nonempty_path,
+        default=None,
+        metavar="FILE.gif",
+        help=f"write a GIF of {what}, 8 frames per step (default: none)",
+    )
+
+
+def add_ilc_options(p: argparse.ArgumentParser) -> None:
+    """The linear ILC problem of ``analyse`` and ``learn``: plant, law and its options."""
+    p.add_argument(
+        "--plant",
+        choices=("pendulum", "siso"),
+        required=True,
+        help="pendulum: the linearised pendulum of section 4.7 (2 outputs); siso: the "
+        "first-order plant of section 4.6",
+    )
+    add_law_options(p)
+    p.add_argument(
+        "--samples",
+        type=positive_int,
+        default=None,
+        help="samples per trial M (default: siso 20, pendulum 40, cyclic pendulum 20)",
+    )
+    p.add_argument("--cyclic", action="store_true", help="no reset: errors carry over (eq. 5.34)")
+    p.add_argument(
+        "--input-convention",
+        choices=("thesis", "physical"),
+        default="thesis",
+        help="pendulum input matrix [0, 1] (thesis, default) or [0, 1/(m L^2)]",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON")
+    memory_option(p)
+
+
+def add_law_options(p: argparse.ArgumentParser) -> None:
+    """``--law`` and a flag for every option of every registered law (gains first)."""
+    from ilc.learn.law_registry import law_options
+
+    p.add_argument("--law", required=True, help="the update law: one of the laws below")
+    for option in law_options():
+        kwargs = {"default": None, "help": option.help}
+        if OPTION_TYPES[option.kind] is not None:
+            kwargs["type"] = OPTION_TYPES[option.kind]
+        if option.metavar:
+            kwargs["metavar"] = option.metavar
+        p.add_argument(option.flag, **kwargs)
+
+
+def laws_text() -> str:
+    """The help's list of the registered laws: name, formula, and the options each needs."""
+    from ilc.learn.law_registry import law_options, registered_laws
+
+    flags = {option.name: option.flag for option in law_options()}
+    lines = ["laws (--law) and the options each needs:"]
+    for name, cls in registered_laws().items():
+        usage = cls.cli_usage or " ".join(
+            [flags[o] for o in cls.required] + [f"[{flags[o]}]" for o in cls.optional]
+        )
+        lines.append(f"  {name:<13} {cls.formula:<47} {usage}".rstrip())
+    lines.append("A gain or option the law does not use is refused, and so is a missing one.")
+    return "\n".join(lines)
+
+
+def ilc_problem(args: argparse.Namespace, trials: int | None = None) -> ILCProblem:
+    """The :class:`~ilc.cli.jobs.ILCProblem` of :func:`add_ilc_options`' parsed arguments."""
+    from ilc.cli import jobs
+    from ilc.learn.law_registry import law_options
+
+    given = {option.name: getattr(args, option.dest) for option in law_options()}
+    kp, kd = given.pop("kp"), given.pop("kd")
+    return jobs.ilc_problem(
+        args.plant,
+        args.law,
+        kp,
+        kd,
+        args.samples,
+        args.cyclic,
+        args.input_convention,
+        trials=trials,
+        max_memory=args.max_memory,
+        limit_name="--max-memory",
+        law_options=given,
+    )
