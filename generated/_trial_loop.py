@@ -4,8 +4,9 @@ Error-controlled integration with scipy's rules (``rtol``, ``atol``): Dormand-Pr
 8(5,3) for tight tolerances. The input of every sample is computed in C (ZOH feedforward plus
 a linear feedback about a sampled reference); events and falls are located on the method's
 dense output to ``event_tol`` seconds; every reset of a multi-phase walker is applied; the
-impacts' energies, the step length, the actuators' work (composite Simpson inside each step)
-and the learning trial's missing sample come back with the step. :class:`TrialLoop` holds the
+impacts' energies, the step length, the actuators' work (composite Simpson inside each step;
+only when asked: ``work=False`` skips it, a fifth of a passive step's time, and reports NaN) and
+the learning trial's missing sample come back with the step. :class:`TrialLoop` holds the
 walker's description and every buffer, so a call costs one ``ctypes`` call and a few copies.
 
 The C back end is needed: with CasADi's evaluator (no C compiler) construction raises
@@ -28,7 +29,7 @@ class TrialLoop(TrialSetup):
     """The compiled step of one walker: a whole trial, a plain step, or a walk per call
     (the parameters are :class:`~generated._trial_setup.TrialSetup`'s)."""
 
-    def walk(self, x0, n_steps, u_ff, ts, grounds=None, tau=None) -> "WalkOutcome":
+    def walk(self, x0, n_steps, u_ff, ts, grounds=None, tau=None, work=True) -> WalkOutcome:
         """``n_steps`` steps in one compiled call, the same input every step.
 
         Parameters
@@ -44,11 +45,20 @@ class TrialLoop(TrialSetup):
             The foothold height of every step (m); default flat.
         tau : ndarray, shape (n_u,), optional
             An angular impulse at the start of every step (``velocity_impulse``).
+        work : bool
+            Integrate the actuators' work; without it ``positive_work`` and ``net_work`` are
+            NaN (not measured) and the step is about a fifth faster. States, times and
+            events do not depend on it, bit for bit.
+
+        Returns
+        -------
+        WalkOutcome
         """
         model = self.model
         n = int(n_steps)
         with self._lock:
             slot = self._trial(u_ff, ts, None, None, 0.0, False)
+            slot["trial"].measure_work = int(bool(work))
             np.copyto(slot["x0"], x0)
             out = self._walk_out(n)
             ground_ptr = tau_ptr = impulse = None
@@ -112,8 +122,20 @@ class TrialLoop(TrialSetup):
                 out["lengths"][:done].copy(),
             )
 
-    def step(self, x0, u_ff, ts, ground=0.0):
+    def step(self, x0, u_ff, ts, ground=0.0, work=True):
         """One step of a walk (no feedback, no missing sample), with the least overhead.
+
+        Parameters
+        ----------
+        x0 : ndarray, shape (n_x,)
+        u_ff : ndarray, shape (M, n_u)
+            Feedforward samples; the last is held past ``M Ts``.
+        ts : float
+            The sample time (s).
+        ground : float
+            The next foothold's height (m).
+        work : bool
+            Integrate the actuators' work (else it is NaN), as in :meth:`walk`.
 
         Returns
         -------
@@ -134,7 +156,7 @@ class TrialLoop(TrialSetup):
                 tr = b["trial"]
                 self._last_step = None if u_ff.flags.writeable else (u_ff, ts, b)
             np.copyto(b["x0"], x0)
-            tr.ground, tr.h = ground, 0.0
+            tr.ground, tr.h, tr.measure_work = ground, 0.0, int(bool(work))
             if self._fn(self._walker_ref, b["trial_ref"]):
                 raise RuntimeError(f"{self.model.name}: a generated function reported an error")
             names, ids, times = self.event_names, b["eid"], b["et"]
@@ -154,7 +176,9 @@ class TrialLoop(TrialSetup):
                 b["fall"].copy() if status else None,
             )
 
-    def run(self, x0, u_ff, ts, x_ref, gain=None, alpha=0.0, ground=0.0) -> TrialOutcome:
+    def run(
+        self, x0, u_ff, ts, x_ref, gain=None, alpha=0.0, ground=0.0, work=True
+    ) -> TrialOutcome:
         """One step from ``x0``.
 
         Parameters
@@ -172,6 +196,12 @@ class TrialLoop(TrialSetup):
             The feedback's scale: ``u = u_ff + alpha K_k (x*(min(k, M)) - x)``.
         ground : float
             The next foothold's height (m).
+        work : bool
+            Integrate the actuators' work (else it is NaN), as in :meth:`walk`.
+
+        Returns
+        -------
+        TrialOutcome
         """
         model = self.model
         m = len(u_ff)
@@ -179,7 +209,7 @@ class TrialLoop(TrialSetup):
             b = self._trial(u_ff, ts, x_ref, gain, alpha, True)
             np.copyto(b["x0"], x0)
             tr = b["trial"]
-            tr.ground = float(ground)
+            tr.ground, tr.measure_work = float(ground), int(bool(work))
             if self._fn(self._walker_ref, b["trial_ref"]):
                 raise RuntimeError(f"{model.name}: a generated function reported an error")
             k = int(tr.k_started)

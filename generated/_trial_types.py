@@ -102,6 +102,7 @@ class _Trial(ctypes.Structure):
         ("missing", _INT),
         ("event_energy", _P),
         ("step_length", _D),
+        ("measure_work", _INT),
     ]
 
 
@@ -139,7 +140,8 @@ class TrialOutcome:
     t_end : float
         The heel strike's time, or the fall's.
     fb_square, positive_work, net_work : float
-        ``sum |u_fb|^2`` over the samples (N^2 m^2) and the actuators' work (J).
+        ``sum |u_fb|^2`` over the samples (N^2 m^2) and the actuators' work (J; NaN when the
+        trial ran with ``work=False``).
     fall_state : ndarray, shape (n_x,) or None
     n_evals, n_accepted, n_rejected : int
         Dynamics evaluations and Runge-Kutta steps.
@@ -172,7 +174,8 @@ class WalkOutcome:
     starts, pres, posts : ndarray, shape (S, n_x)
         Each step's start state (before its impulse), pre- and post-impact states.
     times, positive_work, net_work : ndarray, shape (S,)
-        Each step's duration (s) and its inputs' work (J).
+        Each step's duration (s) and its inputs' work (J; NaN when the walk ran with
+        ``work=False``).
     events : list of list of tuple
         Per step, the events as in :attr:`TrialOutcome.events`.
     step_lengths : ndarray, shape (S,)

@@ -1,8 +1,9 @@
 /* A whole step of a walker in one call: Dormand-Prince 5(4) with error control, the input
    computed per sample inside C (ZOH feedforward plus a linear feedback about a sampled
    reference), events located on the dense output, every reset of a multi-phase walker, the
-   falls, the actuators' work, and the trial's missing sample. Compiled with each <model>.c,
-   next to _support.c. The Python side is generated/_trial_loop.py. */
+   falls, the actuators' work (only when asked: it is a fifth of a passive step's time), and
+   the trial's missing sample. Compiled with each <model>.c, next to _support.c. The Python
+   side is generated/_trial_loop.py. */
 #include <math.h>
 #include <string.h>
 
@@ -80,6 +81,8 @@ typedef struct {
   int missing;              /* compute the missing sample (learning trials) */
   double* event_energy;     /* max_events x 3: kinetic before, after, potential */
   double step_length;       /* the swing foot's x at the heel strike */
+  int measure_work;         /* integrate the actuators' work (else positive_work and net_work
+                               are NaN: not measured); the states do not depend on it */
 } ilc_trial;
 
 /* Dormand-Prince 5(4) (Dormand & Prince 1980) with Shampine's quartic dense output: the
@@ -463,7 +466,8 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
   int phase = wk->first_phase;
   double t = 0.0, h = tr->h;
   memcpy(x, tr->x0, (size_t)nx * sizeof(double));
-  tr->fb_square = tr->positive_work = tr->net_work = 0.0;
+  tr->fb_square = 0.0;
+  tr->positive_work = tr->net_work = tr->measure_work ? 0.0 : NAN;
   tr->n_events_out = tr->n_evals = tr->n_accepted = tr->n_rejected = 0;
   tr->status = 0;
   memset(armed, 0, sizeof armed);
@@ -538,7 +542,7 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
       if (hit >= 0) {
         const int ev = e0 + hit;
         if (located != hit && state_at(wk, tr, &st, theta_hit, xe)) return 1;
-        if (add_work(wk, tr, x, hs, K, theta_hit, xe, ynew, u)) return 1;
+        if (tr->measure_work && add_work(wk, tr, x, hs, K, theta_hit, xe, ynew, u)) return 1;
         if (tr->n_events_out >= tr->max_events) { tr->status = 7; break; }
         const cint r = tr->n_events_out++;
         tr->event_id[r] = ev;
@@ -595,7 +599,7 @@ int ilc_walk_trial(const ilc_walker* wk, ilc_trial* tr) {
         memcpy(x, xe, (size_t)nx * sizeof(double));
         goto fell;
       }
-      if (add_work(wk, tr, x, hs, K, 1.0, ynew, ynew, u)) return 1;
+      if (tr->measure_work && add_work(wk, tr, x, hs, K, 1.0, ynew, ynew, u)) return 1;
       t = hs == left ? t_end : t + hs;
       memcpy(x, ynew, (size_t)nx * sizeof(double));
       memcpy(K[0], K[wk->method == 8 ? 12 : 6], (size_t)nx * sizeof(double));
