@@ -176,9 +176,7 @@ class TrialLoop(TrialSetup):
                 b["fall"].copy() if status else None,
             )
 
-    def run(
-        self, x0, u_ff, ts, x_ref, gain=None, alpha=0.0, ground=0.0, work=True
-    ) -> TrialOutcome:
+    def run(self, x0, u_ff, ts, x_ref, gain=None, alpha=0.0, ground=0.0, work=True) -> TrialOutcome:
         """One step from ``x0``.
 
         Parameters

@@ -5,7 +5,6 @@ from __future__ import annotations
 import ctypes
 import math
 from dataclasses import dataclass
-from typing import List, Optional
 
 import numpy as np
 
@@ -151,12 +150,12 @@ class TrialOutcome:
     samples: np.ndarray
     u_applied: np.ndarray
     sample_phase: np.ndarray
-    events: List[tuple]
+    events: list[tuple]
     t_end: float
     fb_square: float
     positive_work: float
     net_work: float
-    fall_state: Optional[np.ndarray]
+    fall_state: np.ndarray | None
     n_evals: int
     n_accepted: int
     n_rejected: int
@@ -198,8 +197,8 @@ class WalkOutcome:
     net_work: np.ndarray
     events: list
     status: int
-    fall_time: Optional[float]
-    fall_state: Optional[np.ndarray]
-    fall_start: Optional[np.ndarray]
+    fall_time: float | None
+    fall_state: np.ndarray | None
+    fall_start: np.ndarray | None
     n_evals: int
-    step_lengths: Optional[np.ndarray] = None
+    step_lengths: np.ndarray | None = None

@@ -10,7 +10,8 @@ missing sample (:class:`generated._trial_loop.TrialOutcome`).
 What differs from the RK4 path, on purpose: the step size adapts (chosen afresh at the start
 of each step, as ``solve_ivp`` does, and carried across the samples within it, so that a
 trial depends on its inputs alone and a resumed run repeats the uninterrupted one bit for
-bit), and the positive work is Simpson's rule on the dense output. Sensitivities are not
+bit), and the positive work is Simpson's rule on the dense output, integrated only with
+``SimulationOptions.measure_work`` (the states do not depend on it). Sensitivities are not
 computed here: the lifted operators of a learning law come from the RK4 simulator once,
 before the run.
 """
@@ -18,7 +19,7 @@ before the run.
 from __future__ import annotations
 
 from collections import OrderedDict, deque
-from typing import Optional, Tuple
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -35,15 +36,34 @@ from ilc.sim.steps import (
     WalkResult,
 )
 
-_LOOPS: "OrderedDict[tuple, TrialLoop]" = OrderedDict()
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from generated._trial_types import WalkOutcome
+    from generated.protocol import WalkerModel
+
+_LOOPS: OrderedDict[tuple, TrialLoop] = OrderedDict()
 _CACHED = 8  # trial loops kept (each holds a few kB of buffers)
 
 
-def trial_loop(model, params: dict, options: SimulationOptions) -> TrialLoop:
+def trial_loop(model: WalkerModel, params: dict, options: SimulationOptions) -> TrialLoop:
     """The compiled trial loop for ``model`` and ``options`` (cached), set to ``params``.
 
     One loop per model and options: new parameters (a slope schedule, a mass error) are
     copied into it, with the limits that depend on them, instead of building another.
+
+    Parameters
+    ----------
+    model : WalkerModel
+        A walker, C back end.
+    params : dict
+        Model parameters.
+    options : SimulationOptions
+        With ``rtol`` set.
+
+    Returns
+    -------
+    TrialLoop
     """
     key = (id(model), options)
     loop = _LOOPS.get(key)
@@ -78,23 +98,23 @@ def trial_loop(model, params: dict, options: SimulationOptions) -> TrialLoop:
 
 
 def compiled_step(
-    model,
+    model: WalkerModel,
     x0: np.ndarray,
     u_ff: np.ndarray,
     sample_time: float,
     x_ref: np.ndarray,
-    gain: Optional[np.ndarray],
+    gain: np.ndarray | None,
     alpha: float,
     params: dict,
     options: SimulationOptions,
     step_index: int = 0,
     ground_height: float = 0.0,
-) -> Tuple[Step, TrialOutcome]:
+) -> tuple[Step, TrialOutcome]:
     """One step under the sampled law above, error-controlled.
 
     Parameters
     ----------
-    model
+    model : WalkerModel
         A walker with inputs, C back end.
     x0 : ndarray, shape (n_x,)
         The post-impact state starting the step.
@@ -119,6 +139,7 @@ def compiled_step(
     Returns
     -------
     (Step, TrialOutcome)
+        The outcome's work is NaN unless ``options.measure_work``.
 
     Raises
     ------
@@ -127,36 +148,46 @@ def compiled_step(
         ``non_finite_state``).
     """
     loop = trial_loop(model, params, options)
-    out = loop.run(x0, u_ff, sample_time, x_ref, gain, alpha, ground_height)
+    work = options.measure_work
+    out = loop.run(x0, u_ff, sample_time, x_ref, gain, alpha, ground_height, work=work)
     if out.status:
         reason = STATUS_REASON[out.status]
         raise WalkerFell(Fall(step_index, out.t_end, reason, out.fall_state))
-    records = [EventRecord(*event) for event in out.events]
-    heel = records[-1]
-    step_len = out.step_length
-    step = Step(
+    step = Step.from_heel(
         step_index,
         np.asarray(x0, dtype=float),
-        heel.x_pre,
-        heel.x_post,
-        heel.time,
-        step_len,
-        heel.kinetic_pre,
-        heel.kinetic_post,
-        heel.potential,
+        [EventRecord(*event) for event in out.events],
+        out.step_length,
         out.u_applied,
         sample_time,
-        events=tuple(records),
-        ground_height=float(ground_height),
-        positive_work=out.positive_work if options.measure_work else None,
-        net_work=out.net_work if options.measure_work else None,
+        ground_height=ground_height,
+        positive_work=out.positive_work if work else None,
+        net_work=out.net_work if work else None,
     )
     return step, out
 
 
-def compiled_input(model, step_input, max_time: float):
+def compiled_input(
+    model: WalkerModel, step_input: StepInput | None, max_time: float
+) -> tuple[np.ndarray, float, np.ndarray | None]:
     """``(u_ff, ts, tau)`` of a step input the compiled loop runs: passive, an impulse at the
     start of the step, or zero-order-hold samples (``after="zero"`` adds a zero sample).
+
+    Parameters
+    ----------
+    model : WalkerModel
+    step_input : StepInput or None
+        ``None``: passive.
+    max_time : float
+        The step-time limit (s): one sample of a passive step or an impulse lasts it.
+
+    Returns
+    -------
+    u_ff : ndarray, shape (M, n_u)
+    ts : float
+        The sample time (s).
+    tau : ndarray, shape (n_u,), or None
+        The impulse at the start of the step.
 
     Raises
     ------
@@ -201,23 +232,33 @@ _ZEROS: dict = {}
 
 
 def compiled_walk(
-    model,
-    x0,
-    n_steps,
-    step_input,
-    params,
-    options,
-    progress=None,
-    keep=None,
-    terrain=None,
-    first_index=0,
+    model: WalkerModel,
+    x0: np.ndarray,
+    n_steps: int,
+    step_input: StepInput | None,
+    params: dict,
+    options: SimulationOptions,
+    progress: Callable[[int], None] | None = None,
+    keep: int | None = None,
+    terrain: Callable[[int], float] | None = None,
+    first_index: int = 0,
 ) -> WalkResult:
     """:func:`ilc.sim.hybrid.walk` with ``options.rtol``: the same input every step, the walk
     in compiled calls of up to :data:`CHUNK_STEPS` steps (progress and ``KeyboardInterrupt``
-    between them), the kept steps' records built from batched energy calls.
+    between them), the kept steps' records built from the C loop's energies.
 
-    Parameters are those of :func:`~ilc.sim.hybrid.walk` (``step_input`` one
-    :class:`~ilc.sim.inputs.StepInput` or ``None``). Returns a :class:`WalkResult`.
+    Parameters
+    ----------
+    model, x0, n_steps, params, options, progress, keep, terrain
+        As for :func:`~ilc.sim.hybrid.walk` (``x0`` of shape ``(n_x,)``).
+    step_input : StepInput or None
+        One input for every step (``None``: passive).
+    first_index : int
+        The first step's index (and ``terrain``'s argument).
+
+    Returns
+    -------
+    WalkResult
     """
     if options.record_trajectory:
         raise InputError(
@@ -235,7 +276,7 @@ def compiled_walk(
             grounds = None
             if terrain is not None:
                 grounds = np.array([terrain(first_index + k + i) for i in range(n)], dtype=float)
-            out = loop.walk(x, n, u_ff, ts, grounds, tau)
+            out = loop.walk(x, n, u_ff, ts, grounds, tau, work=options.measure_work)
             first = max(0, out.steps - (keep or out.steps))
             kept.extend(
                 _steps_of(
@@ -271,47 +312,53 @@ def compiled_walk(
 CHUNK_STEPS = 500  # steps per compiled call of a walk: progress at least every 0.1 s or so
 
 
-def _steps_of(model, params, options, out, u_ff, ts, sample_time, grounds, index0, first):
+def _steps_of(
+    model: WalkerModel,
+    params: dict,
+    options: SimulationOptions,
+    out: WalkOutcome,
+    u_ff: np.ndarray,
+    ts: float,
+    sample_time: float | None,
+    grounds: np.ndarray | None,
+    index0: int,
+    first: int,
+) -> list[Step]:
     """The :class:`Step` records of ``out``'s steps ``first..`` (energies from the C loop)."""
-    n = out.steps - first
-    if n <= 0:
-        return []
+    work = options.measure_work
     steps = []
     for i in range(first, out.steps):
         records = [EventRecord(*event) for event in out.events[i]]
-        heel = records[-1]
-        k_started = min(int(heel.time // ts) + 1, len(u_ff))
         steps.append(
-            Step(
+            Step.from_heel(
                 index0 + i,
                 out.starts[i].copy(),
-                heel.x_pre,
-                heel.x_post,
-                heel.time,
+                records,
                 float(out.step_lengths[i]),
-                heel.kinetic_pre,
-                heel.kinetic_post,
-                heel.potential,
-                u_ff[:k_started].copy(),
+                _inputs_until(u_ff, records[-1].time, ts),
                 sample_time,
-                events=tuple(records),
-                ground_height=0.0 if grounds is None else float(grounds[i]),
-                positive_work=float(out.positive_work[i]) if options.measure_work else None,
-                net_work=float(out.net_work[i]) if options.measure_work else None,
+                ground_height=0.0 if grounds is None else grounds[i],
+                positive_work=float(out.positive_work[i]) if work else None,
+                net_work=float(out.net_work[i]) if work else None,
             )
         )
     return steps
 
 
+def _inputs_until(u_ff: np.ndarray, t_impact: float, ts: float) -> np.ndarray:
+    """The samples of ``u_ff`` started before the heel strike at ``t_impact``, a copy."""
+    return u_ff[: min(int(t_impact // ts) + 1, len(u_ff))].copy()
+
+
 def compiled_simulate_step(
-    model,
-    x_start,
-    step_input,
-    params,
-    options,
-    step_index=0,
-    sensitivities=False,
-    ground_height=0.0,
+    model: WalkerModel,
+    x_start: np.ndarray,
+    step_input: StepInput | None,
+    params: dict,
+    options: SimulationOptions,
+    step_index: int = 0,
+    sensitivities: bool = False,
+    ground_height: float = 0.0,
 ) -> Step:
     """:func:`ilc.sim.hybrid.simulate_step` with ``options.rtol``: one compiled call.
 
@@ -320,46 +367,59 @@ def compiled_simulate_step(
     compiled step map, with steps ``rtol^(1/3)`` (relative, at least that absolute): accurate
     to about ``rtol^(2/3)``, since the adaptive step sequence makes the map smooth only to
     ``rtol``. The input sensitivities need the RK4 simulator's chain (leave rtol unset).
+
+    Parameters
+    ----------
+    model, step_input, params, options, step_index, sensitivities, ground_height
+        As for :func:`~ilc.sim.hybrid.simulate_step`.
+    x_start : ndarray, shape (n_x,)
+        The checked start state.
+
+    Returns
+    -------
+    Step
     """
     loop = trial_loop(model, params, options)
     u_ff, ts, tau = compiled_input(model, step_input, loop.max_time)
     x = x_start
     if tau is not None:
         x = model.velocity_impulse(x_start, tau, **params)[0]
+    measured = options.measure_work
     status, events, t_end, work, net, length, fall_state = loop.step(
-        x, u_ff, ts, float(ground_height)
+        x, u_ff, ts, float(ground_height), work=measured
     )
     if status:
         raise WalkerFell(Fall(step_index, t_end, STATUS_REASON[status], fall_state))
-    records = tuple(EventRecord(*event) for event in events)
-    heel = records[-1]
-    k_started = min(int(heel.time // ts) + 1, len(u_ff))
-    step = Step(
+    records = [EventRecord(*event) for event in events]
+    step = Step.from_heel(
         step_index,
         x_start,
-        heel.x_pre,
-        heel.x_post,
-        heel.time,
+        records,
         length,
-        heel.kinetic_pre,
-        heel.kinetic_post,
-        heel.potential,
-        u_ff[:k_started].copy(),
+        _inputs_until(u_ff, records[-1].time, ts),
         getattr(step_input, "sample_time", None),
-        events=records,
-        ground_height=float(ground_height),
-        positive_work=work if options.measure_work else None,
-        net_work=net if options.measure_work else None,
+        ground_height=ground_height,
+        positive_work=work if measured else None,
+        net_work=net if measured else None,
     )
     if sensitivities:
         grounds = None if not ground_height else np.array([float(ground_height)])
         step.sensitivity = _differenced(loop, x_start, u_ff, ts, grounds, tau, options, step)
-        heel.sensitivity = step.sensitivity
+        records[-1].sensitivity = step.sensitivity
     return step
 
 
-def _differenced(loop, x, u_ff, ts, grounds, tau, options, step) -> StepSensitivity:
-    """Central differences of (x_post, x_pre, t_impact) by the start state."""
+def _differenced(
+    loop: TrialLoop,
+    x: np.ndarray,
+    u_ff: np.ndarray,
+    ts: float,
+    grounds: np.ndarray | None,
+    tau: np.ndarray | None,
+    options: SimulationOptions,
+    step: Step,
+) -> StepSensitivity:
+    """Central differences of (x_post, x_pre, t_impact) by the start state (no work)."""
     n = x.size
     eps = options.rtol ** (1.0 / 3.0) * np.maximum(1.0, np.abs(x))
     cols = []
@@ -367,7 +427,7 @@ def _differenced(loop, x, u_ff, ts, grounds, tau, options, step) -> StepSensitiv
         plus, minus = x.copy(), x.copy()
         plus[i] += eps[i]
         minus[i] -= eps[i]
-        a, b = (loop.walk(z, 1, u_ff, ts, grounds, tau) for z in (plus, minus))
+        a, b = (loop.walk(z, 1, u_ff, ts, grounds, tau, work=False) for z in (plus, minus))
         if a.status or b.status:
             raise InputError(
                 "a perturbed step fell: the step's sensitivities are undefined at this state"

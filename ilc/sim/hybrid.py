@@ -26,9 +26,9 @@ zero-order-hold torque samples, or a feedback law evaluated once per sample.
 
 from __future__ import annotations
 
-import math
 from collections import deque
-from typing import Callable, List, Optional, Sequence, Union
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -40,7 +40,15 @@ from ilc.sim.compiled_step import compiled_simulate_step, compiled_walk
 from ilc.sim.energy import PositiveWork
 from ilc.sim.inputs import Passive, StepInput
 from ilc.sim.multiphase import SampleChain, locate_event, multi_phase_step
+from ilc.sim.sampling import (
+    TrajectoryRecorder,
+    apply_impulse,
+    input_sample,
+    sample_key,
+    segment_grid,
+)
 from ilc.sim.steps import (
+    DEFAULT_OPTIONS,
     FALL_REASONS,
     EventRecord,
     Fall,
@@ -51,6 +59,9 @@ from ilc.sim.steps import (
     upright_hip_height,
     walk_memory_bytes,
 )
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 __all__ = [
     "FALL_REASONS",
@@ -68,17 +79,29 @@ __all__ = [
 ]
 
 
-def check_state(model, x, what="state") -> np.ndarray:
-    """``x`` as a finite state vector, shape ``(n_x,)``; ``what`` names it in an InputError."""
+def check_state(model: WalkerModel, x, what: str = "state") -> np.ndarray:
+    """``x`` as a finite state vector, shape ``(n_x,)``; ``what`` names it in an InputError.
+
+    Parameters
+    ----------
+    model : WalkerModel
+    x : array_like, shape (n_x,)
+    what : str
+        What the state is, for the error message.
+
+    Returns
+    -------
+    ndarray, shape (n_x,)
+    """
     return finite_vector(x, model.state_names, what)
 
 
 def simulate_step(
-    model,
+    model: WalkerModel,
     x0,
-    step_input: Optional[StepInput] = None,
-    params: Optional[dict] = None,
-    options: SimulationOptions = SimulationOptions(),
+    step_input: StepInput | None = None,
+    params: dict | None = None,
+    options: SimulationOptions = DEFAULT_OPTIONS,
     step_index: int = 0,
     sensitivities: bool = False,
     ground_height: float = 0.0,
@@ -90,7 +113,8 @@ def simulate_step(
 
     Parameters
     ----------
-    model : generated walker model
+    model : WalkerModel
+        A walker (one phase or several).
     x0 : array_like, shape (n_x,)
         The state at the start of the step (just after the previous impact).
     step_input : StepInput, optional
@@ -131,9 +155,35 @@ def simulate_step(
         )
     model.param_vector(**params)  # validate once, with a clear error
     step_input = step_input or Passive(model.n_u)
-    nx, nu, nq = model.n_x, model.n_u, model.n_q
-    max_time, min_step, hip_min = options.limits(model, params)
+    limits = options.limits(model, params)
+    _check_sample_lengths(step_input, limits[0])
+    if model.multi_phase:
+        return multi_phase_step(
+            model, x_start, step_input, params, options, step_index, sensitivities, ground_height
+        )
+    chain = SampleChain(model.n_x, model.n_u) if sensitivities else None
+    work = PositiveWork(model, params) if options.measure_work else None
+    x = apply_impulse(model, x_start, step_input, params, chain)
+    swing = _Swing(model, x, params, options, limits, step_index, ground_height, chain, work)
+    heel, step_length = swing.heel_strike(*swing.until_heel_strike(step_input))
+    rec_t, rec_x = swing.rec.result()
+    return Step.from_heel(
+        step_index,
+        x_start,
+        [heel],
+        step_length,
+        np.array(swing.inputs),
+        step_input.sample_time,
+        ground_height=ground_height,
+        positive_work=None if work is None else work.positive,
+        net_work=None if work is None else work.net,
+        t=rec_t,
+        x=rec_x,
+    )
 
+
+def _check_sample_lengths(step_input: StepInput, max_time: float) -> None:
+    """Refuse an input sample longer than the step-time limit."""
     longest = step_input.sample_time
     if getattr(step_input, "breakpoints", None) is not None:
         longest = float(np.max(np.diff(step_input.breakpoints)))
@@ -142,131 +192,130 @@ def simulate_step(
             f"an input sample of {longest:g} s is longer than the step-time limit "
             f"({max_time:g} s, SimulationOptions.max_step_time)"
         )
-    if model.multi_phase:
-        return multi_phase_step(
-            model, x_start, step_input, params, options, step_index, sensitivities, ground_height
+
+
+class _Swing:
+    """The swing phase of a one-phase walker's step on the RK4 grid: segment after segment
+    (one per input sample, or per ``chunk_time``) until the one with the heel strike, which
+    :meth:`heel_strike` locates and applies."""
+
+    def __init__(self, model, x, params, options, limits, step_index, ground_height, chain, work):
+        self.model, self.params, self.options = model, params, options
+        self.max_time, self.min_step, self.hip_min = limits
+        self.step_index, self.ground_height = step_index, ground_height
+        self.chain, self.work = chain, work
+        self.t, self.x = 0.0, x
+        self.inputs: list[np.ndarray] = []
+        self.rec = TrajectoryRecorder(options.record_trajectory, x)
+
+    def fall(self, reason: str, time: float, state: np.ndarray):
+        """Raise the :class:`WalkerFell` of a fall in this step."""
+        raise WalkerFell(Fall(self.step_index, float(time), reason, np.asarray(state, dtype=float)))
+
+    def until_heel_strike(self, step_input: StepInput) -> tuple:
+        """Integrate whole segments until the heel strike's: that segment's ``(traj, mon, u,
+        hh, sample_id, du_dx)``, ``self.t`` and ``self.x`` its start."""
+        options, chain = self.options, self.chain
+        breaks = getattr(step_input, "breakpoints", None)
+        sample_time = step_input.sample_time
+        seg_t = sample_time if sample_time is not None else options.chunk_time
+        n_seg, hh = segment_grid(seg_t, options.h)
+        k = 0
+        while True:
+            u, du_dx = input_sample(self.model, step_input, k, self.t, self.x, chain is not None)
+            self.inputs.append(u)
+            sample_id = sample_key(step_input, sample_time, k)
+            if breaks is not None:  # samples of their own lengths (PiecewiseConstant)
+                seg_t = step_input.sample_end(k, options.chunk_time) - self.t
+                n_seg, hh = segment_grid(seg_t, options.h)
+            traj, mon, event = self.model.walk_segment(
+                self.x,
+                u,
+                hh,
+                n_seg,
+                self.min_step,
+                self.hip_min,
+                ground_height=self.ground_height,
+                **self.params,
+            )
+            if event == WalkEvent.HEEL_STRIKE:
+                return traj, mon, u, hh, sample_id, du_dx
+            if event != WalkEvent.NONE:
+                self.fall(WalkEvent(event).fall_reason, self.t + (len(traj) - 1) * hh, traj[-1])
+            self._whole_segment(traj, u, hh, n_seg, sample_id, du_dx)
+            self.t += seg_t
+            self.x = traj[-1]
+            k += 1
+            if self.t >= self.max_time - 1e-12:
+                self.fall("no_heel_strike", self.t, self.x)
+
+    def _whole_segment(self, traj, u, hh, n_seg, sample_id, du_dx) -> None:
+        """A segment without an event: its sensitivities, work and record."""
+        if self.chain is not None:
+            _, phi_seg, gam_seg = self.model.rollout_sens(self.x, u, hh, n_seg, **self.params)
+            self.chain.flow(phi_seg, gam_seg)
+            self.chain.end_sample(sample_id, du_dx)
+        if self.work is not None:
+            self.work.add(traj, u, hh)
+        self.rec.segment(self.t, hh, traj, n_seg)
+
+    def heel_strike(self, traj, mon, u, hh, sample_id, du_dx) -> tuple[EventRecord, float]:
+        """The heel strike inside ``(traj[-2], traj[-1]]``, located by Newton on the length
+        ``s`` of the last RK4 step: its record (sensitivity included) and the step length."""
+        model, params = self.model, self.params
+        i = len(traj) - 2
+        x_i = traj[i]
+        heel = model.cycle[0]["events"][0]  # one phase, one event: the heel strike
+        s = locate_event(
+            model,
+            heel,
+            x_i,
+            u,
+            hh,
+            mon[i, 0],
+            mon[i + 1, 0],
+            params,
+            self.options.event_tol,
+            self.ground_height,
         )
-    chain = SampleChain(nx, nu) if sensitivities else None
-    work = PositiveWork(model, params) if options.measure_work else None
-    x = x_start
-    tau = step_input.impulse()
-    if tau is not None:
-        tau = _check_input(model, tau, "impulse")
-        x, jx, ju = model.velocity_impulse(x, tau, **params)
-        if chain is not None:
-            chain.phi = jx
-            chain.gam[-1] = ju  # the impulse is sample -1
-    t, k = 0.0, 0
-    ts_rec: List[np.ndarray] = [np.array([0.0])]
-    xs_rec: List[np.ndarray] = [x[None, :]]
-    inputs: List[np.ndarray] = []
-    sample_time = step_input.sample_time
-    breaks = getattr(step_input, "breakpoints", None)
-    seg_t = sample_time if sample_time is not None else options.chunk_time
-    n_seg = max(1, int(math.ceil(seg_t / options.h - 1e-9)))
-    hh = seg_t / n_seg
+        x_pre = model.rk4_step(x_i, u, s, **params)
+        if self.work is not None:
+            self.work.add(traj[: i + 1], u, hh)
+            self.work.add_interval(x_i, x_pre, u, s)
+        t_imp = self.t + i * hh + s
+        x_post = model.impact(x_pre, **params)
+        record = EventRecord.of(model, "heel_strike", t_imp, x_pre, x_post, params)
+        step_length = float(model.swing_foot(x_pre[: model.n_q], **params)[0])
+        self.rec.segment(self.t, hh, traj, i)
+        self.rec.point(t_imp, x_pre)
+        if self.chain is not None:
+            record.sensitivity = self._sensitivity(x_i, x_pre, u, hh, i, s, sample_id, du_dx)
+        return record, step_length
 
-    def fall(reason, time, state):
-        raise WalkerFell(Fall(step_index, float(time), reason, np.asarray(state, dtype=float)))
-
-    while True:
-        u = _check_input(model, step_input.sample(k, t, x), f"input sample {k}")
-        du_dx = step_input.sample_jacobian(k, t, x) if chain is not None else None
-        inputs.append(u)
-        sample_id = k if sample_time is not None or breaks is not None else 0
-        if breaks is not None:  # samples of their own lengths (PiecewiseConstant)
-            seg_t = step_input.sample_end(k, options.chunk_time) - t
-            n_seg = max(1, int(math.ceil(seg_t / options.h - 1e-9)))
-            hh = seg_t / n_seg
-        traj, mon, event = model.walk_segment(
-            x, u, hh, n_seg, min_step, hip_min, ground_height=ground_height, **params
-        )
-        if event == WalkEvent.HEEL_STRIKE:
-            break
-        if event != WalkEvent.NONE:
-            fall(WalkEvent(event).fall_reason, t + (len(traj) - 1) * hh, traj[-1])
-        if chain is not None:
-            _, phi_seg, gam_seg = model.rollout_sens(x, u, hh, n_seg, **params)
-            chain.flow(phi_seg, gam_seg)
-            chain.end_sample(sample_id, du_dx)
-        if work is not None:
-            work.add(traj, u, hh)
-        if options.record_trajectory:
-            ts_rec.append(t + hh * np.arange(1, n_seg + 1))
-            xs_rec.append(traj[1:])
-        t += seg_t
-        x = traj[-1]
-        k += 1
-        if t >= max_time - 1e-12:
-            fall("no_heel_strike", t, x)
-
-    # Heel strike inside (traj[i], traj[i + 1]]: Newton on the length s of the last RK4 step.
-    i = len(traj) - 2
-    x_i = traj[i]
-    heel = model.cycle[0]["events"][0]  # one phase, one event: the heel strike
-    s = locate_event(
-        model, heel, x_i, u, hh, mon[i, 0], mon[i + 1, 0], params, options.event_tol, ground_height
-    )
-    x_pre = model.rk4_step(x_i, u, s, **params)
-    if work is not None:
-        work.add(traj[: i + 1], u, hh)
-        work.add_interval(x_i, x_pre, u, s)
-    t_imp = t + i * hh + s
-    x_post = model.impact(x_pre, **params)
-    ke_pre, pe = model.energy(x_pre, **params)
-    ke_post, _ = model.energy(x_post, **params)
-    step_len = float(model.swing_foot(x_pre[:nq], **params)[0])
-    rec_t = rec_x = None
-    if options.record_trajectory:
-        ts_rec.append(t + hh * np.arange(1, i + 1))
-        xs_rec.append(traj[1 : i + 1])
-        ts_rec.append(np.array([t_imp]))
-        xs_rec.append(x_pre[None, :])
-        rec_t, rec_x = np.concatenate(ts_rec), np.vstack(xs_rec)
-    sens = None
-    if chain is not None:
+    def _sensitivity(self, x_i, x_pre, u, hh, i, s, sample_id, du_dx) -> StepSensitivity:
+        """The chain through the heel strike's segment, and the step's sensitivities."""
+        model, params, chain = self.model, self.params, self.chain
         if i > 0:
-            chain.flow(*model.rollout_sens(x, u, hh, i, **params)[1:])
+            chain.flow(*model.rollout_sens(self.x, u, hh, i, **params)[1:])
         chain.flow(*model.rk4_step_sens(x_i, u, s, **params)[1:])
         chain.end_sample(sample_id, du_dx)
-        sens = chain.heel_strike(
+        return chain.heel_strike(
             model.impact_jac(x_pre, **params),
             model.dynamics(x_pre, u, **params),
             model.guard_jac(x_pre, **params),
         )
-    heel = EventRecord(
-        "heel_strike", float(t_imp), x_pre, x_post, float(ke_pre), float(ke_post), float(pe), sens
-    )
-    return Step(
-        step_index,
-        x_start,
-        x_pre,
-        x_post,
-        float(t_imp),
-        step_len,
-        float(ke_pre),
-        float(ke_post),
-        float(pe),
-        np.array(inputs),
-        sample_time,
-        rec_t,
-        rec_x,
-        sens,
-        (heel,),
-        float(ground_height),
-        None if work is None else work.positive,
-        None if work is None else work.net,
-    )
 
 
-def _check_input(model, u, what) -> np.ndarray:
+def _check_input(model: WalkerModel, u, what: str) -> np.ndarray:
+    """``u`` as a finite input vector, shape ``(n_u,)``."""
     return finite_vector(u, model.input_names, what)
 
 
-StepInputs = Union[None, StepInput, Sequence[StepInput], Callable[[int, np.ndarray], StepInput]]
+StepInputs = None | StepInput | Sequence[StepInput] | Callable[[int, np.ndarray], StepInput]
 
 
-def _input_for(inputs: StepInputs, index: int, x: np.ndarray) -> Optional[StepInput]:
+def _input_for(inputs: StepInputs, index: int, x: np.ndarray) -> StepInput | None:
+    """Step ``index``'s input (from its start state ``x`` for a callable)."""
     if inputs is None or isinstance(inputs, StepInput):
         return inputs
     if callable(inputs):
@@ -275,22 +324,22 @@ def _input_for(inputs: StepInputs, index: int, x: np.ndarray) -> Optional[StepIn
 
 
 def walk(
-    model,
+    model: WalkerModel,
     x0,
     n_steps: int,
     inputs: StepInputs = None,
-    params: Optional[dict] = None,
-    options: SimulationOptions = SimulationOptions(),
-    progress: Optional[Callable[[int], None]] = None,
-    keep: Optional[int] = None,
-    max_memory: Optional[int] = None,
-    terrain: Optional[Callable[[int], float]] = None,
+    params: dict | None = None,
+    options: SimulationOptions = DEFAULT_OPTIONS,
+    progress: Callable[[int], None] | None = None,
+    keep: int | None = None,
+    max_memory: int | None = None,
+    terrain: Callable[[int], float] | None = None,
 ) -> WalkResult:
     """Walk up to ``n_steps`` steps from the post-impact state ``x0``; stops at a fall.
 
     Parameters
     ----------
-    model : generated walker model
+    model : WalkerModel
     x0 : array_like, shape (n_x,)
         Post-impact state of the first step.
     n_steps : int

@@ -7,7 +7,7 @@ samples stays in compiled code; Python is visited once per sample.
 
 from __future__ import annotations
 
-from typing import Callable, Optional
+from collections.abc import Callable
 
 import numpy as np
 
@@ -18,12 +18,12 @@ from ilc.errors import InputError
 class StepInput:
     """Base class: passive (zero input, no impulse)."""
 
-    sample_time: Optional[float] = None
+    sample_time: float | None = None
 
     def __init__(self, n_u: int = 2):
         self.n_u = n_u
 
-    def impulse(self) -> Optional[np.ndarray]:
+    def impulse(self) -> np.ndarray | None:
         """Angular impulse (N m s) applied at the start of the step, or ``None``."""
         return None
 
@@ -31,7 +31,7 @@ class StepInput:
         """Input held over sample ``k`` (from time ``t``, state ``x``)."""
         return np.zeros(self.n_u)
 
-    def sample_jacobian(self, k: int, t: float, x: np.ndarray) -> Optional[np.ndarray]:
+    def sample_jacobian(self, k: int, t: float, x: np.ndarray) -> np.ndarray | None:
         """``d sample / d x`` for feedback inputs.
 
         ``None``: the sample does not depend on ``x``.
@@ -126,7 +126,7 @@ class SampledFeedback(StepInput):
     """
 
     def __init__(
-        self, law: Callable, sample_time: float, n_u: int = 2, jacobian: Optional[Callable] = None
+        self, law: Callable, sample_time: float, n_u: int = 2, jacobian: Callable | None = None
     ):
         super().__init__(n_u)
         self.law, self.jacobian, self.sample_time = law, jacobian, _check_sample_time(sample_time)

@@ -7,13 +7,11 @@ recursion ``x_{k+1} - x* = Ad (x_k - x*) + Bd u_k`` with ``[Ad Bd] = expm([[A, B
 
 from __future__ import annotations
 
-from typing import Optional, Tuple
-
 import numpy as np
 import scipy.linalg
 
 
-def zero_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> Tuple[np.ndarray, np.ndarray]:
+def zero_order_hold(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact discretisation of ``dx/dt = A x + B u`` for ``u`` held over ``dt``."""
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     b = b.reshape(a.shape[0], -1)
@@ -37,8 +35,8 @@ def simulate_linear(
     x0,
     dt: float,
     n_steps: int,
-    u: Optional[np.ndarray] = None,
-    params: Optional[dict] = None,
+    u: np.ndarray | None = None,
+    params: dict | None = None,
 ) -> np.ndarray:
     """States of the linearised model on the grid ``k dt``, ``k = 0..n_steps``."""
     params = dict(params or {})

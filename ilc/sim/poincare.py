@@ -10,7 +10,6 @@ multiplier is always (numerically) zero.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
 
 import numpy as np
 
@@ -25,8 +24,8 @@ class NoGaitError(RuntimeError):
 def step_map(
     model,
     x,
-    step_input: Optional[StepInput] = None,
-    params: Optional[dict] = None,
+    step_input: StepInput | None = None,
+    params: dict | None = None,
     options: SimulationOptions = SimulationOptions(),
     jacobian: bool = False,
 ):
@@ -112,8 +111,8 @@ def multipliers_of(jacobian: np.ndarray) -> np.ndarray:
 def fixed_point(
     model,
     guess,
-    step_input: Optional[StepInput] = None,
-    params: Optional[dict] = None,
+    step_input: StepInput | None = None,
+    params: dict | None = None,
     options: SimulationOptions = SimulationOptions(),
     tol: float = 1e-10,
     max_iter: int = 60,

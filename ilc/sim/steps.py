@@ -7,14 +7,18 @@ everything that learns from steps; they hold numbers only, no simulation code.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import List, Optional, Tuple
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from generated.events import WalkEvent
 from ilc.core.validation import positive_finite
 from ilc.errors import InputError
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 # The compiled loop's falls (generated.events.WalkEvent), plus the one the simulator adds.
 FALL_REASONS = (
@@ -55,15 +59,15 @@ class SimulationOptions:
 
     h: float = 1e-3
     chunk_time: float = 1.0
-    max_step_time: Optional[float] = None
-    min_step_length: Optional[float] = None
-    min_hip_height: Optional[float] = None
+    max_step_time: float | None = None
+    min_step_length: float | None = None
+    min_hip_height: float | None = None
     event_tol: float = 1e-13
     record_trajectory: bool = False
     measure_work: bool = False
-    rtol: Optional[float] = None
-    atol: Optional[float] = None
-    integrator: Optional[str] = None
+    rtol: float | None = None
+    atol: float | None = None
+    integrator: str | None = None
 
     def __post_init__(self):
         for name in ("h", "chunk_time", "max_step_time", "event_tol", "rtol", "atol"):
@@ -86,7 +90,7 @@ class SimulationOptions:
             raise InputError("SimulationOptions.min_step_length must be >= 0")
 
     @property
-    def method(self) -> Optional[str]:
+    def method(self) -> str | None:
         """The error-controlled integrator (``None`` for the RK4): ``integrator``, or by
         default Dormand-Prince 8(5,3) below ``rtol`` :data:`DOP853_BELOW`, 5(4) above."""
         if self.rtol is None:
@@ -95,9 +99,22 @@ class SimulationOptions:
             return self.integrator
         return "dop853" if self.rtol < DOP853_BELOW else "dopri5"
 
-    def limits(self, model, params: dict):
+    def limits(self, model: WalkerModel, params: dict) -> tuple[float, float, float]:
         """``(max_step_time, min_step_length, min_hip_height)`` for ``model``: the values
-        given, or the defaults from its scales (above)."""
+        given, or the defaults from its scales (above).
+
+        Parameters
+        ----------
+        model : WalkerModel
+        params : dict
+            Model parameters (``slope`` ...).
+
+        Returns
+        -------
+        tuple of float
+            The step-time limit (s), the heel strike's arming distance (m) and the fall
+            height (m).
+        """
         height = upright_hip_height(model, params)
         g = model.params(**params).get("g", 9.81)  # every walker here declares g
         max_time = self.max_step_time
@@ -106,6 +123,10 @@ class SimulationOptions:
         min_step = 1e-3 * height if self.min_step_length is None else self.min_step_length
         min_hip = 0.5 * height if self.min_hip_height is None else self.min_hip_height
         return max_time, min_step, min_hip
+
+
+#: The default options (frozen): the default argument of every simulation function.
+DEFAULT_OPTIONS = SimulationOptions()
 
 
 @dataclass
@@ -129,7 +150,7 @@ class Fall:
     reason: str
     state: np.ndarray
 
-    def __str__(self):
+    def __str__(self) -> str:
         return f"fell in step {self.step_index} at t = {self.time:.4f} s: {self.reason}"
 
 
@@ -148,15 +169,15 @@ class StepSensitivity:
     """
 
     post_x0: np.ndarray
-    post_u: List[np.ndarray]
+    post_u: list[np.ndarray]
     pre_x0: np.ndarray
-    pre_u: List[np.ndarray]
+    pre_u: list[np.ndarray]
     time_x0: np.ndarray
-    time_u: List[np.ndarray]
-    sample_x0: List[np.ndarray] = field(default_factory=list)
-    sample_u: List[List[np.ndarray]] = field(default_factory=list)
-    local_x: List[np.ndarray] = field(default_factory=list)
-    local_u: List[np.ndarray] = field(default_factory=list)
+    time_u: list[np.ndarray]
+    sample_x0: list[np.ndarray] = field(default_factory=list)
+    sample_u: list[list[np.ndarray]] = field(default_factory=list)
+    local_x: list[np.ndarray] = field(default_factory=list)
+    local_u: list[np.ndarray] = field(default_factory=list)
 
 
 @dataclass
@@ -175,14 +196,41 @@ class EventRecord:
     kinetic_pre: float
     kinetic_post: float
     potential: float
-    sensitivity: Optional["StepSensitivity"] = None
+    sensitivity: StepSensitivity | None = None
 
     @property
     def energy_lost(self) -> float:
+        """Kinetic energy lost at the event (J)."""
         return self.kinetic_pre - self.kinetic_post
 
     @classmethod
-    def of(cls, model, name, time, x_pre, x_post, params) -> "EventRecord":
+    def of(
+        cls,
+        model: WalkerModel,
+        name: str,
+        time: float,
+        x_pre: np.ndarray,
+        x_post: np.ndarray,
+        params: dict,
+    ) -> EventRecord:
+        """The record of an event, its energies from ``model.energy``.
+
+        Parameters
+        ----------
+        model : WalkerModel
+        name : str
+            The event's name (``"heel_strike"``, ``"knee_strike"`` ...).
+        time : float
+            Seconds since the start of the step.
+        x_pre, x_post : ndarray, shape (n_x,)
+            The states just before and just after the event.
+        params : dict
+            Model parameters.
+
+        Returns
+        -------
+        EventRecord
+        """
         ke_pre, pe = model.energy(x_pre, **params)
         ke_post, _ = model.energy(x_post, **params)
         return cls(name, float(time), x_pre, x_post, float(ke_pre), float(ke_post), float(pe))
@@ -204,26 +252,95 @@ class Step:
     kinetic_post: float
     potential: float
     inputs: np.ndarray
-    sample_time: Optional[float] = None
-    t: Optional[np.ndarray] = None
-    x: Optional[np.ndarray] = None
-    sensitivity: Optional[StepSensitivity] = None
+    sample_time: float | None = None
+    t: np.ndarray | None = None
+    x: np.ndarray | None = None
+    sensitivity: StepSensitivity | None = None
     #: Every event of the step in order, the heel strike last (one-phase walkers: only it).
-    events: Tuple[EventRecord, ...] = ()
+    events: tuple[EventRecord, ...] = ()
     #: Height of the foothold it landed on above its stance foot's ground line (m).
     ground_height: float = 0.0
     #: Positive work of the inputs over the step (J), with ``SimulationOptions.measure_work``
     #: (:mod:`ilc.sim.energy`; an impulse at the start of the step is not counted).
-    positive_work: Optional[float] = None
+    positive_work: float | None = None
     #: Net work of the inputs over the step (J), likewise.
-    net_work: Optional[float] = None
+    net_work: float | None = None
+
+    @classmethod
+    def from_heel(
+        cls,
+        index: int,
+        x_start: np.ndarray,
+        events: Sequence[EventRecord],
+        step_length: float,
+        inputs: np.ndarray,
+        sample_time: float | None = None,
+        *,
+        ground_height: float = 0.0,
+        positive_work: float | None = None,
+        net_work: float | None = None,
+        t: np.ndarray | None = None,
+        x: np.ndarray | None = None,
+    ) -> Step:
+        """The step whose events are ``events``, the last one its heel strike: the heel
+        strike's states, time, energies and sensitivity become the step's own fields.
+
+        Parameters
+        ----------
+        index : int
+            The step's number.
+        x_start : ndarray, shape (n_x,)
+            The state at the start of the step (before an impulse).
+        events : sequence of EventRecord
+            Every event of the step in order, the heel strike last.
+        step_length : float
+            The swing foot's x at the heel strike (m).
+        inputs : ndarray, shape (K, n_u)
+            The input samples (or segments) used.
+        sample_time : float, optional
+            Their sample time (s), ``None`` for one input over the step.
+        ground_height : float
+            The foothold's height (m).
+        positive_work, net_work : float, optional
+            The inputs' work (J), ``None`` when not measured.
+        t : ndarray, shape (N,), optional
+        x : ndarray, shape (N, n_x), optional
+            The recorded trajectory (``SimulationOptions.record_trajectory``).
+
+        Returns
+        -------
+        Step
+        """
+        heel = events[-1]
+        return cls(
+            index,
+            x_start,
+            heel.x_pre,
+            heel.x_post,
+            heel.time,
+            step_length,
+            heel.kinetic_pre,
+            heel.kinetic_post,
+            heel.potential,
+            inputs,
+            sample_time,
+            t,
+            x,
+            heel.sensitivity,
+            tuple(events),
+            float(ground_height),
+            positive_work,
+            net_work,
+        )
 
     @property
     def energy_pre(self) -> float:
+        """The energy just before the impact (J)."""
         return self.kinetic_pre + self.potential
 
     @property
     def energy_post(self) -> float:
+        """The energy just after the impact (J)."""
         return self.kinetic_post + self.potential
 
 
@@ -236,40 +353,54 @@ class WalkResult:
     line) ended the walk early: the steps up to then are kept.
     """
 
-    steps: List[Step] = field(default_factory=list)
-    fall: Optional[Fall] = None
+    steps: list[Step] = field(default_factory=list)
+    fall: Fall | None = None
     steps_completed: int = 0
     interrupted: bool = False
 
     @property
     def fell(self) -> bool:
+        """Whether the walk ended in a fall."""
         return self.fall is not None
 
     @property
-    def fall_reason(self) -> Optional[str]:
+    def fall_reason(self) -> str | None:
+        """The fall's reason (:data:`FALL_REASONS`), ``None`` without a fall."""
         return None if self.fall is None else self.fall.reason
 
     def post_impact_states(self) -> np.ndarray:
+        """The kept steps' post-impact states, shape ``(S, n_x)``."""
         return np.array([s.x_post for s in self.steps])
 
 
-def upright_hip_height(model, params) -> float:
-    """Hip height above the ground line with the stance leg vertical in the world."""
+def upright_hip_height(model: WalkerModel, params: dict) -> float:
+    """Hip height above the ground line with the stance leg vertical in the world (m)."""
     q = np.zeros(model.n_q)
     q[0] = -params.get("slope", 0.0)
     return float(model.hip_position(q, **params)[1])
 
 
 def walk_memory_bytes(
-    model,
+    model: WalkerModel,
     n_steps: int,
-    options: SimulationOptions = SimulationOptions(),
-    keep: Optional[int] = None,
+    options: SimulationOptions = DEFAULT_OPTIONS,
+    keep: int | None = None,
 ) -> float:
     """Bytes that :func:`walk` keeps for ``n_steps`` steps (all, or the last ``keep``).
 
     A step holds a few state vectors and scalars (about 1 KiB with Python overhead) and,
     with ``options.record_trajectory``, its samples: about ``3 / h`` RK4 steps of the state.
+
+    Parameters
+    ----------
+    model : WalkerModel
+    n_steps : int
+    options : SimulationOptions
+    keep : int, optional
+
+    Returns
+    -------
+    float
     """
     kept = n_steps if keep is None else min(keep, n_steps)
     per_step = 1024.0

@@ -11,7 +11,6 @@ rough ground differs from one on flat ground only in where its heel strike happe
 from __future__ import annotations
 
 import math
-from typing import List
 
 import numpy as np
 
@@ -38,7 +37,7 @@ class RoughGround:
             raise InputError(f"terrain roughness must be a finite number >= 0, got {roughness!r}")
         self.roughness, self.seed = float(roughness), nonnegative_int(seed, "seed")
         self._rng = np.random.default_rng(self.seed)
-        self._heights: List[float] = []
+        self._heights: list[float] = []
 
     def __call__(self, k: int) -> float:
         k = nonnegative_int(k, "step index")
