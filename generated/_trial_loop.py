@@ -87,40 +87,44 @@ class TrialLoop(TrialSetup):
             )
             if rc:
                 raise RuntimeError(f"{model.name}: a generated function reported an error")
-            tr = slot["trial"]
-            done = int(out["n_done"].value)
-            names = self.event_names
-            counts = out["n_events"]
-            events = [
-                [
-                    (
-                        names[out["ev_id"][k, e]],
-                        float(out["ev_t"][k, e]),
-                        out["ev_pre"][k, e].copy(),
-                        out["ev_post"][k, e].copy(),
-                        *out["ev_energy"][k, e].tolist(),
-                    )
-                    for e in range(counts[k])
-                ]
-                for k in range(done)
+            return self._walk_outcome(slot, out, n)
+
+    def _walk_outcome(self, slot: dict, out: dict, n: int) -> WalkOutcome:
+        """The :class:`WalkOutcome` of a walk of ``n`` steps from its buffers (copied)."""
+        tr = slot["trial"]
+        done = int(out["n_done"].value)
+        names = self.event_names
+        counts = out["n_events"]
+        events = [
+            [
+                (
+                    names[out["ev_id"][k, e]],
+                    float(out["ev_t"][k, e]),
+                    out["ev_pre"][k, e].copy(),
+                    out["ev_post"][k, e].copy(),
+                    *out["ev_energy"][k, e].tolist(),
+                )
+                for e in range(counts[k])
             ]
-            fell = tr.status != 0
-            return WalkOutcome(
-                done,
-                out["starts"][:done].copy(),
-                out["pres"][:done].copy(),
-                out["posts"][:done].copy(),
-                out["times"][:done].copy(),
-                out["work"][:done].copy(),
-                out["net"][:done].copy(),
-                events,
-                int(tr.status),
-                float(tr.fall_t) if fell else None,
-                slot["fall"].copy() if fell else None,
-                out["starts"][done].copy() if fell and done < n else None,
-                int(out["n_evals"].value),
-                out["lengths"][:done].copy(),
-            )
+            for k in range(done)
+        ]
+        fell = tr.status != 0
+        return WalkOutcome(
+            done,
+            out["starts"][:done].copy(),
+            out["pres"][:done].copy(),
+            out["posts"][:done].copy(),
+            out["times"][:done].copy(),
+            out["work"][:done].copy(),
+            out["net"][:done].copy(),
+            events,
+            int(tr.status),
+            float(tr.fall_t) if fell else None,
+            slot["fall"].copy() if fell else None,
+            out["starts"][done].copy() if fell and done < n else None,
+            int(out["n_evals"].value),
+            out["lengths"][:done].copy(),
+        )
 
     def step(self, x0, u_ff, ts, ground=0.0, work=True):
         """One step of a walk (no feedback, no missing sample), with the least overhead.

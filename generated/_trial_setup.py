@@ -11,6 +11,7 @@ from __future__ import annotations
 import ctypes
 import math
 import threading
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -29,6 +30,9 @@ from ._trial_types import (
 )
 from .errors import InputError
 
+if TYPE_CHECKING:
+    from .protocol import WalkerModel
+
 
 def _own(cfun, keep: list) -> _Fun:
     """An ``_Fun`` for a compiled function, with buffers of its own (no shared locks)."""
@@ -44,7 +48,8 @@ def _own(cfun, keep: list) -> _Fun:
     )
 
 
-def _first_phase(model) -> int:
+def _first_phase(model: WalkerModel) -> int:
+    """The index of the phase that follows the heel strike."""
     names = [p["name"] for p in model.cycle]
     for phase in model.cycle:
         for event in phase["events"]:
@@ -53,12 +58,87 @@ def _first_phase(model) -> int:
     raise InputError(f"model {model.name!r} has no heel_strike event")
 
 
+def _check(model: WalkerModel, rtol: float, atol: float, method: str) -> None:
+    """Refuse what the trial loop cannot run (an unknown method, a model that is not a
+    walker, no C back end, tolerances out of range)."""
+    if method not in METHODS:
+        raise InputError(f"integrator must be one of {', '.join(METHODS)}, got {method!r}")
+    if not model.is_walker:
+        raise InputError(f"model {model.name!r} declares no contacts: no trial loop")
+    if model.load() != "c":
+        raise InputError(
+            "error-controlled integration (rtol) needs the compiled C back end; "
+            "install a C compiler (gcc) or use the fixed-step RK4 (no rtol)"
+        )
+    for name, value in (("rtol", rtol), ("atol", atol)):
+        if not (math.isfinite(value) and value > 0):
+            raise InputError(f"{name} must be positive and finite, got {value!r}")
+    if rtol < 1e-14:
+        raise InputError(f"rtol {rtol:g} is below what double precision can deliver (1e-14)")
+
+
+def _phases(model: WalkerModel, keep: list) -> tuple[dict, list[str]]:
+    """The walker's phases for C: per phase its vector field, monitor, monitor kind and
+    events, per event its reset and next phase (arrays kept alive in ``keep``); and the
+    events' names in that order."""
+    one_phase = not model.multi_phase
+    phases = model.cycle
+    names = [p["name"] for p in phases]
+    dyn, mon, kinds, n_ev, start, imp, nxt, event_names = [], [], [], [], [], [], [], []
+    for phase in phases:
+        dyn.append(_own(getattr(model, phase["dynamics"])._backend(), keep))
+        mname = "walk_monitor" if one_phase else phase["monitor"]
+        mon.append(_own(getattr(model, mname)._backend(), keep))
+        kinds.append(0 if one_phase else 1)
+        start.append(len(imp))
+        n_ev.append(len(phase["events"]))
+        for event in phase["events"]:
+            imp.append(_own(getattr(model, event["functions"]["impact"])._backend(), keep))
+            last = event["name"] == HEEL_STRIKE
+            nxt.append(-1 if last else names.index(event["next_phase"]))
+            event_names.append(event["name"])
+    if max(n_ev) > 16 or model.n_x > 64 or model.n_u > 16:
+        raise InputError(f"model {model.name!r} is too large for the trial loop")
+    arrays = dict(
+        dyn=(_Fun * len(dyn))(*dyn),
+        mon=(_Fun * len(mon))(*mon),
+        kinds=np.array(kinds, dtype=np.intc),
+        n_ev=np.array(n_ev, dtype=np.intc),
+        start=np.array(start, dtype=np.intc),
+        imp=(_Fun * len(imp))(*imp),
+        nxt=np.array(nxt, dtype=np.intc),
+    )
+    keep.append(arrays)
+    return arrays, event_names
+
+
+def _input_matrix(model: WalkerModel, params: np.ndarray, keep: list):
+    """``(b_const, b_fun)``: ``B`` itself, shape ``(n_q, n_u)``, when it does not depend on
+    ``q``, else its compiled function (the other ``None``)."""
+    if model.input_matrix_constant:
+        # Constant: any q gives it. The C back end returns it column-major.
+        b = np.asarray(model.input_matrix._backend().single([np.zeros(model.n_q), params])[0])
+        b_const = np.ascontiguousarray(b.reshape(model.n_u, model.n_q).T)  # -> (nq, nu)
+        keep.append(b_const)
+        return b_const, None
+    b_fun = _own(model.input_matrix._backend(), keep)
+    keep.append(b_fun)
+    return None, b_fun
+
+
+def _address(a) -> int:
+    """The address of a numpy array's data or of a ctypes object."""
+    if isinstance(a, np.ndarray):
+        return a.ctypes.data
+    return ctypes.addressof(a)
+
+
 class TrialSetup:
     """The compiled step of one walker at one parameter vector and one set of tolerances.
 
     Parameters
     ----------
-    model : generated.Model
+    model : WalkerModel
         A walker (one phase or several), loaded with the C back end.
     params : ndarray, shape (n_params,)
         The parameter vector (``model.param_vector(...)``).
@@ -78,94 +158,33 @@ class TrialSetup:
 
     def __init__(
         self,
-        model,
-        params,
-        min_step,
-        min_hip,
-        max_time,
-        rtol,
-        atol,
-        event_tol,
-        max_h=math.inf,
-        method="dopri5",
+        model: WalkerModel,
+        params: np.ndarray,
+        min_step: float,
+        min_hip: float,
+        max_time: float,
+        rtol: float,
+        atol: float,
+        event_tol: float,
+        max_h: float = math.inf,
+        method: str = "dopri5",
     ):
-        if method not in METHODS:
-            raise InputError(f"integrator must be one of {', '.join(METHODS)}, got {method!r}")
-        if not model.is_walker:
-            raise InputError(f"model {model.name!r} declares no contacts: no trial loop")
-        if model.load() != "c":
-            raise InputError(
-                "error-controlled integration (rtol) needs the compiled C back end; "
-                "install a C compiler (gcc) or use the fixed-step RK4 (no rtol)"
-            )
-        for name, value in (("rtol", rtol), ("atol", atol)):
-            if not (math.isfinite(value) and value > 0):
-                raise InputError(f"{name} must be positive and finite, got {value!r}")
-        if rtol < 1e-14:
-            raise InputError(f"rtol {rtol:g} is below what double precision can deliver (1e-14)")
+        _check(model, rtol, atol, method)
         self.model, self._lock, keep = model, threading.Lock(), []
         self._keep = keep
-        nx, nu, nq = model.n_x, model.n_u, model.n_q
         self.params = np.ascontiguousarray(params, dtype=float)
-        one_phase = not model.multi_phase
-        phases = model.cycle
-        names = [p["name"] for p in phases]
-        dyn, mon, kinds, n_ev, start, imp, nxt, self.event_names = [], [], [], [], [], [], [], []
-        for phase in phases:
-            dyn.append(_own(getattr(model, phase["dynamics"])._backend(), keep))
-            mname = "walk_monitor" if one_phase else phase["monitor"]
-            mon.append(_own(getattr(model, mname)._backend(), keep))
-            kinds.append(0 if one_phase else 1)
-            start.append(len(imp))
-            n_ev.append(len(phase["events"]))
-            for event in phase["events"]:
-                imp.append(_own(getattr(model, event["functions"]["impact"])._backend(), keep))
-                last = event["name"] == HEEL_STRIKE
-                nxt.append(-1 if last else names.index(event["next_phase"]))
-                self.event_names.append(event["name"])
-        if max(n_ev) > 16 or nx > 64 or nu > 16:
-            raise InputError(f"model {model.name!r} is too large for the trial loop")
-        arrays = dict(
-            dyn=(_Fun * len(dyn))(*dyn),
-            mon=(_Fun * len(mon))(*mon),
-            kinds=np.array(kinds, dtype=np.intc),
-            n_ev=np.array(n_ev, dtype=np.intc),
-            start=np.array(start, dtype=np.intc),
-            imp=(_Fun * len(imp))(*imp),
-            nxt=np.array(nxt, dtype=np.intc),
-        )
-        keep.append(arrays)
-        b_const, b_fun = None, None
-        if model.input_matrix_constant:
-            # Constant: any q gives it. The C back end returns it column-major.
-            b = np.asarray(model.input_matrix._backend().single([np.zeros(nq), self.params])[0])
-            b_const = np.ascontiguousarray(b.reshape(nu, nq).T)  # column-major out -> (nq, nu)
-            keep.append(b_const)
-        else:
-            b_fun = _own(model.input_matrix._backend(), keep)
-            keep.append(b_fun)
+        arrays, self.event_names = _phases(model, keep)
+        b_const, b_fun = _input_matrix(model, self.params, keep)
         self._b_const = b_const
-
-        def addr(a):
-            if isinstance(a, np.ndarray):
-                return a.ctypes.data
-            return ctypes.addressof(a)
-
         self._energy = _own(model.energy._backend(), keep)
         self._foot = _own(model.swing_foot._backend(), keep)
         self._walker = _Walker(
-            nx,
-            nu,
-            nq,
-            len(phases),
+            model.n_x,
+            model.n_u,
+            model.n_q,
+            len(model.cycle),
             _first_phase(model),
-            addr(arrays["dyn"]),
-            addr(arrays["mon"]),
-            addr(arrays["kinds"]),
-            addr(arrays["n_ev"]),
-            addr(arrays["start"]),
-            addr(arrays["imp"]),
-            addr(arrays["nxt"]),
+            *(_address(arrays[k]) for k in ("dyn", "mon", "kinds", "n_ev", "start", "imp", "nxt")),
             self.params.ctypes.data,
             None if b_const is None else b_const.ctypes.data,
             None if b_fun is None else ctypes.addressof(b_fun),
@@ -192,8 +211,17 @@ class TrialSetup:
         self._last_step = None  # (u_ff, ts, slot) of the last plain step
         self._walker_ref = ctypes.byref(self._walker)
 
-    def set_params(self, params, min_step, min_hip, max_time) -> None:
-        """New parameters and limits, in place (a slope schedule changes them every step)."""
+    def set_params(
+        self, params: np.ndarray, min_step: float, min_hip: float, max_time: float
+    ) -> None:
+        """New parameters and limits, in place (a slope schedule changes them every step).
+
+        Parameters
+        ----------
+        params : ndarray, shape (n_params,)
+        min_step, min_hip, max_time : float
+            As for the constructor.
+        """
         params = np.asarray(params, dtype=float)
         if params.shape != self.params.shape:
             raise InputError(f"trial loop: params must have shape {self.params.shape}")

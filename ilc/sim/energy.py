@@ -10,13 +10,25 @@ smooth, larger where a joint's power changes sign inside an RK4 step.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 
 class PositiveWork:
-    """Accumulates the positive and the net work of the inputs over one step (J)."""
+    """Accumulates the positive and the net work of the inputs over one step (J).
 
-    def __init__(self, model, params):
+    Parameters
+    ----------
+    model : WalkerModel
+    params : dict
+        Model parameters.
+    """
+
+    def __init__(self, model: WalkerModel, params: dict):
         self.model, self.params = model, params
         self.positive = 0.0
         self.net = 0.0
@@ -51,8 +63,25 @@ def _trapezoid(y: np.ndarray, h: float) -> float:
     return float(h * (y.sum() - 0.5 * (y[0] + y[-1])))
 
 
-def cost_of_transport(model, params, positive_work: float, step_length: float) -> float:
-    """Positive work over ``m g`` times the distance (``nan`` for a step of no length)."""
+def cost_of_transport(
+    model: WalkerModel, params: dict, positive_work: float, step_length: float
+) -> float:
+    """Positive work over ``m g`` times the distance (``nan`` for a step of no length).
+
+    Parameters
+    ----------
+    model : WalkerModel
+    params : dict
+        Model parameters (``g``, the masses).
+    positive_work : float
+        The step's positive work (J).
+    step_length : float
+        Its length (m).
+
+    Returns
+    -------
+    float
+    """
     if step_length <= 0:
         return float("nan")
     mass = float(np.asarray(model.total_mass(**params)).ravel()[0])

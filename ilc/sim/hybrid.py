@@ -199,7 +199,18 @@ class _Swing:
     (one per input sample, or per ``chunk_time``) until the one with the heel strike, which
     :meth:`heel_strike` locates and applies."""
 
-    def __init__(self, model, x, params, options, limits, step_index, ground_height, chain, work):
+    def __init__(
+        self,
+        model: WalkerModel,
+        x: np.ndarray,
+        params: dict,
+        options: SimulationOptions,
+        limits: tuple[float, float, float],
+        step_index: int,
+        ground_height: float,
+        chain: SampleChain | None,
+        work: PositiveWork | None,
+    ):
         self.model, self.params, self.options = model, params, options
         self.max_time, self.min_step, self.hip_min = limits
         self.step_index, self.ground_height = step_index, ground_height

@@ -55,7 +55,8 @@ class Impulse(StepInput):
         super().__init__(tau.size)
         self.tau = tau
 
-    def impulse(self):
+    def impulse(self) -> np.ndarray:
+        """The impulse ``tau``, shape ``(n_u,)`` (N m s)."""
         return self.tau
 
 
@@ -77,7 +78,8 @@ class ZeroOrderHold(StepInput):
             raise InputError(f"after must be 'zero' or 'hold', got {after!r}")
         self.samples, self.sample_time, self.after = samples, _check_sample_time(sample_time), after
 
-    def sample(self, k, t, x):
+    def sample(self, k: int, t: float, x: np.ndarray) -> np.ndarray:
+        """Sample ``k``, shape ``(n_u,)``; past the last, zero or the last held."""
         if k < len(self.samples):
             return self.samples[k]
         return self.samples[-1] if self.after == "hold" else np.zeros(self.n_u)
@@ -107,7 +109,8 @@ class PiecewiseConstant(StepInput):
             raise InputError(f"after must be 'zero' or 'hold', got {after!r}")
         self.breakpoints, self.samples, self.after = breaks, samples, after
 
-    def sample(self, k, t, x):
+    def sample(self, k: int, t: float, x: np.ndarray) -> np.ndarray:
+        """Sample ``k``, shape ``(n_u,)``; past the last, the last held or zero."""
         if k < len(self.samples):
             return self.samples[k]
         return self.samples[-1] if self.after == "hold" else np.zeros(self.n_u)
@@ -131,10 +134,18 @@ class SampledFeedback(StepInput):
         super().__init__(n_u)
         self.law, self.jacobian, self.sample_time = law, jacobian, _check_sample_time(sample_time)
 
-    def sample(self, k, t, x):
+    def sample(self, k: int, t: float, x: np.ndarray) -> np.ndarray:
+        """``law(k, t, x)``, shape ``(n_u,)``."""
         return np.asarray(self.law(k, t, x), dtype=float)
 
-    def sample_jacobian(self, k, t, x):
+    def sample_jacobian(self, k: int, t: float, x: np.ndarray) -> np.ndarray:
+        """``jacobian(k, t, x)``, shape ``(n_u, n_x)``.
+
+        Raises
+        ------
+        InputError
+            When the law was given no ``jacobian``.
+        """
         if self.jacobian is None:
             raise InputError("sensitivities through a feedback law need its jacobian(k, t, x)")
         return np.asarray(self.jacobian(k, t, x), dtype=float)

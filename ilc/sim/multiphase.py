@@ -229,7 +229,17 @@ class _PhaseRun:
     """One step's phases while they run: the time, state, phase and its arming flags, and the
     events, input samples and trajectory so far (the loop is :func:`simulate_phases`)."""
 
-    def __init__(self, model, x, params, options, step_index, chain, ground_height, work):
+    def __init__(
+        self,
+        model: WalkerModel,
+        x: np.ndarray,
+        params: dict,
+        options: SimulationOptions,
+        step_index: int,
+        chain: SampleChain | None,
+        ground_height: float,
+        work: PositiveWork | None,
+    ):
         self.model, self.params, self.options = model, params, options
         self.step_index, self.chain, self.work = step_index, chain, work
         self.ground_height = ground_height

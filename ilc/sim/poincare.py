@@ -10,11 +10,16 @@ multiplier is always (numerically) zero.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc.sim.hybrid import SimulationOptions, Step, WalkerFell, check_state, simulate_step
 from ilc.sim.inputs import StepInput
+from ilc.sim.steps import DEFAULT_OPTIONS
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 
 class NoGaitError(RuntimeError):
@@ -22,18 +27,18 @@ class NoGaitError(RuntimeError):
 
 
 def step_map(
-    model,
+    model: WalkerModel,
     x,
     step_input: StepInput | None = None,
     params: dict | None = None,
-    options: SimulationOptions = SimulationOptions(),
+    options: SimulationOptions = DEFAULT_OPTIONS,
     jacobian: bool = False,
 ):
     """``P(x)``: the next post-impact state; with ``jacobian=True`` also ``dP/dx``.
 
     Parameters
     ----------
-    model : generated walker model
+    model : WalkerModel
         With ``n_x`` states.
     x : array_like, shape (n_x,)
         A post-impact state.
@@ -95,10 +100,12 @@ class FixedPoint:
 
     @property
     def stable(self) -> bool:
+        """Whether every multiplier lies inside the unit circle."""
         return bool(np.max(np.abs(self.multipliers)) < 1.0)
 
     @property
     def spectral_radius(self) -> float:
+        """The largest multiplier's modulus."""
         return float(np.max(np.abs(self.multipliers)))
 
 
@@ -109,11 +116,11 @@ def multipliers_of(jacobian: np.ndarray) -> np.ndarray:
 
 
 def fixed_point(
-    model,
+    model: WalkerModel,
     guess,
     step_input: StepInput | None = None,
     params: dict | None = None,
-    options: SimulationOptions = SimulationOptions(),
+    options: SimulationOptions = DEFAULT_OPTIONS,
     tol: float = 1e-10,
     max_iter: int = 60,
     max_newton_step: float = 0.05,
@@ -128,7 +135,7 @@ def fixed_point(
 
     Parameters
     ----------
-    model : generated walker model
+    model : WalkerModel
         With ``n_x`` states.
     guess : array_like, shape (n_x,)
         The initial post-impact state.
