@@ -19,7 +19,7 @@ from ilc.core.validation import finite_vector
 if TYPE_CHECKING:
     from generated.protocol import WalkerModel
     from ilc.sim.inputs import StepInput
-    from ilc.sim.multiphase import SampleChain
+    from ilc.sim.sensitivity import SampleChain
 
 
 def input_sample(

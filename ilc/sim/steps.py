@@ -287,22 +287,14 @@ class Step:
 
         Parameters
         ----------
-        index : int
-            The step's number.
+        index, step_length, sample_time, ground_height, positive_work, net_work
+            The step's fields of these names (the work ``None`` when not measured).
         x_start : ndarray, shape (n_x,)
             The state at the start of the step (before an impulse).
         events : sequence of EventRecord
             Every event of the step in order, the heel strike last.
-        step_length : float
-            The swing foot's x at the heel strike (m).
         inputs : ndarray, shape (K, n_u)
             The input samples (or segments) used.
-        sample_time : float, optional
-            Their sample time (s), ``None`` for one input over the step.
-        ground_height : float
-            The foothold's height (m).
-        positive_work, net_work : float, optional
-            The inputs' work (J), ``None`` when not measured.
         t : ndarray, shape (N,), optional
         x : ndarray, shape (N, n_x), optional
             The recorded trajectory (``SimulationOptions.record_trajectory``).
@@ -393,10 +385,8 @@ def walk_memory_bytes(
 
     Parameters
     ----------
-    model : WalkerModel
-    n_steps : int
-    options : SimulationOptions
-    keep : int, optional
+    model, n_steps, options, keep
+        As for :func:`~ilc.sim.hybrid.walk`.
 
     Returns
     -------
