@@ -5,7 +5,6 @@ from __future__ import annotations
 import ctypes
 import math
 from dataclasses import dataclass
-from typing import List, Optional
 
 import numpy as np
 
@@ -102,6 +101,7 @@ class _Trial(ctypes.Structure):
         ("missing", _INT),
         ("event_energy", _P),
         ("step_length", _D),
+        ("measure_work", _INT),
     ]
 
 
@@ -139,7 +139,8 @@ class TrialOutcome:
     t_end : float
         The heel strike's time, or the fall's.
     fb_square, positive_work, net_work : float
-        ``sum |u_fb|^2`` over the samples (N^2 m^2) and the actuators' work (J).
+        ``sum |u_fb|^2`` over the samples (N^2 m^2) and the actuators' work (J; NaN when the
+        trial ran with ``work=False``).
     fall_state : ndarray, shape (n_x,) or None
     n_evals, n_accepted, n_rejected : int
         Dynamics evaluations and Runge-Kutta steps.
@@ -149,12 +150,12 @@ class TrialOutcome:
     samples: np.ndarray
     u_applied: np.ndarray
     sample_phase: np.ndarray
-    events: List[tuple]
+    events: list[tuple]
     t_end: float
     fb_square: float
     positive_work: float
     net_work: float
-    fall_state: Optional[np.ndarray]
+    fall_state: np.ndarray | None
     n_evals: int
     n_accepted: int
     n_rejected: int
@@ -172,7 +173,8 @@ class WalkOutcome:
     starts, pres, posts : ndarray, shape (S, n_x)
         Each step's start state (before its impulse), pre- and post-impact states.
     times, positive_work, net_work : ndarray, shape (S,)
-        Each step's duration (s) and its inputs' work (J).
+        Each step's duration (s) and its inputs' work (J; NaN when the walk ran with
+        ``work=False``).
     events : list of list of tuple
         Per step, the events as in :attr:`TrialOutcome.events`.
     step_lengths : ndarray, shape (S,)
@@ -195,8 +197,8 @@ class WalkOutcome:
     net_work: np.ndarray
     events: list
     status: int
-    fall_time: Optional[float]
-    fall_state: Optional[np.ndarray]
-    fall_start: Optional[np.ndarray]
+    fall_time: float | None
+    fall_state: np.ndarray | None
+    fall_start: np.ndarray | None
     n_evals: int
-    step_lengths: Optional[np.ndarray] = None
+    step_lengths: np.ndarray | None = None

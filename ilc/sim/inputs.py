@@ -7,7 +7,7 @@ samples stays in compiled code; Python is visited once per sample.
 
 from __future__ import annotations
 
-from typing import Callable, Optional
+from collections.abc import Callable
 
 import numpy as np
 
@@ -18,12 +18,12 @@ from ilc.errors import InputError
 class StepInput:
     """Base class: passive (zero input, no impulse)."""
 
-    sample_time: Optional[float] = None
+    sample_time: float | None = None
 
     def __init__(self, n_u: int = 2):
         self.n_u = n_u
 
-    def impulse(self) -> Optional[np.ndarray]:
+    def impulse(self) -> np.ndarray | None:
         """Angular impulse (N m s) applied at the start of the step, or ``None``."""
         return None
 
@@ -31,7 +31,7 @@ class StepInput:
         """Input held over sample ``k`` (from time ``t``, state ``x``)."""
         return np.zeros(self.n_u)
 
-    def sample_jacobian(self, k: int, t: float, x: np.ndarray) -> Optional[np.ndarray]:
+    def sample_jacobian(self, k: int, t: float, x: np.ndarray) -> np.ndarray | None:
         """``d sample / d x`` for feedback inputs.
 
         ``None``: the sample does not depend on ``x``.
@@ -55,7 +55,8 @@ class Impulse(StepInput):
         super().__init__(tau.size)
         self.tau = tau
 
-    def impulse(self):
+    def impulse(self) -> np.ndarray:
+        """The impulse ``tau``, shape ``(n_u,)`` (N m s)."""
         return self.tau
 
 
@@ -77,7 +78,8 @@ class ZeroOrderHold(StepInput):
             raise InputError(f"after must be 'zero' or 'hold', got {after!r}")
         self.samples, self.sample_time, self.after = samples, _check_sample_time(sample_time), after
 
-    def sample(self, k, t, x):
+    def sample(self, k: int, t: float, x: np.ndarray) -> np.ndarray:
+        """Sample ``k``, shape ``(n_u,)``; past the last, zero or the last held."""
         if k < len(self.samples):
             return self.samples[k]
         return self.samples[-1] if self.after == "hold" else np.zeros(self.n_u)
@@ -107,7 +109,8 @@ class PiecewiseConstant(StepInput):
             raise InputError(f"after must be 'zero' or 'hold', got {after!r}")
         self.breakpoints, self.samples, self.after = breaks, samples, after
 
-    def sample(self, k, t, x):
+    def sample(self, k: int, t: float, x: np.ndarray) -> np.ndarray:
+        """Sample ``k``, shape ``(n_u,)``; past the last, the last held or zero."""
         if k < len(self.samples):
             return self.samples[k]
         return self.samples[-1] if self.after == "hold" else np.zeros(self.n_u)
@@ -126,15 +129,23 @@ class SampledFeedback(StepInput):
     """
 
     def __init__(
-        self, law: Callable, sample_time: float, n_u: int = 2, jacobian: Optional[Callable] = None
+        self, law: Callable, sample_time: float, n_u: int = 2, jacobian: Callable | None = None
     ):
         super().__init__(n_u)
         self.law, self.jacobian, self.sample_time = law, jacobian, _check_sample_time(sample_time)
 
-    def sample(self, k, t, x):
+    def sample(self, k: int, t: float, x: np.ndarray) -> np.ndarray:
+        """``law(k, t, x)``, shape ``(n_u,)``."""
         return np.asarray(self.law(k, t, x), dtype=float)
 
-    def sample_jacobian(self, k, t, x):
+    def sample_jacobian(self, k: int, t: float, x: np.ndarray) -> np.ndarray:
+        """``jacobian(k, t, x)``, shape ``(n_u, n_x)``.
+
+        Raises
+        ------
+        InputError
+            When the law was given no ``jacobian``.
+        """
         if self.jacobian is None:
             raise InputError("sensitivities through a feedback law need its jacobian(k, t, x)")
         return np.asarray(self.jacobian(k, t, x), dtype=float)
