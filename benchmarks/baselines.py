@@ -135,8 +135,12 @@ def solve_ivp_zoh_step(
     x, samples = np.asarray(x0, dtype=float), [np.asarray(x0, dtype=float)]
     for k in range(40):
         u = np.asarray(u_samples[min(k, len(u_samples) - 1)], dtype=float)
+
+        def rhs(t, z, u=u):
+            return dynamics(z, u, **p)
+
         sol = solve_ivp(
-            lambda t, z: dynamics(z, u, **p),
+            rhs,
             (0.0, ts),
             x,
             method="RK45",
@@ -148,7 +152,7 @@ def solve_ivp_zoh_step(
             xm = sol.y_events[0][0]
             if missing_sample:
                 on = solve_ivp(
-                    lambda t, z: dynamics(z, u, **p),
+                    rhs,
                     (0.0, ts),
                     x,
                     method="RK45",

@@ -16,11 +16,19 @@ length 0.45 m) against a 60 s budget, reporting its cost and replay error.
 
 from __future__ import annotations
 
-from typing import Dict, List
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from benchmarks.timing import best, entry
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
+GROUP = "gait"
+ORDER = 80
+STEMS = {"gait_opt": 80}
 
 FLAT = {"slope": 0.0}
 COMPASS = (0.7, 0.5)  # period (s), step length (m)
@@ -38,7 +46,14 @@ class ShootingGait:
     add to its column.
     """
 
-    def __init__(self, model, params, period: float, step_length: float, samples: int):
+    def __init__(
+        self,
+        model: WalkerModel,
+        params: dict[str, float],
+        period: float,
+        step_length: float,
+        samples: int,
+    ):
         self.model, self.params = model, dict(params)
         self.T, self.L, self.K = period, step_length, samples
         self.n_x, self.n_u, self.n_q = model.n_x, model.n_u, model.n_q
@@ -46,25 +61,31 @@ class ShootingGait:
         self._key = None
         self._value = None
 
-    def split(self, z: np.ndarray):
+    def split(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(x0, u)`` of the decision vector: shapes ``(n_x,)`` and ``(K, n_u)``."""
         return z[: self.n_x], z[self.n_x :].reshape(self.K, self.n_u)
 
     def cost(self, z: np.ndarray) -> float:
+        """The mean squared torque ``sum |u_k|^2 (T / K) / T``."""
         _, u = self.split(z)
         return float(np.sum(u * u) * (self.T / self.K) / self.T)
 
     def cost_grad(self, z: np.ndarray) -> np.ndarray:
+        """The cost's gradient, shape ``z.shape``."""
         g = np.zeros_like(z)
         g[self.n_x :] = 2.0 * z[self.n_x :] * (self.T / self.K) / self.T
         return g
 
     def constraints(self, z: np.ndarray) -> np.ndarray:
+        """Periodicity, impact time and step length residuals, shape ``(n_x + 2,)``."""
         return self._evaluate(z)[0]
 
     def constraints_jac(self, z: np.ndarray) -> np.ndarray:
+        """The constraints' Jacobian, shape ``(n_x + 2, z.size)``."""
         return self._evaluate(z)[1]
 
     def _foot_x_jac(self, q: np.ndarray, eps: float = 1e-6) -> np.ndarray:
+        """d(swing foot x)/dq by central differences, shape ``(n_q,)``."""
         jac = np.empty(self.n_q)
         for i in range(self.n_q):
             e = np.zeros(self.n_q)
@@ -115,11 +136,40 @@ class ShootingGait:
         return self._value
 
 
-def slsqp_gait(model, params, period, step_length, samples, x0, tol=1e-8, maxiter=200) -> Dict:
+def slsqp_gait(
+    model: WalkerModel,
+    params: dict[str, float],
+    period: float,
+    step_length: float,
+    samples: int,
+    x0: np.ndarray,
+    tol: float = 1e-8,
+    maxiter: int = 200,
+) -> dict:
     """Solve :class:`ShootingGait` by SLSQP from ``x0`` and zero torques.
 
-    Returns ``{"result", "cost", "violation", "simulations", "falls"}`` (``result`` is
-    scipy's ``OptimizeResult``; ``violation`` the largest constraint residual at its ``x``).
+    Parameters
+    ----------
+    model : WalkerModel
+        A one-phase walker.
+    params : dict
+        Parameter overrides.
+    period, step_length : float
+        The gait's targets (s, m).
+    samples : int
+        ``K``, the zero-order-hold torque samples.
+    x0 : ndarray, shape (n_x,)
+        The start state guess.
+    tol : float
+        SLSQP's ``ftol``.
+    maxiter : int
+        SLSQP's iteration limit.
+
+    Returns
+    -------
+    dict
+        ``{"result", "cost", "violation", "simulations", "falls"}`` (``result`` is scipy's
+        ``OptimizeResult``; ``violation`` the largest constraint residual at its ``x``).
     """
     from scipy.optimize import minimize
 
@@ -142,14 +192,14 @@ def slsqp_gait(model, params, period, step_length, samples, x0, tol=1e-8, maxite
     }
 
 
-def _timed(fn, repeats: int):
+def _timed(fn: Callable[[], object], repeats: int) -> tuple[float, object]:
     """``(best time, last value)`` of ``repeats`` calls of ``fn``."""
     out = []
     t = best(lambda: out.append(fn()), repeats)
     return t, out[-1]
 
 
-def bench_gait_compass(quick: bool) -> Dict:
+def gait_compass(quick: bool) -> dict:
     """The entry ``gait_opt_compass_flat``: ``optimise_gait`` against SLSQP single shooting."""
     import scipy.optimize  # noqa: F401  (imported before the clock starts: quick mode times once)
 
@@ -193,7 +243,7 @@ def bench_gait_compass(quick: bool) -> Dict:
     )
 
 
-def bench_gait_five_link(quick: bool) -> Dict:
+def gait_five_link(quick: bool) -> dict:
     """The entry ``gait_opt_five_link``: the RABBIT gait on flat ground against a budget."""
     from generated import five_link
     from ilc.gait import GaitOptions, GaitTargets, optimise_gait
@@ -220,6 +270,6 @@ def bench_gait_five_link(quick: bool) -> Dict:
     )
 
 
-def bench_gait(quick: bool) -> List[Dict]:
+def run(quick: bool) -> list[dict]:
     """The entries ``gait_opt_compass_flat`` and ``gait_opt_five_link`` (module docstring)."""
-    return [bench_gait_compass(quick), bench_gait_five_link(quick)]
+    return [gait_compass(quick), gait_five_link(quick)]

@@ -10,17 +10,49 @@ than ours.
 
 from __future__ import annotations
 
-from typing import Dict, List
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from benchmarks.timing import best, entry
 
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
+GROUP = "phases"
+ORDER = 50
+STEMS = {"kneed_step": 50}
+
 SLOPE = -0.0504  # Hsu Chen (2007)
 
 
-def solve_ivp_kneed_step(model, x0, params, method="RK45", tol=1e-10) -> np.ndarray:
-    """One step of the kneed walker by ``solve_ivp``: the post-heel-strike state."""
+def solve_ivp_kneed_step(
+    model: WalkerModel,
+    x0: np.ndarray,
+    params: dict[str, float],
+    method: str = "RK45",
+    tol: float = 1e-10,
+) -> np.ndarray:
+    """One step of the kneed walker by ``solve_ivp``: the post-heel-strike state.
+
+    Parameters
+    ----------
+    model : WalkerModel
+        The kneed walker (phases ``dynamics`` then ``dynamics_straight``).
+    x0 : ndarray, shape (n_x,)
+        The post-impact state starting the step.
+    params : dict
+        Parameter overrides.
+    method : str
+        The ``solve_ivp`` method.
+    tol : float
+        Its ``rtol`` and ``atol``.
+
+    Returns
+    -------
+    ndarray, shape (n_x,)
+        The state after the heel strike.
+    """
     from scipy.integrate import solve_ivp
 
     u = np.zeros(model.n_u)
@@ -51,7 +83,7 @@ def solve_ivp_kneed_step(model, x0, params, method="RK45", tol=1e-10) -> np.ndar
     return x
 
 
-def bench_kneed_step(quick: bool) -> List[Dict]:
+def run(quick: bool) -> list[dict]:
     """The entry ``kneed_step``: our compiled multi-phase step against the baseline above."""
     from generated import kneed_walker as kw
     from ilc.sim.hybrid import simulate_step

@@ -1,96 +1,65 @@
-"""``ilc bench``: our compiled code against the baseline a user would write, in one run.
+"""The benchmark runner: runs the registered groups and formats their entries as a table.
 
 Each entry is ``{"name", "ours_s", "baseline", "baseline_s", "ratio"}`` with
 ``ratio = baseline_s / ours_s`` (above 1: we are faster), plus entry-specific extras. Times
 are the best of several repetitions (``time.perf_counter``), both sides measured in the same
 process and run. Entries that time one-off costs against a budget name the budget as their
-baseline. New benchmarks are entries of :data:`BENCHMARKS`.
-
-This module is the runner (groups, selection, the table); the cases live in
-:mod:`benchmarks.models` and :mod:`benchmarks.learning`, timed with
-:mod:`benchmarks.timing`.
+baseline. The groups are the modules of :mod:`benchmarks.registry`; this module only runs
+and prints them.
 """
 
 from __future__ import annotations
 
-from typing import Callable, Dict, List, Optional
+from collections.abc import Callable
 
-from benchmarks.adaptive import bench_adaptive
-from benchmarks.gait import bench_gait
-from benchmarks.learning import bench_ilc, bench_walk_learn
-from benchmarks.models import bench_dynamics, bench_regenerate, bench_walking
-from benchmarks.phases import bench_kneed_step
-from benchmarks.sweeps import bench_sweeps
-from benchmarks.walkers import bench_walkers
-from ilc.errors import InputError
+from benchmarks.registry import Group, entry_stems, group_names, group_of, groups
 
-BENCHMARKS: Dict[str, Callable[[bool], List[Dict]]] = {
-    "regenerate": bench_regenerate,
-    "dynamics": bench_dynamics,
-    "walking": bench_walking,
-    "adaptive": bench_adaptive,
-    "phases": bench_kneed_step,
-    "ilc": bench_ilc,
-    "walk_learn": bench_walk_learn,
-    "gait": bench_gait,
-    "walkers": bench_walkers,
-    "sweeps": bench_sweeps,
-}
+__all__ = ["BENCHMARKS", "ENTRY_GROUPS", "format_table", "group_of", "run"]
+
+# The groups by name, in run order, and the entries' other name stems with their groups.
+BENCHMARKS: dict[str, Group] = {g.name: g for g in groups()}
+ENTRY_GROUPS = tuple(entry_stems())
 
 
-# Entry names (or their stems, for entries named after their size) -> the group that makes them.
-ENTRY_GROUPS = (
-    ("regenerate", "regenerate"),
-    ("compile", "regenerate"),
-    ("dynamics", "dynamics"),
-    ("rk4_rollout", "dynamics"),
-    ("passive_step_adaptive", "adaptive"),
-    ("passive_step", "walking"),
-    ("kneed_step", "phases"),
-    ("walk_learn_five_link", "walkers"),
-    ("walk_learn", "walk_learn"),
-    ("walk_", "walking"),
-    ("learn_pendulum", "ilc"),
-    ("analyse_T_D", "ilc"),
-    ("gait_opt", "gait"),
-    ("sweep_", "sweeps"),
-)
+def run(
+    quick: bool = False, only: list[str] | None = None, log: Callable[[str], object] = print
+) -> list[dict]:
+    """Run the benchmark groups: all, or those that make the ``only`` groups and entries.
 
+    Parameters
+    ----------
+    quick : bool
+        Fewer repetitions and smaller sizes (smoke tests).
+    only : list of str, optional
+        Group names or entry names (or their stems); an entry is kept if its group or its
+        name is named.
+    log : callable
+        Told ``"[bench] <group> ..."`` as each group starts.
 
-def group_of(name: str) -> str:
-    """The benchmark group that makes ``name`` (a group name, or an entry name or its stem).
+    Returns
+    -------
+    list of dict
+        The entries, group by group in run order.
 
     Raises
     ------
     InputError
-        If ``name`` is neither a group nor an entry of one.
+        If a name in ``only`` is neither a group nor an entry of one.
     """
-    if name in BENCHMARKS:
-        return name
-    for stem, group in ENTRY_GROUPS:
-        if name.startswith(stem):
-            return group
-    raise InputError(f"unknown benchmark {name!r}; groups: {', '.join(BENCHMARKS)}")
-
-
-def run(quick: bool = False, only: Optional[List[str]] = None, log=print) -> List[Dict]:
-    """Run the benchmark groups (all, or those that make the ``only`` entries).
-
-    Returns the entries.
-    """
-    wanted = {group_of(o) for o in only} if only else set(BENCHMARKS)
+    wanted = {group_of(o) for o in only} if only else set(group_names())
     results = []
-    for group in BENCHMARKS:
-        if group not in wanted:
+    for group in groups():
+        if group.name not in wanted:
             continue
-        log(f"[bench] {group} ...")
-        for entry in BENCHMARKS[group](quick):
-            if not only or group in only or entry["name"] in only:
+        log(f"[bench] {group.name} ...")
+        for entry in group.run(quick):
+            if not only or group.name in only or entry["name"] in only:
                 results.append(entry)
     return results
 
 
-def _fmt_time(s: Optional[float]) -> str:
+def _fmt_time(s: float | None) -> str:
+    """A duration in the largest unit it fills (``"1.2 ms"``), ``"-"`` for none."""
     if s is None:
         return "-"
     for unit, scale in (("s", 1.0), ("ms", 1e-3), ("us", 1e-6), ("ns", 1e-9)):
@@ -99,24 +68,29 @@ def _fmt_time(s: Optional[float]) -> str:
     return f"{s / 1e-9:.3g} ns"
 
 
-def format_table(results: List[Dict]) -> str:
+def _fmt_ratio(ratio: float | None) -> str:
+    """A ratio as ``"0.52x"`` below 1, ``"12.3x"`` above, ``"-"`` for none."""
+    if ratio is None:
+        return "-"
+    return f"{ratio:.2g}x" if ratio < 1 else f"{ratio:.1f}x"
+
+
+def _extras(r: dict) -> str:
+    """The table's bracketed extras of one entry: rates and both sides' errors."""
+    extra = f"  [{r['states_per_s']:.3g} states/s]" if "states_per_s" in r else ""
+    extra += f"  [{r['steps_per_s']:.0f} steps/s]" if "steps_per_s" in r else ""
+    if "ours_error" in r:
+        extra += f"  [errors: ours {r['ours_error']:.1e}, baseline {r['baseline_error']:.1e}]"
+    return extra
+
+
+def format_table(results: list[dict]) -> str:
     """The benchmark entries as a plain-text table: times, ratio, baseline and extras."""
     lines = [f"{'benchmark':<26} {'ours':>10} {'baseline':>10} {'ratio':>8}  baseline", "-" * 100]
     for r in results:
-        ratio = (
-            "-"
-            if r["ratio"] is None
-            else f"{r['ratio']:.2g}x"
-            if r["ratio"] < 1
-            else f"{r['ratio']:.1f}x"
-        )
-        extra = f"  [{r['states_per_s']:.3g} states/s]" if "states_per_s" in r else ""
-        extra += f"  [{r['steps_per_s']:.0f} steps/s]" if "steps_per_s" in r else ""
-        if "ours_error" in r:
-            extra += f"  [errors: ours {r['ours_error']:.1e}, baseline {r['baseline_error']:.1e}]"
         lines.append(
             f"{r['name']:<26} {_fmt_time(r['ours_s']):>10} "
-            f"{_fmt_time(r['baseline_s']):>10} {ratio:>8}  "
-            f"{r['baseline']}{extra}"
+            f"{_fmt_time(r['baseline_s']):>10} {_fmt_ratio(r['ratio']):>8}  "
+            f"{r['baseline']}{_extras(r)}"
         )
     return "\n".join(lines)

@@ -16,11 +16,14 @@ from __future__ import annotations
 import tempfile
 import time
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 from benchmarks.timing import entry
+
+GROUP = "sweeps"
+ORDER = 100
+STEMS = {"sweep_": 100}
 
 WALK_STEPS = 2000
 
@@ -37,7 +40,7 @@ def _timed(kind, settings, points, fn, executor, workers, folder: Path, tag: str
     return elapsed
 
 
-def _entry(name, kind, settings, points, fn, folder, what) -> Dict:
+def _entry(name, kind, settings, points, fn, folder, what) -> dict:
     one = _timed(kind, settings, points, fn, "local", 1, folder, "one")
     two = _timed(kind, settings, points, fn, "local", 2, folder, "two")
     dask = _timed(kind, settings, points, fn, "dask", 2, folder, "dask")
@@ -53,7 +56,7 @@ def _entry(name, kind, settings, points, fn, folder, what) -> Dict:
     )
 
 
-def bench_sweeps(quick: bool) -> List[Dict]:
+def run(quick: bool) -> list[dict]:
     """The ``sweep_gains_400`` and ``sweep_walk_16`` entries (see the module docstring)."""
     from ilc.sweep import grid
     from ilc.sweep.linear import gains_point, linear_settings

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from typing import Callable, Dict
+from collections.abc import Callable
 
 
 def best(fn: Callable[[], object], repeats: int, number: int = 1) -> float:
@@ -17,7 +17,7 @@ def best(fn: Callable[[], object], repeats: int, number: int = 1) -> float:
     return fastest
 
 
-def entry(name, ours_s, baseline, baseline_s, **extra) -> Dict:
+def entry(name, ours_s, baseline, baseline_s, **extra) -> dict:
     """One benchmark entry; ``ratio = baseline_s / ours_s`` (``None`` without a baseline)."""
     ratio = None if baseline_s is None else baseline_s / ours_s
     return {

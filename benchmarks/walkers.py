@@ -21,11 +21,19 @@ the same error control, so the ratio is the implementation's alone.
 from __future__ import annotations
 
 import time
-from typing import Dict, List
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from benchmarks.timing import best, entry
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+    from ilc.walker.learn_setup import LearnSetup
+
+GROUP = "walkers"
+ORDER = 90
+STEMS = {"walk_learn_five_link": 55}
 
 STEPS = 1000
 OURS_RTOL = 1e-9
@@ -43,12 +51,20 @@ MAX_SAMPLES = 100
 BASELINE_TOL = 1e-12  # as the compass gait's walk_learn_<n> baseline
 
 
-def solve_ivp_trial(model, x0, u_ff, setup, method="RK45", tol=1e-10, params=PARAMS):
+def solve_ivp_trial(
+    model: WalkerModel,
+    x0: np.ndarray,
+    u_ff: np.ndarray,
+    setup: LearnSetup,
+    method: str = "RK45",
+    tol: float = 1e-10,
+    params: dict[str, float] = PARAMS,
+):
     """One learning trial by ``solve_ivp``, one integration per ZOH sample.
 
     Parameters
     ----------
-    model
+    model : WalkerModel
         A one-phase walker (heel strike only).
     x0 : ndarray, shape (n_x,)
         The post-impact state starting the step.
@@ -61,6 +77,8 @@ def solve_ivp_trial(model, x0, u_ff, setup, method="RK45", tol=1e-10, params=PAR
         The ``solve_ivp`` method.
     tol : float
         Its ``rtol`` and ``atol``.
+    params : dict
+        Parameter overrides (default flat ground).
 
     Returns
     -------
@@ -99,7 +117,7 @@ def solve_ivp_trial(model, x0, u_ff, setup, method="RK45", tol=1e-10, params=PAR
     raise RuntimeError(f"solve_ivp baseline: no heel strike within {MAX_SAMPLES} samples")
 
 
-def baseline_steps(model, setup, n: int, tol: float) -> None:
+def baseline_steps(model: WalkerModel, setup: LearnSetup, n: int, tol: float) -> None:
     """``n`` steps of the learning loop on :func:`solve_ivp_trial`, from ``x*(0)`` and zero
     feedforward: the trial length ``min(K, M)``, the shorter of two consecutive steps updated
     by the setup's law, as :func:`ilc.walker.pd_ilc.pd_ilc` does."""
@@ -115,7 +133,7 @@ def baseline_steps(model, setup, n: int, tol: float) -> None:
         x0, n_prev = x_post, len(xs) - 1
 
 
-def bench_walkers(quick: bool) -> List[Dict]:
+def run(quick: bool) -> list[dict]:
     """The entry ``walk_learn_five_link_1000``: RABBIT's learning loop against the baseline.
 
     Returns

@@ -14,18 +14,18 @@ PEND = pendulum()
 
 
 def test_benchmark_baselines_compute_the_same_thing():
-    from benchmarks.learning import _naive_cyclic_operator, _per_sample_learning
+    from benchmarks.lifted_ilc import naive_cyclic_operator, per_sample_learning
 
     ref = pd_tracking_reference(PEND, 40)
     kd = np.array([[0.0, 0.5]])
     np.testing.assert_allclose(
-        _per_sample_learning(PEND, kd[0], ref, 50),
+        per_sample_learning(PEND, kd[0], ref, 50),
         learn(PEND, laws.D(kd), ref, 51).u[-1, :, 0],
         atol=1e-12,
     )
     kd2 = np.array([[0.5, 0.5]])
     np.testing.assert_allclose(
-        _naive_cyclic_operator(PEND, kd2, 20),
+        naive_cyclic_operator(PEND, kd2, 20),
         input_error_operator(PEND, laws.D(kd2), 20, True),
         atol=1e-14,
     )
