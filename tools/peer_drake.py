@@ -115,7 +115,7 @@ def drake_parameters(p):
 
 
 def max_abs_diff(x, y):
-    return max(abs(float(a) - float(b)) for a, b in zip(x, y))
+    return max(abs(float(a) - float(b)) for a, b in zip(x, y, strict=False))
 
 
 def best_of(fn, repeats):
@@ -582,7 +582,7 @@ def run(args):
     )
     ref = ours["x_post_ref"]
     rows = []
-    for r, our_post in zip(drake["runs"], impacts["x_post"]):
+    for r, our_post in zip(drake["runs"], impacts["x_post"], strict=False):
         err = max_abs_diff(r["x_post"], ref)
         mine = match(err, ours["settings"]) or {}
         walk_ours = mine.get("time_per_step_walk")
@@ -608,7 +608,7 @@ def run(args):
             }
         )
     rows.sort(key=lambda row: (-row["accuracy"], row["integrator"]))
-    rate_diff = max(max_abs_diff(a, b) for a, b in zip(ours["rates"], drake["rates"]))
+    rate_diff = max(max_abs_diff(a, b) for a, b in zip(ours["rates"], drake["rates"], strict=False))
     return {
         "slope_deg": args.slope_deg,
         "x0": ours["x0"],

@@ -10,11 +10,10 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Union
 
 from ilc.errors import OutputPathError
 
-PathLike = Union[str, os.PathLike]
+PathLike = str | os.PathLike
 
 
 def _as_path(path: PathLike, what: str) -> Path:

@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import sys
 import time
-from typing import Callable, Optional, TextIO
+from collections.abc import Callable
+from typing import TextIO
 
 
 def progress_bar(
-    label: str, stream: Optional[TextIO] = None, every_s: float = 5.0
+    label: str, stream: TextIO | None = None, every_s: float = 5.0
 ) -> Callable[..., None]:
     """``show(done, total, note="")``: draw ``[label] [####....] done/total  note``.
 

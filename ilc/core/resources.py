@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import os
 import re
-from typing import Optional
 
 from ilc.errors import InputError, MemoryBudgetError
 
@@ -76,7 +75,7 @@ def human(nbytes: float) -> str:
 def check_budget(
     estimate_bytes: float,
     what: str,
-    max_bytes: Optional[int] = None,
+    max_bytes: int | None = None,
     hint: str = "",
     limit_name: str = "max_memory",
 ) -> None:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import List
-
 import numpy as np
 
 
@@ -24,7 +22,7 @@ def spectral_radius(matrix: np.ndarray) -> float:
     return float(np.max(np.abs(np.linalg.eigvals(matrix)))) if matrix.size else 0.0
 
 
-def complex_pairs(values) -> List[List[float]]:
+def complex_pairs(values) -> list[list[float]]:
     """Complex numbers as JSON-ready ``[re, im]`` pairs."""
     return [[float(np.real(v)), float(np.imag(v))] for v in np.ravel(values)]
 

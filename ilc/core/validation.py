@@ -8,7 +8,7 @@ Each check returns the value converted (``int`` or ``float``) or raises
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

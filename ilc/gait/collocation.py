@@ -28,7 +28,6 @@ CasADi (exact Hessians for IPOPT).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, List
 
 import casadi as ca
 import numpy as np
@@ -42,7 +41,7 @@ ARM_MARGIN = 1e-4  # armed strictly, as the simulator's latch needs
 SCUFF_SLOPE = 10.0  # behind the stance foot the foot may dip by 10 x its distance behind
 
 
-def cycle_order(model) -> List[Dict]:
+def cycle_order(model) -> list[dict]:
     """The phases in the order a step visits them, from the phase after the heel strike."""
     by_name = {ph["name"]: ph for ph in model.cycle}
     order, name = [], first_phase(model)
@@ -106,7 +105,7 @@ class GaitNLP:
     holds the decision variables per phase.
     """
 
-    def __init__(self, model, params: Dict[str, float], targets, options):
+    def __init__(self, model, params: dict[str, float], targets, options):
         self.model, self.targets, self.options = model, targets, options
         self.params = model.params(**params)
         p = ca.DM(model.param_vector(**params))
@@ -116,7 +115,7 @@ class GaitNLP:
         opti = ca.Opti()
         self.opti = opti
         self.expand = expand_graphs(model)
-        self.phases: List[PhaseVariables] = []
+        self.phases: list[PhaseVariables] = []
         com, mass = fn("center_of_mass"), float(fn("total_mass")(p))
         self.mass = mass
         g, slope = self.params["g"], self.params["slope"]
@@ -194,7 +193,7 @@ class GaitNLP:
                 work_cost = work_cost + h / 6 * work
             self.phases.append(PhaseVariables(phase["name"], event["name"], X, Xm, U, T))
         # Resets between phases and periodicity through the heel strike.
-        for cur, nxt in zip(self.phases, self.phases[1:] + self.phases[:1]):
+        for cur, nxt in zip(self.phases, self.phases[1:] + self.phases[:1], strict=True):
             impact = fn(
                 next(
                     e["functions"]["impact"]
@@ -231,9 +230,9 @@ class GaitNLP:
         )
 
     # -- guesses and solutions -----------------------------------------------------------
-    def set_guess(self, phases: List[Dict[str, np.ndarray]]) -> None:
+    def set_guess(self, phases: list[dict[str, np.ndarray]]) -> None:
         """``phases[j]``: ``X`` (n_x, N+1), ``Xm`` (n_x, N), ``U`` (n_u, N), ``T`` (s)."""
-        for var, guess in zip(self.phases, phases):
+        for var, guess in zip(self.phases, phases, strict=False):
             for key in ("X", "Xm", "U", "T"):
                 self.opti.set_initial(getattr(var, key), guess[key])
 

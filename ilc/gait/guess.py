@@ -7,8 +7,6 @@ the knot states ``X`` (``n_x x (N + 1)``), midpoints ``Xm`` (``n_x x N``), torqu
 
 from __future__ import annotations
 
-from typing import Dict, List
-
 import numpy as np
 
 from ilc.errors import InputError
@@ -20,7 +18,7 @@ def _resample(t: np.ndarray, x: np.ndarray, times: np.ndarray) -> np.ndarray:
     return np.array([np.interp(times, t, x[:, i]) for i in range(x.shape[1])])
 
 
-def from_step(model, step, intervals: int) -> List[Dict[str, np.ndarray]]:
+def from_step(model, step, intervals: int) -> list[dict[str, np.ndarray]]:
     """The guess of a recorded step (``Step.t``, ``Step.x`` and its ``events``)."""
     if step.t is None:
         raise InputError("the guess step needs a recorded trajectory (record_trajectory=True)")
@@ -29,7 +27,7 @@ def from_step(model, step, intervals: int) -> List[Dict[str, np.ndarray]]:
         raise InputError("the guess step does not visit the phases of the model's cycle")
     out, start = [], 0.0
     t, x = np.asarray(step.t), np.asarray(step.x)
-    for phase, event in zip(order, step.events):
+    for event in step.events:
         end = event.time
         # The record holds each intermediate event twice (before, after): keep this phase's side.
         inside = (t >= start) & (t <= end)
@@ -58,7 +56,7 @@ def from_step(model, step, intervals: int) -> List[Dict[str, np.ndarray]]:
     return out
 
 
-def passive_guess(model, params, intervals: int, state) -> List[Dict[str, np.ndarray]]:
+def passive_guess(model, params, intervals: int, state) -> list[dict[str, np.ndarray]]:
     """Simulate one passive step from ``state`` and resample it (see :func:`from_step`)."""
     step = simulate_step(
         model, state, params=params, options=SimulationOptions(record_trajectory=True)
@@ -68,7 +66,7 @@ def passive_guess(model, params, intervals: int, state) -> List[Dict[str, np.nda
 
 def interpolated_guess(
     model, q_start: np.ndarray, period: float, intervals: int
-) -> List[Dict[str, np.ndarray]]:
+) -> list[dict[str, np.ndarray]]:
     """Configurations interpolated linearly over the step, from ``q_start`` (just after the
     heel strike) to the same configuration in the old labels (just before the next one).
 
@@ -85,7 +83,7 @@ def interpolated_guess(
         s_mids = (s_knots[:-1] + s_knots[1:]) / 2
         rate = (q_end - q_start) / period
 
-        def states(s):
+        def states(s, rate=rate):
             q = q_start[:, None] + np.outer(q_end - q_start, s)
             return np.vstack([q, np.repeat(rate[:, None], len(s), axis=1)])
 

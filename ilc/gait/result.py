@@ -12,7 +12,6 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
@@ -60,7 +59,7 @@ class GaitResult:
     """
 
     model: str
-    params: Dict[str, float]
+    params: dict[str, float]
     targets: GaitTargets
     cost_name: str
     cost: float
@@ -74,8 +73,8 @@ class GaitResult:
     x: np.ndarray
     breakpoints: np.ndarray
     u: np.ndarray
-    phases: List[str]
-    event_times: Dict[str, float]
+    phases: list[str]
+    event_times: dict[str, float]
     replay_error: float = math.inf
     cost_of_transport: float = math.nan
     iterations: int = 0
@@ -92,7 +91,7 @@ class GaitResult:
         """The torques as a simulator input, held on the optimiser's intervals."""
         return PiecewiseConstant(self.breakpoints, self.u)
 
-    def to_json(self) -> Dict:
+    def to_json(self) -> dict:
         def num(v):
             return None if not math.isfinite(v) else float(v)
 
@@ -129,7 +128,7 @@ class GaitResult:
         return path
 
     @classmethod
-    def load(cls, path, model=None, params=None) -> "GaitResult":
+    def load(cls, path, model=None, params=None) -> GaitResult:
         """Read a saved gait; with ``model``, check it belongs to it: its name, shapes and
         every parameter against ``model.params(**params)`` (default: the model's defaults).
 

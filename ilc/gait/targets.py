@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Dict, Optional, Tuple
 
 from ilc.core.validation import int_at_least, positive_finite
 from ilc.errors import InputError
@@ -20,9 +19,9 @@ class GaitTargets:
     period``; ``period`` may be given too, to fix it.
     """
 
-    period: Optional[float] = None
-    step_length: Optional[float] = None
-    speed: Optional[float] = None
+    period: float | None = None
+    step_length: float | None = None
+    speed: float | None = None
 
     def __post_init__(self):
         for name in ("period", "step_length", "speed"):
@@ -68,8 +67,8 @@ class GaitOptions:
     cost: str = "torque-squared"
     friction: float = 0.8
     clearance: float = 0.0
-    torque_limit: Optional[float] = None
-    joint_limits: Optional[Dict[str, Tuple[float, float]]] = None
+    torque_limit: float | None = None
+    joint_limits: dict[str, tuple[float, float]] | None = None
     max_iter: int = 1000
     tol: float = 1e-10
 

@@ -6,8 +6,8 @@ Every function takes the data to draw and a path, writes one PNG and returns the
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Dict, Optional, Sequence, Tuple
 
 import matplotlib
 
@@ -49,7 +49,7 @@ __all__ = [
 ]
 
 
-def leg_phase(walk, n_q: int = 2) -> Tuple[np.ndarray, np.ndarray]:
+def leg_phase(walk, n_q: int = 2) -> tuple[np.ndarray, np.ndarray]:
     """Absolute angle and rate of the leg that is the stance leg in step 0, across all steps.
 
     It is the stance leg (``q1``) in even steps and the swing leg (``q1 + q2``) in odd steps;
@@ -84,7 +84,7 @@ def _finish_phase(fig, ax, path, title):
     )
 
 
-def phase_family(walks: Sequence[Tuple[str, object]], path, title: str, n_q: int = 2) -> Path:
+def phase_family(walks: Sequence[tuple[str, object]], path, title: str, n_q: int = 2) -> Path:
     """Phase portraits of several walks on one axis (thesis figs 3.9, 3.10)."""
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for label, walk in walks:
@@ -94,7 +94,7 @@ def phase_family(walks: Sequence[Tuple[str, object]], path, title: str, n_q: int
 
 
 def compare_trajectories(
-    t: np.ndarray, series: Dict[str, np.ndarray], names: Sequence[str], path, title: str
+    t: np.ndarray, series: dict[str, np.ndarray], names: Sequence[str], path, title: str
 ) -> Path:
     """One panel per state component, one line per series (thesis fig. 3.8).
 
@@ -102,8 +102,8 @@ def compare_trajectories(
     """
     n = len(names)
     fig, axes = plt.subplots(n, 1, figsize=(7, 1.9 * n), sharex=True)
-    for i, (ax, name) in enumerate(zip(np.atleast_1d(axes), names)):
-        for (label, x), style in zip(series.items(), ("-", "--", ":", "-.")):
+    for i, (ax, name) in enumerate(zip(np.atleast_1d(axes), names, strict=True)):
+        for (label, x), style in zip(series.items(), ("-", "--", ":", "-."), strict=False):
             ax.plot(t, x[:, i], style, label=label)
         ax.set_ylabel(with_unit(name))
         ax.grid(alpha=0.3)
@@ -113,7 +113,7 @@ def compare_trajectories(
     return save(fig, path)
 
 
-def eigenvalue_map(eigs: np.ndarray, path, title: str, label: Optional[str] = None) -> Path:
+def eigenvalue_map(eigs: np.ndarray, path, title: str, label: str | None = None) -> Path:
     """Eigenvalues in the complex plane with the unit circle."""
     fig, ax = plt.subplots(figsize=(4.8, 4.8))
     th = np.linspace(0, 2 * np.pi, 400)
@@ -129,14 +129,14 @@ def eigenvalue_map(eigs: np.ndarray, path, title: str, label: Optional[str] = No
 
 
 def series(
-    xs: Dict[str, np.ndarray],
+    xs: dict[str, np.ndarray],
     path,
     title: str,
     xlabel: str,
     ylabel: str,
     logy: bool = False,
     marker: str = "",
-    styles: Optional[Dict[str, Dict]] = None,
+    styles: dict[str, dict] | None = None,
     integer_x: bool = False,
     start: int = 0,
 ) -> Path:
@@ -161,7 +161,7 @@ def tracking(
     history,
     path,
     title: str,
-    labels: Optional[Sequence[str]] = None,
+    labels: Sequence[str] | None = None,
     trial: str = "trial",
 ) -> Path:
     """Last kept trial against the reference: input and every state (thesis figs 4.10-4.11).
@@ -177,7 +177,7 @@ def tracking(
     panels = [(labels[0], ref.u[:, 0], first_u[:, 0], u[:, 0])] + [
         (labels[i + 1], ref.x[:-1, i], first_x[:-1, i], x[:-1, i]) for i in range(n)
     ]
-    for ax, (label, desired, first, last) in zip(axes, panels):
+    for ax, (label, desired, first, last) in zip(axes, panels, strict=True):
         ax.plot(first, ":", color="tab:orange", label=f"first {trial}")
         ax.plot(last, "-", color="tab:blue", label=f"{trial} {history.trials}")
         ax.plot(desired, "kx", ms=5, zorder=5, label="desired")
@@ -198,7 +198,7 @@ def component_evolution(
     title: str,
     ylabel: str,
     logy: bool = True,
-    hlines: Optional[Dict[str, float]] = None,
+    hlines: dict[str, float] | None = None,
     xlabel: str = "trial k",
 ) -> Path:
     """Selected components (columns of ``values``) against the trial number.
@@ -291,7 +291,7 @@ def heat_map(
 
 
 def loglog(
-    xs: Dict[str, np.ndarray],
+    xs: dict[str, np.ndarray],
     path,
     title: str,
     ylabel: str = "RMS error",

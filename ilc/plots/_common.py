@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Optional, Tuple
 
 import matplotlib
 
@@ -124,7 +123,7 @@ def has_skeleton(model) -> bool:
     return "skeleton" in getattr(model, "function_names", ())
 
 
-def skeleton_points(model, q: np.ndarray, params: Dict) -> Tuple[np.ndarray, Tuple]:
+def skeleton_points(model, q: np.ndarray, params: dict) -> tuple[np.ndarray, tuple]:
     """Ground-frame points ``(n, k, 2)`` of the configurations ``q`` ``(n, n_q)`` and their
     layout ``(hip_row, torso_end)``: rows ``0..hip_row`` are the stance side, a torso
     (rows ``hip_row..torso_end``, which end at the hip again) follows when ``torso_end`` is
@@ -146,7 +145,7 @@ def skeleton_points(model, q: np.ndarray, params: Dict) -> Tuple[np.ndarray, Tup
     return pts, (hip_row, later[0] if later else None)
 
 
-def stick_figures(model, q: np.ndarray, params: Dict, origin: float = 0.0) -> List[StickFigure]:
+def stick_figures(model, q: np.ndarray, params: dict, origin: float = 0.0) -> list[StickFigure]:
     """The :class:`StickFigure` of each configuration ``q`` ``(n, n_q)`` (or one ``(n_q,)``)
     whose stance foot is ``origin`` metres along the ground; ``params["slope"]`` tilts it."""
     pts, (hip_row, torso_end) = skeleton_points(model, q, params)
@@ -163,8 +162,8 @@ def stick_figures(model, q: np.ndarray, params: Dict, origin: float = 0.0) -> Li
 
 
 def step_figures(
-    model, step, params, origin: float, idx: Optional[np.ndarray] = None
-) -> List[StickFigure]:
+    model, step, params, origin: float, idx: np.ndarray | None = None
+) -> list[StickFigure]:
     """:func:`stick_figures` of the recorded samples ``idx`` (default all) of ``step``."""
     if step.x is None:
         raise InputError("walker drawings need recorded trajectories (record_trajectory=True)")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict
 
 import matplotlib
 
@@ -27,7 +26,7 @@ __all__ = ["animate_walk"]
 GIF_DPI = 70
 
 
-def _frames(model, walk, params: Dict, frames_per_step: int):
+def _frames(model, walk, params: dict, frames_per_step: int):
     """``(StickFigure, step number)`` of every frame, world coordinates."""
     origins = step_origins(walk)
     out = []

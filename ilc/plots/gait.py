@@ -9,7 +9,6 @@ phase boundaries (events) as vertical lines.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import List
 
 import matplotlib
 
@@ -66,7 +65,7 @@ def gait_angles(model, result, path, title: str) -> Path:
     return finish(fig, ax, path, title, "time in the step (s)", "angle (rad)")
 
 
-def gait_figures(model, result, plot_dir, tag: str, steps: int = 3) -> List[Path]:
+def gait_figures(model, result, plot_dir, tag: str, steps: int = 3) -> list[Path]:
     """``gait_torques.png``, ``gait_angles.png``, ``gait_stick.png`` and ``gait_joints.png``.
 
     The stick diagram and portraits replay ``steps`` steps of the gait's torques (an open-loop

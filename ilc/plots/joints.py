@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Dict, List, Tuple
 
 import matplotlib
 
@@ -27,13 +26,13 @@ _EVENT_STYLES = {  # marker and colour of an event's pre- and post-impact states
 _OTHER_STYLES = (("D", "tab:brown"), ("v", "tab:olive"), ("P", "tab:cyan"))
 
 
-def event_points(walk) -> Dict[str, Tuple[np.ndarray, np.ndarray]]:
+def event_points(walk) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """The states just before and after every event of the walk, by event name:
     ``{name: (x_pre (m, n_x), x_post (m, n_x))}`` in the order they happened.
 
     The heel strike's ``x_post`` is the next step's start (the legs relabelled).
     """
-    out: Dict[str, Tuple[List, List]] = {}
+    out: dict[str, tuple[list, list]] = {}
     for step in walk.steps:
         for ev in step.events:
             pre, post = out.setdefault(ev.name, ([], []))
@@ -42,7 +41,7 @@ def event_points(walk) -> Dict[str, Tuple[np.ndarray, np.ndarray]]:
     return {name: (np.array(pre), np.array(post)) for name, (pre, post) in out.items()}
 
 
-def _style(name: str, others: Dict[str, Tuple[str, str]]) -> Tuple[str, str]:
+def _style(name: str, others: dict[str, tuple[str, str]]) -> tuple[str, str]:
     if name in _EVENT_STYLES:
         return _EVENT_STYLES[name]
     if name not in others:
@@ -50,7 +49,7 @@ def _style(name: str, others: Dict[str, Tuple[str, str]]) -> Tuple[str, str]:
     return others[name]
 
 
-def _grid(n: int) -> Tuple[int, int]:
+def _grid(n: int) -> tuple[int, int]:
     cols = n if n <= 3 else 3
     return math.ceil(n / cols), cols
 
@@ -104,15 +103,15 @@ def joint_phase_portraits(model, walk, path, title: str) -> Path:
     cmap = ListedColormap(plt.get_cmap("viridis")(np.linspace(0.0, 0.9, 256)))  # no yellow
     colours = [cmap(0.5 if n == 1 else k / (n - 1)) for k in range(n)]
     events = event_points(walk)
-    others: Dict[str, Tuple[str, str]] = {}
+    others: dict[str, tuple[str, str]] = {}
     for i, ax in enumerate(axes[:n_q]):
-        for step, colour in zip(walk.steps, colours):
+        for step, colour in zip(walk.steps, colours, strict=True):
             ax.plot(step.x[:, i], step.x[:, n_q + i], "-", color=colour, lw=1.0)
         first = walk.steps[0].x[0]
         ax.plot(first[i], first[n_q + i], "o", color="tab:green", ms=6, zorder=4)
         for name, (pre, post) in events.items():
             marker, colour = _style(name, others)
-            for a, b in zip(pre, post):
+            for a, b in zip(pre, post, strict=True):
                 ax.plot([a[i], b[i]], [a[n_q + i], b[n_q + i]], "--", color="0.5", lw=0.6)
             ax.plot(pre[:, i], pre[:, n_q + i], marker, color=colour, ms=5, zorder=5)
             ax.plot(

@@ -3,7 +3,7 @@ and the state error against the roughness of the ground."""
 
 from __future__ import annotations
 
-from typing import Dict, Optional, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -11,8 +11,8 @@ from ilc.plots._common import finish, plt
 
 
 def convergence_with_rates(
-    runs: Dict[str, np.ndarray],
-    predicted: Dict[str, float],
+    runs: dict[str, np.ndarray],
+    predicted: dict[str, float],
     path,
     title: str,
     anchor: int = 10,
@@ -49,7 +49,7 @@ def convergence_with_rates(
     return finish(fig, ax, path, title, "step k", "RMS state error")
 
 
-def feedback_share(runs: Dict[str, Dict[str, np.ndarray]], path, title: str) -> object:
+def feedback_share(runs: dict[str, dict[str, np.ndarray]], path, title: str) -> object:
     """Per step: the feedback's share of the torque ``|u_fb| / |u|`` (log), for each run.
 
     ``runs`` maps a label to ``{"feedback_square": (S,), "torque_square": (S,)}``.
@@ -65,11 +65,11 @@ def feedback_share(runs: Dict[str, Dict[str, np.ndarray]], path, title: str) -> 
 
 
 def roughness_curves(
-    curves: Dict[str, Sequence[object]],
-    limits: Dict[str, float],
+    curves: dict[str, Sequence[object]],
+    limits: dict[str, float],
     path,
     title: str,
-    nominal: Optional[float] = None,
+    nominal: float | None = None,
 ) -> object:
     """RMS state error against the ground's roughness ``H`` for each gait; a fall is an open
     marker at the roughness where it happened, and each gait's bisected limit a dotted line.
@@ -99,7 +99,7 @@ def roughness_curves(
     )
 
 
-def torque_profiles(names, sample_time: float, profiles: Dict[str, np.ndarray], path, title: str):
+def torque_profiles(names, sample_time: float, profiles: dict[str, np.ndarray], path, title: str):
     """Each input's torque samples within the step, one panel per input, as staircases.
 
     ``profiles`` maps a label (``"first step"``, ``"reference u*"`` ...) to samples of shape

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -54,7 +53,7 @@ def _draw_steps(ax, model, walk, params, which, origins, snapshots, lw=1.6) -> N
         step = walk.steps[k]
         idx = snapshot_indices(step, snapshots)
         figures = step_figures(model, step, params, origins[k], idx)
-        for fig, a in zip(figures, alphas[-len(idx) :]):
+        for fig, a in zip(figures, alphas[-len(idx) :], strict=True):
             _draw_figure(ax, fig, lw, a)
 
 
@@ -87,7 +86,7 @@ def _legend(ax, model, params) -> None:
 def stick_diagram(
     model,
     walk,
-    params: Dict,
+    params: dict,
     path,
     title: str,
     snapshots_per_step: int = 6,

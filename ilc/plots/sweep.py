@@ -15,8 +15,6 @@ becomes a heat map of ``z``; anything else (Monte Carlo points) a scatter plot c
 
 from __future__ import annotations
 
-from typing import Dict, List
-
 import numpy as np
 
 from ilc.errors import InputError
@@ -29,14 +27,14 @@ DEFAULTS = {
 RESERVED = {"point", "status", "error", "wall_time_s"}
 
 
-def _column(rows: List[Dict], name: str) -> np.ndarray:
+def _column(rows: list[dict], name: str) -> np.ndarray:
     if not rows or name not in rows[0]:
         known = ", ".join(sorted(rows[0])) if rows else "none"
         raise InputError(f"the results have no column {name!r}; they have: {known}")
     return np.array([np.nan if r[name] is None else float(r[name]) for r in rows])
 
 
-def default_axes(settings: Dict, rows: List[Dict]):
+def default_axes(settings: dict, rows: list[dict]):
     """``(x, y, z)`` column names for a sweep of this kind."""
     kind = settings.get("kind")
     if kind in DEFAULTS:
@@ -48,7 +46,7 @@ def default_axes(settings: Dict, rows: List[Dict]):
     return coords[0], coords[1], None
 
 
-def plot_sweep(settings: Dict, rows: List[Dict], path, x=None, y=None, z=None):
+def plot_sweep(settings: dict, rows: list[dict], path, x=None, y=None, z=None):
     """Draw ``rows`` to ``path``; returns the path.
 
     Raises

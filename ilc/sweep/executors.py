@@ -27,9 +27,10 @@ import pickle
 import signal
 import threading
 import time
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any, Callable, Dict, Iterator, List, Optional, Sequence, Tuple, Union
+from typing import Any
 
 import numpy as np
 
@@ -44,7 +45,7 @@ WORKER_WAIT_S = 120
 ORPHAN_POLL_S = 1.0
 DIED = "WorkerDied: the worker process died running this point (crash or out of memory?)"
 
-Outcome = Tuple[int, Union[Dict[str, Any], str], float]  # (point, result or error text, s)
+Outcome = tuple[int, dict[str, Any] | str, float]  # (point, result or error text, s)
 
 
 def error_text(exc: BaseException) -> str:
@@ -73,7 +74,7 @@ def _plain(name: str, value: Any) -> Any:
     )
 
 
-def clean_result(result: Any, point: Dict[str, Any]) -> Dict[str, Any]:
+def clean_result(result: Any, point: dict[str, Any]) -> dict[str, Any]:
     """A point function's result checked and made plain (numpy values become Python ones),
     with its ``status`` (default ``ok``) and ``error`` text (default empty)."""
     if not isinstance(result, dict):
@@ -91,7 +92,7 @@ def clean_result(result: Any, point: Dict[str, Any]) -> Dict[str, Any]:
     return out
 
 
-def call_point(fn: Callable, settings: Dict, point: Dict) -> Tuple[Optional[Dict], str, float]:
+def call_point(fn: Callable, settings: dict, point: dict) -> tuple[dict | None, str, float]:
     """``fn(settings, point)`` in a worker: ``(result, "", seconds)`` or, if it raised,
     ``(None, "TypeName: message", seconds)``."""
     start = time.perf_counter()
@@ -102,7 +103,7 @@ def call_point(fn: Callable, settings: Dict, point: Dict) -> Tuple[Optional[Dict
     return result, error, time.perf_counter() - start
 
 
-def _outcome(i: int, result: Optional[Dict], error: str, wall: float) -> Outcome:
+def _outcome(i: int, result: dict | None, error: str, wall: float) -> Outcome:
     return i, (error if result is None else result), wall
 
 
@@ -132,8 +133,8 @@ def _worker_setup(parent: int) -> None:
 
 
 def check_executor(
-    executor: str, workers: Optional[int], scheduler: Optional[str]
-) -> Tuple[str, Optional[int]]:
+    executor: str, workers: int | None, scheduler: str | None
+) -> tuple[str, int | None]:
     """Validate the execution choices; returns the executor and the worker count (``None``
     for a cluster joined through its scheduler). Raises :class:`InputError`."""
     if executor not in EXECUTORS:
@@ -177,13 +178,13 @@ def _check_loads(why: str, fn: Callable) -> None:
 
 def run_points(
     fn: Callable,
-    settings: Dict,
-    points: Sequence[Dict],
+    settings: dict,
+    points: Sequence[dict],
     executor: str = "local",
-    workers: Optional[int] = None,
-    scheduler: Optional[str] = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
     done=(),
-    started: Optional[Callable[[int], None]] = None,
+    started: Callable[[int], None] | None = None,
 ) -> Iterator[Outcome]:
     """Run ``fn(settings, point)`` for the points not in ``done``, in parallel.
 
@@ -238,7 +239,7 @@ def _pool(workers: int) -> ProcessPoolExecutor:
     )
 
 
-def _stop(pool: ProcessPoolExecutor, running: Dict, clean: bool) -> None:
+def _stop(pool: ProcessPoolExecutor, running: dict, clean: bool) -> None:
     """Shut the pool down; after an interrupt or an error, kill its busy workers first."""
     for future in running:
         future.cancel()
@@ -278,7 +279,7 @@ def _local(fn, blob, settings, points, todo, workers, started) -> Iterator[Outco
 
 def _local_pool(fn, blob, settings, points, todo, workers, started) -> Iterator[Outcome]:
     pool = _pool(workers)
-    running: Dict[Any, Tuple[int, bool]] = {}  # future -> (point, run alone)
+    running: dict[Any, tuple[int, bool]] = {}  # future -> (point, run alone)
     alone: collections.deque = collections.deque()  # points to run again one at a time
     clean = False
     try:
@@ -293,7 +294,7 @@ def _local_pool(fn, blob, settings, points, todo, workers, started) -> Iterator[
             started(workers)
         while todo or alone or running:
             source, cap = (alone, 1) if alone else (todo, IN_FLIGHT_PER_WORKER * workers)
-            broken: List[Tuple[int, bool]] = []
+            broken: list[tuple[int, bool]] = []
             try:
                 while source and len(running) < cap:
                     future = pool.submit(call_point, fn, settings, points[source[0]])
@@ -341,7 +342,7 @@ def _dask(fn, blob, settings, points, todo, workers, scheduler, started) -> Iter
     import distributed  # a second to import: only for dask sweeps
 
     cluster = client = None
-    running: Dict[str, Tuple[Any, int]] = {}  # future key -> (future, point)
+    running: dict[str, tuple[Any, int]] = {}  # future key -> (future, point)
     try:
         if scheduler is None:
             cluster = distributed.LocalCluster(

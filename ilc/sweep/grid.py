@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import Dict, List, Mapping, Sequence, Tuple
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -29,7 +29,7 @@ def _number(text: str, name: str, what: str) -> float:
     return value
 
 
-def parse_values(text: str, name: str) -> List[float]:
+def parse_values(text: str, name: str) -> list[float]:
     """The values of one axis: ``"a,b,c"`` or ``"start:stop:num"`` (``num`` points, inclusive).
 
     Parameters
@@ -57,7 +57,9 @@ def parse_values(text: str, name: str) -> List[float]:
         parts = text.split(":")
         if len(parts) != 3:
             raise InputError(f"{name}: a range is 'start:stop:num', got {text!r}")
-        start, stop = (_number(p, name, w) for p, w in zip(parts[:2], ("start", "stop")))
+        start, stop = (
+            _number(p, name, w) for p, w in zip(parts[:2], ("start", "stop"), strict=True)
+        )
         try:
             num = int(parts[2])
         except ValueError:
@@ -80,7 +82,7 @@ def parse_values(text: str, name: str) -> List[float]:
     return values
 
 
-def grid_points(axes: Mapping[str, Sequence[float]]) -> List[Dict[str, float]]:
+def grid_points(axes: Mapping[str, Sequence[float]]) -> list[dict[str, float]]:
     """The Cartesian product of the axes, in their key order, the last key varying fastest.
 
     Parameters
@@ -109,7 +111,7 @@ def grid_points(axes: Mapping[str, Sequence[float]]) -> List[Dict[str, float]]:
     if size > MAX_POINTS:
         raise InputError(f"the grid has {size} points, more than the limit of {MAX_POINTS}")
     values = [[float(v) for v in axes[name]] for name in names]
-    return [dict(zip(names, combo)) for combo in itertools.product(*values)]
+    return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*values)]
 
 
 def _bound(text: str, name: str, nominal: float) -> float:
@@ -119,7 +121,7 @@ def _bound(text: str, name: str, nominal: float) -> float:
     return _number(text, name, "a bound")
 
 
-def parse_variation(text: str, nominal: Mapping[str, float]) -> Tuple[str, float, float]:
+def parse_variation(text: str, nominal: Mapping[str, float]) -> tuple[str, float, float]:
     """One varied parameter: ``"m_h=-20%:+20%"`` (percent of the nominal) or ``"m_h=8:12"``.
 
     Parameters
@@ -162,8 +164,8 @@ def parse_variation(text: str, nominal: Mapping[str, float]) -> Tuple[str, float
 
 
 def monte_carlo_points(
-    variations: Sequence[Tuple[str, float, float]], n: int, seed: int
-) -> List[Dict[str, float]]:
+    variations: Sequence[tuple[str, float, float]], n: int, seed: int
+) -> list[dict[str, float]]:
     """``n`` points drawn uniformly within the bounds, reproducibly from ``seed``.
 
     The draws are ``numpy.random.default_rng(seed).uniform(low, high, (n, k))`` for the ``k``
@@ -198,4 +200,4 @@ def monte_carlo_points(
     if not (np.isfinite(low).all() and np.isfinite(high).all()) or (low > high).any():
         raise InputError("every variation needs finite bounds with low <= high")
     draws = np.random.default_rng(int(seed)).uniform(low, high, size=(int(n), len(names)))
-    return [dict(zip(names, (float(v) for v in row))) for row in draws]
+    return [dict(zip(names, (float(v) for v in row), strict=True)) for row in draws]

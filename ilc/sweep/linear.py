@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import functools
 import json
-from typing import Dict
 
 import numpy as np
 
@@ -35,7 +34,7 @@ def linear_settings(
     sample_time=None,
     law_options=None,
     max_power: int = DEFAULT_MAX_POWER,
-) -> Dict:
+) -> dict:
     """The JSON settings of a gain map (what defines it), checked by building its plant.
 
     Raises
@@ -58,7 +57,7 @@ def linear_settings(
     return settings
 
 
-def plant_of(settings: Dict) -> plants.LTIPlant:
+def plant_of(settings: dict) -> plants.LTIPlant:
     """The settings' plant (built once per process)."""
     return _plant(json.dumps(settings, sort_keys=True))
 
@@ -88,7 +87,7 @@ def _plant(key: str) -> plants.LTIPlant:
     )
 
 
-def law_gains(settings: Dict):
+def law_gains(settings: dict):
     """The gains of ``kp, kd`` that the settings' law takes (e.g. ``("kd",)`` for ``d``).
 
     Raises
@@ -113,7 +112,7 @@ def gain_direction(plant: plants.LTIPlant):
     return np.linalg.pinv(plant.C @ plant.B)
 
 
-def law_at(settings: Dict, kp: float, kd: float) -> laws.UpdateLaw:
+def law_at(settings: dict, kp: float, kd: float) -> laws.UpdateLaw:
     """The law at gain scales ``(kp, kd)``: each times :func:`gain_direction` (a gain the
     law does not take is left out)."""
     unit = np.asarray(gain_direction(plant_of(settings)))
@@ -122,7 +121,7 @@ def law_at(settings: Dict, kp: float, kd: float) -> laws.UpdateLaw:
     return laws.make_law(settings["law"], **gains, **settings["law_options"])
 
 
-def gains_point(settings: Dict, point: Dict) -> Dict:
+def gains_point(settings: dict, point: dict) -> dict:
     """One point of the map: the error operator's spectrum and transient growth.
 
     Returns

@@ -18,7 +18,8 @@ import hashlib
 import json
 import math
 import time
-from typing import Any, Callable, Dict, List, Optional, Sequence, Union
+from collections.abc import Callable, Sequence
+from typing import Any
 
 from ilc.errors import InputError
 from ilc.sweep.executors import RESERVED, STATUSES, check_executor, function_blob, run_points
@@ -39,17 +40,17 @@ class SweepResult:
     done: int
     failed: int
     skipped: int
-    statuses: Dict[str, int]
+    statuses: dict[str, int]
     wall_time_s: float
     executor: str
-    workers: Optional[int]
+    workers: int | None
 
-    def to_json(self) -> Dict[str, Any]:
+    def to_json(self) -> dict[str, Any]:
         """The result as a JSON-ready dict, in field order."""
         return dataclasses.asdict(self)
 
 
-def check_points(points: Sequence[Dict[str, Any]]) -> List[Dict[str, Any]]:
+def check_points(points: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     """The points as a list of dicts with the same coordinate names, each a finite number,
     none named like a column of the sweep (``point``, ``status``, ``error``, ``wall_time_s``)."""
     points = list(points)
@@ -70,7 +71,7 @@ def check_points(points: Sequence[Dict[str, Any]]) -> List[Dict[str, Any]]:
     return points
 
 
-def sweep_settings(kind: str, settings: Dict[str, Any], points: List[Dict]) -> Dict[str, Any]:
+def sweep_settings(kind: str, settings: dict[str, Any], points: list[dict]) -> dict[str, Any]:
     """The stored identity of a sweep: ``kind``, the settings, the number of points and a
     SHA-256 of them (so a file of other points is refused even if the settings agree)."""
     if not isinstance(kind, str) or not kind:
@@ -88,7 +89,7 @@ def sweep_settings(kind: str, settings: Dict[str, Any], points: List[Dict]) -> D
     return canonical({**settings, "kind": kind, "points": len(points), "points_sha256": digest})
 
 
-def _row(i: int, point: Dict, outcome: Union[Dict, str], wall: float) -> Dict[str, Any]:
+def _row(i: int, point: dict, outcome: dict | str, wall: float) -> dict[str, Any]:
     fields = dict(outcome) if isinstance(outcome, dict) else {"status": "error", "error": outcome}
     status, error = fields.pop("status"), fields.pop("error")
     return {"point": i, **point, **fields, "status": status, "error": error, "wall_time_s": wall}
@@ -96,14 +97,14 @@ def _row(i: int, point: Dict, outcome: Union[Dict, str], wall: float) -> Dict[st
 
 def run_sweep(
     kind: str,
-    settings: Dict[str, Any],
-    points: Sequence[Dict[str, Any]],
+    settings: dict[str, Any],
+    points: Sequence[dict[str, Any]],
     fn: Callable,
     out,
     executor: str = "local",
-    workers: Optional[int] = None,
-    scheduler: Optional[str] = None,
-    progress: Optional[Progress] = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: Progress | None = None,
     flush_every: float = 5.0,
 ) -> SweepResult:
     """Run a sweep (or finish one killed or interrupted), streaming its rows to ``out``.
@@ -148,7 +149,7 @@ def run_sweep(
     function_blob(fn)
     store = SweepStore.open(out, sweep_settings(kind, settings, points), flush_every)
     total, skipped = len(points), len(store)
-    slots: List[int] = []
+    slots: list[int] = []
     try:
         failed = sum(row["status"] == "error" for row in store.rows())
         if progress:

@@ -23,7 +23,7 @@ import os
 import tempfile
 import time
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any
 
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -51,7 +51,7 @@ def journal_path(path) -> Path:
     return path.with_name(path.name + ".journal.jsonl")
 
 
-def canonical(settings: Dict[str, Any]) -> Dict[str, Any]:
+def canonical(settings: dict[str, Any]) -> dict[str, Any]:
     """``settings`` as they read back from JSON (keys sorted, numpy values made plain)."""
     try:
         return json.loads(json.dumps(finite_or_none(settings), sort_keys=True, allow_nan=False))
@@ -59,7 +59,7 @@ def canonical(settings: Dict[str, Any]) -> Dict[str, Any]:
         raise InputError(f"sweep settings must be JSON: {exc}") from None
 
 
-def difference(old: Any, new: Any, where: str = "") -> Optional[str]:
+def difference(old: Any, new: Any, where: str = "") -> str | None:
     """The first difference between two JSON values, as ``"key: OLD in the file, NEW now"``."""
     if isinstance(old, dict) and isinstance(new, dict):
         for key in sorted(set(old) | set(new)):
@@ -76,7 +76,7 @@ def difference(old: Any, new: Any, where: str = "") -> Optional[str]:
     return f"{where or 'settings'}: {show[0]} in the file, {show[1]} now"
 
 
-def _column(values: List[Any]) -> Tuple[pa.Array, bool]:
+def _column(values: list[Any]) -> tuple[pa.Array, bool]:
     """One column, typed from its values: bool, int64, float64 (ints and floats), string, or a
     list of float64; all null: string. Anything else (mixed kinds) is stored as JSON text, and
     the second item says so."""
@@ -99,7 +99,7 @@ def _column(values: List[Any]) -> Tuple[pa.Array, bool]:
     return pa.array([None if v is None else json.dumps(v) for v in values], pa.string()), True
 
 
-def rows_table(rows: List[Dict[str, Any]], meta: Dict[str, Any]) -> pa.Table:
+def rows_table(rows: list[dict[str, Any]], meta: dict[str, Any]) -> pa.Table:
     """The rows (sorted by point) as a table, with ``meta`` (and the names of any columns
     stored as JSON text, ``json_columns``) in its metadata.
 
@@ -108,7 +108,7 @@ def rows_table(rows: List[Dict[str, Any]], meta: Dict[str, Any]) -> pa.Table:
     null values are alike, so rows read back from the file give the same table as the rows
     first journalled.
     """
-    names: Dict[str, None] = {"point": None}
+    names: dict[str, None] = {"point": None}
     for row in rows:
         names.update((k, None) for k, v in row.items() if v is not None and k not in TAIL)
     names.update(dict.fromkeys(sorted({k for r in rows for k in r} - set(names) - set(TAIL))))
@@ -123,7 +123,7 @@ def rows_table(rows: List[Dict[str, Any]], meta: Dict[str, Any]) -> pa.Table:
     return pa.table(columns).replace_schema_metadata(metadata)
 
 
-def _file_rows(path: Path, meta: Dict[str, Any]) -> Dict[int, dict]:
+def _file_rows(path: Path, meta: dict[str, Any]) -> dict[int, dict]:
     """The rows of a sweep file by point, with JSON-text columns decoded."""
     encoded = list(meta.get("json_columns", []))
     rows = {}
@@ -135,7 +135,7 @@ def _file_rows(path: Path, meta: Dict[str, Any]) -> Dict[int, dict]:
     return rows
 
 
-def _meta(path: Path) -> Dict[str, Any]:
+def _meta(path: Path) -> dict[str, Any]:
     """The ``ilc_sweep`` metadata of ``path``, or :class:`OutputPathError` if it has none."""
     foreign = OutputPathError(
         f"{path} exists and is not a sweep file; move it or choose another output name"
@@ -150,7 +150,7 @@ def _meta(path: Path) -> Dict[str, Any]:
     return meta
 
 
-def read_sweep(path) -> Tuple[Dict[str, Any], pa.Table]:
+def read_sweep(path) -> tuple[dict[str, Any], pa.Table]:
     """``(settings, table)`` of a sweep file: its stored settings, and one row per finished
     point sorted by ``point`` (``table.to_pylist()`` gives dicts; columns of mixed kinds are
     JSON text). A running or killed sweep's file holds the rows of its last rewrite. Raises
@@ -208,7 +208,7 @@ def _replace_atomic(path: Path, write) -> None:
     _fsync_dir(path.parent)
 
 
-def _read_journal(path: Path, fd: int, settings: Dict[str, Any]) -> Tuple[Dict[int, dict], int]:
+def _read_journal(path: Path, fd: int, settings: dict[str, Any]) -> tuple[dict[int, dict], int]:
     """The rows of the journal open as ``fd``, and the length of its intact lines."""
     with os.fdopen(os.dup(fd), "rb") as fh:
         data = fh.read()
@@ -231,7 +231,7 @@ def _read_journal(path: Path, fd: int, settings: Dict[str, Any]) -> Tuple[Dict[i
     return rows, end
 
 
-def _check_settings(path: Path, stored: Any, settings: Dict[str, Any]) -> None:
+def _check_settings(path: Path, stored: Any, settings: dict[str, Any]) -> None:
     found = difference(stored, settings)
     if found:
         raise InputError(f"{path} holds a sweep with other settings ({found}); use another file")
@@ -246,7 +246,7 @@ class SweepStore:
     def __init__(
         self,
         path: Path,
-        settings: Dict[str, Any],
+        settings: dict[str, Any],
         fd: int,
         rows,
         flush_every: float,
@@ -258,15 +258,15 @@ class SweepStore:
         self.path, self.settings = path, settings
         self.journal = journal_path(path)
         self.flush_every = float(flush_every)
-        self._fd: Optional[int] = fd
-        self._rows: Dict[int, dict] = rows
+        self._fd: int | None = fd
+        self._rows: dict[int, dict] = rows
         self._fresh = fresh  # no files before this run: if it adds nothing, it leaves none
         self._dirty = dirty  # rows that the Parquet file lacks
         self._complete_on_disk = complete_on_disk
         self._next_flush = time.monotonic() + self.flush_every
 
     @classmethod
-    def open(cls, path, settings: Dict[str, Any], flush_every: float = 5.0) -> "SweepStore":
+    def open(cls, path, settings: dict[str, Any], flush_every: float = 5.0) -> SweepStore:
         """Check ``path``, then load or start the sweep of these settings.
 
         Parameters
@@ -288,7 +288,7 @@ class SweepStore:
         """
         path = check_output(path)
         settings = canonical(settings)
-        rows: Dict[int, dict] = {}
+        rows: dict[int, dict] = {}
         meta = _meta(path) if path.exists() else None
         if meta is not None:
             _check_settings(path, meta["settings"], settings)
@@ -331,11 +331,11 @@ class SweepStore:
     def __len__(self) -> int:
         return len(self._rows)
 
-    def rows(self) -> List[Dict[str, Any]]:
+    def rows(self) -> list[dict[str, Any]]:
         """The finished rows, sorted by ``point``."""
         return [self._rows[i] for i in sorted(self._rows)]
 
-    def add(self, row: Dict[str, Any]) -> None:
+    def add(self, row: dict[str, Any]) -> None:
         """Journal one finished point (``row["point"]``, its index) and keep it; rewrite the
         Parquet file if the last rewrite is ``flush_every`` seconds old."""
         if self._fd is None:
