@@ -74,6 +74,10 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 ROOT = Path(__file__).resolve().parents[1]
 ACCURACIES = (1e-4, 1e-6, 1e-8, 1e-10, 1e-12)
@@ -315,7 +319,7 @@ def _ours_modules():
     return generated, simulate_step, fixed_point, SimulationOptions
 
 
-def reference_step(model, x0, params, t_guess):
+def reference_step(model: WalkerModel, x0, params, t_guess):
     """The tight reference: DOP853 at ``REFERENCE_TOL`` to the heel strike, then our impact."""
     import numpy as np
     from scipy.integrate import solve_ivp
@@ -350,7 +354,7 @@ def reference_step(model, x0, params, t_guess):
     return t_imp, x_pre, x_post, states
 
 
-def our_integrators(model, SimulationOptions, simulate_step, x0, params):
+def our_integrators(model: WalkerModel, SimulationOptions, simulate_step, x0, params):
     """Which error-controlled path ``simulate_step`` offers: ``"rtol"`` when it accepts and
     honours ``SimulationOptions(rtol=...)`` for a passive step, else ``None`` (and why)."""
     import numpy as np

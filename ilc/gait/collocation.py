@@ -28,6 +28,7 @@ CasADi (exact Hessians for IPOPT).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -36,12 +37,15 @@ from ilc.errors import InputError
 from ilc.sim.multiphase import HEEL_STRIKE, first_phase
 from ilc.sim.steps import SimulationOptions
 
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
 COT_REGULARISATION = 1e-3  # weight of the torque-squared term in the cost-of-transport cost
 ARM_MARGIN = 1e-4  # armed strictly, as the simulator's latch needs
 SCUFF_SLOPE = 10.0  # behind the stance foot the foot may dip by 10 x its distance behind
 
 
-def cycle_order(model) -> list[dict]:
+def cycle_order(model: WalkerModel) -> list[dict]:
     """The phases in the order a step visits them, from the phase after the heel strike."""
     by_name = {ph["name"]: ph for ph in model.cycle}
     order, name = [], first_phase(model)
@@ -63,18 +67,26 @@ def cycle_order(model) -> list[dict]:
 EXPAND_MAX_COORDINATES = 3
 
 
-def expand_graphs(model) -> bool:
+def expand_graphs(model: WalkerModel) -> bool:
+    """Whether the NLP's CasADi graphs are expanded to scalar form (few coordinates only)."""
     return model.n_q <= EXPAND_MAX_COORDINATES
 
 
-def memory_estimate(model, options) -> float:
+def memory_estimate(model: WalkerModel, options) -> float:
     """Bytes the NLP needs, roughly (measured: kneed walker expanded 2.5 MB per interval,
     RABBIT unexpanded 75 MB in all), for the budget check before building it."""
     per_interval = 3e6 if expand_graphs(model) else 3e5
     return 1e8 + per_interval * options.intervals * len(cycle_order(model))
 
 
-def coordinate_index(model, name: str) -> int:
+def coordinate_index(model: WalkerModel, name: str) -> int:
+    """The index of the coordinate ``name`` in ``model.coordinates``.
+
+    Raises
+    ------
+    InputError
+        If the model has no such coordinate (named in a joint limit).
+    """
     if name not in model.coordinates:
         raise InputError(
             f"joint limits: {model.name} has no coordinate {name!r}; "
@@ -105,7 +117,7 @@ class GaitNLP:
     holds the decision variables per phase.
     """
 
-    def __init__(self, model, params: dict[str, float], targets, options):
+    def __init__(self, model: WalkerModel, params: dict[str, float], targets, options):
         self.model, self.targets, self.options = model, targets, options
         self.params = model.params(**params)
         p = ca.DM(model.param_vector(**params))

@@ -7,18 +7,23 @@ the knot states ``X`` (``n_x x (N + 1)``), midpoints ``Xm`` (``n_x x N``), torqu
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ilc.errors import InputError
 from ilc.gait.collocation import cycle_order
 from ilc.sim.hybrid import SimulationOptions, simulate_step
 
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
 
 def _resample(t: np.ndarray, x: np.ndarray, times: np.ndarray) -> np.ndarray:
     return np.array([np.interp(times, t, x[:, i]) for i in range(x.shape[1])])
 
 
-def from_step(model, step, intervals: int) -> list[dict[str, np.ndarray]]:
+def from_step(model: WalkerModel, step, intervals: int) -> list[dict[str, np.ndarray]]:
     """The guess of a recorded step (``Step.t``, ``Step.x`` and its ``events``)."""
     if step.t is None:
         raise InputError("the guess step needs a recorded trajectory (record_trajectory=True)")
@@ -56,7 +61,7 @@ def from_step(model, step, intervals: int) -> list[dict[str, np.ndarray]]:
     return out
 
 
-def passive_guess(model, params, intervals: int, state) -> list[dict[str, np.ndarray]]:
+def passive_guess(model: WalkerModel, params, intervals: int, state) -> list[dict[str, np.ndarray]]:
     """Simulate one passive step from ``state`` and resample it (see :func:`from_step`)."""
     step = simulate_step(
         model, state, params=params, options=SimulationOptions(record_trajectory=True)
@@ -65,7 +70,7 @@ def passive_guess(model, params, intervals: int, state) -> list[dict[str, np.nda
 
 
 def interpolated_guess(
-    model, q_start: np.ndarray, period: float, intervals: int
+    model: WalkerModel, q_start: np.ndarray, period: float, intervals: int
 ) -> list[dict[str, np.ndarray]]:
     """Configurations interpolated linearly over the step, from ``q_start`` (just after the
     heel strike) to the same configuration in the old labels (just before the next one).
@@ -98,14 +103,14 @@ def interpolated_guess(
     return out
 
 
-def _heel_relabel(model) -> np.ndarray:
+def _heel_relabel(model: WalkerModel) -> np.ndarray:
     """``R`` of the heel strike, read from ``impact`` on a state at rest: ``q+ = R q-``."""
     n = model.n_q
     cols = [model.impact(np.concatenate([e, np.zeros(n)]))[:n] for e in np.eye(n)]
     return np.array(cols).T
 
 
-def standing_start(model, params, step_length: float) -> np.ndarray:
+def standing_start(model: WalkerModel, params, step_length: float) -> np.ndarray:
     """A post-impact configuration with the feet ``step_length`` apart on the ground: the
     least-squares-smallest change of the upright equilibrium that puts the swing foot there
     (damped Gauss-Newton on the generated ``swing_foot``; coordinates locked at the heel

@@ -12,12 +12,16 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc.errors import InputError
 from ilc.gait.targets import GaitTargets
 from ilc.sim.inputs import PiecewiseConstant
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 FORMAT = "ilc-gait/1"
 
@@ -92,6 +96,8 @@ class GaitResult:
         return PiecewiseConstant(self.breakpoints, self.u)
 
     def to_json(self) -> dict:
+        """The result as JSON-ready plain data (non-finite numbers as ``None``)."""
+
         def num(v):
             return None if not math.isfinite(v) else float(v)
 
@@ -123,12 +129,13 @@ class GaitResult:
         }
 
     def save(self, path) -> Path:
+        """Write :meth:`to_json` to ``path`` (JSON); return the path."""
         path = Path(path)
         path.write_text(json.dumps(self.to_json(), indent=1) + "\n")
         return path
 
     @classmethod
-    def load(cls, path, model=None, params=None) -> GaitResult:
+    def load(cls, path, model: WalkerModel | None = None, params=None) -> GaitResult:
         """Read a saved gait; with ``model``, check it belongs to it: its name, shapes and
         every parameter against ``model.params(**params)`` (default: the model's defaults).
 
@@ -191,7 +198,7 @@ class GaitResult:
         if len(self.phases) != len(self.u) or not all(isinstance(p, str) for p in self.phases):
             raise InputError(f"{path}: phases must name the phase of every interval")
 
-    def check(self, model, params=None) -> None:
+    def check(self, model: WalkerModel, params=None) -> None:
         """Raise InputError unless this gait is of ``model`` with ``model.params(**params)``
         (default: the model's defaults), parameter by parameter."""
         if model.name != self.model:

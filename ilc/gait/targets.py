@@ -33,7 +33,8 @@ class GaitTargets:
         if self.speed is not None and self.step_length is not None:
             raise InputError("give a speed or a step length, not both")
 
-    def to_json(self):
+    def to_json(self) -> dict:
+        """The targets as JSON-ready plain data (``None`` where not set)."""
         return {"period": self.period, "step_length": self.step_length, "speed": self.speed}
 
 

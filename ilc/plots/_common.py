@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -14,6 +15,9 @@ import numpy as np  # noqa: E402
 from matplotlib.ticker import FuncFormatter, LogLocator, NullLocator  # noqa: E402
 
 from ilc.errors import InputError, OutputPathError  # noqa: E402
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 DPI = 110
 STANCE_COLOUR = "tab:blue"  # the stance leg, solid, in stick diagrams and animations
@@ -118,12 +122,12 @@ class StickFigure:
         return np.concatenate([self.stance, self.swing, self.torso])
 
 
-def has_skeleton(model) -> bool:
+def has_skeleton(model: WalkerModel) -> bool:
     """Whether ``model`` declares a skeleton (knees, torso) to draw."""
     return "skeleton" in getattr(model, "function_names", ())
 
 
-def skeleton_points(model, q: np.ndarray, params: dict) -> tuple[np.ndarray, tuple]:
+def skeleton_points(model: WalkerModel, q: np.ndarray, params: dict) -> tuple[np.ndarray, tuple]:
     """Ground-frame points ``(n, k, 2)`` of the configurations ``q`` ``(n, n_q)`` and their
     layout ``(hip_row, torso_end)``: rows ``0..hip_row`` are the stance side, a torso
     (rows ``hip_row..torso_end``, which end at the hip again) follows when ``torso_end`` is
@@ -145,7 +149,9 @@ def skeleton_points(model, q: np.ndarray, params: dict) -> tuple[np.ndarray, tup
     return pts, (hip_row, later[0] if later else None)
 
 
-def stick_figures(model, q: np.ndarray, params: dict, origin: float = 0.0) -> list[StickFigure]:
+def stick_figures(
+    model: WalkerModel, q: np.ndarray, params: dict, origin: float = 0.0
+) -> list[StickFigure]:
     """The :class:`StickFigure` of each configuration ``q`` ``(n, n_q)`` (or one ``(n_q,)``)
     whose stance foot is ``origin`` metres along the ground; ``params["slope"]`` tilts it."""
     pts, (hip_row, torso_end) = skeleton_points(model, q, params)
@@ -162,7 +168,7 @@ def stick_figures(model, q: np.ndarray, params: dict, origin: float = 0.0) -> li
 
 
 def step_figures(
-    model, step, params, origin: float, idx: np.ndarray | None = None
+    model: WalkerModel, step, params, origin: float, idx: np.ndarray | None = None
 ) -> list[StickFigure]:
     """:func:`stick_figures` of the recorded samples ``idx`` (default all) of ``step``."""
     if step.x is None:

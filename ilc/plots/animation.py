@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -22,11 +23,14 @@ from ilc.plots._common import (  # noqa: E402
     step_origins,
 )
 
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
 __all__ = ["animate_walk"]
 GIF_DPI = 70
 
 
-def _frames(model, walk, params: dict, frames_per_step: int):
+def _frames(model: WalkerModel, walk, params: dict, frames_per_step: int):
     """``(StickFigure, step number)`` of every frame, world coordinates."""
     origins = step_origins(walk)
     out = []
@@ -47,7 +51,7 @@ def _frames(model, walk, params: dict, frames_per_step: int):
 
 
 def animate_walk(
-    model, walk, params, path, title: str = "", frames_per_step: int = 8, fps: int = 20
+    model: WalkerModel, walk, params, path, title: str = "", frames_per_step: int = 8, fps: int = 20
 ) -> Path:
     """Write a GIF of the walker over the steps of ``walk``; return its path.
 

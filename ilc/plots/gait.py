@@ -9,6 +9,7 @@ phase boundaries (events) as vertical lines.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -20,6 +21,9 @@ from ilc.plots._common import finish  # noqa: E402
 from ilc.plots.joints import joint_phase_portraits  # noqa: E402
 from ilc.plots.stick import stick_diagram  # noqa: E402
 from ilc.sim.hybrid import SimulationOptions, walk  # noqa: E402
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 __all__ = ["gait_figures", "gait_torques", "gait_angles", "torque_staircase"]
 
@@ -49,14 +53,14 @@ def torque_staircase(names, breakpoints, u, path, title: str, event_times=None) 
     return finish(fig, ax, path, title, "time in the step (s)", "torque (N m)")
 
 
-def gait_torques(model, result, path, title: str) -> Path:
+def gait_torques(model: WalkerModel, result, path, title: str) -> Path:
     """Each input's torque over the step, held on the optimiser's intervals."""
     return torque_staircase(
         model.input_names, result.breakpoints, result.u, path, title, result.event_times
     )
 
 
-def gait_angles(model, result, path, title: str) -> Path:
+def gait_angles(model: WalkerModel, result, path, title: str) -> Path:
     """Each coordinate over the step, at the collocation knots."""
     fig, ax = plt.subplots(figsize=(6.5, 4))
     for i, name in enumerate(model.coordinates):
@@ -65,7 +69,7 @@ def gait_angles(model, result, path, title: str) -> Path:
     return finish(fig, ax, path, title, "time in the step (s)", "angle (rad)")
 
 
-def gait_figures(model, result, plot_dir, tag: str, steps: int = 3) -> list[Path]:
+def gait_figures(model: WalkerModel, result, plot_dir, tag: str, steps: int = 3) -> list[Path]:
     """``gait_torques.png``, ``gait_angles.png``, ``gait_stick.png`` and ``gait_joints.png``.
 
     The stick diagram and portraits replay ``steps`` steps of the gait's torques (an open-loop

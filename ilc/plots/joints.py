@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -16,6 +17,9 @@ from matplotlib.lines import Line2D  # noqa: E402
 
 from ilc.errors import InputError  # noqa: E402
 from ilc.plots._common import save  # noqa: E402
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 __all__ = ["joint_phase_portraits", "event_points"]
 MAX_STEP_LEGEND = 8  # more steps than this: a colour bar instead of one legend entry each
@@ -54,7 +58,7 @@ def _grid(n: int) -> tuple[int, int]:
     return math.ceil(n / cols), cols
 
 
-def joint_phase_portraits(model, walk, path, title: str) -> Path:
+def joint_phase_portraits(model: WalkerModel, walk, path, title: str) -> Path:
     """One panel per coordinate of ``model``: ``q_i`` (rad) against ``dq_i`` (rad/s), every
     step of ``walk`` overlaid (coloured by step); saved to ``path``.
 

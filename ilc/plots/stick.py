@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -19,6 +20,9 @@ from ilc.plots._common import (
     step_origins,
     stick_figures,
 )
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 
 def _draw_figure(ax, fig, lw, alpha) -> None:
@@ -46,7 +50,7 @@ def snapshot_indices(step, snapshots: int) -> np.ndarray:
     return np.unique(np.linspace(0, len(step.x) - 1, snapshots).astype(int))
 
 
-def _draw_steps(ax, model, walk, params, which, origins, snapshots, lw=1.6) -> None:
+def _draw_steps(ax, model: WalkerModel, walk, params, which, origins, snapshots, lw=1.6) -> None:
     """Snapshots of the steps ``which``; later snapshots of a step are drawn darker."""
     alphas = np.linspace(0.3, 1.0, snapshots)
     for k in which:
@@ -62,7 +66,7 @@ def _ground(ax, slope, start, end) -> None:
     ax.plot(ends[:, 0], ends[:, 1], "k-", lw=1)
 
 
-def _legend(ax, model, params) -> None:
+def _legend(ax, model: WalkerModel, params) -> None:
     handles = [
         Line2D([], [], color=STANCE_COLOUR, ls="-", lw=1.6, label="stance leg"),
         Line2D([], [], color=SWING_COLOUR, ls=":", lw=1.6, label="swing leg"),
@@ -84,7 +88,7 @@ def _legend(ax, model, params) -> None:
 
 
 def stick_diagram(
-    model,
+    model: WalkerModel,
     walk,
     params: dict,
     path,
