@@ -8,7 +8,8 @@ An object is checked where it is defined (its ``__module__``), not where it is r
 
 * Public: a name without a leading underscore. Every public function, class, method and
   property needs a docstring; a method that overrides a documented one inherits its
-  docstring (:func:`inspect.getdoc`). Every module whose own name is public needs one too,
+  docstring (:func:`inspect.getdoc`), a class does not (nor counts the ``Name(field, ...)``
+  line that ``dataclass`` writes for a class without one). Every module whose own name is public needs one too,
   and so does every package (its ``__init__``).
 * Stale parameters: where an object's own docstring has a NumPy ``Parameters`` (or ``Other
   Parameters``) section, every name it documents must be a parameter of its signature (for
@@ -138,9 +139,26 @@ def _class_members(cls, where: str, out: list[str]) -> None:
             _check_class(raw, f"{where}.{name}", out)
 
 
+def own_class_doc(cls) -> str | None:
+    """The docstring ``cls`` itself has: not a base class's, not the one ``dataclass`` or
+    ``namedtuple`` write (``Name(field, ...)``) for a class without one."""
+    doc = vars(cls).get("__doc__")
+    if not doc or not doc.strip():
+        return None
+    if "\n" not in doc.strip() and doc.startswith(f"{cls.__name__}("):
+        return None
+    return doc
+
+
 def _check_class(cls, where: str, out: list[str]) -> None:
-    """Check the class ``cls`` (docstring, stale parameters) and its members."""
-    _check(where, cls, cls, out)
+    """Check the class ``cls`` (its own docstring, stale parameters) and its members."""
+    doc = own_class_doc(cls)
+    if doc is None:
+        out.append(f"{where}: no docstring")
+    else:
+        stale = stale_parameters(cls, doc)
+        if stale:
+            out.append(f"{where}: documents parameters not in its signature: {', '.join(stale)}")
     _class_members(cls, where, out)
 
 
@@ -204,6 +222,23 @@ def test_the_parameter_reader_reads_numpy_sections():
         pass
 
     assert stale_parameters(f, doc) == ["flag"]
+
+
+def test_a_class_needs_its_own_docstring():
+    import dataclasses
+
+    @dataclasses.dataclass
+    class Bare:
+        a: int
+
+    class Documented:
+        """Documented."""
+
+    class Child(Documented):
+        pass
+
+    assert own_class_doc(Bare) is None and own_class_doc(Child) is None
+    assert own_class_doc(Documented) == "Documented."
 
 
 if __name__ == "__main__":

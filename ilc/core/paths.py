@@ -1,14 +1,18 @@
-"""Output paths checked before any computation starts.
+"""Output paths checked before any computation starts, and files replaced atomically.
 
-Every command that writes files calls one of these first, so that a bad path fails in one
-line before minutes of work, not in a traceback after them. Paths are :class:`pathlib.Path`
-throughout; an empty path is always refused (it would otherwise mean the current folder, or
-``/`` once joined as text).
+Every command that writes files calls one of the checks first, so that a bad path fails in
+one line before minutes of work, not in a traceback after them. Paths are
+:class:`pathlib.Path` throughout; an empty path is always refused (it would otherwise mean the
+current folder, or ``/`` once joined as text). :func:`replace_atomic` writes a file so that a
+kill or a power cut leaves either the old file or the new one, never a torn one.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
+import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 from ilc.errors import OutputPathError
@@ -17,12 +21,14 @@ PathLike = str | os.PathLike
 
 
 def _as_path(path: PathLike, what: str) -> Path:
+    """``path`` as a :class:`~pathlib.Path` (``~`` expanded), refusing an empty one."""
     if path is None or (isinstance(path, str) and not path.strip()):
         raise OutputPathError(f"{what} must be a non-empty path")
     return Path(path).expanduser()
 
 
 def _nearest_existing(path: Path) -> Path:
+    """``path`` or its nearest ancestor that exists."""
     p = path.absolute()
     while not p.exists() and p != p.parent:
         p = p.parent
@@ -81,4 +87,65 @@ def ensure_dir(path: Path, what: str = "output folder") -> Path:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputPathError(f"cannot create {what} {path}: {exc.strerror or exc}") from None
+    return path
+
+
+def fsync_dir(folder: PathLike) -> None:
+    """Flush ``folder``'s entries to disk (after a rename in it, so that the rename lasts).
+
+    Silently nothing where folders cannot be opened (Windows): the rename is atomic anyway.
+    """
+    with contextlib.suppress(OSError):
+        fd = os.open(folder, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+def replace_atomic(
+    path: PathLike,
+    write: Callable[[str], object],
+    suffix: str = "",
+    mode: int | None = None,
+) -> Path:
+    """Replace the file ``path`` atomically by what ``write`` writes.
+
+    ``write(tmp)`` writes a temporary file ``tmp`` (a str) beside ``path``; it is flushed to
+    disk (``fsync``), renamed over ``path`` (:func:`os.replace`), and the folder is flushed
+    too. Readers see the old file or the new one, never a torn one; if ``write`` or the rename
+    fails, the temporary file is removed and ``path`` is untouched.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        The file to write (its folder must exist).
+    write : callable
+        ``write(tmp)`` writes the new content to the file named ``tmp``.
+    suffix : str
+        The end of the temporary file's name (``.{name}.XXXX{suffix}``), so that orphans of
+        a killed writer can be found.
+    mode : int, optional
+        The new file's permission bits (default: the temporary file's, owner read/write).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        if mode is not None:
+            os.chmod(tmp, mode)
+        write(tmp)
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    fsync_dir(path.parent)
     return path

@@ -102,6 +102,9 @@ def _smooth_min0(v, eps=1e-4):
 
 @dataclass
 class PhaseVariables:
+    """The decision variables of one phase: knot states ``X`` (n_x, N+1), midpoint states
+    ``Xm`` (n_x, N), torques ``U`` (n_u, N) and duration ``T``, ending at ``event``."""
+
     name: str
     event: str
     X: ca.MX

@@ -20,7 +20,6 @@ from __future__ import annotations
 import contextlib
 import json
 import os
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -29,6 +28,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ilc.core.jsonio import finite_or_none
+from ilc.core.paths import fsync_dir, replace_atomic
 from ilc.errors import InputError, OutputPathError
 
 try:
@@ -182,30 +182,14 @@ def check_output(path) -> Path:
     return p
 
 
-def _fsync_dir(folder: Path) -> None:
-    with contextlib.suppress(OSError):  # not everywhere (Windows); the rename stays atomic
-        fd = os.open(folder, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-
-
 def _replace_atomic(path: Path, write) -> None:
-    """``write(tmp)`` to a temporary file beside ``path``, fsync it, rename it to ``path``."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=_TMP_SUFFIX, dir=path.parent)
-    os.close(fd)
-    try:
-        os.chmod(tmp, 0o666 & ~_UMASK)  # as a plain open() would, not mkstemp's 0600
-        write(tmp)
-        with open(tmp, "rb+") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    _fsync_dir(path.parent)
+    """``write(tmp)`` to a temporary file beside ``path``, fsync it, rename it to ``path``.
+
+    Its permissions are a plain ``open()``'s (``0o666`` less the umask), not ``mkstemp``'s
+    ``0600``; the temporary name ends in ``.sweep-tmp`` so that a killed rewrite's orphan is
+    found and removed on the next open.
+    """
+    replace_atomic(path, write, suffix=_TMP_SUFFIX, mode=0o666 & ~_UMASK)
 
 
 def _read_journal(path: Path, fd: int, settings: dict[str, Any]) -> tuple[dict[int, dict], int]:
@@ -379,7 +363,7 @@ class SweepStore:
             self.flush(complete=complete)
             if complete:
                 self.journal.unlink()
-                _fsync_dir(self.path.parent)
+                fsync_dir(self.path.parent)
         finally:
             os.close(self._fd)
             self._fd = None
