@@ -9,8 +9,8 @@ An object is checked where it is defined (its ``__module__``), not where it is r
 * Public: a name without a leading underscore. Every public function, class, method and
   property needs a docstring; a method that overrides a documented one inherits its
   docstring (:func:`inspect.getdoc`), a class does not (nor counts the ``Name(field, ...)``
-  line that ``dataclass`` writes for a class without one). Every module whose own name is public needs one too,
-  and so does every package (its ``__init__``).
+  line that ``dataclass`` writes for a class without one). Every module whose own name is
+  public needs one too, and so does every package (its ``__init__``).
 * Stale parameters: where an object's own docstring has a NumPy ``Parameters`` (or ``Other
   Parameters``) section, every name it documents must be a parameter of its signature (for
   a class, of :func:`inspect.signature` of the class). A signature with ``**kwargs`` may
