@@ -119,6 +119,7 @@ def drake_parameters(p):
 
 
 def max_abs_diff(x, y):
+    """The largest ``|x_i - y_i|``."""
     return max(abs(float(a) - float(b)) for a, b in zip(x, y, strict=False))
 
 
@@ -134,6 +135,7 @@ def best_of(fn, repeats):
 
 
 def cpu_model():
+    """The CPU's model name (from ``/proc/cpuinfo`` where there is one)."""
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
@@ -145,6 +147,7 @@ def cpu_model():
 
 
 def machine():
+    """The machine the side ran on: platform, CPU and CPU count."""
     return {
         "platform": platform.platform(),
         "machine": platform.machine(),
@@ -154,6 +157,7 @@ def machine():
 
 
 def version(dist):
+    """The installed version of the distribution ``dist`` (``None`` if not installed)."""
     from importlib import metadata
 
     try:
@@ -165,132 +169,189 @@ def version(dist):
 # --- Drake's side ------------------------------------------------------------------------------
 
 
-def drake_side(job):
-    """Time Drake's compass gait for one step from ``job["x0"]`` (ours), every scheme and
-    accuracy; the states come back in our coordinates."""
-    import numpy as np
-    from pydrake.examples import CompassGait
-    from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
-    from pydrake.systems.framework import EventStatus
+class DrakeStep:
+    """Drake's compass gait under a ``Simulator``, reset to ``job["x0"]`` (ours) for each run.
 
-    dp = drake_parameters(job["params"])
-    gamma = dp["slope"]
-    if not gamma > 0:
-        raise SystemExit("Drake's CompassGait walks downhill only: give a negative slope here")
-    plant = CompassGait()
-    sim = Simulator(plant)
-    ctx = sim.get_mutable_context()
-    par = ctx.get_mutable_numeric_parameter(0)
-    for name, value in dp.items():
-        getattr(par, "set_" + name)(value)
-    z0 = np.array(to_drake(job["x0"], gamma))
-    repeats, max_step = job["repeats"], job["max_step"]
+    Parameters
+    ----------
+    job : dict
+        ``params`` (ours), ``x0`` (ours) and ``max_step`` (Drake's largest step, s).
+    """
 
-    def collided(c):
-        # Drake's own witness (CompassGait::FootCollision): at or below zero once it triggered.
+    def __init__(self, job):
+        import numpy as np
+        from pydrake.examples import CompassGait
+        from pydrake.systems.analysis import Simulator
+        from pydrake.systems.framework import EventStatus
+
+        self._event_status = EventStatus  # (imported once: the monitor runs every step)
+        self.dp = drake_parameters(job["params"])
+        self.gamma = gamma = self.dp["slope"]
+        if not gamma > 0:
+            raise SystemExit("Drake's CompassGait walks downhill only: give a negative slope here")
+        self.plant = CompassGait()
+        self.sim = Simulator(self.plant)
+        self.ctx = self.sim.get_mutable_context()
+        par = self.ctx.get_mutable_numeric_parameter(0)
+        for name, value in self.dp.items():
+            getattr(par, "set_" + name)(value)
+        self.z0 = np.array(to_drake(job["x0"], gamma))
+        self.max_step = job["max_step"]
+
+    def collided(self, c) -> bool:
+        """Drake's own witness (CompassGait::FootCollision): at or below zero once it triggered."""
         z = c.get_continuous_state_vector().CopyToVector()
-        return max(2.0 * gamma - z[0] - z[1], z[1] - z[0]) <= 0.0
+        return max(2.0 * self.gamma - z[0] - z[1], z[1] - z[0]) <= 0.0
 
-    def monitor(c):
-        if collided(c):
-            return EventStatus.ReachedTermination(plant, "foot collision")
-        return EventStatus.DidNothing()
+    def monitor(self, c):
+        """The simulator monitor that ends a watched run at the foot collision."""
+        if self.collided(c):
+            return self._event_status.ReachedTermination(self.plant, "foot collision")
+        return self._event_status.DidNothing()
 
-    def reset(scheme, accuracy, watch):
+    def reset(self, scheme, accuracy, watch):
+        """Back to the start state with integrator ``scheme`` at ``accuracy``; return it."""
+        from pydrake.systems.analysis import ResetIntegratorFromFlags
+
+        sim, ctx = self.sim, self.ctx
         ctx.SetAccuracy(accuracy)
-        integrator = ResetIntegratorFromFlags(sim, scheme, max_step)
+        integrator = ResetIntegratorFromFlags(sim, scheme, self.max_step)
         integrator.set_target_accuracy(accuracy)
         ctx.SetTime(0.0)
-        ctx.SetContinuousState(z0)
+        ctx.SetContinuousState(self.z0)
         ctx.get_mutable_discrete_state_vector().SetAtIndex(0, 0.0)  # stance toe
         ctx.SetAbstractState(0, True)  # left leg in stance
         if watch:
-            sim.set_monitor(monitor)
+            sim.set_monitor(self.monitor)
         else:
             sim.clear_monitor()
         return integrator
 
-    def advance(t_stop):
+    def advance(self, t_stop):
+        """Simulate to ``t_stop`` and apply the impact if it is pending there."""
+        self.sim.Initialize()
+        self.sim.AdvanceTo(t_stop)
+        self.sim.AdvancePendingEvents()  # the impact, if it is pending at t_stop
+
+    def state(self):
+        """The current state, in our coordinates."""
+        return from_drake(self.ctx.get_continuous_state_vector().CopyToVector(), self.gamma)
+
+    def watched_impact(self, label, scheme, accuracy, t_max) -> dict:
+        """Stop at Drake's own impact time and read the states either side of it."""
+        sim, ctx = self.sim, self.ctx
+        integrator = self.reset(scheme, accuracy, True)
         sim.Initialize()
-        sim.AdvanceTo(t_stop)
-        sim.AdvancePendingEvents()  # the impact, if it is pending at t_stop
+        status = sim.AdvanceTo(t_max)
+        if not self.collided(ctx) or sim.get_num_unrestricted_updates() != 0:
+            raise RuntimeError(f"Drake {label} {accuracy:g}: no foot collision ({status})")
+        t_impact = ctx.get_time()
+        x_pre = self.state()
+        sim.AdvancePendingEvents()
+        if sim.get_num_unrestricted_updates() != 1:
+            raise RuntimeError(f"Drake {label} {accuracy:g}: the impact was not applied")
+        return {
+            "t_impact": t_impact,
+            "t_stop": t_impact + integrator.get_largest_step_size_taken(),
+            "x_pre": x_pre,
+            "x_post": self.state(),
+            "steps": integrator.get_num_steps_taken(),
+            "derivative_evaluations": integrator.get_num_derivative_evaluations(),
+            "target_accuracy": integrator.get_target_accuracy(),
+        }
 
-    runs = []
-    for label, scheme in SCHEMES:
-        for accuracy in job["accuracies"]:
-            # Watched: stop at Drake's own impact time, read the states either side of it.
-            integrator = reset(scheme, accuracy, True)
-            sim.Initialize()
-            status = sim.AdvanceTo(job["t_max"])
-            if not collided(ctx) or sim.get_num_unrestricted_updates() != 0:
-                raise RuntimeError(f"Drake {label} {accuracy:g}: no foot collision ({status})")
-            t_impact = ctx.get_time()
-            x_pre = from_drake(ctx.get_continuous_state_vector().CopyToVector(), gamma)
-            sim.AdvancePendingEvents()
-            if sim.get_num_unrestricted_updates() != 1:
-                raise RuntimeError(f"Drake {label} {accuracy:g}: the impact was not applied")
-            x_post = from_drake(ctx.get_continuous_state_vector().CopyToVector(), gamma)
-            t_stop = t_impact + integrator.get_largest_step_size_taken()
-            stats = {
-                "steps": integrator.get_num_steps_taken(),
-                "derivative_evaluations": integrator.get_num_derivative_evaluations(),
-                "target_accuracy": integrator.get_target_accuracy(),
-            }
+    def timed_step(self, scheme, accuracy, t_stop, repeats):
+        """``(best time, (impacts, steps))``: the same step, no Python in the loop, to one
+        step past the impact: the step that crosses it (and its witness isolation) is the
+        watched run's; stopping at the impact time instead would shorten that step and the
+        isolation with it."""
 
-            def watched(s=scheme, a=accuracy):
-                reset(s, a, True)
-                advance(job["t_max"])
-
-            # Timed: the same step, no Python in the loop, to one step past the impact: the
-            # step that crosses it (and its witness isolation) is the watched run's; stopping
-            # at the impact time instead would shorten that step and the isolation with it.
-            def timed(s=scheme, a=accuracy):
-                reset(s, a, False)
-                advance(t_stop)
-                return (
-                    sim.get_num_unrestricted_updates(),
-                    sim.get_integrator().get_num_steps_taken(),
-                )
-
-            best, (n_impacts, timed_steps) = best_of(timed, repeats)
-            if n_impacts != 1:
-                raise RuntimeError(f"Drake {label} {accuracy:g}: unwatched run missed the impact")
-            best_watched, _ = best_of(watched, max(1, repeats // 2))
-
-            # A walk: n steps in one AdvanceTo (the limit cycle is stable), per step.
-            t_walk = (job["walk_steps"] - 0.5) * t_impact
-
-            def walked(s=scheme, a=accuracy):
-                reset(s, a, False)
-                sim.Initialize()
-                sim.AdvanceTo(t_walk)
-                return sim.get_num_unrestricted_updates()
-
-            walk_time, n_walk = best_of(walked, job["walk_repeats"])
-            if n_walk != job["walk_steps"] - 1:
-                raise RuntimeError(f"Drake {label} {accuracy:g}: {n_walk} impacts in the walk")
-            runs.append(
-                {
-                    "integrator": label,
-                    "scheme": scheme,
-                    "accuracy": accuracy,
-                    "time": best,
-                    "time_watched": best_watched,
-                    "time_per_step_walk": walk_time * t_impact / t_walk,
-                    "t_impact": t_impact,
-                    "t_stop": t_stop,
-                    "timed_steps": timed_steps,
-                    "x_pre": x_pre,
-                    "x_post": x_post,
-                    **stats,
-                }
+        def timed():
+            self.reset(scheme, accuracy, False)
+            self.advance(t_stop)
+            return (
+                self.sim.get_num_unrestricted_updates(),
+                self.sim.get_integrator().get_num_steps_taken(),
             )
+
+        return best_of(timed, repeats)
+
+    def watched_time(self, scheme, accuracy, t_max, repeats) -> float:
+        """The best time of the watched run (a Python monitor call per step)."""
+
+        def watched():
+            self.reset(scheme, accuracy, True)
+            self.advance(t_max)
+
+        return best_of(watched, repeats)[0]
+
+    def timed_walk(self, scheme, accuracy, t_walk, repeats):
+        """``(best time, impacts)`` of one ``AdvanceTo(t_walk)`` from the start."""
+
+        def walked():
+            self.reset(scheme, accuracy, False)
+            self.sim.Initialize()
+            self.sim.AdvanceTo(t_walk)
+            return self.sim.get_num_unrestricted_updates()
+
+        return best_of(walked, repeats)
+
+    def run(self, label, scheme, accuracy, job) -> dict:
+        """One Drake run: integrator ``scheme`` at ``accuracy``, watched, timed and walked."""
+        repeats = job["repeats"]
+        watched = self.watched_impact(label, scheme, accuracy, job["t_max"])
+        t_impact, t_stop = watched["t_impact"], watched["t_stop"]
+        best, (n_impacts, timed_steps) = self.timed_step(scheme, accuracy, t_stop, repeats)
+        if n_impacts != 1:
+            raise RuntimeError(f"Drake {label} {accuracy:g}: unwatched run missed the impact")
+        best_watched = self.watched_time(scheme, accuracy, job["t_max"], max(1, repeats // 2))
+        # A walk: n steps in one AdvanceTo (the limit cycle is stable), per step.
+        t_walk = (job["walk_steps"] - 0.5) * t_impact
+        walk_time, n_walk = self.timed_walk(scheme, accuracy, t_walk, job["walk_repeats"])
+        if n_walk != job["walk_steps"] - 1:
+            raise RuntimeError(f"Drake {label} {accuracy:g}: {n_walk} impacts in the walk")
+        return {
+            "integrator": label,
+            "scheme": scheme,
+            "accuracy": accuracy,
+            "time": best,
+            "time_watched": best_watched,
+            "time_per_step_walk": walk_time * t_impact / t_walk,
+            "t_impact": t_impact,
+            "t_stop": t_stop,
+            "timed_steps": timed_steps,
+            "x_pre": watched["x_pre"],
+            "x_post": watched["x_post"],
+            "steps": watched["steps"],
+            "derivative_evaluations": watched["derivative_evaluations"],
+            "target_accuracy": watched["target_accuracy"],
+        }
+
+    def rates(self, states) -> list:
+        """Drake's time derivatives at our ``states``, in our coordinates."""
+        import numpy as np
+
+        out = []
+        for x in states:
+            self.ctx.SetContinuousState(np.array(to_drake(x, self.gamma)))
+            zdot = self.plant.EvalTimeDerivatives(self.ctx).CopyToVector()
+            out.append(from_drake(zdot, 0.0))
+        return out
+
+
+def drake_side(job):
+    """Time Drake's compass gait for one step from ``job["x0"]`` (ours), every scheme and
+    accuracy; the states come back in our coordinates."""
+    import numpy as np
+
+    drake = DrakeStep(job)
+    runs = [
+        drake.run(label, scheme, accuracy, job)
+        for label, scheme in SCHEMES
+        for accuracy in job["accuracies"]
+    ]
     # The two models' equations, compared at our states.
-    rates = []
-    for x in job["check_states"]:
-        ctx.SetContinuousState(np.array(to_drake(x, gamma)))
-        zdot = plant.EvalTimeDerivatives(ctx).CopyToVector()
-        rates.append(from_drake(zdot, 0.0))
+    rates = drake.rates(job["check_states"])
     return {
         "runs": runs,
         "rates": rates,
@@ -300,8 +361,8 @@ def drake_side(job):
             "python": platform.python_version(),
         },
         "machine": machine(),
-        "drake_parameters": dp,
-        "max_step": max_step,
+        "drake_parameters": drake.dp,
+        "max_step": drake.max_step,
     }
 
 
@@ -309,6 +370,7 @@ def drake_side(job):
 
 
 def _ours_modules():
+    """What our side needs, imported (the repository put on ``sys.path`` first)."""
     if str(ROOT) not in sys.path:
         sys.path.insert(0, str(ROOT))
     import generated
@@ -369,13 +431,102 @@ def our_integrators(model: WalkerModel, SimulationOptions, simulate_step, x0, pa
     return "rtol", "simulate_step honours rtol (Dormand-Prince 5(4), or 8(5,3) below rtol 1e-8)"
 
 
+def our_runner(choice, model: WalkerModel, x0, params, SimulationOptions, simulate_step):
+    """How our side runs the step for the setting ``choice`` (``"trial"``, ``"rtol"`` or
+    ``"rk4"``).
+
+    Returns
+    -------
+    run : callable
+        ``run(value) -> Step``: one step from ``x0`` at the setting ``value``.
+    walk_options : callable or None
+        ``walk_options(value) -> SimulationOptions`` for the walk (``None``: no walk).
+    ladder : tuple of float
+        The settings, loosest first.
+    method : str
+        What ``run`` is, for the table.
+    """
+    import numpy as np
+
+    if choice == "trial":
+        from ilc.sim.compiled_step import compiled_step
+
+        max_time = SimulationOptions().limits(model, params)[0]
+        u_ff, x_ref = np.zeros((1, model.n_u)), np.zeros((2, model.n_x))
+
+        def run(value):
+            opts = SimulationOptions(rtol=value)
+            return compiled_step(model, x0, u_ff, max_time, x_ref, None, 0.0, params, opts)[0]
+
+        # the trial loop has no walk
+        return run, None, RTOLS, "the compiled trial loop (Dormand-Prince), zero torque"
+    if choice == "rtol":
+
+        def run(value):
+            return simulate_step(model, x0, params=params, options=SimulationOptions(rtol=value))
+
+        def walk_options(value):
+            return SimulationOptions(rtol=value)
+
+        return (
+            run,
+            walk_options,
+            RTOLS,
+            "`simulate_step`, `SimulationOptions(rtol=...)` (Dormand-Prince 5(4), "
+            "or 8(5,3) below rtol 1e-8)",
+        )
+
+    def run(value):
+        return simulate_step(model, x0, params=params, options=SimulationOptions(h=value))
+
+    def walk_options(value):
+        return SimulationOptions(h=value)
+
+    return (
+        run,
+        walk_options,
+        RK4_STEPS,
+        "`simulate_step`, `SimulationOptions(h=...)` (fixed-step RK4)",
+    )
+
+
+def ladder_entry(value, key, run, walk_options, job, model: WalkerModel, x0, params, reference):
+    """One of our settings: its time and errors (``reference``: ``(t_ref, x_post_ref)``), and
+    the time per step of a walk at it; ``{"setting", "failed"}`` if it fails."""
+    from ilc.sim.hybrid import walk
+
+    t_ref, x_post_ref = reference
+    try:
+        best, step = best_of(lambda: run(value), job["repeats"])
+    except Exception as exc:  # reported, not used
+        return {"setting": f"{key}={value:g}", "failed": f"{exc}"}
+    entry = {
+        "setting": f"{key}={value:g}",
+        key: value,
+        "time": best,
+        "error": max_abs_diff(step.x_post, x_post_ref),
+        "t_impact_error": abs(step.t_impact - t_ref),
+    }
+    if walk_options is not None:
+        opts, n = walk_options(value), job["walk_steps"]
+        first = walk(model, x0, 1, params=params, options=opts).steps[0]
+        walk_time, result = best_of(
+            lambda: walk(model, x0, n, params=params, options=opts, keep=1),
+            job["walk_repeats"],
+        )
+        if result.steps_completed == n:
+            entry["time_per_step_walk"] = walk_time / n
+            # The walk's first step is this same step (its error is the one above).
+            entry["walk_first_step_difference"] = max_abs_diff(first.x_post, step.x_post)
+    return entry
+
+
 def ours_side(job):
     """Our fixed point, reference, and a ladder of our settings with times and errors."""
     import numpy as np
+    import scipy
 
     generated, simulate_step, fixed_point, SimulationOptions = _ours_modules()
-    from ilc.sim.hybrid import walk
-
     model = generated.get("compass_gait")
     params = {"slope": job["slope"]}
     full = model.params(**params)
@@ -389,70 +540,15 @@ def ours_side(job):
         choice = available or "rk4"
     elif choice == "rtol" and available != "rtol":
         raise SystemExit(f"--ours rtol: {why}")
-
-    if choice == "trial":
-        from ilc.sim.compiled_step import compiled_step
-
-        max_time = SimulationOptions().limits(model, params)[0]
-        u_ff, x_ref = np.zeros((1, model.n_u)), np.zeros((2, model.n_x))
-
-        def run(value):
-            opts = SimulationOptions(rtol=value)
-            return compiled_step(model, x0, u_ff, max_time, x_ref, None, 0.0, params, opts)[0]
-
-        walk_options = None  # the trial loop has no walk
-        ladder, method = RTOLS, "the compiled trial loop (Dormand-Prince), zero torque"
-    elif choice == "rtol":
-
-        def run(value):
-            return simulate_step(model, x0, params=params, options=SimulationOptions(rtol=value))
-
-        def walk_options(value):
-            return SimulationOptions(rtol=value)
-
-        ladder, method = (
-            RTOLS,
-            "`simulate_step`, `SimulationOptions(rtol=...)` (Dormand-Prince 5(4), "
-            "or 8(5,3) below rtol 1e-8)",
-        )
-    else:
-
-        def run(value):
-            return simulate_step(model, x0, params=params, options=SimulationOptions(h=value))
-
-        def walk_options(value):
-            return SimulationOptions(h=value)
-
-        ladder, method = RK4_STEPS, "`simulate_step`, `SimulationOptions(h=...)` (fixed-step RK4)"
+    run, walk_options, ladder, method = our_runner(
+        choice, model, x0, params, SimulationOptions, simulate_step
+    )
     key = "h" if ladder is RK4_STEPS else "rtol"
-    settings = []
-    for value in ladder:
-        try:
-            best, step = best_of(lambda v=value: run(v), job["repeats"])
-        except Exception as exc:  # reported, not used
-            settings.append({"setting": f"{key}={value:g}", "failed": f"{exc}"})
-            continue
-        entry = {
-            "setting": f"{key}={value:g}",
-            key: value,
-            "time": best,
-            "error": max_abs_diff(step.x_post, x_post_ref),
-            "t_impact_error": abs(step.t_impact - t_ref),
-        }
-        if walk_options is not None:
-            opts, n = walk_options(value), job["walk_steps"]
-            first = walk(model, x0, 1, params=params, options=opts).steps[0]
-            walk_time, result = best_of(
-                lambda o=opts: walk(model, x0, n, params=params, options=o, keep=1),
-                job["walk_repeats"],
-            )
-            if result.steps_completed == n:
-                entry["time_per_step_walk"] = walk_time / n
-                # The walk's first step is this same step (its error is the one above).
-                entry["walk_first_step_difference"] = max_abs_diff(first.x_post, step.x_post)
-        settings.append(entry)
-    import scipy
-
+    reference = (t_ref, x_post_ref)
+    settings = [
+        ladder_entry(value, key, run, walk_options, job, model, x0, params, reference)
+        for value in ladder
+    ]
     return {
         "x0": x0.tolist(),
         "fixed_point_residual": float(fp.residual),
@@ -494,6 +590,7 @@ WORKERS = {"drake": drake_side, "ours": ours_side, "ours-impacts": ours_impacts}
 
 
 def importable(side):
+    """Whether ``side`` (``"drake"`` or ours) can run in this process."""
     try:
         if side == "drake":
             import pydrake.examples  # noqa: F401
@@ -550,7 +647,35 @@ def match(drake_error, settings):
     return None
 
 
+def comparison_row(r, our_post, ours) -> dict:
+    """One table row: the Drake run ``r`` against the loosest of our settings at least as
+    accurate (``our_post``: our impact map at Drake's pre-impact state)."""
+    err = max_abs_diff(r["x_post"], ours["x_post_ref"])
+    mine = match(err, ours["settings"]) or {}
+    walk_ours = mine.get("time_per_step_walk")
+    return {
+        "accuracy": r["accuracy"],
+        "integrator": r["integrator"],
+        "drake_time": r["time"],
+        "drake_time_watched": r["time_watched"],
+        "drake_error": err,
+        "drake_t_impact_error": abs(r["t_impact"] - ours["t_ref"]),
+        "impact_map_difference": max_abs_diff(our_post, r["x_post"]),
+        "drake_steps": r["steps"],
+        "drake_steps_timed": r["timed_steps"],
+        "drake_derivative_evaluations": r["derivative_evaluations"],
+        "our_setting": mine.get("setting"),
+        "our_time": mine.get("time"),
+        "our_error": mine.get("error"),
+        "ratio": r["time"] / mine["time"] if mine else None,
+        "drake_time_per_step_walk": r["time_per_step_walk"],
+        "our_time_per_step_walk": walk_ours,
+        "ratio_walk": r["time_per_step_walk"] / walk_ours if walk_ours else None,
+    }
+
+
 def run(args):
+    """Both sides, run where they can be imported, and their comparison (JSON-ready)."""
     ours_py = interpreter("ours", args.ours_python)
     drake_py = interpreter("drake", args.drake_python)
     slope = math.radians(args.slope_deg)
@@ -585,32 +710,10 @@ def run(args):
         "ours-impacts", {"slope": slope, "x_pre": [r["x_pre"] for r in drake["runs"]]}, ours_py
     )
     ref = ours["x_post_ref"]
-    rows = []
-    for r, our_post in zip(drake["runs"], impacts["x_post"], strict=False):
-        err = max_abs_diff(r["x_post"], ref)
-        mine = match(err, ours["settings"]) or {}
-        walk_ours = mine.get("time_per_step_walk")
-        rows.append(
-            {
-                "accuracy": r["accuracy"],
-                "integrator": r["integrator"],
-                "drake_time": r["time"],
-                "drake_time_watched": r["time_watched"],
-                "drake_error": err,
-                "drake_t_impact_error": abs(r["t_impact"] - ours["t_ref"]),
-                "impact_map_difference": max_abs_diff(our_post, r["x_post"]),
-                "drake_steps": r["steps"],
-                "drake_steps_timed": r["timed_steps"],
-                "drake_derivative_evaluations": r["derivative_evaluations"],
-                "our_setting": mine.get("setting"),
-                "our_time": mine.get("time"),
-                "our_error": mine.get("error"),
-                "ratio": r["time"] / mine["time"] if mine else None,
-                "drake_time_per_step_walk": r["time_per_step_walk"],
-                "our_time_per_step_walk": walk_ours,
-                "ratio_walk": r["time_per_step_walk"] / walk_ours if walk_ours else None,
-            }
-        )
+    rows = [
+        comparison_row(r, our_post, ours)
+        for r, our_post in zip(drake["runs"], impacts["x_post"], strict=False)
+    ]
     rows.sort(key=lambda row: (-row["accuracy"], row["integrator"]))
     rate_diff = max(max_abs_diff(a, b) for a, b in zip(ours["rates"], drake["rates"], strict=False))
     return {
@@ -645,18 +748,22 @@ def run(args):
 
 
 def fmt_time(t):
+    """A time in ms or us (``"-"`` for none)."""
     return "-" if t is None else (f"{t * 1e3:.2f} ms" if t >= 1e-3 else f"{t * 1e6:.0f} us")
 
 
 def fmt_err(e):
+    """An error in one significant digit (``"-"`` for none)."""
     return "-" if e is None else f"{e:.1e}"
 
 
 def fmt_ratio(r):
+    """A ratio as ``"12.3x"`` (``"-"`` for none)."""
     return "-" if r is None else f"{r:.1f}x"
 
 
 def markdown(res):
+    """The comparison ``res`` (:func:`run`) as a Markdown table with its notes."""
     m, o, d = res["machine"], res["ours"], res["drake"]
     n = res["walk_steps"]
     lines = [
@@ -700,6 +807,7 @@ def markdown(res):
 
 
 def parse(argv=None):
+    """The command line's arguments."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--worker", choices=sorted(WORKERS), help=argparse.SUPPRESS)
     ap.add_argument("--drake-python", help="interpreter with pydrake (default: this one)")
@@ -717,6 +825,7 @@ def parse(argv=None):
 
 
 def main(argv=None):
+    """Run the comparison (or, with ``--worker``, one side on a JSON job from stdin)."""
     args = parse(argv)
     if args.worker:
         json.dump(WORKERS[args.worker](json.load(sys.stdin)), sys.stdout)

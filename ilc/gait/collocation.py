@@ -123,91 +123,125 @@ class GaitNLP:
     def __init__(self, model: WalkerModel, params: dict[str, float], targets, options):
         self.model, self.targets, self.options = model, targets, options
         self.params = model.params(**params)
-        p = ca.DM(model.param_vector(**params))
-        fn = model.casadi_function
-        nx, nu, nq = model.n_x, model.n_u, model.n_q
-        N = options.intervals
-        opti = ca.Opti()
-        self.opti = opti
+        self._p = ca.DM(model.param_vector(**params))
+        self._fn = fn = model.casadi_function
+        self.opti = ca.Opti()
         self.expand = expand_graphs(model)
         self.phases: list[PhaseVariables] = []
-        com, mass = fn("center_of_mass"), float(fn("total_mass")(p))
-        self.mass = mass
+        self._com, self.mass = fn("center_of_mass"), float(fn("total_mass")(self._p))
         g, slope = self.params["g"], self.params["slope"]
-        gravity = ca.DM([-g * np.sin(slope), -g * np.cos(slope)])  # docs/conventions.md
-        qs, dqs, us = ca.MX.sym("q", nq), ca.MX.sym("dq", nq), ca.MX.sym("u", nu)
-        xs = ca.vertcat(qs, dqs)
+        self._gravity = ca.DM([-g * np.sin(slope), -g * np.cos(slope)])  # docs/conventions.md
+        nq = model.n_q
+        qs, dqs, us = ca.MX.sym("q", nq), ca.MX.sym("dq", nq), ca.MX.sym("u", model.n_u)
+        self._symbols = (qs, dqs, us, ca.vertcat(qs, dqs))
         input_matrix = fn("input_matrix")
-        joint_rates = ca.Function("w", [xs], [input_matrix(qs, p).T @ dqs])
-        self.joint_rates = joint_rates
+        self.joint_rates = ca.Function("w", [self._symbols[3]], [input_matrix(qs, self._p).T @ dqs])
         # The simulator's own fall height and least step (SimulationOptions.limits).
-        _, min_step, min_hip = SimulationOptions().limits(model, self.params)
+        _, self._min_step, self._min_hip = SimulationOptions().limits(model, self.params)
         torque_cost, work_cost = 0, 0
         for phase in cycle_order(model):
-            event = phase["events"][0]
-            X, Xm = opti.variable(nx, N + 1), opti.variable(nx, N)
-            U, T = opti.variable(nu, N), opti.variable()
-            opti.subject_to(opti.bounded(0.02, T, 5.0))
-            h = T / N
-            dyn = fn(phase["dynamics"])
-            f = dyn.map(N)
-            f0 = f(X[:, :N], U, p)
-            f1 = f(X[:, 1:], U, p)
-            opti.subject_to(Xm == (X[:, :N] + X[:, 1:]) / 2 + h / 8 * (f0 - f1))
-            fm = f(Xm, U, p)
-            opti.subject_to(X[:, 1:] == X[:, :N] + h / 6 * (f0 + 4 * fm + f1))
-            # Ground reaction at the stance foot, at every knot (its torque: the one after it).
-            acc = dyn(xs, us, p)[nq:]
-            jac = ca.jacobian(com(qs, p), qs)
-            a_com = jac @ acc + ca.jacobian(jac @ dqs, qs) @ dqs
-            force = ca.Function("F", [xs, us], [mass * (a_com - gravity)]).map(N + 1)
-            forces = force(X, ca.horzcat(U, U[:, -1]))
-            opti.subject_to(forces[1, :] >= 0)
-            mu = options.friction
-            opti.subject_to(opti.bounded(-mu * forces[1, :], forces[0, :], mu * forces[1, :]))
-            # The hip stays above the simulator's fall height (half its upright height).
-            hips = fn("hip_position").map(N + 1)(X[:nq, :], p)
-            opti.subject_to(hips[1, :] >= min_hip)
-            for name, (lo, hi) in (options.joint_limits or {}).items():
-                i = coordinate_index(model, name)
-                opti.subject_to(opti.bounded(lo, ca.vec(ca.horzcat(X[i, :], Xm[i, :])), hi))
-            if options.torque_limit is not None:
-                limit = options.torque_limit
-                opti.subject_to(opti.bounded(-limit, ca.vec(U), limit))
-            # The swing foot clears the ground once ahead of the stance foot, in every phase.
-            foot = fn("swing_foot").map(N - 1)(X[:nq, 1:N], p)
-            opti.subject_to(
-                foot[1, :] >= options.clearance + SCUFF_SLOPE * _smooth_min0(foot[0, :])
-            )
-            # The event: on its guard at the end, on the armed side before, and armed (as the
-            # simulator arms it) by the last interior knot.
-            guard = fn(event["functions"]["guard"])
-            opti.subject_to(guard(X[:, N], p) == 0)
-            if event["name"] != HEEL_STRIKE:
-                inside = guard.map(N - 1)(X[:, 1:N], p) * (-event["direction"])
-                opti.subject_to(inside >= 0)
-            if phase["monitor"] is not None:
-                arm = fn(phase["monitor"])(X[:, N - 1], p)[2]
-            else:  # one-phase walkers: the heel strike arms with the swing foot ahead
-                arm = fn("swing_foot")(X[:nq, N - 1], p)[0]
-            threshold = min_step if event["name"] == HEEL_STRIKE else 0.0
-            opti.subject_to(arm >= threshold + ARM_MARGIN)
-            # No joint turns over.
-            opti.subject_to(opti.bounded(-np.pi, ca.vec(X[:nq, :]), np.pi))
-            torque_cost = torque_cost + h * ca.sumsqr(U)
-            if options.cost == "cost-of-transport":
-                # Slacks P >= u w, P >= 0 at the start, middle and end of every interval
-                # (Simpson's weights): positive work cannot hide between sample points.
-                rate = joint_rates.map(N)
-                work = 0
-                for states, weight in ((X[:, :N], 1), (Xm, 4), (X[:, 1:], 1)):
-                    power = opti.variable(nu, N)
-                    opti.subject_to(ca.vec(power) >= 0)  # (matrix inequalities: not elementwise)
-                    opti.subject_to(ca.vec(power - U * rate(states)) >= 0)
-                    work = work + weight * ca.sum1(ca.sum2(power))
-                work_cost = work_cost + h / 6 * work
-            self.phases.append(PhaseVariables(phase["name"], event["name"], X, Xm, U, T))
-        # Resets between phases and periodicity through the heel strike.
+            torque, work = self._add_phase(phase)
+            torque_cost, work_cost = torque_cost + torque, work_cost + work
+        self._join_phases()
+        self._add_targets()
+        self._set_cost(torque_cost, work_cost)
+        self._set_solver()
+
+    # -- the NLP, piece by piece (in this order: it is the order of IPOPT's constraints) ----
+    def _add_phase(self, phase: dict):
+        """One phase's variables and constraints; returns its ``(torque, work)`` cost terms."""
+        opti, model, N = self.opti, self.model, self.options.intervals
+        event = phase["events"][0]
+        X, Xm = opti.variable(model.n_x, N + 1), opti.variable(model.n_x, N)
+        U, T = opti.variable(model.n_u, N), opti.variable()
+        opti.subject_to(opti.bounded(0.02, T, 5.0))
+        h = T / N
+        dyn = self._fn(phase["dynamics"])
+        self._collocation(dyn, X, Xm, U, h)
+        self._ground_reaction(dyn, X, U)
+        self._path_limits(X, Xm, U)
+        self._event(phase, event, X)
+        torque = h * ca.sumsqr(U)
+        work = self._work(X, Xm, U, h) if self.options.cost == "cost-of-transport" else 0
+        self.phases.append(PhaseVariables(phase["name"], event["name"], X, Xm, U, T))
+        return torque, work
+
+    def _collocation(self, dyn, X, Xm, U, h) -> None:
+        """Hermite-Simpson defects of the phase dynamics ``dyn`` on every interval."""
+        N, p = self.options.intervals, self._p
+        f = dyn.map(N)
+        f0 = f(X[:, :N], U, p)
+        f1 = f(X[:, 1:], U, p)
+        self.opti.subject_to(Xm == (X[:, :N] + X[:, 1:]) / 2 + h / 8 * (f0 - f1))
+        fm = f(Xm, U, p)
+        self.opti.subject_to(X[:, 1:] == X[:, :N] + h / 6 * (f0 + 4 * fm + f1))
+
+    def _ground_reaction(self, dyn, X, U) -> None:
+        """The stance foot's normal force ``>= 0`` and friction cone, at every knot (its
+        torque: the one after it)."""
+        opti, N, p, nq = self.opti, self.options.intervals, self._p, self.model.n_q
+        qs, dqs, us, xs = self._symbols
+        acc = dyn(xs, us, p)[nq:]
+        jac = ca.jacobian(self._com(qs, p), qs)
+        a_com = jac @ acc + ca.jacobian(jac @ dqs, qs) @ dqs
+        force = ca.Function("F", [xs, us], [self.mass * (a_com - self._gravity)]).map(N + 1)
+        forces = force(X, ca.horzcat(U, U[:, -1]))
+        opti.subject_to(forces[1, :] >= 0)
+        mu = self.options.friction
+        opti.subject_to(opti.bounded(-mu * forces[1, :], forces[0, :], mu * forces[1, :]))
+
+    def _path_limits(self, X, Xm, U) -> None:
+        """The hip above the fall height, joint and torque limits, the swing foot's clearance."""
+        opti, options, N, p = self.opti, self.options, self.options.intervals, self._p
+        nq = self.model.n_q
+        # The hip stays above the simulator's fall height (half its upright height).
+        hips = self._fn("hip_position").map(N + 1)(X[:nq, :], p)
+        opti.subject_to(hips[1, :] >= self._min_hip)
+        for name, (lo, hi) in (options.joint_limits or {}).items():
+            i = coordinate_index(self.model, name)
+            opti.subject_to(opti.bounded(lo, ca.vec(ca.horzcat(X[i, :], Xm[i, :])), hi))
+        if options.torque_limit is not None:
+            limit = options.torque_limit
+            opti.subject_to(opti.bounded(-limit, ca.vec(U), limit))
+        # The swing foot clears the ground once ahead of the stance foot, in every phase.
+        foot = self._fn("swing_foot").map(N - 1)(X[:nq, 1:N], p)
+        opti.subject_to(foot[1, :] >= options.clearance + SCUFF_SLOPE * _smooth_min0(foot[0, :]))
+
+    def _event(self, phase: dict, event: dict, X) -> None:
+        """The event: on its guard at the end, on the armed side before, and armed (as the
+        simulator arms it) by the last interior knot; and no joint turns over."""
+        opti, N, p, nq, fn = self.opti, self.options.intervals, self._p, self.model.n_q, self._fn
+        guard = fn(event["functions"]["guard"])
+        opti.subject_to(guard(X[:, N], p) == 0)
+        if event["name"] != HEEL_STRIKE:
+            inside = guard.map(N - 1)(X[:, 1:N], p) * (-event["direction"])
+            opti.subject_to(inside >= 0)
+        if phase["monitor"] is not None:
+            arm = fn(phase["monitor"])(X[:, N - 1], p)[2]
+        else:  # one-phase walkers: the heel strike arms with the swing foot ahead
+            arm = fn("swing_foot")(X[:nq, N - 1], p)[0]
+        threshold = self._min_step if event["name"] == HEEL_STRIKE else 0.0
+        opti.subject_to(arm >= threshold + ARM_MARGIN)
+        # No joint turns over.
+        opti.subject_to(opti.bounded(-np.pi, ca.vec(X[:nq, :]), np.pi))
+
+    def _work(self, X, Xm, U, h):
+        """The phase's positive work, through slacks ``P >= u w``, ``P >= 0`` at the start,
+        middle and end of every interval (Simpson's weights): positive work cannot hide
+        between sample points."""
+        opti, N = self.opti, self.options.intervals
+        rate = self.joint_rates.map(N)
+        work = 0
+        for states, weight in ((X[:, :N], 1), (Xm, 4), (X[:, 1:], 1)):
+            power = opti.variable(self.model.n_u, N)
+            opti.subject_to(ca.vec(power) >= 0)  # (matrix inequalities: not elementwise)
+            opti.subject_to(ca.vec(power - U * rate(states)) >= 0)
+            work = work + weight * ca.sum1(ca.sum2(power))
+        return h / 6 * work
+
+    def _join_phases(self) -> None:
+        """Resets between phases and periodicity through the heel strike."""
+        model, fn, p = self.model, self._fn, self._p
         for cur, nxt in zip(self.phases, self.phases[1:] + self.phases[:1], strict=True):
             impact = fn(
                 next(
@@ -217,9 +251,13 @@ class GaitNLP:
                     if e["name"] == cur.event
                 )
             )
-            opti.subject_to(nxt.X[:, 0] == impact(cur.X[:, -1], p))
+            self.opti.subject_to(nxt.X[:, 0] == impact(cur.X[:, -1], p))
         self.period = sum(ph.T for ph in self.phases)
-        self.step_length = fn("swing_foot")(self.phases[-1].X[:nq, -1], p)[0]
+        self.step_length = fn("swing_foot")(self.phases[-1].X[: model.n_q, -1], p)[0]
+
+    def _add_targets(self) -> None:
+        """The period, step length or speed the targets ask for."""
+        opti, targets = self.opti, self.targets
         if targets.period is not None:
             opti.subject_to(self.period == targets.period)
         if targets.step_length is not None:
@@ -227,19 +265,26 @@ class GaitNLP:
         if targets.speed is not None:
             opti.subject_to(self.step_length == targets.speed * self.period)
             opti.subject_to(self.step_length >= 0.05)
-        if options.cost == "torque-squared":
+
+    def _set_cost(self, torque_cost, work_cost) -> None:
+        """Mean squared torque, or the cost of transport (work per weight and distance)."""
+        if self.options.cost == "torque-squared":
             cost = torque_cost / self.period
         else:  # a little torque-squared keeps the optimum away from bang-bang torques
-            cost = (work_cost + COT_REGULARISATION * torque_cost) / (mass * g * self.step_length)
+            weight = self.mass * self.params["g"]
+            cost = (work_cost + COT_REGULARISATION * torque_cost) / (weight * self.step_length)
         self.cost = cost
-        opti.minimize(cost)
-        opti.solver(
+        self.opti.minimize(cost)
+
+    def _set_solver(self) -> None:
+        """IPOPT, quiet, with the options' iteration limit and tolerance."""
+        self.opti.solver(
             "ipopt",
             {"print_time": False, "ipopt.sb": "yes", "expand": self.expand},
             {
                 "print_level": 0,
-                "max_iter": options.max_iter,
-                "tol": options.tol,
+                "max_iter": self.options.max_iter,
+                "tol": self.options.tol,
                 "constr_viol_tol": 1e-10,
             },
         )

@@ -93,43 +93,14 @@ def animate_walk(
     positive_int(fps, "fps")
     params = dict(params or {})
     frames = _frames(model, walk, params, int(frames_per_step))
-    pts = np.concatenate([f.points for f, _ in frames])
-    (x0, y0), (x1, y1) = pts.min(axis=0), pts.max(axis=0)
-    pad = 0.15 * max(x1 - x0, y1 - y0, 0.5)
-    fig, ax = plt.subplots(figsize=(6.4, 3.0))
-    ground = ground_to_world(
-        np.array([[x0 - 10 * pad, 0.0], [x1 + 10 * pad, 0.0]]), params.get("slope", 0.0)
-    )
-    ax.plot(ground[:, 0], ground[:, 1], "k-", lw=1.5)
-    ax.set_xlim(x0 - pad, x1 + pad)
-    ax.set_ylim(min(y0, 0.0) - pad, y1 + pad)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    (stance_line,) = ax.plot([], [], "-", color=STANCE_COLOUR, lw=3, label="stance leg")
-    (swing_line,) = ax.plot([], [], "--", color=SWING_COLOUR, lw=3, label="swing leg")
-    torso_line = knee_dots = None
-    if len(frames[0][0].torso):
-        (torso_line,) = ax.plot([], [], "-", color=TORSO_COLOUR, lw=3, label="torso")
-    (hip_dot,) = ax.plot([], [], "ko", ms=7)
-    if len(frames[0][0].knees):
-        (knee_dots,) = ax.plot([], [], "o", mfc="w", mec="k", mew=1.2, ms=5, label="knee")
-    ax.legend(loc="upper right", fontsize=7)
+    fig, ax = _stage(frames, params)
+    lines = _artists(ax, frames[0][0])
     heading = ax.set_title(title, fontsize=10)
     fig.tight_layout()
 
     def draw(i):
         fig_k, k = frames[i]
-        stance_line.set_data(fig_k.stance[:, 0], fig_k.stance[:, 1])
-        swing_line.set_data(fig_k.swing[:, 0], fig_k.swing[:, 1])
-        hip_dot.set_data([fig_k.hip[0]], [fig_k.hip[1]])
-        drawn = [stance_line, swing_line, hip_dot, heading]
-        if torso_line is not None:
-            torso_line.set_data(fig_k.torso[:, 0], fig_k.torso[:, 1])
-            drawn.append(torso_line)
-        if knee_dots is not None:
-            knee_dots.set_data(fig_k.knees[:, 0], fig_k.knees[:, 1])
-            drawn.append(knee_dots)
+        drawn = [*_pose(lines, fig_k), heading]
         heading.set_text(f"{title}  (step {k} of {len(walk.steps)})".strip())
         return drawn
 
@@ -143,3 +114,50 @@ def animate_walk(
     finally:
         plt.close(fig)
     return path
+
+
+def _stage(frames, params: dict):
+    """The figure and its axes: the ground, and limits that hold every frame."""
+    pts = np.concatenate([f.points for f, _ in frames])
+    (x0, y0), (x1, y1) = pts.min(axis=0), pts.max(axis=0)
+    pad = 0.15 * max(x1 - x0, y1 - y0, 0.5)
+    fig, ax = plt.subplots(figsize=(6.4, 3.0))
+    ground = ground_to_world(
+        np.array([[x0 - 10 * pad, 0.0], [x1 + 10 * pad, 0.0]]), params.get("slope", 0.0)
+    )
+    ax.plot(ground[:, 0], ground[:, 1], "k-", lw=1.5)
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(min(y0, 0.0) - pad, y1 + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    return fig, ax
+
+
+def _artists(ax, first) -> dict:
+    """The walker's lines and dots (torso and knees if the first frame ``first`` has them),
+    empty until :func:`_pose` places them, and the legend."""
+    lines = {}
+    (lines["stance"],) = ax.plot([], [], "-", color=STANCE_COLOUR, lw=3, label="stance leg")
+    (lines["swing"],) = ax.plot([], [], "--", color=SWING_COLOUR, lw=3, label="swing leg")
+    if len(first.torso):
+        (lines["torso"],) = ax.plot([], [], "-", color=TORSO_COLOUR, lw=3, label="torso")
+    (lines["hip"],) = ax.plot([], [], "ko", ms=7)
+    if len(first.knees):
+        (lines["knees"],) = ax.plot([], [], "o", mfc="w", mec="k", mew=1.2, ms=5, label="knee")
+    ax.legend(loc="upper right", fontsize=7)
+    return lines
+
+
+def _pose(lines: dict, figure) -> list:
+    """Place the artists ``lines`` at the stick figure ``figure``; return those drawn."""
+    lines["stance"].set_data(figure.stance[:, 0], figure.stance[:, 1])
+    lines["swing"].set_data(figure.swing[:, 0], figure.swing[:, 1])
+    lines["hip"].set_data([figure.hip[0]], [figure.hip[1]])
+    drawn = [lines["stance"], lines["swing"], lines["hip"]]
+    for part in ("torso", "knees"):
+        if part in lines:
+            points = getattr(figure, part)
+            lines[part].set_data(points[:, 0], points[:, 1])
+            drawn.append(lines[part])
+    return drawn

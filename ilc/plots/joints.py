@@ -109,30 +109,12 @@ def joint_phase_portraits(model: WalkerModel, walk, path, title: str) -> Path:
     events = event_points(walk)
     others: dict[str, tuple[str, str]] = {}
     for i, ax in enumerate(axes[:n_q]):
-        for step, colour in zip(walk.steps, colours, strict=True):
-            ax.plot(step.x[:, i], step.x[:, n_q + i], "-", color=colour, lw=1.0)
-        first = walk.steps[0].x[0]
-        ax.plot(first[i], first[n_q + i], "o", color="tab:green", ms=6, zorder=4)
-        for name, (pre, post) in events.items():
-            marker, colour = _style(name, others)
-            for a, b in zip(pre, post, strict=True):
-                ax.plot([a[i], b[i]], [a[n_q + i], b[n_q + i]], "--", color="0.5", lw=0.6)
-            ax.plot(pre[:, i], pre[:, n_q + i], marker, color=colour, ms=5, zorder=5)
-            ax.plot(
-                post[:, i], post[:, n_q + i], marker, mfc="w", mec=colour, mew=1.2, ms=5, zorder=5
-            )
+        _panel(ax, i, n_q, walk, colours, events, others)
         ax.set_xlabel(f"{names[i]} (rad)")
         ax.set_ylabel(f"d{names[i]} (rad/s)")
         ax.set_title(names[i], fontsize=10)
         ax.grid(alpha=0.3)
-    handles = [Line2D([], [], color="tab:green", marker="o", ls="", label="start")]
-    for name in events:
-        marker, colour = _style(name, others)
-        label = name.replace("_", " ")
-        handles += [
-            Line2D([], [], color=colour, marker=marker, ls="", label=f"{label}: before"),
-            Line2D([], [], mfc="w", mec=colour, marker=marker, ls="", label=f"{label}: after"),
-        ]
+    handles = _event_handles(events, others)
     if n <= MAX_STEP_LEGEND:
         handles += [Line2D([], [], color=c, label=f"step {k + 1}") for k, c in enumerate(colours)]
     else:
@@ -141,3 +123,30 @@ def joint_phase_portraits(model: WalkerModel, walk, path, title: str) -> Path:
     fig.legend(handles=handles, loc="outside lower center", ncol=min(len(handles), 6), fontsize=8)
     fig.suptitle(title, fontsize=11)
     return save(fig, path)
+
+
+def _panel(ax, i: int, n_q: int, walk, colours, events, others) -> None:
+    """Coordinate ``i``'s portrait: every step, the start, and each event's jumps."""
+    for step, colour in zip(walk.steps, colours, strict=True):
+        ax.plot(step.x[:, i], step.x[:, n_q + i], "-", color=colour, lw=1.0)
+    first = walk.steps[0].x[0]
+    ax.plot(first[i], first[n_q + i], "o", color="tab:green", ms=6, zorder=4)
+    for name, (pre, post) in events.items():
+        marker, colour = _style(name, others)
+        for a, b in zip(pre, post, strict=True):
+            ax.plot([a[i], b[i]], [a[n_q + i], b[n_q + i]], "--", color="0.5", lw=0.6)
+        ax.plot(pre[:, i], pre[:, n_q + i], marker, color=colour, ms=5, zorder=5)
+        ax.plot(post[:, i], post[:, n_q + i], marker, mfc="w", mec=colour, mew=1.2, ms=5, zorder=5)
+
+
+def _event_handles(events, others) -> list:
+    """Legend entries: the start, and each event's states before and after it."""
+    handles = [Line2D([], [], color="tab:green", marker="o", ls="", label="start")]
+    for name in events:
+        marker, colour = _style(name, others)
+        label = name.replace("_", " ")
+        handles += [
+            Line2D([], [], color=colour, marker=marker, ls="", label=f"{label}: before"),
+            Line2D([], [], mfc="w", mec=colour, marker=marker, ls="", label=f"{label}: after"),
+        ]
+    return handles

@@ -170,6 +170,11 @@ def run_sweep(
             store.close(complete=False)
         raise
     store.close(complete=len(store) == total)
+    return _summary(kind, store, total, skipped, start, executor, slots[0] if slots else workers)
+
+
+def _summary(kind, store, total: int, skipped: int, start: float, executor, workers):
+    """The :class:`SweepResult` of a sweep whose rows are in the closed ``store``."""
     counts = dict.fromkeys(STATUSES, 0)
     for row in store.rows():
         counts[row["status"]] += 1
@@ -183,5 +188,5 @@ def run_sweep(
         statuses=counts,
         wall_time_s=time.monotonic() - start,
         executor=executor,
-        workers=slots[0] if slots else workers,
+        workers=workers,
     )
