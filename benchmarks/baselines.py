@@ -17,7 +17,7 @@ THESIS_PARAMS = {"m": 5.0, "m_h": 10.0, "a": 0.5, "b": 0.5, "g": 9.81, "slope": 
 def mass_matrix(q, m, m_h, a, b, **_):
     """Eq. 3.12."""
     q = np.asarray(q, dtype=float)
-    l, c2 = a + b, np.cos(q[..., 1])
+    l, c2 = a + b, np.cos(q[..., 1])  # noqa: E741 (the leg length, as in the thesis)
     m11 = m_h * l**2 + m * (l**2 + a**2 + b**2 - 2 * b * l * c2)
     m12 = m * (b**2 - b * l * c2)
     m22 = np.full_like(c2, m * b**2)
@@ -37,7 +37,7 @@ def coriolis_matrix_thesis(q, dq, m, a, b, **_):
 def gravity(q, m, m_h, a, b, g, slope=0.0, **_):
     """Eq. 3.28 (eq. 3.15 when ``slope = 0``)."""
     q = np.asarray(q, dtype=float)
-    l = a + b
+    l = a + b  # noqa: E741
     s1, s12 = np.sin(q[..., 0] + slope), np.sin(q[..., 0] + q[..., 1] + slope)
     return np.stack([-(m * (a + l) + m_h * l) * g * s1 + m * g * b * s12, m * g * b * s12], -1)
 
@@ -46,7 +46,7 @@ def dynamics(x, u, m, m_h, a, b, g, slope=0.0, **_):
     """``dx`` of eq. 3.18, with the 2x2 solve written out (vectorised over leading axes)."""
     x, u = np.asarray(x, dtype=float), np.asarray(u, dtype=float)
     q1, q2, dq1, dq2 = x[..., 0], x[..., 1], x[..., 2], x[..., 3]
-    l = a + b
+    l = a + b  # noqa: E741
     c2, s2 = np.cos(q2), np.sin(q2)
     m11 = m_h * l**2 + m * (l**2 + a**2 + b**2 - 2 * b * l * c2)
     m12 = m * (b**2 - b * l * c2)

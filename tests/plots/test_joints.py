@@ -34,7 +34,7 @@ def test_one_panel_per_coordinate(monkeypatch, tmp_path, which):
     assert path == tmp_path / f"{m.name}.png" and path.stat().st_size > 5000
     (fig,) = captured
     assert len(fig.axes) == m.n_q
-    for ax, name in zip(fig.axes, m.coordinates):
+    for ax, name in zip(fig.axes, m.coordinates, strict=True):
         assert ax.get_xlabel() == f"{name} (rad)"
         assert ax.get_ylabel() == f"d{name} (rad/s)"
         assert ax.get_title() == name

@@ -92,7 +92,7 @@ def test_compass_gait_figure_is_the_straight_legs():
     q = np.array([[0.2, -0.4], [-0.1, 0.3]])
     params = {"slope": -0.05}
     figs = stick_figures(m, q, params)
-    for fig, qi in zip(figs, q):
+    for fig, qi in zip(figs, q, strict=True):
         hip = ground_to_world(m.hip_position(qi, **params), -0.05)
         foot = ground_to_world(m.swing_foot(qi, **params), -0.05)
         np.testing.assert_allclose(fig.stance, [[0.0, 0.0], hip], atol=1e-12)

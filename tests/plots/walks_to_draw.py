@@ -19,7 +19,7 @@ FIVE_LINK_X0 = [0.3, 0.05, -0.2, -0.6, 0.3, -1.2, 0.5, 0.3, 1.0, -0.5]
 RECORD = SimulationOptions(record_trajectory=True)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def kneed_walk():
     m = generated.get("kneed_walker")
     gait = walk(m, m.default_state, 2, params=KNEED, options=RECORD)
@@ -27,13 +27,13 @@ def kneed_walk():
     return m, gait, KNEED
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def compass_walk():
     m = generated.get("compass_gait")
     return m, walk(m, THESIS_X0, 3, params=COMPASS, options=RECORD), COMPASS
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def five_link_walk():
     """One hand-built step: 0.25 s of passive motion from ``FIVE_LINK_X0`` (before the fall),
     closed by the heel-strike map."""
