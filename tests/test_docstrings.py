@@ -22,6 +22,7 @@ folders or files only.
 
 from __future__ import annotations
 
+import functools
 import importlib
 import inspect
 import re
@@ -82,7 +83,7 @@ def documented_parameters(doc: str | None) -> list[str]:
             continue
         if not inside or _HEADER.match(line) or not line or line[0].isspace():
             continue
-        for token in line.split(" : ")[0].split(","):
+        for token in line.split(":", 1)[0].split(","):
             token = token.strip()
             if _NAME.match(token):
                 names.append(token.lstrip("*"))
@@ -126,6 +127,8 @@ def _class_members(cls, where: str, out: list[str]) -> None:
     for name, raw in vars(cls).items():
         if not _public(name):
             continue
+        if isinstance(raw, functools.cached_property):
+            raw = property(raw.func, doc=raw.__doc__)
         if isinstance(raw, property):
             if not inspect.getdoc(getattr(cls, name, raw)) and not raw.__doc__:
                 out.append(f"{where}.{name}: no docstring")
@@ -210,18 +213,24 @@ def test_the_parameter_reader_reads_numpy_sections():
         More.
     flag
         No type.
+    loose: int
+        Not NumPy's spacing, still read.
 
     Returns
     -------
     z : float
         Not a parameter.
     """
-    assert documented_parameters(doc) == ["x", "y", "args", "flag"]
+    assert documented_parameters(doc) == ["x", "y", "args", "flag", "loose"]
 
-    def f(x, y, *args):
+    def f(x, y, *args, loose=0):
+        pass
+
+    def g(x, y, **kwargs):
         pass
 
     assert stale_parameters(f, doc) == ["flag"]
+    assert stale_parameters(g, doc) == []  # **kwargs may take any documented name
 
 
 def test_a_class_needs_its_own_docstring():
