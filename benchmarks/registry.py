@@ -11,15 +11,17 @@ and a function ``run(quick: bool) -> list[dict]`` that returns its entries (made
 :func:`benchmarks.timing.entry`). Adding a benchmark is one such module: nothing else lists
 the groups.
 
-The declarations are read from the module's source (:mod:`ast`), so that listing the names
-(``ilc bench --help``, at every ``ilc`` start) imports no benchmark and none of what the
-benchmarks need; :meth:`Group.load` imports the module when the group runs.
+The declarations are read from the module's source (:mod:`ast`, the module's head only: about
+a millisecond for all of them), so that listing the names (``ilc bench --help``, at every
+``ilc`` start) imports no benchmark and none of what the benchmarks need; :meth:`Group.load`
+imports the module when the group runs.
 """
 
 from __future__ import annotations
 
 import ast
 import importlib
+import re
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
@@ -29,6 +31,7 @@ from ilc.errors import InputError
 
 PACKAGE = Path(__file__).resolve().parent
 DECLARED = ("GROUP", "ORDER", "STEMS")
+_FIRST_DEFINITION = re.compile(r"^(def |async def |class |@)", re.MULTILINE)
 
 
 @dataclass(frozen=True)
@@ -61,15 +64,29 @@ class Group:
         return self.load().run(quick)
 
 
-def _declarations(path: Path) -> dict[str, object]:
-    """The literal top-level ``GROUP``/``ORDER``/``STEMS`` assignments of the module ``path``."""
+def _literals(source: str, path: Path) -> dict[str, object]:
+    """The literal top-level ``GROUP``/``ORDER``/``STEMS`` assignments of ``source``."""
     found = {}
-    for node in ast.parse(path.read_text(), filename=str(path)).body:
+    for node in ast.parse(source, filename=str(path)).body:
         if isinstance(node, ast.Assign) and len(node.targets) == 1:
             target = node.targets[0]
             if isinstance(target, ast.Name) and target.id in DECLARED:
                 found[target.id] = ast.literal_eval(node.value)
     return found
+
+
+def _declarations(path: Path) -> dict[str, object]:
+    """The declarations of the module ``path`` (none: not a group module).
+
+    Declarations sit at the top, so only the module's head (up to its first ``def``,
+    ``class`` or decorator) is parsed, unless they are not all found there.
+    """
+    source = path.read_text()
+    if "\nGROUP = " not in source:
+        return {}
+    first = _FIRST_DEFINITION.search(source)
+    found = _literals(source[: first.start()], path) if first else {}
+    return found if "GROUP" in found else _literals(source, path)
 
 
 @cache

@@ -125,3 +125,17 @@ def test_the_table_formats_every_kind_of_entry():
     assert " - " in lines[3] and lines[3].rstrip().endswith("none")
     assert "0.5x" in lines[4] and "[1e+06 states/s]" in lines[4] and "[12 steps/s]" in lines[4]
     assert "[errors: ours 1.0e-12, baseline 2.0e-12]" in lines[4]
+
+
+def test_declarations_are_read_from_the_head_or_else_the_whole_module(tmp_path):
+    head = tmp_path / "head.py"
+    head.write_text(
+        '"""Doc."""\n\nGROUP = "a"\nORDER = 5\nSTEMS = {"a_": 5}\n\n\ndef run(q):\n    pass\n'
+    )
+    late = tmp_path / "late.py"
+    late.write_text('def run(q):\n    pass\n\n\nGROUP = "b"\nORDER = 6\n')
+    other = tmp_path / "other.py"
+    other.write_text('"""Not a group."""\n\nORDER = 1\n')
+    assert registry._declarations(head) == {"GROUP": "a", "ORDER": 5, "STEMS": {"a_": 5}}
+    assert registry._declarations(late) == {"GROUP": "b", "ORDER": 6}
+    assert registry._declarations(other) == {}
