@@ -12,13 +12,16 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Dict, List
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc.errors import InputError
 from ilc.gait.targets import GaitTargets
 from ilc.sim.inputs import PiecewiseConstant
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 FORMAT = "ilc-gait/1"
 
@@ -60,7 +63,7 @@ class GaitResult:
     """
 
     model: str
-    params: Dict[str, float]
+    params: dict[str, float]
     targets: GaitTargets
     cost_name: str
     cost: float
@@ -74,8 +77,8 @@ class GaitResult:
     x: np.ndarray
     breakpoints: np.ndarray
     u: np.ndarray
-    phases: List[str]
-    event_times: Dict[str, float]
+    phases: list[str]
+    event_times: dict[str, float]
     replay_error: float = math.inf
     cost_of_transport: float = math.nan
     iterations: int = 0
@@ -92,7 +95,9 @@ class GaitResult:
         """The torques as a simulator input, held on the optimiser's intervals."""
         return PiecewiseConstant(self.breakpoints, self.u)
 
-    def to_json(self) -> Dict:
+    def to_json(self) -> dict:
+        """The result as JSON-ready plain data (non-finite numbers as ``None``)."""
+
         def num(v):
             return None if not math.isfinite(v) else float(v)
 
@@ -124,12 +129,13 @@ class GaitResult:
         }
 
     def save(self, path) -> Path:
+        """Write :meth:`to_json` to ``path`` (JSON); return the path."""
         path = Path(path)
         path.write_text(json.dumps(self.to_json(), indent=1) + "\n")
         return path
 
     @classmethod
-    def load(cls, path, model=None, params=None) -> "GaitResult":
+    def load(cls, path, model: WalkerModel | None = None, params=None) -> GaitResult:
         """Read a saved gait; with ``model``, check it belongs to it: its name, shapes and
         every parameter against ``model.params(**params)`` (default: the model's defaults).
 
@@ -192,7 +198,7 @@ class GaitResult:
         if len(self.phases) != len(self.u) or not all(isinstance(p, str) for p in self.phases):
             raise InputError(f"{path}: phases must name the phase of every interval")
 
-    def check(self, model, params=None) -> None:
+    def check(self, model: WalkerModel, params=None) -> None:
         """Raise InputError unless this gait is of ``model`` with ``model.params(**params)``
         (default: the model's defaults), parameter by parameter."""
         if model.name != self.model:

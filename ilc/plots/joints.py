@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Dict, List, Tuple
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -18,6 +18,9 @@ from matplotlib.lines import Line2D  # noqa: E402
 from ilc.errors import InputError  # noqa: E402
 from ilc.plots._common import save  # noqa: E402
 
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
 __all__ = ["joint_phase_portraits", "event_points"]
 MAX_STEP_LEGEND = 8  # more steps than this: a colour bar instead of one legend entry each
 _EVENT_STYLES = {  # marker and colour of an event's pre- and post-impact states
@@ -27,13 +30,13 @@ _EVENT_STYLES = {  # marker and colour of an event's pre- and post-impact states
 _OTHER_STYLES = (("D", "tab:brown"), ("v", "tab:olive"), ("P", "tab:cyan"))
 
 
-def event_points(walk) -> Dict[str, Tuple[np.ndarray, np.ndarray]]:
+def event_points(walk) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """The states just before and after every event of the walk, by event name:
     ``{name: (x_pre (m, n_x), x_post (m, n_x))}`` in the order they happened.
 
     The heel strike's ``x_post`` is the next step's start (the legs relabelled).
     """
-    out: Dict[str, Tuple[List, List]] = {}
+    out: dict[str, tuple[list, list]] = {}
     for step in walk.steps:
         for ev in step.events:
             pre, post = out.setdefault(ev.name, ([], []))
@@ -42,7 +45,7 @@ def event_points(walk) -> Dict[str, Tuple[np.ndarray, np.ndarray]]:
     return {name: (np.array(pre), np.array(post)) for name, (pre, post) in out.items()}
 
 
-def _style(name: str, others: Dict[str, Tuple[str, str]]) -> Tuple[str, str]:
+def _style(name: str, others: dict[str, tuple[str, str]]) -> tuple[str, str]:
     if name in _EVENT_STYLES:
         return _EVENT_STYLES[name]
     if name not in others:
@@ -50,12 +53,12 @@ def _style(name: str, others: Dict[str, Tuple[str, str]]) -> Tuple[str, str]:
     return others[name]
 
 
-def _grid(n: int) -> Tuple[int, int]:
+def _grid(n: int) -> tuple[int, int]:
     cols = n if n <= 3 else 3
     return math.ceil(n / cols), cols
 
 
-def joint_phase_portraits(model, walk, path, title: str) -> Path:
+def joint_phase_portraits(model: WalkerModel, walk, path, title: str) -> Path:
     """One panel per coordinate of ``model``: ``q_i`` (rad) against ``dq_i`` (rad/s), every
     step of ``walk`` overlaid (coloured by step); saved to ``path``.
 
@@ -104,32 +107,14 @@ def joint_phase_portraits(model, walk, path, title: str) -> Path:
     cmap = ListedColormap(plt.get_cmap("viridis")(np.linspace(0.0, 0.9, 256)))  # no yellow
     colours = [cmap(0.5 if n == 1 else k / (n - 1)) for k in range(n)]
     events = event_points(walk)
-    others: Dict[str, Tuple[str, str]] = {}
+    others: dict[str, tuple[str, str]] = {}
     for i, ax in enumerate(axes[:n_q]):
-        for step, colour in zip(walk.steps, colours):
-            ax.plot(step.x[:, i], step.x[:, n_q + i], "-", color=colour, lw=1.0)
-        first = walk.steps[0].x[0]
-        ax.plot(first[i], first[n_q + i], "o", color="tab:green", ms=6, zorder=4)
-        for name, (pre, post) in events.items():
-            marker, colour = _style(name, others)
-            for a, b in zip(pre, post):
-                ax.plot([a[i], b[i]], [a[n_q + i], b[n_q + i]], "--", color="0.5", lw=0.6)
-            ax.plot(pre[:, i], pre[:, n_q + i], marker, color=colour, ms=5, zorder=5)
-            ax.plot(
-                post[:, i], post[:, n_q + i], marker, mfc="w", mec=colour, mew=1.2, ms=5, zorder=5
-            )
+        _panel(ax, i, n_q, walk, colours, events, others)
         ax.set_xlabel(f"{names[i]} (rad)")
         ax.set_ylabel(f"d{names[i]} (rad/s)")
         ax.set_title(names[i], fontsize=10)
         ax.grid(alpha=0.3)
-    handles = [Line2D([], [], color="tab:green", marker="o", ls="", label="start")]
-    for name in events:
-        marker, colour = _style(name, others)
-        label = name.replace("_", " ")
-        handles += [
-            Line2D([], [], color=colour, marker=marker, ls="", label=f"{label}: before"),
-            Line2D([], [], mfc="w", mec=colour, marker=marker, ls="", label=f"{label}: after"),
-        ]
+    handles = _event_handles(events, others)
     if n <= MAX_STEP_LEGEND:
         handles += [Line2D([], [], color=c, label=f"step {k + 1}") for k, c in enumerate(colours)]
     else:
@@ -138,3 +123,30 @@ def joint_phase_portraits(model, walk, path, title: str) -> Path:
     fig.legend(handles=handles, loc="outside lower center", ncol=min(len(handles), 6), fontsize=8)
     fig.suptitle(title, fontsize=11)
     return save(fig, path)
+
+
+def _panel(ax, i: int, n_q: int, walk, colours, events, others) -> None:
+    """Coordinate ``i``'s portrait: every step, the start, and each event's jumps."""
+    for step, colour in zip(walk.steps, colours, strict=True):
+        ax.plot(step.x[:, i], step.x[:, n_q + i], "-", color=colour, lw=1.0)
+    first = walk.steps[0].x[0]
+    ax.plot(first[i], first[n_q + i], "o", color="tab:green", ms=6, zorder=4)
+    for name, (pre, post) in events.items():
+        marker, colour = _style(name, others)
+        for a, b in zip(pre, post, strict=True):
+            ax.plot([a[i], b[i]], [a[n_q + i], b[n_q + i]], "--", color="0.5", lw=0.6)
+        ax.plot(pre[:, i], pre[:, n_q + i], marker, color=colour, ms=5, zorder=5)
+        ax.plot(post[:, i], post[:, n_q + i], marker, mfc="w", mec=colour, mew=1.2, ms=5, zorder=5)
+
+
+def _event_handles(events, others) -> list:
+    """Legend entries: the start, and each event's states before and after it."""
+    handles = [Line2D([], [], color="tab:green", marker="o", ls="", label="start")]
+    for name in events:
+        marker, colour = _style(name, others)
+        label = name.replace("_", " ")
+        handles += [
+            Line2D([], [], color=colour, marker=marker, ls="", label=f"{label}: before"),
+            Line2D([], [], mfc="w", mec=colour, marker=marker, ls="", label=f"{label}: after"),
+        ]
+    return handles
