@@ -35,8 +35,10 @@ def test_cli_walk_rtol_integrates_with_error_control(capsys):
     assert code == code_rk4 == 0 and not adaptive["fell"]
     assert adaptive["integrator"] == {"method": "dop853", "rtol": 1e-11, "atol": 1e-11}
     assert rk4["integrator"] == {"method": "rk4", "h": 1e-3}
-    for a, b in zip(adaptive["steps"], rk4["steps"]):  # the same gait, to 1e-9
-        assert max(abs(u - v) for u, v in zip(a["post_impact"], b["post_impact"])) < 1e-9
+    for a, b in zip(adaptive["steps"], rk4["steps"], strict=True):  # the same gait, to 1e-9
+        assert (
+            max(abs(u - v) for u, v in zip(a["post_impact"], b["post_impact"], strict=True)) < 1e-9
+        )
 
 
 def test_cli_walk_reports_a_fall(capsys):

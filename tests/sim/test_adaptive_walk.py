@@ -74,11 +74,11 @@ def test_kneed_walker_walks_like_the_rk4_simulator():
     rk4 = walk(kw, start, 5, params=params, options=FINE)
     ours = walk(kw, start, 5, params=params, options=SimulationOptions(rtol=1e-11))
     assert ours.steps_completed == rk4.steps_completed == 5
-    for a, b in zip(ours.steps, rk4.steps):
+    for a, b in zip(ours.steps, rk4.steps, strict=True):
         assert [e.name for e in a.events] == [e.name for e in b.events]
         assert [e.name for e in a.events] == ["knee_strike", "heel_strike"]
         np.testing.assert_allclose(a.x_post, b.x_post, atol=1e-8)
-        for ea, eb in zip(a.events, b.events):
+        for ea, eb in zip(a.events, b.events, strict=True):
             assert ea.time == pytest.approx(eb.time, abs=1e-9)
             assert ea.energy_lost == pytest.approx(eb.energy_lost, rel=1e-7)
 

@@ -34,7 +34,7 @@ def test_twenty_steps_agree_with_solve_ivp_reference(slope):
     ref = reference_walk(X0, 20, slope)
     ours = walk(cg, X0, 20, params={"slope": slope})
     assert not ours.fell and len(ours.steps) == 20
-    for step, (x_ref, t_ref) in zip(ours.steps, ref):
+    for step, (x_ref, t_ref) in zip(ours.steps, ref, strict=True):
         np.testing.assert_allclose(step.x_post, x_ref, rtol=0, atol=1e-8)
         assert abs(step.t_impact - t_ref) < 1e-9
 
@@ -48,14 +48,14 @@ def test_heel_strike_is_located_on_the_guard():
 def test_flat_ground_loses_energy_and_step_length():
     steps = walk(cg, X0, 10, params={"slope": 0.0}).steps
     assert len(steps) == 10
-    for a, b in zip(steps, steps[1:]):
+    for a, b in zip(steps, steps[1:], strict=False):
         assert b.step_length < a.step_length
     for s in steps:
         assert s.energy_post < s.energy_pre  # impacts dissipate
         assert s.kinetic_post < s.kinetic_pre
     # No slope, no gravity work: the energy at the next step's start equals this step's
     # post-impact energy.
-    for a, b in zip(steps, steps[1:]):
+    for a, b in zip(steps, steps[1:], strict=False):
         e_next = sum(cg.energy(b.x_start))
         assert abs(e_next - a.energy_post) < 1e-9
 
