@@ -19,6 +19,7 @@ from pathlib import Path
 from ._build import BuildError, CacheUnavailable, CompilerMissing
 from ._model import Model, ModelFunction, ParameterInfo, StaleGeneratedCode
 from .errors import InputError
+from .protocol import LearnDefaults, WalkerModel
 
 HERE = Path(__file__).resolve().parent
 MANIFEST_PATH = HERE / "manifest.json"
@@ -26,11 +27,17 @@ _models: dict = {}
 
 
 def manifest() -> dict:
+    """The parsed ``manifest.json``: ``{"format", "default_model", "models": {name: entry}}``."""
     with open(MANIFEST_PATH) as fh:
         return json.load(fh)
 
 
 MODEL_NAMES = tuple(manifest()["models"])
+
+
+def default_model() -> str:
+    """The model used when none is named (declared in ``symbolic.models``, in the manifest)."""
+    return manifest().get("default_model", MODEL_NAMES[0])
 
 
 def get(name: str) -> Model:
@@ -57,7 +64,10 @@ def __dir__():
 
 __all__ = [
     "get",
+    "default_model",
     "manifest",
+    "LearnDefaults",
+    "WalkerModel",
     "Model",
     "ModelFunction",
     "ParameterInfo",

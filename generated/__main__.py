@@ -12,6 +12,7 @@ from . import MODEL_NAMES, _build, get
 
 
 def main(argv=None) -> int:
+    """Parse ``argv`` and run the command; returns the exit status."""
     parser = argparse.ArgumentParser(prog="python -m generated")
     parser.add_argument("command", choices=("build", "clean"))
     args = parser.parse_args(argv)

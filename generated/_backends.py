@@ -12,8 +12,8 @@ import _ctypes
 import ctypes
 import os
 import threading
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
-from typing import List, Sequence
 
 import numpy as np
 
@@ -29,7 +29,7 @@ def _ptr(a: np.ndarray) -> int:
 
 #: Fewest items per thread in :meth:`CFunction.batch`: a hand-off costs ~50 us, ~1000 items.
 CHUNK_MIN_ITEMS = 2000
-_pool: List[ThreadPoolExecutor] = []  # made on first use; emptied in a forked child
+_pool: list[ThreadPoolExecutor] = []  # made on first use; emptied in a forked child
 
 
 def batch_threads() -> int:
@@ -85,11 +85,14 @@ class CLibrary:
             getattr(self.lib, name).restype = ctypes.c_int
             getattr(self.lib, name).argtypes = argtypes
 
-    def function(self, name: str, in_sizes: Sequence[int], out_sizes: Sequence[int]) -> "CFunction":
+    def function(self, name: str, in_sizes: Sequence[int], out_sizes: Sequence[int]) -> CFunction:
+        """The :class:`CFunction` ``name`` of this library."""
         return CFunction(self, name, in_sizes, out_sizes)
 
 
 class CFunction:
+    """One compiled function of a loaded library, called on numpy arrays."""
+
     backend = "c"
 
     def __init__(
@@ -120,11 +123,11 @@ class CFunction:
         self._walk_buffers = {}
         self._spare_work = []  # work buffers of batch chunks (see _take_work)
 
-    def single(self, inputs: Sequence[np.ndarray]) -> List[np.ndarray]:
+    def single(self, inputs: Sequence[np.ndarray]) -> list[np.ndarray]:
         """Inputs are flat float arrays (parameters last); returns copies of the outputs."""
         *args, params = inputs
         with self._lock:
-            for buf, a in zip(self._in, args):
+            for buf, a in zip(self._in, args, strict=False):
                 buf[...] = a
             if params is not self._last_params:  # parameter vectors are immutable (see Model)
                 self._in[-1][...] = params
@@ -135,7 +138,7 @@ class CFunction:
 
     def batch(
         self, inputs: Sequence[np.ndarray], batched: Sequence[bool], n: int
-    ) -> List[np.ndarray]:
+    ) -> list[np.ndarray]:
         """Evaluate on ``n`` items, split across threads from ``2 * CHUNK_MIN_ITEMS`` items on.
 
         Each thread (:func:`batch_threads`) runs ``ilc_batch`` on its own chunk and work buffers
@@ -157,14 +160,16 @@ class CFunction:
         """
         ins = [np.ascontiguousarray(a, dtype=float) for a in inputs]
         outs = [np.empty((n, s)) for s in self._out_sizes]
-        in_step = [s if b else 0 for s, b in zip(self._in_sizes, batched)]
+        in_step = [s if b else 0 for s, b in zip(self._in_sizes, batched, strict=False)]
         in_stride, out_stride = (_I * len(ins))(*in_step), (_I * len(outs))(*self._out_sizes)
         chunks = min(batch_threads(), n // CHUNK_MIN_ITEMS) if n >= 2 * CHUNK_MIN_ITEMS else 1
         bounds = [n * k // chunks for k in range(chunks + 1)]
 
         def run(k: int) -> int:
             first, work = bounds[k], self._take_work()
-            in_base = (_P * len(ins))(*[_ptr(a) + 8 * first * d for a, d in zip(ins, in_step)])
+            in_base = (_P * len(ins))(
+                *[_ptr(a) + 8 * first * d for a, d in zip(ins, in_step, strict=False)]
+            )
             out_base = (_P * len(outs))(*[_ptr(o[first:]) for o in outs])
             try:
                 return self._library.lib.ilc_batch(
@@ -259,7 +264,7 @@ class CFunction:
         return traj, phi.reshape(nx, nx).T, gam.reshape(nu, nx).T
 
     def walk_segment(
-        self, monitor: "CFunction", x0, u, h, params, n_steps, min_step, min_hip, ground=0.0
+        self, monitor: CFunction, x0, u, h, params, n_steps, min_step, min_hip, ground=0.0
     ):
         """Chained steps until a walking event (see ``ilc_walk_segment`` in ``_support.c``).
 
@@ -337,25 +342,31 @@ class CasadiFunction:
     def _flat(dm) -> np.ndarray:
         return np.asarray(dm, dtype=float).ravel(order="F")
 
-    def single(self, inputs: Sequence[np.ndarray]) -> List[np.ndarray]:
+    def single(self, inputs: Sequence[np.ndarray]) -> list[np.ndarray]:
+        """Evaluate one item: ``inputs`` are flat arrays, the outputs flat arrays."""
         out = self._f.call([self._ca.DM(np.asarray(a, dtype=float).reshape(-1)) for a in inputs])
         return [self._flat(o) for o in out]
 
     def batch(
         self, inputs: Sequence[np.ndarray], batched: Sequence[bool], n: int
-    ) -> List[np.ndarray]:
+    ) -> list[np.ndarray]:
+        """Evaluate ``n`` items at once (``batched[i]``: input ``i`` is ``(n, size)``)."""
         mapped = self._f.map(n)
         args = [
             self._ca.DM(
                 np.asarray(a, dtype=float).T if b else np.asarray(a, dtype=float).reshape(-1)
             )
-            for a, b in zip(inputs, batched)
+            for a, b in zip(inputs, batched, strict=False)
         ]
         out = mapped.call(args)
         # Output j of item i occupies columns [i c, (i + 1) c) of an r x (c n) block.
-        return [np.asarray(o, dtype=float).T.reshape(n, s) for o, s in zip(out, self._out_sizes)]
+        return [
+            np.asarray(o, dtype=float).T.reshape(n, s)
+            for o, s in zip(out, self._out_sizes, strict=False)
+        ]
 
     def rollout(self, x0, u, u_stride, h, params, n_steps) -> np.ndarray:
+        """RK4 steps in Python over CasADi calls (the compiled rollout's fallback)."""
         nu = self._in_sizes[1]
         u = (
             np.asarray(u, dtype=float).reshape(-1, nu)
@@ -369,6 +380,7 @@ class CasadiFunction:
         return np.vstack([np.asarray(x0, float)[None, :], np.asarray(states, dtype=float).T])
 
     def rollout_sens(self, x0, u, h, params, n_steps):
+        """RK4 steps with chained sensitivities, in Python over CasADi calls."""
         nx, nu = np.size(x0), np.size(u)
         traj = np.empty((n_steps + 1, nx))
         traj[0] = x0
@@ -380,8 +392,9 @@ class CasadiFunction:
         return traj, phi, gam
 
     def walk_segment(
-        self, monitor: "CasadiFunction", x0, u, h, params, n_steps, min_step, min_hip, ground=0.0
+        self, monitor: CasadiFunction, x0, u, h, params, n_steps, min_step, min_hip, ground=0.0
     ):
+        """Steps until a walking event, in Python over CasADi calls."""
         traj = self.rollout(x0, u, 0, h, params, n_steps)
         finite = np.all(np.isfinite(traj), axis=1)
         first_bad = int(np.argmin(finite)) if not finite.all() else n_steps + 1

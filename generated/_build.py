@@ -32,8 +32,8 @@ import sys
 import tempfile
 import threading
 import warnings
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Dict, Iterable, List, Optional, Tuple
 
 HERE = Path(__file__).resolve().parent
 SUPPORT_C = HERE / "_support.c"
@@ -84,8 +84,8 @@ def warn_once(topic: str, message: str) -> None:
 
 
 # -- where libraries live ------------------------------------------------------------------
-_private: Dict[Path, Optional[Path]] = {}  # unusable configured cache -> fallback (None: none)
-_unusable_why: Dict[Path, str] = {}
+_private: dict[Path, Path | None] = {}  # unusable configured cache -> fallback (None: none)
+_unusable_why: dict[Path, str] = {}
 _fallback_lock = threading.Lock()
 
 
@@ -104,7 +104,7 @@ def cache_dir() -> Path:
     return _private.get(root) or root
 
 
-def compiler_command() -> Optional[List[str]]:
+def compiler_command() -> list[str] | None:
     """The compiler command from ``$CC`` (default ``cc``), or ``None`` if it is not found."""
     words = shlex.split(os.environ.get("CC", "cc"))
     if not words:
@@ -113,15 +113,15 @@ def compiler_command() -> Optional[List[str]]:
     return [exe, *words[1:]] if exe else None
 
 
-def _require_compiler() -> List[str]:
+def _require_compiler() -> list[str]:
     cc = compiler_command()
     if cc is None:
         raise CompilerMissing(f"no C compiler found (CC={os.environ.get('CC', 'cc')!r})")
     return cc
 
 
-@functools.lru_cache(maxsize=None)
-def _compiler_identity(cc: Tuple[str, ...]) -> str:
+@functools.cache
+def _compiler_identity(cc: tuple[str, ...]) -> str:
     try:
         out = subprocess.run([*cc, "--version"], capture_output=True, text=True, timeout=60)
     except (OSError, subprocess.SubprocessError) as exc:
@@ -129,7 +129,8 @@ def _compiler_identity(cc: Tuple[str, ...]) -> str:
     return out.stdout.strip() or out.stderr.strip()
 
 
-def build_key(c_source: Path, cc: List[str]) -> str:
+def build_key(c_source: Path, cc: list[str]) -> str:
+    """The cache key of a library: its C source, the support code, flags and compiler."""
     h = hashlib.sha256()
     for part in (
         c_source.read_bytes(),
@@ -182,7 +183,7 @@ def image_complete(data: bytes) -> bool:
     return True
 
 
-def is_valid(lib: Path, key: Optional[str] = None) -> bool:
+def is_valid(lib: Path, key: str | None = None) -> bool:
     """True if ``lib`` matches its sidecar (size, digest and, if given, build ``key``).
 
     The library must also be a complete ELF image. A sidecar in the old one-line format
@@ -216,16 +217,17 @@ def _locked(path: Path):
 
 # -- building ------------------------------------------------------------------------------
 def library_name(model: str, key: str) -> str:
+    """The file name of a model's library for ``key``: ``<model>-<key prefix>.so``."""
     return f"{model}-{key[:KEY_CHARS]}.so"
 
 
-def library_path(model: str, c_source: Path) -> Tuple[Path, str]:
+def library_path(model: str, c_source: Path) -> tuple[Path, str]:
     """Where the library of ``model`` lives in the cache in use, and its build key."""
     key = build_key(c_source, _require_compiler())
     return cache_dir() / library_name(model, key), key
 
 
-def ensure_library(model: str, c_source: Path, force: bool = False) -> Tuple[Path, str]:
+def ensure_library(model: str, c_source: Path, force: bool = False) -> tuple[Path, str]:
     """Return a valid compiled library for ``model``, building it if missing or corrupt.
 
     Raises
@@ -265,7 +267,7 @@ def ensure_library(model: str, c_source: Path, force: bool = False) -> Tuple[Pat
     return lib, key
 
 
-def _make_private_cache() -> Optional[Path]:
+def _make_private_cache() -> Path | None:
     try:
         path = Path(tempfile.mkdtemp(prefix="ilc-walking-cache-"))
     except OSError:
@@ -274,7 +276,7 @@ def _make_private_cache() -> Optional[Path]:
     return path
 
 
-def _ensure_in(lib: Path, c_source: Path, key: str, cc: List[str], force: bool) -> Path:
+def _ensure_in(lib: Path, c_source: Path, key: str, cc: list[str], force: bool) -> Path:
     if not force and is_valid(lib, key):
         return lib
     lib.parent.mkdir(parents=True, exist_ok=True)
@@ -285,7 +287,7 @@ def _ensure_in(lib: Path, c_source: Path, key: str, cc: List[str], force: bool) 
     return lib
 
 
-def _compile(c_source: Path, lib: Path, key: str, cc: List[str]) -> None:
+def _compile(c_source: Path, lib: Path, key: str, cc: list[str]) -> None:
     fd, tmp_name = tempfile.mkstemp(prefix=f".{lib.stem}-", suffix=".so.tmp", dir=lib.parent)
     os.close(fd)
     tmp = Path(tmp_name)
@@ -353,7 +355,7 @@ def _own_sidecar(path: Path) -> bool:
     return isinstance(meta, dict) and meta.get("format") == SIDECAR_FORMAT
 
 
-def clean(models: Optional[Iterable[str]] = None, errors: Optional[List[str]] = None) -> int:
+def clean(models: Iterable[str] | None = None, errors: list[str] | None = None) -> int:
     """Remove this project's cached libraries from the configured cache; returns the count.
 
     Only ``<model>-<24 hex>.so`` files of known ``models`` (default: the manifest's) that

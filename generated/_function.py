@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Dict, Optional
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -46,6 +46,8 @@ def _as_real(value, where: str, name: str) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ParameterInfo:
+    """A parameter of a generated model: name, default, range, unit, description."""
+
     name: str
     default: float
     lower: float
@@ -56,7 +58,8 @@ class ParameterInfo:
     description: str
 
     @classmethod
-    def from_manifest(cls, d: Dict) -> "ParameterInfo":
+    def from_manifest(cls, d: dict) -> ParameterInfo:
+        """The parameter of a manifest entry (``None`` bounds are infinite)."""
         lower = -math.inf if d["lower"] is None else d["lower"]
         upper = math.inf if d["upper"] is None else d["upper"]
         return cls(
@@ -71,6 +74,7 @@ class ParameterInfo:
         )
 
     def range_text(self) -> str:
+        """The admissible range as text, e.g. ``> 0`` (``any finite value`` if unbounded)."""
         parts = []
         if self.lower > -math.inf:
             parts.append(f"{'>' if self.lower_open else '>='} {self.lower:g}")
@@ -80,6 +84,7 @@ class ParameterInfo:
 
     def check(self, model: str, value) -> float:
         # float() would quietly turn True into 1.0 and complex numpy scalars into their real part.
+        """``value`` as a float, or an :class:`InputError` naming the model and the range."""
         if isinstance(value, (bool, np.bool_, complex, np.complexfloating)):
             raise InputError(f"{model}: parameter {self.name} must be a real number, got {value!r}")
         try:
@@ -103,7 +108,7 @@ class ParameterInfo:
 class ModelFunction:
     """One generated function; call it with arrays and optional parameter keywords."""
 
-    def __init__(self, model: "Model", name: str, spec: Dict):
+    def __init__(self, model: Model, name: str, spec: dict):
         self.model, self.name = model, name
         ins, outs = spec["inputs"][:-1], spec["outputs"]  # the last input is the parameter vector
         self.arg_names = [i["name"] for i in ins]
@@ -115,8 +120,10 @@ class ModelFunction:
         self._single_vector_out = self._out_kinds == ["vector"]
         self._impl = None
         self._where = f"{model.name}.{name}"
-        args = ", ".join(f"{n}[{s}]" for n, s in zip(self.arg_names, self._in_sizes))
-        outs_txt = ", ".join(f"{n}{list(s)}" for n, s in zip(self.output_names, self._out_shapes))
+        args = ", ".join(f"{n}[{s}]" for n, s in zip(self.arg_names, self._in_sizes, strict=False))
+        outs_txt = ", ".join(
+            f"{n}{list(s)}" for n, s in zip(self.output_names, self._out_shapes, strict=False)
+        )
         self.__doc__ = f"{model.name}.{name}({args}{', ' if args else ''}**params) -> {outs_txt}"
 
     def __repr__(self):
@@ -132,7 +139,7 @@ class ModelFunction:
         return self._impl
 
     @staticmethod
-    def _shape_out(flat: np.ndarray, shape, kind: str, n: Optional[int]):
+    def _shape_out(flat: np.ndarray, shape, kind: str, n: int | None):
         """Flat column-major output -> float, ``(r,)`` vector or ``(r, c)`` matrix.
 
         Batched: with a leading ``n``.
@@ -164,7 +171,7 @@ class ModelFunction:
                 return flat[0]
             outs = [
                 self._shape_out(f, s, k, None)
-                for f, s, k in zip(flat, self._out_shapes, self._out_kinds)
+                for f, s, k in zip(flat, self._out_shapes, self._out_kinds, strict=False)
             ]
             return outs[0] if len(outs) == 1 else tuple(outs)
         return self._call_general(arrays, pvec)
@@ -174,7 +181,7 @@ class ModelFunction:
         # scalars for a size-1 argument next to them (e.g. one step h per item); alone, it is
         # a wrong shape, never a batch: pendulum.dynamics(x, [0, 0]) must not mean two calls.
         n, first = None, None
-        for arr, size, name in zip(arrays, self._in_sizes, self.arg_names):
+        for arr, size, name in zip(arrays, self._in_sizes, self.arg_names, strict=False):
             if arr.ndim == 2 and arr.shape[1] == size and arr.shape[0] > 0:
                 if n is not None and arr.shape[0] != n:
                     rows = arr.shape[0]
@@ -184,7 +191,7 @@ class ModelFunction:
                     )
                 n, first = arr.shape[0], name
         checked, batched = [], []
-        for arr, size, name in zip(arrays, self._in_sizes, self.arg_names):
+        for arr, size, name in zip(arrays, self._in_sizes, self.arg_names, strict=False):
             if arr.shape == (size,) or (size == 1 and arr.ndim == 0):
                 checked.append(arr.reshape(size))
                 batched.append(False)
@@ -202,15 +209,16 @@ class ModelFunction:
         else:
             flat = impl.batch(checked + [pvec], batched + [False], n)
         outs = [
-            self._shape_out(f, s, k, n) for f, s, k in zip(flat, self._out_shapes, self._out_kinds)
+            self._shape_out(f, s, k, n)
+            for f, s, k in zip(flat, self._out_shapes, self._out_kinds, strict=False)
         ]
         return outs[0] if len(outs) == 1 else tuple(outs)
 
     def _refuse(self, args) -> list:
         """Raise the ``ValueError`` of the first argument that is not an array of real numbers."""
-        return [_as_real(a, self._where, n) for a, n in zip(args, self.arg_names)]
+        return [_as_real(a, self._where, n) for a, n in zip(args, self.arg_names, strict=False)]
 
-    def _shape_error(self, name: str, size: int, shape: tuple, n: Optional[int]) -> str:
+    def _shape_error(self, name: str, size: int, shape: tuple, n: int | None) -> str:
         want = f"({size},) or (N, {size})"
         if size == 1:
             want += " (a batch of scalars is (N, 1))" if n is None else f" or ({n},) to match"

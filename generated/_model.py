@@ -15,7 +15,6 @@ import hashlib
 import math
 import threading
 from pathlib import Path
-from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -23,6 +22,7 @@ from . import _build, _phase_loop
 from ._backends import CasadiFunction, CFunction, CLibrary
 from ._function import ModelFunction, ParameterInfo, _as_real
 from .errors import InputError
+from .protocol import LearnDefaults
 
 WALKING_FUNCTIONS = ("guard", "impact", "reset_matrix")
 
@@ -34,29 +34,33 @@ class StaleGeneratedCode(RuntimeError):
 class Model:
     """A generated model: its parameters, state layout and compiled functions."""
 
-    def __init__(self, name: str, entry: Dict, directory: Path):
+    def __init__(self, name: str, entry: dict, directory: Path):
         self.name, self._entry, self._dir = name, entry, Path(directory)
         self.description = entry["description"]
-        self.coordinates: Tuple[str, ...] = tuple(entry["coordinates"])
-        self.state_names: Tuple[str, ...] = tuple(entry["state"])
-        self.input_names: Tuple[str, ...] = tuple(entry["inputs"])
+        self.coordinates: tuple[str, ...] = tuple(entry["coordinates"])
+        self.state_names: tuple[str, ...] = tuple(entry["state"])
+        self.input_names: tuple[str, ...] = tuple(entry["inputs"])
         self.is_walker: bool = entry["walking"]
-        self.parameters: Tuple[ParameterInfo, ...] = tuple(
+        self.parameters: tuple[ParameterInfo, ...] = tuple(
             ParameterInfo.from_manifest(p) for p in entry["parameters"]
         )
         self._param_index = {p.name: i for i, p in enumerate(self.parameters)}
         self._default_vec = np.array([p.default for p in self.parameters])
         self._default_vec.setflags(write=False)
-        self.function_names: Tuple[str, ...] = tuple(entry["functions"])
+        self.function_names: tuple[str, ...] = tuple(entry["functions"])
         #: The hybrid cycle (walkers): one dict per phase, as ``symbolic.cycle_codegen`` writes.
-        self.cycle: Tuple[Dict, ...] = tuple(entry.get("cycle", ()))
-        self.default_state: Tuple[float, ...] = tuple(entry.get("initial_state", ()))
+        self.cycle: tuple[dict, ...] = tuple(entry.get("cycle", ()))
+        self.default_state: tuple[float, ...] = tuple(entry.get("initial_state", ()))
+        #: What the model learns by default (declared with the model; generic if not).
+        self.learning: LearnDefaults = LearnDefaults.from_manifest(
+            entry.get("learning"), self.input_names
+        )
         self._lock = threading.Lock()
         self._library = None
-        self._serialized: Optional[Dict[str, str]] = None  # function name -> serialised text
+        self._serialized: dict[str, str] | None = None  # function name -> serialised text
         self._serialized_lock = threading.Lock()  # (not _lock: _make_backend holds it)
-        self._b_constant: Optional[bool] = None
-        self.backend: Optional[str] = None  # "c" or "casadi" once loaded
+        self._b_constant: bool | None = None
+        self.backend: str | None = None  # "c" or "casadi" once loaded
         for fname, spec in entry["functions"].items():
             setattr(self, fname, ModelFunction(self, fname, spec))
 
@@ -73,24 +77,28 @@ class Model:
 
     @property
     def n_q(self) -> int:
+        """Number of generalised coordinates."""
         return len(self.coordinates)
 
     @property
     def n_x(self) -> int:
+        """Number of states (``2 n_q``)."""
         return len(self.state_names)
 
     @property
     def n_u(self) -> int:
+        """Number of inputs."""
         return len(self.input_names)
 
     @property
-    def defaults(self) -> Dict[str, float]:
+    def defaults(self) -> dict[str, float]:
+        """Every parameter's default value."""
         return {p.name: p.default for p in self.parameters}
 
-    def params(self, **overrides) -> Dict[str, float]:
+    def params(self, **overrides) -> dict[str, float]:
         """All parameters, defaults overridden by ``overrides`` (validated)."""
         vec = self.param_vector(**overrides)
-        return {p.name: float(v) for p, v in zip(self.parameters, vec)}
+        return {p.name: float(v) for p, v in zip(self.parameters, vec, strict=False)}
 
     def param_vector(self, **overrides) -> np.ndarray:
         """The parameter vector in manifest order; raises ``ValueError`` on bad names or values."""
@@ -122,7 +130,7 @@ class Model:
             )
         return path
 
-    def _load_library(self) -> Optional[CLibrary]:
+    def _load_library(self) -> CLibrary | None:
         """The compiled library, or ``None`` (one warning per process) to use CasADi instead.
 
         A missing or failing compiler, an unusable cache, or a library that will not load
@@ -180,7 +188,7 @@ class Model:
             raise StaleGeneratedCode(f"{self.name}.casadi lacks {fname}; run `make regenerate`")
         return ca.Function.deserialize(payload)  # a fresh Function: callers may use threads
 
-    def _make_backend(self, fname: str, in_sizes: List[int], out_sizes: List[int]):
+    def _make_backend(self, fname: str, in_sizes: list[int], out_sizes: list[int]):
         with self._lock:
             if self.backend is None:
                 self._library = self._load_library()
@@ -235,7 +243,7 @@ class Model:
             raise InputError(f"{self.name}.{name}: step h must be positive and finite, got {h}")
         return x0, u, stride, h, int(n_steps)
 
-    def phase(self, name: str) -> Dict:
+    def phase(self, name: str) -> dict:
         """The cycle entry of phase ``name``."""
         for entry in self.cycle:
             if entry["name"] == name:
@@ -247,6 +255,7 @@ class Model:
 
     @property
     def multi_phase(self) -> bool:
+        """Whether the cycle has more than one phase."""
         return len(self.cycle) > 1
 
     def rollout_sens(self, x0, u, h: float, n_steps: int, *, phase=None, **params):

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from generated._model import ParameterInfo
+from generated.protocol import LearnDefaults
 
 Array = NDArray[np.float64]
 
@@ -26,17 +27,24 @@ n_x: int
 n_u: int
 defaults: Dict[str, float]
 backend: Union[str, None]
+cycle: Tuple[Dict, ...]
+default_state: Tuple[float, ...]
+learning: LearnDefaults
+multi_phase: bool
 
 def params(*, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Dict[str, float]: ...
 def param_vector(*, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Array: ...
 def load() -> str: ...
 def casadi_function(fname: str) -> object: ...
+def phase(name: str) -> Dict: ...
 def rollout(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Array:
     """``(n_steps + 1, 10)`` RK4 trajectory from ``x0`` (one compiled call)."""
 def rollout_sens(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Tuple[Array, Array, Array]:
     """``(trajectory, dx_N/dx_0 (10 x 10), dx_N/du (10 x 4))``."""
 def walk_segment(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, min_step: float, min_hip: float, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Tuple[Array, Array, int]:
     """``(trajectory, monitor values, event)`` up to the first walking event."""
+def walk_phase(phase: str, x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, arm_min: ArrayLike, armed: ArrayLike, min_hip: float, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Tuple[Array, Array, int, Tuple[int, ...], NDArray[np.bool_]]:
+    """``(trajectory, monitor values, event, fired, armed)`` of one phase."""
 
 def center_of_mass(q: ArrayLike, *, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Array:
     """q (5,) -> position (2,)."""

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from generated._model import ParameterInfo
+from generated.protocol import LearnDefaults
 
 Array = NDArray[np.float64]
 
@@ -26,15 +27,24 @@ n_x: int
 n_u: int
 defaults: Dict[str, float]
 backend: Union[str, None]
+cycle: Tuple[Dict, ...]
+default_state: Tuple[float, ...]
+learning: LearnDefaults
+multi_phase: bool
 
 def params(*, m: float = 0.5, L: float = 1.0, g: float = 9.81, b: float = 0.25) -> Dict[str, float]: ...
 def param_vector(*, m: float = 0.5, L: float = 1.0, g: float = 9.81, b: float = 0.25) -> Array: ...
 def load() -> str: ...
 def casadi_function(fname: str) -> object: ...
+def phase(name: str) -> Dict: ...
 def rollout(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, *, m: float = 0.5, L: float = 1.0, g: float = 9.81, b: float = 0.25) -> Array:
     """``(n_steps + 1, 2)`` RK4 trajectory from ``x0`` (one compiled call)."""
 def rollout_sens(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, *, m: float = 0.5, L: float = 1.0, g: float = 9.81, b: float = 0.25) -> Tuple[Array, Array, Array]:
     """``(trajectory, dx_N/dx_0 (2 x 2), dx_N/du (2 x 1))``."""
+def walk_segment(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, min_step: float, min_hip: float, *, m: float = 0.5, L: float = 1.0, g: float = 9.81, b: float = 0.25) -> Tuple[Array, Array, int]:
+    """``(trajectory, monitor values, event)`` up to the first walking event."""
+def walk_phase(phase: str, x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, arm_min: ArrayLike, armed: ArrayLike, min_hip: float, *, m: float = 0.5, L: float = 1.0, g: float = 9.81, b: float = 0.25) -> Tuple[Array, Array, int, Tuple[int, ...], NDArray[np.bool_]]:
+    """``(trajectory, monitor values, event, fired, armed)`` of one phase."""
 
 def coriolis(q: ArrayLike, dq: ArrayLike, *, m: float = 0.5, L: float = 1.0, g: float = 9.81, b: float = 0.25) -> Array:
     """q (1,), dq (1,) -> C (1,)."""

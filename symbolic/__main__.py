@@ -13,6 +13,7 @@ from .models import MODEL_MODULES
 
 
 def main(argv=None) -> int:
+    """Parse ``argv`` and regenerate; returns the exit status."""
     parser = argparse.ArgumentParser(prog="python -m symbolic")
     sub = parser.add_subparsers(dest="command", required=True)
     regen = sub.add_parser(

@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Sequence
 
 import casadi as ca
 import sympy as sp
@@ -27,7 +27,7 @@ from . import stubs
 from .cycle_codegen import add_cycle_functions, cycle_manifest, phase_acceleration, primary_phase
 from .derivation import Derivation, derive
 from .mechanism import Mechanism
-from .models import MODEL_MODULES, load
+from .models import DEFAULT_MODEL, MODEL_MODULES, load
 from .to_casadi import SympyToCasadi
 
 PACKAGE_DIR = Path(__file__).resolve().parent
@@ -43,8 +43,10 @@ GENERATOR_FILES = (
 
 @dataclass
 class ModelFunctions:
+    """The CasADi functions of one derived model, with the mechanism and derivation behind them."""
+
     mechanism: Mechanism
-    functions: List[ca.Function]
+    functions: list[ca.Function]
     matrix_outputs: frozenset  # (function, output) pairs returned as 2-D arrays
 
 
@@ -205,11 +207,11 @@ def model_source_hash(name: str) -> str:
     return h.hexdigest()
 
 
-def _shape(sp_: ca.Sparsity) -> List[int]:
+def _shape(sp_: ca.Sparsity) -> list[int]:
     return [int(sp_.size1()), int(sp_.size2())]
 
 
-def _function_spec(f: ca.Function, matrices: frozenset) -> Dict:
+def _function_spec(f: ca.Function, matrices: frozenset) -> dict:
     """Shapes of inputs and outputs; ``kind`` says how the runtime returns each output."""
 
     def kind(i):
@@ -229,6 +231,7 @@ def _function_spec(f: ca.Function, matrices: frozenset) -> Dict:
 
 
 def c_source(model: ModelFunctions) -> str:
+    """The C source of every function of ``model`` (CasADi's code generator, with a banner)."""
     cg = ca.CodeGenerator(
         f"{model.mechanism.name}.c", {"with_header": False, "casadi_int": "long long int"}
     )
@@ -247,7 +250,8 @@ def serialized_functions(model: ModelFunctions) -> str:
     return "".join(f"{f.name()}\t{f.serialize()}\n" for f in model.functions)
 
 
-def manifest_entry(model: ModelFunctions, c_text: str, serialized: str) -> Dict:
+def manifest_entry(model: ModelFunctions, c_text: str, serialized: str) -> dict:
+    """The manifest entry of one model: files and hashes, layout, cycle, defaults, functions."""
     mech = model.mechanism
     coords = [str(c) for c in mech.coordinates]
     return {
@@ -266,6 +270,7 @@ def manifest_entry(model: ModelFunctions, c_text: str, serialized: str) -> Dict:
         "walking": mech.walking is not None,
         "cycle": cycle_manifest(mech) if mech.walking is not None else [],
         "initial_state": list(mech.walking.initial_state) if mech.walking is not None else [],
+        **({"learning": mech.walking.learning.manifest()} if mech.walking is not None else {}),
         "parameters": [
             {
                 "name": p.name,
@@ -291,13 +296,13 @@ def _write_if_changed(path: Path, text: str) -> None:
     tmp.replace(path)
 
 
-def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -> Dict:
+def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -> dict:
     """Derive every model and write its C source, serialised functions and the manifest."""
     import time
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    manifest = {"format": 1, "models": {}}
+    manifest = {"format": 1, "default_model": DEFAULT_MODEL, "models": {}}
     existing = out_dir / "manifest.json"
     if existing.exists() and set(names) != set(
         MODEL_MODULES
@@ -326,7 +331,7 @@ def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -
     return manifest
 
 
-def _manifest_json(manifest: Dict) -> str:
+def _manifest_json(manifest: dict) -> str:
     """Deterministic JSON; unbounded parameter ranges (inf) are written as null."""
 
     def clean(o):

@@ -20,7 +20,7 @@ learning operators act on one state space whatever the phase.
 
 from __future__ import annotations
 
-from typing import Callable, Dict
+from collections.abc import Callable
 
 import casadi as ca
 import sympy as sp
@@ -45,6 +45,7 @@ def phase_acceleration(mass, force, free, n):
 
 
 def rk4(f: ca.Function, x, u, h, p):
+    """One classical RK4 step of ``f(x, u, p)`` from ``x`` with step ``h`` (CasADi)."""
     k1 = f(x, u, p)
     k2 = f(x + h / 2 * k1, u, p)
     k3 = f(x + h / 2 * k2, u, p)
@@ -53,6 +54,7 @@ def rk4(f: ca.Function, x, u, h, p):
 
 
 def event_suffix(name: str) -> str:
+    """The suffix of an event's function names: none for the heel strike, ``_<name>`` otherwise."""
     return "" if name == HEEL_STRIKE else "_" + name
 
 
@@ -65,7 +67,7 @@ def event_reset(d: Derivation, conv, phase: Phase, event):
     return relabel_dm @ e_dm @ ca.solve(conv(lhs), conv(rhs)), relabel_dm
 
 
-def add_cycle_functions(add: Callable, d: Derivation, conv, sym: Dict, force) -> None:
+def add_cycle_functions(add: Callable, d: Derivation, conv, sym: dict, force) -> None:
     """Add the multi-phase functions above through ``add`` (see :func:`symbolic.codegen`)."""
     x, q, dq, u, p, h = (sym[k] for k in ("x", "q", "dq", "u", "p", "h"))
     n = d.n

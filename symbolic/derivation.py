@@ -29,7 +29,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Tuple
 
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
@@ -84,26 +83,32 @@ class Derivation:
     # -- symbols -------------------------------------------------------------------------
     @cached_property
     def q(self) -> sp.Matrix:
+        """The coordinates ``q`` as an ``(n, 1)`` SymPy matrix."""
         return sp.Matrix(self.mechanism.coordinates)
 
     @cached_property
     def dq(self) -> sp.Matrix:
+        """The velocities ``dq`` as an ``(n, 1)`` SymPy matrix."""
         return sp.Matrix([sp.Symbol("d" + str(c), real=True) for c in self.mechanism.coordinates])
 
     @cached_property
     def u(self) -> sp.Matrix:
+        """The inputs ``u`` as an ``(m, 1)`` SymPy matrix."""
         return sp.Matrix([sp.Symbol(n, real=True) for n in self.mechanism.input_names])
 
     @property
     def x(self) -> sp.Matrix:
+        """The state ``x = [q, dq]`` as a ``(2 n, 1)`` SymPy matrix."""
         return sp.Matrix.vstack(self.q, self.dq)
 
     @property
-    def params(self) -> Tuple[sp.Symbol, ...]:
+    def params(self) -> tuple[sp.Symbol, ...]:
+        """The parameter symbols, in declaration order."""
         return self.mechanism.parameter_symbols
 
     @property
     def n(self) -> int:
+        """The number of coordinates."""
         return len(self.mechanism.coordinates)
 
     # -- energies ------------------------------------------------------------------------
@@ -121,10 +126,12 @@ class Derivation:
 
     @cached_property
     def kinetic_energy(self) -> sp.Expr:
+        """The kinetic energy ``T(q, dq)``."""
         return (self.dq.T * self.mass_matrix * self.dq)[0, 0] / 2
 
     @cached_property
     def potential_energy(self) -> sp.Expr:
+        """The potential energy ``V(q)``."""
         gx, gy = self.mechanism.gravity
         pe = sp.Integer(0)
         for body in self.mechanism.bodies:
@@ -134,6 +141,7 @@ class Derivation:
 
     @cached_property
     def total_mass(self) -> sp.Expr:
+        """The sum of the bodies' masses."""
         return sp.Add(*[body.mass for body in self.mechanism.bodies])
 
     @cached_property
@@ -148,11 +156,13 @@ class Derivation:
 
     @property
     def lagrangian(self) -> sp.Expr:
+        """``L = T - V``."""
         return self.kinetic_energy - self.potential_energy
 
     # -- equations of motion -------------------------------------------------------------
     @cached_property
     def mass_matrix(self) -> sp.Matrix:
+        """The ``(n, n)`` mass matrix ``M(q)``."""
         hess = sp.hessian(self._kinetic(self.q, self.dq), list(self.dq))
         return hess.applyfunc(lambda e: tidy(reduce_trig(e)))
 
@@ -174,14 +184,17 @@ class Derivation:
 
     @cached_property
     def gravity_vector(self) -> sp.Matrix:
+        """The ``(n, 1)`` gravity vector ``G(q) = dV/dq``."""
         return _jacobian([self.potential_energy], self.q).T.applyfunc(tidy)
 
     @property
     def input_matrix(self) -> sp.Matrix:
+        """The ``(n, m)`` input matrix ``B(q)``."""
         return self.mechanism.input_matrix
 
     @property
     def damping_matrix(self) -> sp.Matrix:
+        """The ``(n, n)`` viscous damping matrix (zero if none is declared)."""
         d = self.mechanism.damping
         return d if d is not None else sp.zeros(self.n, self.n)
 
@@ -198,7 +211,8 @@ class Derivation:
     # -- linearisation -------------------------------------------------------------------
     @cached_property
     def equilibrium_substitution(self) -> dict:
-        return dict(zip(self.mechanism.coordinates, self.mechanism.equilibrium))
+        """``{q_i: q*_i}``: the equilibrium the linearisation is taken about."""
+        return dict(zip(self.mechanism.coordinates, self.mechanism.equilibrium, strict=False))
 
     @cached_property
     def linear_mass_matrix(self) -> sp.Matrix:
@@ -213,7 +227,7 @@ class Derivation:
         )
 
     @cached_property
-    def linearisation(self) -> Tuple[sp.Matrix, sp.Matrix]:
+    def linearisation(self) -> tuple[sp.Matrix, sp.Matrix]:
         """First-order Taylor expansion ``(A, B)`` about ``(q*, dq = 0, u = 0)``.
 
         At an equilibrium ``G(q*) = 0`` and ``C dq`` is quadratic in ``dq``, so the expansion
@@ -229,7 +243,7 @@ class Derivation:
         b = sp.Matrix.vstack(sp.zeros(n, b_in.shape[1]), m_inv * b_in)
         return a.applyfunc(sp.simplify), b.applyfunc(sp.simplify)
 
-    def _linearisation_fraction_free(self) -> Tuple[sp.Matrix, sp.Matrix]:
+    def _linearisation_fraction_free(self) -> tuple[sp.Matrix, sp.Matrix]:
         """The same ``(A, B)``, as polynomials over the shared denominator ``det M0``.
 
         ``M0``, ``G0``, ``D`` and ``B(q*)`` are polynomial in the parameters, so a fraction-free
@@ -267,10 +281,12 @@ class Derivation:
 
     @cached_property
     def foot_position(self) -> sp.Matrix:
+        """The swing foot's position (ground frame) as a ``(2, 1)`` SymPy matrix."""
         return sp.Matrix(self._require_walking().swing_foot)
 
     @cached_property
     def extended_coordinates(self) -> sp.Matrix:
+        """``[q, x_stance, y_stance]``: the floating-base coordinates of an impact."""
         xs, ys = sp.symbols("x_stance y_stance", real=True)
         return sp.Matrix.vstack(self.q, sp.Matrix([xs, ys]))
 
@@ -294,7 +310,7 @@ class Derivation:
         return _jacobian(foot, qe)
 
     @cached_property
-    def impact_matrices(self) -> Tuple[sp.Matrix, sp.Matrix]:
+    def impact_matrices(self) -> tuple[sp.Matrix, sp.Matrix]:
         """``(T^T Me T, T^T Me [I; 0])``: ``dq+ = lhs^-1 rhs dq-`` in the pre-impact labels."""
         n, me = self.n, self.extended_mass_matrix
         t = sp.Matrix.vstack(sp.eye(n), -self.extended_foot_jacobian[:, :n])
@@ -304,14 +320,16 @@ class Derivation:
 
     @property
     def relabel(self) -> sp.Matrix:
+        """The ``(n, n)`` relabelling matrix of the heel strike."""
         return self._require_walking().relabel
 
     # -- hybrid cycle: phases and events ---------------------------------------------------
     @property
     def phases(self):
+        """The derived phases of the walker's cycle."""
         return self._require_walking().cycle
 
-    def free_indices(self, locked) -> Tuple[int, ...]:
+    def free_indices(self, locked) -> tuple[int, ...]:
         """Indices of the coordinates not in ``locked``."""
         locked = set(locked)
         return tuple(i for i, c in enumerate(self.mechanism.coordinates) if c not in locked)
@@ -321,11 +339,11 @@ class Derivation:
         free = self.free_indices(locked)
         return sp.Matrix(self.n, len(free), lambda i, j: 1 if i == free[j] else 0)
 
-    def event_locks(self, phase, event) -> Tuple[sp.Symbol, ...]:
+    def event_locks(self, phase, event) -> tuple[sp.Symbol, ...]:
         """Coordinates held rigid through ``event``: the phase's locks and the event's own."""
         return tuple(dict.fromkeys(phase.locked + tuple(event.locks)))
 
-    def event_impact_matrices(self, phase, event) -> Tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+    def event_impact_matrices(self, phase, event) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
         """``(lhs, rhs, E)`` with ``dq+ = E lhs^-1 rhs dq-`` (pre-event labels) for ``event``.
 
         The impulse equations of :attr:`impact_matrices`, reduced to the velocities ``dq = E v``

@@ -16,12 +16,12 @@ Conventions (shared with the runtime):
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Optional, Sequence, Tuple
 
 import sympy as sp
 
-Vector2 = Tuple[sp.Expr, sp.Expr]
+Vector2 = tuple[sp.Expr, sp.Expr]
 
 
 @dataclass(frozen=True)
@@ -48,9 +48,11 @@ class Parameter:
 
     @property
     def symbol(self) -> sp.Symbol:
+        """The parameter's real SymPy symbol."""
         return sp.Symbol(self.name, real=True)
 
     def admits(self, value: float) -> bool:
+        """Whether ``value`` is finite and within the parameter's range."""
         if not math.isfinite(value):
             return False
         above = value > self.lower if self.lower_open else value >= self.lower
@@ -64,11 +66,14 @@ def positive(name: str, default: float, unit: str = "", description: str = "") -
 
 
 def non_negative(name: str, default: float, unit: str = "", description: str = "") -> Parameter:
+    """A parameter that must be zero or positive (a mass that may vanish, a damping)."""
     return Parameter(name, default, lower=0.0, lower_open=False, unit=unit, description=description)
 
 
 @dataclass(frozen=True)
 class PointMass:
+    """A point mass ``mass`` at ``position`` (ground frame)."""
+
     name: str
     mass: sp.Expr
     position: Vector2
@@ -109,10 +114,10 @@ class Event:
     guard: sp.Expr
     next_phase: str
     direction: int = -1
-    arm: Optional[sp.Expr] = None
-    contact: Optional[Vector2] = None
-    locks: Tuple[sp.Symbol, ...] = ()
-    relabel: Optional[sp.Matrix] = None
+    arm: sp.Expr | None = None
+    contact: Vector2 | None = None
+    locks: tuple[sp.Symbol, ...] = ()
+    relabel: sp.Matrix | None = None
 
 
 @dataclass(frozen=True)
@@ -127,15 +132,91 @@ class Phase:
     """
 
     name: str
-    events: Tuple[Event, ...]
-    locks: Tuple[Tuple[sp.Symbol, sp.Expr], ...] = ()
+    events: tuple[Event, ...]
+    locks: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
 
     @property
-    def locked(self) -> Tuple[sp.Symbol, ...]:
+    def locked(self) -> tuple[sp.Symbol, ...]:
+        """The locked coordinates."""
         return tuple(c for c, _ in self.locks)
 
 
 HEEL_STRIKE = "heel_strike"
+
+REFERENCE_KINDS = ("pd", "optimised")
+FEEDBACK_KINDS = ("none", "lqr")
+
+
+@dataclass(frozen=True)
+class Learning:
+    """What a walker learns by default: ``ilc walk-learn`` and the walking sweeps read it.
+
+    The runtime never tests a model's name: every default that differs between walkers is
+    declared here and written to the manifest (``"learning"``).
+
+    Parameters
+    ----------
+    reference : {"optimised", "pd"}
+        The default reference: the gait optimiser's gait for ``period`` and ``step_length``,
+        or chapter 6's PD-tracked passive gait (only with ``pd_reference``).
+    period, step_length : float or None
+        The optimised reference's targets (s, m); ``None``: the user must give them.
+    law : str
+        The default update law (a name of ``ilc laws``).
+    feedback : {"lqr", "none"}
+        The default feedback about the reference.
+    continuation_slope_deg : float
+        The slope (degrees) a slope continuation starts from; ``0``: flat ground throughout.
+    input_labels : tuple of str
+        Short input names for records (per-input radii); empty: the input names.
+    pd_reference : bool
+        Chapter 6's PD-tracked passive gait (section 6.2, ``--reference pd``) is defined for
+        it; with ``law="pdm"`` and no feedback the run is chapter 6's, designed as there.
+    thesis_gains : bool
+        Section 6.3's eq. 6.4 gains (``--gains thesis``, ``--kd-scale``) apply to it.
+    impulse_learning : bool
+        Section 6.1's d-impulse learning (eq. 6.1-6.3) applies to it.
+    """
+
+    reference: str = "optimised"
+    period: float | None = None
+    step_length: float | None = None
+    law: str = "norm-optimal"
+    feedback: str = "lqr"
+    continuation_slope_deg: float = 0.0
+    input_labels: tuple[str, ...] = ()
+    pd_reference: bool = False
+    thesis_gains: bool = False
+    impulse_learning: bool = False
+
+    def check(self, model: str, n_u: int) -> None:
+        """Raise ``ValueError`` for an inconsistent declaration."""
+        if self.reference not in REFERENCE_KINDS or self.feedback not in FEEDBACK_KINDS:
+            raise ValueError(
+                f"model {model}: learning reference must be one of {REFERENCE_KINDS} and "
+                f"feedback one of {FEEDBACK_KINDS}"
+            )
+        if self.reference == "pd" and not self.pd_reference:
+            raise ValueError(f"model {model}: reference 'pd' needs pd_reference=True")
+        if self.input_labels and len(self.input_labels) != n_u:
+            raise ValueError(f"model {model}: input_labels needs one label per input")
+        if not -45.0 < self.continuation_slope_deg < 45.0:
+            raise ValueError(f"model {model}: continuation_slope_deg must lie in (-45, 45)")
+
+    def manifest(self) -> dict:
+        """The JSON entry of the manifest (``"learning"``)."""
+        return {
+            "reference": self.reference,
+            "period": self.period,
+            "step_length": self.step_length,
+            "law": self.law,
+            "feedback": self.feedback,
+            "continuation_slope_deg": float(self.continuation_slope_deg),
+            "input_labels": list(self.input_labels),
+            "pd_reference": self.pd_reference,
+            "thesis_gains": self.thesis_gains,
+            "impulse_learning": self.impulse_learning,
+        }
 
 
 @dataclass(frozen=True)
@@ -152,18 +233,20 @@ class Walking:
     height falling through zero, with contact at the swing foot and this relabelling): the
     compass gait's cycle. ``skeleton`` names the points that stick diagrams join, in order
     (default: stance foot, hip, swing foot); ``initial_state`` is a default post-impact state
-    from which :func:`ilc.sim.poincare.fixed_point` finds the passive gait.
+    from which :func:`ilc.sim.poincare.fixed_point` finds the passive gait (and the start
+    of a walk when none is given); ``learning`` what it learns by default (:class:`Learning`).
     """
 
     swing_foot: Vector2
     relabel: sp.Matrix
     hip: Vector2
-    phases: Tuple[Phase, ...] = ()
-    skeleton: Tuple[Vector2, ...] = ()
-    initial_state: Tuple[float, ...] = ()
+    phases: tuple[Phase, ...] = ()
+    skeleton: tuple[Vector2, ...] = ()
+    initial_state: tuple[float, ...] = ()
+    learning: Learning = field(default_factory=Learning)
 
     @property
-    def cycle(self) -> Tuple[Phase, ...]:
+    def cycle(self) -> tuple[Phase, ...]:
         """The phases, with the one-phase default made explicit."""
         if self.phases:
             return self.phases
@@ -207,6 +290,7 @@ class Walking:
             raise ValueError(f"model {model}: initial_state must have 2n entries")
 
     def expressions(self) -> Sequence[sp.Expr]:
+        """Every expression of the contact data (for the undeclared-symbol check)."""
         out = list(self.swing_foot) + list(self.hip)
         out += [c for point in self.skeleton for c in point]
         for p in self.phases:
@@ -247,16 +331,16 @@ class Mechanism:
 
     name: str
     description: str
-    coordinates: Tuple[sp.Symbol, ...]
-    parameters: Tuple[Parameter, ...]
-    bodies: Tuple[object, ...]
+    coordinates: tuple[sp.Symbol, ...]
+    parameters: tuple[Parameter, ...]
+    bodies: tuple[object, ...]
     gravity: Vector2
     input_matrix: sp.Matrix
-    input_names: Tuple[str, ...]
-    equilibrium: Tuple[sp.Expr, ...]
-    damping: Optional[sp.Matrix] = None
-    walking: Optional[Walking] = None
-    coordinate_descriptions: Tuple[str, ...] = field(default=())
+    input_names: tuple[str, ...]
+    equilibrium: tuple[sp.Expr, ...]
+    damping: sp.Matrix | None = None
+    walking: Walking | None = None
+    coordinate_descriptions: tuple[str, ...] = field(default=())
 
     def __post_init__(self):
         n = len(self.coordinates)
@@ -285,6 +369,7 @@ class Mechanism:
             if self.walking.relabel.shape != (n, n):
                 raise ValueError(f"model {self.name}: relabel matrix must be {n}x{n}")
             self.walking.check(self.name, self.coordinates)
+            self.walking.learning.check(self.name, len(self.input_names))
         known = set(self.coordinates) | {p.symbol for p in self.parameters}
         for expr in self._all_expressions():
             unknown = sp.sympify(expr).free_symbols - known
@@ -307,7 +392,8 @@ class Mechanism:
         return out
 
     @property
-    def parameter_symbols(self) -> Tuple[sp.Symbol, ...]:
+    def parameter_symbols(self) -> tuple[sp.Symbol, ...]:
+        """The parameters' SymPy symbols, in declaration order."""
         return tuple(p.symbol for p in self.parameters)
 
     def symbol(self, name: str) -> sp.Symbol:

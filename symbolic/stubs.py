@@ -10,8 +10,6 @@ manifest, as it does for the C.
 
 from __future__ import annotations
 
-from typing import Dict, List
-
 HEADER = (
     '''"""Typed interface of the generated model ``{name}``: {description}.
 
@@ -25,6 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from generated._model import ParameterInfo
+from generated.protocol import LearnDefaults
 
 Array = NDArray[np.float64]
 
@@ -41,11 +40,16 @@ n_x: int
 n_u: int
 defaults: Dict[str, float]
 backend: Union[str, None]
+cycle: Tuple[Dict, ...]
+default_state: Tuple[float, ...]
+learning: LearnDefaults
+multi_phase: bool
 
 def params({params}) -> Dict[str, float]: ...
 def param_vector({params}) -> Array: ...
 def load() -> str: ...
 def casadi_function(fname: str) -> object: ...
+def phase(name: str) -> Dict: ...
 def rollout(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, {params}) -> Array:
     """``(n_steps + 1, {n_x})`` RK4 trajectory from ``x0`` (one compiled call)."""
 def rollout_sens(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, {params}) '''
@@ -54,31 +58,36 @@ def rollout_sens(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, {params}) 
 '''
 )
 
-WALKER = (
+# Every model has these methods (the WalkerModel Protocol); they refuse a non-walker.
+WALKING = (
     "def walk_segment(x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, "
     "min_step: float, min_hip: float, {params}) -> Tuple[Array, Array, int]:\n"
     '    """``(trajectory, monitor values, event)`` up to the first walking event."""\n'
+    "def walk_phase(phase: str, x0: ArrayLike, u: ArrayLike, h: float, n_steps: int, "
+    "arm_min: ArrayLike, armed: ArrayLike, min_hip: float, {params}) "
+    "-> Tuple[Array, Array, int, Tuple[int, ...], NDArray[np.bool_]]:\n"
+    '    """``(trajectory, monitor values, event, fired, armed)`` of one phase."""\n'
 )
 
 
-def _params_signature(entry: Dict) -> str:
+def _params_signature(entry: dict) -> str:
     return "*, " + ", ".join(
         f"{p['name']}: float = {float(p['default'])!r}" for p in entry["parameters"]
     )
 
 
-def _shape_text(shape: List[int]) -> str:
+def _shape_text(shape: list[int]) -> str:
     rows, cols = shape
     return f"({rows},)" if cols == 1 else f"({rows}, {cols})"
 
 
-def _return_type(outputs: List[Dict]) -> str:
+def _return_type(outputs: list[dict]) -> str:
     kinds = {"scalar": "Union[float, Array]", "vector": "Array", "matrix": "Array"}
     types = [kinds[o["kind"]] for o in outputs]
     return types[0] if len(types) == 1 else f"Tuple[{', '.join(types)}]"
 
 
-def _function(name: str, spec: Dict, params: str) -> str:
+def _function(name: str, spec: dict, params: str) -> str:
     ins = spec["inputs"][:-1]  # the last input is the parameter vector
     args = "".join(f"{i['name']}: ArrayLike, " for i in ins)
     outs = ", ".join(
@@ -92,7 +101,7 @@ def _function(name: str, spec: Dict, params: str) -> str:
     )
 
 
-def render(name: str, entry: Dict) -> str:
+def render(name: str, entry: dict) -> str:
     """The stub text of one manifest entry."""
     params = _params_signature(entry)
     text = HEADER.format(
@@ -102,13 +111,12 @@ def render(name: str, entry: Dict) -> str:
         n_x=len(entry["state"]),
         n_u=len(entry["inputs"]),
     )
-    if entry["walking"]:
-        text += WALKER.format(params=params)
+    text += WALKING.format(params=params)
     for fname in sorted(entry["functions"]):  # as in the written manifest (sort_keys)
         text += "\n" + _function(fname, entry["functions"][fname], params)
     return text
 
 
-def render_all(manifest: Dict) -> Dict[str, str]:
+def render_all(manifest: dict) -> dict[str, str]:
     """``{file name: stub text}`` for every model of a manifest."""
     return {f"{name}.pyi": render(name, entry) for name, entry in manifest["models"].items()}

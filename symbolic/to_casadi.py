@@ -51,33 +51,36 @@ class SympyToCasadi:
         return out
 
     def _convert_new(self, e):
-        if e.is_Number:
-            return ca.SX(float(e))
-        if e is sp.pi:
-            return ca.SX(float(sp.pi))
-        if isinstance(e, sp.Symbol):
-            raise ValueError(f"symbol {e} has no CasADi counterpart (undeclared?)")
+        """The CasADi expression of ``e`` (its arguments converted first, memoised)."""
+        if e.is_Number or e is sp.pi or isinstance(e, sp.Symbol):
+            return _atom(e)
         args = [self._convert(a) for a in e.args]
-        if isinstance(e, sp.Add):
+        if isinstance(e, (sp.Add, sp.Mul)):
             total = args[0]
             for a in args[1:]:
-                total = total + a
-            return total
-        if isinstance(e, sp.Mul):
-            total = args[0]
-            for a in args[1:]:
-                total = total * a
+                total = total + a if isinstance(e, sp.Add) else total * a
             return total
         if isinstance(e, sp.Pow):
-            base, expo = e.args
-            if expo == sp.Rational(1, 2):
-                return ca.sqrt(args[0])
-            if expo == -1:
-                return 1 / args[0]
-            if expo.is_Integer and int(expo) == 2:
-                return args[0] * args[0]
-            return args[0] ** args[1]
+            return _power(e.args[1], args)
         for sym_fn, ca_fn in _UNARY.items():
             if isinstance(e, sym_fn):
                 return ca_fn(args[0])
         raise NotImplementedError(f"cannot convert {type(e).__name__} ({e}) to CasADi")
+
+
+def _atom(e):
+    """A number, pi or (an error) a symbol missing from the mapping."""
+    if isinstance(e, sp.Symbol):
+        raise ValueError(f"symbol {e} has no CasADi counterpart (undeclared?)")
+    return ca.SX(float(e))
+
+
+def _power(expo, args):
+    """``base ** expo`` with the square root, reciprocal and square spelled out."""
+    if expo == sp.Rational(1, 2):
+        return ca.sqrt(args[0])
+    if expo == -1:
+        return 1 / args[0]
+    if expo.is_Integer and int(expo) == 2:
+        return args[0] * args[0]
+    return args[0] ** args[1]

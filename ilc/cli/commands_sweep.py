@@ -32,6 +32,8 @@ def _grid(text):
 
 def add_parser(sub) -> None:
     """The ``sweep`` subcommands and ``plot-sweep``."""
+    from generated import default_model
+
     p = add_subcommand(
         sub,
         "sweep",
@@ -51,7 +53,7 @@ def add_parser(sub) -> None:
     g.add_argument("--input-convention", choices=("thesis", "physical"), default="thesis")
     g.add_argument("--max-power", type=positive_int, default=3000, help="transient growth k")
     w = add_subcommand(kinds, "walk-gains", "walk-learn over a grid of gain scalings")
-    w.add_argument("--model", default="compass_gait", help="any walker with inputs")
+    w.add_argument("--model", default=default_model(), help="any walker with inputs")
     w.add_argument("--kp-scale", type=_grid, required=True, help="scales of the designed Kp")
     w.add_argument("--kd-scale", type=_grid, required=True, help="scales of the designed Kd")
     w.add_argument("--steps", type=positive_int, required=True, help="learning steps per point")
@@ -67,7 +69,7 @@ def add_parser(sub) -> None:
         help="feedback about the reference (default none for the compass gait, lqr otherwise)",
     )
     u = add_subcommand(kinds, "uncertainty", "passive gaits and learning on perturbed robots")
-    u.add_argument("--model", default="compass_gait", help="any walker")
+    u.add_argument("--model", default=default_model(), help="any walker")
     u.add_argument(
         "--vary",
         action="append",
@@ -126,30 +128,43 @@ def sweep_plan(args):
         return kind, settings, grid.grid_points(axes), gains_point
     params = dict(args.param or [])
     if kind == "walk-gains":
-        from ilc.sweep.walking import walk_gains_point, walk_settings
-        from ilc.walker.learn_setup import THESIS_MODEL, LearnChoices
+        return _walk_gains_plan(args, params)
+    return _uncertainty_plan(args, params)
 
-        axes = {
-            "kp_scale": grid.parse_values(args.kp_scale, "--kp-scale"),
-            "kd_scale": grid.parse_values(args.kd_scale, "--kd-scale"),
-        }
-        import generated
 
-        robot = generated.get(args.model)
-        if not robot.is_walker or not robot.n_u:
-            raise InputError(f"walk-gains needs a walker with inputs; {args.model} is not one")
-        thesis = args.model == THESIS_MODEL  # walk-learn's defaults, with eq. 6.4's law
-        feedback = args.feedback_gains or ("none" if thesis else "lqr")
-        choices = LearnChoices(
-            reference=args.reference or ("pd" if thesis else "optimised"),
-            period=args.period,
-            step_length=args.step_length,
-            feedback=None if feedback == "none" else feedback,
-            rtol=args.rtol,
-        )
-        settings = walk_settings(args.model, args.steps, choices, params)
-        return kind, settings, grid.grid_points(axes), walk_gains_point
+def _walk_gains_plan(args, params):
+    """``sweep walk-gains``: walk-learn's spec for the walker (eq. 6.4's law) over a grid."""
     import generated
+    from ilc.sweep import grid
+    from ilc.sweep.walking import walk_gains_point, walk_settings
+    from ilc.walker.run.spec import WalkLearnSpec
+
+    axes = {
+        "kp_scale": grid.parse_values(args.kp_scale, "--kp-scale"),
+        "kd_scale": grid.parse_values(args.kd_scale, "--kd-scale"),
+    }
+    robot = generated.get(args.model)
+    if not robot.is_walker or not robot.n_u:
+        raise InputError(f"walk-gains needs a walker with inputs; {args.model} is not one")
+    spec = WalkLearnSpec.defaults_for(  # walk-learn's defaults, with eq. 6.4's law
+        robot,
+        law="pdm",
+        reference=args.reference,
+        period=args.period,
+        step_length=args.step_length,
+        feedback=args.feedback_gains,
+        rtol=args.rtol,
+        steps=args.steps,
+        params=params,
+    )
+    settings = walk_settings(args.model, args.steps, spec, params)
+    return "walk-gains", settings, grid.grid_points(axes), walk_gains_point
+
+
+def _uncertainty_plan(args, params):
+    """``sweep uncertainty``: perturbed robots (Monte Carlo or a grid) times roughness."""
+    import generated
+    from ilc.sweep import grid
     from ilc.sweep.uncertainty import ROUGHNESS, uncertainty_point, uncertainty_settings
 
     if args.steps < 0:
@@ -174,7 +189,7 @@ def sweep_plan(args):
     points = [dict(r, **{ROUGHNESS: h}) for h in roughness for r in robots]
     settings = uncertainty_settings(args.model, args.steps, args.slope_deg, args.seed)
     settings["params"] = params
-    return kind, settings, points, uncertainty_point
+    return "uncertainty", settings, points, uncertainty_point
 
 
 def cmd_sweep(args) -> int:

@@ -36,7 +36,9 @@ def _animation_path(args):
     try:
         from ilc.plots import animation  # noqa: F401
     except ImportError as exc:
-        raise InputError(f"--animate needs ilc.plots.animation, which cannot be loaded: {exc}")
+        raise InputError(
+            f"--animate needs ilc.plots.animation, which cannot be loaded: {exc}"
+        ) from None
     return path
 
 
@@ -188,7 +190,7 @@ def learned_walk(model, result, mass_error: float = 0.0, steps: int = LEARNED_ST
     """
     from ilc.sim.hybrid import SimulationOptions, walk
     from ilc.sim.inputs import Impulse, ZeroOrderHold
-    from ilc.walker.job import true_params
+    from ilc.walker.run.setup import true_params
 
     run = result.run
     params = true_params(model, mass_error, params)
@@ -208,75 +210,41 @@ def learned_walk(model, result, mass_error: float = 0.0, steps: int = LEARNED_ST
 
 
 def cmd_walk_learn(args) -> int:
-    """``ilc walk-learn``: cyclic ILC teaches the compass gait to walk (thesis chapter 6)."""
-    import generated
-    from ilc.cli.walk_learn_args import learn_choices
-    from ilc.walker.job import Interrupted, run
+    """``ilc walk-learn``: cyclic ILC teaches a walker to walk (thesis chapter 6).
 
-    if args.method == "d-impulse" and args.gains is not None:
-        raise InputError(
-            "--gains applies to --method pd (section 6.1 has one gain matrix, eq. 6.3)"
-        )
-    params = dict(args.param or [])
-    if "slope" in params:
-        raise InputError(
-            "walk-learn learns on flat ground; --slope-deg sets where a slope continuation "
-            "starts (not --param slope)"
-        )
-    choices = learn_choices(args, args.model)
+    Returns
+    -------
+    int
+        0, 1 after a fall or divergence, 2 for a failed figure, 130 when interrupted.
+    """
+    import generated
+    from ilc.cli.walk_learn_args import walk_learn_spec
+    from ilc.walker.run import Interrupted, run_spec
+
     model = generated.get(args.model)
-    model.param_vector(**params)  # names and ranges, before any computation
+    spec = walk_learn_spec(args, model)
+    model.param_vector(**spec.params)  # names and ranges, before any computation
     plot_dir = _plot_dir(args)
     if args.checkpoint is not None:
         paths.output_file(args.checkpoint, "--checkpoint")
     gif = _animation_path(args)
     try:
-        result = run(
+        result = run_spec(
             model,
-            args.method,
-            args.steps,
-            gains=args.gains or "designed",
-            slope_deg=args.slope_deg,
-            kd_scale=args.kd_scale,
-            mass_error=args.mass_error,
+            spec,
             checkpoint=args.checkpoint,
             progress=True,
             keep_run=plot_dir is not None or gif is not None,
             max_memory=args.max_memory,
             log=lambda text: print(f"ilc walk-learn: {text}", file=sys.stderr),
-            choices=choices,
-            params=params,
         )
     except Interrupted as exc:
         print(f"ilc walk-learn: {exc}", file=sys.stderr)
         return 130
     out = result.to_json()
-    figure_error = None
-    if plot_dir is not None and not result.steps_completed:
-        figure_error = "--plot-dir: no learning step completed, nothing to draw"
-    elif plot_dir is not None:
-        from ilc.experiments import chapter6
-        from ilc.experiments.learning_figures import walker_learning_figures
-
-        def figures():
-            if model.name == "compass_gait":  # chapter 6's figures
-                return chapter6.plot_walk_learn(result, plot_dir)
-            return walker_learning_figures(model, result, plot_dir, params)
-
-        figure_error = _write_figures(out, figures)
+    figure_error = _walk_learn_figures(out, model, result, plot_dir, spec.params)
     if gif is not None:
-        if result.steps_completed:
-            clip, walked = learned_walk(model, result, args.mass_error, params=params)
-            error = _write_animation(
-                out,
-                model,
-                clip,
-                walked,
-                gif,
-                f"walk-learn {args.method}: learned torques, {len(clip.steps)} steps",
-            )
-        else:
-            out["animation"], error = None, "--animate: no learning step completed"
+        error = _learned_animation(out, model, result, args, gif)
         figure_error = _errors(figure_error, error)
     if args.json:
         print(dumps(out))
@@ -285,6 +253,45 @@ def cmd_walk_learn(args) -> int:
     status = _finish("walk-learn", out, figure_error, args.json)
     if status is not None:
         return status
+    return _walk_learn_status(result)
+
+
+def _walk_learn_figures(out, model, result, plot_dir, params):
+    """``--plot-dir``: chapter 6's figures for a walker that declares impulse learning (the
+    compass gait), the learning figures for any other; returns a failure, if any."""
+    if plot_dir is None:
+        return None
+    if not result.steps_completed:
+        return "--plot-dir: no learning step completed, nothing to draw"
+    from ilc.experiments import chapter6
+    from ilc.experiments.learning_figures import walker_learning_figures
+
+    def figures():
+        if model.learning.impulse_learning:  # chapter 6's figures (both methods)
+            return chapter6.plot_walk_learn(result, plot_dir)
+        return walker_learning_figures(model, result, plot_dir, params)
+
+    return _write_figures(out, figures)
+
+
+def _learned_animation(out, model, result, args, gif):
+    """``--animate``: the learned torques walked, as a GIF; returns a failure, if any."""
+    if not result.steps_completed:
+        out["animation"] = None
+        return "--animate: no learning step completed"
+    clip, walked = learned_walk(model, result, args.mass_error, params=dict(args.param or []))
+    return _write_animation(
+        out,
+        model,
+        clip,
+        walked,
+        gif,
+        f"walk-learn {args.method}: learned torques, {len(clip.steps)} steps",
+    )
+
+
+def _walk_learn_status(result) -> int:
+    """The exit status of a finished run (after a warning about an expanding loop)."""
     radius = getattr(result, "learning_operator_spectral_radius", None)
     if radius is not None and radius > 1:
         print(

@@ -1,26 +1,25 @@
 """The jobs behind ``ilc walk`` and ``ilc fixed-point``, for any generated walker.
 
-A walker is named by its model (``compass_gait`` by default); any of its parameters can be
-set (``params={"m_h": 12.0}``, ``--param m_h=12``), and the slope is given in degrees. The
-compass gait starts from the thesis' ``[0.2, -0.4, -0.8, 2.1]``; other walkers from the
-``initial_state`` their declaration gives (the kneed walker: Hsu Chen's gait), or need one.
+A walker is named by its model (by default :func:`generated.default_model`, the compass
+gait); any of its parameters can be set (``params={"m_h": 12.0}``, ``--param m_h=12``), and
+the slope is given in degrees. A walker starts from the ``initial_state`` its declaration
+gives (the compass gait: the thesis' ``[0.2, -0.4, -0.8, 2.1]``; the kneed walker: Hsu
+Chen's gait), or needs one.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
 import generated
 from ilc.core.spectra import complex_pairs
 from ilc.errors import InputError
-from ilc.sim import THESIS_X0
 
-DEFAULT_MODEL = "compass_gait"
-DEFAULT_STATES = {"compass_gait": THESIS_X0}  # thesis section 3.3.1
+DEFAULT_MODEL = generated.default_model()
 
 
 def walker(name: str = DEFAULT_MODEL):
@@ -34,10 +33,10 @@ def walker(name: str = DEFAULT_MODEL):
 
 def walker_params(
     slope_deg: float,
-    g: Optional[float] = None,
+    g: float | None = None,
     model=None,
-    params: Optional[Dict[str, float]] = None,
-) -> Dict[str, float]:
+    params: dict[str, float] | None = None,
+) -> dict[str, float]:
     """A walker's parameters from a slope in degrees, gravity and overrides, range-checked."""
     model = model or walker()
     if not -45.0 < slope_deg < 45.0:
@@ -52,15 +51,15 @@ def walker_params(
     return out
 
 
-def initial_state(model, x0: Optional[Sequence[float]], what: str = "x0") -> List[float]:
+def initial_state(model, x0: Sequence[float] | None, what: str = "x0") -> list[float]:
     """``x0`` checked against the model's state, or the model's default initial state."""
     if x0 is None:
-        if model.name not in DEFAULT_STATES and not model.default_state:
+        if not model.default_state:
             raise InputError(
                 f"model {model.name} has no default initial state; give {what} "
                 f"({model.n_x} numbers: {', '.join(model.state_names)})"
             )
-        x0 = DEFAULT_STATES.get(model.name, model.default_state)
+        x0 = model.default_state
     if len(x0) != model.n_x:
         raise InputError(
             f"{what} must have {model.n_x} entries ({', '.join(model.state_names)}) "
@@ -74,23 +73,26 @@ class WalkJobResult:
     """A passive walk: the kept steps, the fall if any, and whether it was interrupted."""
 
     slope_deg: float
-    params: Dict[str, float]
-    x0: List[float]
+    params: dict[str, float]
+    x0: list[float]
     walk: object  # ilc.sim.hybrid.WalkResult
     model: str = DEFAULT_MODEL
     #: How the walk was integrated: ``{"method": "rk4", "h": ...}`` or the error-controlled
     #: integrator with its ``rtol``/``atol`` (``ilc walk --rtol``).
-    integrator: Optional[Dict] = None
+    integrator: dict | None = None
 
     @property
     def fell(self) -> bool:
+        """Whether the walker fell."""
         return self.walk.fell
 
     @property
     def interrupted(self) -> bool:
+        """Whether the walk was interrupted."""
         return self.walk.interrupted
 
-    def to_json(self) -> Dict:
+    def to_json(self) -> dict:
+        """The ``ilc walk --json`` record."""
         w = self.walk
         return {
             "model": self.model,
@@ -126,17 +128,17 @@ class WalkJobResult:
 def walk_job(
     slope_deg: float,
     steps: int,
-    x0: Optional[Sequence[float]] = None,
-    g: Optional[float] = None,
-    keep: Optional[int] = None,
+    x0: Sequence[float] | None = None,
+    g: float | None = None,
+    keep: int | None = None,
     record: bool = False,
-    progress: Optional[Callable[[int], None]] = None,
-    max_memory: Optional[int] = None,
+    progress: Callable[[int], None] | None = None,
+    max_memory: int | None = None,
     model: str = DEFAULT_MODEL,
-    params: Optional[Dict[str, float]] = None,
+    params: dict[str, float] | None = None,
     roughness: float = 0.0,
     seed: int = 0,
-    rtol: Optional[float] = None,
+    rtol: float | None = None,
 ) -> WalkJobResult:
     """Walk ``model`` passively down ``slope_deg`` for ``steps`` steps.
 
@@ -182,11 +184,12 @@ class FixedPointJobResult:
 
     slope_deg: float
     fixed_point: object  # ilc.sim.poincare.FixedPoint
-    event_times: Dict[str, float]
-    energy_lost: Dict[str, float]
+    event_times: dict[str, float]
+    energy_lost: dict[str, float]
     model: str = DEFAULT_MODEL
 
-    def to_json(self) -> Dict:
+    def to_json(self) -> dict:
+        """The ``ilc fixed-point --json`` record."""
         fp = self.fixed_point
         return {
             "state": fp.state.tolist(),
@@ -206,10 +209,10 @@ class FixedPointJobResult:
 
 def fixed_point_job(
     slope_deg: float,
-    guess: Optional[Sequence[float]] = None,
-    g: Optional[float] = None,
+    guess: Sequence[float] | None = None,
+    g: float | None = None,
     model: str = DEFAULT_MODEL,
-    params: Optional[Dict[str, float]] = None,
+    params: dict[str, float] | None = None,
 ) -> FixedPointJobResult:
     """The passive gait of a slope by Newton on the step map (residual <= 1e-10)."""
     from ilc.sim.hybrid import simulate_step

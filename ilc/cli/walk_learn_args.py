@@ -1,22 +1,40 @@
-"""The ``ilc walk-learn`` options beyond chapter 6: law, reference, feedback and ground.
+"""The ``ilc walk-learn`` options beyond chapter 6 (law, reference, feedback, ground), and
+the :class:`~ilc.walker.run.spec.WalkLearnSpec` of parsed arguments.
 
-Defaults depend on the walker. The compass gait keeps chapter 6's run (``--law pdm``,
-``--reference pd``, no feedback), so its results are unchanged. Any other walker learns an
-optimised gait (``--reference optimised --period T --step-length L``) by norm-optimal ILC
-under a periodic LQR feedback (``--feedback-gains lqr``), kept unless ``--feedback-fade``
-fades it: an optimised gait is often unstable open loop (RABBIT's, the kneed walker's on
-flat ground), and a fading feedback is a choice the user makes knowingly.
+Defaults depend on the walker and come from its declaration (``model.learning``, through
+:meth:`~ilc.walker.run.spec.WalkLearnSpec.defaults_for`). The compass gait declares chapter
+6's run (``--law pdm``, ``--reference pd``, no feedback), so its results are unchanged. The
+other shipped walkers declare an optimised gait (``--reference optimised --period T
+--step-length L``) learned by norm-optimal ILC under a periodic LQR feedback
+(``--feedback-gains lqr``), kept unless ``--feedback-fade`` fades it: an optimised gait is
+often unstable open loop (RABBIT's, the kneed walker's on flat ground), and a fading feedback
+is a choice the user makes knowingly.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+from typing import TYPE_CHECKING
 
 from ilc.cli.argtypes import add_terrain_options, add_tolerance_option, positive_float
 from ilc.errors import InputError
 from ilc.walker.law_design import Q_FILTER_INNERS, WALKER_LAWS
-from ilc.walker.learn_setup import THESIS_MODEL, LearnChoices
+from ilc.walker.run.spec import WalkLearnSpec
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
+_PD_ONLY = (
+    ("--law", "law"),
+    ("--inner-law", "inner_law"),
+    ("--reference", "reference"),
+    ("--period", "period"),
+    ("--step-length", "step_length"),
+    ("--feedback-gains", "feedback_gains"),
+    ("--feedback-fade", "feedback_fade"),
+    ("--rtol", "rtol"),
+)
 
 
 def feedback_gains(text: str):
@@ -53,7 +71,8 @@ def feedback_fade(text: str):
 
 
 def add_walk_learn_options(p) -> None:
-    """The options of :class:`~ilc.walker.learn_setup.LearnChoices` (see the module)."""
+    """The options of :class:`~ilc.walker.run.spec.WalkLearnSpec` beyond chapter 6's (see
+    the module); the defaults (``None``) are the walker's."""
     p.add_argument(
         "--law",
         choices=WALKER_LAWS,
@@ -108,47 +127,70 @@ def add_walk_learn_options(p) -> None:
     add_terrain_options(p)
 
 
-def learn_choices(args, model_name: str) -> LearnChoices:
-    """The :class:`LearnChoices` of parsed arguments, with the walker's defaults."""
-    thesis = model_name == THESIS_MODEL
+def walk_learn_spec(args, model: WalkerModel) -> WalkLearnSpec:
+    """The :class:`WalkLearnSpec` of parsed ``ilc walk-learn`` arguments, with the walker's
+    defaults; refuses options that do not go together (one line)."""
+    if args.method == "d-impulse" and args.gains is not None:
+        raise InputError(
+            "--gains applies to --method pd (section 6.1 has one gain matrix, eq. 6.3)"
+        )
+    params = dict(args.param or [])
+    if "slope" in params:
+        raise InputError(
+            "walk-learn learns on flat ground; --slope-deg sets where a slope continuation "
+            "starts (not --param slope)"
+        )
+    run = dict(
+        method=args.method,
+        steps=args.steps,
+        slope_deg=args.slope_deg,
+        kd_scale=args.kd_scale,
+        mass_error=args.mass_error,
+        params=params,
+    )
     if args.method == "d-impulse":
-        extras = [
-            flag
-            for flag, value in (
-                ("--law", args.law),
-                ("--inner-law", args.inner_law),
-                ("--reference", args.reference),
-                ("--period", args.period),
-                ("--step-length", args.step_length),
-                ("--feedback-gains", args.feedback_gains),
-                ("--feedback-fade", args.feedback_fade),
-                ("--rtol", args.rtol),
-            )
-            if value is not None
-        ]
-        if args.terrain_roughness:
-            extras.append("--terrain-roughness")
-        if extras:
-            verb = "applies" if len(extras) == 1 else "apply"
-            raise InputError(f"{', '.join(extras)} {verb} to --method pd")
-        return None
+        _refuse_pd_options(args)
+        return WalkLearnSpec.defaults_for(model, **run)
     if args.inner_law is not None and args.law != "q-filter":
         raise InputError("--inner-law goes with --law q-filter")
-    reference = args.reference or ("pd" if thesis else "optimised")
-    feedback = args.feedback_gains or ("none" if thesis else "lqr")
-    if feedback == "none" and args.feedback_fade is not None:
-        raise InputError("--feedback-fade needs a feedback (--feedback-gains lqr or KP,KD)")
-    return LearnChoices(
-        law=args.law or ("pdm" if thesis else "norm-optimal"),
-        gains=args.gains or "designed",
-        kd_scale=args.kd_scale,
-        reference=reference,
+    spec = WalkLearnSpec.defaults_for(
+        model,
+        law=args.law,
+        gains=args.gains,
+        reference=args.reference,
         period=args.period,
         step_length=args.step_length,
-        feedback=None if feedback == "none" else feedback,
+        feedback=args.feedback_gains,
         fade=args.feedback_fade,
         roughness=args.terrain_roughness,
         seed=args.seed,
-        inner_law=args.inner_law or "pdm",
+        inner_law=args.inner_law,
         rtol=args.rtol,
+        **run,
     )
+    if not spec.has_feedback and args.feedback_fade is not None:
+        raise InputError("--feedback-fade needs a feedback (--feedback-gains lqr or KP,KD)")
+    return spec
+
+
+def _refuse_pd_options(args) -> None:
+    """d-impulse: refuse the options of ``--method pd`` (all named in one line)."""
+    extras = [flag for flag, name in _PD_ONLY if getattr(args, name) is not None]
+    if args.terrain_roughness:
+        extras.append("--terrain-roughness")
+    if extras:
+        verb = "applies" if len(extras) == 1 else "apply"
+        raise InputError(f"{', '.join(extras)} {verb} to --method pd")
+
+
+def learn_choices(args, model: WalkerModel | str) -> WalkLearnSpec | None:
+    """The learning choices of parsed arguments (``None`` for d-impulse): the spec of
+    :func:`walk_learn_spec` with only its :data:`~ilc.walker.run.spec.CHOICE_FIELDS` set."""
+    if isinstance(model, str):
+        import generated
+
+        model = generated.get(model)
+    spec = walk_learn_spec(args, model)
+    if spec.method == "d-impulse":
+        return None
+    return WalkLearnSpec(**spec.choices())

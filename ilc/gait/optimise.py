@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Dict, List, Optional
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,24 +22,29 @@ from ilc.gait.result import GaitResult
 from ilc.gait.targets import GaitOptions, GaitTargets
 from ilc.sim.hybrid import SimulationOptions, simulate_step
 
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
 CONVERGED_VIOLATION = 1e-8
 INFEASIBLE = ("Infeasible_Problem_Detected", "Restoration_Failed", "Not_Enough_Degrees_Of_Freedom")
-THESIS_STATE = (0.2, -0.4, -0.8, 2.1)  # the compass gait's start (ilc.sim.THESIS_X0)
+
+
+DEFAULT_TARGETS = GaitTargets(period=0.7, step_length=0.5)
+DEFAULT_OPTIONS = GaitOptions()
 
 
 class GaitInfeasible(InputError):
     """IPOPT found the targets infeasible (its status is in the message)."""
 
 
-def _default_state(model):
+def _default_state(model: WalkerModel) -> np.ndarray | None:
+    """The model's declared initial state, shape ``(n_x,)``, or ``None``."""
     if model.default_state:
         return np.array(model.default_state)
-    if model.name == "compass_gait":
-        return np.array(THESIS_STATE)
     return None
 
 
-def default_guess(model, params, targets: GaitTargets, intervals: int) -> List[Dict]:
+def default_guess(model, params, targets: GaitTargets, intervals: int) -> list[dict]:
     """The passive gait where Newton finds one, else an interpolation (module docstring)."""
     from ilc.sim.poincare import NoGaitError, fixed_point
 
@@ -60,7 +65,7 @@ def default_guess(model, params, targets: GaitTargets, intervals: int) -> List[D
     return interpolated_guess(model, q0, period, intervals)
 
 
-def warm_start(model, result: GaitResult, intervals: int) -> List[Dict]:
+def warm_start(model, result: GaitResult, intervals: int) -> list[dict]:
     """The per-phase guess of an earlier result (same model, same intervals per phase)."""
     if result.model != model.name or result.x0.shape != (model.n_x,):
         raise InputError(f"a warm start of model {result.model!r} cannot start {model.name!r}")
@@ -95,11 +100,11 @@ def check_guess(model, nlp, guess, intervals: int) -> None:
 
 def optimise_gait(
     model,
-    params: Optional[Dict[str, float]] = None,
-    targets: GaitTargets = GaitTargets(period=0.7, step_length=0.5),
-    options: GaitOptions = GaitOptions(),
+    params: dict[str, float] | None = None,
+    targets: GaitTargets = DEFAULT_TARGETS,
+    options: GaitOptions = DEFAULT_OPTIONS,
     guess=None,
-    max_memory: Optional[int] = None,
+    max_memory: int | None = None,
 ) -> GaitResult:
     """The periodic gait of ``model`` that minimises ``options.cost`` for ``targets``.
 
@@ -242,7 +247,7 @@ def replay_error(model, result: GaitResult) -> float:
     return float(np.max(np.abs(step.x_post - result.x0)))
 
 
-def continuation(model, problems, options: GaitOptions = GaitOptions(), guess=None) -> List:
+def continuation(model, problems, options: GaitOptions = DEFAULT_OPTIONS, guess=None) -> list:
     """Solve ``problems`` (``(params, targets)`` pairs) in order, each warm-started from the
     solution before it: a continuation in slope, speed or any parameter.
 

@@ -15,16 +15,19 @@ from __future__ import annotations
 import functools
 import json
 import math
-from typing import Dict, Optional
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc.errors import InputError, WalkerFell
 from ilc.sim.poincare import NoGaitError, fixed_point
 from ilc.sim.terrain import RoughGround
-from ilc.sweep.walking import CONVERGED_RMS, _choices, _prepared, walk_settings
-from ilc.walker.learn_setup import LearnChoices
+from ilc.sweep.walking import CONVERGED_RMS, _prepared, walk_settings
 from ilc.walker.pd_ilc import pd_ilc, slope_continuation
+from ilc.walker.run.spec import WalkLearnSpec, spec_from_choices
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 ROUGHNESS = "roughness"  # the point's key for the ground's roughness (m)
 PASSIVE_SLOPE_DEG = -3.0
@@ -36,25 +39,25 @@ def uncertainty_settings(
     slope_deg: float = PASSIVE_SLOPE_DEG,
     seed: int = 0,
     guess=None,
-    continuation_steps: Optional[int] = None,
-    rtol: Optional[float] = None,
-) -> Dict:
+    continuation_steps: int | None = None,
+    rtol: float | None = None,
+) -> dict:
     """The JSON settings of a study; ``steps = 0`` studies the passive gait alone.
 
     ``guess`` is the nominal passive gait's start for Newton (default the model's declared
-    initial state, or the thesis' for the compass gait); ``rtol`` integrates the learning
-    trials with error control.
+    initial state); ``rtol`` integrates the learning trials with error control. Learning is
+    the walker's declared run with the eq. 6.4 law.
     """
     import generated
 
     robot = generated.get(model)
     if guess is None:
-        guess = robot.default_state or (0.2, -0.4, -0.8, 2.1)
+        guess = robot.default_state
     if len(guess) != robot.n_x:
         raise InputError(f"{model}: the gait guess needs {robot.n_x} numbers")
     learning = None
     if steps:
-        choices = LearnChoices(rtol=rtol)
+        choices = WalkLearnSpec.defaults_for(robot, law="pdm", rtol=rtol)
         learning = walk_settings(model, steps, choices, continuation_steps=continuation_steps)
     settings = {
         "model": model,
@@ -81,7 +84,7 @@ def _nominal_gait(key: str):
         return None
 
 
-def uncertainty_point(settings: Dict, point: Dict) -> Dict:
+def uncertainty_point(settings: dict, point: dict) -> dict:
     """One perturbed robot: its passive gait and whether nominal learning converges on it.
 
     Returns
@@ -111,7 +114,8 @@ def uncertainty_point(settings: Dict, point: Dict) -> Dict:
     return out
 
 
-def _passive(robot, settings: Dict, varied: Dict) -> Dict:
+def _passive(robot: WalkerModel, settings: dict, varied: dict) -> dict:
+    """The perturbed robot's passive gait on the study's slope (``nan`` without one)."""
     params = dict(varied, slope=math.radians(settings["slope_deg"]))
     start = settings["nominal_gait"] or settings["guess"]
     try:
@@ -132,13 +136,13 @@ def _passive(robot, settings: Dict, varied: Dict) -> Dict:
     }
 
 
-def _learning(robot, learning: Dict, varied: Dict, roughness: float, settings: Dict) -> Dict:
+def _learning(
+    robot: WalkerModel, learning: dict, varied: dict, roughness: float, settings: dict
+) -> dict:
+    """Nominal learning on the perturbed robot (the model's reference and law)."""
     setup = _prepared(json.dumps(learning, sort_keys=True))
-    from ilc.walker.job_settings import CONTINUATION_SLOPE_DEG
-    from ilc.walker.learn_setup import THESIS_MODEL, LearnChoices
-
-    choices = LearnChoices(**_choices(learning["choices"]))
-    start = CONTINUATION_SLOPE_DEG if robot.name == THESIS_MODEL else 0.0
+    choices = spec_from_choices(learning["choices"])
+    start = choices.start_slope(robot)
     schedule = None
     if start and learning["continuation_steps"]:
         schedule = slope_continuation(math.radians(start), learning["continuation_steps"])

@@ -4,8 +4,9 @@ The walker's run is prepared once per process (its reference, feedback and desig
 gains, :func:`ilc.walker.learn_setup.prepare`); a point ``{"kp_scale": a, "kd_scale": b}``
 then learns with the gains ``a Kp`` and ``b Kd`` for ``steps`` steps
 (:func:`ilc.walker.pd_ilc.pd_ilc`, the loop of ``ilc walk-learn --method pd``, including
-chapter 6's slope continuation for the compass gait). Unlike ``walk-learn``, gains whose
-linearised learning loop is predicted to diverge are run, not refused: the map is where the
+the slope continuation the walker declares: chapter 6's for the compass gait). Unlike
+``walk-learn``, gains whose linearised learning loop is predicted to diverge are run, not
+refused: the map is where the
 linear prediction and the nonlinear outcome are compared.
 """
 
@@ -15,15 +16,14 @@ import dataclasses
 import functools
 import json
 import math
-from typing import Dict, Optional
 
 import numpy as np
 
 from ilc.errors import InputError
 from ilc.learn.laws import PDModified
-from ilc.walker.job_settings import CONTINUATION_SLOPE_DEG, CONTINUATION_STEPS
-from ilc.walker.learn_setup import THESIS_MODEL, LearnChoices, prepare
 from ilc.walker.pd_ilc import pd_ilc, slope_continuation
+from ilc.walker.run.setup import LearnSetup, is_chapter6, prepare
+from ilc.walker.run.spec import CONTINUATION_STEPS, WalkLearnSpec, spec_from_choices
 from ilc.walker.walker_law import WalkerLaw
 
 CONVERGED_RMS = 1e-8  # as walk-learn's "converged": below it, and 1e4 below the first step
@@ -32,14 +32,15 @@ CONVERGED_RMS = 1e-8  # as walk-learn's "converged": below it, and 1e4 below the
 def walk_settings(
     model: str,
     steps: int,
-    choices: Optional[LearnChoices] = None,
-    params: Optional[Dict] = None,
-    continuation_steps: Optional[int] = None,
-) -> Dict:
+    choices: WalkLearnSpec | None = None,
+    params: dict | None = None,
+    continuation_steps: int | None = None,
+) -> dict:
     """The JSON settings of a walking gain map, checked by preparing the run once.
 
-    ``choices`` must use the eq. 6.4 law (``pdm``): the map scales its designed gains.
-    ``continuation_steps`` (compass gait: the slope continuation) defaults to
+    ``choices`` (its learning choices count; default the walker's declared run with the
+    eq. 6.4 law) must use the eq. 6.4 law (``pdm``): the map scales its designed gains.
+    ``continuation_steps`` (of the slope continuation the walker declares) defaults to
     ``min(1000, steps // 2)``.
 
     Raises
@@ -47,7 +48,10 @@ def walk_settings(
     InputError
         For a model without inputs, another law, or a run that cannot be prepared.
     """
-    choices = choices or LearnChoices()
+    if choices is None:
+        import generated
+
+        choices = WalkLearnSpec.defaults_for(generated.get(model), law="pdm")
     if choices.law != "pdm":
         raise InputError(
             f"walk-gains scales the designed eq. 6.4 gains: use --law pdm, not {choices.law}"
@@ -57,7 +61,7 @@ def walk_settings(
     settings = {
         "model": model,
         "steps": int(steps),
-        "choices": dataclasses.asdict(choices),
+        "choices": choices.choices(),
         "params": dict(params or {}),
         "continuation_steps": int(continuation_steps),
     }
@@ -68,7 +72,7 @@ def walk_settings(
 
 
 @functools.lru_cache(maxsize=4)
-def _prepared(key: str):
+def _prepared(key: str) -> LearnSetup:
     """The run's :class:`~ilc.walker.learn_setup.LearnSetup`, once per process.
 
     With the designed gains in the settings (``kp``, ``kd``: every point's worker), chapter 6's
@@ -79,10 +83,9 @@ def _prepared(key: str):
 
     settings = json.loads(key)
     model = generated.get(settings["model"])
-    choices = LearnChoices(**_choices(settings["choices"]))
+    choices = spec_from_choices(settings["choices"])
     given = settings.get("kp") is not None and settings.get("kd") is not None
-    fast = given and model.name == THESIS_MODEL and choices.reference == "pd"
-    fast = fast and choices.feedback in (None, "none") and choices.gains == "designed"
+    fast = given and is_chapter6(model, choices) and choices.gains == "designed"
     if fast:
         base = prepare(model, dataclasses.replace(choices, gains="thesis"), settings["params"])
         kp, kd = np.asarray(settings["kp"]), np.asarray(settings["kd"])
@@ -94,15 +97,7 @@ def _prepared(key: str):
     return setup
 
 
-def _choices(raw: Dict) -> Dict:
-    out = dict(raw)
-    for key in ("feedback", "fade"):  # JSON turned tuples into lists
-        if isinstance(out.get(key), list):
-            out[key] = tuple(out[key])
-    return out
-
-
-def walk_gains_point(settings: Dict, point: Dict) -> Dict:
+def walk_gains_point(settings: dict, point: dict) -> dict:
     """One walk-learn run at the point's gain scales.
 
     Returns
@@ -120,8 +115,8 @@ def walk_gains_point(settings: Dict, point: Dict) -> Dict:
     kp = np.asarray(setup.kp) * float(point["kp_scale"])
     kd = np.asarray(setup.kd) * float(point["kd_scale"])
     law = WalkerLaw(PDModified(kp, kd), setup.law.step)
-    choices = LearnChoices(**_choices(settings["choices"]))
-    start = CONTINUATION_SLOPE_DEG if model.name == THESIS_MODEL else 0.0
+    choices = spec_from_choices(settings["choices"])
+    start = choices.start_slope(model)
     steps = settings["steps"]
     schedule = None
     if start and settings["continuation_steps"]:

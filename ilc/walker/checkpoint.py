@@ -30,7 +30,7 @@ import tempfile
 import threading
 from numbers import Integral, Real
 from pathlib import Path
-from typing import Any, Dict, Optional, Tuple
+from typing import Any
 
 import numpy as np
 
@@ -53,7 +53,7 @@ def _digest(payload: str) -> str:
     return hashlib.sha256(payload.encode()).hexdigest()
 
 
-def _canonical(settings: Dict[str, Any]) -> Any:
+def _canonical(settings: dict[str, Any]) -> Any:
     return json.loads(json.dumps(settings, sort_keys=True))
 
 
@@ -137,7 +137,7 @@ def _finite_number(v) -> bool:
         return False
 
 
-def _float_array(path: Path, name: str, value, shape: Optional[Tuple[int, ...]]) -> np.ndarray:
+def _float_array(path: Path, name: str, value, shape: tuple[int, ...] | None) -> np.ndarray:
     """``value`` as a finite float array of ``shape``, or :class:`CheckpointError`."""
     if not isinstance(value, list):
         raise _fail(path, f"state.{name} must be a list of numbers, got {type(value).__name__}")
@@ -152,7 +152,7 @@ def _float_array(path: Path, name: str, value, shape: Optional[Tuple[int, ...]])
     return np.array(arr.ravel().tolist(), dtype=float).reshape(arr.shape)
 
 
-def _read_outer(path: Path) -> Dict[str, Any]:
+def _read_outer(path: Path) -> dict[str, Any]:
     """The checksummed payload of ``path`` as a dict (format, settings, state)."""
     try:
         text = path.read_text()
@@ -189,10 +189,10 @@ def _read_outer(path: Path) -> Dict[str, Any]:
 
 def load(
     path,
-    settings: Dict[str, Any],
-    shapes: Optional[Dict[str, Tuple[int, ...]]] = None,
-    width: Optional[int] = None,
-) -> Optional[Dict[str, Any]]:
+    settings: dict[str, Any],
+    shapes: dict[str, tuple[int, ...]] | None = None,
+    width: int | None = None,
+) -> dict[str, Any] | None:
     """The saved state, or ``None`` if there is no checkpoint yet.
 
     Parameters
@@ -253,7 +253,7 @@ def load(
     return out
 
 
-def _history_entry(path: Path, hist, width: Optional[int]) -> Dict[str, Any]:
+def _history_entry(path: Path, hist, width: int | None) -> dict[str, Any]:
     """``state.history`` validated (:func:`ilc.walker.history_file.validate_entry`)."""
     try:
         return history_file.validate_entry(hist, width)
@@ -276,7 +276,7 @@ def _check_stale_history(path: Path) -> None:
 # -- writing ------------------------------------------------------------------------------------
 
 
-def save(path, state: Dict[str, Any], settings: Dict[str, Any]) -> None:
+def save(path, state: dict[str, Any], settings: dict[str, Any]) -> None:
     """Checkpoint ``state`` (``k``, ``x0``, ``u``, ``n_prev``, ``history`` with >= ``k`` rows).
 
     Appends the history rows not yet in ``<path>.history`` as one chunk (after cutting off any

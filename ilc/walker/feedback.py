@@ -17,8 +17,6 @@ the learned feedforward plus a feedback about the reference, scaled by ``a`` on 
 
 from __future__ import annotations
 
-from typing import Optional
-
 import numpy as np
 
 from ilc.errors import InputError
@@ -41,7 +39,7 @@ def joint_pd(model, kp: float, kd: float, reference: WalkerReference) -> np.ndar
 def periodic_lqr(
     model,
     reference: WalkerReference,
-    params: Optional[dict] = None,
+    params: dict | None = None,
     q_weight: float = DEFAULT_LQR_WEIGHTS[0],
     r_weight: float = DEFAULT_LQR_WEIGHTS[1],
     cycles: int = 200,

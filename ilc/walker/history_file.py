@@ -17,7 +17,7 @@ import os
 import struct
 from numbers import Integral
 from pathlib import Path
-from typing import Any, Dict, Optional
+from typing import Any
 
 import numpy as np
 
@@ -43,7 +43,7 @@ def chain(previous: str, chunk_sha: bytes) -> str:
     return hashlib.sha256(bytes.fromhex(previous) + chunk_sha).hexdigest()
 
 
-def empty_entry(width: int) -> Dict[str, Any]:
+def empty_entry(width: int) -> dict[str, Any]:
     """The entry of a history with no rows yet."""
     return {"rows": 0, "width": width, "chunks": 0, "bytes": 0, "chain": ZERO_CHAIN}
 
@@ -52,7 +52,7 @@ def _is_int(v) -> bool:
     return isinstance(v, Integral) and not isinstance(v, bool)
 
 
-def validate_entry(hist, width: Optional[int]) -> Dict[str, Any]:
+def validate_entry(hist, width: int | None) -> dict[str, Any]:
     """Validate ``state.history`` (``rows``, ``width``, ``chunks``, ``bytes``, ``chain``).
 
     Its size does not grow with the run (one chained digest, not a table of chunks), so each
@@ -81,7 +81,7 @@ def validate_entry(hist, width: Optional[int]) -> Dict[str, Any]:
     return hist
 
 
-def read(side: Path, hist: Dict[str, Any]) -> np.ndarray:
+def read(side: Path, hist: dict[str, Any]) -> np.ndarray:
     """Exactly the rows of history file ``side`` that ``hist`` covers; a tail is ignored."""
     width = hist["width"]
     out = np.empty((hist["rows"], width), dtype=float)
@@ -123,7 +123,7 @@ def is_foreign(side: Path) -> bool:
         return fh.read(len(MAGIC)) != MAGIC
 
 
-def append(side: Path, entry: Dict[str, Any], rows: np.ndarray) -> Dict[str, Any]:
+def append(side: Path, entry: dict[str, Any], rows: np.ndarray) -> dict[str, Any]:
     """Append ``rows`` to ``side`` as one chunk after the committed ``entry``; the new entry.
 
     A tail beyond ``entry["bytes"]`` (not committed) is cut off first; the file is fsynced,

@@ -8,8 +8,8 @@ thesis initial state :data:`ilc.sim.THESIS_X0` and ``Kd`` the gain of eq. 6.3.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable, List, Optional
 
 import numpy as np
 
@@ -44,18 +44,18 @@ class ImpulseRun:
     post_impact: np.ndarray
     rms_state_error: np.ndarray
     fell: bool
-    fall: Optional[object]
-    steps: List = field(default_factory=list)
+    fall: object | None
+    steps: list = field(default_factory=list)
 
 
 def impulse_dilc(
     model,
     steps: int,
-    params: Optional[dict] = None,
+    params: dict | None = None,
     kd: np.ndarray = THESIS_KD_IMPULSE,
     x_star: np.ndarray = THESIS_X0,
     record_trajectory: bool = False,
-    progress: Optional[Callable[[int, float, float], None]] = None,
+    progress: Callable[[int, float, float], None] | None = None,
 ) -> ImpulseRun:
     """Cyclic D-ILC with one impulse per step (eqs. 6.1-6.3), from ``x0 = x*`` and ``tau = 0``.
 

@@ -1,63 +1,6 @@
-"""The d-impulse branch of the walk-learn job (thesis section 6.1, eq. 6.1-6.3).
+"""Compatibility: the d-impulse branch of the walk-learn job moved to
+:mod:`ilc.walker.run.impulse`."""
 
-Converged: the torque and the post-impact state changed by less than 1e-9 over the last
-:data:`CONVERGED_TAIL` steps; the fixed point of the learned impulses is then reported. What
-converges is the torques (``converged_what="torques"``), to a periodic gait that need not be
-the reference ``x*``: the post-impact state error can settle at a nonzero value.
-"""
+from ilc.walker.run.impulse import CONVERGED_TAIL, run_impulse
 
-from __future__ import annotations
-
-import math
-
-import numpy as np
-
-from ilc.core.spectra import complex_pairs
-from ilc.sim.inputs import Impulse
-from ilc.sim.poincare import fixed_point
-from ilc.walker.impulse import THESIS_KD_IMPULSE, impulse_dilc
-from ilc.walker.result import WalkLearnResult
-
-CONVERGED_TAIL = 5
-
-
-def run_impulse(model, steps, params, slope_deg, kd_scale, keep_run, show) -> WalkLearnResult:
-    """Run ``steps`` d-impulse learning steps (arguments checked by :func:`ilc.walker.job.run`)."""
-    slope = math.radians(slope_deg or 0.0)
-    res = impulse_dilc(
-        model,
-        steps,
-        dict(params, slope=slope),
-        kd=THESIS_KD_IMPULSE * kd_scale,
-        record_trajectory=keep_run,
-        progress=show,
-    )
-    tail = CONVERGED_TAIL
-    converged = (
-        not res.fell
-        and len(res.torques) > tail
-        and float(np.ptp(res.torques[-tail:], axis=0).max()) < 1e-9
-        and float(np.ptp(res.post_impact[-tail:], axis=0).max()) < 1e-9
-    )
-    out = WalkLearnResult(
-        method="d-impulse",
-        fell=res.fell,
-        steps_completed=len(res.torques),
-        fall_reason=None if res.fall is None else res.fall.reason,
-        final_torque=res.torques[-1].tolist() if len(res.torques) else None,
-        rms_state_error=res.rms_state_error.tolist(),
-        slope_deg=slope_deg or 0.0,
-        kd_scale=kd_scale,
-        converged=bool(converged),
-        converged_what="torques",
-        run=res if keep_run else None,
-    )
-    if converged:
-        fp = fixed_point(
-            model, res.post_impact[-1], Impulse(res.torques[-1]), dict(params, slope=slope)
-        )
-        out.fixed_point_multipliers = complex_pairs(fp.multipliers)
-        out.fixed_point, out.fixed_point_stable = fp.state.tolist(), fp.stable
-        out.period = fp.period
-        out.fixed_point_distance = float(np.max(np.abs(fp.state - res.post_impact[-1])))
-    return out
+__all__ = ["CONVERGED_TAIL", "run_impulse"]

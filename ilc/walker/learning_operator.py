@@ -9,7 +9,6 @@ minimises over a range of masses.
 from __future__ import annotations
 
 import math
-from typing import List, Optional
 
 import numpy as np
 
@@ -29,10 +28,10 @@ def learning_operator(
     reference: WalkerReference,
     kp=None,
     kd=None,
-    params: Optional[dict] = None,
-    law: Optional[UpdateLaw] = None,
+    params: dict | None = None,
+    law: UpdateLaw | None = None,
     feedback_gain: float = 0.0,
-    k_fb: Optional[np.ndarray] = None,
+    k_fb: np.ndarray | None = None,
 ) -> np.ndarray:
     """Jacobian of one learning step ``[x0, U] -> [x0', U']`` at the reference, any walker.
 
@@ -78,7 +77,7 @@ def learning_operator(
     return WalkerLaw(law, step).operator()
 
 
-def operator_parts(model, reference: WalkerReference, params: Optional[dict] = None):
+def operator_parts(model, reference: WalkerReference, params: dict | None = None):
     """The gain-independent pieces of :func:`learning_operator` for a one-phase walker, as
     chapter 6's gain design (:func:`design_gains`) uses them.
 
@@ -125,7 +124,7 @@ def _assemble(parts, g):
     return assemble(parts, LiftedLaw(np.eye(parts[2].shape[1]), g))
 
 
-def input_block_radii(op: np.ndarray, n_x: int, p: int) -> List[float]:
+def input_block_radii(op: np.ndarray, n_x: int, p: int) -> list[float]:
     """Spectral radius of the input-error block restricted to each input's samples.
 
     Parameters
@@ -153,7 +152,7 @@ def input_block_radii(op: np.ndarray, n_x: int, p: int) -> List[float]:
 def design_gains(
     model,
     reference: WalkerReference,
-    params: Optional[dict] = None,
+    params: dict | None = None,
     mass_margin: float = 0.15,
     start=(THESIS_KP_PD, THESIS_KD_PD),
     iterations: int = 4000,

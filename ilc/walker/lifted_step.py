@@ -12,13 +12,14 @@ responses are the closed loop's: the lifted plant the learned feedforward ``u_ff
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
 
 import numpy as np
 
 from ilc.sim.hybrid import SimulationOptions, simulate_step
 from ilc.walker.reference import WalkerReference
 from ilc.walker.trials import continue_sample, gain_at, trial_input
+
+DEFAULT_OPTIONS = SimulationOptions()  # frozen: one shared default
 
 
 @dataclass
@@ -47,10 +48,12 @@ class LiftedStep:
 
     @property
     def n(self) -> int:
+        """The number of states ``n_x``."""
         return self.s_x.shape[1]
 
     @property
     def p(self) -> int:
+        """The number of inputs ``n_u``."""
         return self.s_u.shape[1] // (self.s_x.shape[0] // self.n - 1)
 
     @property
@@ -60,6 +63,7 @@ class LiftedStep:
 
     @property
     def samples(self) -> int:
+        """``M``, the torque samples per step."""
         return self.s_x.shape[0] // self.n - 1
 
     def lifted_h(self, m: int) -> np.ndarray:
@@ -79,10 +83,10 @@ class LiftedStep:
 def lifted_step(
     model,
     reference: WalkerReference,
-    params: Optional[dict] = None,
+    params: dict | None = None,
     feedback_gain: float = 0.0,
-    k_fb: Optional[np.ndarray] = None,
-    options: SimulationOptions = SimulationOptions(),
+    k_fb: np.ndarray | None = None,
+    options: SimulationOptions = DEFAULT_OPTIONS,
 ) -> LiftedStep:
     """The responses of the reference step, from one compiled simulation with sensitivities.
 

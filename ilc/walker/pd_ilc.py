@@ -16,8 +16,8 @@ and the basin of initial torque errors from which learning converges (:func:`tor
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable, Dict, Optional, Tuple
 
 import numpy as np
 
@@ -120,10 +120,10 @@ class PDRun:
     step_length: np.ndarray
     impact_loss: np.ndarray
     fell: bool = False
-    fall: Optional[object] = None
+    fall: object | None = None
     message: str = ""
     diverged: bool = False
-    energy_lost: Dict[str, np.ndarray] = field(default_factory=dict)
+    energy_lost: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def steps_completed(self) -> int:
@@ -136,7 +136,7 @@ class PDRun:
         return float(np.sqrt(np.sum(self.feedback_square[-last:]) / total)) if total > 0 else 0.0
 
 
-def impact_names(model) -> Tuple[str, ...]:
+def impact_names(model) -> tuple[str, ...]:
     """The model's events (its impacts), in cycle order: one history column each."""
     names = []
     for phase in model.cycle:
@@ -157,20 +157,20 @@ def pd_ilc(
     steps: int,
     kp,
     kd,
-    params: Optional[dict] = None,
-    u_init: Optional[np.ndarray] = None,
-    x_init: Optional[np.ndarray] = None,
-    feedback: Optional[Callable[[int], float]] = None,
+    params: dict | None = None,
+    u_init: np.ndarray | None = None,
+    x_init: np.ndarray | None = None,
+    feedback: Callable[[int], float] | None = None,
     fb_gains=REFERENCE_PD,
-    slope: Optional[Callable[[int], float]] = None,
+    slope: Callable[[int], float] | None = None,
     divergence_bound: float = 10.0,
-    progress: Optional[Callable[[int, float, float], None]] = None,
-    state: Optional[Dict] = None,
-    on_step: Optional[Callable[[int, Dict], None]] = None,
-    law: Optional[WalkerLaw] = None,
-    fb_matrix: Optional[np.ndarray] = None,
-    terrain: Optional[Callable[[int], float]] = None,
-    rtol: Optional[float] = None,
+    progress: Callable[[int, float, float], None] | None = None,
+    state: dict | None = None,
+    on_step: Callable[[int, dict], None] | None = None,
+    law: WalkerLaw | None = None,
+    fb_matrix: np.ndarray | None = None,
+    terrain: Callable[[int], float] | None = None,
+    rtol: float | None = None,
 ) -> PDRun:
     """Cyclic ILC over whole steps, through the impacts: eq. 6.4 (modified PD) by default,
     any lifted law with ``law``.
@@ -335,7 +335,7 @@ def learning_converges(
     fraction: float,
     steps: int = 600,
     tol: float = 1e-8,
-    params: Optional[dict] = None,
+    params: dict | None = None,
 ) -> bool:
     """Does learning from ``(1 - fraction) u*`` (feedforward only, flat ground, from ``x*(1)``)
     reach an RMS state error below ``tol`` within ``steps``, without a fall or divergence?
@@ -353,7 +353,7 @@ def torque_basin(
     kd,
     steps: int = 600,
     resolution: float = 1 / 64,
-    params: Optional[dict] = None,
+    params: dict | None = None,
 ) -> float:
     """The largest initial torque error (fraction of ``u*``) from which learning converges.
 

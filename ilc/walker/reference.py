@@ -10,11 +10,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Dict, Optional
 
 import numpy as np
 
-from ilc.sim import THESIS_X0
 from ilc.sim.inputs import SampledFeedback
 from ilc.sim.poincare import fixed_point
 
@@ -52,7 +50,7 @@ class WalkerReference:
     period: float
     sample_time: float
     multipliers: np.ndarray
-    controller: Dict
+    controller: dict
 
     @property
     def samples(self) -> int:
@@ -65,7 +63,7 @@ def reference_controller(
     sample_time: float = REFERENCE_TS,
     gains=REFERENCE_PD,
     source_slope: float = REFERENCE_SOURCE_SLOPE,
-    params: Optional[dict] = None,
+    params: dict | None = None,
 ):
     """The PD controller that produces the reference gait (documented choice).
 
@@ -100,7 +98,7 @@ def reference_controller(
     """
     params = dict(params or {})
     slope_params = dict(params, slope=source_slope)
-    passive = fixed_point(model, THESIS_X0, params=slope_params)
+    passive = fixed_point(model, np.array(model.default_state), params=slope_params)
     h = 1e-3
     target = model.rollout(
         passive.state, np.zeros(model.n_u), h, int(passive.period / h) + 1500, **slope_params
@@ -122,7 +120,7 @@ def reference_controller(
 
 
 def make_reference(
-    model, sample_time: float = REFERENCE_TS, gains=REFERENCE_PD, params: Optional[dict] = None
+    model, sample_time: float = REFERENCE_TS, gains=REFERENCE_PD, params: dict | None = None
 ) -> WalkerReference:
     """The closed-loop periodic gait of :func:`reference_controller`, found by Newton.
 
@@ -234,7 +232,7 @@ def resample_zoh(breakpoints, u, samples: int) -> np.ndarray:
     return np.diff(at, axis=0) / np.diff(edges)[:, None]
 
 
-def reference_from_gait(model, gait, samples: Optional[int] = None) -> WalkerReference:
+def reference_from_gait(model, gait, samples: int | None = None) -> WalkerReference:
     """A learning reference from an optimised gait (:class:`ilc.gait.GaitResult`), any walker.
 
     Walking ILC learns ZOH samples of one length ``Ts = T / M``. A gait on a uniform grid (a
@@ -264,7 +262,9 @@ def reference_from_gait(model, gait, samples: Optional[int] = None) -> WalkerRef
     try:
         fp = fixed_point(model, gait.x0, ZeroOrderHold(u, ts, after="hold"), gait.params)
     except NoGaitError as exc:
-        raise InputError(f"the gait's torques have no periodic step near its start: {exc}")
+        raise InputError(
+            f"the gait's torques have no periodic step near its start: {exc}"
+        ) from None
     # A step whose heel strike lands a hair past M Ts starts a sample of microseconds: it
     # holds u(M-1) anyway, so the reference keeps M samples (x(M) is then a measured state).
     inputs = fp.step.inputs[:m]

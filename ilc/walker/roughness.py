@@ -12,8 +12,8 @@ largest roughness the gait walks without a fall (for one seed).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
-from typing import Callable, List, Optional
 
 import numpy as np
 
@@ -47,6 +47,7 @@ class RoughWalk:
     rms_state_error: float
 
     def to_json(self) -> dict:
+        """The walk as a JSON-ready dict."""
         return asdict(self)
 
 
@@ -119,7 +120,7 @@ def roughness_limit(
     seed: int = 0,
     high: float = 0.05,
     resolution: float = 2.5e-4,
-    log: Optional[Callable[[RoughWalk], None]] = None,
+    log: Callable[[RoughWalk], None] | None = None,
 ) -> float:
     """The largest ``H`` in ``[0, high]`` on which the gait walks ``steps`` steps without a
     fall, by bisection to ``resolution`` (m).
@@ -154,10 +155,10 @@ def roughness_limit(
 
 def roughness_curve(
     walk_on: Callable[[float, int, int], RoughWalk],
-    roughness: List[float],
+    roughness: list[float],
     steps: int,
     seed: int = 0,
-) -> List[RoughWalk]:
+) -> list[RoughWalk]:
     """The gait's walks over each ``H`` of ``roughness`` (m), for the error-vs-roughness
     curve."""
     return [walk_on(float(h), seed, steps) for h in roughness]

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import List, Optional
 
 import numpy as np
 
@@ -22,6 +21,8 @@ from ilc.sim.hybrid import SimulationOptions, simulate_step
 from ilc.sim.inputs import SampledFeedback
 from ilc.sim.multiphase import first_phase
 from ilc.walker.reference import WalkerReference
+
+DEFAULT_OPTIONS = SimulationOptions()  # frozen: one shared default
 
 
 @dataclass
@@ -56,7 +57,7 @@ class Trial:
     t_impact: float
     samples_before_impact: int
     feedback_square: float = 0.0
-    step: Optional[object] = None
+    step: object | None = None
 
     @property
     def length(self) -> int:
@@ -64,7 +65,7 @@ class Trial:
         return len(self.x_samples) - 1
 
 
-def phase_at(model, step, t: float) -> Optional[str]:
+def phase_at(model, step, t: float) -> str | None:
     """The phase a step is in at time ``t`` (``None`` for a one-phase walker).
 
     Parameters
@@ -141,8 +142,8 @@ def run_trial(
     reference: WalkerReference,
     params: dict,
     feedback_gain: float = 0.0,
-    k_fb: Optional[np.ndarray] = None,
-    options: SimulationOptions = SimulationOptions(),
+    k_fb: np.ndarray | None = None,
+    options: SimulationOptions = DEFAULT_OPTIONS,
     step_index: int = 0,
     ground_height: float = 0.0,
 ) -> Trial:
@@ -212,7 +213,7 @@ def run_trial(
             out.fb_square,
             step,
         )
-    seen: List[np.ndarray] = []
+    seen: list[np.ndarray] = []
     fb = [0.0]
     step_input = trial_input(u_ff, reference, feedback_gain, k_fb, seen, fb)
     step = simulate_step(

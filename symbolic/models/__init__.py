@@ -3,6 +3,8 @@
 from importlib import import_module
 
 MODEL_MODULES = ("compass_gait", "pendulum", "compass_gait_torso", "five_link", "kneed_walker")
+#: The model the command line uses when none is named (the manifest's ``"default_model"``).
+DEFAULT_MODEL = MODEL_MODULES[0]
 
 
 def load(name: str):
@@ -13,4 +15,5 @@ def load(name: str):
 
 
 def all_models():
+    """Every shipped :class:`~symbolic.mechanism.Mechanism`, in ``MODEL_MODULES`` order."""
     return [load(n) for n in MODEL_MODULES]

@@ -11,6 +11,7 @@ import math
 import sympy as sp
 
 from ..mechanism import (
+    Learning,
     Mechanism,
     Parameter,
     PointMass,
@@ -37,9 +38,9 @@ PARAMETERS = (
     ),
 )
 m, m_h, a, b, g, slope = (p.symbol for p in PARAMETERS)
-l = a + b
+leg = a + b
 
-hip = (-l * sp.sin(q1), l * sp.cos(q1))
+hip = (-leg * sp.sin(q1), leg * sp.cos(q1))
 down_swing = (sp.sin(q1 + q2), -sp.cos(q1 + q2))
 
 MODEL = Mechanism(
@@ -61,9 +62,22 @@ MODEL = Mechanism(
     input_names=("u_ankle", "u_hip"),
     equilibrium=(-slope, sp.Integer(0)),
     walking=Walking(
-        swing_foot=(hip[0] + l * down_swing[0], hip[1] + l * down_swing[1]),
+        swing_foot=(hip[0] + leg * down_swing[0], hip[1] + leg * down_swing[1]),
         hip=hip,
         # New stance leg = old swing leg (absolute angle q1 + q2); the inter-leg angle flips.
         relabel=sp.Matrix([[1, 1], [0, -1]]),
+        initial_state=(0.2, -0.4, -0.8, 2.1),  # thesis section 3.3.1
+        # Chapter 6's run: the PD-tracked reference, eq. 6.4 without feedback, started by a
+        # continuation from the -3 degree slope whose passive gait the reference is close to.
+        learning=Learning(
+            reference="pd",
+            law="pdm",
+            feedback="none",
+            continuation_slope_deg=-3.0,
+            input_labels=("ankle", "hip"),
+            pd_reference=True,
+            thesis_gains=True,
+            impulse_learning=True,
+        ),
     ),
 )

@@ -43,9 +43,9 @@ PARAMETERS = (
     ),
 )
 m, m_h, m_t, a, b, r, I_t, g, slope = (p.symbol for p in PARAMETERS)
-l = a + b
+leg = a + b
 
-hip = (-l * sp.sin(q1), l * sp.cos(q1))
+hip = (-leg * sp.sin(q1), leg * sp.cos(q1))
 down_swing = (sp.sin(q1 + q2), -sp.cos(q1 + q2))
 torso_angle = q1 + q3
 
@@ -76,7 +76,7 @@ MODEL = Mechanism(
     input_names=("u_ankle", "u_hip", "u_torso"),
     equilibrium=(-slope, sp.Integer(0), sp.Integer(0)),
     walking=Walking(
-        swing_foot=(hip[0] + l * down_swing[0], hip[1] + l * down_swing[1]),
+        swing_foot=(hip[0] + leg * down_swing[0], hip[1] + leg * down_swing[1]),
         hip=hip,
         # Legs swap as in the compass gait; the torso keeps its absolute angle q1 + q3.
         relabel=sp.Matrix([[1, 1, 0], [0, -1, 0], [0, -1, 1]]),

@@ -66,3 +66,12 @@ def test_cli_walk_learn_json(capsys, tmp_path):
     assert (tmp_path / "fig_6_14_rms_loglog.png").exists() and (
         tmp_path / "fig_6_6_ankle_torque.png"
     ).exists()
+
+
+@pytest.mark.parametrize("rtol, method", [("1e-6", "dopri5"), ("1e-10", "dop853")])
+def test_cli_walk_learn_names_the_integrator_that_ran(capsys, rtol, method):
+    """Below rtol 1e-8 the trials run DOP853 (SimulationOptions.method): the record says so."""
+    argv = ["walk-learn", "--method", "pd", "--steps", "2", "--rtol", rtol, "--json"]
+    assert main(argv) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["integrator"] == {"method": method, "rtol": float(rtol), "atol": float(rtol)}

@@ -14,7 +14,9 @@ from conftest import ROOT, model
 
 from ilc.errors import InputError, MemoryBudgetError, OutputPathError
 from ilc.walker import checkpoint as ckpt
-from ilc.walker import history_file, impulse_job, pd_job
+from ilc.walker import history_file
+from ilc.walker.run import impulse as impulse_job
+from ilc.walker.run import pd as pd_job
 from ilc.walker import job as WL
 from ilc.walker import pd_ilc as PD
 from ilc.walker.learning_operator import design_gains
