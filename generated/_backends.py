@@ -212,20 +212,9 @@ class CFunction:
         params = np.ascontiguousarray(params, dtype=float)
         with self._lock:
             rc = self._library.lib.ilc_rollout(
-                self._fptr,
-                n_steps,
-                nx,
-                _ptr(x0),
-                _ptr(u),
-                u_stride,
-                _ptr(h_arr),
-                _ptr(params),
-                _ptr(traj),
-                self._barg,
-                self._bres,
-                self._iw_p.value,
-                self._w_p.value,
-            )
+                self._fptr, n_steps, nx, _ptr(x0), _ptr(u), u_stride, _ptr(h_arr), _ptr(params),
+                _ptr(traj), self._barg, self._bres, self._iw_p.value, self._w_p.value,
+            )  # fmt: skip
         if rc:
             raise RuntimeError(f"generated function {self.name} reported an error")
         return traj
@@ -242,23 +231,10 @@ class CFunction:
         h_arr, params = np.array([h], dtype=float), np.ascontiguousarray(params, dtype=float)
         with self._lock:
             rc = self._library.lib.ilc_rollout_sens(
-                self._fptr,
-                n_steps,
-                nx,
-                nu,
-                _ptr(x0),
-                _ptr(u),
-                _ptr(h_arr),
-                _ptr(params),
-                _ptr(traj),
-                _ptr(phi),
-                _ptr(gam),
-                _ptr(work),
-                self._barg,
-                self._bres,
-                self._iw_p.value,
-                self._w_p.value,
-            )
+                self._fptr, n_steps, nx, nu, _ptr(x0), _ptr(u), _ptr(h_arr), _ptr(params),
+                _ptr(traj), _ptr(phi), _ptr(gam), _ptr(work),
+                self._barg, self._bres, self._iw_p.value, self._w_p.value,
+            )  # fmt: skip
         if rc:
             raise RuntimeError(f"generated function {self.name} reported an error")
         return traj, phi.reshape(nx, nx).T, gam.reshape(nu, nx).T

@@ -38,6 +38,7 @@ GENERATOR_FILES = (
     "to_casadi.py",
     "codegen.py",
     "cycle_codegen.py",
+    "learning.py",
 )
 
 
@@ -95,6 +96,32 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
         )
         matrices.update((name, o) for o in matrix_outputs)
 
+    sym = dict(x=x, q=q, dq=dq, u=u, p=p, h=h)
+    x_next = _add_dynamics(add, d, conv, sym, dx, (mass, cor, grav, b_in))
+    if multi_phase:
+        add_cycle_functions(add, d, conv, sym, force)
+        foot, hip = conv(d.foot_position), conv(sp.Matrix(mechanism.walking.hip))
+        add("swing_foot", [q], ["q"], [foot], ["position"])
+        add("hip_position", [q], ["q"], [hip], ["position"])
+    elif mechanism.walking is not None:
+        _add_heel_strike(add, d, conv, sym, x_next)
+    if mechanism.walking is not None:  # for ground reaction forces (gait optimisation)
+        add("center_of_mass", [q], ["q"], [conv(d.center_of_mass)], ["position"])
+        add("total_mass", [], [], [conv(sp.Matrix([d.total_mass]))], ["mass"])
+    if mechanism.walking is not None and mechanism.walking.skeleton:
+        points = ca.horzcat(*[ca.vertcat(*map(conv, pt)) for pt in mechanism.walking.skeleton])
+        add("skeleton", [q], ["q"], [points.T], ["points"], ["points"])
+    return ModelFunctions(mechanism, fns, frozenset(matrices))
+
+
+def _add_dynamics(add, d: Derivation, conv: SympyToCasadi, sym: dict, dx, matrices):
+    """Every model's functions: dynamics and Jacobians, ``M``, ``C``, ``G``, ``B``, energy,
+    the linearisation, the RK4 step (with sensitivities) and the velocity impulse.
+
+    Returns the RK4 step's ``x_next`` (the heel strike's ``rk4_guard`` needs it).
+    """
+    x, q, dq, u, h, p = (sym[k] for k in ("x", "q", "dq", "u", "h", "p"))
+    mass, cor, grav, b_in = matrices
     add("dynamics", [x, u], ["x", "u"], [dx], ["dx"])
     add("dynamics_jac_x", [x, u], ["x", "u"], [ca.jacobian(dx, x)], ["jac_x"], ["jac_x"])
     add("dynamics_jac_u", [x, u], ["x", "u"], [ca.jacobian(dx, u)], ["jac_u"], ["jac_u"])
@@ -139,50 +166,42 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
         ["x_plus", "jac_x", "jac_u"],
         ["jac_x", "jac_u"],
     )
+    return x_next
 
-    if multi_phase:
-        add_cycle_functions(add, d, conv, dict(x=x, q=q, dq=dq, u=u, p=p, h=h), force)
-        foot, hip = conv(d.foot_position), conv(sp.Matrix(mechanism.walking.hip))
-        add("swing_foot", [q], ["q"], [foot], ["position"])
-        add("hip_position", [q], ["q"], [hip], ["position"])
-    elif mechanism.walking is not None:
-        reset = _reset_matrix(d, conv)
-        relabel = ca.DM(sp.matrix2numpy(d.relabel, dtype=float))
-        height = conv(d.guard)
-        x_plus = ca.vertcat(relabel @ q, reset @ dq)
-        add("guard", [x], ["x"], [height], ["height"])
-        add("guard_jac", [x], ["x"], [ca.jacobian(height, x)], ["jac_x"])
-        add("reset_matrix", [q], ["q"], [reset], ["R"], ["R"])
-        add("impact", [x], ["x"], [x_plus], ["x_plus"])
-        add("impact_jac", [x], ["x"], [ca.jacobian(x_plus, x)], ["jac_x"], ["jac_x"])
-        foot, hip = conv(d.foot_position), conv(sp.Matrix(mechanism.walking.hip))
-        add("swing_foot", [q], ["q"], [foot], ["position"])
-        add("hip_position", [q], ["q"], [hip], ["position"])
-        # What the compiled walking loop watches after every RK4 step (see _support.c).
-        add(
-            "walk_monitor",
-            [x],
-            ["x"],
-            [ca.vertcat(height, foot[0], hip[1])],
-            ["guard_foot_x_hip_y"],
-        )
-        # Guard height after an RK4 step of length h, and its h-derivative: Newton on the
-        # step length locates the heel strike inside the last integration interval.
-        g_next = ca.substitute(height, x, x_next)
-        add(
-            "rk4_guard",
-            [x, u, h],
-            ["x", "u", "h"],
-            [g_next, ca.jacobian(g_next, h)],
-            ["height", "dheight_dh"],
-        )
-    if mechanism.walking is not None:  # for ground reaction forces (gait optimisation)
-        add("center_of_mass", [q], ["q"], [conv(d.center_of_mass)], ["position"])
-        add("total_mass", [], [], [conv(sp.Matrix([d.total_mass]))], ["mass"])
-    if mechanism.walking is not None and mechanism.walking.skeleton:
-        points = ca.horzcat(*[ca.vertcat(*map(conv, pt)) for pt in mechanism.walking.skeleton])
-        add("skeleton", [q], ["q"], [points.T], ["points"], ["points"])
-    return ModelFunctions(mechanism, fns, frozenset(matrices))
+
+def _add_heel_strike(add, d: Derivation, conv: SympyToCasadi, sym: dict, x_next) -> None:
+    """A one-phase walker's heel strike: guard, reset, impact, feet and the walking monitor."""
+    x, q, dq, u, h = (sym[k] for k in ("x", "q", "dq", "u", "h"))
+    reset = _reset_matrix(d, conv)
+    relabel = ca.DM(sp.matrix2numpy(d.relabel, dtype=float))
+    height = conv(d.guard)
+    x_plus = ca.vertcat(relabel @ q, reset @ dq)
+    add("guard", [x], ["x"], [height], ["height"])
+    add("guard_jac", [x], ["x"], [ca.jacobian(height, x)], ["jac_x"])
+    add("reset_matrix", [q], ["q"], [reset], ["R"], ["R"])
+    add("impact", [x], ["x"], [x_plus], ["x_plus"])
+    add("impact_jac", [x], ["x"], [ca.jacobian(x_plus, x)], ["jac_x"], ["jac_x"])
+    foot, hip = conv(d.foot_position), conv(sp.Matrix(d.mechanism.walking.hip))
+    add("swing_foot", [q], ["q"], [foot], ["position"])
+    add("hip_position", [q], ["q"], [hip], ["position"])
+    # What the compiled walking loop watches after every RK4 step (see _support.c).
+    add(
+        "walk_monitor",
+        [x],
+        ["x"],
+        [ca.vertcat(height, foot[0], hip[1])],
+        ["guard_foot_x_hip_y"],
+    )
+    # Guard height after an RK4 step of length h, and its h-derivative: Newton on the
+    # step length locates the heel strike inside the last integration interval.
+    g_next = ca.substitute(height, x, x_next)
+    add(
+        "rk4_guard",
+        [x, u, h],
+        ["x", "u", "h"],
+        [g_next, ca.jacobian(g_next, h)],
+        ["height", "dheight_dh"],
+    )
 
 
 def _reset_matrix(d: Derivation, conv: SympyToCasadi):

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import sys
+from typing import TYPE_CHECKING
 
 from ilc.cli import jobs_walk
 from ilc.cli.output import finish as _finish
@@ -21,6 +22,9 @@ from ilc.core import paths
 from ilc.core.jsonio import dumps
 from ilc.core.progress import progress_bar
 from ilc.errors import InputError
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 ANIMATE_STEPS = 10  # walk: at most the last 10 steps go into the GIF
 LEARNED_STEPS = 4  # walk-learn: steps walked with the learned torques for the GIF
@@ -42,7 +46,7 @@ def _animation_path(args):
     return path
 
 
-def _write_animation(out, model, walk, params, path, title):
+def _write_animation(out, model: WalkerModel, walk, params, path, title):
     """``out["animation"]`` = the GIF of ``walk``; a failure is returned (as for figures)."""
     from ilc.plots import animation
 
@@ -63,10 +67,16 @@ def _errors(*errors):
 
 
 def cmd_walk(args) -> int:
-    """``ilc walk``: passive walking of the compass gait, a table of steps, optional figures
-    and animation."""
+    """``ilc walk``: passive walking of a walker, a table of steps, optional figures and
+    animation.
+
+    Returns
+    -------
+    int
+        0, 2 for a failed figure or animation, 130 when interrupted.
+    """
     from ilc.core.resources import check_budget
-    from ilc.sim.hybrid import SimulationOptions, walk, walk_memory_bytes
+    from ilc.sim.hybrid import SimulationOptions, walk_memory_bytes
 
     if args.rtol is not None and (args.plot_dir is not None or args.animate is not None):
         raise InputError(
@@ -76,7 +86,6 @@ def cmd_walk(args) -> int:
     plot_dir = _plot_dir(args)
     gif = _animation_path(args)
     robot = jobs_walk.walker(args.model)
-    overrides = dict(args.param or [])
     options = SimulationOptions(record_trajectory=plot_dir is not None, rtol=args.rtol)
     check_budget(
         walk_memory_bytes(robot, args.steps, options, args.keep),
@@ -92,7 +101,7 @@ def cmd_walk(args) -> int:
         args.x0,
         args.g,
         model=args.model,
-        params=overrides,
+        params=dict(args.param or []),
         keep=args.keep,
         roughness=args.terrain_roughness,
         seed=args.seed,
@@ -102,74 +111,13 @@ def cmd_walk(args) -> int:
         progress=None if show is None else (lambda k: show(k + 1, args.steps)),
     )
     out = result.to_json()
-    figure_error = None
-    tag = f"slope {args.slope_deg:g} deg"
-    if plot_dir is not None and result.walk.steps:
-        from ilc import plots
-
-        figure_error = _write_figures(
-            out,
-            lambda: [
-                plots.stick_diagram(
-                    robot,
-                    result.walk,
-                    result.params,
-                    plot_dir / "walk_stick.png",
-                    f"Passive {robot.name}, {tag}, {len(result.walk.steps)} steps",
-                ),
-                plots.phase_portrait(
-                    result.walk, plot_dir / "walk_phase.png", f"One leg, {tag}", n_q=robot.n_q
-                ),
-                plots.joint_phase_portraits(
-                    robot,
-                    result.walk,
-                    plot_dir / "walk_joints.png",
-                    f"Passive {robot.name}, every joint, {tag}, {len(result.walk.steps)} steps",
-                ),
-            ],
-        )
+    figure_error = _walk_figures(out, robot, result, plot_dir, args.slope_deg)
     if gif is not None:
-        last = result.walk.steps[-ANIMATE_STEPS:]
-        recorded = last and last[0].x_start is not None
-        clip = (
-            walk(
-                robot,
-                last[0].x_start,
-                len(last),
-                params=jobs_walk.walker_params(args.slope_deg, args.g, robot, overrides),
-                options=SimulationOptions(record_trajectory=True),
-            )
-            if recorded
-            else result.walk
-        )
-        figure_error = _errors(
-            figure_error,
-            _write_animation(
-                out,
-                robot,
-                clip,
-                result.params,
-                gif,
-                f"Passive {robot.name}, {tag}, last {len(clip.steps)} steps",
-            ),
-        )
+        figure_error = _errors(figure_error, _walk_animation(out, robot, result, args, gif))
     if args.json:
         print(dumps(out, indent=2))
     else:
-        print(
-            f"{'step':>4} {'t_impact (s)':>12} {'length (m)':>10} {'E lost (J)':>10}  "
-            "post-impact state"
-        )
-        for s in result.walk.steps:
-            print(
-                f"{s.index:>4} {s.t_impact:>12.6f} {s.step_length:>10.5f} "
-                f"{sum(e.energy_lost for e in s.events):>10.5f}  "
-                + " ".join(f"{v:+.6f}" for v in s.x_post)
-            )
-        if result.fell:
-            print(f"fell: {result.walk.fall}")
-        else:
-            print(f"completed {result.walk.steps_completed} steps without a fall")
+        _print_walk(result)
     status = _finish("walk", out, figure_error, args.json)
     if status is not None:
         return status
@@ -179,7 +127,84 @@ def cmd_walk(args) -> int:
     return 0
 
 
-def learned_walk(model, result, mass_error: float = 0.0, steps: int = LEARNED_STEPS, params=None):
+def _walk_figures(out, robot: WalkerModel, result, plot_dir, slope_deg: float):
+    """``ilc walk --plot-dir``: stick diagram and phase portraits; returns a failure."""
+    if plot_dir is None or not result.walk.steps:
+        return None
+    from ilc import plots
+
+    tag = f"slope {slope_deg:g} deg"
+    n = len(result.walk.steps)
+    return _write_figures(
+        out,
+        lambda: [
+            plots.stick_diagram(
+                robot,
+                result.walk,
+                result.params,
+                plot_dir / "walk_stick.png",
+                f"Passive {robot.name}, {tag}, {n} steps",
+            ),
+            plots.phase_portrait(
+                result.walk, plot_dir / "walk_phase.png", f"One leg, {tag}", n_q=robot.n_q
+            ),
+            plots.joint_phase_portraits(
+                robot,
+                result.walk,
+                plot_dir / "walk_joints.png",
+                f"Passive {robot.name}, every joint, {tag}, {n} steps",
+            ),
+        ],
+    )
+
+
+def _walk_animation(out, robot: WalkerModel, result, args, gif):
+    """``ilc walk --animate``: the last steps re-walked with trajectories; returns a failure."""
+    from ilc.sim.hybrid import SimulationOptions, walk
+
+    last = result.walk.steps[-ANIMATE_STEPS:]
+    recorded = last and last[0].x_start is not None
+    clip = (
+        walk(
+            robot,
+            last[0].x_start,
+            len(last),
+            params=jobs_walk.walker_params(args.slope_deg, args.g, robot, dict(args.param or [])),
+            options=SimulationOptions(record_trajectory=True),
+        )
+        if recorded
+        else result.walk
+    )
+    return _write_animation(
+        out,
+        robot,
+        clip,
+        result.params,
+        gif,
+        f"Passive {robot.name}, slope {args.slope_deg:g} deg, last {len(clip.steps)} steps",
+    )
+
+
+def _print_walk(result) -> None:
+    """The text table of a walk's steps and how it ended."""
+    print(
+        f"{'step':>4} {'t_impact (s)':>12} {'length (m)':>10} {'E lost (J)':>10}  post-impact state"
+    )
+    for s in result.walk.steps:
+        print(
+            f"{s.index:>4} {s.t_impact:>12.6f} {s.step_length:>10.5f} "
+            f"{sum(e.energy_lost for e in s.events):>10.5f}  "
+            + " ".join(f"{v:+.6f}" for v in s.x_post)
+        )
+    if result.fell:
+        print(f"fell: {result.walk.fall}")
+    else:
+        print(f"completed {result.walk.steps_completed} steps without a fall")
+
+
+def learned_walk(
+    model: WalkerModel, result, mass_error: float = 0.0, steps: int = LEARNED_STEPS, params=None
+):
     """``steps`` steps with the final learned torques from the last post-impact state, with
     trajectories (``result`` from ``run(..., keep_run=True)``).
 
@@ -256,7 +281,7 @@ def cmd_walk_learn(args) -> int:
     return _walk_learn_status(result)
 
 
-def _walk_learn_figures(out, model, result, plot_dir, params):
+def _walk_learn_figures(out, model: WalkerModel, result, plot_dir, params):
     """``--plot-dir``: chapter 6's figures for a walker that declares impulse learning (the
     compass gait), the learning figures for any other; returns a failure, if any."""
     if plot_dir is None:
@@ -274,7 +299,7 @@ def _walk_learn_figures(out, model, result, plot_dir, params):
     return _write_figures(out, figures)
 
 
-def _learned_animation(out, model, result, args, gif):
+def _learned_animation(out, model: WalkerModel, result, args, gif):
     """``--animate``: the learned torques walked, as a GIF; returns a failure, if any."""
     if not result.steps_completed:
         out["animation"] = None

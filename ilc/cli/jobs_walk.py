@@ -12,12 +12,18 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 import generated
 from ilc.core.spectra import complex_pairs
 from ilc.errors import InputError
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+    from ilc.sim.poincare import FixedPoint
+    from ilc.sim.steps import WalkResult
 
 DEFAULT_MODEL = generated.default_model()
 
@@ -34,7 +40,7 @@ def walker(name: str = DEFAULT_MODEL):
 def walker_params(
     slope_deg: float,
     g: float | None = None,
-    model=None,
+    model: WalkerModel | None = None,
     params: dict[str, float] | None = None,
 ) -> dict[str, float]:
     """A walker's parameters from a slope in degrees, gravity and overrides, range-checked."""
@@ -51,7 +57,7 @@ def walker_params(
     return out
 
 
-def initial_state(model, x0: Sequence[float] | None, what: str = "x0") -> list[float]:
+def initial_state(model: WalkerModel, x0: Sequence[float] | None, what: str = "x0") -> list[float]:
     """``x0`` checked against the model's state, or the model's default initial state."""
     if x0 is None:
         if not model.default_state:
@@ -75,7 +81,7 @@ class WalkJobResult:
     slope_deg: float
     params: dict[str, float]
     x0: list[float]
-    walk: object  # ilc.sim.hybrid.WalkResult
+    walk: WalkResult
     model: str = DEFAULT_MODEL
     #: How the walk was integrated: ``{"method": "rk4", "h": ...}`` or the error-controlled
     #: integrator with its ``rtol``/``atol`` (``ilc walk --rtol``).
@@ -183,7 +189,7 @@ class FixedPointJobResult:
     """
 
     slope_deg: float
-    fixed_point: object  # ilc.sim.poincare.FixedPoint
+    fixed_point: FixedPoint
     event_times: dict[str, float]
     energy_lost: dict[str, float]
     model: str = DEFAULT_MODEL

@@ -44,7 +44,7 @@ def _default_state(model: WalkerModel) -> np.ndarray | None:
     return None
 
 
-def default_guess(model, params, targets: GaitTargets, intervals: int) -> list[dict]:
+def default_guess(model: WalkerModel, params, targets: GaitTargets, intervals: int) -> list[dict]:
     """The passive gait where Newton finds one, else an interpolation (module docstring)."""
     from ilc.sim.poincare import NoGaitError, fixed_point
 
@@ -65,7 +65,7 @@ def default_guess(model, params, targets: GaitTargets, intervals: int) -> list[d
     return interpolated_guess(model, q0, period, intervals)
 
 
-def warm_start(model, result: GaitResult, intervals: int) -> list[dict]:
+def warm_start(model: WalkerModel, result: GaitResult, intervals: int) -> list[dict]:
     """The per-phase guess of an earlier result (same model, same intervals per phase)."""
     if result.model != model.name or result.x0.shape != (model.n_x,):
         raise InputError(f"a warm start of model {result.model!r} cannot start {model.name!r}")
@@ -83,7 +83,7 @@ def warm_start(model, result: GaitResult, intervals: int) -> list[dict]:
     return out
 
 
-def check_guess(model, nlp, guess, intervals: int) -> None:
+def check_guess(model: WalkerModel, nlp, guess, intervals: int) -> None:
     """A per-phase guess of the right count and shapes, or an InputError."""
     n = intervals
     shapes = {"X": (model.n_x, n + 1), "Xm": (model.n_x, n), "U": (model.n_u, n)}
@@ -99,7 +99,7 @@ def check_guess(model, nlp, guess, intervals: int) -> None:
 
 
 def optimise_gait(
-    model,
+    model: WalkerModel,
     params: dict[str, float] | None = None,
     targets: GaitTargets = DEFAULT_TARGETS,
     options: GaitOptions = DEFAULT_OPTIONS,
@@ -176,7 +176,9 @@ def optimise_gait(
     )
 
 
-def _result(model, nlp, value, params, targets, options, status, violation, stats, solve_time):
+def _result(
+    model: WalkerModel, nlp, value, params, targets, options, status, violation, stats, solve_time
+):
     n = options.intervals
     t_parts, x_parts, u_parts, b_parts, names, events = [], [], [], [0.0], [], {}
     work = 0.0
@@ -237,7 +239,7 @@ def _positive_work(nlp, x, xm, u, h) -> float:
     return float(h / 6 * np.sum(power(x[:, :-1]) + 4 * power(xm) + power(x[:, 1:])))
 
 
-def replay_error(model, result: GaitResult) -> float:
+def replay_error(model: WalkerModel, result: GaitResult) -> float:
     """``max |x_post - x0|`` of one simulated step under the gait's torques (inf on a fall)."""
     options = SimulationOptions(max_step_time=2.0 * result.period + 1.0)
     try:
@@ -247,7 +249,9 @@ def replay_error(model, result: GaitResult) -> float:
     return float(np.max(np.abs(step.x_post - result.x0)))
 
 
-def continuation(model, problems, options: GaitOptions = DEFAULT_OPTIONS, guess=None) -> list:
+def continuation(
+    model: WalkerModel, problems, options: GaitOptions = DEFAULT_OPTIONS, guess=None
+) -> list:
     """Solve ``problems`` (``(params, targets)`` pairs) in order, each warm-started from the
     solution before it: a continuation in slope, speed or any parameter.
 

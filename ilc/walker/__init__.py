@@ -8,12 +8,21 @@
 * :mod:`ilc.walker.walker_law`, :mod:`ilc.walker.law_design`: any lifted law on a walker,
   its learning operator and its design;
 * :mod:`ilc.walker.learning_operator`: the linearised learning loop and chapter 6's gains;
-* :mod:`ilc.walker.learn_setup`: a run's reference, feedback and law, from its choices;
 * :mod:`ilc.walker.roughness`: walks over rough ground and the roughness limit;
 * :mod:`ilc.walker.pd_ilc`: the modified cyclic PD-ILC (sections 6.2-6.3), its schedules and
   its basin of attraction;
-* :mod:`ilc.walker.job`: the ``ilc walk-learn`` job;
-* :mod:`ilc.walker.result`, :mod:`ilc.walker.learn_result`: its typed result,
-  :class:`~ilc.walker.result.WalkLearnResult`, and how a run fills it;
+* :mod:`ilc.walker.run`: one ``ilc walk-learn`` run: its frozen
+  :class:`~ilc.walker.run.spec.WalkLearnSpec` (the walker's declared defaults filled in), its
+  preparation, jobs and typed result (:class:`~ilc.walker.run.result.WalkLearnResult`);
 * :mod:`ilc.walker.checkpoint`: resumable checkpoints of long runs.
+
+The modules ``job``, ``pd_job``, ``impulse_job``, ``job_settings``, ``learn_setup``,
+``learn_result`` and ``result`` re-export their former names from :mod:`ilc.walker.run`.
+
+A model is anything that satisfies :class:`WalkerModel` (``generated.protocol``, re-exported
+here): what it learns by default is ``model.learning``, declared with the model.
 """
+
+from generated.protocol import LearnDefaults, WalkerModel
+
+__all__ = ["LearnDefaults", "WalkerModel"]

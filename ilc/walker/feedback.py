@@ -17,17 +17,22 @@ the learned feedforward plus a feedback about the reference, scaled by ``a`` on 
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ilc.errors import InputError
 from ilc.walker.lifted_step import lifted_step
 from ilc.walker.reference import WalkerReference
 
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
 FEEDBACK_KINDS = ("pd", "lqr")
 DEFAULT_LQR_WEIGHTS = (1.0, 1e-3)  # Q on every state, R on every input, per sample
 
 
-def joint_pd(model, kp: float, kd: float, reference: WalkerReference) -> np.ndarray:
+def joint_pd(model: WalkerModel, kp: float, kd: float, reference: WalkerReference) -> np.ndarray:
     """``[Kp B^T, Kd B^T]`` at the reference's start, shape (n_u, n_x).
 
     ``kp`` (N m/rad) and ``kd`` (N m s/rad) act on each actuated joint's error ``B^T e_q``.
@@ -37,7 +42,7 @@ def joint_pd(model, kp: float, kd: float, reference: WalkerReference) -> np.ndar
 
 
 def periodic_lqr(
-    model,
+    model: WalkerModel,
     reference: WalkerReference,
     params: dict | None = None,
     q_weight: float = DEFAULT_LQR_WEIGHTS[0],

@@ -10,12 +10,16 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc.sim import THESIS_X0
 from ilc.sim.hybrid import SimulationOptions, WalkerFell, simulate_step
 from ilc.sim.inputs import Impulse
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 THESIS_KD_IMPULSE = np.array([[0.25, 0.0, -0.25, 0.0], [0.0, 0.25, 0.0, 0.25]])  # eq. 6.3
 
@@ -49,7 +53,7 @@ class ImpulseRun:
 
 
 def impulse_dilc(
-    model,
+    model: WalkerModel,
     steps: int,
     params: dict | None = None,
     kd: np.ndarray = THESIS_KD_IMPULSE,

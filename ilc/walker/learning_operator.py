@@ -9,6 +9,7 @@ minimises over a range of masses.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,12 +20,15 @@ from ilc.walker.reference import WalkerReference
 from ilc.walker.trials import dims
 from ilc.walker.walker_law import WalkerLaw
 
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
 THESIS_KP_PD = np.array([[0.1, 0.0, 0.0, 0.0], [0.0, 0.1, 0.0, 0.0]])  # section 6.3
 THESIS_KD_PD = np.ones((2, 4))  # section 6.3
 
 
 def learning_operator(
-    model,
+    model: WalkerModel,
     reference: WalkerReference,
     kp=None,
     kd=None,
@@ -77,7 +81,7 @@ def learning_operator(
     return WalkerLaw(law, step).operator()
 
 
-def operator_parts(model, reference: WalkerReference, params: dict | None = None):
+def operator_parts(model: WalkerModel, reference: WalkerReference, params: dict | None = None):
     """The gain-independent pieces of :func:`learning_operator` for a one-phase walker, as
     chapter 6's gain design (:func:`design_gains`) uses them.
 
@@ -150,7 +154,7 @@ def input_block_radii(op: np.ndarray, n_x: int, p: int) -> list[float]:
 
 
 def design_gains(
-    model,
+    model: WalkerModel,
     reference: WalkerReference,
     params: dict | None = None,
     mass_margin: float = 0.15,

@@ -12,12 +12,16 @@ responses are the closed loop's: the lifted plant the learned feedforward ``u_ff
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc.sim.hybrid import SimulationOptions, simulate_step
 from ilc.walker.reference import WalkerReference
 from ilc.walker.trials import continue_sample, gain_at, trial_input
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 DEFAULT_OPTIONS = SimulationOptions()  # frozen: one shared default
 
@@ -81,7 +85,7 @@ class LiftedStep:
 
 
 def lifted_step(
-    model,
+    model: WalkerModel,
     reference: WalkerReference,
     params: dict | None = None,
     feedback_gain: float = 0.0,

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -28,20 +29,16 @@ from ilc.walker.reference import REFERENCE_PD, WalkerReference
 from ilc.walker.trials import dims, run_trial
 from ilc.walker.walker_law import WalkerLaw
 
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
 # After u and x0, per row: the errors, |u|, the feedback's scale, then the step's effort:
 # sum of squared feedback and total torque samples, positive actuator work (J), step length
 # (m) and the kinetic energy its impacts took (J).
 HISTORY_SCALARS = (
-    "rms_state",
-    "rms_input",
-    "torque",
-    "alpha",
-    "feedback_square",
-    "torque_square",
-    "positive_work",
-    "step_length",
-    "impact_loss",
-)
+    "rms_state", "rms_input", "torque", "alpha", "feedback_square", "torque_square",
+    "positive_work", "step_length", "impact_loss",
+)  # fmt: skip
 
 
 def slope_continuation(start: float, steps: int) -> Callable[[int], float]:
@@ -136,7 +133,7 @@ class PDRun:
         return float(np.sqrt(np.sum(self.feedback_square[-last:]) / total)) if total > 0 else 0.0
 
 
-def impact_names(model) -> tuple[str, ...]:
+def impact_names(model: WalkerModel) -> tuple[str, ...]:
     """The model's events (its impacts), in cycle order: one history column each."""
     names = []
     for phase in model.cycle:
@@ -144,7 +141,7 @@ def impact_names(model) -> tuple[str, ...]:
     return tuple(names)
 
 
-def history_width(model, samples: int) -> int:
+def history_width(model: WalkerModel, samples: int) -> int:
     """Float64 columns of one history row: ``u`` (``samples * n_u``), ``x0``, the
     :data:`HISTORY_SCALARS` (9; checkpoints written with the 4 of earlier versions are
     refused by their width) and the energy each impact took (:func:`impact_names`)."""
@@ -152,7 +149,7 @@ def history_width(model, samples: int) -> int:
 
 
 def pd_ilc(
-    model,
+    model: WalkerModel,
     reference: WalkerReference,
     steps: int,
     kp,
@@ -245,19 +242,8 @@ def pd_ilc(
         k_fb = joint_pd(model, fb_gains[0], fb_gains[1], reference)
     options = SimulationOptions(measure_work=True, rtol=rtol)
     impacts = impact_names(model)
-    if state is None:
-        state = {
-            "k": 0,
-            "x0": reference.x0 if x_init is None else np.asarray(x_init, float),
-            "u": np.zeros((m, n_u)) if u_init is None else np.asarray(u_init, float),
-            "n_prev": m,
-        }
-    rows = state["k"]
-    # Preallocated (the caller checks the memory budget): no per-step Python lists.
-    hist = np.empty((max(steps, rows), history_width(model, m)))
-    if rows:
-        hist[:rows] = np.asarray(state["history"])[:rows]
-    state["history"] = hist
+    state = _start_state(model, reference, steps, state, x_init, u_init)
+    hist, rows = state["history"], state["k"]
     x0, u = np.array(state["x0"], dtype=float), np.array(state["u"], dtype=float)
     fall, message, diverged = None, "", False
     for k in range(state["k"], steps):
@@ -283,22 +269,7 @@ def pd_ilc(
             break
         length = min(trial.length, state["n_prev"])  # the shorter of two consecutive steps
         e = reference.x[: length + 1] - trial.x_samples[: length + 1]
-        rms_x = float(np.sqrt(np.mean(e**2)))
-        rms_u = float(np.sqrt(np.mean((reference.u - u) ** 2)))
-        hist[k, : m * n_u], hist[k, m * n_u : m * n_u + n_x] = u.ravel(), x0
-        step = trial.step
-        hist[k, m * n_u + n_x :] = (
-            rms_x,
-            rms_u,
-            float(np.linalg.norm(u)),
-            alpha,
-            trial.feedback_square,
-            float(np.sum(trial.u_applied**2)),
-            step.positive_work,
-            step.step_length,
-            float(sum(event.energy_lost for event in step.events)),
-            *(sum(ev.energy_lost for ev in step.events if ev.name == name) for name in impacts),
-        )
+        rms_x = _record_step(hist[k], reference, u, x0, e, alpha, trial, impacts)
         rows = k + 1
         if not math.isfinite(rms_x) or rms_x > divergence_bound:
             message = f"learning diverged in step {k}: RMS state error {rms_x:.3g}"
@@ -313,7 +284,55 @@ def pd_ilc(
             progress(k, rms_x, float(np.linalg.norm(u)))
         if on_step:
             on_step(k, state)
-    used = hist[:rows]  # copies, so that the preallocated rows can be freed
+    return _pd_run(hist[:rows], rows, m, n_u, n_x, impacts, fall, message, diverged)
+
+
+def _start_state(model, reference, steps, state, x_init, u_init) -> dict:
+    """The loop's state dict (a new one, or ``state`` resumed), its history preallocated for
+    ``steps`` rows (the caller checks the memory budget: no per-step Python lists)."""
+    m, n_u = reference.samples, model.n_u
+    if state is None:
+        state = {
+            "k": 0,
+            "x0": reference.x0 if x_init is None else np.asarray(x_init, float),
+            "u": np.zeros((m, n_u)) if u_init is None else np.asarray(u_init, float),
+            "n_prev": m,
+        }
+    rows = state["k"]
+    hist = np.empty((max(steps, rows), history_width(model, m)))
+    if rows:
+        hist[:rows] = np.asarray(state["history"])[:rows]
+    state["history"] = hist
+    return state
+
+
+def _record_step(row: np.ndarray, reference, u, x0, e, alpha, trial, impacts) -> float:
+    """Write one step's history row (torques, start, :data:`HISTORY_SCALARS`, losses per
+    impact) into ``row``, shape ``(history_width,)``; returns the RMS state error."""
+    m, n_u = u.shape
+    n_x = x0.shape[0]
+    rms_x = float(np.sqrt(np.mean(e**2)))
+    rms_u = float(np.sqrt(np.mean((reference.u - u) ** 2)))
+    row[: m * n_u], row[m * n_u : m * n_u + n_x] = u.ravel(), x0
+    step = trial.step
+    row[m * n_u + n_x :] = (
+        rms_x,
+        rms_u,
+        float(np.linalg.norm(u)),
+        alpha,
+        trial.feedback_square,
+        float(np.sum(trial.u_applied**2)),
+        step.positive_work,
+        step.step_length,
+        float(sum(event.energy_lost for event in step.events)),
+        *(sum(ev.energy_lost for ev in step.events if ev.name == name) for name in impacts),
+    )
+    return rms_x
+
+
+def _pd_run(used, rows, m, n_u, n_x, impacts, fall, message, diverged) -> PDRun:
+    """The :class:`PDRun` of the first ``rows`` history rows (copies, so that the
+    preallocated rows can be freed)."""
     first_impact = m * n_u + n_x + len(HISTORY_SCALARS)
     return PDRun(
         used[:, : m * n_u].reshape(rows, m, n_u).copy(),
@@ -328,7 +347,7 @@ def pd_ilc(
 
 
 def learning_converges(
-    model,
+    model: WalkerModel,
     reference: WalkerReference,
     kp,
     kd,
@@ -347,7 +366,7 @@ def learning_converges(
 
 
 def torque_basin(
-    model,
+    model: WalkerModel,
     reference: WalkerReference,
     kp,
     kd,

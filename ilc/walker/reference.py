@@ -10,11 +10,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc.sim.inputs import SampledFeedback
 from ilc.sim.poincare import fixed_point
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 REFERENCE_TS = 0.1  # section 6.3
 REFERENCE_SOURCE_SLOPE = math.radians(-3.0)
@@ -59,7 +63,7 @@ class WalkerReference:
 
 
 def reference_controller(
-    model,
+    model: WalkerModel,
     sample_time: float = REFERENCE_TS,
     gains=REFERENCE_PD,
     source_slope: float = REFERENCE_SOURCE_SLOPE,
@@ -120,7 +124,10 @@ def reference_controller(
 
 
 def make_reference(
-    model, sample_time: float = REFERENCE_TS, gains=REFERENCE_PD, params: dict | None = None
+    model: WalkerModel,
+    sample_time: float = REFERENCE_TS,
+    gains=REFERENCE_PD,
+    params: dict | None = None,
 ) -> WalkerReference:
     """The closed-loop periodic gait of :func:`reference_controller`, found by Newton.
 
@@ -172,7 +179,7 @@ def make_reference(
     )
 
 
-def sample_states(model, x0, inputs, ts, m, params, h_max: float = 1e-3) -> np.ndarray:
+def sample_states(model: WalkerModel, x0, inputs, ts, m, params, h_max: float = 1e-3) -> np.ndarray:
     """States at ``0, Ts, ..., m Ts`` under ZOH ``inputs`` by the swing dynamics alone.
 
     No impact is detected: past the impact the swing dynamics simply continue.
@@ -232,7 +239,7 @@ def resample_zoh(breakpoints, u, samples: int) -> np.ndarray:
     return np.diff(at, axis=0) / np.diff(edges)[:, None]
 
 
-def reference_from_gait(model, gait, samples: int | None = None) -> WalkerReference:
+def reference_from_gait(model: WalkerModel, gait, samples: int | None = None) -> WalkerReference:
     """A learning reference from an optimised gait (:class:`ilc.gait.GaitResult`), any walker.
 
     Walking ILC learns ZOH samples of one length ``Ts = T / M``. A gait on a uniform grid (a
@@ -290,7 +297,7 @@ def reference_from_gait(model, gait, samples: int | None = None) -> WalkerRefere
     )
 
 
-def reference_states(model, step, x0, inputs, ts, params) -> np.ndarray:
+def reference_states(model: WalkerModel, step, x0, inputs, ts, params) -> np.ndarray:
     """``x*(0..M)`` of a periodic step: the sample states through its events, and the last
     one (past the heel strike) from the dynamics of the phase it started in.
 

@@ -14,12 +14,16 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc.errors import InputError
 from ilc.sim.hybrid import walk
 from ilc.sim.terrain import RoughGround
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 
 @dataclass
@@ -62,7 +66,9 @@ def rms_from(post_states: np.ndarray, x_star: np.ndarray) -> float:
     return float(np.sqrt(np.mean((post_states - np.asarray(x_star)) ** 2)))
 
 
-def replay_gait(model, x_star, step_input, params: dict) -> Callable[[float, int, int], RoughWalk]:
+def replay_gait(
+    model: WalkerModel, x_star, step_input, params: dict
+) -> Callable[[float, int, int], RoughWalk]:
     """A gait that replays one step input every step (the passive gait: ``step_input=None``).
 
     Returns ``walk_on(H, seed, steps) -> RoughWalk``; the walk starts at ``x_star``.
@@ -80,7 +86,7 @@ def replay_gait(model, x_star, step_input, params: dict) -> Callable[[float, int
 
 
 def learning_gait(
-    model, reference, u_start, law, params: dict, feedback=None, fb_matrix=None
+    model: WalkerModel, reference, u_start, law, params: dict, feedback=None, fb_matrix=None
 ) -> Callable[[float, int, int], RoughWalk]:
     """A gait that keeps learning (:func:`ilc.walker.pd_ilc.pd_ilc`) as it walks, from the
     torques ``u_start`` (shape (M, n_u)) and the reference's start state."""

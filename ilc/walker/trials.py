@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -21,6 +22,9 @@ from ilc.sim.hybrid import SimulationOptions, simulate_step
 from ilc.sim.inputs import SampledFeedback
 from ilc.sim.multiphase import first_phase
 from ilc.walker.reference import WalkerReference
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 DEFAULT_OPTIONS = SimulationOptions()  # frozen: one shared default
 
@@ -65,7 +69,7 @@ class Trial:
         return len(self.x_samples) - 1
 
 
-def phase_at(model, step, t: float) -> str | None:
+def phase_at(model: WalkerModel, step, t: float) -> str | None:
     """The phase a step is in at time ``t`` (``None`` for a one-phase walker).
 
     Parameters
@@ -85,7 +89,9 @@ def phase_at(model, step, t: float) -> str | None:
     return phase
 
 
-def continue_sample(model, step, k: int, x, u, ts: float, h: float, params: dict, sens=False):
+def continue_sample(
+    model: WalkerModel, step, k: int, x, u, ts: float, h: float, params: dict, sens=False
+):
     """The state ``ts`` after ``x`` (the start of sample ``k``) under ``u``, by the dynamics
     of the phase sample ``k`` started in, with no event: the trial's missing sample.
 
@@ -136,7 +142,7 @@ def trial_input(u_ff, reference: WalkerReference, feedback_gain: float, k_fb, se
 
 
 def run_trial(
-    model,
+    model: WalkerModel,
     x0,
     u_ff: np.ndarray,
     reference: WalkerReference,
@@ -190,28 +196,17 @@ def run_trial(
     """
     m, ts = reference.samples, reference.sample_time
     if options.rtol is not None:  # the whole step in one compiled call
-        gain = None if k_fb is None or not feedback_gain else k_fb
-        step, out = compiled_step(
+        return _compiled_trial(
             model,
             x0,
             u_ff,
-            ts,
-            reference.x,
-            gain,
-            feedback_gain,
+            reference,
             params,
+            feedback_gain,
+            k_fb,
             options,
             step_index,
             ground_height,
-        )
-        return Trial(
-            out.samples,
-            out.u_applied,
-            step.x_post,
-            step.t_impact,
-            len(out.u_applied),
-            out.fb_square,
-            step,
         )
     seen: list[np.ndarray] = []
     fb = [0.0]
@@ -226,6 +221,35 @@ def run_trial(
         k = k_seen - 1
         xs.append(continue_sample(model, step, k, seen[-1], applied[k], ts, options.h, params))
     return Trial(np.array(xs), applied, step.x_post, step.t_impact, k_seen, fb[0], step)
+
+
+def _compiled_trial(
+    model, x0, u_ff, reference, params, feedback_gain, k_fb, options, step_index, ground_height
+) -> Trial:
+    """:func:`run_trial` with error control: the whole step in one compiled call."""
+    gain = None if k_fb is None or not feedback_gain else k_fb
+    step, out = compiled_step(
+        model,
+        x0,
+        u_ff,
+        reference.sample_time,
+        reference.x,
+        gain,
+        feedback_gain,
+        params,
+        options,
+        step_index,
+        ground_height,
+    )
+    return Trial(
+        out.samples,
+        out.u_applied,
+        step.x_post,
+        step.t_impact,
+        len(out.u_applied),
+        out.fb_square,
+        step,
+    )
 
 
 def dims(n: int = 4, p: int = 2, q: int = 4):

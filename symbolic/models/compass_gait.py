@@ -10,8 +10,8 @@ import math
 
 import sympy as sp
 
+from ..learning import Learning
 from ..mechanism import (
-    Learning,
     Mechanism,
     Parameter,
     PointMass,

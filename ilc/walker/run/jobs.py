@@ -220,6 +220,26 @@ def run_spec(
         preparation, about a second) or in a d-impulse run (under a second) propagates as it
         is: nothing was computed that could be kept.
     """
+    steps, params, path = _checked(model, spec, checkpoint, max_memory)
+    show = _progress(steps, f"walk-learn {spec.method}") if progress else None
+    if spec.method == "d-impulse":
+        return run_impulse(model, spec, params, keep_run, show)
+    return run_pd(
+        model,
+        spec,
+        params,
+        path=path,
+        keep_run=keep_run,
+        prepared=prepared,
+        max_memory=max_memory,
+        show=show,
+        log=log,
+    )
+
+
+def _checked(model: WalkerModel, spec: WalkLearnSpec, checkpoint, max_memory):
+    """``(steps, robot's parameters, checkpoint path)``, every setting refused now (one line)
+    rather than after the preparation."""
     steps = spec.check()
     params = true_params(model, spec.mass_error, spec.params)
     if spec.method == "d-impulse" and not _impulse_applies(model, spec):
@@ -235,20 +255,7 @@ def run_spec(
     check_budget(
         memory_estimate(model, spec.method, steps), f"walk-learn with {steps} steps", max_memory
     )
-    show = _progress(steps, f"walk-learn {spec.method}") if progress else None
-    if spec.method == "d-impulse":
-        return run_impulse(model, spec, params, keep_run, show)
-    return run_pd(
-        model,
-        spec,
-        params,
-        path=path,
-        keep_run=keep_run,
-        prepared=prepared,
-        max_memory=max_memory,
-        show=show,
-        log=log,
-    )
+    return steps, params, path
 
 
 def _impulse_applies(model: WalkerModel, spec: WalkLearnSpec) -> bool:

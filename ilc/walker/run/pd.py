@@ -131,7 +131,7 @@ def run_pd(
     return learned_result(model, setup, spec, res, params, operator, op_radius, strategy, keep_run)
 
 
-def _refuse_divergence(model, spec, setup, op_radius) -> None:
+def _refuse_divergence(model: WalkerModel, spec, setup, op_radius) -> None:
     """Refuse a law whose linearised learning loop clearly expands (or an unstable step)."""
     if op_radius <= DIVERGENCE_RADIUS:
         return
@@ -172,7 +172,7 @@ def checkpoint_settings(
     }
 
 
-def _resume(model, path, settings, m: int, steps: int, log) -> dict[str, Any] | None:
+def _resume(model: WalkerModel, path, settings, m: int, steps: int, log) -> dict[str, Any] | None:
     """The learning state: from the checkpoint at ``path`` if it holds one, else step 0."""
     state = None
     if path is not None:
@@ -193,7 +193,7 @@ def _resume(model, path, settings, m: int, steps: int, log) -> dict[str, Any] | 
     return state
 
 
-def _learn(model, spec, setup, params, state, schedule, settings, path, show):
+def _learn(model: WalkerModel, spec, setup, params, state, schedule, settings, path, show):
     """:func:`pd_ilc` on one state dict, saved every ``CHECKPOINT_EVERY`` steps, at the end,
     after a fall and on an interrupt (then :class:`Interrupted`)."""
     steps = int(spec.steps)

@@ -84,30 +84,15 @@ def learned_result(
     keep_run : bool
         Keep the history, the reference and the learned input.
     """
-    choices, mass_error = spec, spec.mass_error
     reference = setup.reference
     rms = res.rms_state_error
     reduction = float(rms[0] / rms[-1]) if len(rms) and rms[-1] > 0 else float("inf")
     converged = (
         not res.fell and not res.message and len(rms) > 1 and reduction >= 1e4 and rms[-1] < 1e-8
     )
-    summary = {
-        "period": reference.period,
-        "samples": reference.samples,
-        "sample_time": reference.sample_time,
-        "x0": reference.x0.tolist(),
-        "closed_loop_multipliers": complex_pairs(reference.multipliers),
-        **reference.controller,
-    }
-    names = model.learning.input_labels
-    cot = [
-        cost_of_transport(model, dict(params, slope=0.0), w, s)
-        for w, s in zip(res.positive_work, res.step_length, strict=False)
-    ]
-    ref_energy = reference_energy(model, setup, dict(spec.params))
+    radii = input_block_radii(operator, model.n_x, model.n_u)
     out = WalkLearnResult(
         method="pd",
-        gains=choices.gains,
         fell=res.fell,
         diverged=res.diverged,
         steps_completed=res.steps_completed,
@@ -119,43 +104,19 @@ def learned_result(
         state_error_reduction=reduction,
         learning_operator_spectral_radius=op_radius,
         learning_operator_eigenvalues=complex_pairs(eigenvalues_by_modulus(operator)[:10]),
-        input_block_spectral_radii=dict(
-            zip(names, input_block_radii(operator, model.n_x, model.n_u), strict=False)
-        ),
+        input_block_spectral_radii=dict(zip(model.learning.input_labels, radii, strict=False)),
         strategy=strategy,
-        mass_error=mass_error,
-        kd_scale=choices.kd_scale,
-        reference_summary=summary,
-        kp=None if setup.kp is None else np.asarray(setup.kp).tolist(),
-        kd=None if setup.kd is None else np.asarray(setup.kd).tolist(),
+        reference_summary=_reference_summary(reference),
         converged=bool(converged),
         converged_what="state error",
         run=res if keep_run else None,
         reference=reference if keep_run else None,
-        model=model.name,
-        law=choices.law,
-        reference_source=choices.reference,
-        law_design=setup.design,
         learning_spectral_radius=op_radius,
-        predicted_rates=dict(setup.rates),
-        feedback=_feedback_record(setup, choices),
         feedback_share=res.feedback_share(FEEDBACK_SHARE_STEPS) if len(rms) else None,
         initial_feedback_share=_initial_share(res) if len(rms) else None,
-        cost_of_transport=cot,
-        positive_work=res.positive_work.tolist(),
-        impact_energy_lost=res.impact_loss.tolist(),
-        energy_lost_by_impact={name: v.tolist() for name, v in res.energy_lost.items()},
-        step_lengths=res.step_length.tolist(),
-        terrain=None
-        if not choices.roughness
-        else {"roughness": choices.roughness, "seed": choices.seed},
         falls=int(res.fell),
-        reference_cost_of_transport=ref_energy["cost_of_transport"],
-        final_cost_of_transport=_final_cot(cot),
-        gait_cost_of_transport=None
-        if setup.gait is None
-        else float(getattr(setup.gait, "cost_of_transport", math.nan)),
-        integrator=integrator_record(choices.rtol),
+        **_spec_fields(model, setup, spec),
+        **_energy_fields(model, setup, spec, res, params),
     )
     if len(rms):
         learned = _learned_input(setup, res)
@@ -163,6 +124,60 @@ def learned_result(
         if not res.fell:
             _analyse_learned_gait(model, learned, res, params, out)
     return out
+
+
+def _reference_summary(reference) -> dict:
+    """The record's ``reference``: the gait's timing, start and controller."""
+    return {
+        "period": reference.period,
+        "samples": reference.samples,
+        "sample_time": reference.sample_time,
+        "x0": reference.x0.tolist(),
+        "closed_loop_multipliers": complex_pairs(reference.multipliers),
+        **reference.controller,
+    }
+
+
+def _spec_fields(model: WalkerModel, setup: LearnSetup, spec: WalkLearnSpec) -> dict:
+    """What the record says about the run's settings and design."""
+    return {
+        "gains": spec.gains,
+        "mass_error": spec.mass_error,
+        "kd_scale": spec.kd_scale,
+        "kp": None if setup.kp is None else np.asarray(setup.kp).tolist(),
+        "kd": None if setup.kd is None else np.asarray(setup.kd).tolist(),
+        "model": model.name,
+        "law": spec.law,
+        "reference_source": spec.reference,
+        "law_design": setup.design,
+        "predicted_rates": dict(setup.rates),
+        "feedback": _feedback_record(setup, spec),
+        "terrain": None if not spec.roughness else {"roughness": spec.roughness, "seed": spec.seed},
+        "integrator": integrator_record(spec.rtol),
+    }
+
+
+def _energy_fields(
+    model: WalkerModel, setup: LearnSetup, spec: WalkLearnSpec, res: PDRun, params: dict
+) -> dict:
+    """Work, energy lost and cost of transport per step, and the reference's and gait's."""
+    cot = [
+        cost_of_transport(model, dict(params, slope=0.0), w, s)
+        for w, s in zip(res.positive_work, res.step_length, strict=False)
+    ]
+    ref_energy = reference_energy(model, setup, dict(spec.params))
+    return {
+        "cost_of_transport": cot,
+        "positive_work": res.positive_work.tolist(),
+        "impact_energy_lost": res.impact_loss.tolist(),
+        "energy_lost_by_impact": {name: v.tolist() for name, v in res.energy_lost.items()},
+        "step_lengths": res.step_length.tolist(),
+        "reference_cost_of_transport": ref_energy["cost_of_transport"],
+        "final_cost_of_transport": _final_cot(cot),
+        "gait_cost_of_transport": None
+        if setup.gait is None
+        else float(getattr(setup.gait, "cost_of_transport", math.nan)),
+    }
 
 
 def integrator_record(rtol: float | None) -> dict:
@@ -203,7 +218,7 @@ def _learned_input(setup, res):
     return ZeroOrderHold(res.u[-1], reference.sample_time, after="hold")
 
 
-def _analyse_learned_gait(model, step_input, res, params, out) -> None:
+def _analyse_learned_gait(model: WalkerModel, step_input, res, params, out) -> None:
     """The learned gait's fixed point under ``step_input`` on flat ground."""
     try:
         fp = fixed_point(model, res.x0[-1], step_input, dict(params, slope=0.0))

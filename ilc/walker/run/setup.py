@@ -224,7 +224,7 @@ def prepare(model: WalkerModel, choices: WalkLearnSpec, params: dict | None = No
     return LearnSetup(reference, law, kp, kd, k_fb, feedback, rates, design, gait, chapter6)
 
 
-def _chapter6_law(model, choices, reference, nominal, params):
+def _chapter6_law(model: WalkerModel, choices, reference, nominal, params):
     """Chapter 6's eq. 6.4: section 6.3's gains or the designed ones, times ``kd_scale``."""
     if choices.gains == "thesis":
         kp, kd = THESIS_KP_PD, THESIS_KD_PD
