@@ -110,7 +110,8 @@ def test_rtol_integrates_every_trial_with_error_control(capsys):
     status, d = walk_learn(capsys, *KNEED, "--steps", "30", "--rtol", "1e-9")
     assert status == 0 and not d["fell"]
     check_record(d, 30)
-    assert d["integrator"] == {"method": "dopri5", "rtol": 1e-9, "atol": 1e-9}
+    # Below rtol 1e-8 the trials run DOP853 (SimulationOptions.method), and the record says so.
+    assert d["integrator"] == {"method": "dop853", "rtol": 1e-9, "atol": 1e-9}
     assert d["rms_state_error"][-1] < d["rms_state_error"][0]
 
 
