@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Sequence
 
 import casadi as ca
 import sympy as sp
@@ -27,7 +27,7 @@ from . import stubs
 from .cycle_codegen import add_cycle_functions, cycle_manifest, phase_acceleration, primary_phase
 from .derivation import Derivation, derive
 from .mechanism import Mechanism
-from .models import MODEL_MODULES, load
+from .models import DEFAULT_MODEL, MODEL_MODULES, load
 from .to_casadi import SympyToCasadi
 
 PACKAGE_DIR = Path(__file__).resolve().parent
@@ -38,13 +38,16 @@ GENERATOR_FILES = (
     "to_casadi.py",
     "codegen.py",
     "cycle_codegen.py",
+    "learning.py",
 )
 
 
 @dataclass
 class ModelFunctions:
+    """The CasADi functions of one derived model, with the mechanism and derivation behind them."""
+
     mechanism: Mechanism
-    functions: List[ca.Function]
+    functions: list[ca.Function]
     matrix_outputs: frozenset  # (function, output) pairs returned as 2-D arrays
 
 
@@ -93,6 +96,32 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
         )
         matrices.update((name, o) for o in matrix_outputs)
 
+    sym = dict(x=x, q=q, dq=dq, u=u, p=p, h=h)
+    x_next = _add_dynamics(add, d, conv, sym, dx, (mass, cor, grav, b_in))
+    if multi_phase:
+        add_cycle_functions(add, d, conv, sym, force)
+        foot, hip = conv(d.foot_position), conv(sp.Matrix(mechanism.walking.hip))
+        add("swing_foot", [q], ["q"], [foot], ["position"])
+        add("hip_position", [q], ["q"], [hip], ["position"])
+    elif mechanism.walking is not None:
+        _add_heel_strike(add, d, conv, sym, x_next)
+    if mechanism.walking is not None:  # for ground reaction forces (gait optimisation)
+        add("center_of_mass", [q], ["q"], [conv(d.center_of_mass)], ["position"])
+        add("total_mass", [], [], [conv(sp.Matrix([d.total_mass]))], ["mass"])
+    if mechanism.walking is not None and mechanism.walking.skeleton:
+        points = ca.horzcat(*[ca.vertcat(*map(conv, pt)) for pt in mechanism.walking.skeleton])
+        add("skeleton", [q], ["q"], [points.T], ["points"], ["points"])
+    return ModelFunctions(mechanism, fns, frozenset(matrices))
+
+
+def _add_dynamics(add, d: Derivation, conv: SympyToCasadi, sym: dict, dx, matrices):
+    """Every model's functions: dynamics and Jacobians, ``M``, ``C``, ``G``, ``B``, energy,
+    the linearisation, the RK4 step (with sensitivities) and the velocity impulse.
+
+    Returns the RK4 step's ``x_next`` (the heel strike's ``rk4_guard`` needs it).
+    """
+    x, q, dq, u, h, p = (sym[k] for k in ("x", "q", "dq", "u", "h", "p"))
+    mass, cor, grav, b_in = matrices
     add("dynamics", [x, u], ["x", "u"], [dx], ["dx"])
     add("dynamics_jac_x", [x, u], ["x", "u"], [ca.jacobian(dx, x)], ["jac_x"], ["jac_x"])
     add("dynamics_jac_u", [x, u], ["x", "u"], [ca.jacobian(dx, u)], ["jac_u"], ["jac_u"])
@@ -137,50 +166,42 @@ def build_functions(mechanism: Mechanism, derivation: Derivation | None = None) 
         ["x_plus", "jac_x", "jac_u"],
         ["jac_x", "jac_u"],
     )
+    return x_next
 
-    if multi_phase:
-        add_cycle_functions(add, d, conv, dict(x=x, q=q, dq=dq, u=u, p=p, h=h), force)
-        foot, hip = conv(d.foot_position), conv(sp.Matrix(mechanism.walking.hip))
-        add("swing_foot", [q], ["q"], [foot], ["position"])
-        add("hip_position", [q], ["q"], [hip], ["position"])
-    elif mechanism.walking is not None:
-        reset = _reset_matrix(d, conv)
-        relabel = ca.DM(sp.matrix2numpy(d.relabel, dtype=float))
-        height = conv(d.guard)
-        x_plus = ca.vertcat(relabel @ q, reset @ dq)
-        add("guard", [x], ["x"], [height], ["height"])
-        add("guard_jac", [x], ["x"], [ca.jacobian(height, x)], ["jac_x"])
-        add("reset_matrix", [q], ["q"], [reset], ["R"], ["R"])
-        add("impact", [x], ["x"], [x_plus], ["x_plus"])
-        add("impact_jac", [x], ["x"], [ca.jacobian(x_plus, x)], ["jac_x"], ["jac_x"])
-        foot, hip = conv(d.foot_position), conv(sp.Matrix(mechanism.walking.hip))
-        add("swing_foot", [q], ["q"], [foot], ["position"])
-        add("hip_position", [q], ["q"], [hip], ["position"])
-        # What the compiled walking loop watches after every RK4 step (see _support.c).
-        add(
-            "walk_monitor",
-            [x],
-            ["x"],
-            [ca.vertcat(height, foot[0], hip[1])],
-            ["guard_foot_x_hip_y"],
-        )
-        # Guard height after an RK4 step of length h, and its h-derivative: Newton on the
-        # step length locates the heel strike inside the last integration interval.
-        g_next = ca.substitute(height, x, x_next)
-        add(
-            "rk4_guard",
-            [x, u, h],
-            ["x", "u", "h"],
-            [g_next, ca.jacobian(g_next, h)],
-            ["height", "dheight_dh"],
-        )
-    if mechanism.walking is not None:  # for ground reaction forces (gait optimisation)
-        add("center_of_mass", [q], ["q"], [conv(d.center_of_mass)], ["position"])
-        add("total_mass", [], [], [conv(sp.Matrix([d.total_mass]))], ["mass"])
-    if mechanism.walking is not None and mechanism.walking.skeleton:
-        points = ca.horzcat(*[ca.vertcat(*map(conv, pt)) for pt in mechanism.walking.skeleton])
-        add("skeleton", [q], ["q"], [points.T], ["points"], ["points"])
-    return ModelFunctions(mechanism, fns, frozenset(matrices))
+
+def _add_heel_strike(add, d: Derivation, conv: SympyToCasadi, sym: dict, x_next) -> None:
+    """A one-phase walker's heel strike: guard, reset, impact, feet and the walking monitor."""
+    x, q, dq, u, h = (sym[k] for k in ("x", "q", "dq", "u", "h"))
+    reset = _reset_matrix(d, conv)
+    relabel = ca.DM(sp.matrix2numpy(d.relabel, dtype=float))
+    height = conv(d.guard)
+    x_plus = ca.vertcat(relabel @ q, reset @ dq)
+    add("guard", [x], ["x"], [height], ["height"])
+    add("guard_jac", [x], ["x"], [ca.jacobian(height, x)], ["jac_x"])
+    add("reset_matrix", [q], ["q"], [reset], ["R"], ["R"])
+    add("impact", [x], ["x"], [x_plus], ["x_plus"])
+    add("impact_jac", [x], ["x"], [ca.jacobian(x_plus, x)], ["jac_x"], ["jac_x"])
+    foot, hip = conv(d.foot_position), conv(sp.Matrix(d.mechanism.walking.hip))
+    add("swing_foot", [q], ["q"], [foot], ["position"])
+    add("hip_position", [q], ["q"], [hip], ["position"])
+    # What the compiled walking loop watches after every RK4 step (see _support.c).
+    add(
+        "walk_monitor",
+        [x],
+        ["x"],
+        [ca.vertcat(height, foot[0], hip[1])],
+        ["guard_foot_x_hip_y"],
+    )
+    # Guard height after an RK4 step of length h, and its h-derivative: Newton on the
+    # step length locates the heel strike inside the last integration interval.
+    g_next = ca.substitute(height, x, x_next)
+    add(
+        "rk4_guard",
+        [x, u, h],
+        ["x", "u", "h"],
+        [g_next, ca.jacobian(g_next, h)],
+        ["height", "dheight_dh"],
+    )
 
 
 def _reset_matrix(d: Derivation, conv: SympyToCasadi):
@@ -205,11 +226,11 @@ def model_source_hash(name: str) -> str:
     return h.hexdigest()
 
 
-def _shape(sp_: ca.Sparsity) -> List[int]:
+def _shape(sp_: ca.Sparsity) -> list[int]:
     return [int(sp_.size1()), int(sp_.size2())]
 
 
-def _function_spec(f: ca.Function, matrices: frozenset) -> Dict:
+def _function_spec(f: ca.Function, matrices: frozenset) -> dict:
     """Shapes of inputs and outputs; ``kind`` says how the runtime returns each output."""
 
     def kind(i):
@@ -229,6 +250,7 @@ def _function_spec(f: ca.Function, matrices: frozenset) -> Dict:
 
 
 def c_source(model: ModelFunctions) -> str:
+    """The C source of every function of ``model`` (CasADi's code generator, with a banner)."""
     cg = ca.CodeGenerator(
         f"{model.mechanism.name}.c", {"with_header": False, "casadi_int": "long long int"}
     )
@@ -247,7 +269,8 @@ def serialized_functions(model: ModelFunctions) -> str:
     return "".join(f"{f.name()}\t{f.serialize()}\n" for f in model.functions)
 
 
-def manifest_entry(model: ModelFunctions, c_text: str, serialized: str) -> Dict:
+def manifest_entry(model: ModelFunctions, c_text: str, serialized: str) -> dict:
+    """The manifest entry of one model: files and hashes, layout, cycle, defaults, functions."""
     mech = model.mechanism
     coords = [str(c) for c in mech.coordinates]
     return {
@@ -266,6 +289,7 @@ def manifest_entry(model: ModelFunctions, c_text: str, serialized: str) -> Dict:
         "walking": mech.walking is not None,
         "cycle": cycle_manifest(mech) if mech.walking is not None else [],
         "initial_state": list(mech.walking.initial_state) if mech.walking is not None else [],
+        **({"learning": mech.walking.learning.manifest()} if mech.walking is not None else {}),
         "parameters": [
             {
                 "name": p.name,
@@ -291,13 +315,13 @@ def _write_if_changed(path: Path, text: str) -> None:
     tmp.replace(path)
 
 
-def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -> Dict:
+def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -> dict:
     """Derive every model and write its C source, serialised functions and the manifest."""
     import time
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    manifest = {"format": 1, "models": {}}
+    manifest = {"format": 1, "default_model": DEFAULT_MODEL, "models": {}}
     existing = out_dir / "manifest.json"
     if existing.exists() and set(names) != set(
         MODEL_MODULES
@@ -326,7 +350,7 @@ def regenerate(out_dir: Path, names: Sequence[str] = MODEL_MODULES, log=print) -
     return manifest
 
 
-def _manifest_json(manifest: Dict) -> str:
+def _manifest_json(manifest: dict) -> str:
     """Deterministic JSON; unbounded parameter ranges (inf) are written as null."""
 
     def clean(o):

@@ -8,14 +8,18 @@ thesis initial state :data:`ilc.sim.THESIS_X0` and ``Kd`` the gain of eq. 6.3.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable, List, Optional
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc.sim import THESIS_X0
 from ilc.sim.hybrid import SimulationOptions, WalkerFell, simulate_step
 from ilc.sim.inputs import Impulse
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 THESIS_KD_IMPULSE = np.array([[0.25, 0.0, -0.25, 0.0], [0.0, 0.25, 0.0, 0.25]])  # eq. 6.3
 
@@ -44,18 +48,18 @@ class ImpulseRun:
     post_impact: np.ndarray
     rms_state_error: np.ndarray
     fell: bool
-    fall: Optional[object]
-    steps: List = field(default_factory=list)
+    fall: object | None
+    steps: list = field(default_factory=list)
 
 
 def impulse_dilc(
-    model,
+    model: WalkerModel,
     steps: int,
-    params: Optional[dict] = None,
+    params: dict | None = None,
     kd: np.ndarray = THESIS_KD_IMPULSE,
     x_star: np.ndarray = THESIS_X0,
     record_trajectory: bool = False,
-    progress: Optional[Callable[[int, float, float], None]] = None,
+    progress: Callable[[int, float, float], None] | None = None,
 ) -> ImpulseRun:
     """Cyclic D-ILC with one impulse per step (eqs. 6.1-6.3), from ``x0 = x*`` and ``tau = 0``.
 

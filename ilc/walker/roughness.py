@@ -12,14 +12,18 @@ largest roughness the gait walks without a fall (for one seed).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
-from typing import Callable, List, Optional
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc.errors import InputError
 from ilc.sim.hybrid import walk
 from ilc.sim.terrain import RoughGround
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 
 @dataclass
@@ -47,6 +51,7 @@ class RoughWalk:
     rms_state_error: float
 
     def to_json(self) -> dict:
+        """The walk as a JSON-ready dict."""
         return asdict(self)
 
 
@@ -61,7 +66,9 @@ def rms_from(post_states: np.ndarray, x_star: np.ndarray) -> float:
     return float(np.sqrt(np.mean((post_states - np.asarray(x_star)) ** 2)))
 
 
-def replay_gait(model, x_star, step_input, params: dict) -> Callable[[float, int, int], RoughWalk]:
+def replay_gait(
+    model: WalkerModel, x_star, step_input, params: dict
+) -> Callable[[float, int, int], RoughWalk]:
     """A gait that replays one step input every step (the passive gait: ``step_input=None``).
 
     Returns ``walk_on(H, seed, steps) -> RoughWalk``; the walk starts at ``x_star``.
@@ -79,7 +86,7 @@ def replay_gait(model, x_star, step_input, params: dict) -> Callable[[float, int
 
 
 def learning_gait(
-    model, reference, u_start, law, params: dict, feedback=None, fb_matrix=None
+    model: WalkerModel, reference, u_start, law, params: dict, feedback=None, fb_matrix=None
 ) -> Callable[[float, int, int], RoughWalk]:
     """A gait that keeps learning (:func:`ilc.walker.pd_ilc.pd_ilc`) as it walks, from the
     torques ``u_start`` (shape (M, n_u)) and the reference's start state."""
@@ -119,7 +126,7 @@ def roughness_limit(
     seed: int = 0,
     high: float = 0.05,
     resolution: float = 2.5e-4,
-    log: Optional[Callable[[RoughWalk], None]] = None,
+    log: Callable[[RoughWalk], None] | None = None,
 ) -> float:
     """The largest ``H`` in ``[0, high]`` on which the gait walks ``steps`` steps without a
     fall, by bisection to ``resolution`` (m).
@@ -154,10 +161,10 @@ def roughness_limit(
 
 def roughness_curve(
     walk_on: Callable[[float, int, int], RoughWalk],
-    roughness: List[float],
+    roughness: list[float],
     steps: int,
     seed: int = 0,
-) -> List[RoughWalk]:
+) -> list[RoughWalk]:
     """The gait's walks over each ``H`` of ``roughness`` (m), for the error-vs-roughness
     curve."""
     return [walk_on(float(h), seed, steps) for h in roughness]

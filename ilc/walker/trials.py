@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import List, Optional
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,6 +22,11 @@ from ilc.sim.hybrid import SimulationOptions, simulate_step
 from ilc.sim.inputs import SampledFeedback
 from ilc.sim.multiphase import first_phase
 from ilc.walker.reference import WalkerReference
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+
+DEFAULT_OPTIONS = SimulationOptions()  # frozen: one shared default
 
 
 @dataclass
@@ -56,7 +61,7 @@ class Trial:
     t_impact: float
     samples_before_impact: int
     feedback_square: float = 0.0
-    step: Optional[object] = None
+    step: object | None = None
 
     @property
     def length(self) -> int:
@@ -64,7 +69,7 @@ class Trial:
         return len(self.x_samples) - 1
 
 
-def phase_at(model, step, t: float) -> Optional[str]:
+def phase_at(model: WalkerModel, step, t: float) -> str | None:
     """The phase a step is in at time ``t`` (``None`` for a one-phase walker).
 
     Parameters
@@ -84,7 +89,9 @@ def phase_at(model, step, t: float) -> Optional[str]:
     return phase
 
 
-def continue_sample(model, step, k: int, x, u, ts: float, h: float, params: dict, sens=False):
+def continue_sample(
+    model: WalkerModel, step, k: int, x, u, ts: float, h: float, params: dict, sens=False
+):
     """The state ``ts`` after ``x`` (the start of sample ``k``) under ``u``, by the dynamics
     of the phase sample ``k`` started in, with no event: the trial's missing sample.
 
@@ -135,14 +142,14 @@ def trial_input(u_ff, reference: WalkerReference, feedback_gain: float, k_fb, se
 
 
 def run_trial(
-    model,
+    model: WalkerModel,
     x0,
     u_ff: np.ndarray,
     reference: WalkerReference,
     params: dict,
     feedback_gain: float = 0.0,
-    k_fb: Optional[np.ndarray] = None,
-    options: SimulationOptions = SimulationOptions(),
+    k_fb: np.ndarray | None = None,
+    options: SimulationOptions = DEFAULT_OPTIONS,
     step_index: int = 0,
     ground_height: float = 0.0,
 ) -> Trial:
@@ -189,30 +196,19 @@ def run_trial(
     """
     m, ts = reference.samples, reference.sample_time
     if options.rtol is not None:  # the whole step in one compiled call
-        gain = None if k_fb is None or not feedback_gain else k_fb
-        step, out = compiled_step(
+        return _compiled_trial(
             model,
             x0,
             u_ff,
-            ts,
-            reference.x,
-            gain,
-            feedback_gain,
+            reference,
             params,
+            feedback_gain,
+            k_fb,
             options,
             step_index,
             ground_height,
         )
-        return Trial(
-            out.samples,
-            out.u_applied,
-            step.x_post,
-            step.t_impact,
-            len(out.u_applied),
-            out.fb_square,
-            step,
-        )
-    seen: List[np.ndarray] = []
+    seen: list[np.ndarray] = []
     fb = [0.0]
     step_input = trial_input(u_ff, reference, feedback_gain, k_fb, seen, fb)
     step = simulate_step(
@@ -225,6 +221,35 @@ def run_trial(
         k = k_seen - 1
         xs.append(continue_sample(model, step, k, seen[-1], applied[k], ts, options.h, params))
     return Trial(np.array(xs), applied, step.x_post, step.t_impact, k_seen, fb[0], step)
+
+
+def _compiled_trial(
+    model, x0, u_ff, reference, params, feedback_gain, k_fb, options, step_index, ground_height
+) -> Trial:
+    """:func:`run_trial` with error control: the whole step in one compiled call."""
+    gain = None if k_fb is None or not feedback_gain else k_fb
+    step, out = compiled_step(
+        model,
+        x0,
+        u_ff,
+        reference.sample_time,
+        reference.x,
+        gain,
+        feedback_gain,
+        params,
+        options,
+        step_index,
+        ground_height,
+    )
+    return Trial(
+        out.samples,
+        out.u_applied,
+        step.x_post,
+        step.t_impact,
+        len(out.u_applied),
+        out.fb_square,
+        step,
+    )
 
 
 def dims(n: int = 4, p: int = 2, q: int = 4):
