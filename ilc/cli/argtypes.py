@@ -281,8 +281,8 @@ def add_model_options(p) -> None:
     p.add_argument(
         "--model",
         choices=walkers,
-        default="compass_gait",
-        help="the walker (default compass_gait)",
+        default=generated.default_model(),
+        help=f"the walker (default {generated.default_model()})",
     )
     p.add_argument(
         "--param",

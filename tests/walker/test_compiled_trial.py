@@ -144,7 +144,7 @@ def test_learning_with_error_control_follows_the_rk4_run(setups):
     choices = LearnChoices(rtol=1e-10)
     rk4 = walk_learn(cg, "pd", 40, prepared=setups["compass_gait"])
     dp = walk_learn(cg, "pd", 40, choices=choices, prepared=setups["compass_gait"])
-    assert dp.integrator == {"method": "dopri5", "rtol": 1e-10, "atol": 1e-10}
+    assert dp.integrator == {"method": "dop853", "rtol": 1e-10, "atol": 1e-10}
     assert rk4.integrator["method"] == "rk4"
     assert not dp.fell and dp.steps_completed == 40
     np.testing.assert_allclose(dp.rms_state_error, rk4.rms_state_error, rtol=1e-4, atol=1e-8)
