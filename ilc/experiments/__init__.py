@@ -1,22 +1,11 @@
-"""The thesis experiments, one module per chapter, and the sections that go beyond it.
+"""The thesis experiments, one package per report section, found by the registry.
 
-Each chapter module's ``run(fig_dir, quick)`` writes its figures and returns result records
-(see :mod:`ilc.experiments.records`); it runs the module's ``STUDIES``, one function per
-study, in order. :data:`EXPERIMENTS` names the chapter modules, in the order the command line
-and :mod:`ilc.report.reproduce` run them.
+Each section (``chapter3`` ... ``chapter6``, then beyond the thesis ``walkers``, ``gaits``,
+``learning`` and ``sweeps``) is a package whose ``__init__`` declares an
+:class:`~ilc.experiments.registry.Experiment` (name, title, prose, order, figure tag and
+captions) and a ``run(fig_dir, quick)`` that runs its studies and returns
+:class:`~ilc.experiments.records.Record` s. Inside a package the studies are split by topic
+(``chapter6/{impulse,gains,learning,figures,captions}.py``). The report
+(:mod:`ilc.report`) and ``ilc experiment`` discover the sections through
+:func:`ilc.experiments.registry.experiments`: a new section is one more module here.
 """
-
-EXPERIMENTS = (
-    "chapter3",
-    "chapter4",
-    "chapter5",
-    "chapter6",
-    "walkers",
-    "gaits",
-    "learning",
-    "sweeps",
-)
-"""The thesis chapters, then beyond the thesis: ``walkers`` (the kneed walker of its future
-work, and RABBIT), ``gaits`` (optimised reference gaits), ``learning`` (learning to walk
-for any walker, with any law, on rough ground) and ``sweeps`` (a walking gain map and the
-section 3.7 uncertainty study, each one sweep of many runs)."""

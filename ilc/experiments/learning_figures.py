@@ -1,79 +1,16 @@
-"""The figures ``ilc walk-learn --plot-dir`` writes for a walker other than chapter 6's.
+"""Where :func:`walker_learning_figures` used to live; it is now in
+:mod:`ilc.experiments.learning.figures` (kept until ``ilc walk-learn`` imports it from there).
 
-The compass gait's run keeps chapter 6's figures (:mod:`ilc.experiments.chapter6_figures`);
-any other walker gets the convergence against the predicted rate, the feedback's share of the
-torque, the torque samples (first step, last step, reference) and the joint phase portraits
-of a few steps walked with what was learned.
+It loads on first use, so that discovering the experiments stays cheap.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import List
-
-from ilc.errors import InputError
-from ilc.plots.joints import joint_phase_portraits
-from ilc.plots.learning import convergence_with_rates, feedback_share, torque_profiles
-from ilc.sim.hybrid import SimulationOptions, walk
-
-WALKED_STEPS = 4
+from typing import Any
 
 
-def walker_learning_figures(model, result, plot_dir, params=None) -> List[str]:
-    """The figures of one walk-learn run on ``model`` (``result`` with ``keep_run=True``).
+def walker_learning_figures(*args: Any, **kwargs: Any) -> list[str]:
+    """:func:`ilc.experiments.learning.figures.walker_learning_figures`, imported on first use."""
+    from ilc.experiments.learning.figures import walker_learning_figures as figures
 
-    Returns
-    -------
-    list of str
-        The files written.
-    """
-    if result.run is None or result.reference is None:
-        raise InputError("walker_learning_figures needs a result computed with keep_run=True")
-    fig_dir, run, ref = Path(plot_dir), result.run, result.reference
-    label = f"{model.name}, law {result.law}"
-    out = [
-        convergence_with_rates(
-            {label: run.rms_state_error},
-            {label: result.predicted_rates["initial"]},
-            fig_dir / "walk_learn_rms.png",
-            f"{model.name}: RMS state error per step",
-        ),
-        torque_profiles(
-            model.input_names,
-            ref.sample_time,
-            {"first step": run.u[0], f"step {run.steps_completed}": run.u[-1], "u*": ref.u},
-            fig_dir / "walk_learn_torques.png",
-            f"{model.name}: learned feedforward torques",
-        ),
-    ]
-    if result.feedback and result.feedback["kind"] != "none":
-        out.append(
-            feedback_share(
-                {
-                    label: {
-                        "feedback_square": run.feedback_square,
-                        "torque_square": run.torque_square,
-                    }
-                },
-                fig_dir / "walk_learn_feedback_share.png",
-                f"{model.name}: the feedback's share of the torque",
-            )
-        )
-    if not result.fell and result.learned_input is not None:
-        walked = walk(
-            model,
-            run.x0[-1],
-            WALKED_STEPS,
-            result.learned_input,
-            dict(params or {}, slope=0.0),
-            options=SimulationOptions(record_trajectory=True),
-        )
-        out.append(
-            joint_phase_portraits(
-                model,
-                walked,
-                fig_dir / "walk_learn_joints.png",
-                f"{model.name}: {len(walked.steps)} steps with what was learned",
-            )
-        )
-    return [str(p) for p in out]
+    return figures(*args, **kwargs)

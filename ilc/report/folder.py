@@ -14,8 +14,8 @@ import secrets
 import shutil
 import socket
 import stat
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Dict, Iterator, List, Optional
 
 from ilc.core.paths import output_dir
 from ilc.errors import OutputPathError
@@ -31,7 +31,7 @@ PROGRAM, KIND = "ilc-walking", "reproduce-report"
 _PKG_DIR = Path(__file__).resolve().parents[1]  # the ilc package
 
 
-def write_json(path: Path, data: Dict) -> None:
+def write_json(path: Path, data: dict) -> None:
     """Write ``data`` as JSON to ``path``, synced to disk."""
     with open(path, "w") as f:
         json.dump(data, f, indent=1, sort_keys=True)
@@ -70,7 +70,7 @@ def check_target(out_dir) -> Path:
     return out
 
 
-def _never_replaced(out: Path) -> Optional[str]:
+def _never_replaced(out: Path) -> str | None:
     """Why ``out`` must never be replaced, even if it holds a marker; ``None`` if it may be."""
     cwd, home = Path.cwd().resolve(), Path.home().resolve()
     if out == out.parent:
@@ -122,7 +122,7 @@ def _check_contents(out: Path) -> None:
         )
 
 
-def _read_marker(folder: Path) -> Optional[Dict]:
+def _read_marker(folder: Path) -> dict | None:
     """The report marker of ``folder`` if it is valid, else ``None``."""
     try:
         data = json.loads((folder / MARKER).read_text())
@@ -138,7 +138,7 @@ def _read_marker(folder: Path) -> Optional[Dict]:
     return data if ok else None
 
 
-def listing(folder: Path) -> List[str]:
+def listing(folder: Path) -> list[str]:
     """Every file and folder under ``folder``, as relative POSIX paths (links not followed)."""
     found = []
     for dirpath, dirnames, filenames in os.walk(folder, onerror=_raise):
@@ -154,7 +154,7 @@ def _raise(exc: OSError) -> None:
 # --- replacing, locking and cleaning up --------------------------------------------------
 
 
-def swap(new: Path, target: Path) -> Optional[Path]:
+def swap(new: Path, target: Path) -> Path | None:
     """Put ``new`` at ``target``; an old ``target`` is moved aside and returned (call locked)."""
     old = None
     if target.exists() or target.is_symlink():
@@ -225,7 +225,7 @@ def remove_stale(out: Path, stream) -> None:
                 stream.write(f"[reproduce] warning: could not remove {p}: {exc.strerror}\n")
 
 
-def _read_tmp_marker(folder: Path) -> Optional[Dict]:
+def _read_tmp_marker(folder: Path) -> dict | None:
     try:
         data = json.loads((folder / TMP_MARKER).read_text())
     except (OSError, ValueError):

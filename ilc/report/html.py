@@ -11,22 +11,13 @@ from __future__ import annotations
 
 import base64
 import html
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Dict, List
 
-from ilc.experiments.records import status_of
-from ilc.report.report import (
-    CHAPTERS,
-    STATUS_LEGEND,
-    caption,
-    chapter_records,
-    check_text,
-    failed_checks,
-    figures,
-    fmt,
-    headline,
-    short_caption,
-)
+from ilc.experiments.records import Record, status_of
+from ilc.experiments.registry import Experiment
+from ilc.report.report import STATUS_LEGEND, check_text, failed_checks, fmt, headline
+from ilc.report.sections import caption, figures, section_records, sections, short_caption
 
 _CSS = """
 body { font-family: sans-serif; max-width: 1200px; margin: 2em auto; padding: 0 1em;
@@ -83,21 +74,19 @@ def _caption_html(stem: str, short: bool = False) -> str:
     return f"<code>{e(stem)}</code>" + (f": {e(text)}" if text else "")
 
 
-def _row(r: Dict) -> str:
+def _row(r: Record) -> str:
     status = status_of(r)
-    check = r.get("check")
-    check_cls = (
-        "check-none" if check is None else ("check-pass" if check["passed"] else "check-fail")
-    )
+    check = r.check
+    check_cls = "check-none" if check is None else ("check-pass" if check.passed else "check-fail")
     cells = [
-        f"<td>{e(r['quantity'])}</td>",
-        f"<td>{e(r['section'])}</td>",
-        f"<td>{e(fmt(r['thesis']))}</td>",
-        f"<td>{e(fmt(r['reproduced']))}</td>",
-        f"<td>{e(fmt(r['tolerance']))}</td>",
+        f"<td>{e(r.quantity)}</td>",
+        f"<td>{e(r.section)}</td>",
+        f"<td>{e(fmt(r.thesis))}</td>",
+        f"<td>{e(fmt(r.reproduced))}</td>",
+        f"<td>{e(fmt(r.tolerance))}</td>",
         f"<td class='status status-{status}'>{status}</td>",
         f"<td class='check {check_cls}'>{e(check_text(r))}</td>",
-        f"<td class='note'>{e(r.get('note', ''))}</td>",
+        f"<td class='note'>{e(r.note)}</td>",
     ]
     return "<tr>" + "".join(cells) + "</tr>"
 
@@ -111,11 +100,11 @@ def _figure(fig: Path) -> str:
     )
 
 
-def _toc(fig_dir: Path) -> List[str]:
+def _toc(fig_dir: Path) -> list[str]:
     out = ["<nav class='toc'><h2>Contents</h2><ul>"]
-    for chapter, (title, _) in CHAPTERS.items():
-        out.append(f"<li><a href='#{chapter}'>{e(title)}</a><ul>")
-        for fig in figures(fig_dir, chapter):
+    for section in sections():
+        out.append(f"<li><a href='#{section.name}'>{e(section.title)}</a><ul>")
+        for fig in figures(fig_dir, section):
             out.append(
                 f"<li><a href='#{e(fig.stem)}'>{_caption_html(fig.stem, short=True)}</a></li>"
             )
@@ -124,8 +113,8 @@ def _toc(fig_dir: Path) -> List[str]:
     return out
 
 
-def page(records: List[Dict], fig_dir: Path, quick: bool, durations: Dict[str, float]) -> str:
-    """The whole report as one HTML page, figures and animations embedded."""
+def _head(records: Sequence[Record], quick: bool) -> list[str]:
+    """The page's head, title, headline, failed checks and status legend."""
     out = [
         "<!DOCTYPE html>",
         "<html><head><meta charset='utf-8'><title>Thesis reproduction</title>",
@@ -142,8 +131,8 @@ def page(records: List[Dict], fig_dir: Path, quick: bool, durations: Dict[str, f
     if failed:
         out.append("<p class='failed'>Failed checks:</p><ul class='failed'>")
         out += [
-            f"<li>{e(r['quantity'])} ({e(r['section'])}): {e(check_text(r))}"
-            + (f" ({e(r['note'])})" if r.get("note") else "")
+            f"<li>{e(r.quantity)} ({e(r.section)}): {e(check_text(r))}"
+            + (f" ({e(r.note)})" if r.note else "")
             + "</li>"
             for r in failed
         ]
@@ -156,19 +145,57 @@ def page(records: List[Dict], fig_dir: Path, quick: bool, durations: Dict[str, f
         )
         + ". A failed check is red.</p>"
     )
-    out += _toc(fig_dir)
-    for chapter, (title, text) in CHAPTERS.items():
-        out += [f"<section class='chapter' id='{chapter}'><h2>{e(title)}</h2><p>{e(text)}</p>"]
-        if chapter in durations:
-            out.append(f"<p><i>Run time: {durations[chapter]:.1f} s.</i></p>")
-        out.append("<table><tr>" + "".join(f"<th>{c}</th>" for c in _COLUMNS) + "</tr>")
-        out += [_row(r) for r in chapter_records(records, chapter)]
-        out.append("</table>")
-        figs = figures(fig_dir, chapter)
-        if figs:
-            out.append("<div class='figures'>")
-            out += [_figure(fig) for fig in figs]
-            out.append("</div>")
-        out.append("</section>")
+    return out
+
+
+def _section(
+    section: Experiment,
+    records: Sequence[Record],
+    fig_dir: Path,
+    durations: Mapping[str, float],
+) -> list[str]:
+    """One section: prose, run time, the table of its records and its figures."""
+    name = section.name
+    out = [
+        f"<section class='chapter' id='{name}'><h2>{e(section.title)}</h2><p>{e(section.prose)}</p>"
+    ]
+    if name in durations:
+        out.append(f"<p><i>Run time: {durations[name]:.1f} s.</i></p>")
+    out.append("<table><tr>" + "".join(f"<th>{c}</th>" for c in _COLUMNS) + "</tr>")
+    out += [_row(r) for r in section_records(records, name)]
+    out.append("</table>")
+    figs = figures(fig_dir, section)
+    if figs:
+        out.append("<div class='figures'>")
+        out += [_figure(fig) for fig in figs]
+        out.append("</div>")
+    out.append("</section>")
+    return out
+
+
+def page(
+    records: Sequence[Record], fig_dir: Path, quick: bool, durations: Mapping[str, float]
+) -> str:
+    """The whole report as one HTML page, figures and animations embedded.
+
+    Parameters
+    ----------
+    records : sequence of Record
+        Every record, each with its ``experiment``.
+    fig_dir : Path
+        The folder of the figures and animations.
+    quick : bool
+        Whether this was a quick run (the page says so).
+    durations : mapping of str to float
+        Seconds each experiment ran, by name.
+
+    Returns
+    -------
+    str
+        The HTML page.
+    """
+    out = _head(records, quick) + _toc(fig_dir)
+    for section in sections():
+        out += _section(section, records, fig_dir, durations)
     out.append(f"<script>{_SCRIPT}</script></body></html>")
     return "\n".join(out) + "\n"

@@ -23,20 +23,20 @@ This module is the job (running the experiments, writing the report); the folder
 from __future__ import annotations
 
 import contextlib
-import importlib
 import os
 import socket
 import sys
 import tempfile
 import time
 import traceback
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Dict, List, Optional, Tuple
+from typing import TextIO
 
 from ilc import __version__
 from ilc.core.paths import ensure_dir
-from ilc.experiments import EXPERIMENTS
-from ilc.experiments.records import record
+from ilc.experiments import registry
+from ilc.experiments.records import Record, record
 from ilc.report import report as report
 from ilc.report.folder import (
     KIND,
@@ -56,7 +56,12 @@ from ilc.report.folder import (
 
 
 def _progress(
-    i: int, n: int, name: str, stream=sys.stderr, done: Optional[float] = None, failed: bool = False
+    i: int,
+    n: int,
+    name: str,
+    stream: TextIO = sys.stderr,
+    done: float | None = None,
+    failed: bool = False,
 ) -> None:
     filled = int(30 * (i + (1 if done is not None else 0)) / n)
     bar = "#" * filled + "." * (30 - filled)
@@ -65,7 +70,12 @@ def _progress(
     stream.flush()
 
 
-def run(out_dir, quick: bool = False, experiments=EXPERIMENTS, stream=sys.stderr) -> List[Dict]:
+def run(
+    out_dir: str | os.PathLike,
+    quick: bool = False,
+    experiments: Sequence[str] | None = None,
+    stream: TextIO = sys.stderr,
+) -> list[Record]:
     """Run ``experiments`` and write their report to ``out_dir``, replacing an earlier one.
 
     Parameters
@@ -74,15 +84,17 @@ def run(out_dir, quick: bool = False, experiments=EXPERIMENTS, stream=sys.stderr
         The report folder. It must be new, empty, or an earlier report of this program.
     quick : bool
         Fewer trials and steps.
-    experiments : tuple of str
-        Module names under :mod:`ilc.experiments`, each with ``run(fig_dir, quick)``.
+    experiments : sequence of str or None
+        The experiments to run, by name (see :func:`ilc.experiments.registry.run`); ``None``:
+        every registered one, in report order. The report shows every registered section
+        either way.
     stream : file-like
         Where progress lines go.
 
     Returns
     -------
-    list of dict
-        One record per reproduced quantity, each with its ``"experiment"``.
+    list of Record
+        One record per reproduced quantity, each with its ``experiment``.
 
     Raises
     ------
@@ -90,6 +102,8 @@ def run(out_dir, quick: bool = False, experiments=EXPERIMENTS, stream=sys.stderr
         ``out_dir`` is unusable or not safe to replace (raised before any experiment runs),
         or the report cannot be written; an old report is then left in place.
     """
+    if experiments is None:
+        experiments = registry.names()
     out = check_target(out_dir)  # every check runs before the first experiment
     try:
         ensure_dir(out.parent, "folder")
@@ -127,42 +141,44 @@ def run(out_dir, quick: bool = False, experiments=EXPERIMENTS, stream=sys.stderr
     return records
 
 
+def _failure(name: str, exc: Exception) -> Record:
+    """The record of an experiment that raised: a failed check, with its error."""
+    tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
+    return record(
+        f"experiment {name}",
+        name.replace("chapter", "ch. "),
+        None,
+        None,
+        check=False,
+        what="the experiment runs to the end without an error",
+        note=f"failed: {tb}",
+    )
+
+
 def _run_experiments(
-    fig_dir: Path, quick: bool, experiments, stream
-) -> Tuple[List[Dict], Dict[str, float]]:
+    fig_dir: Path, quick: bool, experiments: Sequence[str], stream: TextIO
+) -> tuple[list[Record], dict[str, float]]:
     fig_dir.mkdir()
-    records: List[Dict] = []
-    durations: Dict[str, float] = {}
+    records: list[Record] = []
+    durations: dict[str, float] = {}
     for i, name in enumerate(experiments):
         _progress(i, len(experiments), name, stream)
         t0 = time.perf_counter()
         failed = False
         try:
-            module = importlib.import_module(f"ilc.experiments.{name}")
-            recs = module.run(fig_dir, quick=quick)
+            recs = registry.run(name, fig_dir, quick=quick)
         except Exception as exc:  # an experiment's failure is a result, not the end of the report
             failed = True
-            tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
-            recs = [
-                record(
-                    f"experiment {name}",
-                    name.replace("chapter", "ch. "),
-                    None,
-                    None,
-                    check=False,
-                    what="the experiment runs to the end without an error",
-                    note=f"failed: {tb}",
-                )
-            ]
+            recs = [_failure(name, exc)]
         durations[name] = time.perf_counter() - t0
-        for r in recs:
-            r["experiment"] = name
-        records += recs
+        records += [r.in_experiment(name) for r in recs]
         _progress(i, len(experiments), name, stream, durations[name], failed)
     return records, durations
 
 
-def _write_report(tmp: Path, records: List[Dict], quick: bool, durations: Dict[str, float]) -> None:
+def _write_report(
+    tmp: Path, records: Sequence[Record], quick: bool, durations: dict[str, float]
+) -> None:
     fig_dir = tmp / "figures"
     (tmp / "results.json").write_text(report.results_json(records))
     (tmp / "report.md").write_text(report.markdown(records, fig_dir, quick, durations))

@@ -1,24 +1,24 @@
 """Every figure (and animation) a run writes has a caption, and no caption is empty."""
 
-import importlib
-
 import pytest
 
-from ilc.experiments import EXPERIMENTS
-from ilc.experiments.captions import CAPTIONS, caption
+from ilc.experiments import registry
+from ilc.experiments.registry import all_captions, caption
+
+CAPTIONS = all_captions()
 
 
 def _written_stems(folder):
     return {p.stem for p in folder.iterdir() if p.suffix in (".png", ".gif")}
 
 
-@pytest.mark.parametrize("chapter", EXPERIMENTS)
+@pytest.mark.parametrize("chapter", registry.names())
 def test_a_quick_run_writes_only_captioned_figures(tmp_path, chapter):
-    importlib.import_module(f"ilc.experiments.{chapter}").run(tmp_path, quick=True)
+    registry.run(chapter, tmp_path, quick=True)
     stems = _written_stems(tmp_path)
     assert stems, f"{chapter} wrote no figures"
     missing = sorted(stems - set(CAPTIONS))
-    assert not missing, f"figures without a caption in ilc/experiments/captions.py: {missing}"
+    assert not missing, f"figures without a caption in ilc/experiments/{chapter}/captions.py: {missing}"
     animation = ANIMATIONS.get(chapter)
     if animation:
         assert animation in stems

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from generated import five_link
-from ilc.experiments.captions import CAPTIONS
-from ilc.experiments.five_link_gait import (
+from ilc.experiments.walkers.captions import CAPTIONS
+from ilc.experiments.walkers.five_link import (
     PARAMS,
     VirtualConstraintPD,
     five_link_gait_study,
@@ -96,11 +96,11 @@ def test_the_ground_reaction_of_a_body_at_rest_is_its_weight():
 def test_a_quick_study_checks_out_and_draws_its_figures(tmp_path):
     records = five_link_gait_study(tmp_path, quick=True)
     assert len(records) >= 7
-    failed = [r for r in records if not r["ok"]]
+    failed = [r for r in records if not r.ok]
     assert not failed, failed
     for r in records:
-        assert r["status"] == "observed" and r["thesis"] is None
-        assert r["check"] is not None and r["note"].strip(), r["quantity"]
+        assert r.status == "observed" and r.thesis is None
+        assert r.check is not None and r.note.strip(), r.quantity
     for stem in FIGURES:
         suffix = ".gif" if stem.startswith("anim_") else ".png"
         assert (tmp_path / f"{stem}{suffix}").stat().st_size > 0

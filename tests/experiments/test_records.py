@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from conftest import ROOT
 
-from ilc.experiments.records import STATUSES, derive_status, record, status_of
+from ilc.experiments.records import STATUSES, Record, derive_status, record, status_of
 from ilc.report.report import failed_checks, headline
 
-EXPERIMENT_FILES = sorted((ROOT / "ilc" / "experiments").glob("chapter*.py"))
+EXPERIMENT_FILES = sorted((ROOT / "ilc" / "experiments").glob("chapter*/*.py"))
 
 
 @pytest.mark.parametrize(
@@ -52,18 +52,18 @@ EXPERIMENT_FILES = sorted((ROOT / "ilc" / "experiments").glob("chapter*.py"))
 )
 def test_status_is_derived_from_the_thesis_value_ours_and_the_tolerance(thesis, ours, tol, status):
     assert derive_status(thesis, ours, tol) == status
-    assert record("q", "1.1", thesis, ours, tol)["status"] == status
+    assert record("q", "1.1", thesis, ours, tol).status == status
 
 
 @pytest.mark.parametrize("check", [None, True, False, np.bool_(True), np.bool_(False)])
 def test_ok_means_no_failed_check(check):
     what = "" if check is None else "x < 1"
     r = record("q", "1.1", 0.9951, 0.98701, check=check, what=what, note="its own reference")
-    assert r["status"] == "differs"  # a differing number is not a failure ...
-    assert r["ok"] is (check is None or bool(check))  # ... only a failed check is
-    assert r["check"] == (None if check is None else {"passed": bool(check), "what": what})
-    assert isinstance(r["ok"], bool) and (r["check"] is None or type(r["check"]["passed"]) is bool)
-    assert set(r) == {
+    assert r.status == "differs"  # a differing number is not a failure ...
+    assert r.ok is (check is None or bool(check))  # ... only a failed check is
+    assert r.to_json()["check"] == (None if check is None else {"passed": bool(check), "what": what})
+    assert isinstance(r.ok, bool) and (r.check is None or type(r.check.passed) is bool)
+    assert set(r.to_json()) == {
         "quantity",
         "section",
         "thesis",
@@ -74,7 +74,7 @@ def test_ok_means_no_failed_check(check):
         "ok",
         "note",
     }
-    json.dumps(r)  # plain JSON
+    json.dumps(r.to_json())  # plain JSON
 
 
 def test_a_check_must_say_what_it_checked():
@@ -92,8 +92,8 @@ def test_a_check_must_say_what_it_checked():
 
 def test_status_of_derives_it_for_a_record_without_one():
     old = {"quantity": "q", "thesis": 200, "reproduced": 265, "tolerance": None, "ok": True}
-    assert status_of(old) == "differs"
-    assert status_of({**old, "thesis": None}) == "observed"
+    assert status_of(Record.from_json(old)) == "differs"
+    assert status_of(Record.from_json({**old, "thesis": None})) == "observed"
     assert status_of(record("q", "1.1", 1.0, 1.0)) == "match"
 
 
@@ -123,7 +123,7 @@ def test_the_headline_counts_the_records():
         "2 of 4 thesis numbers match; 2 differ (1 without an explanation); 4 further results "
         "observed; 4 of 5 checks pass (1 failed)"
     )
-    assert [r["quantity"] for r in failed_checks(recs)] == ["h"]
+    assert [r.quantity for r in failed_checks(recs)] == ["h"]
     assert headline([record("f", "1", None, 3.0, note="x")]).endswith("nothing checked")
 
 
@@ -134,7 +134,7 @@ def _record_calls(path: Path):
             yield node
 
 
-@pytest.mark.parametrize("path", EXPERIMENT_FILES, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", EXPERIMENT_FILES, ids=lambda p: f"{p.parent.name}/{p.name}")
 def test_no_experiment_writes_a_literal_pass(path):
     for call in _record_calls(path):
         where = f"{path.name}:{call.lineno}"

@@ -19,6 +19,7 @@ from conftest import ROOT
 
 import ilc
 from ilc.errors import OutputPathError
+from ilc.experiments import registry
 from ilc.experiments.records import STATUSES
 from ilc.report import report as report
 from ilc.report import reproduce
@@ -38,8 +39,8 @@ def quick_run(tmp_path_factory):
 
 def test_quick_reproduction_is_all_ok(quick_run):
     out, records, log = quick_run
-    assert all(r["ok"] for r in records), [r for r in records if not r["ok"]]
-    assert {r["experiment"] for r in records} == set(reproduce.EXPERIMENTS)
+    assert all(r.ok for r in records), [r for r in records if not r.ok]
+    assert {r.experiment for r in records} == set(registry.names())
     saved = json.loads((out / "results.json").read_text())
     assert len(saved) == len(records) >= 50
     for r in saved:
@@ -54,7 +55,7 @@ def test_quick_reproduction_is_all_ok(quick_run):
             and r["check"]["what"].strip()
         )
         assert r["ok"] == (r["check"] is None or r["check"]["passed"])
-    n = len(reproduce.EXPERIMENTS)
+    n = len(registry.names())
     assert f"4/{n} chapter6: done" in log and f"{n}/{n} sweeps: done" in log  # progress
     for name in (
         "fig_3_3_stick_flat",
@@ -102,8 +103,8 @@ def test_every_printed_thesis_number_stands_beside_ours(quick_run):
     for section, numbers in PRINTED.items():
         cited = []
         for r in records:
-            if r["section"] == section and r["thesis"] is not None:
-                cited += r["thesis"] if isinstance(r["thesis"], list) else [r["thesis"]]
+            if r.section == section and r.thesis is not None:
+                cited += r.thesis if isinstance(r.thesis, list) else [r.thesis]
         for n in numbers:
             assert any(abs(c - n) <= 1e-12 * max(1.0, abs(n)) for c in cited), (section, n)
 
@@ -120,11 +121,11 @@ def test_every_thesis_value_is_printed_in_the_thesis(quick_run):
         _needs(f"the thesis text {THESIS_FILE} is not beside the repository")
     text = THESIS_TEXT[0].read_text()
     _, records, _ = quick_run
-    cited = [r for r in records if r["thesis"] is not None]
+    cited = [r for r in records if r.thesis is not None]
     assert len(cited) >= 15
     for r in cited:
-        for value in r["thesis"] if isinstance(r["thesis"], list) else [r["thesis"]]:
-            assert any(form in text for form in _printed_forms(value)), (r["quantity"], value)
+        for value in r.thesis if isinstance(r.thesis, list) else [r.thesis]:
+            assert any(form in text for form in _printed_forms(value)), (r.quantity, value)
 
 
 def test_two_runs_give_the_same_results(quick_run, tmp_path):
@@ -140,17 +141,17 @@ def test_a_failing_experiment_is_reported_and_the_rest_written(tmp_path):
         experiments=("chapter3", "no_such_chapter"),
         stream=io.StringIO(),
     )
-    failed = [r for r in records if not r["ok"]]
+    failed = [r for r in records if not r.ok]
     assert (
         len(failed) == 1
-        and "failed" in failed[0]["note"]
-        and failed[0]["experiment"] == "no_such_chapter"
-        and failed[0]["check"]["passed"] is False
+        and "failed" in failed[0].note
+        and failed[0].experiment == "no_such_chapter"
+        and failed[0].check.passed is False
     )
     md = (tmp_path / "out" / "report.md").read_text()
     assert "checks pass (1 failed)" in md and "Failed checks:" in md
     assert "- experiment no_such_chapter (" in md and "FAILED: the experiment runs" in md
-    assert any(r["experiment"] == "chapter3" and r["ok"] for r in records)
+    assert any(r.experiment == "chapter3" and r.ok for r in records)
     assert (tmp_path / "out" / "report.html").exists()
 
 
@@ -165,9 +166,9 @@ def test_an_experiment_that_raises_midway_is_reported(tmp_path, monkeypatch):
     records = reproduce.run(
         tmp_path / "out", quick=True, experiments=("chapter3", "chapter5"), stream=io.StringIO()
     )
-    failed = [r for r in records if not r["ok"]]
-    assert len(failed) == 1 and "ArithmeticError: step size underflow" in failed[0]["note"]
-    assert sum(r["experiment"] == "chapter5" and r["ok"] for r in records) >= 5
+    failed = [r for r in records if not r.ok]
+    assert len(failed) == 1 and "ArithmeticError: step size underflow" in failed[0].note
+    assert sum(r.experiment == "chapter5" and r.ok for r in records) >= 5
     assert "FAILED" in (tmp_path / "out" / "report.html").read_text()
 
 
@@ -212,7 +213,7 @@ def test_html_report_renders_in_headless_chromium(quick_run, tmp_path):
     body = re.search(r"<body[^>]*data-images-loaded=\"(\d+)\"[^>]*data-images-total=\"(\d+)\"", dom)
     figures = len(list((out / "figures").glob("*.png")) + list((out / "figures").glob("*.gif")))
     assert body and int(body.group(1)) == int(body.group(2)) == figures > 20
-    assert dom.count("<table") == len(report.CHAPTERS) and dom.count("<tr>") > 50
+    assert dom.count("<table") == len(registry.names()) and dom.count("<tr>") > 50
     shot = tmp_path / "report.png"
     subprocess.run(
         flags
@@ -384,7 +385,7 @@ def test_an_empty_folder_and_an_earlier_report_are_replaced(tmp_path, fake):
     out = tmp_path / "out"
     out.mkdir()
     records = _run(out)
-    assert records[0]["experiment"] == "fake_fast" and records[0]["ok"]
+    assert records[0].experiment == "fake_fast" and records[0].ok
     _assert_complete_report(out)
     (out / "results.json").write_text("old")  # a listed file may differ: it is still ours
     _run(out)
@@ -527,21 +528,21 @@ DIFFERS = (  # the rows whose number differs from the thesis' (each note says wh
 def test_every_record_has_a_status_and_a_difference_says_why(quick_run):
     _, records, _ = quick_run
     for r in records:
-        assert r["status"] in STATUSES, r
-        assert (r["status"] == "observed") == (r["thesis"] is None), r
-        assert r["status"] == report.status_of(r)  # stored status = derived status
-        assert r["ok"] == (r["check"] is None or r["check"]["passed"]), r
-        if r["status"] == "differs":
-            assert len(r["note"].strip()) > 40, r  # an explanation, not a word
-        if r["status"] == "observed":  # the claim it supports, and the check behind it
-            assert r["note"].strip() and r["check"] is not None, r
-        if r["tolerance"] is not None:
-            assert r["thesis"] is not None, r  # a tolerance is against a thesis number
-    differs = [r["quantity"] for r in records if r["status"] == "differs"]
+        assert r.status in STATUSES, r
+        assert (r.status == "observed") == (r.thesis is None), r
+        assert r.status == report.status_of(r)  # stored status = derived status
+        assert r.ok == (r.check is None or r.check.passed), r
+        if r.status == "differs":
+            assert len(r.note.strip()) > 40, r  # an explanation, not a word
+        if r.status == "observed":  # the claim it supports, and the check behind it
+            assert r.note.strip() and r.check is not None, r
+        if r.tolerance is not None:
+            assert r.thesis is not None, r  # a tolerance is against a thesis number
+    differs = [r.quantity for r in records if r.status == "differs"]
     assert len(differs) == len(DIFFERS)
     assert all(any(q.startswith(d) for q in differs) for d in DIFFERS), differs
-    assert sum(r["status"] == "match" for r in records) >= 15
-    assert all(r["check"] is not None for r in records)  # nothing unchecked, nothing literal
+    assert sum(r.status == "match" for r in records) >= 15
+    assert all(r.check is not None for r in records)  # nothing unchecked, nothing literal
 
 
 def _headline_counts(text):
@@ -556,8 +557,8 @@ def _headline_counts(text):
 
 def test_the_headline_counts_equal_the_records(quick_run):
     out, records, _ = quick_run
-    by = {s: sum(r["status"] == s for r in records) for s in STATUSES}
-    checks = sum(r["check"] is not None for r in records)
+    by = {s: sum(r.status == s for r in records) for s in STATUSES}
+    checks = sum(r.check is not None for r in records)
     expected = (by["match"], by["match"] + by["differs"], by["differs"], by["observed"], checks)
     assert _headline_counts(report.headline(records)) == expected
     for name in ("report.md", "report.html"):
@@ -570,9 +571,9 @@ def test_the_html_has_one_status_class_per_row_and_a_caption_per_figure(quick_ru
     page = (out / "report.html").read_text()
     assert page.count("<td class='status status-") == len(records)
     for s in STATUSES:
-        n = sum(r["status"] == s for r in records)
+        n = sum(r.status == s for r in records)
         assert page.count(f"<td class='status status-{s}'>{s}</td>") == n, s
-    assert page.count("class='check check-pass'") == sum(r["ok"] for r in records)
+    assert page.count("class='check check-pass'") == sum(r.ok for r in records)
     assert "class='check check-fail'" not in page
     figs = [
         p
@@ -583,19 +584,19 @@ def test_the_html_has_one_status_class_per_row_and_a_caption_per_figure(quick_ru
     assert len(figs) > 20
     assert page.count("<figure id=") == page.count("<figcaption>") == len(figs)
     toc = page[page.index("<nav class='toc'>") : page.index("</nav>")]
-    for chapter in report.CHAPTERS:
+    for chapter in registry.names():
         assert f"href='#{chapter}'" in toc and f"<section class='chapter' id='{chapter}'>" in page
     for p in figs:
         assert f"href='#{p.stem}'" in toc and f"<figure id='{p.stem}'>" in page, p.name
     for p in out.glob("figures/anim_*.gif"):
         assert "data:image/gif;base64," in page
     md = (out / "report.md").read_text()
-    assert md.count("| match |") == sum(r["status"] == "match" for r in records)
-    assert md.count("| **differs** |") == sum(r["status"] == "differs" for r in records)
+    assert md.count("| match |") == sum(r.status == "match" for r in records)
+    assert md.count("| **differs** |") == sum(r.status == "differs" for r in records)
 
 
 def test_figures_and_animations_go_into_their_chapter_with_captions(tmp_path, monkeypatch):
-    from ilc.experiments import captions
+    from ilc.experiments import chapter3
     from ilc.experiments.records import record
 
     figs = tmp_path / "figures"
@@ -610,11 +611,11 @@ def test_figures_and_animations_go_into_their_chapter_with_captions(tmp_path, mo
         ("other.gif", gif),  # not an animation of a chapter
     ):
         (figs / name).write_bytes(data)
-    monkeypatch.setitem(captions.CAPTIONS, "anim_3_passive_slope", "The walker, animated.")
-    monkeypatch.setitem(captions.CAPTIONS, "fig_3_3_stick_flat", "Ten steps. Shorter each time.")
+    monkeypatch.setitem(chapter3.CAPTIONS, "anim_3_passive_slope", "The walker, animated.")
+    monkeypatch.setitem(chapter3.CAPTIONS, "fig_3_3_stick_flat", "Ten steps. Shorter each time.")
     recs = [
-        {**record("a", "3.3", None, 1.0, check=True, what="x", note="y"), "experiment": "chapter3"},
-        {**record("b", "6.1", 20, 61, check=False, what="z", note="w"), "experiment": "chapter6"},
+        record("a", "3.3", None, 1.0, check=True, what="x", note="y").in_experiment("chapter3"),
+        record("b", "6.1", 20, 61, check=False, what="z", note="w").in_experiment("chapter6"),
     ]
     page = report.html_page(recs, figs, False, {})
     md = report.markdown(recs, figs, False, {})
@@ -625,7 +626,7 @@ def test_figures_and_animations_go_into_their_chapter_with_captions(tmp_path, mo
     assert "src='data:image/gif;base64," in ch3 and "anim_6_learned_flat" in ch6
     assert "The walker, animated.</figcaption></figure>" in ch3
     assert "nowhere" not in page and "other" not in page
-    assert page.count("<figcaption>") == 4 and page.count("<table>") == len(report.CHAPTERS)
+    assert page.count("<figcaption>") == 4 and page.count("<table>") == len(registry.names())
     assert "class='check check-fail'>FAILED: z</td>" in page
     assert "1 of 2 checks pass (1 failed)" in page and "Failed checks:" in page
     assert "![anim_3_passive_slope](figures/anim_3_passive_slope.gif)" in md

@@ -3,18 +3,29 @@
 from __future__ import annotations
 
 import argparse
-from typing import Dict
 
 from ilc.cli.argtypes import add_subcommand, nonempty_path
 from ilc.core import paths
+from ilc.experiments.records import Record, as_records
 
 NAME = "reproduce"
 SUMMARY = "the main job: every thesis experiment of chapters 3-6, with a report"
 ORDER = 100
 
 
-def add_arguments(sub) -> argparse.ArgumentParser:
-    """Add ``ilc reproduce`` to the subparsers ``sub``."""
+def add_arguments(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add ``ilc reproduce`` to the subparsers ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``ilc`` subparsers.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The subcommand's parser, bound to :func:`run`.
+    """
     p = add_subcommand(sub, NAME, SUMMARY)
     p.add_argument(
         "--out",
@@ -29,18 +40,28 @@ def add_arguments(sub) -> argparse.ArgumentParser:
     return p
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     """``ilc reproduce``: every thesis experiment of chapters 3-6, with a report.
 
     Prints the headline (:func:`ilc.report.report.headline`, when the report has one), the
     report's paths and every failed check.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``out`` and ``quick``.
+
+    Returns
+    -------
+    int
+        0 if every record is ``ok``, else 1.
     """
     from ilc.report import report as report
-    from ilc.report.reproduce import run
+    from ilc.report import reproduce
 
     out_dir = paths.output_dir(args.out, "--out")
-    records = run(out_dir, quick=args.quick)
-    ok = sum(r["ok"] for r in records)
+    records = as_records(reproduce.run(out_dir, quick=args.quick))
+    ok = sum(r.ok for r in records)
     headline = getattr(report, "headline", None)
     files = f"{out_dir / 'report.html'}, {out_dir / 'report.md'}, {out_dir / 'results.json'}"
     if headline is not None:
@@ -49,30 +70,21 @@ def run(args) -> int:
     else:
         print(f"{ok} of {len(records)} results reproduced; report: {files}")
     for r in records:
-        if _failed(r):
+        if r.failed:
             print(
-                f"  FAILED [{r['section']}] {r['quantity']}: {r['reproduced']} "
-                f"({_check_what(r) or r.get('note', '')})"
+                f"  FAILED [{r.section}] {r.quantity}: {r.reproduced} ({check_what(r) or r.note})"
             )
     return 0 if ok == len(records) else 1
 
 
-def _failed(record: Dict) -> bool:
-    """A failed check, or (records without checks) a result that is not ``ok``."""
-    check = record.get("check")
-    if isinstance(check, dict) and "passed" in check:
-        return not check["passed"]
-    return not record["ok"]
+def check_what(record: Record) -> str:
+    """What the record's check checked (empty without a check)."""
+    return record.check.what if record.check is not None else ""
 
 
-def _check_what(record: Dict) -> str:
-    check = record.get("check")
-    return str(check.get("what") or "") if isinstance(check, dict) else ""
-
-
-def _status_tag(record: Dict) -> str:
+def status_tag(record: Record) -> str:
     """``[match]``, ``[differs]``, ``[observed]``, or ``[FAILED]`` for a failed check; records
-    without a ``status`` fall back to ``[ok]`` / ``[FAIL]``."""
-    if _failed(record):
-        return "[FAILED]" if "status" in record else "[FAIL]"
-    return f"[{record.get('status') or 'ok'}]"
+    without a ``status`` (older ones) fall back to ``[ok]`` / ``[FAIL]``."""
+    if record.failed:
+        return "[FAILED]" if record.status is not None else "[FAIL]"
+    return f"[{record.status or 'ok'}]"

@@ -1,8 +1,6 @@
-"""Thesis chapter 3: passive walking on flat ground and down the -3 degree slope, the linearised
-model against the nonlinear one, and the effect of +-20 % hip and leg mass (figs 3.3-3.10).
-
-Each study function takes ``(fig_dir, quick)``, writes its figures into ``fig_dir`` and returns
-its result records; :func:`run` runs :data:`STUDIES` in order.
+"""Thesis chapter 3, passive walking: ten steps on flat ground from the thesis' initial state,
+and the passive gait down the -3 degree slope, its limit cycle, fixed point and Floquet
+multipliers (figs 3.3-3.7).
 """
 
 from __future__ import annotations
@@ -19,22 +17,7 @@ from ilc.experiments.records import record
 from ilc.plots.animation import animate_walk
 from ilc.sim import THESIS_X0
 from ilc.sim.hybrid import SimulationOptions, WalkResult, walk
-from ilc.sim.linearised import simulate_linear
 from ilc.sim.poincare import fixed_point
-
-__all__ = [
-    "THESIS_X0",
-    "THESIS_SLOPE",
-    "STUDIES",
-    "passive_flat",
-    "passive_slope",
-    "flat_ground_study",
-    "slope_limit_cycle_study",
-    "linearisation_study",
-    "hip_mass_study",
-    "leg_mass_study",
-    "run",
-]
 
 THESIS_SLOPE = math.radians(-3.0)  # section 3.4.2, downhill
 RECORD = SimulationOptions(record_trajectory=True)
@@ -228,148 +211,3 @@ def slope_limit_cycle_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             note="the thesis: the walk from x0 'has converged to a stable limit cycle'",
         ),
     ]
-
-
-def linearisation_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
-    """The linearised model beside the nonlinear one over one swing, section 3.6 (fig. 3.8).
-
-    Parameters
-    ----------
-    fig_dir : Path
-        Directory for the figures.
-    quick : bool
-        Unused: the study is short either way.
-
-    Returns
-    -------
-    list of dict
-        The result records (see :func:`ilc.experiments.records.record`).
-    """
-    cg = compass_gait
-    first = passive_flat(10).steps[0]
-    dt = float(np.diff(first.t[:2])[0])
-    lin = simulate_linear(cg, first.x_start, dt, len(first.t) - 2, params={"slope": 0.0})
-    plots.compare_trajectories(
-        first.t[:-1],
-        {"nonlinear": first.x[:-1], "linearised": lin},
-        cg.state_names,
-        fig_dir / "fig_3_8_linear_vs_nonlinear.png",
-        "Fig. 3.8: nonlinear and linearised compass gait over one swing",
-    )
-    dev = float(np.max(np.abs(lin[:, :2] - first.x[:-1, :2])))
-    return [
-        record(
-            "linearised vs nonlinear: max angle gap over the first swing (rad)",
-            "3.6",
-            None,
-            round(dev, 4),
-            check=dev < 0.1 * float(np.max(np.ptp(first.x[:-1, :2], axis=0))),
-            what="max angle gap < 10 % of the largest angle range over the swing "
-            "(our reading of 'close')",
-            note="the thesis: 'the performance of the linearised model is close to the "
-            "nonlinear model' (fig. 3.8)",
-        )
-    ]
-
-
-def _mass_family(fig_dir: Path, quick: bool, fig: str, name: str) -> List[Dict]:
-    """Passive walks on flat ground with parameter ``name`` at 80, 100 and 120 %."""
-    cg = compass_gait
-    family = []
-    for scale in (0.8, 1.0, 1.2):
-        value = cg.defaults[name] * scale
-        family.append(
-            (
-                f"{name} = {value:g} kg",
-                walk(
-                    cg,
-                    THESIS_X0,
-                    6 if quick else 10,
-                    params={"slope": 0.0, name: value},
-                    options=RECORD,
-                ),
-            )
-        )
-    label = "hip" if name == "m_h" else "leg"
-    plots.phase_family(
-        family,
-        fig_dir / f"fig_{fig}_phase_{label}_mass.png",
-        f"Fig. {fig.replace('_', '.')}: +-20 % {label} mass, flat ground",
-    )
-    complete = all(not w.fell for _, w in family)
-    return [
-        record(
-            f"+-20 % {label} mass: all three walks complete",
-            "3.7",
-            None,
-            complete,
-            check=complete,
-            what=f"none of the walks at 80, 100 and 120 % {label} mass falls",
-            note=f"fig. {fig.replace('_', '.')} draws the phase portraits of all three "
-            "passive walks: the changed mass changes the gait, not whether it walks",
-        )
-    ]
-
-
-def hip_mass_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
-    """Passive gait on flat ground with +-20 % hip mass, section 3.7 (fig. 3.9).
-
-    Parameters
-    ----------
-    fig_dir : Path
-        Directory for the figures.
-    quick : bool
-        Walk 6 steps instead of 10.
-
-    Returns
-    -------
-    list of dict
-        The result records (see :func:`ilc.experiments.records.record`).
-    """
-    return _mass_family(fig_dir, quick, "3_9", "m_h")
-
-
-def leg_mass_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
-    """Passive gait on flat ground with +-20 % leg mass, section 3.7 (fig. 3.10).
-
-    Parameters
-    ----------
-    fig_dir : Path
-        Directory for the figures.
-    quick : bool
-        Walk 6 steps instead of 10.
-
-    Returns
-    -------
-    list of dict
-        The result records (see :func:`ilc.experiments.records.record`).
-    """
-    return _mass_family(fig_dir, quick, "3_10", "m")
-
-
-STUDIES = (
-    flat_ground_study,
-    slope_limit_cycle_study,
-    linearisation_study,
-    hip_mass_study,
-    leg_mass_study,
-)
-
-
-def run(fig_dir, quick: bool = False) -> List[Dict]:
-    """Run every chapter 3 study in :data:`STUDIES` order.
-
-    Parameters
-    ----------
-    fig_dir : str or Path
-        Directory for the figures (must exist).
-    quick : bool
-        Fewer steps, for tests.
-
-    Returns
-    -------
-    list of dict
-        The records of all studies, concatenated in order.
-    """
-    fig_dir = Path(fig_dir)
-    return [r for study in STUDIES for r in study(fig_dir, quick)]

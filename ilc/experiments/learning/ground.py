@@ -35,7 +35,7 @@ from ilc.walker.pd_ilc import pd_ilc
 from ilc.walker.roughness import learning_gait, replay_gait, roughness_curve, roughness_limit
 from ilc.walker.walker_law import WalkerLaw
 
-__all__ = ["STUDIES", "norm_optimal_study", "rough_ground_study"]
+__all__ = ["norm_optimal_study", "rough_ground_study"]
 
 SECTION = "learning to walk"
 FLAT = {"slope": 0.0}
@@ -213,6 +213,3 @@ def rough_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
         )
     )
     return out
-
-
-STUDIES = (norm_optimal_study, rough_ground_study)

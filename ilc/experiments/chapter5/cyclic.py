@@ -1,7 +1,8 @@
-"""Thesis chapter 5: cyclic (no-reset) D- and PD-ILC on the damped pendulum (section 5.5).
+"""Thesis chapter 5, section 5.5: the three cyclic (no-reset) cases on the damped pendulum.
 
-Each study function takes ``(fig_dir, quick)``, writes its figures into ``fig_dir`` and returns
-its result records; :func:`run` runs :data:`STUDIES` in order.
+D-ILC keeps an eigenvalue exactly 1 with the eigenvector of Theorem 5.1, so a constant offset
+remains (case 1); PD-ILC moves every eigenvalue inside the unit circle (cases 2 and 3). Each
+study takes ``(fig_dir, quick)``, writes its figures and returns its records.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from typing import Dict, List, NamedTuple
 import numpy as np
 
 from ilc import plots
-from ilc.experiments.chapter5_figures import cyclic_d_figures, evolution_figures, rms_figure
+from ilc.experiments.chapter5.figures import cyclic_d_figures, evolution_figures, rms_figure
 from ilc.experiments.records import record
 from ilc.learn import analysis
 from ilc.learn.laws import PD, D
@@ -284,69 +285,3 @@ def cyclic_pd_small_kp_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     )
     _rms_figure(fig_dir, case)
     return out
-
-
-def stability_map_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
-    """Stability region of cyclic PD-ILC over (Kp, Kd) = (a, b) x [1, 1], section 5.6 (fig. 5.21).
-
-    Parameters
-    ----------
-    fig_dir : Path
-        Directory for the figures.
-    quick : bool
-        A 21 x 21 grid instead of 41 x 41.
-
-    Returns
-    -------
-    list of dict
-        The result records (see :func:`ilc.experiments.records.record`).
-    """
-    plant = pendulum("thesis")
-    n = 21 if quick else 41
-    kp_s, kd_s = np.linspace(0, 2.0, n), np.linspace(0.02, 2.0, n)
-    radius = analysis.stability_map(
-        lambda a, b: input_error_operator(plant, PD([a, a], [b, b]), M, cyclic=True), kp_s, kd_s
-    )
-    plots.heat_map(
-        kp_s,
-        kd_s,
-        radius,
-        fig_dir / "fig_5_21_stability_map.png",
-        "Fig. 5.21: spectral radius of cyclic PD-ILC (white: 1)",
-        "Kp scale a (Kp = a x [1, 1])",
-        "Kd scale b (Kd = b x [1, 1])",
-    )
-    stable = float(np.mean(radius < 1.0))
-    return [
-        record(
-            "stability map: fraction of the (Kp, Kd) grid with spectral radius < 1",
-            "5.6",
-            None,
-            round(stable, 3),
-            check=0.0 < stable < 1.0,
-            what="some but not all of the grid has spectral radius < 1",
-            note="a bounded stable sector, as in fig. 5.21",
-        )
-    ]
-
-
-STUDIES = (cyclic_d_study, cyclic_pd_study, cyclic_pd_small_kp_study, stability_map_study)
-
-
-def run(fig_dir, quick: bool = False) -> List[Dict]:
-    """Run every chapter 5 study in :data:`STUDIES` order.
-
-    Parameters
-    ----------
-    fig_dir : str or Path
-        Directory for the figures (must exist).
-    quick : bool
-        Fewer swings and a coarser stability map, for tests.
-
-    Returns
-    -------
-    list of dict
-        The records of all studies, concatenated in order.
-    """
-    fig_dir = Path(fig_dir)
-    return [r for study in STUDIES for r in study(fig_dir, quick)]

@@ -32,7 +32,7 @@ from ilc.plots.learning import convergence_with_rates, feedback_share
 from ilc.walker.job import run as walk_learn
 from ilc.walker.learn_setup import LearnChoices, prepare
 
-__all__ = ["STUDIES", "WALKERS", "walkers_learning_study", "mass_mismatch_study"]
+__all__ = ["WALKERS", "walkers_learning_study", "mass_mismatch_study"]
 
 SECTION = "learning to walk"
 WALKERS = {  # name: (choices, steps, quick steps)
@@ -252,6 +252,3 @@ def _mass_record(name: str, error: float, res) -> Dict:
 def _worst_over_masses(res) -> str:
     worst = res.predicted_rates.get("worst_over_masses", res.learning_spectral_radius)
     return "none: every variant falls" if worst is None else f"{worst:.4f}"
-
-
-STUDIES = (walkers_learning_study, mass_mismatch_study)

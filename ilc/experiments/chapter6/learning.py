@@ -1,26 +1,9 @@
-"""Thesis chapter 6: cyclic ILC teaches the compass gait to walk (figs 6.1-6.17).
+"""Thesis chapter 6, learning to walk: the modified PD-ILC of eq. 6.4 on the compass gait.
 
-:func:`run` runs the studies in order, each a function that returns its records and writes
-its figures:
-
-1. :func:`~ilc.experiments.chapter6_impulse.impulse_study`: section 6.1, D-ILC with impulses
-   (flat, slope, slope with 0.1 Kd);
-2. :func:`~ilc.experiments.chapter6_gains.reference_study`: the PD reference gait of sections
-   6.2-6.3;
-3. :func:`~ilc.experiments.chapter6_gains.thesis_gains_study`: the section 6.3 gains on the
-   linearised learning loop;
-4. :func:`~ilc.experiments.chapter6_gains.designed_gains_study`: the designed gains on it;
-5. :func:`thesis_gains_run_study`: learning with the section 6.3 gains (fig. 6.17);
-6. :func:`headline_study`: learning with the designed gains from zero torque (figs 6.6-6.16);
-7. :func:`prediction_study`: the observed convergence rate against the operator's;
-8. :func:`basin_study`: the largest initial torque error that still converges;
-9. :func:`model_free_study`: learning on a robot whose masses are 15 % off the model;
-10. :func:`flat_start_study`: starting on flat ground, without and with fading feedback.
-
-The studies after the first share a :class:`~ilc.experiments.chapter6_gains.Setup` (reference
-gait, both gain sets, run lengths), made once by :func:`~ilc.experiments.chapter6_gains.prepare`.
-The figures are drawn in :mod:`ilc.experiments.chapter6_figures`; :func:`plot_walk_learn` (the
-figures of ``ilc walk-learn``) is re-exported from there.
+The section 6.3 gains and the designed gains learn the flat-ground reference from zero torque
+(figs 6.6-6.17); the observed rate against the learning operator's, the basin of initial torque
+errors, a robot whose masses are 15 % off the model and a start on flat ground. Every study
+takes the chapter's shared :class:`~ilc.experiments.chapter6.gains.Setup`.
 """
 
 from __future__ import annotations
@@ -32,16 +15,11 @@ import numpy as np
 
 from generated import compass_gait
 from ilc import plots
-from ilc.experiments.chapter6_figures import learned_gait_animation, pd_figures, rms_series
-from ilc.experiments.chapter6_figures import plot_walk_learn as plot_walk_learn  # re-export
-from ilc.experiments.chapter6_gains import (
+from ilc.experiments.chapter6.figures import learned_gait_animation, pd_figures, rms_series
+from ilc.experiments.chapter6.gains import (
     Setup,
-    designed_gains_study,
-    prepare,
-    reference_study,
-    thesis_gains_study,
 )
-from ilc.experiments.chapter6_impulse import impulse_study, largest_multiplier
+from ilc.experiments.chapter6.impulse import largest_multiplier
 from ilc.experiments.records import record
 from ilc.walker.job import run as walk_learn
 from ilc.walker.pd_ilc import feedback_fade, pd_ilc, torque_basin
@@ -254,20 +232,3 @@ def flat_start_study(setup: Setup) -> List[Dict]:
             note="it falls too (feedback at full strength for 100 steps, then fading over 200)",
         ),
     ]
-
-
-def run(fig_dir, quick: bool = False) -> List[Dict]:
-    """All chapter 6 studies in order; their records, concatenated."""
-    fig_dir = Path(fig_dir)
-    out = impulse_study(fig_dir)
-    setup = prepare(quick)
-    out += reference_study(setup)
-    out += thesis_gains_study(setup)
-    out += designed_gains_study(setup)
-    out += thesis_gains_run_study(setup, fig_dir)
-    out += headline_study(setup, fig_dir)
-    out += prediction_study(setup, fig_dir)
-    out += basin_study(setup, quick)
-    out += model_free_study(setup, fig_dir)
-    out += flat_start_study(setup)
-    return out

@@ -1,15 +1,9 @@
-"""Beyond the thesis: walkers with knees, through the same pipeline (its "kneed robot model").
+"""Beyond the thesis: the passive kneed walker (McGeer 1990; masses and lengths of Hsu Chen 2007).
 
-The passive kneed walker (McGeer 1990; masses and lengths of Hsu Chen 2007) is a cycle of two
-phases: the swing knee swings free until it straightens and locks (knee strike), then the legs
-are straight until the heel strike. Its gait is found by Newton from the declared initial
-state, checked against its own invariants (the impacts take exactly what gravity gives) and
-against finite differences of the step map. The five-link RABBIT has no passive gait; under
-a virtual-constraint PD controller it walks on flat ground, and Newton finds its periodic gait
-with the controller in the loop (:mod:`ilc.experiments.five_link_gait`): stable, with
-moderate torques and the stance foot pressed on the ground throughout the step.
-
-Each study takes ``(fig_dir, quick)``, writes its figures and returns its records.
+It is a cycle of two phases: the swing knee swings free until it straightens and locks (knee
+strike), then the legs are straight until the heel strike. Its gait is found by Newton from the
+declared initial state, checked against its own invariants (the impacts take exactly what
+gravity gives) and against finite differences of the step map.
 """
 
 from __future__ import annotations
@@ -23,14 +17,11 @@ import numpy as np
 from generated import kneed_walker
 from ilc import plots
 from ilc.core.differences import central_differences
-from ilc.experiments.five_link_gait import five_link_gait_study
 from ilc.experiments.records import record
 from ilc.plots.animation import animate_walk
 from ilc.plots.joints import joint_phase_portraits
 from ilc.sim.hybrid import SimulationOptions, WalkResult, walk
 from ilc.sim.poincare import fixed_point, step_map
-
-__all__ = ["KNEED_SLOPE", "STUDIES", "kneed_gait_study", "run"]
 
 KNEED_SLOPE = -0.0504  # rad, Hsu Chen (2007)
 SECTION = "kneed walker"
@@ -170,14 +161,3 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             note="the walk settles back onto the gait (fig_walkers_1)",
         ),
     ]
-
-
-STUDIES = (kneed_gait_study, five_link_gait_study)
-
-
-def run(fig_dir: Path, quick: bool = False) -> List[Dict]:
-    """Run every study of this section; returns the records."""
-    records: List[Dict] = []
-    for study in STUDIES:
-        records += study(Path(fig_dir), quick)
-    return records

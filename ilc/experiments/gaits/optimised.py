@@ -1,4 +1,4 @@
-"""Beyond the thesis: optimised reference gaits (its "optimality and energy analysis").
+"""Optimised reference gaits: direct collocation through the impacts.
 
 Two studies, each ``(fig_dir, quick)`` -> records:
 
@@ -22,8 +22,6 @@ from ilc.plots.gait import gait_torques, torque_staircase
 from ilc.sim.hybrid import simulate_step
 from ilc.sim.inputs import ZeroOrderHold
 from ilc.walker.reference import make_reference
-
-__all__ = ["STUDIES", "reference_comparison_study", "cost_of_transport_study", "run"]
 
 SECTION = "optimised gaits"
 FLAT = {"slope": 0.0}
@@ -125,14 +123,3 @@ def _cot_figure(speeds, results, path):
     ax2.plot(speeds, [r.step_length for r in results], "s--", color="tab:green", ms=4)
     ax2.set_ylabel("step length (m)", color="tab:green")
     return finish(fig, ax, path, "Compass gait on flat ground", "speed (m/s)", "cost of transport")
-
-
-STUDIES = (reference_comparison_study, cost_of_transport_study)
-
-
-def run(fig_dir: Path, quick: bool = False) -> List[Dict]:
-    """Run every study of this section; returns the records."""
-    records: List[Dict] = []
-    for study in STUDIES:
-        records += study(Path(fig_dir), quick)
-    return records

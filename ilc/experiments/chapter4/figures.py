@@ -3,18 +3,21 @@
 
 :func:`siso_figures` draws the SISO study; :func:`pendulum_case1_figures`,
 :func:`pendulum_case2_figures` and :func:`pendulum_case3_figures` draw one learned
-:class:`~ilc.experiments.chapter4_pendulum.PendulumCase` each.
+:class:`~ilc.experiments.chapter4.pendulum.PendulumCase` each.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ilc import plots
-from ilc.experiments.chapter4_pendulum import PendulumCase
 from ilc.learn import analysis
+
+if TYPE_CHECKING:
+    from ilc.experiments.chapter4.pendulum import PendulumCase
 
 SWING_K = "trial (swing) k"
 PENDULUM_LABELS = ("input u (rad/s^2)", "theta (rad)", "omega (rad/s)")

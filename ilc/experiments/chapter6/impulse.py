@@ -13,7 +13,7 @@ from typing import Dict, List
 import numpy as np
 
 from generated import compass_gait
-from ilc.experiments.chapter6_figures import impulse_figures
+from ilc.experiments.chapter6.figures import impulse_figures
 from ilc.experiments.records import record
 from ilc.walker.job import run as walk_learn
 from ilc.walker.result import WalkLearnResult

@@ -1,6 +1,6 @@
-"""Captions of the sweeps section's figures, merged into ``ilc.experiments.captions``."""
+"""Captions of the sweeps section's figures: what each shows and what to look for."""
 
-SWEEP_CAPTIONS = {
+CAPTIONS = {
     "fig_sweeps_1_walk_gains": (
         "Walking gain map of the compass gait: chapter 6's learning (600 steps, slope "
         "continuation) at every scaling of the designed Kp and Kd; colour: log10 of the final "
