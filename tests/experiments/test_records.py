@@ -61,7 +61,8 @@ def test_ok_means_no_failed_check(check):
     r = record("q", "1.1", 0.9951, 0.98701, check=check, what=what, note="its own reference")
     assert r.status == "differs"  # a differing number is not a failure ...
     assert r.ok is (check is None or bool(check))  # ... only a failed check is
-    assert r.to_json()["check"] == (None if check is None else {"passed": bool(check), "what": what})
+    expected = None if check is None else {"passed": bool(check), "what": what}
+    assert r.to_json()["check"] == expected
     assert isinstance(r.ok, bool) and (r.check is None or type(r.check.passed) is bool)
     assert set(r.to_json()) == {
         "quantity",

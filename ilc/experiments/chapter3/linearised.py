@@ -5,18 +5,17 @@ flat-ground step (fig. 3.8).
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 from generated import compass_gait
 from ilc import plots
 from ilc.experiments.chapter3.passive import passive_flat
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.sim.linearised import simulate_linear
 
 
-def linearisation_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def linearisation_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """The linearised model beside the nonlinear one over one swing, section 3.6 (fig. 3.8).
 
     Parameters
@@ -28,7 +27,7 @@ def linearisation_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     cg = compass_gait

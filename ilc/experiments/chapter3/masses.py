@@ -3,17 +3,16 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List
 
 from generated import compass_gait
 from ilc import plots
 from ilc.experiments.chapter3.passive import RECORD
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.sim import THESIS_X0
 from ilc.sim.hybrid import walk
 
 
-def _mass_family(fig_dir: Path, quick: bool, fig: str, name: str) -> List[Dict]:
+def _mass_family(fig_dir: Path, quick: bool, fig: str, name: str) -> list[Record]:
     """Passive walks on flat ground with parameter ``name`` at 80, 100 and 120 %."""
     cg = compass_gait
     family = []
@@ -52,7 +51,7 @@ def _mass_family(fig_dir: Path, quick: bool, fig: str, name: str) -> List[Dict]:
     ]
 
 
-def hip_mass_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def hip_mass_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Passive gait on flat ground with +-20 % hip mass, section 3.7 (fig. 3.9).
 
     Parameters
@@ -64,13 +63,13 @@ def hip_mass_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     return _mass_family(fig_dir, quick, "3_9", "m_h")
 
 
-def leg_mass_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def leg_mass_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Passive gait on flat ground with +-20 % leg mass, section 3.7 (fig. 3.10).
 
     Parameters
@@ -82,7 +81,7 @@ def leg_mass_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     return _mass_family(fig_dir, quick, "3_10", "m")

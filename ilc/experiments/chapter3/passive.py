@@ -7,17 +7,16 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 from generated import compass_gait
 from ilc import plots
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.plots.animation import animate_walk
 from ilc.sim import THESIS_X0
 from ilc.sim.hybrid import SimulationOptions, WalkResult, walk
-from ilc.sim.poincare import fixed_point
+from ilc.sim.poincare import FixedPoint, fixed_point
 
 THESIS_SLOPE = math.radians(-3.0)  # section 3.4.2, downhill
 RECORD = SimulationOptions(record_trajectory=True)
@@ -55,7 +54,7 @@ def passive_slope(steps: int = 30):
     return walk(compass_gait, THESIS_X0, steps, params={"slope": THESIS_SLOPE}, options=RECORD)
 
 
-def flat_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def flat_ground_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Passive gait on flat ground, section 3.3.1 (figs 3.3 and 3.4).
 
     Ten passive steps from the thesis' initial state: the walk completes, the steps shrink and
@@ -70,7 +69,7 @@ def flat_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     flat = passive_flat(10)
@@ -119,7 +118,7 @@ def flat_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     ]
 
 
-def slope_limit_cycle_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def slope_limit_cycle_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Passive gait down the -3 degree slope and its fixed point, section 3.4.2 (figs 3.6, 3.7).
 
     The walk from the thesis' initial state converges to a stable limit cycle: the Poincare
@@ -134,10 +133,23 @@ def slope_limit_cycle_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     slope = passive_slope(12 if quick else 30)
+    _slope_walk_figures(slope, fig_dir)
+    fp = fixed_point(compass_gait, slope.steps[-1].x_post, params={"slope": THESIS_SLOPE})
+    plots.eigenvalue_map(
+        fp.multipliers,
+        fig_dir / "fig_3_7b_multipliers_slope.png",
+        "Floquet multipliers of the -3 degree passive gait",
+        "multipliers",
+    )
+    return _limit_cycle_records(slope, fp, quick)
+
+
+def _slope_walk_figures(slope: WalkResult, fig_dir: Path) -> None:
+    """Figs 3.6 and 3.7 and the animation of the last steps down the slope."""
     plots.stick_diagram(
         compass_gait,
         slope,
@@ -155,13 +167,10 @@ def slope_limit_cycle_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     plots.phase_portrait(
         slope, fig_dir / "fig_3_7_limit_cycle_slope.png", "Fig. 3.7: limit cycle down the slope"
     )
-    fp = fixed_point(compass_gait, slope.steps[-1].x_post, params={"slope": THESIS_SLOPE})
-    plots.eigenvalue_map(
-        fp.multipliers,
-        fig_dir / "fig_3_7b_multipliers_slope.png",
-        "Floquet multipliers of the -3 degree passive gait",
-        "multipliers",
-    )
+
+
+def _limit_cycle_records(slope: WalkResult, fp: FixedPoint, quick: bool) -> list[Record]:
+    """The fixed point's residual, state, period and multipliers, and the walk's gap to it."""
     gap = float(np.max(np.abs(slope.steps[-1].x_post - fp.state)))
     tol = 1e-3 if quick else 1e-6  # quick: 12 steps instead of 30
     return [

@@ -8,7 +8,7 @@ input-error operator ``T`` of one and learns the pendulum reference with it, and
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List, NamedTuple, Optional
+from typing import NamedTuple
 
 import numpy as np
 
@@ -17,7 +17,7 @@ from ilc.experiments.chapter4.figures import (
     pendulum_case2_figures,
     pendulum_case3_figures,
 )
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.learn import analysis
 from ilc.learn.laws import D
 from ilc.learn.operators import input_error_operator
@@ -33,7 +33,7 @@ PENDULUM_CASES = (  # section 4.7.1: gain, printed eigenvalue of T
 PENDULUM_M = 40  # samples per swing, section 4.7
 
 
-def rms_components(hist) -> Dict[str, float]:
+def rms_components(hist) -> dict[str, float]:
     """Final-trial RMS angle, angular velocity and input errors of ``hist``."""
     dx, du = hist.state_error[-1], hist.input_error[-1]
     return {
@@ -51,8 +51,8 @@ class PendulumCase(NamedTuple):
     t: np.ndarray
     lam: float
     hist: LearningHistory
-    eigenvalue_record: Dict
-    converged_at: Optional[int]  # first swing (1-based) with RMS input error < 1e-12
+    eigenvalue_record: dict
+    converged_at: int | None  # first swing (1-based) with RMS input error < 1e-12
 
 
 def learn_pendulum_case(index: int, quick: bool) -> PendulumCase:
@@ -84,7 +84,7 @@ def learn_pendulum_case(index: int, quick: bool) -> PendulumCase:
 TABLE_4_2 = {"angle": 1.2015e-15, "angular velocity": 2.2210e-15, "control input": 1.6876e-14}
 
 
-def pendulum_case1_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def pendulum_case1_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Pendulum D-ILC, case 1 (Kd = [0, 1] x 0.5), section 4.7.1 (Table 4-2, figs 4.10-4.17).
 
     The eigenvalue of ``T``, the transient growth of ``||T^k||`` and the final RMS errors of
@@ -99,7 +99,7 @@ def pendulum_case1_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     case = learn_pendulum_case(0, quick)
@@ -137,7 +137,7 @@ def pendulum_case1_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     return out
 
 
-def pendulum_case2_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def pendulum_case2_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Pendulum D-ILC, case 2 (Kd = [1, 1] x 0.5), section 4.7.1.2 (figs 4.18-4.20).
 
     Parameters
@@ -149,7 +149,7 @@ def pendulum_case2_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     case = learn_pendulum_case(1, quick)
@@ -157,7 +157,7 @@ def pendulum_case2_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     return [case.eigenvalue_record]
 
 
-def pendulum_case3_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def pendulum_case3_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Pendulum D-ILC, case 3 (Kd = [1, 0] x 0.5), section 4.7.1.3 (figs 4.21, 4.22).
 
     Parameters
@@ -170,7 +170,7 @@ def pendulum_case3_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     case = learn_pendulum_case(2, quick)
@@ -178,7 +178,7 @@ def pendulum_case3_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     return [case.eigenvalue_record]
 
 
-def pendulum_comparison_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def pendulum_comparison_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Case 2 against case 1: which reaches RMS input error 1e-12 first, section 4.7.1.2.
 
     The thesis reports case 2 converging about 200 swings earlier. No figures.
@@ -192,7 +192,7 @@ def pendulum_comparison_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         One record, or none if either case never reaches 1e-12.
     """
     case1, case2 = learn_pendulum_case(0, quick), learn_pendulum_case(1, quick)

@@ -7,14 +7,13 @@ every component ends up converging at its rate, the later ones after a transient
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 from ilc.experiments.chapter4.figures import (
     siso_figures,
 )
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.learn import analysis
 from ilc.learn.laws import D
 from ilc.learn.operators import input_error_operator
@@ -22,7 +21,7 @@ from ilc.learn.plants import siso
 from ilc.learn.runs import Reference, learn
 
 
-def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def siso_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """D-ILC of the SISO example, section 4.6 (figs 4.2-4.8).
 
     The eigenvalue 0.75 of ``T``, simulated learning against ``T^k``, the rate bound
@@ -38,7 +37,7 @@ def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     out = []
@@ -78,13 +77,48 @@ def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     # Eq. 4.44 iterated on the errors themselves: they decay below 1e-300 instead of stalling at
     # the rounding level of u, so the long-term rates of figs 4.6-4.8 stay visible (as in the
     # thesis).
-    du = np.empty((trials, m))
-    du[0] = hist.input_error[0, :, 0]
-    for k in range(1, trials):
-        du[k] = t @ du[k - 1]
+    du = _iterated_errors(t, hist.input_error[0, :, 0], trials)
     norms = analysis.scaled_norms(du)
     alive = norms[1:] > 1e-290
     rates = norms[1:][alive] / norms[:-1][alive]
+    out += _rate_records(rep, du, rates, m)
+    predicted = analysis.jordan_evolution(t, du[0], min(trials, 400))
+    gap = float(np.max(np.abs(predicted - du[: len(predicted)]) / norms[: len(predicted), None]))
+    out.append(
+        record(
+            "siso: binomial (Jordan) prediction of du(i, k) vs simulation, max rel gap",
+            "4.5",
+            None,
+            gap,
+            check=gap < 1e-10,
+            what=f"max relative gap < 1e-10 over {len(predicted)} trials",
+            note="the component-level evolution of section 4.5 (T^k from the binomial "
+            "expansion of a Jordan block) is exact",
+        )
+    )
+    siso_figures(fig_dir, t, rep, du, rates)
+    return out
+
+
+def _iterated_errors(t: np.ndarray, du0: np.ndarray, trials: int) -> np.ndarray:
+    """Eq. 4.44 iterated on the errors themselves: ``du[k] = T du[k-1]``, shape (trials, M).
+
+    They decay below 1e-300 instead of stalling at the rounding level of u, so the long-term
+    rates of figs 4.6-4.8 stay visible (as in the thesis).
+    """
+    du = np.empty((trials, len(du0)))
+    du[0] = du0
+    for k in range(1, trials):
+        du[k] = t @ du[k - 1]
+    return du
+
+
+def _rate_records(
+    rep: analysis.SpectralReport, du: np.ndarray, rates: np.ndarray, m: int
+) -> list[Record]:
+    """The rates of ``||du||`` (``rates``, one per trial) against sigma_max(T), the Jordan-block
+    prediction and the eigenvalue (``du``: the iterated errors, shape (trials, M))."""
+    out = []
     ok_bounds = bool(np.all(rates <= rep.sigma_max + 1e-12))
     out.append(
         record(
@@ -126,19 +160,4 @@ def siso_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             note="the thesis: 'du(1, k) has rate 0.75 which equals the eigenvalue of T'",
         )
     )
-    predicted = analysis.jordan_evolution(t, du[0], min(trials, 400))
-    gap = float(np.max(np.abs(predicted - du[: len(predicted)]) / norms[: len(predicted), None]))
-    out.append(
-        record(
-            "siso: binomial (Jordan) prediction of du(i, k) vs simulation, max rel gap",
-            "4.5",
-            None,
-            gap,
-            check=gap < 1e-10,
-            what=f"max relative gap < 1e-10 over {len(predicted)} trials",
-            note="the component-level evolution of section 4.5 (T^k from the binomial "
-            "expansion of a Jordan block) is exact",
-        )
-    )
-    siso_figures(fig_dir, t, rep, du, rates)
     return out

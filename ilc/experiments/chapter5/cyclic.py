@@ -8,13 +8,13 @@ study takes ``(fig_dir, quick)``, writes its figures and returns its records.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
 from ilc import plots
 from ilc.experiments.chapter5.figures import cyclic_d_figures, evolution_figures, rms_figure
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.learn import analysis
 from ilc.learn.laws import PD, D
 from ilc.learn.operators import input_error_operator, theorem_5_1_eigenvector
@@ -68,7 +68,7 @@ class _CyclicCase(NamedTuple):
     name: str
     rep: analysis.SpectralReport
     hist: LearningHistory
-    records: List[Dict]  # the eigenvalue records
+    records: list[Record]  # the eigenvalue records
 
 
 def _learn_case(fig_dir: Path, idx: int, quick: bool) -> _CyclicCase:
@@ -113,7 +113,7 @@ def _learn_case(fig_dir: Path, idx: int, quick: bool) -> _CyclicCase:
     return _CyclicCase(idx, name, rep, hist, out)
 
 
-def _final_rms_records(case: _CyclicCase, quick: bool) -> List[Dict]:
+def _final_rms_records(case: _CyclicCase, quick: bool) -> list[Record]:
     """Final RMS initial-state and input errors of a converging case, against the thesis."""
     final = (float(case.hist.rms_initial_state_error[-1]), float(case.hist.rms_input_error[-1]))
     tol = 1e-3 if quick else 1e-12  # quick: a quarter of the swings
@@ -129,7 +129,9 @@ def _final_rms_records(case: _CyclicCase, quick: bool) -> List[Dict]:
             + (" (quick run: a quarter of the swings)" if quick else ": machine precision"),
             note="machine-precision level in a full run; the digits depend on the reference",
         )
-        for what, th, ours in zip(("initial state", "input"), CASES[case.idx - 1][3], final)
+        for what, th, ours in zip(
+            ("initial state", "input"), CASES[case.idx - 1][3], final, strict=True
+        )
     ]
 
 
@@ -144,7 +146,7 @@ def _rms_figure(fig_dir: Path, case: _CyclicCase) -> None:
     rms_figure(fig_dir, case.hist, case.idx, case.name)
 
 
-def cyclic_d_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def cyclic_d_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Case 1, cyclic D-ILC, sections 5.1 and 5.5.1 (eq. 5.35, figs 5.1-5.7).
 
     The eigenvalue 1 of the cyclic operator with the eigenvector of eq. 5.35 and Theorem 5.1:
@@ -159,7 +161,7 @@ def cyclic_d_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     case = _learn_case(fig_dir, 1, quick)
@@ -225,7 +227,7 @@ def cyclic_d_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     return out
 
 
-def cyclic_pd_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def cyclic_pd_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Case 2, cyclic PD-ILC with Kp = Kd, section 5.5.2 (figs 5.9-5.13).
 
     The spectral radius below 1 and the final RMS errors at machine precision.
@@ -239,7 +241,7 @@ def cyclic_pd_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     case = _learn_case(fig_dir, 2, quick)
@@ -249,7 +251,7 @@ def cyclic_pd_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     return out
 
 
-def cyclic_pd_small_kp_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def cyclic_pd_small_kp_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Case 3, cyclic PD-ILC with Kp << Kd, section 5.5.3 (eq. 5.37, figs 5.14-5.18).
 
     The two largest eigenvalues, the final RMS errors and the dominant eigenvector of eq. 5.37.
@@ -263,7 +265,7 @@ def cyclic_pd_small_kp_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     case = _learn_case(fig_dir, 3, quick)

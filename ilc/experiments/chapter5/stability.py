@@ -1,22 +1,21 @@
-"""Thesis chapter 5, section 5.6: the stability region of cyclic PD-ILC over (Kp, Kd) (fig. 5.21)."""
+"""Thesis chapter 5, section 5.6: stability region of cyclic PD-ILC over (Kp, Kd), fig. 5.21."""
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 from ilc import plots
 from ilc.experiments.chapter5.cyclic import M
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.learn import analysis
 from ilc.learn.laws import PD
 from ilc.learn.operators import input_error_operator
 from ilc.learn.plants import pendulum
 
 
-def stability_map_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def stability_map_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Stability region of cyclic PD-ILC over (Kp, Kd) = (a, b) x [1, 1], section 5.6 (fig. 5.21).
 
     Parameters
@@ -28,7 +27,7 @@ def stability_map_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     plant = pendulum("thesis")

@@ -7,7 +7,6 @@ run (figs 6.6-6.16) and :func:`plot_walk_learn` picks between them for ``ilc wal
 from __future__ import annotations
 
 from pathlib import Path
-from typing import List, Optional
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -42,8 +41,8 @@ def impulse_figures(
     fig_dir: Path,
     tag: str,
     fig_torque: str,
-    fig_phase: Optional[str] = None,
-) -> List[str]:
+    fig_phase: str | None = None,
+) -> list[str]:
     """Figures of a D-ILC impulse run: the impulses per step and the last 10 steps' phase portrait.
 
     Parameters
@@ -92,7 +91,7 @@ def impulse_figures(
     return figs
 
 
-def plot_walk_learn(result: WalkLearnResult, plot_dir) -> List[str]:
+def plot_walk_learn(result: WalkLearnResult, plot_dir) -> list[str]:
     """Figures of one ``ilc walk-learn`` run (what ``--plot-dir`` writes).
 
     Parameters
@@ -120,7 +119,7 @@ def plot_walk_learn(result: WalkLearnResult, plot_dir) -> List[str]:
     return pd_figures(result, fig_dir, "")
 
 
-def pd_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> List[str]:
+def pd_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> list[str]:
     """Figures of a PD-ILC run (figs 6.6-6.16): torques, angles, errors, rates, phase planes.
 
     Parameters
@@ -137,6 +136,25 @@ def pd_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> List[str]
     list of str
         The figure files written.
     """
+    res = result.run
+    figs = _joint_figures(result, fig_dir, suffix)
+    figs += _angle_figures(result, fig_dir, suffix)
+    figs.append(
+        str(
+            plots.loglog(
+                rms_series(res),
+                fig_dir / f"fig_6_14_rms_loglog{suffix}.png",
+                "Fig. 6.14: RMS state and input errors (log-log)",
+            )
+        )
+    )
+    figs += _phase_figures(result, fig_dir, suffix)
+    return figs
+
+
+def _joint_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> list[str]:
+    """Per joint: its torque against the reference, its input errors and their rates (figs
+    6.6, 6.7 and 6.10-6.13)."""
     res, ref = result.run, result.reference
     figs = []
     m = ref.samples
@@ -195,7 +213,14 @@ def pd_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> List[str]
                 )
             )
         )
-    # Angles at the samples of the last step against the reference (figs 6.8, 6.9).
+    return figs
+
+
+def _angle_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> list[str]:
+    """The angles at the samples of the last step against the reference (figs 6.8, 6.9)."""
+    res, ref = result.run, result.reference
+    last_u = res.u[-1]
+    figs = []
     trial = run_trial(compass_gait, res.x0[-1], last_u, ref, {"slope": 0.0})
     for j, (name, fig) in enumerate(
         (("stance foot angle q1", "6_8"), ("hip joint angle q2", "6_9"))
@@ -218,15 +243,14 @@ def pd_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> List[str]
                 )
             )
         )
-    figs.append(
-        str(
-            plots.loglog(
-                rms_series(res),
-                fig_dir / f"fig_6_14_rms_loglog{suffix}.png",
-                "Fig. 6.14: RMS state and input errors (log-log)",
-            )
-        )
-    )
+    return figs
+
+
+def _phase_figures(result: WalkLearnResult, fig_dir: Path, suffix: str) -> list[str]:
+    """Phase planes of both joints over the last step (figs 6.15, 6.16)."""
+    res, ref = result.run, result.reference
+    last_u = res.u[-1]
+    figs = []
     step = simulate_step(
         compass_gait,
         res.x0[-1],
@@ -277,7 +301,9 @@ def headline_figure(
     if result.run is None:
         raise InputError("headline_figure needs a result computed with keep_run=True")
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
-    for (label, y), colour in zip(rms_series(result.run).items(), ("tab:blue", "tab:orange")):
+    for (label, y), colour in zip(
+        rms_series(result.run).items(), ("tab:blue", "tab:orange"), strict=False
+    ):
         ax.semilogy(np.arange(1, len(y) + 1), y, lw=1.4, color=colour, label=label)
     ax.axvspan(1, continuation_steps, color="0.88", zorder=0)
     ax.text(

@@ -9,13 +9,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Dict, List
 
 import numpy as np
 
 from generated import compass_gait
 from ilc.core.spectra import spectral_radius
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.walker.job import reference_and_gains
 from ilc.walker.learning_operator import design_gains, input_block_radii, learning_operator
 from ilc.walker.reference import WalkerReference
@@ -67,7 +66,7 @@ def prepare(quick: bool = False) -> Setup:
     )
 
 
-def reference_study(setup: Setup) -> List[Dict]:
+def reference_study(setup: Setup) -> list[Record]:
     """The reference gait's closed-loop multiplier."""
     rho_ref = float(np.max(np.abs(setup.reference.multipliers)))
     return [
@@ -85,7 +84,7 @@ def reference_study(setup: Setup) -> List[Dict]:
     ]
 
 
-def thesis_gains_study(setup: Setup) -> List[Dict]:
+def thesis_gains_study(setup: Setup) -> list[Record]:
     """The section 6.3 gains on the linearised learning loop: whole and per-input radii."""
     cg = compass_gait
     op_th = learning_operator(cg, setup.reference, setup.kp_thesis, setup.kd_thesis)
@@ -121,7 +120,7 @@ def thesis_gains_study(setup: Setup) -> List[Dict]:
     return out
 
 
-def designed_gains_study(setup: Setup) -> List[Dict]:
+def designed_gains_study(setup: Setup) -> list[Record]:
     """The designed gains: their radii and the steps for 5 time constants per input."""
     cg = compass_gait
     out = [
@@ -138,7 +137,7 @@ def designed_gains_study(setup: Setup) -> List[Dict]:
     ]
     op = learning_operator(cg, setup.reference, setup.kp, setup.kd)
     for joint, printed, value in zip(
-        ("ankle", "hip"), (1016, 1040), input_block_radii(op, cg.n_x, cg.n_u)
+        ("ankle", "hip"), (1016, 1040), input_block_radii(op, cg.n_x, cg.n_u), strict=True
     ):
         five_tau = 5.0 / -math.log(value)
         out.append(

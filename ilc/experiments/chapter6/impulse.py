@@ -8,13 +8,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 from generated import compass_gait
 from ilc.experiments.chapter6.figures import impulse_figures
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.walker.job import run as walk_learn
 from ilc.walker.result import WalkLearnResult
 
@@ -27,10 +26,10 @@ def largest_multiplier(result: WalkLearnResult, default=None):
     return max(math.hypot(*m) for m in mult) if mult else default
 
 
-def impulse_study(fig_dir: Path) -> List[Dict]:
+def impulse_study(fig_dir: Path) -> list[Record]:
     """Section 6.1: cyclic D-ILC with impulses, 500 steps on flat ground, on the slope, and on
     the slope with 0.1 Kd (figs 6.1-6.5)."""
-    out: List[Dict] = []
+    out: list[Record] = []
     printed_steps = {"flat": (20, "6.1.1"), "slope": (40, "6.1.2")}
     for tag, slope, scale, f_torque, f_phase in (
         ("flat", 0.0, 1.0, "6_1", "6_2"),

@@ -9,7 +9,6 @@ takes the chapter's shared :class:`~ilc.experiments.chapter6.gains.Setup`.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
@@ -20,12 +19,12 @@ from ilc.experiments.chapter6.gains import (
     Setup,
 )
 from ilc.experiments.chapter6.impulse import largest_multiplier
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.walker.job import run as walk_learn
 from ilc.walker.pd_ilc import feedback_fade, pd_ilc, torque_basin
 
 
-def thesis_gains_run_study(setup: Setup, fig_dir: Path) -> List[Dict]:
+def thesis_gains_run_study(setup: Setup, fig_dir: Path) -> list[Record]:
     """Learning with the section 6.3 gains, same start and continuation (fig. 6.17)."""
     res = walk_learn(
         compass_gait,
@@ -62,7 +61,7 @@ def thesis_gains_run_study(setup: Setup, fig_dir: Path) -> List[Dict]:
     return out
 
 
-def headline_study(setup: Setup, fig_dir: Path) -> List[Dict]:
+def headline_study(setup: Setup, fig_dir: Path) -> list[Record]:
     """The headline run: designed gains, zero torque, slope continuation (figs 6.6-6.16)."""
     head = walk_learn(
         compass_gait,
@@ -100,7 +99,7 @@ def headline_study(setup: Setup, fig_dir: Path) -> List[Dict]:
     ]
 
 
-def prediction_study(setup: Setup, fig_dir: Path) -> List[Dict]:
+def prediction_study(setup: Setup, fig_dir: Path) -> list[Record]:
     """Predicted against observed convergence near the reference (from 0.99 u*)."""
     near = pd_ilc(
         compass_gait, setup.reference, 150, setup.kp, setup.kd, u_init=0.99 * setup.reference.u
@@ -134,7 +133,7 @@ def prediction_study(setup: Setup, fig_dir: Path) -> List[Dict]:
     ]
 
 
-def basin_study(setup: Setup, quick: bool = False) -> List[Dict]:
+def basin_study(setup: Setup, quick: bool = False) -> list[Record]:
     """The largest initial torque error that still converges on flat ground (bisection)."""
     largest = torque_basin(
         compass_gait,
@@ -159,7 +158,7 @@ def basin_study(setup: Setup, quick: bool = False) -> List[Dict]:
     ]
 
 
-def model_free_study(setup: Setup, fig_dir: Path) -> List[Dict]:
+def model_free_study(setup: Setup, fig_dir: Path) -> list[Record]:
     """The headline run on a robot whose masses are 15 % off the model (fig. 6.14b)."""
     mf = walk_learn(
         compass_gait,
@@ -203,7 +202,7 @@ def model_free_study(setup: Setup, fig_dir: Path) -> List[Dict]:
     return out
 
 
-def flat_start_study(setup: Setup) -> List[Dict]:
+def flat_start_study(setup: Setup) -> list[Record]:
     """The designed gains from zero torque directly on flat ground, without and with a fading
     reference PD feedback: both fall (why the headline uses a slope continuation)."""
     flat = walk_learn(

@@ -11,12 +11,11 @@ Two studies, each ``(fig_dir, quick)`` -> records:
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 from generated import compass_gait
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.gait import GaitOptions, GaitTargets, continuation, optimise_gait
 from ilc.plots.gait import gait_torques, torque_staircase
 from ilc.sim.hybrid import simulate_step
@@ -29,7 +28,7 @@ SPEEDS = (0.4, 0.5, 0.6, 0.7, 0.8)  # m/s
 QUICK_SPEEDS = (0.5, 0.6, 0.7)
 
 
-def reference_comparison_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def reference_comparison_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """The least-torque gait at the PD reference's period and step length, and the reference.
 
     The reference's cost is its ZOH samples' ``sum |u|^2 Ts``, up to the impact, per period.
@@ -80,7 +79,7 @@ def reference_comparison_study(fig_dir: Path, quick: bool = False) -> List[Dict]
     ]
 
 
-def cost_of_transport_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def cost_of_transport_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """The cost of transport of the compass gait on flat ground against speed (continuation)."""
     speeds = QUICK_SPEEDS if quick else SPEEDS
     results = continuation(
@@ -95,7 +94,7 @@ def cost_of_transport_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             "cost of transport against speed (m/s -> CoT)",
             SECTION,
             None,
-            [[v, round(c, 5)] for v, c in zip(speeds, cot)],
+            [[v, round(c, 5)] for v, c in zip(speeds, cot, strict=True)],
             check=all(r.converged and r.replay_error < 1e-3 for r in results),
             what="every speed converged and replays to 1e-3, warm-started from the one before",
             note="positive mechanical work over m g times the distance walked",
@@ -105,7 +104,10 @@ def cost_of_transport_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             SECTION,
             None,
             [round(r.step_length, 4) for r in results],
-            check=all(abs(r.step_length / r.period - v) < 1e-9 for r, v in zip(results, speeds)),
+            check=all(
+                abs(r.step_length / r.period - v) < 1e-9
+                for r, v in zip(results, speeds, strict=True)
+            ),
             what="each gait walks at its target speed: step length / period = speed",
             note="the step length and period are free: the optimiser picks them",
         ),

@@ -9,18 +9,38 @@ of a few steps walked with what was learned.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import List
+from typing import TYPE_CHECKING
 
 from ilc.errors import InputError
 from ilc.plots.joints import joint_phase_portraits
 from ilc.plots.learning import convergence_with_rates, feedback_share, torque_profiles
 from ilc.sim.hybrid import SimulationOptions, walk
 
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+    from ilc.walker.result import WalkLearnResult
+
 WALKED_STEPS = 4
 
 
-def walker_learning_figures(model, result, plot_dir, params=None) -> List[str]:
+def walker_learning_figures(
+    model: WalkerModel,
+    result: WalkLearnResult,
+    plot_dir: str | Path,
+    params: dict[str, float] | None = None,
+) -> list[str]:
     """The figures of one walk-learn run on ``model`` (``result`` with ``keep_run=True``).
+
+    Parameters
+    ----------
+    model : WalkerModel
+        The walker that learned.
+    result : WalkLearnResult
+        Its run, computed with ``keep_run=True``.
+    plot_dir : str or Path
+        An existing folder.
+    params : dict or None
+        Parameter overrides of the run (the walk drawn with what was learned uses them).
 
     Returns
     -------

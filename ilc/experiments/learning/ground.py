@@ -17,21 +17,21 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 from generated import compass_gait as cg
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.learn.laws import NormOptimal
 from ilc.plots.learning import convergence_with_rates, roughness_curves
 from ilc.sim import THESIS_X0
 from ilc.sim.inputs import ZeroOrderHold
 from ilc.sim.poincare import fixed_point
 from ilc.walker.job import run as walk_learn
-from ilc.walker.learn_setup import LearnChoices, prepare
+from ilc.walker.learn_setup import LearnChoices, LearnSetup, prepare
 from ilc.walker.lifted_step import lifted_step
 from ilc.walker.pd_ilc import pd_ilc
+from ilc.walker.result import WalkLearnResult
 from ilc.walker.roughness import learning_gait, replay_gait, roughness_curve, roughness_limit
 from ilc.walker.walker_law import WalkerLaw
 
@@ -59,10 +59,10 @@ def observed_rate(rms, floor: float = RATE_FLOOR, span: int = RATE_SPAN):
     return float((rms[b] / rms[a]) ** (1.0 / (b - a))), a, b
 
 
-_NORM_OPTIMAL: Dict[str, object] = {}
+_NORM_OPTIMAL: dict[str, object] = {}
 
 
-def norm_optimal_run():
+def norm_optimal_run() -> tuple[LearnSetup, WalkLearnResult]:
     """The compass gait's chapter-6 run (slope continuation, zero torque) under the designed
     norm-optimal law, :data:`NORM_OPTIMAL_STEPS` steps: ``(setup, result)``, computed once per
     process (both studies use it)."""
@@ -80,7 +80,7 @@ def norm_optimal_run():
     return _NORM_OPTIMAL["setup"], _NORM_OPTIMAL["result"]
 
 
-def norm_optimal_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def norm_optimal_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Predicted and observed rates of eq. 6.4 (designed) and norm-optimal ILC."""
     pd_setup = prepare(cg, LearnChoices())
     no_setup, learned = norm_optimal_run()
@@ -135,7 +135,7 @@ def norm_optimal_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     return out
 
 
-def rough_ground_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def rough_ground_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """The compass gait on rough ground: learning gait against the passive and replayed ones."""
     steps = 500 if quick else 2000
     setup, learned = norm_optimal_run()

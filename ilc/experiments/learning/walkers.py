@@ -22,15 +22,14 @@ from __future__ import annotations
 
 from dataclasses import replace
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 import generated
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.plots.learning import convergence_with_rates, feedback_share
 from ilc.walker.job import run as walk_learn
-from ilc.walker.learn_setup import LearnChoices, prepare
+from ilc.walker.learn_setup import LearnChoices, LearnSetup, prepare
 
 __all__ = ["WALKERS", "walkers_learning_study", "mass_mismatch_study"]
 
@@ -62,17 +61,17 @@ WALKERS = {  # name: (choices, steps, quick steps)
 }
 MASS_ERRORS = (-0.15, 0.15)
 QUICK_MASS_STEPS = 300
-_SETUPS: Dict[str, object] = {}
+_SETUPS: dict[str, LearnSetup] = {}
 
 
-def setup_of(name: str):
+def setup_of(name: str) -> LearnSetup:
     """The walker's prepared run (reference, feedback, law), computed once per process."""
     if name not in _SETUPS:
         _SETUPS[name] = prepare(generated.get(name), WALKERS[name][0])
     return _SETUPS[name]
 
 
-def walkers_learning_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def walkers_learning_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """RABBIT and the kneed walker learn their optimised gaits (see the module docstring)."""
     runs, shares, predicted, records = {}, {}, {}, []
     for name, (choices, steps, quick_steps) in WALKERS.items():
@@ -111,7 +110,7 @@ def feedforward_only_rate(name: str, setup) -> float:
     return design_law("norm-optimal", [step]).worst_rate
 
 
-def _walker_records(name, setup, res, steps, choices) -> List[Dict]:
+def _walker_records(name, setup, res, steps, choices) -> list[Record]:
     open_loop = float(np.max(np.abs(setup.reference.multipliers)))
     alone = feedforward_only_rate(name, setup)
     reduction = res.state_error_reduction
@@ -194,14 +193,14 @@ def _walker_records(name, setup, res, steps, choices) -> List[Dict]:
     return out
 
 
-def mass_mismatch_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def mass_mismatch_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Every walker learns with its masses (and inertias) 15 % above and below the model."""
     records = []
     cg = generated.get("compass_gait")
     for error in MASS_ERRORS:
         res = walk_learn(cg, "pd", 600 if quick else 1000, continuation_steps=300, mass_error=error)
         records.append(_mass_record("compass_gait (chapter 6's law)", error, res))
-    for name, (choices, steps, quick_steps) in WALKERS.items():
+    for name, (choices, steps, _quick_steps) in WALKERS.items():
         model, setup = generated.get(name), setup_of(name)
         if choices.fade is not None:  # and with the feedback kept, where it cannot fade
             kept = replace(choices, fade=None)
@@ -229,7 +228,7 @@ def mass_mismatch_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     return records
 
 
-def _mass_record(name: str, error: float, res) -> Dict:
+def _mass_record(name: str, error: float, res) -> Record:
     rms = res.rms_state_error
     if res.fell or res.diverged:
         where = f"stops: {res.message}"

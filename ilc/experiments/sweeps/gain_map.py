@@ -7,11 +7,10 @@ its results file kept beside the figures, against the linearised learning loop's
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.experiments.sweeps import WORKERS, fresh_store
 from ilc.plots.sweep import plot_sweep
 from ilc.sweep import grid
@@ -23,7 +22,7 @@ WALK_STEPS = 600
 WALK_GRID = {"quick": (3, 3), "full": (5, 5)}
 
 
-def walk_gain_map(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def walk_gain_map(fig_dir: Path, quick: bool = False) -> list[Record]:
     """The compass gait's walking gain map, and where the linear prediction is wrong."""
     n_p, n_d = WALK_GRID["quick" if quick else "full"]
     axes = {

@@ -8,11 +8,10 @@ still converge on it?
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.experiments.sweeps import WORKERS, fresh_store
 from ilc.plots.sweep import plot_sweep
 from ilc.sweep import grid
@@ -27,7 +26,7 @@ MC_STEPS = 1000
 MC_RTOL = 1e-10  # error-controlled trials: the study's 60 000 steps in seconds
 
 
-def uncertainty_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def uncertainty_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Section 3.7 as a Monte Carlo study of the passive gait and of learning."""
     import generated
 

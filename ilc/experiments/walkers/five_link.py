@@ -45,8 +45,10 @@ Why these settings (chosen by hand, not optimised)
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, Any
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -54,17 +56,20 @@ import numpy as np
 from generated import five_link
 from ilc import plots
 from ilc.core.differences import central_differences
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.plots.animation import animate_walk
 from ilc.plots.joints import joint_phase_portraits
 from ilc.sim.hybrid import SimulationOptions, Step, WalkResult, walk
 from ilc.sim.inputs import SampledFeedback
-from ilc.sim.poincare import fixed_point
+from ilc.sim.poincare import FixedPoint, fixed_point
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 __all__ = ["PARAMS", "VirtualConstraintPD", "five_link_gait_study", "ground_reaction"]
 
 SECTION = "five-link RABBIT"
-PARAMS: Dict[str, float] = {"slope": 0.0}  # flat ground; RABBIT's masses and lengths
+PARAMS: dict[str, float] = {"slope": 0.0}  # flat ground; RABBIT's masses and lengths
 STANCE_KNEE = 0.15  # k0 (rad): stance-knee flexion, also the swing knee's at the step's ends
 TORSO_ANGLE = -0.06  # rad: the torso's absolute angle (negative: leaning forward)
 LEG_SWEEP = 0.26  # alpha (rad): the virtual stance leg sweeps from +alpha to -alpha
@@ -105,8 +110,8 @@ class VirtualConstraintPD:
 
     def __init__(
         self,
-        model=five_link,
-        params: Optional[dict] = None,
+        model: WalkerModel = five_link,
+        params: dict | None = None,
         k0: float = STANCE_KNEE,
         torso: float = TORSO_ANGLE,
         alpha: float = LEG_SWEEP,
@@ -141,7 +146,7 @@ class VirtualConstraintPD:
         """The phase ``s`` (0 at the step's start, 1 at the nominal heel strike), unclipped."""
         return (q1 - self.q1_start) * self.ds_dq1
 
-    def bump(self, q1: float) -> Tuple[float, float, float]:
+    def bump(self, q1: float) -> tuple[float, float, float]:
         """``b`` and its first and second derivatives in ``q1`` (zero outside ``0 < s < 1``)."""
         s, p, c, ds = self.phase(q1), self.power, self.bump_scale, self.ds_dq1
         if not 0.0 < s < 1.0:
@@ -151,7 +156,7 @@ class VirtualConstraintPD:
         ddb = c * (p * (p - 1) * s ** (p - 2) - (p + 1) * p * s ** (p - 1)) * ds**2
         return b, db, ddb
 
-    def desired(self, q1: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def desired(self, q1: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``h(q1)``, ``h'(q1)``, ``h''(q1)``, each shape (4,), for ``(q2, q3, q4, q5)``."""
         k0, a = self.k0, self.bump_height
         b, db, ddb = self.bump(q1)
@@ -199,7 +204,7 @@ class VirtualConstraintPD:
         return np.r_[self.q1_start, h, dq1, dh * dq1]
 
 
-def ground_reaction(model, step: Step, params: dict) -> Tuple[np.ndarray, np.ndarray]:
+def ground_reaction(model: WalkerModel, step: Step, params: dict) -> tuple[np.ndarray, np.ndarray]:
     """The force of the ground on the stance foot over a recorded step, ``m (a_com - g)``.
 
     The centre of mass's acceleration is a central second difference of
@@ -251,7 +256,7 @@ def _distances(result: WalkResult, x_star: np.ndarray) -> np.ndarray:
     return np.array(d + [np.inf] * bool(result.fell))
 
 
-def five_link_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def five_link_gait_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """RABBIT's controlled gait on flat ground: fixed point, stability, torques, ground force.
 
     Parameters
@@ -263,57 +268,78 @@ def five_link_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     model, params, fig_dir = five_link, dict(PARAMS), Path(fig_dir)
+    run = _walk_the_gait(params, 6 if quick else 20)
+    t_force, force = ground_reaction(model, run.step, params)
+    weight = float(model.total_mass(**params)) * model.params(**params)["g"]
+    title = f"RABBIT, flat ground: {min(4, run.steps)} steps of the controlled gait"
+    last = WalkResult(run.gait.steps[-4:])
+    plots.stick_diagram(model, last, params, fig_dir / "fig_walkers_4_rabbit_stick.png", title)
+    title = "RABBIT: every joint, from the gait with its rates 5 % faster"
+    joint_phase_portraits(model, run.kicked, fig_dir / "fig_walkers_5_rabbit_joints.png", title)
+    _torque_figure(run.step, t_force, force, weight, fig_dir / "fig_walkers_6_rabbit_torques.png")
+    last = WalkResult(run.gait.steps[-(2 if quick else 3) :])
+    animate_walk(model, last, params, fig_dir / "anim_walkers_rabbit.gif", "RABBIT")
+    return _gait_records(run, params) + _walk_records(run, force, weight)
+
+
+@dataclass(frozen=True)
+class _Run:
+    """RABBIT's controller and gait, the walks from it and from a kicked start."""
+
+    ctrl: VirtualConstraintPD
+    fp: FixedPoint
+    gait: WalkResult  # ``steps`` steps from the fixed point, recorded
+    kick: np.ndarray  # the kicked start, shape (10,)
+    kicked: WalkResult  # ``steps`` steps from it, recorded
+    steps: int
+
+    @property
+    def step(self) -> Step:
+        """The periodic step, recorded."""
+        return self.gait.steps[0]
+
+
+def _walk_the_gait(params: dict, n: int) -> _Run:
+    """Settle from the crude guess, find the fixed point, and walk ``n`` steps from it and from
+    it with every rate 5 % faster."""
+    model = five_link
     ctrl = VirtualConstraintPD(model, params)
     law = ctrl.step_input()
     settle = walk(model, ctrl.guess(), SETTLE_STEPS, inputs=law, params=params)
     fp = fixed_point(model, settle.steps[-1].x_post, law, params, tol=1e-12)
-
-    n = 6 if quick else 20
     gait = walk(model, fp.state, n, inputs=law, params=params, options=RECORD)
     kick = fp.state * np.r_[np.ones(5), 1.05 * np.ones(5)]  # every rate 5 % faster
     kicked = walk(model, kick, n, inputs=law, params=params, options=RECORD)
-    step = gait.steps[0]  # the periodic step, recorded
+    return _Run(ctrl, fp, gait, kick, kicked, n)
+
+
+def _rec(quantity: str, value: Any, **checked: Any) -> Record:
+    return record(f"RABBIT: {quantity}", SECTION, None, value, **checked)
+
+
+def _gait_records(run: _Run, params: dict) -> list[Record]:
+    """The gait: residual, stability, period and step length, torques, controller Jacobian."""
+    model, ctrl, fp, step = five_link, run.ctrl, run.fp, run.step
     pre, start = step.x_pre[:5], fp.state[:5]
     foot_x = float(model.swing_foot(pre, **params)[0])
     hip = model.hip_position(pre, **params) - model.hip_position(start, **params)
     peak = np.max(np.abs(step.inputs), axis=0)
     jac_gap = ctrl.jacobian_error(step.x[np.array([1, 2, 3]) * len(step.x) // 4])
-    t_force, force = ground_reaction(model, step, params)
-    weight = float(model.total_mass(**params)) * model.params(**params)["g"]
-    friction = float(np.max(np.abs(force[:, 0] / force[:, 1])))
-    drift = float(np.max(_distances(gait, fp.state)))
-    dev0, devs = float(np.max(np.abs(kick - fp.state))), _distances(kicked, fp.state)
-    rate = float(devs[-1] / devs[-2]) if len(devs) > 1 else np.inf  # ~ the spectral radius
-    dq1_max = float(np.max(step.x[:, 5]))
-
-    title = f"RABBIT, flat ground: {min(4, n)} steps of the controlled gait"
-    last = WalkResult(gait.steps[-4:])
-    plots.stick_diagram(model, last, params, fig_dir / "fig_walkers_4_rabbit_stick.png", title)
-    title = "RABBIT: every joint, from the gait with its rates 5 % faster"
-    joint_phase_portraits(model, kicked, fig_dir / "fig_walkers_5_rabbit_joints.png", title)
-    _torque_figure(step, t_force, force, weight, fig_dir / "fig_walkers_6_rabbit_torques.png")
-    last = WalkResult(gait.steps[-(2 if quick else 3) :])
-    animate_walk(model, last, params, fig_dir / "anim_walkers_rabbit.gif", "RABBIT")
-
     mult, lead = np.abs(fp.multipliers), complex(np.round(fp.multipliers[0], 3)) + 0j
     nominal = -float(model.swing_foot(ctrl.guess()[:5], **params)[0])  # feet apart at s = 0
-
-    def rec(quantity: str, value, **checked) -> Dict:
-        return record(f"RABBIT: {quantity}", SECTION, None, value, **checked)
-
     return [
-        rec(
+        _rec(
             "fixed point residual",
             fp.residual,
             check=fp.residual <= 1e-10,
             what="Newton through the controlled step map converged: ||P(x) - x|| <= 1e-10",
             note=f"{SETTLE_STEPS} steps from a crude guess, then {fp.iterations} Newton iterations",
         ),
-        rec(
+        _rec(
             "spectral radius of the step map",
             round(fp.spectral_radius, 6),
             check=fp.stable,
@@ -323,7 +349,7 @@ def five_link_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
                 f"in modulus {mult[1]:.3f}; {int(np.sum(mult < 1e-10))} are below 1e-10"
             ),
         ),
-        rec(
+        _rec(
             "period (s) and step length (m)",
             [round(fp.period, 6), round(fp.step_length, 6)],
             check=(
@@ -341,28 +367,41 @@ def five_link_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
                 f"feet down at s = 0 and 1) is 2 r sin(alpha) = {nominal:.3f} m"
             ),
         ),
-        rec(
+        _rec(
             "peak |torque| per motor over the step (N m)",
             [round(float(v), 2) for v in peak],
             check=bool(np.all(peak < MOTOR_LIMIT)),
             what=f"every motor below {MOTOR_LIMIT:g} N m",
             note=", ".join(model.input_names) + " (fig_walkers_6)",
         ),
-        rec(
+        _rec(
             "controller du/dx against finite differences",
             jac_gap,
             check=jac_gap < 1e-6,
             what="the analytic 4 x 10 Jacobian vs central differences, at 3 states of the step",
             note="Newton's step-map Jacobian chains it through every 2 ms sample",
         ),
-        rec(
+    ]
+
+
+def _walk_records(run: _Run, force: np.ndarray, weight: float) -> list[Record]:
+    """The walks: from the gait, from the kicked start; the phase variable; the ground force
+    (``force``: tangential and normal, shape (samples, 2))."""
+    fp, gait, kick, n, step = run.fp, run.gait, run.kick, run.steps, run.step
+    friction = float(np.max(np.abs(force[:, 0] / force[:, 1])))
+    drift = float(np.max(_distances(gait, fp.state)))
+    dev0, devs = float(np.max(np.abs(kick - fp.state))), _distances(run.kicked, fp.state)
+    rate = float(devs[-1] / devs[-2]) if len(devs) > 1 else np.inf  # ~ the spectral radius
+    dq1_max = float(np.max(step.x[:, 5]))
+    return [
+        _rec(
             "steps walked from the fixed point",
             len(gait.steps),
             check=not gait.fell and len(gait.steps) == n and drift < 1e-8,
             what=f"all {n} steps, post-impact states within 1e-8 of the gait",
             note=f"largest drift {drift:.1e} (fig_walkers_4, anim_walkers_rabbit)",
         ),
-        rec(
+        _rec(
             "distance to the gait after a 5 % faster start, last step's ratio",
             [float(devs[-1]), round(rate, 4)],
             check=np.isfinite(devs[-1])
@@ -377,14 +416,14 @@ def five_link_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
                 f"after step {int(np.argmax(devs)) + 1} (fig_walkers_5)"
             ),
         ),
-        rec(
+        _rec(
             "phase variable rate dq1, largest over the step (rad/s)",
             round(dq1_max, 6),
             check=dq1_max < 0,
             what="q1 decreases throughout the step: a valid phase variable",
             note="the constraints h(q1) are followed forward in q1 only",
         ),
-        rec(
+        _rec(
             "stance-foot normal force over the step, min and max (N)",
             [round(float(force[:, 1].min()), 1), round(float(force[:, 1].max()), 1)],
             check=bool(np.all(force[:, 1] > 0)),

@@ -10,25 +10,24 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 from generated import kneed_walker
 from ilc import plots
 from ilc.core.differences import central_differences
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.plots.animation import animate_walk
 from ilc.plots.joints import joint_phase_portraits
 from ilc.sim.hybrid import SimulationOptions, WalkResult, walk
-from ilc.sim.poincare import fixed_point, step_map
+from ilc.sim.poincare import FixedPoint, fixed_point, step_map
 
 KNEED_SLOPE = -0.0504  # rad, Hsu Chen (2007)
 SECTION = "kneed walker"
 RECORD = SimulationOptions(record_trajectory=True)
 
 
-def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def kneed_gait_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """The passive kneed gait at ``slope = -0.0504``: fixed point, events, energy, stability.
 
     Parameters
@@ -40,24 +39,29 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     params = {"slope": KNEED_SLOPE}
-    model = kneed_walker
-    fp = fixed_point(model, np.array(model.default_state), params=params)
-    step = fp.step
-    knee, heel = step.events
-    full = model.params(**params)
-    m_total = full["m_h"] + 2 * (full["m_t"] + full["m_s"])
-    gain = m_total * full["g"] * math.sin(abs(KNEED_SLOPE)) * step.step_length
-    lost = knee.energy_lost + heel.energy_lost
-    leg = full["a1"] + full["b1"] + full["a2"] + full["b2"]
-    chord = 2 * leg * math.sin(abs(heel.x_pre[0]))
-    fd = central_differences(lambda x: step_map(model, x, params=params), fp.state)
-    fd_gap = float(np.max(np.abs(fd - fp.jacobian)))
-
+    fp = fixed_point(kneed_walker, np.array(kneed_walker.default_state), params=params)
     steps = 6 if quick else 12
+    gait = _kicked_walk(fp, params, steps, fig_dir)
+    return _gait_records(fp, params) + [
+        record(
+            "kneed walker: steps walked from a kicked start",
+            SECTION,
+            None,
+            len(gait.steps),
+            check=not gait.fell and len(gait.steps) == steps,
+            what=f"all {steps} steps from the gait with dq1, dq2 kicked by 0.03 rad/s",
+            note="the walk settles back onto the gait (fig_walkers_1)",
+        ),
+    ]
+
+
+def _kicked_walk(fp: FixedPoint, params: dict, steps: int, fig_dir: Path) -> WalkResult:
+    """``steps`` steps from the gait with a small kick (it settles), and its figures."""
+    model = kneed_walker
     start = fp.state + np.array([0.0, 0.0, 0.0, 0.03, -0.03, 0.0])  # a small kick: it settles
     gait = walk(model, start, steps, params=params, options=RECORD)
     plots.stick_diagram(
@@ -83,6 +87,23 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
         fig_dir / "anim_walkers_kneed.gif",
         "passive kneed walker",
     )
+    return gait
+
+
+def _gait_records(fp: FixedPoint, params: dict) -> list[Record]:
+    """The fixed point: residual, state, timing, step length, energy, stability and Jacobian."""
+    model = kneed_walker
+    step = fp.step
+    knee, heel = step.events
+    full = model.params(**params)
+    m_total = full["m_h"] + 2 * (full["m_t"] + full["m_s"])
+    gain = m_total * full["g"] * math.sin(abs(KNEED_SLOPE)) * step.step_length
+    lost = knee.energy_lost + heel.energy_lost
+    leg = full["a1"] + full["b1"] + full["a2"] + full["b2"]
+    chord = 2 * leg * math.sin(abs(heel.x_pre[0]))
+    fd = central_differences(lambda x: step_map(model, x, params=params), fp.state)
+    fd_gap = float(np.max(np.abs(fd - fp.jacobian)))
+
     hsu_chen = "Hsu Chen (2007) starts from q1 = 0.1877 rad from the vertical (0.2381 here)"
     return [
         record(
@@ -150,14 +171,5 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             check=fd_gap < 1e-6,
             what="saltation at the knee strike and the heel strike, vs central differences",
             note="the largest entry of the difference, over the 6 x 6 Jacobian",
-        ),
-        record(
-            "kneed walker: steps walked from a kicked start",
-            SECTION,
-            None,
-            len(gait.steps),
-            check=not gait.fell and len(gait.steps) == steps,
-            what=f"all {steps} steps from the gait with dq1, dq2 kicked by 0.03 rad/s",
-            note="the walk settles back onto the gait (fig_walkers_1)",
         ),
     ]
