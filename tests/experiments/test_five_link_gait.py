@@ -7,12 +7,8 @@ import pytest
 
 from generated import five_link
 from ilc.experiments.walkers.captions import CAPTIONS
-from ilc.experiments.walkers.five_link import (
-    PARAMS,
-    VirtualConstraintPD,
-    five_link_gait_study,
-    ground_reaction,
-)
+from ilc.experiments.walkers.five_link import PARAMS, five_link_gait_study, ground_reaction
+from ilc.experiments.walkers.virtual_constraints import VirtualConstraintPD
 
 FIGURES = (
     "fig_walkers_4_rabbit_stick",

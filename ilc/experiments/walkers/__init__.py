@@ -4,8 +4,8 @@ The passive kneed walker (McGeer 1990; masses and lengths of Hsu Chen 2007) is a
 phases: the swing knee swings free until it straightens and locks (knee strike), then the legs
 are straight until the heel strike (:mod:`.kneed`). The five-link RABBIT has no passive gait;
 under a virtual-constraint PD controller it walks on flat ground, and Newton finds its
-periodic gait with the controller in the loop (:mod:`.five_link`). The captions are in
-:mod:`.captions`.
+periodic gait with the controller in the loop (:mod:`.five_link`; the controller is in
+:mod:`.virtual_constraints`). The captions are in :mod:`.captions`.
 """
 
 from __future__ import annotations
