@@ -16,6 +16,7 @@ import socket
 import stat
 from collections.abc import Iterator
 from pathlib import Path
+from typing import TextIO
 
 from ilc.core.paths import output_dir
 from ilc.errors import OutputPathError
@@ -52,7 +53,7 @@ def os_error(exc: OSError, out: Path) -> OutputPathError:
 # --- which folders may be replaced -------------------------------------------------------
 
 
-def check_target(out_dir) -> Path:
+def check_target(out_dir: str | os.PathLike | None) -> Path:
     """The resolved report folder, after every check that needs no lock; nothing is created."""
     if out_dir is None or not str(out_dir).strip():
         output_dir(out_dir, "report folder")  # raises: an empty path
@@ -197,14 +198,14 @@ def locked(target: Path) -> Iterator[None]:
         os.close(fd)
 
 
-def _stat_or_none(path: Path):
+def _stat_or_none(path: Path) -> os.stat_result | None:
     try:
         return os.stat(path)
     except FileNotFoundError:
         return None
 
 
-def remove_stale(out: Path, stream) -> None:
+def remove_stale(out: Path, stream: TextIO) -> None:
     """Remove ``.DIR.tmp-*`` and ``.DIR.old-*`` left by killed runs (call locked)."""
     pattern = re.compile(rf"\.{re.escape(out.name)}\.(tmp-.+|old-(\d+)-.+)\Z")
     for p in out.parent.iterdir():

@@ -22,7 +22,7 @@ def sections() -> list[Experiment]:
 
 
 def section_records(records: Sequence[Record], name: str) -> list[Record]:
-    """The records of one experiment (``"chapter3"``, ...), in order."""
+    """The records of the experiment ``name``, in order."""
     return [r for r in records if r.experiment == name]
 
 

@@ -3,6 +3,7 @@
 import dataclasses
 import io
 import json
+import subprocess
 import sys
 import textwrap
 
@@ -142,3 +143,17 @@ def test_an_old_record_without_status_or_check_is_read():
     old = Record.from_json({"quantity": "q", "section": "3.1", "thesis": None, "ok": False})
     assert old.status is None and old.check is None and old.failed and old.note == ""
     assert report.status_of(old) == "observed"
+
+
+def test_discovery_imports_the_declarations_only():
+    code = (
+        "import sys\n"
+        "from ilc.experiments import registry\n"
+        "registry.experiments()\n"
+        "studies = [m for m in sys.modules if m.startswith('ilc.experiments.')\n"
+        "           and m.rsplit('.', 1)[-1] not in ('captions', 'records', 'registry')\n"
+        "           and m.count('.') > 2]\n"
+        "print(studies)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout  # the studies load when they run

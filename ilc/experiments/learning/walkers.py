@@ -30,6 +30,7 @@ from ilc.experiments.records import Record, record
 from ilc.plots.learning import convergence_with_rates, feedback_share
 from ilc.walker.job import run as walk_learn
 from ilc.walker.learn_setup import LearnChoices, LearnSetup, prepare
+from ilc.walker.result import WalkLearnResult
 
 __all__ = ["WALKERS", "walkers_learning_study", "mass_mismatch_study"]
 
@@ -110,7 +111,10 @@ def feedforward_only_rate(name: str, setup) -> float:
     return design_law("norm-optimal", [step]).worst_rate
 
 
-def _walker_records(name, setup, res, steps, choices) -> list[Record]:
+def _walker_records(
+    name: str, setup: LearnSetup, res: WalkLearnResult, steps: int, choices: LearnChoices
+) -> list[Record]:
+    """What one walker's learning run shows: it walks, its error falls, the feedback, the cost."""
     open_loop = float(np.max(np.abs(setup.reference.multipliers)))
     alone = feedforward_only_rate(name, setup)
     reduction = res.state_error_reduction
@@ -149,34 +153,7 @@ def _walker_records(name, setup, res, steps, choices) -> list[Record]:
             note="the gait is unstable open loop" if open_loop > 1 else "the gait is stable",
         ),
     ]
-    if choices.fade is None:
-        removed = 1.0 - res.feedback_share / max(res.initial_feedback_share, 1e-300)
-        out.append(
-            record(
-                f"{name}: feedback effort removed by learning (share of the torque, first 10 "
-                "steps -> last 10)",
-                SECTION,
-                None,
-                [res.initial_feedback_share, res.feedback_share],
-                check=removed >= 0.999,
-                what="learning removes at least 99.9 % of the feedback's share of the torque",
-                note="without feedback neither the gait nor learning alone is stable (the "
-                "row above), so the LQR feedback is kept and learning takes over its effort",
-            )
-        )
-    else:
-        out.append(
-            record(
-                f"{name}: feedback share of the torque in the last 10 steps",
-                SECTION,
-                None,
-                res.feedback_share,
-                check=res.feedback_share < 1e-3,
-                what="the feedback ends below 1e-3 of the torque",
-                note=f"from zero feedforward; LQR faded over steps {choices.fade[0]}-"
-                f"{sum(choices.fade)}; first 10 steps {res.initial_feedback_share:.3f}",
-            )
-        )
+    out.append(_feedback_record(name, res, choices))
     out.append(
         record(
             f"{name}: cost of transport, learned gait vs its reference",
@@ -191,6 +168,34 @@ def _walker_records(name, setup, res, steps, choices) -> list[Record]:
         )
     )
     return out
+
+
+def _feedback_record(name: str, res: WalkLearnResult, choices: LearnChoices) -> Record:
+    """The feedback's share of the torque: removed by learning (kept LQR) or faded to nothing."""
+    if choices.fade is None:
+        removed = 1.0 - res.feedback_share / max(res.initial_feedback_share, 1e-300)
+        return record(
+            f"{name}: feedback effort removed by learning (share of the torque, first 10 "
+            "steps -> last 10)",
+            SECTION,
+            None,
+            [res.initial_feedback_share, res.feedback_share],
+            check=removed >= 0.999,
+            what="learning removes at least 99.9 % of the feedback's share of the torque",
+            note="without feedback neither the gait nor learning alone is stable (the "
+            "row above), so the LQR feedback is kept and learning takes over its effort",
+        )
+    else:
+        return record(
+            f"{name}: feedback share of the torque in the last 10 steps",
+            SECTION,
+            None,
+            res.feedback_share,
+            check=res.feedback_share < 1e-3,
+            what="the feedback ends below 1e-3 of the torque",
+            note=f"from zero feedforward; LQR faded over steps {choices.fade[0]}-"
+            f"{sum(choices.fade)}; first 10 steps {res.initial_feedback_share:.3f}",
+        )
 
 
 def mass_mismatch_study(fig_dir: Path, quick: bool = False) -> list[Record]:

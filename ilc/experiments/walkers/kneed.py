@@ -101,8 +101,6 @@ def _gait_records(fp: FixedPoint, params: dict) -> list[Record]:
     lost = knee.energy_lost + heel.energy_lost
     leg = full["a1"] + full["b1"] + full["a2"] + full["b2"]
     chord = 2 * leg * math.sin(abs(heel.x_pre[0]))
-    fd = central_differences(lambda x: step_map(model, x, params=params), fp.state)
-    fd_gap = float(np.max(np.abs(fd - fp.jacobian)))
 
     hsu_chen = "Hsu Chen (2007) starts from q1 = 0.1877 rad from the vertical (0.2381 here)"
     return [
@@ -163,13 +161,20 @@ def _gait_records(fp: FixedPoint, params: dict) -> list[Record]:
             what="the passive gait is stable: every multiplier inside the unit circle",
             note="three multipliers are zero: the impact surface, and the released knee",
         ),
-        record(
-            "kneed walker: step-map Jacobian against finite differences",
-            SECTION,
-            None,
-            fd_gap,
-            check=fd_gap < 1e-6,
-            what="saltation at the knee strike and the heel strike, vs central differences",
-            note="the largest entry of the difference, over the 6 x 6 Jacobian",
-        ),
+        _jacobian_record(fp, params),
     ]
+
+
+def _jacobian_record(fp: FixedPoint, params: dict) -> Record:
+    """The step map's Jacobian (saltation at both impacts) against central differences."""
+    fd = central_differences(lambda x: step_map(kneed_walker, x, params=params), fp.state)
+    fd_gap = float(np.max(np.abs(fd - fp.jacobian)))
+    return record(
+        "kneed walker: step-map Jacobian against finite differences",
+        SECTION,
+        None,
+        fd_gap,
+        check=fd_gap < 1e-6,
+        what="saltation at the knee strike and the heel strike, vs central differences",
+        note="the largest entry of the difference, over the 6 x 6 Jacobian",
+    )
