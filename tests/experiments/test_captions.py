@@ -18,7 +18,7 @@ def test_a_quick_run_writes_only_captioned_figures(tmp_path, chapter):
     stems = _written_stems(tmp_path)
     assert stems, f"{chapter} wrote no figures"
     missing = sorted(stems - set(CAPTIONS))
-    assert not missing, f"figures without a caption in ilc/experiments/{chapter}/captions.py: {missing}"
+    assert not missing, f"figures without a caption in {chapter}/captions.py: {missing}"
     animation = ANIMATIONS.get(chapter)
     if animation:
         assert animation in stems
