@@ -1,43 +1,33 @@
-"""Beyond the thesis: walkers with knees, through the same pipeline (its "kneed robot model").
+"""Beyond the thesis: the passive kneed walker (McGeer 1990; masses and lengths of Hsu Chen 2007).
 
-The passive kneed walker (McGeer 1990; masses and lengths of Hsu Chen 2007) is a cycle of two
-phases: the swing knee swings free until it straightens and locks (knee strike), then the legs
-are straight until the heel strike. Its gait is found by Newton from the declared initial
-state, checked against its own invariants (the impacts take exactly what gravity gives) and
-against finite differences of the step map. The five-link RABBIT has no passive gait; under
-a virtual-constraint PD controller it walks on flat ground, and Newton finds its periodic gait
-with the controller in the loop (:mod:`ilc.experiments.five_link_gait`): stable, with
-moderate torques and the stance foot pressed on the ground throughout the step.
-
-Each study takes ``(fig_dir, quick)``, writes its figures and returns its records.
+It is a cycle of two phases: the swing knee swings free until it straightens and locks (knee
+strike), then the legs are straight until the heel strike. Its gait is found by Newton from the
+declared initial state, checked against its own invariants (the impacts take exactly what
+gravity gives) and against finite differences of the step map.
 """
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 from generated import kneed_walker
 from ilc import plots
 from ilc.core.differences import central_differences
-from ilc.experiments.five_link_gait import five_link_gait_study
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.plots.animation import animate_walk
 from ilc.plots.joints import joint_phase_portraits
 from ilc.sim.hybrid import SimulationOptions, WalkResult, walk
-from ilc.sim.poincare import fixed_point, step_map
-
-__all__ = ["KNEED_SLOPE", "STUDIES", "kneed_gait_study", "run"]
+from ilc.sim.poincare import FixedPoint, fixed_point, step_map
 
 KNEED_SLOPE = -0.0504  # rad, Hsu Chen (2007)
 SECTION = "kneed walker"
 RECORD = SimulationOptions(record_trajectory=True)
 
 
-def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def kneed_gait_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """The passive kneed gait at ``slope = -0.0504``: fixed point, events, energy, stability.
 
     Parameters
@@ -49,24 +39,29 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     params = {"slope": KNEED_SLOPE}
-    model = kneed_walker
-    fp = fixed_point(model, np.array(model.default_state), params=params)
-    step = fp.step
-    knee, heel = step.events
-    full = model.params(**params)
-    m_total = full["m_h"] + 2 * (full["m_t"] + full["m_s"])
-    gain = m_total * full["g"] * math.sin(abs(KNEED_SLOPE)) * step.step_length
-    lost = knee.energy_lost + heel.energy_lost
-    leg = full["a1"] + full["b1"] + full["a2"] + full["b2"]
-    chord = 2 * leg * math.sin(abs(heel.x_pre[0]))
-    fd = central_differences(lambda x: step_map(model, x, params=params), fp.state)
-    fd_gap = float(np.max(np.abs(fd - fp.jacobian)))
-
+    fp = fixed_point(kneed_walker, np.array(kneed_walker.default_state), params=params)
     steps = 6 if quick else 12
+    gait = _kicked_walk(fp, params, steps, fig_dir)
+    return _gait_records(fp, params) + [
+        record(
+            "kneed walker: steps walked from a kicked start",
+            SECTION,
+            None,
+            len(gait.steps),
+            check=not gait.fell and len(gait.steps) == steps,
+            what=f"all {steps} steps from the gait with dq1, dq2 kicked by 0.03 rad/s",
+            note="the walk settles back onto the gait (fig_walkers_1)",
+        ),
+    ]
+
+
+def _kicked_walk(fp: FixedPoint, params: dict, steps: int, fig_dir: Path) -> WalkResult:
+    """``steps`` steps from the gait with a small kick (it settles), and its figures."""
+    model = kneed_walker
     start = fp.state + np.array([0.0, 0.0, 0.0, 0.03, -0.03, 0.0])  # a small kick: it settles
     gait = walk(model, start, steps, params=params, options=RECORD)
     plots.stick_diagram(
@@ -92,6 +87,21 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
         fig_dir / "anim_walkers_kneed.gif",
         "passive kneed walker",
     )
+    return gait
+
+
+def _gait_records(fp: FixedPoint, params: dict) -> list[Record]:
+    """The fixed point: residual, state, timing, step length, energy, stability and Jacobian."""
+    model = kneed_walker
+    step = fp.step
+    knee, heel = step.events
+    full = model.params(**params)
+    m_total = full["m_h"] + 2 * (full["m_t"] + full["m_s"])
+    gain = m_total * full["g"] * math.sin(abs(KNEED_SLOPE)) * step.step_length
+    lost = knee.energy_lost + heel.energy_lost
+    leg = full["a1"] + full["b1"] + full["a2"] + full["b2"]
+    chord = 2 * leg * math.sin(abs(heel.x_pre[0]))
+
     hsu_chen = "Hsu Chen (2007) starts from q1 = 0.1877 rad from the vertical (0.2381 here)"
     return [
         record(
@@ -151,33 +161,20 @@ def kneed_gait_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
             what="the passive gait is stable: every multiplier inside the unit circle",
             note="three multipliers are zero: the impact surface, and the released knee",
         ),
-        record(
-            "kneed walker: step-map Jacobian against finite differences",
-            SECTION,
-            None,
-            fd_gap,
-            check=fd_gap < 1e-6,
-            what="saltation at the knee strike and the heel strike, vs central differences",
-            note="the largest entry of the difference, over the 6 x 6 Jacobian",
-        ),
-        record(
-            "kneed walker: steps walked from a kicked start",
-            SECTION,
-            None,
-            len(gait.steps),
-            check=not gait.fell and len(gait.steps) == steps,
-            what=f"all {steps} steps from the gait with dq1, dq2 kicked by 0.03 rad/s",
-            note="the walk settles back onto the gait (fig_walkers_1)",
-        ),
+        _jacobian_record(fp, params),
     ]
 
 
-STUDIES = (kneed_gait_study, five_link_gait_study)
-
-
-def run(fig_dir: Path, quick: bool = False) -> List[Dict]:
-    """Run every study of this section; returns the records."""
-    records: List[Dict] = []
-    for study in STUDIES:
-        records += study(Path(fig_dir), quick)
-    return records
+def _jacobian_record(fp: FixedPoint, params: dict) -> Record:
+    """The step map's Jacobian (saltation at both impacts) against central differences."""
+    fd = central_differences(lambda x: step_map(kneed_walker, x, params=params), fp.state)
+    fd_gap = float(np.max(np.abs(fd - fp.jacobian)))
+    return record(
+        "kneed walker: step-map Jacobian against finite differences",
+        SECTION,
+        None,
+        fd_gap,
+        check=fd_gap < 1e-6,
+        what="saltation at the knee strike and the heel strike, vs central differences",
+        note="the largest entry of the difference, over the 6 x 6 Jacobian",
+    )

@@ -1,19 +1,20 @@
-"""Thesis chapter 5: cyclic (no-reset) D- and PD-ILC on the damped pendulum (section 5.5).
+"""Thesis chapter 5, section 5.5: the three cyclic (no-reset) cases on the damped pendulum.
 
-Each study function takes ``(fig_dir, quick)``, writes its figures into ``fig_dir`` and returns
-its result records; :func:`run` runs :data:`STUDIES` in order.
+D-ILC keeps an eigenvalue exactly 1 with the eigenvector of Theorem 5.1, so a constant offset
+remains (case 1); PD-ILC moves every eigenvalue inside the unit circle (cases 2 and 3). Each
+study takes ``(fig_dir, quick)``, writes its figures and returns its records.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
 from ilc import plots
-from ilc.experiments.chapter5_figures import cyclic_d_figures, evolution_figures, rms_figure
-from ilc.experiments.records import record
+from ilc.experiments.chapter5.figures import cyclic_d_figures, evolution_figures, rms_figure
+from ilc.experiments.records import Record, record
 from ilc.learn import analysis
 from ilc.learn.laws import PD, D
 from ilc.learn.operators import input_error_operator, theorem_5_1_eigenvector
@@ -67,7 +68,7 @@ class _CyclicCase(NamedTuple):
     name: str
     rep: analysis.SpectralReport
     hist: LearningHistory
-    records: List[Dict]  # the eigenvalue records
+    records: list[Record]  # the eigenvalue records
 
 
 def _learn_case(fig_dir: Path, idx: int, quick: bool) -> _CyclicCase:
@@ -112,7 +113,7 @@ def _learn_case(fig_dir: Path, idx: int, quick: bool) -> _CyclicCase:
     return _CyclicCase(idx, name, rep, hist, out)
 
 
-def _final_rms_records(case: _CyclicCase, quick: bool) -> List[Dict]:
+def _final_rms_records(case: _CyclicCase, quick: bool) -> list[Record]:
     """Final RMS initial-state and input errors of a converging case, against the thesis."""
     final = (float(case.hist.rms_initial_state_error[-1]), float(case.hist.rms_input_error[-1]))
     tol = 1e-3 if quick else 1e-12  # quick: a quarter of the swings
@@ -128,7 +129,9 @@ def _final_rms_records(case: _CyclicCase, quick: bool) -> List[Dict]:
             + (" (quick run: a quarter of the swings)" if quick else ": machine precision"),
             note="machine-precision level in a full run; the digits depend on the reference",
         )
-        for what, th, ours in zip(("initial state", "input"), CASES[case.idx - 1][3], final)
+        for what, th, ours in zip(
+            ("initial state", "input"), CASES[case.idx - 1][3], final, strict=True
+        )
     ]
 
 
@@ -143,7 +146,7 @@ def _rms_figure(fig_dir: Path, case: _CyclicCase) -> None:
     rms_figure(fig_dir, case.hist, case.idx, case.name)
 
 
-def cyclic_d_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def cyclic_d_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Case 1, cyclic D-ILC, sections 5.1 and 5.5.1 (eq. 5.35, figs 5.1-5.7).
 
     The eigenvalue 1 of the cyclic operator with the eigenvector of eq. 5.35 and Theorem 5.1:
@@ -158,7 +161,7 @@ def cyclic_d_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     case = _learn_case(fig_dir, 1, quick)
@@ -224,7 +227,7 @@ def cyclic_d_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     return out
 
 
-def cyclic_pd_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def cyclic_pd_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Case 2, cyclic PD-ILC with Kp = Kd, section 5.5.2 (figs 5.9-5.13).
 
     The spectral radius below 1 and the final RMS errors at machine precision.
@@ -238,7 +241,7 @@ def cyclic_pd_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     case = _learn_case(fig_dir, 2, quick)
@@ -248,7 +251,7 @@ def cyclic_pd_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     return out
 
 
-def cyclic_pd_small_kp_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def cyclic_pd_small_kp_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Case 3, cyclic PD-ILC with Kp << Kd, section 5.5.3 (eq. 5.37, figs 5.14-5.18).
 
     The two largest eigenvalues, the final RMS errors and the dominant eigenvector of eq. 5.37.
@@ -262,7 +265,7 @@ def cyclic_pd_small_kp_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
 
     Returns
     -------
-    list of dict
+    list of Record
         The result records (see :func:`ilc.experiments.records.record`).
     """
     case = _learn_case(fig_dir, 3, quick)
@@ -284,69 +287,3 @@ def cyclic_pd_small_kp_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     )
     _rms_figure(fig_dir, case)
     return out
-
-
-def stability_map_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
-    """Stability region of cyclic PD-ILC over (Kp, Kd) = (a, b) x [1, 1], section 5.6 (fig. 5.21).
-
-    Parameters
-    ----------
-    fig_dir : Path
-        Directory for the figures.
-    quick : bool
-        A 21 x 21 grid instead of 41 x 41.
-
-    Returns
-    -------
-    list of dict
-        The result records (see :func:`ilc.experiments.records.record`).
-    """
-    plant = pendulum("thesis")
-    n = 21 if quick else 41
-    kp_s, kd_s = np.linspace(0, 2.0, n), np.linspace(0.02, 2.0, n)
-    radius = analysis.stability_map(
-        lambda a, b: input_error_operator(plant, PD([a, a], [b, b]), M, cyclic=True), kp_s, kd_s
-    )
-    plots.heat_map(
-        kp_s,
-        kd_s,
-        radius,
-        fig_dir / "fig_5_21_stability_map.png",
-        "Fig. 5.21: spectral radius of cyclic PD-ILC (white: 1)",
-        "Kp scale a (Kp = a x [1, 1])",
-        "Kd scale b (Kd = b x [1, 1])",
-    )
-    stable = float(np.mean(radius < 1.0))
-    return [
-        record(
-            "stability map: fraction of the (Kp, Kd) grid with spectral radius < 1",
-            "5.6",
-            None,
-            round(stable, 3),
-            check=0.0 < stable < 1.0,
-            what="some but not all of the grid has spectral radius < 1",
-            note="a bounded stable sector, as in fig. 5.21",
-        )
-    ]
-
-
-STUDIES = (cyclic_d_study, cyclic_pd_study, cyclic_pd_small_kp_study, stability_map_study)
-
-
-def run(fig_dir, quick: bool = False) -> List[Dict]:
-    """Run every chapter 5 study in :data:`STUDIES` order.
-
-    Parameters
-    ----------
-    fig_dir : str or Path
-        Directory for the figures (must exist).
-    quick : bool
-        Fewer swings and a coarser stability map, for tests.
-
-    Returns
-    -------
-    list of dict
-        The records of all studies, concatenated in order.
-    """
-    fig_dir = Path(fig_dir)
-    return [r for study in STUDIES for r in study(fig_dir, quick)]

@@ -22,17 +22,17 @@ from __future__ import annotations
 
 from dataclasses import replace
 from pathlib import Path
-from typing import Dict, List
 
 import numpy as np
 
 import generated
-from ilc.experiments.records import record
+from ilc.experiments.records import Record, record
 from ilc.plots.learning import convergence_with_rates, feedback_share
 from ilc.walker.job import run as walk_learn
-from ilc.walker.learn_setup import LearnChoices, prepare
+from ilc.walker.learn_setup import LearnChoices, LearnSetup, prepare
+from ilc.walker.result import WalkLearnResult
 
-__all__ = ["STUDIES", "WALKERS", "walkers_learning_study", "mass_mismatch_study"]
+__all__ = ["WALKERS", "walkers_learning_study", "mass_mismatch_study"]
 
 SECTION = "learning to walk"
 WALKERS = {  # name: (choices, steps, quick steps)
@@ -62,17 +62,17 @@ WALKERS = {  # name: (choices, steps, quick steps)
 }
 MASS_ERRORS = (-0.15, 0.15)
 QUICK_MASS_STEPS = 300
-_SETUPS: Dict[str, object] = {}
+_SETUPS: dict[str, LearnSetup] = {}
 
 
-def setup_of(name: str):
+def setup_of(name: str) -> LearnSetup:
     """The walker's prepared run (reference, feedback, law), computed once per process."""
     if name not in _SETUPS:
         _SETUPS[name] = prepare(generated.get(name), WALKERS[name][0])
     return _SETUPS[name]
 
 
-def walkers_learning_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def walkers_learning_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """RABBIT and the kneed walker learn their optimised gaits (see the module docstring)."""
     runs, shares, predicted, records = {}, {}, {}, []
     for name, (choices, steps, quick_steps) in WALKERS.items():
@@ -111,7 +111,10 @@ def feedforward_only_rate(name: str, setup) -> float:
     return design_law("norm-optimal", [step]).worst_rate
 
 
-def _walker_records(name, setup, res, steps, choices) -> List[Dict]:
+def _walker_records(
+    name: str, setup: LearnSetup, res: WalkLearnResult, steps: int, choices: LearnChoices
+) -> list[Record]:
+    """What one walker's learning run shows: it walks, its error falls, the feedback, the cost."""
     open_loop = float(np.max(np.abs(setup.reference.multipliers)))
     alone = feedforward_only_rate(name, setup)
     reduction = res.state_error_reduction
@@ -150,34 +153,7 @@ def _walker_records(name, setup, res, steps, choices) -> List[Dict]:
             note="the gait is unstable open loop" if open_loop > 1 else "the gait is stable",
         ),
     ]
-    if choices.fade is None:
-        removed = 1.0 - res.feedback_share / max(res.initial_feedback_share, 1e-300)
-        out.append(
-            record(
-                f"{name}: feedback effort removed by learning (share of the torque, first 10 "
-                "steps -> last 10)",
-                SECTION,
-                None,
-                [res.initial_feedback_share, res.feedback_share],
-                check=removed >= 0.999,
-                what="learning removes at least 99.9 % of the feedback's share of the torque",
-                note="without feedback neither the gait nor learning alone is stable (the "
-                "row above), so the LQR feedback is kept and learning takes over its effort",
-            )
-        )
-    else:
-        out.append(
-            record(
-                f"{name}: feedback share of the torque in the last 10 steps",
-                SECTION,
-                None,
-                res.feedback_share,
-                check=res.feedback_share < 1e-3,
-                what="the feedback ends below 1e-3 of the torque",
-                note=f"from zero feedforward; LQR faded over steps {choices.fade[0]}-"
-                f"{sum(choices.fade)}; first 10 steps {res.initial_feedback_share:.3f}",
-            )
-        )
+    out.append(_feedback_record(name, res, choices))
     out.append(
         record(
             f"{name}: cost of transport, learned gait vs its reference",
@@ -194,14 +170,42 @@ def _walker_records(name, setup, res, steps, choices) -> List[Dict]:
     return out
 
 
-def mass_mismatch_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
+def _feedback_record(name: str, res: WalkLearnResult, choices: LearnChoices) -> Record:
+    """The feedback's share of the torque: removed by learning (kept LQR) or faded to nothing."""
+    if choices.fade is None:
+        removed = 1.0 - res.feedback_share / max(res.initial_feedback_share, 1e-300)
+        return record(
+            f"{name}: feedback effort removed by learning (share of the torque, first 10 "
+            "steps -> last 10)",
+            SECTION,
+            None,
+            [res.initial_feedback_share, res.feedback_share],
+            check=removed >= 0.999,
+            what="learning removes at least 99.9 % of the feedback's share of the torque",
+            note="without feedback neither the gait nor learning alone is stable (the "
+            "row above), so the LQR feedback is kept and learning takes over its effort",
+        )
+    else:
+        return record(
+            f"{name}: feedback share of the torque in the last 10 steps",
+            SECTION,
+            None,
+            res.feedback_share,
+            check=res.feedback_share < 1e-3,
+            what="the feedback ends below 1e-3 of the torque",
+            note=f"from zero feedforward; LQR faded over steps {choices.fade[0]}-"
+            f"{sum(choices.fade)}; first 10 steps {res.initial_feedback_share:.3f}",
+        )
+
+
+def mass_mismatch_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Every walker learns with its masses (and inertias) 15 % above and below the model."""
     records = []
     cg = generated.get("compass_gait")
     for error in MASS_ERRORS:
         res = walk_learn(cg, "pd", 600 if quick else 1000, continuation_steps=300, mass_error=error)
         records.append(_mass_record("compass_gait (chapter 6's law)", error, res))
-    for name, (choices, steps, quick_steps) in WALKERS.items():
+    for name, (choices, steps, _quick_steps) in WALKERS.items():
         model, setup = generated.get(name), setup_of(name)
         if choices.fade is not None:  # and with the feedback kept, where it cannot fade
             kept = replace(choices, fade=None)
@@ -229,7 +233,7 @@ def mass_mismatch_study(fig_dir: Path, quick: bool = False) -> List[Dict]:
     return records
 
 
-def _mass_record(name: str, error: float, res) -> Dict:
+def _mass_record(name: str, error: float, res) -> Record:
     rms = res.rms_state_error
     if res.fell or res.diverged:
         where = f"stops: {res.message}"
@@ -252,6 +256,3 @@ def _mass_record(name: str, error: float, res) -> Dict:
 def _worst_over_masses(res) -> str:
     worst = res.predicted_rates.get("worst_over_masses", res.learning_spectral_radius)
     return "none: every variant falls" if worst is None else f"{worst:.4f}"
-
-
-STUDIES = (walkers_learning_study, mass_mismatch_study)
