@@ -288,12 +288,12 @@ def _walk_learn_figures(out, model: WalkerModel, result, plot_dir, params):
         return None
     if not result.steps_completed:
         return "--plot-dir: no learning step completed, nothing to draw"
-    from ilc.experiments import chapter6
-    from ilc.experiments.learning_figures import walker_learning_figures
+    from ilc.experiments.chapter6.figures import plot_walk_learn
+    from ilc.experiments.learning.figures import walker_learning_figures
 
     def figures():
         if model.learning.impulse_learning:  # chapter 6's figures (both methods)
-            return chapter6.plot_walk_learn(result, plot_dir)
+            return plot_walk_learn(result, plot_dir)
         return walker_learning_figures(model, result, plot_dir, params)
 
     return _write_figures(out, figures)

@@ -15,13 +15,13 @@ from conftest import ROOT, model
 from ilc.errors import InputError, MemoryBudgetError, OutputPathError
 from ilc.walker import checkpoint as ckpt
 from ilc.walker import history_file
-from ilc.walker.run import impulse as impulse_job
-from ilc.walker.run import pd as pd_job
 from ilc.walker import job as WL
 from ilc.walker import pd_ilc as PD
 from ilc.walker.learning_operator import design_gains
 from ilc.walker.pd_ilc import history_width
 from ilc.walker.reference import make_reference
+from ilc.walker.run import impulse as impulse_job
+from ilc.walker.run import pd as pd_job
 
 cg = model("compass_gait")
 

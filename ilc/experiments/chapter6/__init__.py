@@ -18,22 +18,17 @@ its figures:
     feedback.
 
 The studies after the first share a :class:`.gains.Setup` (reference gait, both gain sets, run
-lengths), made once by :func:`.gains.prepare`. The figures are drawn in :mod:`.figures`
-(:func:`plot_walk_learn`, the figures of ``ilc walk-learn``, is also reachable from here); the
-captions are in :mod:`.captions`.
+lengths), made once by :func:`.gains.prepare`. The figures are drawn in :mod:`.figures` (also those
+of ``ilc walk-learn`` for chapter 6's walker); the captions are in :mod:`.captions`.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from ilc.experiments.chapter6.captions import CAPTIONS
 from ilc.experiments.records import Record
 from ilc.experiments.registry import Experiment
-
-if TYPE_CHECKING:
-    from ilc.walker.result import WalkLearnResult
 
 EXPERIMENT = Experiment(
     name="chapter6",
@@ -82,11 +77,3 @@ def run(fig_dir: Path, quick: bool = False) -> list[Record]:
     out += learning.model_free_study(setup, fig_dir)
     out += learning.flat_start_study(setup)
     return out
-
-
-def plot_walk_learn(result: WalkLearnResult, plot_dir: Path) -> list[str]:
-    """The figures of ``ilc walk-learn`` for chapter 6's walker; see
-    :func:`ilc.experiments.chapter6.figures.plot_walk_learn` (imported on first use)."""
-    from ilc.experiments.chapter6.figures import plot_walk_learn as plot
-
-    return plot(result, plot_dir)
