@@ -19,7 +19,7 @@ from pathlib import Path
 from ._build import BuildError, CacheUnavailable, CompilerMissing
 from ._model import Model, ModelFunction, ParameterInfo, StaleGeneratedCode
 from .errors import InputError
-from .protocol import LearnDefaults, WalkerModel
+from .protocol import LearnDefaults, LinearPlant, WalkerModel
 
 HERE = Path(__file__).resolve().parent
 MANIFEST_PATH = HERE / "manifest.json"
@@ -67,6 +67,7 @@ __all__ = [
     "default_model",
     "manifest",
     "LearnDefaults",
+    "LinearPlant",
     "WalkerModel",
     "Model",
     "ModelFunction",

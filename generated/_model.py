@@ -22,7 +22,7 @@ from . import _build, _phase_loop
 from ._backends import CasadiFunction, CFunction, CLibrary
 from ._function import ModelFunction, ParameterInfo, _as_real
 from .errors import InputError
-from .protocol import LearnDefaults
+from .protocol import LearnDefaults, LinearPlant
 
 WALKING_FUNCTIONS = ("guard", "impact", "reset_matrix")
 
@@ -55,6 +55,8 @@ class Model:
         self.learning: LearnDefaults = LearnDefaults.from_manifest(
             entry.get("learning"), self.input_names
         )
+        #: The linear ILC plant the model offers (declared with the model; ``None``: none).
+        self.plant: LinearPlant | None = LinearPlant.from_manifest(entry.get("plant"))
         self._lock = threading.Lock()
         self._library = None
         self._serialized: dict[str, str] | None = None  # function name -> serialised text

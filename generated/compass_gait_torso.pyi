@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from generated._model import ParameterInfo
-from generated.protocol import LearnDefaults
+from generated.protocol import LearnDefaults, LinearPlant
 
 Array = NDArray[np.float64]
 
@@ -30,6 +30,7 @@ backend: Union[str, None]
 cycle: Tuple[Dict, ...]
 default_state: Tuple[float, ...]
 learning: LearnDefaults
+plant: Union[LinearPlant, None]
 multi_phase: bool
 
 def params(*, m: float = 5.0, m_h: float = 10.0, m_t: float = 10.0, a: float = 0.5, b: float = 0.5, r: float = 0.4, I_t: float = 0.5, g: float = 9.81, slope: float = 0.0) -> Dict[str, float]: ...

@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from generated._model import ParameterInfo
-from generated.protocol import LearnDefaults
+from generated.protocol import LearnDefaults, LinearPlant
 
 Array = NDArray[np.float64]
 
@@ -30,6 +30,7 @@ backend: Union[str, None]
 cycle: Tuple[Dict, ...]
 default_state: Tuple[float, ...]
 learning: LearnDefaults
+plant: Union[LinearPlant, None]
 multi_phase: bool
 
 def params(*, m_T: float = 12.0, l_T: float = 0.625, I_T: float = 1.33, c_T: float = 0.24, m_f: float = 6.8, l_f: float = 0.4, I_f: float = 0.47, c_f: float = 0.11, m_t: float = 3.2, l_t: float = 0.4, I_t: float = 0.2, c_t: float = 0.24, g: float = 9.81, slope: float = 0.0) -> Dict[str, float]: ...

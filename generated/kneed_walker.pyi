@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from generated._model import ParameterInfo
-from generated.protocol import LearnDefaults
+from generated.protocol import LearnDefaults, LinearPlant
 
 Array = NDArray[np.float64]
 
@@ -30,6 +30,7 @@ backend: Union[str, None]
 cycle: Tuple[Dict, ...]
 default_state: Tuple[float, ...]
 learning: LearnDefaults
+plant: Union[LinearPlant, None]
 multi_phase: bool
 
 def params(*, m_h: float = 0.5, m_t: float = 0.5, m_s: float = 0.05, a1: float = 0.375, b1: float = 0.125, a2: float = 0.175, b2: float = 0.325, g: float = 9.81, slope: float = 0.0) -> Dict[str, float]: ...

@@ -5,7 +5,7 @@ satisfies it, and so does every typed stub ``generated/<model>.pyi`` (tests chec
 robot that is not shipped satisfies it too if it offers the same members; nothing in ``ilc``
 tests a model's name. What a walker learns by default is part of the model
 (:class:`LearnDefaults`, declared in ``symbolic/models/<name>.py`` and written to
-``manifest.json``).
+``manifest.json``), and so is the linear ILC plant a model offers (:class:`LinearPlant`).
 
 Walker-only functions (``guard``, ``impact``, ``swing_foot``, ``hip_position`` and the
 functions of further phases) are attributes of walkers only (``is_walker``), so they are not
@@ -51,6 +51,9 @@ class LearnDefaults:
         Section 6.3's eq. 6.4 gains (``--gains thesis``, ``--kd-scale``) apply.
     impulse_learning : bool
         Section 6.1's d-impulse learning applies.
+    known_gait : tuple of (str, float)
+        Gait targets (``period``, ``step_length`` or ``speed``) the gait optimiser is known
+        to meet: the help's examples show them (not a default); empty: none.
     """
 
     reference: str = "optimised"
@@ -63,6 +66,7 @@ class LearnDefaults:
     pd_reference: bool = False
     thesis_gains: bool = False
     impulse_learning: bool = False
+    known_gait: tuple[tuple[str, float], ...] = ()
 
     @classmethod
     def from_manifest(
@@ -79,8 +83,100 @@ class LearnDefaults:
         """
         raw = dict(entry or {})
         raw["input_labels"] = tuple(raw.get("input_labels") or input_names)
+        raw["known_gait"] = tuple((k, float(v)) for k, v in (raw.get("known_gait") or {}).items())
         known = set(cls.__dataclass_fields__)
         return cls(**{k: v for k, v in raw.items() if k in known})
+
+
+@dataclass(frozen=True)
+class InputConvention:
+    """One input matrix a linear plant may use (``--input-convention NAME``).
+
+    Attributes
+    ----------
+    name : str
+        As typed, e.g. ``"thesis"``.
+    text : str
+        The matrix as the help shows it.
+    input_matrix : tuple of tuple of float or None
+        The continuous-time ``B`` (shape ``(n_x, p)``) replacing the linearisation's;
+        ``None``: the model's own.
+    """
+
+    name: str
+    text: str
+    input_matrix: tuple[tuple[float, ...], ...] | None = None
+
+
+@dataclass(frozen=True)
+class LinearPlant:
+    """The linear ILC plant a model offers (its manifest entry ``"plant"``).
+
+    The model's linearisation, sampled by zero-order hold at ``sample_time`` with all states
+    measured; ``ilc analyse``, ``learn`` and ``sweep gains`` offer it as ``--plant NAME``.
+
+    Attributes
+    ----------
+    name : str
+        ``--plant NAME``.
+    summary : str
+        What it is, for the help.
+    sample_time : float
+        The sampling period (s).
+    conventions : tuple of InputConvention
+        The input matrices it may use; the first is the default.
+    samples, cyclic_samples : int
+        The default samples per trial, with reset and cyclic.
+    reference : {"pd-tracking", "step"}
+        What the trials track.
+    gain_example : str
+        A gain row for the help (one entry per output).
+    """
+
+    name: str
+    summary: str
+    sample_time: float
+    conventions: tuple[InputConvention, ...]
+    samples: int = 40
+    cyclic_samples: int = 20
+    reference: str = "pd-tracking"
+    gain_example: str = ""
+
+    @classmethod
+    def from_manifest(cls, entry: Mapping[str, Any] | None) -> LinearPlant | None:
+        """The plant of a manifest entry's ``"plant"`` (``None``: the model offers none)."""
+        if not entry:
+            return None
+        conventions = tuple(
+            InputConvention(
+                c["name"],
+                c["text"],
+                None
+                if c.get("input_matrix") is None
+                else tuple(tuple(float(v) for v in row) for row in c["input_matrix"]),
+            )
+            for c in entry["conventions"]
+        )
+        known = set(cls.__dataclass_fields__) - {"conventions"}
+        return cls(conventions=conventions, **{k: v for k, v in entry.items() if k in known})
+
+    @property
+    def convention_names(self) -> tuple[str, ...]:
+        """The conventions' names, the default first."""
+        return tuple(c.name for c in self.conventions)
+
+    def convention(self, name: str) -> InputConvention:
+        """The convention ``name``.
+
+        Raises
+        ------
+        KeyError
+            If the plant has no such convention.
+        """
+        for c in self.conventions:
+            if c.name == name:
+                return c
+        raise KeyError(name)
 
 
 @runtime_checkable
@@ -105,6 +201,8 @@ class WalkerModel(Protocol):
     default_state: tuple[float, ...]
     #: What the model learns by default.
     learning: LearnDefaults
+    #: The linear ILC plant the model offers (``None``: none).
+    plant: LinearPlant | None
     backend: str | None
 
     dynamics: ModelFunction
@@ -170,4 +268,4 @@ class WalkerModel(Protocol):
         """``(trajectory, monitor values, event, fired, armed)`` of one phase."""
 
 
-__all__ = ["LearnDefaults", "WalkerModel"]
+__all__ = ["InputConvention", "LearnDefaults", "LinearPlant", "WalkerModel"]

@@ -290,6 +290,7 @@ def manifest_entry(model: ModelFunctions, c_text: str, serialized: str) -> dict:
         "cycle": cycle_manifest(mech) if mech.walking is not None else [],
         "initial_state": list(mech.walking.initial_state) if mech.walking is not None else [],
         **({"learning": mech.walking.learning.manifest()} if mech.walking is not None else {}),
+        **({"plant": mech.plant.manifest()} if mech.plant is not None else {}),
         "parameters": [
             {
                 "name": p.name,

@@ -1,9 +1,13 @@
-"""What a walker learns by default: :class:`Learning`, part of its declaration.
+"""What a model learns on by default: :class:`Learning` (walkers) and :class:`Plant`.
 
-A model module declares it in its :class:`~symbolic.mechanism.Walking` (``learning=``);
-``make regenerate`` writes it to the manifest (``"learning"``), where the runtime reads it
-(:class:`generated.protocol.LearnDefaults`). The runtime never tests a model's name: every
-default that differs between walkers is declared here.
+A walker declares :class:`Learning` in its :class:`~symbolic.mechanism.Walking`
+(``learning=``); any model may offer a linear ILC plant (:class:`Plant`, the
+:class:`~symbolic.mechanism.Mechanism`'s ``plant=``: ``--plant NAME`` of ``ilc analyse``,
+``learn`` and ``sweep gains``). ``make regenerate`` writes both to the manifest
+(``"learning"``, ``"plant"``), where the runtime reads them
+(:class:`generated.protocol.LearnDefaults`, :class:`generated.protocol.LinearPlant`). The
+runtime never tests a model's name: every default that differs between models is declared
+here.
 """
 
 from __future__ import annotations
@@ -12,6 +16,10 @@ from dataclasses import dataclass
 
 REFERENCE_KINDS = ("pd", "optimised")
 FEEDBACK_KINDS = ("none", "lqr")
+#: The references a linear plant's trials track (see :class:`Plant`).
+PLANT_REFERENCES = ("pd-tracking", "step")
+#: The gait targets a walker's ``known_gait`` may give (those of ``ilc optimise-gait``).
+GAIT_TARGETS = ("period", "step_length", "speed")
 
 
 @dataclass(frozen=True)
@@ -43,6 +51,10 @@ class Learning:
         Section 6.3's eq. 6.4 gains (``--gains thesis``, ``--kd-scale``) apply to it.
     impulse_learning : bool
         Section 6.1's d-impulse learning (eq. 6.1-6.3) applies to it.
+    known_gait : tuple of (str, float)
+        Gait targets (``period`` s, ``step_length`` m, or ``speed`` m/s) the gait optimiser
+        is known to meet for it: the help's examples show them. Not a default (``period``
+        and ``step_length`` are); empty: none shown.
     """
 
     reference: str = "optimised"
@@ -55,6 +67,7 @@ class Learning:
     pd_reference: bool = False
     thesis_gains: bool = False
     impulse_learning: bool = False
+    known_gait: tuple[tuple[str, float], ...] = ()
 
     def check(self, model: str, n_u: int) -> None:
         """Raise ``ValueError`` for an inconsistent declaration."""
@@ -69,6 +82,9 @@ class Learning:
             raise ValueError(f"model {model}: input_labels needs one label per input")
         if not -45.0 < self.continuation_slope_deg < 45.0:
             raise ValueError(f"model {model}: continuation_slope_deg must lie in (-45, 45)")
+        targets = [k for k, _ in self.known_gait]
+        if not set(targets) <= set(GAIT_TARGETS) or len(set(targets)) != len(targets):
+            raise ValueError(f"model {model}: known_gait targets must be distinct {GAIT_TARGETS}")
 
     def manifest(self) -> dict:
         """The JSON entry of the manifest (``"learning"``)."""
@@ -83,4 +99,96 @@ class Learning:
             "pd_reference": self.pd_reference,
             "thesis_gains": self.thesis_gains,
             "impulse_learning": self.impulse_learning,
+            "known_gait": {k: float(v) for k, v in self.known_gait},
+        }
+
+
+@dataclass(frozen=True)
+class InputConvention:
+    """One input matrix a linear plant may use (``--input-convention NAME``).
+
+    Parameters
+    ----------
+    name : str
+        As typed on the command line, e.g. ``"thesis"``.
+    text : str
+        The matrix as the help shows it, e.g. ``"[0, 1]"``.
+    input_matrix : tuple of tuple of float, optional
+        The continuous-time ``B``, shape ``(n_x, p)``, that replaces the linearisation's;
+        ``None`` keeps the model's own (physical) input matrix.
+    """
+
+    name: str
+    text: str
+    input_matrix: tuple[tuple[float, ...], ...] | None = None
+
+    def manifest(self) -> dict:
+        """The JSON entry of one convention."""
+        matrix = None if self.input_matrix is None else [list(r) for r in self.input_matrix]
+        return {"name": self.name, "text": self.text, "input_matrix": matrix}
+
+
+@dataclass(frozen=True)
+class Plant:
+    """The linear ILC plant a model offers: its linearisation, sampled by zero-order hold.
+
+    ``ilc analyse``, ``learn`` and ``sweep gains`` offer it as ``--plant NAME``, with all
+    states measured (``C = I``).
+
+    Parameters
+    ----------
+    name : str
+        The plant's name on the command line (``--plant NAME``).
+    summary : str
+        What it is, for the help (e.g. the thesis section).
+    sample_time : float
+        The sampling period (s).
+    conventions : tuple of InputConvention
+        The input matrices it may use; the first is the default.
+    samples, cyclic_samples : int
+        The default samples per trial ``M``, with reset and cyclic (``--cyclic``).
+    reference : {"pd-tracking", "step"}
+        What the trials track: a PD-tracked swing of the angle (two states, one input), or
+        the response to a unit input step from rest.
+    gain_example : str
+        A gain row (one entry per output) for the help, e.g. ``"0,0.5"``.
+    """
+
+    name: str
+    summary: str
+    sample_time: float
+    conventions: tuple[InputConvention, ...]
+    samples: int = 40
+    cyclic_samples: int = 20
+    reference: str = "pd-tracking"
+    gain_example: str = ""
+
+    def check(self, model: str, n_x: int, n_u: int) -> None:
+        """Raise ``ValueError`` for an inconsistent declaration."""
+        if not self.name or not 0.0 < self.sample_time < float("inf"):
+            raise ValueError(f"model {model}: a plant needs a name and a positive sample time")
+        if self.reference not in PLANT_REFERENCES or min(self.samples, self.cyclic_samples) < 2:
+            raise ValueError(
+                f"model {model}: plant reference must be one of {PLANT_REFERENCES} and its "
+                "samples at least 2"
+            )
+        names = [c.name for c in self.conventions]
+        if not names or len(set(names)) != len(names):
+            raise ValueError(f"model {model}: a plant needs distinct input conventions")
+        for c in self.conventions:
+            rows = c.input_matrix
+            if rows is not None and (len(rows) != n_x or {len(r) for r in rows} != {n_u}):
+                raise ValueError(f"model {model}: convention {c.name}'s matrix must be n_x x n_u")
+
+    def manifest(self) -> dict:
+        """The JSON entry of the manifest (``"plant"``)."""
+        return {
+            "name": self.name,
+            "summary": self.summary,
+            "sample_time": float(self.sample_time),
+            "conventions": [c.manifest() for c in self.conventions],
+            "samples": int(self.samples),
+            "cyclic_samples": int(self.cyclic_samples),
+            "reference": self.reference,
+            "gain_example": self.gain_example,
         }

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from .learning import Learning
+from .learning import Learning, Plant
 
 Vector2 = tuple[sp.Expr, sp.Expr]
 
@@ -254,6 +254,8 @@ class Mechanism:
         Optional ``n x n`` viscous damping matrix: generalised force ``-D dq``.
     walking
         Contact data for walkers; ``None`` for fixed-base mechanisms.
+    plant
+        The linear ILC plant the model offers (:class:`~symbolic.learning.Plant`), if any.
     """
 
     name: str
@@ -268,6 +270,7 @@ class Mechanism:
     damping: sp.Matrix | None = None
     walking: Walking | None = None
     coordinate_descriptions: tuple[str, ...] = field(default=())
+    plant: Plant | None = None
 
     def __post_init__(self):
         n = len(self.coordinates)
@@ -297,6 +300,8 @@ class Mechanism:
                 raise ValueError(f"model {self.name}: relabel matrix must be {n}x{n}")
             self.walking.check(self.name, self.coordinates)
             self.walking.learning.check(self.name, len(self.input_names))
+        if self.plant is not None:
+            self.plant.check(self.name, 2 * n, len(self.input_names))
         known = set(self.coordinates) | {p.symbol for p in self.parameters}
         for expr in self._all_expressions():
             unknown = sp.sympify(expr).free_symbols - known

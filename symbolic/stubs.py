@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from generated._model import ParameterInfo
-from generated.protocol import LearnDefaults
+from generated.protocol import LearnDefaults, LinearPlant
 
 Array = NDArray[np.float64]
 
@@ -43,6 +43,7 @@ backend: Union[str, None]
 cycle: Tuple[Dict, ...]
 default_state: Tuple[float, ...]
 learning: LearnDefaults
+plant: Union[LinearPlant, None]
 multi_phase: bool
 
 def params({params}) -> Dict[str, float]: ...

@@ -2,7 +2,8 @@
 
 What a walker learns by default, where it starts and how its inputs are labelled come from
 its declaration (``symbolic/models/<name>.py``) through the manifest; the command line's
-default model is :func:`generated.default_model`. A name test in the runtime would give a
+default model is :func:`generated.default_model`, and the linear plants of ``--plant`` are
+those the models declare (:func:`ilc.learn.plants.registry`, e.g. section 4.7's pendulum). A name test in the runtime would give a
 shipped walker what a robot the user brings cannot get. ``ilc/experiments/`` (the thesis'
 studies) may name the models it studies.
 
@@ -23,22 +24,6 @@ from symbolic.models import MODEL_MODULES
 ROOT = Path(__file__).resolve().parents[1]
 ILC = ROOT / "ilc"
 ALLOWED = (ILC / "experiments",)
-#: ``pendulum`` is also the linear plant of chapters 4-5: ``--plant pendulum`` is a command
-#: line contract, so the linear ILC modules and their help name it as a plant.
-PLANT = {"pendulum"}
-#: Files of other parts of the architecture issue that still name models, and which names:
-#: help examples and the command line's default model (``ilc/cli/argtypes.py``'s
-#: ``add_model_options`` should default to ``generated.default_model()``; ``main.py``'s
-#: walk-learn parser is moving). A name not listed here, or in another file, fails.
-PENDING = {
-    "ilc/cli/argtypes.py": {"compass_gait", "five_link", "kneed_walker"} | PLANT,
-    "ilc/cli/main.py": {"compass_gait"} | PLANT,
-    "ilc/cli/jobs.py": PLANT,
-    "ilc/cli/commands_sweep.py": PLANT,
-    "ilc/learn/plants.py": PLANT,
-    "ilc/sweep/linear.py": PLANT,
-    "ilc/report/report.py": PLANT,
-}
 
 
 def _sources():
@@ -95,8 +80,7 @@ def model_names_in(source: str) -> list:
 
 @pytest.mark.parametrize("path", list(_sources()), ids=lambda p: str(p.relative_to(ROOT)))
 def test_the_runtime_names_no_model(path):
-    pending = PENDING.get(str(path.relative_to(ROOT)), set())
-    hits = [h for h in model_names_in(path.read_text()) if h[1] not in pending]
+    hits = model_names_in(path.read_text())
     where = [f"{path.relative_to(ROOT)}:{line}: {model} ({how})" for line, model, how in hits]
     assert not where, "the runtime names a model (declare the default instead):\n" + "\n".join(
         where

@@ -172,31 +172,61 @@ def gain_list(text: str) -> list[float]:
 
 # -- help texts ----------------------------------------------------------------------------
 
+
+
+def _example_names() -> tuple[str, str]:
+    """The plant and the model the examples name: declared ones, so they cannot go stale
+    (the first plant a model declares, else ``siso``; the default model)."""
+    import generated
+    from ilc.learn.plants import registry
+
+    entries = list(registry().values())
+    plant = next((e for e in entries if e.model is not None), entries[-1])
+    return plant.name, generated.default_model()
+
+
+_PLANT, _MODEL = _example_names()
+_TARGET_ORDER = ("period", "step_length", "speed")
+
+
+def known_gaits() -> dict[str, str]:
+    """``{walker: "--period T --step-length L"}`` for every walker that declares a gait the
+    optimiser is known to meet (``model.learning.known_gait``), in manifest order."""
+    import generated
+
+    out = {}
+    for name in generated.MODEL_NAMES:
+        targets = dict(generated.get(name).learning.known_gait)
+        if targets:
+            keys = sorted(targets, key=lambda k: (_TARGET_ORDER + (k,)).index(k))
+            out[name] = " ".join(f"--{k.replace('_', '-')} {targets[k]:g}" for k in keys)
+    return out
+
 # The examples of the subcommands that do not list their own (``add_subcommand(examples=)``).
 EXAMPLES = {
     "reproduce": ["ilc reproduce --out out --quick", "ilc reproduce --out out"],
     "experiment": ["ilc experiment chapter4 --plot-dir figs", "ilc experiment chapter3 --json"],
     "bench": ["ilc bench --quick", "ilc bench --only dynamics_batch --json"],
     "sweep": [
-        "ilc sweep gains --plant pendulum --law pd --kp 0:2:21 --kd 0.02:2:21 --cyclic "
+        f"ilc sweep gains --plant {_PLANT} --law pd --kp 0:2:21 --kd 0.02:2:21 --cyclic "
         "--out map.parquet",
         "ilc sweep walk-gains --kp-scale 0.8,1.0 --kd-scale 0.5:1.5:5 --steps 400 --out w.parquet",
         "ilc sweep uncertainty --vary m_h=-20%:+20% --vary m=-20%:+20% --points 200 --seed 1 "
         "--out mc.parquet --executor dask --workers 2",
     ],
     "gains": [
-        "ilc sweep gains --plant pendulum --law pd --kp 0.05,0.5 --kd 0:2:21 --samples 20 "
+        f"ilc sweep gains --plant {_PLANT} --law pd --kp 0.05,0.5 --kd 0:2:21 --samples 20 "
         "--cyclic --out map.parquet",
         "ilc sweep gains --plant siso --law d --kp 0 --kd 0:2.5:51 --out siso.parquet",
     ],
     "walk-gains": [
-        "ilc sweep walk-gains --model compass_gait --kp-scale 0.8,1.0 --kd-scale 0.5:1.5:5 "
+        f"ilc sweep walk-gains --model {_MODEL} --kp-scale 0.8,1.0 --kd-scale 0.5:1.5:5 "
         "--steps 400 --out walk.parquet",
         "ilc sweep walk-gains --kp-scale 0.5:1.5:9 --kd-scale 0.5:1.5:9 --steps 600 --rtol 1e-10 "
         "--executor dask --scheduler tcp://127.0.0.1:8786 --out walk.parquet",
     ],
     "uncertainty": [
-        "ilc sweep uncertainty --model compass_gait --vary m_h=-20%:+20% --vary m=-20%:+20% "
+        f"ilc sweep uncertainty --model {_MODEL} --vary m_h=-20%:+20% --vary m=-20%:+20% "
         "--points 200 --seed 1 --out mc.parquet",
         "ilc sweep uncertainty --vary a=-20%:+20% --grid 9 --terrain-roughness 0,0.002 --steps 0 "
         "--out split.parquet",

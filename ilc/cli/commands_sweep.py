@@ -43,7 +43,13 @@ def add_parser(sub) -> None:
     )
     kinds = p.add_subparsers(dest="sweep_kind", required=True, metavar="KIND")
     g = add_subcommand(kinds, "gains", "linear ILC stability maps over a (kp, kd) grid")
-    g.add_argument("--plant", required=True, help="pendulum, siso, or model:NAME (linearised)")
+    from ilc.learn.plants import MODEL_PREFIX, plant_names
+
+    g.add_argument(
+        "--plant",
+        required=True,
+        help=f"{', '.join(plant_names())}, or {MODEL_PREFIX}NAME (linearised)",
+    )
     g.add_argument("--sample-time", type=float, default=None, help="model:NAME: its Ts (s)")
     g.add_argument("--law", default="pd", help="the update law (ilc laws)")
     g.add_argument("--kp", type=_grid, required=True, help="kp scales: the gain k [1, ..., 1]")

@@ -8,9 +8,9 @@ parameters (``slope_deg``, ``kd``), so the jobs serve Python callers as well.
 Why they stay in ``ilc.cli`` and not in :mod:`ilc.learn`: a job is a command's Python face,
 not a computation. What it computes is already in the lower layers (plants, laws,
 operators, analysis and learning runs in :mod:`ilc.learn`, the manifest in
-:mod:`generated`); a job adds what only the command line decides: its plants by name
-(``pendulum``, ``siso``) and their default samples, the memory check named after
-``--max-memory``, and the JSON a command prints. ``models_job`` describes the generated
+:mod:`generated`; the plants offered by name and their default samples are the registry
+:func:`ilc.learn.plants.registry`); a job adds what only the command line decides: the
+memory check named after ``--max-memory``, and the JSON a command prints. ``models_job`` describes the generated
 models, which is not learning at all. The command modules (:mod:`ilc.cli.commands`) compute
 nothing themselves: they parse, call a job and print.
 """
@@ -33,10 +33,6 @@ if TYPE_CHECKING:
     from ilc.learn.laws import UpdateLaw
     from ilc.learn.plants import LTIPlant
     from ilc.learn.runs import LearningHistory, Reference
-
-DEFAULT_SAMPLES = {"siso": 20, "pendulum": 40}  # sections 4.6 and 4.7 (section 5.5 uses 20)
-PLANTS = ("pendulum", "siso")
-
 
 # -- ILC problems: analyse and learn ------------------------------------------------------
 
@@ -83,7 +79,10 @@ def ilc_problem(
     limit_name: str = "max_memory",
     law_options: dict | None = None,
 ) -> ILCProblem:
-    """Build the plant (``pendulum`` or ``siso``), law and reference; refuse what won't fit.
+    """Build the plant (a name of :func:`ilc.learn.plants.registry`), law and reference;
+    refuse what won't fit.
+
+    The plant's entry gives the default samples (with reset or cyclic) and the reference.
 
     ``law_options`` are the law's further options (``ki``, ``gamma``, ``shift``, ``q_kernel``,
     ``inner``, ``q_weight``, ``r_weight``; see :func:`ilc.learn.laws.make_law`). The memory
@@ -92,14 +91,13 @@ def ilc_problem(
     """
     from ilc.learn import law_registry, laws, plants
     from ilc.learn.operators import operator_memory_bytes
-    from ilc.learn.references import pd_tracking_reference
-    from ilc.learn.runs import Reference, learn_memory_bytes
+    from ilc.learn.references import plant_reference
+    from ilc.learn.runs import learn_memory_bytes
 
-    if plant not in PLANTS:
-        raise InputError(f"unknown plant {plant!r}; choose one of {', '.join(PLANTS)}")
-    lti = plants.siso() if plant == "siso" else plants.pendulum(input_convention)
+    entry = plants.plant_entry(plant)
+    lti = plants.make_plant(plant, input_convention)
     if samples is None:
-        samples = 20 if cyclic and plant == "pendulum" else DEFAULT_SAMPLES[plant]
+        samples = entry.default_samples(cyclic)
     plants.check_samples(samples)
     need = operator_memory_bytes(lti.n, lti.p, lti.q, samples, cyclic)
     what = f"an operator for {samples} samples"
@@ -119,11 +117,7 @@ def ilc_problem(
                 f"got {len(value)}"
             )
     rule = laws.make_law(law, kp=kp, kd=kd, **law_options)
-    if plant == "pendulum":
-        reference = pd_tracking_reference(lti, samples)
-    else:  # section 4.6: unit step of the input, from rest
-        u = np.ones((samples, 1))
-        reference = Reference(lti.simulate(np.zeros(1), u), u)
+    reference = plant_reference(entry.reference, lti, samples)
     return ILCProblem(lti, rule, samples, reference, cyclic)
 
 

@@ -23,6 +23,7 @@ from ilc.cli.argtypes import (
 
 if TYPE_CHECKING:
     from ilc.cli.jobs import ILCProblem
+    from ilc.learn.plants import PlantEntry
 
 # What each kind of law option (``ilc.learn.law_registry.LawOption.kind``) is parsed by.
 OPTION_TYPES = {"numbers": gain_list, "number": finite_float, "count": nonnegative_int, "law": None}
@@ -70,30 +71,75 @@ def animate_option(p: argparse.ArgumentParser, what: str) -> None:
 
 
 def add_ilc_options(p: argparse.ArgumentParser) -> None:
-    """The linear ILC problem of ``analyse`` and ``learn``: plant, law and its options."""
+    """The linear ILC problem of ``analyse`` and ``learn``: plant, law and its options.
+
+    The plants, their default samples and input conventions come from the plant registry
+    (:func:`ilc.learn.plants.registry`: what the models declare, and ``siso``).
+    """
+    from ilc.learn.plants import registry
+
+    entries = list(registry().values())
+    conventions = convention_names(entries)
     p.add_argument(
         "--plant",
-        choices=("pendulum", "siso"),
+        choices=tuple(e.name for e in entries),
         required=True,
-        help="pendulum: the linearised pendulum of section 4.7 (2 outputs); siso: the "
-        "first-order plant of section 4.6",
+        help="; ".join(f"{e.name}: {e.summary}{_outputs(e)}" for e in entries),
     )
     add_law_options(p)
     p.add_argument(
         "--samples",
         type=positive_int,
         default=None,
-        help="samples per trial M (default: siso 20, pendulum 40, cyclic pendulum 20)",
+        help=f"samples per trial M (default: {samples_text(entries)})",
     )
     p.add_argument("--cyclic", action="store_true", help="no reset: errors carry over (eq. 5.34)")
     p.add_argument(
         "--input-convention",
-        choices=("thesis", "physical"),
-        default="thesis",
-        help="pendulum input matrix [0, 1] (thesis, default) or [0, 1/(m L^2)]",
+        choices=conventions,
+        default=conventions[0] if conventions else None,
+        help=convention_text(entries),
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     memory_option(p)
+
+
+def _outputs(entry: PlantEntry) -> str:
+    return f" ({entry.outputs} outputs)" if entry.outputs > 1 else ""
+
+
+def samples_text(entries: list[PlantEntry]) -> str:
+    """The default samples of each plant (``siso 20, ..., cyclic NAME 20``), those that do
+    not depend on ``--cyclic`` first."""
+    same = [e for e in entries if e.samples == e.cyclic_samples]
+    other = [e for e in entries if e.samples != e.cyclic_samples]
+    return ", ".join(
+        [f"{e.name} {e.samples}" for e in same]
+        + [f"{e.name} {e.samples}, cyclic {e.name} {e.cyclic_samples}" for e in other]
+    )
+
+
+def convention_names(entries: list[PlantEntry]) -> tuple[str, ...]:
+    """Every input convention a plant declares, in order, each once."""
+    return tuple(dict.fromkeys(name for e in entries for name, _ in e.conventions))
+
+
+def convention_text(entries: list[PlantEntry]) -> str:
+    """The help of ``--input-convention``: each plant's matrices, its default first."""
+    parts = []
+    for e in (e for e in entries if e.conventions):
+        (first, text), rest = e.conventions[0], e.conventions[1:]
+        matrices = [f"{text} ({first}, default)"] + [t for _, t in rest]
+        parts.append(f"{e.name} input matrix {' or '.join(matrices)}")
+    return "; ".join(parts)
+
+
+def example_plant() -> PlantEntry:
+    """The plant the help's examples use: the first a model declares (else ``siso``)."""
+    from ilc.learn.plants import registry
+
+    entries = list(registry().values())
+    return next((e for e in entries if e.model is not None), entries[-1])
 
 
 def add_law_options(p: argparse.ArgumentParser) -> None:

@@ -79,7 +79,18 @@ class LawOption:
         return self.flag.lstrip("-").replace("-", "_")
 
 
-_GAIN = "gain row, one entry per output, e.g. 0.5 (siso) or 0,0.5 (pendulum)"
+
+
+def _gain_help() -> str:
+    """A gain row's help, with an example for each registered plant (fewest outputs first)."""
+    from ilc.learn.plants import registry
+
+    entries = sorted(registry().values(), key=lambda e: e.outputs)
+    examples = " or ".join(f"{e.gain_example} ({e.name})" for e in entries)
+    return f"gain row, one entry per output, e.g. {examples}"
+
+
+_GAIN = _gain_help()
 #: The learning gains, shared by every law that names them in ``required`` or ``optional``.
 GAIN_OPTIONS = (
     LawOption("kp", "--kp", "numbers", f"P {_GAIN} (default: none)", gain=True),

@@ -10,6 +10,7 @@ with ``X`` the stacked states, ``U`` the stacked inputs and ``Cbar = I (x) C``.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -169,7 +170,8 @@ def from_model(
 ) -> LTIPlant:
     """A generated model's ``linearize()``, discretised exactly by zero-order hold at ``ts``.
 
-    ``input_matrix`` replaces the continuous ``B`` (e.g. the thesis' ``[0, 1]^T`` for the pendulum).
+    ``input_matrix`` replaces the continuous ``B`` (e.g. the thesis' ``[0, 1]^T`` for the pendulum,
+    a declared input convention: :func:`declared`).
 
     Parameters
     ----------
@@ -217,37 +219,173 @@ def siso() -> LTIPlant:
     return LTIPlant([[0.5]], [[0.5]], [[1.0]], None, "siso", ("x",))
 
 
-PENDULUM_TS = 0.05  # thesis section 4.7
+# -- the registry: the plants offered by name ----------------------------------------------
+
+MODEL_PREFIX = "model:"
+#: The references a plant's trials may track (:func:`ilc.learn.references.plant_reference`).
+REFERENCES = ("pd-tracking", "step")
 
 
-def pendulum(convention: str = "thesis", params: dict | None = None) -> LTIPlant:
-    """The damped pendulum of section 4.7, discretised at 0.05 s, ``C = I``.
+@dataclass(frozen=True)
+class PlantEntry:
+    """A linear plant offered by name (``--plant NAME``) and what its runs default to.
 
-    ``convention="thesis"`` uses the input matrix ``[0, 1]^T`` that reproduces the printed
-    matrices and eigenvalues (docs/conventions.md, thesis note 6); ``"physical"`` the torque input
-    ``[0, 1/(m L^2)]^T`` of eq. 4.62.
-
-    Parameters
+    Attributes
     ----------
-    convention : {"thesis", "physical"}, optional
-        The input matrix, as above.
-    params : dict, optional
-        Pendulum parameters (default: the model's defaults).
+    name : str
+        As typed.
+    summary : str
+        What it is, for the help.
+    outputs : int
+        ``q``, the entries of a gain row.
+    samples, cyclic_samples : int
+        The default samples per trial, with reset and cyclic.
+    reference : {"pd-tracking", "step"}
+        What its trials track.
+    gain_example : str
+        A gain row for the help.
+    conventions : tuple of (str, str)
+        ``(name, matrix text)`` of its input conventions, the default first; empty: it has
+        one input matrix only.
+    model : str or None
+        The generated model that declares it (``None``: section 4.6's first-order plant).
+    """
+
+    name: str
+    summary: str
+    outputs: int
+    samples: int
+    cyclic_samples: int
+    reference: str
+    gain_example: str
+    conventions: tuple[tuple[str, str], ...] = ()
+    model: str | None = None
+
+    def default_samples(self, cyclic: bool) -> int:
+        """The samples per trial when none are given."""
+        return self.cyclic_samples if cyclic else self.samples
+
+
+SISO = PlantEntry("siso", "the first-order plant of section 4.6", 1, 20, 20, "step", "0.5")
+
+
+def registry() -> dict[str, PlantEntry]:
+    """Every plant offered by name: those the generated models declare, then ``siso``.
 
     Returns
     -------
-    LTIPlant
-        ``n = 2`` (angle, rate), ``p = 1``, ``q = 2``, ``ts = 0.05``.
+    dict
+        ``{name: PlantEntry}``; a model's plant comes from its declaration (``model.plant``,
+        through the manifest).
+    """
+    out = {}
+    for model_name in generated.MODEL_NAMES:
+        model = generated.get(model_name)
+        plant = model.plant
+        if plant is not None:
+            out[plant.name] = PlantEntry(
+                plant.name,
+                plant.summary,
+                model.n_x,
+                plant.samples,
+                plant.cyclic_samples,
+                plant.reference,
+                plant.gain_example,
+                tuple((c.name, c.text) for c in plant.conventions),
+                model_name,
+            )
+    out[SISO.name] = SISO
+    return out
+
+
+def plant_names() -> tuple[str, ...]:
+    """The names of :func:`registry`, declared plants first."""
+    return tuple(registry())
+
+
+def plant_entry(name: str) -> PlantEntry:
+    """The registry's entry ``name``.
 
     Raises
     ------
     InputError
-        If ``convention`` is neither ``"thesis"`` nor ``"physical"``.
+        For a plant nobody offers.
     """
-    model = generated.get("pendulum")
-    if convention not in ("thesis", "physical"):
-        raise InputError(f"convention must be 'thesis' or 'physical', got {convention!r}")
-    b = [[0.0], [1.0]] if convention == "thesis" else None
+    entries = registry()
+    if name not in entries:
+        raise InputError(f"unknown plant {name!r}; choose one of {', '.join(entries)}")
+    return entries[name]
+
+
+def declared(name: str, convention: str | None = None, params: dict | None = None) -> LTIPlant:
+    """The plant ``name`` that a model declares, discretised at its sample time, ``C = I``.
+
+    Parameters
+    ----------
+    name : str
+        The declared plant's name (e.g. section 4.7's damped pendulum).
+    convention : str, optional
+        Its input convention (default its first): an input matrix that replaces the
+        linearisation's, or the model's own (for the pendulum: the thesis' ``[0, 1]^T`` that
+        reproduces the printed matrices, docs/conventions.md note 6, or the physical
+        ``[0, 1/(m L^2)]^T`` of eq. 4.62).
+    params : dict, optional
+        Model parameters (default: the model's defaults).
+
+    Returns
+    -------
+    LTIPlant
+        ``n = q = n_x``, named ``"NAME (CONVENTION input)"``, with the declared sample time.
+
+    Raises
+    ------
+    InputError
+        If no model declares ``name``, or it has no convention ``convention``.
+    """
+    entry = plant_entry(name)
+    if entry.model is None:
+        raise InputError(f"plant {name!r} is not declared by a model")
+    model = generated.get(entry.model)
+    plant = model.plant
+    convention = plant.convention_names[0] if convention is None else convention
+    if convention not in plant.convention_names:
+        choices = " or ".join(repr(c) for c in plant.convention_names)
+        raise InputError(f"convention must be {choices}, got {convention!r}")
+    b = plant.convention(convention).input_matrix
     return from_model(
-        model, PENDULUM_TS, params, input_matrix=b, name=f"pendulum ({convention} input)"
+        model, plant.sample_time, params, input_matrix=b, name=f"{name} ({convention} input)"
     )
+
+
+def make_plant(name: str, convention: str | None = None, sample_time=None) -> LTIPlant:
+    """The plant ``name`` of the registry, or ``model:NAME`` linearised at ``sample_time``.
+
+    Raises
+    ------
+    InputError
+        For an unknown plant or model, or ``model:NAME`` without a sample time.
+    """
+    if name.startswith(MODEL_PREFIX):
+        model_name = name[len(MODEL_PREFIX) :]
+        if sample_time is None:
+            raise InputError(f"--plant {name} needs --sample-time (s)")
+        try:
+            model = generated.get(model_name)
+        except Exception as exc:
+            raise InputError(f"--plant {name}: {exc}") from None
+        return from_model(model, sample_time)
+    if name == SISO.name:
+        return siso()
+    if name not in registry():
+        raise InputError(
+            f"unknown plant {name!r}; choose {', '.join(plant_names())} or {MODEL_PREFIX}NAME "
+            f"(a generated model, linearised)"
+        )
+    return declared(name, convention)
+
+
+def __getattr__(name: str):
+    """A declared plant's builder by its name (``from ilc.learn.plants import NAME``)."""
+    if not name.startswith("_") and name in registry() and name != SISO.name:
+        return functools.partial(declared, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

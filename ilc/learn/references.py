@@ -77,3 +77,34 @@ def pd_tracking_reference(
         u[i, 0] = (kp * (th - x[i, 0]) + kd * (om - x[i, 1]) + acc) / scale
         x[i + 1] = plant.A @ x[i] + plant.B[:, 0] * u[i, 0]
     return Reference(x, u)
+
+
+def plant_reference(kind: str, plant: LTIPlant, m: int) -> Reference:
+    """The reference a registered plant's trials track (:class:`ilc.learn.plants.PlantEntry`).
+
+    Parameters
+    ----------
+    kind : {"pd-tracking", "step"}
+        :func:`pd_tracking_reference` (two states, one input), or the response to a unit step
+        of every input from rest (section 4.6).
+    plant : LTIPlant
+        The sampled plant, ``n`` states and ``p`` inputs.
+    m : int
+        Samples per trial ``M``.
+
+    Returns
+    -------
+    Reference
+        ``x*`` of shape ``(M + 1, n)`` and ``u*`` of shape ``(M, p)``.
+
+    Raises
+    ------
+    InputError
+        For an unknown kind.
+    """
+    if kind == "pd-tracking":
+        return pd_tracking_reference(plant, m)
+    if kind == "step":
+        u = np.ones((check_samples(m), plant.p))
+        return Reference(plant.simulate(np.zeros(plant.n), u), u)
+    raise InputError(f"unknown reference {kind!r}; choose pd-tracking or step")

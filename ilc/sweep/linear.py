@@ -2,9 +2,10 @@
 
 A point ``{"kp": a, "kd": b}`` is the law with the gain vectors ``a [1, ..., 1]`` and
 ``b [1, ..., 1]`` (one entry per output, as in thesis fig. 5.21; a plant of several inputs
-takes ``a pinv(C B)`` and ``b pinv(C B)``) on a linear plant: the
-pendulum of section 4.7, the first-order plant of section 4.6, or a generated model
-linearised about its equilibrium and discretised at a sample time (``model:NAME``). Its
+takes ``a pinv(C B)`` and ``b pinv(C B)``) on a linear plant: one of the registry
+(:func:`ilc.learn.plants.registry`: the pendulum of section 4.7, the first-order plant of
+section 4.6), or a generated model linearised about its equilibrium and discretised at a
+sample time (``model:NAME``). Its
 result is what ``ilc analyse`` prints for the same problem: the error operator's spectral
 radius and largest singular value, and its transient growth ``max_k ||T^k||``.
 """
@@ -20,8 +21,7 @@ from ilc.errors import InputError
 from ilc.learn import analysis, laws, plants
 from ilc.learn.operators import input_error_operator
 
-PLANTS = ("pendulum", "siso")
-MODEL_PREFIX = "model:"
+MODEL_PREFIX = plants.MODEL_PREFIX
 DEFAULT_MAX_POWER = 3000  # as ``ilc analyse``
 
 
@@ -65,25 +65,8 @@ def plant_of(settings: dict) -> plants.LTIPlant:
 @functools.lru_cache(maxsize=8)
 def _plant(key: str) -> plants.LTIPlant:
     settings = json.loads(key)
-    name = settings["plant"]
-    if name == "siso":
-        return plants.siso()
-    if name == "pendulum":
-        return plants.pendulum(settings["input_convention"])
-    if name.startswith(MODEL_PREFIX):
-        import generated
-
-        model_name = name[len(MODEL_PREFIX) :]
-        if settings["sample_time"] is None:
-            raise InputError(f"--plant {name} needs --sample-time (s)")
-        try:
-            model = generated.get(model_name)
-        except Exception as exc:
-            raise InputError(f"--plant {name}: {exc}") from None
-        return plants.from_model(model, settings["sample_time"])
-    raise InputError(
-        f"unknown plant {name!r}; choose {', '.join(PLANTS)} or {MODEL_PREFIX}NAME "
-        f"(a generated model, linearised)"
+    return plants.make_plant(
+        settings["plant"], settings["input_convention"], settings["sample_time"]
     )
 
 

@@ -78,6 +78,7 @@ MODEL = Mechanism(
             pd_reference=True,
             thesis_gains=True,
             impulse_learning=True,
+            known_gait=(("period", 0.7), ("step_length", 0.5)),
         ),
     ),
 )

@@ -52,6 +52,7 @@ import math
 
 import sympy as sp
 
+from ..learning import Learning
 from ..mechanism import (
     Link,
     Mechanism,
@@ -170,5 +171,7 @@ MODEL = Mechanism(
         hip=hip,
         relabel=RELABEL,
         skeleton=(stance_foot, stance_knee, hip, head, hip, swing_knee, swing_foot),
+        # RABBIT's optimised flat gait (0.6 s, 0.45 m), for the help's examples.
+        learning=Learning(known_gait=(("period", 0.6), ("step_length", 0.45))),
     ),
 )

@@ -34,6 +34,7 @@ import math
 
 import sympy as sp
 
+from ..learning import Learning
 from ..mechanism import (
     Event,
     Mechanism,
@@ -146,5 +147,6 @@ MODEL = Mechanism(
         # -0.0399, -0.0399), in absolute angles; here from the ground normal (+0.0504) and
         # relative, q = (0.2381, -0.4761, 0), dq = (-1.1014, 1.0615, 0).
         initial_state=(0.2381, -0.4761, 0.0, -1.1014, 1.0615, 0.0),
+        learning=Learning(known_gait=(("speed", 0.6),)),  # for the help's examples
     ),
 )

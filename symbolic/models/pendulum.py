@@ -8,6 +8,7 @@ fact 6); the ILC plant chooses between the two, the model stays physical.
 
 import sympy as sp
 
+from ..learning import InputConvention, Plant
 from ..mechanism import Mechanism, PointMass, non_negative, positive
 
 theta = sp.Symbol("theta", real=True)
@@ -31,4 +32,19 @@ MODEL = Mechanism(
     input_names=("u",),
     equilibrium=(sp.Integer(0),),
     damping=sp.Matrix([[b]]),
+    # Chapters 4-5's plant: sampled at 0.05 s (section 4.7); 40 samples per trial, 20 in
+    # chapter 5's cyclic runs (section 5.5).
+    plant=Plant(
+        name="pendulum",
+        summary="the linearised pendulum of section 4.7",
+        sample_time=0.05,
+        conventions=(
+            InputConvention("thesis", "[0, 1]", ((0.0,), (1.0,))),
+            InputConvention("physical", "[0, 1/(m L^2)]"),
+        ),
+        samples=40,
+        cyclic_samples=20,
+        reference="pd-tracking",
+        gain_example="0,0.5",
+    ),
 )

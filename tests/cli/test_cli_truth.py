@@ -69,7 +69,7 @@ def test_bad_animation_paths_fail_before_computing(
     from ilc.cli import jobs_walk
 
     monkeypatch.setattr(jobs_walk, "walk_job", lambda *a, **k: pytest.fail("computed"))
-    monkeypatch.setattr("ilc.walker.job.run", lambda *a, **k: pytest.fail("computed"))
+    monkeypatch.setattr("ilc.walker.run.run_spec", lambda *a, **k: pytest.fail("computed"))
     assert main([*command, "--animate", target]) == 2
     err = capsys.readouterr().err
     assert message in err and len(err.strip().splitlines()) == 1

@@ -8,15 +8,16 @@ import time
 from collections.abc import Callable
 
 from ilc.cli.argtypes import add_subcommand, positive_int
-from ilc.cli.options import add_ilc_options, ilc_problem, laws_text
+from ilc.cli.options import add_ilc_options, example_plant, ilc_problem, laws_text
 from ilc.core.jsonio import dumps
 from ilc.core.progress import progress_bar
 
 NAME = "analyse"
 SUMMARY = "eigen-analysis of a law's error operator (chapters 4-5)"
 ORDER = 70
+_PLANT = example_plant()  # a plant a model declares, so that the example cannot go stale
 EXAMPLES = [
-    "ilc analyse --plant pendulum --law d --kd 0,0.5",
+    f"ilc analyse --plant {_PLANT.name} --law d --kd {_PLANT.gain_example}",
     "ilc analyse --plant siso --law q-filter --inner-law d --kd 0.5 --samples 5000",
 ]
 LARGE = 300  # operators of M p >= LARGE report their stages and progress on stderr

@@ -7,7 +7,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from ilc.cli.argtypes import add_subcommand, nonempty_path, positive_int
-from ilc.cli.options import add_ilc_options, ilc_problem, laws_text
+from ilc.cli.options import add_ilc_options, example_plant, ilc_problem, laws_text
 from ilc.cli.output import finish, plot_dir, write_figures
 from ilc.core.jsonio import dumps
 from ilc.core.progress import progress_bar
@@ -20,8 +20,9 @@ if TYPE_CHECKING:
 NAME = "learn"
 SUMMARY = "simulate ILC trials, with reset or cyclic"
 ORDER = 80
+_PLANT = example_plant()  # a plant a model declares, so that the example cannot go stale
 EXAMPLES = [
-    "ilc learn --plant pendulum --law d --kd 0,0.5 --trials 50",
+    f"ilc learn --plant {_PLANT.name} --law d --kd {_PLANT.gain_example} --trials 50",
     "ilc learn --plant siso --law norm-optimal --r-weight 0.01 --trials 20 --plot-dir figs",
 ]
 PROGRESS_TRIALS = 20000  # runs of this many trials show a progress bar

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 from ilc.cli.argtypes import (
     add_model_options,
     add_subcommand,
+    known_gaits,
     nonempty_path,
     positive_float,
     positive_int,
@@ -33,10 +34,11 @@ if TYPE_CHECKING:
 NAME = "optimise-gait"
 SUMMARY = "a periodic gait of any walker by collocation through its impacts (IPOPT)"
 ORDER = 40
+# What the examples add to each declared gait (``model.learning.known_gait``), in turn.
+_EXTRAS = ("", " --out gait.json", " --cost cost-of-transport --json")
 EXAMPLES = [
-    "ilc optimise-gait --model compass_gait --period 0.7 --step-length 0.5",
-    "ilc optimise-gait --model five_link --period 0.6 --step-length 0.45 --out rabbit.json",
-    "ilc optimise-gait --model kneed_walker --speed 0.6 --cost cost-of-transport --json",
+    f"ilc optimise-gait --model {name} {targets}{extra}"
+    for (name, targets), extra in zip(known_gaits().items(), _EXTRAS, strict=False)
 ]
 
 

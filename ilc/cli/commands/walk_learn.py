@@ -10,6 +10,7 @@ from ilc.cli.argtypes import (
     add_model_options,
     add_subcommand,
     finite_float,
+    known_gaits,
     nonempty_path,
     positive_int,
 )
@@ -19,11 +20,35 @@ from ilc.cli.walk_learn_args import add_walk_learn_options
 NAME = "walk-learn"
 SUMMARY = "cyclic ILC teaches a walker to walk (thesis chapter 6, any walker and law)"
 ORDER = 90
+
+
+def _walkers(reference: str) -> list[str]:
+    """The walkers whose declared default reference is ``reference``, in manifest order."""
+    import generated
+
+    return [
+        n
+        for n in generated.MODEL_NAMES
+        if generated.get(n).is_walker and generated.get(n).learning.reference == reference
+    ]
+
+
+def _optimised_example() -> list[str]:
+    """walk-learn of the first walker with an optimised reference and a declared gait."""
+    gaits = known_gaits()
+    name = next((n for n in _walkers("optimised") if "--period" in gaits.get(n, "")), None)
+    if name is None:
+        return []
+    return [
+        f"ilc walk-learn --method pd --model {name} --reference optimised {gaits[name]} "
+        "--steps 1000 --json"
+    ]
+
+
 EXAMPLES = [
     "ilc walk-learn --method d-impulse --steps 40",
     "ilc walk-learn --method pd --steps 3000 --checkpoint run.ckpt --animate gait.gif",
-    "ilc walk-learn --method pd --model five_link --reference optimised --period 0.6 "
-    "--step-length 0.45 --steps 1000 --json",
+    *_optimised_example(),
     "ilc walk-learn --method pd --law norm-optimal --steps 200",
     "ilc walk-learn --method pd --terrain-roughness 0.005 --seed 1 --steps 2000",
 ]
@@ -35,7 +60,8 @@ DESCRIPTION = (
     "  pd         sections 6.2-6.3: a torque profile over the whole step, learned by the\n"
     "             modified PD law (eq. 6.4) or any --law; it converges when the state\n"
     "             error vanishes\n"
-    "defaults: compass_gait learns chapter 6's PD reference by eq. 6.4 without feedback;\n"
+    f"defaults: {', '.join(_walkers('pd'))} learns chapter 6's PD reference by eq. 6.4 without "
+    "feedback;\n"
     "other walkers learn an optimised gait (--period, --step-length) by norm-optimal ILC\n"
     "under a periodic LQR feedback that is kept (--feedback-fade fades it)"
 )
