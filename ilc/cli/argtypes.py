@@ -173,7 +173,6 @@ def gain_list(text: str) -> list[float]:
 # -- help texts ----------------------------------------------------------------------------
 
 
-
 def _example_names() -> tuple[str, str]:
     """The plant and the model the examples name: declared ones, so they cannot go stale
     (the first plant a model declares, else ``siso``; the default model)."""
@@ -201,6 +200,7 @@ def known_gaits() -> dict[str, str]:
             keys = sorted(targets, key=lambda k: (_TARGET_ORDER + (k,)).index(k))
             out[name] = " ".join(f"--{k.replace('_', '-')} {targets[k]:g}" for k in keys)
     return out
+
 
 # The examples of the subcommands that do not list their own (``add_subcommand(examples=)``).
 EXAMPLES = {

@@ -10,9 +10,9 @@ not a computation. What it computes is already in the lower layers (plants, laws
 operators, analysis and learning runs in :mod:`ilc.learn`, the manifest in
 :mod:`generated`; the plants offered by name and their default samples are the registry
 :func:`ilc.learn.plants.registry`); a job adds what only the command line decides: the
-memory check named after ``--max-memory``, and the JSON a command prints. ``models_job`` describes the generated
-models, which is not learning at all. The command modules (:mod:`ilc.cli.commands`) compute
-nothing themselves: they parse, call a job and print.
+memory check named after ``--max-memory``, and the JSON a command prints. ``models_job``
+describes the generated models, which is not learning at all. The command modules
+(:mod:`ilc.cli.commands`) compute nothing themselves: they parse, call a job and print.
 """
 
 from __future__ import annotations

@@ -79,8 +79,6 @@ class LawOption:
         return self.flag.lstrip("-").replace("-", "_")
 
 
-
-
 def _gain_help() -> str:
     """A gain row's help, with an example for each registered plant (fewest outputs first)."""
     from ilc.learn.plants import registry

@@ -92,3 +92,22 @@ def test_experiment_help_says_where_figures_go_without_plot_dir(capsys):
     with pytest.raises(SystemExit):
         main(["experiment", "--help"])
     assert "temporary folder that is removed" in " ".join(capsys.readouterr().out.split())
+
+
+def test_the_plants_and_examples_come_from_the_declarations(capsys):
+    """``--plant`` offers the registry's plants; the help's examples name declared ones."""
+    import generated
+    from ilc.cli.argtypes import known_gaits
+    from ilc.learn.plants import plant_names
+
+    for command in (["analyse"], ["learn"]):
+        with pytest.raises(SystemExit):
+            main([*command, "--help"])
+        out = capsys.readouterr().out
+        assert "{" + ",".join(plant_names()) + "}" in out
+    with pytest.raises(SystemExit):
+        main(["optimise-gait", "--help"])
+    out = capsys.readouterr().out
+    for name, targets in known_gaits().items():
+        assert f"--model {name} {targets}" in out
+        assert generated.get(name).is_walker

@@ -101,3 +101,39 @@ def test_a_missing_learning_entry_gives_the_generic_defaults():
     assert defaults.reference == "optimised" and defaults.feedback == "lqr"
     assert defaults.input_labels == ("u1", "u2") and defaults.continuation_slope_deg == 0.0
     assert not (defaults.pd_reference or defaults.thesis_gains or defaults.impulse_learning)
+    assert defaults.known_gait == ()
+
+
+def test_declared_plants_and_gaits_reach_the_model():
+    """A model's linear plant and its known gait are what symbolic declares."""
+    from generated.protocol import LinearPlant
+    from symbolic.models import load
+
+    assert "plant" in protocol_members()
+    for name in generated.MODEL_NAMES:
+        mech, model = load(name), generated.get(name)
+        if mech.walking is not None:
+            assert model.learning.known_gait == tuple(sorted(mech.walking.learning.known_gait))
+        if mech.plant is None:
+            assert model.plant is None
+            continue
+        got, declared = model.plant, mech.plant
+        assert isinstance(got, LinearPlant)
+        assert (got.name, got.summary, got.sample_time) == (
+            declared.name,
+            declared.summary,
+            declared.sample_time,
+        )
+        assert (got.samples, got.cyclic_samples, got.reference, got.gain_example) == (
+            declared.samples,
+            declared.cyclic_samples,
+            declared.reference,
+            declared.gain_example,
+        )
+        assert [(c.name, c.text, c.input_matrix) for c in got.conventions] == [
+            (c.name, c.text, c.input_matrix) for c in declared.conventions
+        ]
+        assert got.convention(got.convention_names[0]) == got.conventions[0]
+    with pytest.raises(KeyError):
+        generated.get("pendulum").plant.convention("none")
+    assert LinearPlant.from_manifest(None) is None
