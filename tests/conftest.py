@@ -32,7 +32,7 @@ def rel_err(a, b) -> float:
     return float(np.linalg.norm(a - b) / max(np.linalg.norm(b), 1e-300))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def derivation(name):
     return derive(load(name))
 
@@ -203,7 +203,7 @@ class Reference:
         return np.array(self._foot(q, p), dtype=float).ravel()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def reference(name) -> Reference:
     return Reference(name)
 

@@ -3,8 +3,9 @@
 What a walker learns by default, where it starts and how its inputs are labelled come from
 its declaration (``symbolic/models/<name>.py``) through the manifest; the command line's
 default model is :func:`generated.default_model`, and the linear plants of ``--plant`` are
-those the models declare (:func:`ilc.learn.plants.registry`, e.g. section 4.7's pendulum). A name test in the runtime would give a
-shipped walker what a robot the user brings cannot get. ``ilc/experiments/`` (the thesis'
+those the models declare (:func:`ilc.learn.plants.registry`, e.g. section 4.7's pendulum).
+A name test in the runtime would give a shipped walker what a robot the user brings cannot
+get. ``ilc/experiments/`` (the thesis'
 studies) may name the models it studies.
 
 Checked: every string literal that is not a docstring (a name as a whole word, f-strings

@@ -77,7 +77,7 @@ def check_record(d, steps):
     assert d["gait_cost_of_transport"] is None or isinstance(d["gait_cost_of_transport"], float)
     by_impact = d["energy_lost_by_impact"]
     assert by_impact and all(len(v) == steps for v in by_impact.values())
-    totals = [sum(v) for v in zip(*by_impact.values())]
+    totals = [sum(v) for v in zip(*by_impact.values(), strict=True)]
     assert totals == pytest.approx(d["impact_energy_lost"], rel=1e-12, abs=1e-15)
 
 

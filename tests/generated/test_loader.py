@@ -72,9 +72,9 @@ def test_wrong_shapes_raise_value_error(args, message):
 
 def test_non_walker_has_no_impact():
     with pytest.raises(AttributeError, match="declares no contacts"):
-        model("pendulum").impact
+        _ = model("pendulum").impact
     with pytest.raises(AttributeError, match="has no function 'nonsense'"):
-        cg.nonsense
+        _ = cg.nonsense
 
 
 def test_unknown_model():

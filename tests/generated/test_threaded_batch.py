@@ -79,7 +79,7 @@ def test_several_outputs_and_a_batch_of_scalars(rng, monkeypatch):
     monkeypatch.setenv("ILC_THREADS", "3")
     got = gen.rk4_step_sens(x, u, h)
     assert len(got) == 3
-    assert all(np.array_equal(a, b) for a, b in zip(got, want))
+    assert all(np.array_equal(a, b) for a, b in zip(got, want, strict=True))
 
 
 def test_small_batches_stay_on_the_calling_thread(rng, monkeypatch, spy):

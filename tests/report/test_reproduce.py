@@ -588,7 +588,7 @@ def test_the_html_has_one_status_class_per_row_and_a_caption_per_figure(quick_ru
         assert f"href='#{chapter}'" in toc and f"<section class='chapter' id='{chapter}'>" in page
     for p in figs:
         assert f"href='#{p.stem}'" in toc and f"<figure id='{p.stem}'>" in page, p.name
-    for p in out.glob("figures/anim_*.gif"):
+    if any(out.glob("figures/anim_*.gif")):
         assert "data:image/gif;base64," in page
     md = (out / "report.md").read_text()
     assert md.count("| match |") == sum(r.status == "match" for r in records)

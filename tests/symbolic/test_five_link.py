@@ -16,7 +16,7 @@ POINTS = ("stance_knee", "hip", "head", "swing_knee", "swing_foot")
 
 def _points(q):
     """Joint positions from the model module's expressions, evaluated with SymPy."""
-    subs = {**SUBS, **dict(zip(fl.MODEL.coordinates, map(float, q)))}
+    subs = {**SUBS, **dict(zip(fl.MODEL.coordinates, map(float, q), strict=True))}
     return {
         name: np.array([float(c.subs(subs)) for c in getattr(fl, name)], dtype=float)
         for name in POINTS

@@ -8,7 +8,7 @@ import sympy as sp
 from conftest import MODELS, derivation, model, pvec, random_params, random_state, rel_err
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def symbolic_jacobians(name):
     d = derivation(name)
     ddq = d.mass_matrix.LUsolve(d.generalised_force)
@@ -51,9 +51,9 @@ def test_ad_jacobians_match_finite_differences(name, rng):
     for _ in range(5):
         params = random_params(name, rng)
         x, u = random_state(name, rng), rng.normal(size=gen.n_u)
-        fd_x = central_difference(lambda z: gen.dynamics(z, u, **params), x)
-        fd_u = central_difference(lambda z: gen.dynamics(x, z, **params), u).reshape(
-            gen.n_x, gen.n_u
-        )
+        fd_x = central_difference(lambda z, u=u, params=params: gen.dynamics(z, u, **params), x)
+        fd_u = central_difference(
+            lambda z, x=x, params=params: gen.dynamics(x, z, **params), u
+        ).reshape(gen.n_x, gen.n_u)
         assert rel_err(gen.dynamics_jac_x(x, u, **params), fd_x) < 1e-7
         assert rel_err(gen.dynamics_jac_u(x, u, **params).reshape(gen.n_x, gen.n_u), fd_u) < 1e-7

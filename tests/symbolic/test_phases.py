@@ -131,15 +131,15 @@ def test_event_and_phase_jacobians_match_finite_differences(name, rng):
         x_next, jx, ju = getattr(gen, ph["rk4_step_sens"])(x, u, h, **params)
         step = getattr(gen, ph["rk4_step"])
         assert rel_err(x_next, step(x, u, h, **params)) < 1e-15
-        assert rel_err(jx, _central(lambda z: step(z, u, h, **params), x)) < 1e-7
+        assert rel_err(jx, _central(lambda z, step=step: step(z, u, h, **params), x)) < 1e-7
         # dx/du is O(h^2) small: central differences carry ~1e-7 of its scale in rounding.
-        assert rel_err(ju, _central(lambda v: step(x, v, h, **params), u, 1e-4)) < 1e-6
+        assert rel_err(ju, _central(lambda v, step=step: step(x, v, h, **params), u, 1e-4)) < 1e-6
         for ev in ph["events"]:
             fns = {k: getattr(gen, v) for k, v in ev["functions"].items()}
             # The five-link reset is good to ~1e-11 (test_generated_vs_sympy): wider steps.
-            fd = _central(lambda z: fns["impact"](z, **params), x, 1e-4)
+            fd = _central(lambda z, fns=fns: fns["impact"](z, **params), x, 1e-4)
             assert rel_err(fns["impact_jac"](x, **params), fd) < 1e-6
-            fd_g = _central(lambda z: fns["guard"](z, **params), x).ravel()
+            fd_g = _central(lambda z, fns=fns: fns["guard"](z, **params), x).ravel()
             assert rel_err(fns["guard_jac"](x, **params).ravel(), fd_g) < 1e-7
 
 

@@ -19,7 +19,10 @@ from conftest import (
 @pytest.mark.parametrize("name", MODELS)
 def test_mdot_minus_2c_is_skew_symmetric_exactly(name):
     d = derivation(name)
-    mdot = sum((d.mass_matrix.diff(qi) * dqi for qi, dqi in zip(d.q, d.dq)), sp.zeros(d.n, d.n))
+    mdot = sum(
+        (d.mass_matrix.diff(qi) * dqi for qi, dqi in zip(d.q, d.dq, strict=True)),
+        sp.zeros(d.n, d.n),
+    )
     n_mat = mdot - 2 * d.coriolis_matrix
     assert (n_mat + n_mat.T).applyfunc(lambda e: sp.simplify(sp.expand(e))) == sp.zeros(d.n, d.n)
 

@@ -159,7 +159,7 @@ def test_the_builder_declares_every_lock(name):
         assert walker.held == _indices(name, phase["locks"]), f"{event['name']} holds"
     lock_events = {e["name"] for _, e in _events(name, False)}
     assert set(walker.lock_events) == lock_events, "lock events without a Pinocchio check"
-    for phase, event in _events(name, False):
+    for _phase, event in _events(name, False):
         nxt = next(p for p in _MANIFEST[name]["cycle"] if p["name"] == event["next_phase"])
         assert set(walker.lock_events[event["name"]]) <= set(_indices(name, nxt["locks"]))
 
@@ -170,7 +170,7 @@ def test_the_builder_declares_every_lock(name):
 @pytest.mark.parametrize("name", CASES)
 def test_chain_matches_the_coordinates(name, rng):
     """The joint layout is the declared one: one revolute joint per coordinate, masses right."""
-    for gen, params, model, data, q, dq in samples(name, rng, 3):
+    for gen, params, model, _data, _q, _dq in samples(name, rng, 3):
         assert model.nq == model.nv == gen.n_q
         total = WALKERS[name].total_mass(params)
         assert np.isclose(pin.computeTotalMass(model), total, rtol=1e-14)
@@ -185,7 +185,7 @@ def test_hip_swing_foot_and_skeleton_positions(name, rng):
     skeleton = WALKERS[name].skeleton
     if not skeleton:  # a generated skeleton needs its points named in the builder
         assert not hasattr(generated.get(name), "skeleton"), "name the skeleton's points"
-    for gen, params, model, data, q, dq in samples(name, rng):
+    for gen, params, model, data, q, _dq in samples(name, rng):
         pin.framesForwardKinematics(model, data, q)
         scale = length_scale(model, data, q)
         Worst.check(
@@ -202,7 +202,7 @@ def test_hip_swing_foot_and_skeleton_positions(name, rng):
 
 @pytest.mark.parametrize("name", CASES)
 def test_mass_matrix(name, rng):
-    for gen, params, model, data, q, dq in samples(name, rng):
+    for gen, params, model, data, q, _dq in samples(name, rng):
         m_pin = mass_matrix(model, data, q)
         m_gen = gen.mass_matrix(q, **params)
         scale = np.linalg.norm(m_pin, 2)
@@ -321,7 +321,7 @@ def reset_check(name, what, actual, expected):
 @pytest.mark.parametrize("name", CASES)
 def test_relabelling_is_the_same_configuration(name, rng):
     """``q+ = R q-`` puts every body where it was, seen from the new stance foot."""
-    for gen, params, walker, fixed, q, dq in guard_samples(name, rng, 10):
+    for gen, params, walker, fixed, q, _dq in guard_samples(name, rng, 10):
         data = fixed.createData()
         pin.framesForwardKinematics(fixed, data, q)
         before = {f: point(fixed, data, f) for f in walker.swap}

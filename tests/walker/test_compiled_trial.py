@@ -62,7 +62,7 @@ def test_agrees_with_the_rk4_simulator(name, ground, setups):
     np.testing.assert_allclose(dp.x_post, rk4.x_post, atol=1e-8)
     np.testing.assert_allclose(dp.u_applied, rk4.u_applied, atol=1e-6)
     assert dp.t_impact == pytest.approx(rk4.t_impact, abs=1e-9)
-    for a, b in zip(dp.step.events, rk4.step.events):
+    for a, b in zip(dp.step.events, rk4.step.events, strict=True):
         assert a.time == pytest.approx(b.time, abs=1e-9)
         assert a.energy_lost == pytest.approx(b.energy_lost, rel=1e-6, abs=1e-10)
     assert dp.step.step_length == pytest.approx(rk4.step.step_length, abs=1e-8)
