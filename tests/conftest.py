@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import shared_runs
 import sympy as sp
 
 import generated
@@ -278,3 +279,19 @@ def run_python(code: str, env_extra=None, timeout=300) -> subprocess.CompletedPr
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261213)
+
+
+@pytest.fixture(scope="session")
+def quick_reproduction(tmp_path_factory) -> shared_runs.Reproduction:
+    """One quick ``reproduce.run`` of every experiment, shared by the session's workers."""
+    return shared_runs.reproduction(tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def chapter_run(tmp_path_factory):
+    """``chapter_run(name)``: the session's one quick ``ilc experiment name`` run."""
+    return functools.cache(functools.partial(shared_runs.chapter, tmp_path_factory))
+
+
+def pytest_collection_modifyitems(items):
+    shared_runs.schedule_shared_runs_first(items)

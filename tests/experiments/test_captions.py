@@ -13,16 +13,16 @@ def _written_stems(folder):
 
 
 @pytest.mark.parametrize("chapter", registry.names())
-def test_a_quick_run_writes_only_captioned_figures(tmp_path, chapter):
-    registry.run(chapter, tmp_path, quick=True)
-    stems = _written_stems(tmp_path)
+def test_a_quick_run_writes_only_captioned_figures(chapter_run, chapter):
+    figures = chapter_run(chapter).figures  # the session's shared run (tests/shared_runs.py)
+    stems = _written_stems(figures)
     assert stems, f"{chapter} wrote no figures"
     missing = sorted(stems - set(CAPTIONS))
     assert not missing, f"figures without a caption in {chapter}/captions.py: {missing}"
     animation = ANIMATIONS.get(chapter)
     if animation:
         assert animation in stems
-        assert (tmp_path / f"{animation}.gif").stat().st_size < 1_500_000
+        assert (figures / f"{animation}.gif").stat().st_size < 1_500_000
 
 
 ANIMATIONS = {

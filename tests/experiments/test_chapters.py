@@ -1,28 +1,27 @@
-"""The chapter experiments: records and figures."""
+"""The chapter experiments: records and figures.
 
-import json
+The runs are the session's shared ``ilc experiment NAME --quick --json --plot-dir DIR`` runs
+(``tests/shared_runs.py``), one per section, which the caption and determinism tests also read.
+"""
 
 import pytest
 
-from ilc.cli.main import main
-
 
 @pytest.mark.parametrize("chapter", ["chapter4", "chapter5", "walkers", "gaits", "learning"])
-def test_chapter_experiments_quick(capsys, tmp_path, chapter):
-    code = main(["experiment", chapter, "--plot-dir", str(tmp_path), "--quick", "--json"])
-    data = json.loads(capsys.readouterr().out)
-    assert code == 0 and all(r["ok"] for r in data["results"]), [
-        r for r in data["results"] if not r["ok"]
-    ]
-    assert len(list(tmp_path.glob("fig_*.png"))) >= {"walkers": 6, "gaits": 3, "learning": 4}.get(
+def test_chapter_experiments_quick(chapter_run, chapter):
+    run = chapter_run(chapter)
+    assert run.code == 0 and run.data["experiment"] == chapter and not run.failures(), (
+        run.failures()
+    )
+    assert len(run.written("fig_*.png")) >= {"walkers": 6, "gaits": 3, "learning": 4}.get(
         chapter, 6
     )
 
 
-def test_chapter3_experiment_writes_the_thesis_figures(capsys, tmp_path):
-    code = main(["experiment", "chapter3", "--plot-dir", str(tmp_path), "--quick", "--json"])
-    data = json.loads(capsys.readouterr().out)
-    assert code == 0 and all(r["ok"] for r in data["results"])
+def test_chapter3_experiment_writes_the_thesis_figures(chapter_run):
+    run = chapter_run("chapter3")
+    figures = run.figures
+    assert run.code == 0 and not run.failures()
     for name in (
         "fig_3_3_stick_flat",
         "fig_3_4_phase_flat",
@@ -32,16 +31,14 @@ def test_chapter3_experiment_writes_the_thesis_figures(capsys, tmp_path):
         "fig_3_9_phase_hip_mass",
         "fig_3_10_phase_leg_mass",
     ):
-        assert (tmp_path / f"{name}.png").stat().st_size > 5000, name
+        assert (figures / f"{name}.png").stat().st_size > 5000, name
 
 
-def test_chapter6_experiment_quick(capsys, tmp_path):
-    code = main(["experiment", "chapter6", "--plot-dir", str(tmp_path), "--quick", "--json"])
-    data = json.loads(capsys.readouterr().out)
-    assert code == 0 and all(r["ok"] for r in data["results"]), [
-        r for r in data["results"] if not r["ok"]
-    ]
-    by = {r["quantity"]: r["reproduced"] for r in data["results"]}
+def test_chapter6_experiment_quick(chapter_run):
+    run = chapter_run("chapter6")
+    figures = run.figures
+    assert run.code == 0 and not run.failures(), run.failures()
+    by = {r["quantity"]: r["reproduced"] for r in run.data["results"]}
     basin = next(v for k, v in by.items() if k.startswith("basin"))
     assert basin >= 0.5
     assert next(
@@ -66,4 +63,4 @@ def test_chapter6_experiment_quick(capsys, tmp_path):
         "fig_6_15_phase_0",
         "fig_6_17_rms_thesis_gains",
     ):
-        assert (tmp_path / f"{name}.png").exists(), name
+        assert (figures / f"{name}.png").exists(), name

@@ -20,7 +20,7 @@ from conftest import ROOT
 import ilc
 from ilc.errors import OutputPathError
 from ilc.experiments import registry
-from ilc.experiments.records import STATUSES
+from ilc.experiments.records import STATUSES, Record
 from ilc.report import report as report
 from ilc.report import reproduce
 
@@ -29,12 +29,10 @@ THESIS_TEXT = [p for p in [ROOT / THESIS_FILE] if p.exists()]
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
-@pytest.fixture(scope="module")
-def quick_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("reproduce") / "out"
-    log = io.StringIO()
-    records = reproduce.run(out, quick=True, stream=log)
-    return out, records, log.getvalue()
+@pytest.fixture
+def quick_run(quick_reproduction):
+    """The session's quick reproduction (``tests/shared_runs.py``): folder, records, log."""
+    return quick_reproduction.out, quick_reproduction.records, quick_reproduction.log
 
 
 def test_quick_reproduction_is_all_ok(quick_run):
@@ -128,10 +126,16 @@ def test_every_thesis_value_is_printed_in_the_thesis(quick_run):
             assert any(form in text for form in _printed_forms(value)), (r.quantity, value)
 
 
-def test_two_runs_give_the_same_results(quick_run, tmp_path):
+def test_two_runs_give_the_same_results(quick_run, chapter_run):
+    """Determinism: every section run again, by ``ilc experiment --json`` in another call
+    (often another process), gives the report's ``results.json`` byte for byte."""
     out, _, _ = quick_run
-    reproduce.run(tmp_path / "again", quick=True, stream=io.StringIO())
-    assert (tmp_path / "again" / "results.json").read_bytes() == (out / "results.json").read_bytes()
+    again = [
+        Record.from_json(d).in_experiment(name)
+        for name in registry.names()
+        for d in chapter_run(name).data["results"]
+    ]
+    assert report.results_json(again) == (out / "results.json").read_text()
 
 
 def test_a_failing_experiment_is_reported_and_the_rest_written(tmp_path):
