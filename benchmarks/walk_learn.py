@@ -1,5 +1,5 @@
 """Benchmark of the walker's learning loop: the compass gait learning its PD reference
-(:func:`ilc.walker.job.run`) against the same loop built on ``solve_ivp`` steps.
+(:func:`ilc.walker.run.jobs.run_spec`) against the same loop built on ``solve_ivp`` steps.
 
 Ours runs every trial as one compiled, error-controlled call at ``rtol = 1e-12`` (the
 baseline's tolerance); the default fixed-step RK4 run is timed too (``rk4_s``,
@@ -96,15 +96,16 @@ def trial_errors(cg, reference) -> dict[str, float]:
 
 def _run_length(cg, prepared, n: int, per_step: float, n_base: int, errors) -> dict:
     """The ``walk_learn_<n>`` entry: ours and the RK4 default over ``n`` steps."""
-    from ilc.walker.job import run as walk_learn
-    from ilc.walker.learn_setup import LearnChoices
+    from ilc.walker.run import WalkLearnSpec, run_spec
 
-    kwargs = dict(continuation_steps=min(1000, n // 2), prepared=prepared)
+    fields = dict(steps=n, continuation_steps=min(1000, n // 2))
+    ours_spec = WalkLearnSpec(rtol=OURS_RTOL, **fields)
+    rk4_spec = WalkLearnSpec.defaults_for(cg, **fields)  # the published results' RK4
     t0 = time.perf_counter()
-    res = walk_learn(cg, "pd", n, choices=LearnChoices(rtol=OURS_RTOL), **kwargs)
+    res = run_spec(cg, ours_spec, prepared=prepared)
     ours = time.perf_counter() - t0
     t0 = time.perf_counter()
-    rk4 = walk_learn(cg, "pd", n, **kwargs)  # the default: the published results' RK4
+    rk4 = run_spec(cg, rk4_spec, prepared=prepared)
     rk4_s = time.perf_counter() - t0
     return entry(
         f"walk_learn_{n}",

@@ -1,12 +1,12 @@
 """Benchmark of learning on a many-joint walker: the five-link RABBIT learning an optimised gait
 against the same learning loop built on ``solve_ivp`` steps, the loop a user would write.
 
-Ours: :func:`ilc.walker.job.run` (norm-optimal law, periodic LQR feedback, the gait optimiser's
-gait), prepared once outside the timing, every trial one compiled call with error control at
-``rtol = atol = 1e-9`` (``--rtol``: Dormand-Prince 5(4), the method of ``solve_ivp``'s RK45,
-:mod:`ilc.sim.compiled_step`). The baseline integrates every ZOH torque sample with
-``solve_ivp`` RK45 on the generated dynamics called from Python (the sample's torque from the
-same feedback law at the sample start), a terminal heel-strike event, the generated impact
+Ours: :func:`ilc.walker.run.jobs.run_spec` (norm-optimal law, periodic LQR feedback, the gait
+optimiser's gait), prepared once outside the timing, every trial one compiled call with error
+control at ``rtol = atol = 1e-9`` (``--rtol``: Dormand-Prince 5(4), the method of
+``solve_ivp``'s RK45, :mod:`ilc.sim.compiled_step`). The baseline integrates every ZOH torque
+sample with ``solve_ivp`` RK45 on the generated dynamics called from Python (the sample's torque
+from the same feedback law at the sample start), a terminal heel-strike event, the generated impact
 map, the missing sample by one more sample without the event, and the same law update. It is
 timed over a few steps and extrapolated.
 
@@ -29,7 +29,7 @@ from benchmarks.timing import best, entry
 
 if TYPE_CHECKING:
     from generated.protocol import WalkerModel
-    from ilc.walker.learn_setup import LearnSetup
+    from ilc.walker.run.setup import LearnSetup
 
 GROUP = "walkers"
 ORDER = 90
@@ -70,7 +70,7 @@ def solve_ivp_trial(
         The post-impact state starting the step.
     u_ff : ndarray, shape (M, n_u)
         The feedforward samples (the last one held past ``M Ts``).
-    setup : ilc.walker.learn_setup.LearnSetup
+    setup : ilc.walker.run.setup.LearnSetup
         Gives the reference (``M``, ``Ts``, ``x*``) and the feedback gains ``k_fb``
         (feedback scale 1).
     method : str
@@ -144,12 +144,11 @@ def run(quick: bool) -> list[dict]:
     """
     import generated
     from ilc.sim.steps import SimulationOptions
-    from ilc.walker.job import run as walk_learn
-    from ilc.walker.learn_setup import LearnChoices, prepare
+    from ilc.walker.run import WalkLearnSpec, prepare, run_spec
     from ilc.walker.trials import run_trial
 
     fl = generated.get("five_link")
-    choices = LearnChoices(**CHOICES)
+    choices = WalkLearnSpec(**CHOICES)
     setup = prepare(fl, choices)
     ref = setup.reference
     exact = solve_ivp_trial(fl, ref.x0, ref.u, setup, "DOP853", 1e-13)[0]
@@ -171,8 +170,9 @@ def run(quick: bool) -> list[dict]:
     per_step = best(lambda: baseline_steps(fl, setup, n_base, tol), 1) / n_base
     matched_step = best(lambda: baseline_steps(fl, setup, 2, matched_tol), 1) / 2
     same_step = best(lambda: baseline_steps(fl, setup, 2, OURS_RTOL), 1) / 2
+    spec = choices.replace(steps=STEPS)
     t0 = time.perf_counter()
-    res = walk_learn(fl, "pd", STEPS, choices=choices, prepared=setup)
+    res = run_spec(fl, spec, prepared=setup)
     ours = time.perf_counter() - t0
     if res.fell:
         raise RuntimeError(f"walk_learn_five_link_{STEPS}: the walker fell")

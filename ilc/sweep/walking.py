@@ -1,7 +1,7 @@
 """The points of a walking gain map (``ilc sweep walk-gains``): one walk-learn run each.
 
 The walker's run is prepared once per process (its reference, feedback and designed eq. 6.4
-gains, :func:`ilc.walker.learn_setup.prepare`); a point ``{"kp_scale": a, "kd_scale": b}``
+gains, :func:`ilc.walker.run.setup.prepare`); a point ``{"kp_scale": a, "kd_scale": b}``
 then learns with the gains ``a Kp`` and ``b Kd`` for ``steps`` steps
 (:func:`ilc.walker.pd_ilc.pd_ilc`, the loop of ``ilc walk-learn --method pd``, including
 the slope continuation the walker declares: chapter 6's for the compass gait). Unlike
@@ -73,7 +73,7 @@ def walk_settings(
 
 @functools.lru_cache(maxsize=4)
 def _prepared(key: str) -> LearnSetup:
-    """The run's :class:`~ilc.walker.learn_setup.LearnSetup`, once per process.
+    """The run's :class:`~ilc.walker.run.setup.LearnSetup`, once per process.
 
     With the designed gains in the settings (``kp``, ``kd``: every point's worker), chapter 6's
     run skips their design, the costly part of preparing it: the reference and the lifted

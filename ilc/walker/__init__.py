@@ -16,9 +16,6 @@
   preparation, jobs and typed result (:class:`~ilc.walker.run.result.WalkLearnResult`);
 * :mod:`ilc.walker.checkpoint`: resumable checkpoints of long runs.
 
-The modules ``job``, ``pd_job``, ``impulse_job``, ``job_settings``, ``learn_setup``,
-``learn_result`` and ``result`` re-export their former names from :mod:`ilc.walker.run`.
-
 A model is anything that satisfies :class:`WalkerModel` (``generated.protocol``, re-exported
 here): what it learns by default is ``model.learning``, declared with the model.
 """

@@ -3,7 +3,7 @@
 A design sees a list of lifted steps (:class:`~ilc.walker.lifted_step.LiftedStep`): the
 nominal model's, then the variants the law must also tolerate (masses ``1 +- margin``). It
 minimises the worst predicted rate (:meth:`~ilc.walker.walker_law.WalkerLaw.rate`) over them.
-A fading feedback gets one design per feedback scale (:mod:`ilc.walker.learn_setup`).
+A fading feedback gets one design per feedback scale (:mod:`ilc.walker.run.setup`).
 
 Which laws a walker can learn with, and how each is designed, is what the law classes
 declare (``walker_design`` and ``design_gains``, :mod:`ilc.learn.law_registry`):

@@ -9,7 +9,7 @@ import pytest
 
 from ilc.cli.commands_walk import print_walk_learn
 from ilc.cli.main import main
-from ilc.walker.result import WalkLearnResult
+from ilc.walker.run.result import WalkLearnResult
 
 
 @pytest.fixture

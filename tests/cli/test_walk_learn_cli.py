@@ -6,7 +6,7 @@ import pytest
 
 from ilc.cli.main import build_parser, main
 from ilc.cli.walk_learn_args import learn_choices
-from ilc.walker.learn_setup import LearnChoices
+from ilc.walker.run.spec import WalkLearnSpec
 
 KNEED = ["--model", "kneed_walker", "--period", "0.56", "--step-length", "0.47"]
 
@@ -84,11 +84,11 @@ def check_record(d, steps):
 def test_defaults_depend_on_the_walker():
     parse = build_parser().parse_args
     args = parse(["walk-learn", "--method", "pd", "--steps", "5", *KNEED])
-    assert learn_choices(args, args.model) == LearnChoices(
+    assert learn_choices(args, args.model) == WalkLearnSpec(
         law="norm-optimal", reference="optimised", period=0.56, step_length=0.47, feedback="lqr"
     )
     args = parse(["walk-learn", "--method", "pd", "--steps", "5"])
-    assert learn_choices(args, args.model) == LearnChoices()  # chapter 6, unchanged
+    assert learn_choices(args, args.model) == WalkLearnSpec()  # chapter 6, unchanged
 
 
 def test_kneed_walker_json_has_every_new_key(capsys):

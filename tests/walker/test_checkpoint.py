@@ -15,15 +15,21 @@ from conftest import ROOT, model
 from ilc.errors import InputError, MemoryBudgetError, OutputPathError
 from ilc.walker import checkpoint as ckpt
 from ilc.walker import history_file
-from ilc.walker import job as WL
 from ilc.walker import pd_ilc as PD
 from ilc.walker.learning_operator import design_gains
 from ilc.walker.pd_ilc import history_width
 from ilc.walker.reference import make_reference
+from ilc.walker.run import Interrupted, WalkLearnSpec, run_spec
 from ilc.walker.run import impulse as impulse_job
 from ilc.walker.run import pd as pd_job
+from ilc.walker.run.setup import memory_estimate, true_params
 
 cg = model("compass_gait")
+
+
+def spec(**fields) -> WalkLearnSpec:
+    """The compass gait's declared run (pd unless ``method`` is given), with ``fields``."""
+    return WalkLearnSpec.defaults_for(cg, **fields)
 
 
 @pytest.fixture(scope="module")
@@ -37,7 +43,7 @@ def prepared():
 def saved(prepared, tmp_path_factory):
     """A genuine 50-step checkpoint: its path, settings, shapes, width and file contents."""
     path = tmp_path_factory.mktemp("ck") / "run.json"
-    WL.run(cg, "pd", 50, checkpoint=path, continuation_steps=20, prepared=prepared)
+    run_spec(cg, spec(steps=50, continuation_steps=20), checkpoint=path, prepared=prepared)
     inner = json.loads(json.loads(path.read_text())["payload"])
     m = prepared[0].samples
     return {
@@ -228,18 +234,19 @@ def test_a_foreign_history_file_is_not_overwritten(prepared, tmp_path, no_comput
 def test_history_grows_linearly_and_resume_is_bit_exact(prepared, tmp_path):
     """Saves append chunks; a state file older than its history (killed between the append
     and the state write) resumes from the rows it lists, to the same arrays bit for bit."""
-    kwargs = dict(continuation_steps=100, prepared=prepared, keep_run=True)
-    whole = WL.run(cg, "pd", 450, **kwargs)
+    run = spec(steps=450, continuation_steps=100)
+    kwargs = dict(prepared=prepared, keep_run=True)
+    whole = run_spec(cg, run, **kwargs)
     path = tmp_path / "run.json"
-    WL.run(cg, "pd", 200, checkpoint=path, **kwargs)
+    run_spec(cg, run.replace(steps=200), checkpoint=path, **kwargs)
     old_state = path.read_text()
-    WL.run(cg, "pd", 400, checkpoint=path, **kwargs)
+    run_spec(cg, run.replace(steps=400), checkpoint=path, **kwargs)
     width = history_width(cg, prepared[0].samples)
     header = history_file.HEADER.size
     # Two chunks, nothing rewritten:
     assert ckpt.history_path(path).stat().st_size == 2 * header + 400 * width * 8
     path.write_text(old_state)  # as if killed after appending rows 200-399, before the state write
-    resumed = WL.run(cg, "pd", 450, checkpoint=path, **kwargs)
+    resumed = run_spec(cg, run, checkpoint=path, **kwargs)
     assert ckpt.history_path(path).stat().st_size == 3 * header + 450 * width * 8
     a, b = resumed.run, whole.run
     for name in ("u", "x0", "rms_state_error", "rms_input_error", "torque_norm", "feedback_gain"):
@@ -263,7 +270,7 @@ def test_bad_checkpoint_paths_are_refused_before_computing(
     monkeypatch.chdir(tmp_path)
     (tmp_path / "afile").write_text("x")
     with pytest.raises(OutputPathError, match=message):
-        WL.run(cg, "pd", 10, checkpoint=checkpoint)
+        run_spec(cg, spec(steps=10), checkpoint=checkpoint)
     assert not (tmp_path / "newdir").exists()
 
 
@@ -279,18 +286,19 @@ def test_unwritable_checkpoint_folder_is_refused_before_computing(
 
     monkeypatch.setattr(os, "access", access)
     with pytest.raises(OutputPathError, match="not writable"):
-        WL.run(cg, "pd", 10, checkpoint=folder / "ck.json")
+        run_spec(cg, spec(steps=10), checkpoint=folder / "ck.json")
 
 
 def test_history_path_that_is_a_folder_is_refused(tmp_path, no_computation):
     ckpt.history_path(tmp_path / "ck.json").mkdir()
     with pytest.raises(OutputPathError, match="checkpoint history"):
-        WL.run(cg, "pd", 10, checkpoint=tmp_path / "ck.json")
+        run_spec(cg, spec(steps=10), checkpoint=tmp_path / "ck.json")
 
 
 def test_checkpoint_for_d_impulse_is_refused(tmp_path, no_computation):
     with pytest.raises(InputError, match="checkpoint applies to method 'pd'"):
-        WL.run(cg, "d-impulse", 10, checkpoint="")  # even an empty one is not "off"
+        # even an empty checkpoint path is not "off"
+        run_spec(cg, spec(method="d-impulse", steps=10), checkpoint="")
 
 
 def test_a_failing_save_stops_the_run_in_one_line(prepared, tmp_path, monkeypatch):
@@ -306,7 +314,8 @@ def test_a_failing_save_stops_the_run_in_one_line(prepared, tmp_path, monkeypatc
     monkeypatch.setattr(ckpt, "_write_atomic", fail_second)
     path = tmp_path / "run.json"
     with pytest.raises(ckpt.CheckpointWriteError) as info:
-        WL.run(cg, "pd", 500, checkpoint=path, continuation_steps=100, prepared=prepared)
+        run = spec(steps=500, continuation_steps=100)
+        run_spec(cg, run, checkpoint=path, prepared=prepared)
     text = str(info.value)
     assert isinstance(info.value, OutputPathError) and "\n" not in text
     assert "No space left on device" in text and "stopped after 400 steps" in text
@@ -316,8 +325,8 @@ def test_a_failing_save_stops_the_run_in_one_line(prepared, tmp_path, monkeypatc
 
 
 def test_keyboard_interrupt_checkpoints_the_last_completed_step(prepared, tmp_path, monkeypatch):
-    kwargs = dict(continuation_steps=100, prepared=prepared)
-    whole = WL.run(cg, "pd", 400, **kwargs)
+    run = spec(steps=400, continuation_steps=100)
+    whole = run_spec(cg, run, prepared=prepared)
     real = PD.run_trial
 
     def interrupt_at_250(*args, step_index=0, **kw):
@@ -327,25 +336,25 @@ def test_keyboard_interrupt_checkpoints_the_last_completed_step(prepared, tmp_pa
 
     monkeypatch.setattr(PD, "run_trial", interrupt_at_250)
     path = tmp_path / "run.json"
-    with pytest.raises(WL.Interrupted) as info:
-        WL.run(cg, "pd", 400, checkpoint=path, **kwargs)
+    with pytest.raises(Interrupted) as info:
+        run_spec(cg, run, checkpoint=path, prepared=prepared)
     exc = info.value
     assert isinstance(exc, KeyboardInterrupt)
     assert (exc.steps_completed, exc.steps_saved, exc.steps) == (250, 250, 400)
     assert exc.checkpoint == path
     assert "interrupted after 250 of 400 steps" in str(exc) and str(path) in str(exc)
-    with pytest.raises(WL.Interrupted, match="no checkpoint was asked for") as info:
-        WL.run(cg, "pd", 400, **kwargs)
+    with pytest.raises(Interrupted, match="no checkpoint was asked for") as info:
+        run_spec(cg, run, prepared=prepared)
     assert info.value.checkpoint is None and info.value.steps_completed == 250
     monkeypatch.setattr(PD, "run_trial", real)
-    resumed = WL.run(cg, "pd", 400, checkpoint=path, **kwargs)
+    resumed = run_spec(cg, run, checkpoint=path, prepared=prepared)
     assert resumed.rms_state_error == whole.rms_state_error
     assert resumed.fixed_point == whole.fixed_point
 
 
 def test_true_params_reads_the_models_masses():
-    assert WL.true_params(cg, 0.0) == {}
-    assert WL.true_params(cg, 0.1) == {"m": cg.defaults["m"] * 1.1, "m_h": cg.defaults["m_h"] * 1.1}
+    assert true_params(cg, 0.0) == {}
+    assert true_params(cg, 0.1) == {"m": cg.defaults["m"] * 1.1, "m_h": cg.defaults["m_h"] * 1.1}
     fake = type(
         "Fake",
         (),
@@ -359,8 +368,8 @@ def test_true_params_reads_the_models_masses():
         },
     )()
     # Every mass and inertia, on top of the model's own parameters; lengths are left alone.
-    assert WL.true_params(fake, 0.5) == {"m": 3.0, "m_h": 4.5, "I": 0.75}
-    assert WL.true_params(fake, 0.5, {"m": 4.0, "a": 0.6}) == {
+    assert true_params(fake, 0.5) == {"m": 3.0, "m_h": 4.5, "I": 0.75}
+    assert true_params(fake, 0.5, {"m": 4.0, "a": 0.6}) == {
         "m": 6.0,
         "m_h": 4.5,
         "I": 0.75,
@@ -386,9 +395,8 @@ def test_true_params_reads_the_models_masses():
     ],
 )
 def test_bad_input_names_the_parameter(no_computation, kwargs, message):
-    args = {"method": "pd", "steps": 10, **kwargs}
     with pytest.raises(InputError, match=message) as info:
-        WL.run(cg, args.pop("method"), args.pop("steps"), **args)
+        run_spec(cg, spec(**{"method": "pd", "steps": 10, **kwargs}))
     assert "--" not in str(info.value)  # library messages name parameters, not flags
 
 
@@ -396,19 +404,19 @@ def test_bad_input_names_the_parameter(no_computation, kwargs, message):
 def test_huge_step_counts_are_refused_at_once(no_computation, method):
     t0 = time.perf_counter()
     with pytest.raises(MemoryBudgetError, match="walk-learn with 1000000000000 steps"):
-        WL.run(cg, method, 10**12)
+        run_spec(cg, spec(method=method, steps=10**12))
     assert time.perf_counter() - t0 < 1.0
 
 
 def test_max_memory_is_the_budget(prepared, no_computation):
     with pytest.raises(MemoryBudgetError):
-        WL.run(cg, "pd", 1000, max_memory=10_000)
-    estimate = WL.memory_estimate(cg, "pd", 20, prepared[0].samples)
+        run_spec(cg, spec(steps=1000), max_memory=10_000)
+    estimate = memory_estimate(cg, "pd", 20, prepared[0].samples)
     assert 20 * 2 * 8 * 24 < estimate < 20 * 1000
-    out = WL.run(cg, "pd", 20, prepared=prepared, max_memory=int(estimate) + 1)
+    out = run_spec(cg, spec(steps=20), prepared=prepared, max_memory=int(estimate) + 1)
     assert out.steps_completed == 20
     with pytest.raises(MemoryBudgetError):  # the exact estimate, once the reference is known
-        WL.run(cg, "pd", 20, prepared=prepared, max_memory=int(estimate) - 1)
+        run_spec(cg, spec(steps=20), prepared=prepared, max_memory=int(estimate) - 1)
 
 
 def test_sigint_checkpoints_and_the_same_command_resumes(tmp_path):

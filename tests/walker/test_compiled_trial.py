@@ -13,13 +13,12 @@ from ilc.errors import InputError, WalkerFell
 from ilc.sim.compiled_step import compiled_step
 from ilc.sim.steps import SimulationOptions
 from ilc.walker.feedback import joint_pd
-from ilc.walker.job import run as walk_learn
-from ilc.walker.learn_setup import LearnChoices, prepare
+from ilc.walker.run import WalkLearnSpec, prepare, run_spec
 from ilc.walker.trials import run_trial
 
 cg, kw, fl = (model(n) for n in ("compass_gait", "kneed_walker", "five_link"))
 FLAT = {"slope": 0.0}
-FIVE_LINK = LearnChoices(
+FIVE_LINK = WalkLearnSpec(
     law="norm-optimal", reference="optimised", period=0.6, step_length=0.45, feedback="lqr"
 )
 KNEED = dataclasses.replace(FIVE_LINK, period=0.56, step_length=0.47)
@@ -29,7 +28,7 @@ FINE_RK4 = SimulationOptions(h=2.5e-4, measure_work=True)
 @pytest.fixture(scope="module")
 def setups():
     return {
-        "compass_gait": prepare(cg, LearnChoices()),
+        "compass_gait": prepare(cg, WalkLearnSpec()),
         "kneed_walker": prepare(kw, KNEED),
         "five_link": prepare(fl, FIVE_LINK),
     }
@@ -141,9 +140,8 @@ def test_needs_the_compiled_back_end(setups, monkeypatch):
 
 def test_learning_with_error_control_follows_the_rk4_run(setups):
     # Chapter 6's compass-gait run: the same learning, to the integrators' difference.
-    choices = LearnChoices(rtol=1e-10)
-    rk4 = walk_learn(cg, "pd", 40, prepared=setups["compass_gait"])
-    dp = walk_learn(cg, "pd", 40, choices=choices, prepared=setups["compass_gait"])
+    rk4 = run_spec(cg, WalkLearnSpec.defaults_for(cg, steps=40), prepared=setups["compass_gait"])
+    dp = run_spec(cg, WalkLearnSpec(rtol=1e-10, steps=40), prepared=setups["compass_gait"])
     assert dp.integrator == {"method": "dop853", "rtol": 1e-10, "atol": 1e-10}
     assert rk4.integrator["method"] == "rk4"
     assert not dp.fell and dp.steps_completed == 40
@@ -153,8 +151,8 @@ def test_learning_with_error_control_follows_the_rk4_run(setups):
 
 def test_rabbit_learns_with_error_control(setups):
     # The bench's run, shortened: feedback share and state error fall as with the RK4.
-    choices = dataclasses.replace(FIVE_LINK, rtol=1e-9)
-    res = walk_learn(fl, "pd", 300, choices=choices, prepared=setups["five_link"])
+    spec = FIVE_LINK.replace(rtol=1e-9, steps=300)
+    res = run_spec(fl, spec, prepared=setups["five_link"])
     assert not res.fell and res.steps_completed == 300
     assert res.rms_state_error[-1] < 1e-3 * res.rms_state_error[0]
     assert res.feedback_share < 1e-3 * res.initial_feedback_share

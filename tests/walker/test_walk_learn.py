@@ -11,13 +11,18 @@ from ilc.learn.laws import PDModified
 from ilc.sim.hybrid import simulate_step
 from ilc.walker import checkpoint as ckpt
 from ilc.walker.impulse import impulse_dilc
-from ilc.walker.job import run as walk_learn
 from ilc.walker.learning_operator import design_gains, learning_operator
 from ilc.walker.pd_ilc import pd_ilc
 from ilc.walker.reference import make_reference, reference_controller
+from ilc.walker.run import WalkLearnSpec, run_spec
 from ilc.walker.trials import dims, run_trial
 
 cg = model("compass_gait")
+
+
+def spec(**fields) -> WalkLearnSpec:
+    """The compass gait's declared run (pd unless ``method`` is given), with ``fields``."""
+    return WalkLearnSpec.defaults_for(cg, **fields)
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +37,7 @@ def test_impulse_dilc_converges_on_flat_ground_within_500_steps():
     assert not res.fell and len(res.torques) == 500
     assert np.abs(res.torques[-1] - res.torques[-2]).max() < 1e-9  # the learned torque is constant
     assert np.ptp(res.torques[-5:], axis=0).max() < 1e-9
-    out = walk_learn(cg, "d-impulse", 500)
+    out = run_spec(cg, spec(method="d-impulse", steps=500))
     assert out.converged and out.fixed_point_stable
     assert max(np.hypot(*m) for m in out.fixed_point_multipliers) < 1
 
@@ -121,7 +126,7 @@ def test_linearised_operator_predicts_the_observed_rate(prepared):
 
 def test_pd_ilc_from_zero_torque_cuts_the_error_by_1e4(prepared):
     reference, kp, kd, _ = prepared
-    out = walk_learn(cg, "pd", 1000, continuation_steps=300, prepared=(reference, kp, kd))
+    out = run_spec(cg, spec(steps=1000, continuation_steps=300), prepared=(reference, kp, kd))
     rms = out.rms_state_error
     assert not out.fell and out.steps_completed == 1000
     assert rms[0] / rms[-1] >= 1e4 and out.converged
@@ -130,20 +135,20 @@ def test_pd_ilc_from_zero_torque_cuts_the_error_by_1e4(prepared):
 
 def test_model_free_learning_with_wrong_masses(prepared):
     reference, kp, kd, _ = prepared
-    out = walk_learn(
-        cg, "pd", 1000, continuation_steps=300, mass_error=0.15, prepared=(reference, kp, kd)
-    )
+    wrong = spec(steps=1000, continuation_steps=300, mass_error=0.15)
+    out = run_spec(cg, wrong, prepared=(reference, kp, kd))
     assert not out.fell and out.state_error_reduction >= 1e4
 
 
 def test_checkpoint_and_resume_give_identical_results(prepared, tmp_path):
     reference, kp, kd, _ = prepared
-    kwargs = dict(continuation_steps=100, prepared=(reference, kp, kd))
-    whole = walk_learn(cg, "pd", 400, **kwargs)
+    prepared = (reference, kp, kd)
+    run = spec(steps=400, continuation_steps=100)
+    whole = run_spec(cg, run, prepared=prepared)
     path = tmp_path / "run.json"
-    first = walk_learn(cg, "pd", 200, checkpoint=str(path), **kwargs)  # "killed" after 200 steps
-    assert path.exists() and first.steps_completed == 200
-    resumed = walk_learn(cg, "pd", 400, checkpoint=str(path), **kwargs)
+    first = run_spec(cg, run.replace(steps=200), checkpoint=str(path), prepared=prepared)
+    assert path.exists() and first.steps_completed == 200  # "killed" after 200 steps
+    resumed = run_spec(cg, run, checkpoint=str(path), prepared=prepared)
     assert resumed.rms_state_error == whole.rms_state_error  # bit for bit
     assert resumed.final_rms_input_error == whole.final_rms_input_error
     assert resumed.fixed_point == whole.fixed_point
@@ -151,44 +156,27 @@ def test_checkpoint_and_resume_give_identical_results(prepared, tmp_path):
 
 def test_corrupted_checkpoint_is_refused(prepared, tmp_path):
     reference, kp, kd, _ = prepared
-    path = tmp_path / "run.json"
-    walk_learn(
-        cg, "pd", 50, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd)
-    )
+    path, other = tmp_path / "run.json", str(tmp_path / "x.json")
+    prepared = (reference, kp, kd)
+    run_spec(cg, spec(steps=50, continuation_steps=20), checkpoint=str(path), prepared=prepared)
+    longer = spec(steps=60, continuation_steps=20)
     text = path.read_text()
     path.write_text(text.replace("0.", "1.", 1))
     with pytest.raises(ckpt.CheckpointError, match="corrupt"):
-        walk_learn(
-            cg, "pd", 60, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd)
-        )
+        run_spec(cg, longer, checkpoint=str(path), prepared=prepared)
     path.write_text(text[: len(text) // 2])
     with pytest.raises(ckpt.CheckpointError, match="unreadable"):
-        walk_learn(
-            cg, "pd", 60, checkpoint=str(path), continuation_steps=20, prepared=(reference, kp, kd)
-        )
+        run_spec(cg, longer, checkpoint=str(path), prepared=prepared)
     with pytest.raises(ckpt.CheckpointError, match="other settings"):
-        walk_learn(
-            cg,
-            "pd",
-            60,
-            checkpoint=str(path.with_name("x.json")),
-            continuation_steps=20,
-            prepared=(reference, kp, kd),
-        )  # no file yet: fine ...
-        walk_learn(
-            cg,
-            "pd",
-            60,
-            checkpoint=str(path.with_name("x.json")),
-            continuation_steps=30,
-            prepared=(reference, kp, kd),
-        )  # ... but a run with other settings may not resume it
+        run_spec(cg, longer, checkpoint=other, prepared=prepared)  # no file yet: fine ...
+        # ... but a run with other settings may not resume it
+        run_spec(cg, longer.replace(continuation_steps=30), checkpoint=other, prepared=prepared)
 
 
 def test_diverging_gains_are_refused(prepared):
     reference, kp, kd, _ = prepared
     with pytest.raises(ValueError, match="make learning diverge"):
-        walk_learn(cg, "pd", 10, prepared=(reference, kp, 20 * kd))
+        run_spec(cg, spec(steps=10), prepared=(reference, kp, 20 * kd))
 
 
 def test_a_killed_run_resumes_to_the_same_result(tmp_path):

@@ -9,18 +9,17 @@ import pytest
 from conftest import model, rel_err
 
 from ilc.errors import InputError
-from ilc.walker.job import run as walk_learn
-from ilc.walker.learn_result import reference_energy
-from ilc.walker.learn_setup import LearnChoices, prepare
+from ilc.walker.run import WalkLearnSpec, prepare, run_spec
+from ilc.walker.run.record import reference_energy
 
 cg, kw, fl, cgt = (
     model(n) for n in ("compass_gait", "kneed_walker", "five_link", "compass_gait_torso")
 )
 
 
-def optimised(period, step_length, **more) -> LearnChoices:
+def optimised(period, step_length, **more) -> WalkLearnSpec:
     """A non-compass walker's default choices (norm-optimal under a kept periodic LQR)."""
-    return LearnChoices(
+    return WalkLearnSpec(
         law="norm-optimal",
         reference="optimised",
         period=period,
@@ -34,7 +33,7 @@ FIVE_LINK = optimised(0.6, 0.45)
 KNEED = optimised(0.56, 0.47)
 KNEED_FADED = optimised(0.56, 0.47, fade=(300, 700))
 TORSO = optimised(0.7, 0.5)
-COMPASS_NO = LearnChoices(law="norm-optimal")
+COMPASS_NO = WalkLearnSpec(law="norm-optimal")
 
 
 def spectral(multipliers) -> float:
@@ -62,7 +61,7 @@ def kneed_faded_setup():
 
 @pytest.fixture(scope="module")
 def compass_setup():
-    return prepare(cg, LearnChoices())
+    return prepare(cg, WalkLearnSpec())
 
 
 @pytest.fixture(scope="module")
@@ -80,7 +79,7 @@ def torso_setup():
 
 @pytest.fixture(scope="module")
 def five_link_run(five_link_setup):
-    return walk_learn(fl, "pd", 1000, choices=FIVE_LINK, prepared=five_link_setup)
+    return run_spec(fl, FIVE_LINK.replace(steps=1000), prepared=five_link_setup)
 
 
 def test_rabbits_optimised_gait_is_unstable_open_loop(five_link_setup):
@@ -111,7 +110,7 @@ def test_five_link_learns_its_optimised_gait_under_lqr(five_link_run):
 
 @pytest.fixture(scope="module")
 def kneed_faded_run(kneed_faded_setup):
-    return walk_learn(kw, "pd", 2000, choices=KNEED_FADED, prepared=kneed_faded_setup)
+    return run_spec(kw, KNEED_FADED.replace(steps=2000), prepared=kneed_faded_setup)
 
 
 def test_kneed_walker_learns_to_walk_without_feedback(kneed_faded_setup, kneed_faded_run):
@@ -138,10 +137,10 @@ def test_kneed_walker_learns_to_walk_without_feedback(kneed_faded_setup, kneed_f
 
 
 CHECKPOINT_CASES = {
-    "compass_gait": (cg, LearnChoices(), "compass_setup"),
+    "compass_gait": (cg, WalkLearnSpec(), "compass_setup"),
     "compass_gait_rough": (
         cg,
-        LearnChoices(law="norm-optimal", roughness=0.005, seed=1),
+        WalkLearnSpec(law="norm-optimal", roughness=0.005, seed=1),
         "compass_no_setup",
     ),
     "kneed_walker": (kw, KNEED, "kneed_setup"),
@@ -156,7 +155,7 @@ CHECKPOINT_CASES = {
 def test_compass_gait_torso_needs_an_optimised_reference():
     # It cannot take chapter 6's PD reference (compass gait only); the refusal is one line.
     with pytest.raises(InputError) as info:
-        prepare(cgt, LearnChoices())
+        prepare(cgt, WalkLearnSpec())
     message = str(info.value)
     assert "--reference pd" in message and "compass_gait_torso" in message
     assert "\n" not in message
@@ -166,14 +165,14 @@ def test_compass_gait_torso_needs_an_optimised_reference():
 def test_checkpoint_and_resume_are_bit_exact(case, request, tmp_path):
     walker, choices, fixture = CHECKPOINT_CASES[case]
     setup = request.getfixturevalue(fixture)
-    kwargs = dict(choices=choices, prepared=setup)
-    whole = walk_learn(walker, "pd", 60, **kwargs)
+    spec = choices.replace(steps=60)
+    whole = run_spec(walker, spec, prepared=setup)
     assert not whole.fell and whole.steps_completed == 60
     path = tmp_path / "run.json"
-    first = walk_learn(walker, "pd", 30, checkpoint=path, **kwargs)
+    first = run_spec(walker, spec.replace(steps=30), checkpoint=path, prepared=setup)
     assert path.exists() and first.steps_completed == 30
     heard = []
-    resumed = walk_learn(walker, "pd", 60, checkpoint=path, log=heard.append, **kwargs)
+    resumed = run_spec(walker, spec, checkpoint=path, log=heard.append, prepared=setup)
     assert heard and "resuming" in heard[0] and "step 30 of 60" in heard[0]
     assert resumed.steps_completed == 60
     assert first.rms_state_error == whole.rms_state_error[:30]
@@ -187,11 +186,11 @@ def test_checkpoint_and_resume_are_bit_exact(case, request, tmp_path):
 
 def test_checkpoint_resumes_a_fading_feedback_bit_exactly(kneed_faded_setup, tmp_path):
     # The checkpoint is taken, and the run resumed, inside the fade (steps 300..999).
-    kwargs = dict(choices=KNEED_FADED, prepared=kneed_faded_setup)
-    whole = walk_learn(kw, "pd", 320, **kwargs)
+    spec, setup = KNEED_FADED.replace(steps=320), kneed_faded_setup
+    whole = run_spec(kw, spec, prepared=setup)
     path = tmp_path / "fade.json"
-    walk_learn(kw, "pd", 305, checkpoint=path, **kwargs)
-    resumed = walk_learn(kw, "pd", 320, checkpoint=path, **kwargs)
+    run_spec(kw, spec.replace(steps=305), checkpoint=path, prepared=setup)
+    resumed = run_spec(kw, spec, checkpoint=path, prepared=setup)
     assert 0 < kneed_faded_setup.feedback(310) < 1
     assert resumed.rms_state_error == whole.rms_state_error
     assert resumed.cost_of_transport == whole.cost_of_transport
@@ -216,9 +215,8 @@ MASS_CASES = [(name, error) for name in WALKERS_MASS for error in (0.15, -0.15)]
 def test_learning_absorbs_a_15_percent_mass_error(name, error, request):
     walker, choices, fixture = WALKERS_MASS[name]
     setup = request.getfixturevalue(fixture)  # designed on the nominal model
-    r = walk_learn(
-        walker, "pd", 300, choices=choices, prepared=setup, mass_error=error, keep_run=True
-    )
+    spec = choices.replace(steps=300, mass_error=error)
+    r = run_spec(walker, spec, prepared=setup, keep_run=True)
     assert r.mass_error == error
     assert not r.fell and not r.diverged and r.message is None and r.steps_completed == 300
     rms = r.rms_state_error
@@ -236,7 +234,9 @@ def test_a_fading_feedback_on_rabbit_is_prepared_or_refused_in_one_line(five_lin
     # design then goes on without it (and says so), or refuses in one line.
     path = tmp_path / "rabbit.json"
     five_link_setup.gait.save(path)
-    choices = LearnChoices(law="norm-optimal", reference=str(path), feedback="lqr", fade=(100, 100))
+    choices = WalkLearnSpec(
+        law="norm-optimal", reference=str(path), feedback="lqr", fade=(100, 100)
+    )
     try:
         setup = prepare(fl, choices)
     except InputError as exc:
@@ -250,9 +250,8 @@ def test_a_faded_feedback_is_not_robust_to_a_lighter_robot(kneed_faded_setup):
     # The design says so: with the feedback gone no law is robust to +-15 % ...
     assert kneed_faded_setup.rates["worst_over_masses"] > 1
     # ... and a 15 % lighter robot falls, once the feedback has started to fade.
-    r = walk_learn(
-        kw, "pd", 1300, choices=KNEED_FADED, prepared=kneed_faded_setup, mass_error=-0.15
-    )
+    spec = KNEED_FADED.replace(steps=1300, mass_error=-0.15)
+    r = run_spec(kw, spec, prepared=kneed_faded_setup)
     assert r.fell and r.falls == 1 and r.steps_completed >= 300
     assert r.fall_reason and r.message and "fell" in r.message
 
@@ -262,7 +261,7 @@ def test_a_faded_feedback_is_not_robust_to_a_lighter_robot(kneed_faded_setup):
 
 @pytest.fixture(scope="module")
 def compass_no_run(compass_no_setup):
-    return walk_learn(cg, "pd", 3000, choices=COMPASS_NO, prepared=compass_no_setup)
+    return run_spec(cg, COMPASS_NO.replace(steps=3000), prepared=compass_no_setup)
 
 
 def test_compass_gait_norm_optimal_converges(compass_no_run):
@@ -275,8 +274,8 @@ def test_compass_gait_norm_optimal_converges(compass_no_run):
 
 
 def test_compass_gait_walks_rough_ground(compass_no_setup, compass_no_run):
-    choices = LearnChoices(law="norm-optimal", roughness=0.005, seed=1)
-    r = walk_learn(cg, "pd", 2000, choices=choices, prepared=compass_no_setup)
+    spec = WalkLearnSpec(law="norm-optimal", roughness=0.005, seed=1, steps=2000)
+    r = run_spec(cg, spec, prepared=compass_no_setup)
     assert not r.fell and r.falls == 0 and r.steps_completed == 2000
     assert r.terrain == {"roughness": 0.005, "seed": 1}
     # The ground really is rough: the step lengths keep varying, as they do not on flat ground.

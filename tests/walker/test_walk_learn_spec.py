@@ -7,7 +7,6 @@ import dataclasses
 import pytest
 from conftest import model
 
-from ilc.walker.learn_setup import LearnChoices
 from ilc.walker.run.record import integrator_record
 from ilc.walker.run.spec import CHOICE_FIELDS, WalkLearnSpec, spec_from_choices
 
@@ -17,7 +16,7 @@ kw = model("kneed_walker")
 
 def test_the_compass_gait_declares_chapter_6s_run():
     spec = WalkLearnSpec.defaults_for(cg)
-    assert spec.choices() == LearnChoices().choices()  # the former defaults, unchanged
+    assert spec.choices() == WalkLearnSpec().choices()  # the former defaults, unchanged
     assert spec.slope_deg == -3.0 and spec.start_slope(cg) == -3.0
     assert spec.method == "pd" and spec.params == {}
 

@@ -18,10 +18,12 @@ from ilc.learn import analysis
 from ilc.plots.animation import animate_walk
 from ilc.sim.hybrid import SimulationOptions, WalkResult, simulate_step, walk
 from ilc.sim.inputs import ZeroOrderHold
-from ilc.walker.job_settings import CONTINUATION_SLOPE_DEG, CONTINUATION_STEPS
-from ilc.walker.result import WalkLearnResult
+from ilc.walker.run.result import WalkLearnResult
+from ilc.walker.run.spec import CONTINUATION_STEPS
 from ilc.walker.trials import run_trial
 
+# Chapter 6's start of the slope continuation (degrees; the compass gait declares it too).
+CONTINUATION_SLOPE_DEG = -3.0
 # The reference in figs 6.6-6.9: dashed, on top of the learned curve it would hide under.
 REFERENCE_STYLE = {"ls": "--", "color": "k", "lw": 1.4, "zorder": 5}
 STATE_RMS = "state (q: rad, dq: rad/s)"
@@ -97,7 +99,7 @@ def plot_walk_learn(result: WalkLearnResult, plot_dir) -> list[str]:
     Parameters
     ----------
     result : WalkLearnResult
-        From :func:`ilc.walker.job.run` with ``keep_run=True``.
+        From :func:`ilc.walker.run.jobs.run_spec` with ``keep_run=True``.
     plot_dir : str or Path
         An existing folder.
 

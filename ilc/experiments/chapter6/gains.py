@@ -15,9 +15,9 @@ import numpy as np
 from generated import compass_gait
 from ilc.core.spectra import spectral_radius
 from ilc.experiments.records import Record, record
-from ilc.walker.job import reference_and_gains
 from ilc.walker.learning_operator import design_gains, input_block_radii, learning_operator
 from ilc.walker.reference import WalkerReference
+from ilc.walker.run.jobs import reference_and_gains
 
 
 @dataclass

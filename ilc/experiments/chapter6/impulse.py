@@ -14,8 +14,7 @@ import numpy as np
 from generated import compass_gait
 from ilc.experiments.chapter6.figures import impulse_figures
 from ilc.experiments.records import Record, record
-from ilc.walker.job import run as walk_learn
-from ilc.walker.result import WalkLearnResult
+from ilc.walker.run import WalkLearnResult, WalkLearnSpec, run_spec
 
 SLOPE_DEG = -3.0
 
@@ -36,9 +35,10 @@ def impulse_study(fig_dir: Path) -> list[Record]:
         ("slope", SLOPE_DEG, 1.0, "6_3", "6_4"),
         ("slope_kd_0.1", SLOPE_DEG, 0.1, "6_5", None),
     ):
-        res = walk_learn(
-            compass_gait, "d-impulse", 500, slope_deg=slope, kd_scale=scale, keep_run=True
+        spec = WalkLearnSpec.defaults_for(
+            compass_gait, method="d-impulse", steps=500, slope_deg=slope, kd_scale=scale
         )
+        res = run_spec(compass_gait, spec, keep_run=True)
         impulse_figures(res, fig_dir, tag, f_torque, f_phase)
         if tag in printed_steps:
             torques = res.run.torques

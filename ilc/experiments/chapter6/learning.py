@@ -20,21 +20,22 @@ from ilc.experiments.chapter6.gains import (
 )
 from ilc.experiments.chapter6.impulse import largest_multiplier
 from ilc.experiments.records import Record, record
-from ilc.walker.job import run as walk_learn
 from ilc.walker.pd_ilc import feedback_fade, pd_ilc, torque_basin
+from ilc.walker.run import WalkLearnSpec, run_spec
+
+
+def _prepared(setup: Setup) -> tuple:
+    """Chapter 6's law with the designed gains: ``(reference, kp, kd)`` for ``prepared=``."""
+    return setup.reference, setup.kp, setup.kd
 
 
 def thesis_gains_run_study(setup: Setup, fig_dir: Path) -> list[Record]:
     """Learning with the section 6.3 gains, same start and continuation (fig. 6.17)."""
-    res = walk_learn(
-        compass_gait,
-        "pd",
-        setup.steps // 2,
-        gains="thesis",
-        continuation_steps=setup.continuation,
-        prepared=(setup.reference, setup.kp_thesis, setup.kd_thesis),
-        keep_run=True,
+    spec = WalkLearnSpec.defaults_for(
+        compass_gait, steps=setup.steps // 2, gains="thesis", continuation_steps=setup.continuation
     )
+    prepared = (setup.reference, setup.kp_thesis, setup.kd_thesis)
+    res = run_spec(compass_gait, spec, prepared=prepared, keep_run=True)
     out = [
         record(
             "section 6.3 gains, same start and continuation: outcome",
@@ -63,14 +64,10 @@ def thesis_gains_run_study(setup: Setup, fig_dir: Path) -> list[Record]:
 
 def headline_study(setup: Setup, fig_dir: Path) -> list[Record]:
     """The headline run: designed gains, zero torque, slope continuation (figs 6.6-6.16)."""
-    head = walk_learn(
-        compass_gait,
-        "pd",
-        setup.steps,
-        continuation_steps=setup.continuation,
-        prepared=(setup.reference, setup.kp, setup.kd),
-        keep_run=True,
+    spec = WalkLearnSpec.defaults_for(
+        compass_gait, steps=setup.steps, continuation_steps=setup.continuation
     )
+    head = run_spec(compass_gait, spec, prepared=_prepared(setup), keep_run=True)
     pd_figures(head, fig_dir, "")
     learned_gait_animation(head, fig_dir / "anim_6_learned_flat.gif")
     red = head.state_error_reduction
@@ -160,15 +157,10 @@ def basin_study(setup: Setup, quick: bool = False) -> list[Record]:
 
 def model_free_study(setup: Setup, fig_dir: Path) -> list[Record]:
     """The headline run on a robot whose masses are 15 % off the model (fig. 6.14b)."""
-    mf = walk_learn(
-        compass_gait,
-        "pd",
-        setup.steps,
-        continuation_steps=setup.continuation,
-        mass_error=0.15,
-        prepared=(setup.reference, setup.kp, setup.kd),
-        keep_run=True,
+    spec = WalkLearnSpec.defaults_for(
+        compass_gait, steps=setup.steps, continuation_steps=setup.continuation, mass_error=0.15
     )
+    mf = run_spec(compass_gait, spec, prepared=_prepared(setup), keep_run=True)
     radius = largest_multiplier(mf, float("inf"))
     out = [
         record(
@@ -205,9 +197,8 @@ def model_free_study(setup: Setup, fig_dir: Path) -> list[Record]:
 def flat_start_study(setup: Setup) -> list[Record]:
     """The designed gains from zero torque directly on flat ground, without and with a fading
     reference PD feedback: both fall (why the headline uses a slope continuation)."""
-    flat = walk_learn(
-        compass_gait, "pd", 200, slope_deg=0.0, prepared=(setup.reference, setup.kp, setup.kd)
-    )
+    spec = WalkLearnSpec.defaults_for(compass_gait, steps=200, slope_deg=0.0)
+    flat = run_spec(compass_gait, spec, prepared=_prepared(setup))
     fade = pd_ilc(
         compass_gait, setup.reference, 400, setup.kp, setup.kd, feedback=feedback_fade(100, 200)
     )

@@ -18,7 +18,7 @@ from ilc.sim.hybrid import SimulationOptions, walk
 
 if TYPE_CHECKING:
     from generated.protocol import WalkerModel
-    from ilc.walker.result import WalkLearnResult
+    from ilc.walker.run.result import WalkLearnResult
 
 WALKED_STEPS = 4
 

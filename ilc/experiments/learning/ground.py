@@ -27,12 +27,10 @@ from ilc.plots.learning import convergence_with_rates, roughness_curves
 from ilc.sim import THESIS_X0
 from ilc.sim.inputs import ZeroOrderHold
 from ilc.sim.poincare import fixed_point
-from ilc.walker.job import run as walk_learn
-from ilc.walker.learn_setup import LearnChoices, LearnSetup, prepare
 from ilc.walker.lifted_step import lifted_step
 from ilc.walker.pd_ilc import pd_ilc
-from ilc.walker.result import WalkLearnResult
 from ilc.walker.roughness import learning_gait, replay_gait, roughness_curve, roughness_limit
+from ilc.walker.run import LearnSetup, WalkLearnResult, WalkLearnSpec, prepare, run_spec
 from ilc.walker.walker_law import WalkerLaw
 
 __all__ = ["norm_optimal_study", "rough_ground_study"]
@@ -67,22 +65,17 @@ def norm_optimal_run() -> tuple[LearnSetup, WalkLearnResult]:
     norm-optimal law, :data:`NORM_OPTIMAL_STEPS` steps: ``(setup, result)``, computed once per
     process (both studies use it)."""
     if not _NORM_OPTIMAL:
-        setup = prepare(cg, LearnChoices(law="norm-optimal"))
-        result = walk_learn(
-            cg,
-            "pd",
-            NORM_OPTIMAL_STEPS,
-            choices=LearnChoices(law="norm-optimal"),
-            prepared=setup,
-            keep_run=True,
-        )
+        choices = WalkLearnSpec(law="norm-optimal")
+        setup = prepare(cg, choices)
+        spec = choices.replace(steps=NORM_OPTIMAL_STEPS)
+        result = run_spec(cg, spec, prepared=setup, keep_run=True)
         _NORM_OPTIMAL.update(setup=setup, result=result)
     return _NORM_OPTIMAL["setup"], _NORM_OPTIMAL["result"]
 
 
 def norm_optimal_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     """Predicted and observed rates of eq. 6.4 (designed) and norm-optimal ILC."""
-    pd_setup = prepare(cg, LearnChoices())
+    pd_setup = prepare(cg, WalkLearnSpec())
     no_setup, learned = norm_optimal_run()
     ref = pd_setup.reference
     fast = WalkerLaw(NormOptimal(1.0, 1e-5), lifted_step(cg, ref, FLAT))
@@ -162,13 +155,8 @@ def rough_ground_study(fig_dir: Path, quick: bool = False) -> list[Record]:
         f"Compass gait on rough ground, {steps} steps (seed {ROUGH_SEED})",
         nominal=ROUGH_H,
     )
-    walk = walk_learn(
-        cg,
-        "pd",
-        steps,
-        choices=LearnChoices(law="norm-optimal", roughness=ROUGH_H, seed=ROUGH_SEED),
-        prepared=setup,
-    )
+    spec = WalkLearnSpec(law="norm-optimal", roughness=ROUGH_H, seed=ROUGH_SEED, steps=steps)
+    walk = run_spec(cg, spec, prepared=setup)
     out = [
         record(
             f"compass gait learning from zero torque on rough ground, H = {ROUGH_H * 1e3:g} mm:"

@@ -28,16 +28,14 @@ import numpy as np
 import generated
 from ilc.experiments.records import Record, record
 from ilc.plots.learning import convergence_with_rates, feedback_share
-from ilc.walker.job import run as walk_learn
-from ilc.walker.learn_setup import LearnChoices, LearnSetup, prepare
-from ilc.walker.result import WalkLearnResult
+from ilc.walker.run import LearnSetup, WalkLearnResult, WalkLearnSpec, prepare, run_spec
 
 __all__ = ["WALKERS", "walkers_learning_study", "mass_mismatch_study"]
 
 SECTION = "learning to walk"
 WALKERS = {  # name: (choices, steps, quick steps)
     "five_link": (
-        LearnChoices(
+        WalkLearnSpec(
             law="norm-optimal",
             reference="optimised",
             period=0.6,
@@ -48,7 +46,7 @@ WALKERS = {  # name: (choices, steps, quick steps)
         300,
     ),
     "kneed_walker": (
-        LearnChoices(
+        WalkLearnSpec(
             law="norm-optimal",
             reference="optimised",
             period=0.56,
@@ -78,7 +76,7 @@ def walkers_learning_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     for name, (choices, steps, quick_steps) in WALKERS.items():
         model, setup = generated.get(name), setup_of(name)
         n = quick_steps if quick else steps
-        res = walk_learn(model, "pd", n, choices=choices, prepared=setup, keep_run=True)
+        res = run_spec(model, choices.replace(steps=n), prepared=setup, keep_run=True)
         label = f"{name} ({'LQR kept' if choices.fade is None else 'LQR faded'})"
         runs[label], predicted[label] = (
             np.asarray(res.rms_state_error),
@@ -112,7 +110,7 @@ def feedforward_only_rate(name: str, setup) -> float:
 
 
 def _walker_records(
-    name: str, setup: LearnSetup, res: WalkLearnResult, steps: int, choices: LearnChoices
+    name: str, setup: LearnSetup, res: WalkLearnResult, steps: int, choices: WalkLearnSpec
 ) -> list[Record]:
     """What one walker's learning run shows: it walks, its error falls, the feedback, the cost."""
     open_loop = float(np.max(np.abs(setup.reference.multipliers)))
@@ -170,7 +168,7 @@ def _walker_records(
     return out
 
 
-def _feedback_record(name: str, res: WalkLearnResult, choices: LearnChoices) -> Record:
+def _feedback_record(name: str, res: WalkLearnResult, choices: WalkLearnSpec) -> Record:
     """The feedback's share of the torque: removed by learning (kept LQR) or faded to nothing."""
     if choices.fade is None:
         removed = 1.0 - res.feedback_share / max(res.initial_feedback_share, 1e-300)
@@ -203,7 +201,10 @@ def mass_mismatch_study(fig_dir: Path, quick: bool = False) -> list[Record]:
     records = []
     cg = generated.get("compass_gait")
     for error in MASS_ERRORS:
-        res = walk_learn(cg, "pd", 600 if quick else 1000, continuation_steps=300, mass_error=error)
+        spec = WalkLearnSpec.defaults_for(
+            cg, steps=600 if quick else 1000, continuation_steps=300, mass_error=error
+        )
+        res = run_spec(cg, spec)
         records.append(_mass_record("compass_gait (chapter 6's law)", error, res))
     for name, (choices, steps, _quick_steps) in WALKERS.items():
         model, setup = generated.get(name), setup_of(name)
@@ -211,24 +212,12 @@ def mass_mismatch_study(fig_dir: Path, quick: bool = False) -> list[Record]:
             kept = replace(choices, fade=None)
             kept_setup = prepare(model, kept)
             for error in MASS_ERRORS:
-                res = walk_learn(
-                    model,
-                    "pd",
-                    QUICK_MASS_STEPS if quick else 1000,
-                    choices=kept,
-                    prepared=kept_setup,
-                    mass_error=error,
-                )
+                spec = kept.replace(steps=QUICK_MASS_STEPS if quick else 1000, mass_error=error)
+                res = run_spec(model, spec, prepared=kept_setup)
                 records.append(_mass_record(f"{name} (LQR kept)", error, res))
         for error in MASS_ERRORS:
-            res = walk_learn(
-                model,
-                "pd",
-                QUICK_MASS_STEPS if quick else steps,
-                choices=choices,
-                prepared=setup,
-                mass_error=error,
-            )
+            spec = choices.replace(steps=QUICK_MASS_STEPS if quick else steps, mass_error=error)
+            res = run_spec(model, spec, prepared=setup)
             records.append(_mass_record(name, error, res))
     return records
 

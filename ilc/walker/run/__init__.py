@@ -6,14 +6,14 @@ The flow, module by module:
   (:meth:`WalkLearnSpec.defaults_for` fills in what the model declares);
 * :mod:`~ilc.walker.run.setup`: the reference, feedback and law the spec asks for
   (:func:`~ilc.walker.run.setup.prepare`), the simulated robot's parameters;
-* :mod:`~ilc.walker.run.jobs`: the job (:func:`run_spec`, and :func:`run` from keywords),
-  with its branches :mod:`~ilc.walker.run.pd` (whole-step learning, checkpoints) and
+* :mod:`~ilc.walker.run.jobs`: the job (:func:`run_spec`), with its branches
+  :mod:`~ilc.walker.run.pd` (whole-step learning, checkpoints) and
   :mod:`~ilc.walker.run.impulse` (section 6.1);
 * :mod:`~ilc.walker.run.result` and :mod:`~ilc.walker.run.record`: the typed result and how
   a whole-step run fills it (the ``ilc walk-learn --json`` record).
 """
 
-from ilc.walker.run.jobs import run, run_spec
+from ilc.walker.run.jobs import run_spec
 from ilc.walker.run.pd import Interrupted
 from ilc.walker.run.result import WalkLearnResult
 from ilc.walker.run.setup import LearnSetup, prepare
@@ -25,6 +25,5 @@ __all__ = [
     "WalkLearnResult",
     "WalkLearnSpec",
     "prepare",
-    "run",
     "run_spec",
 ]

@@ -1,7 +1,8 @@
 """The ``ilc walk-learn`` job: a walker learns to walk by cyclic ILC (thesis chapter 6).
 
-:func:`run_spec` runs one :class:`~ilc.walker.run.spec.WalkLearnSpec`; :func:`run` is the
-keyword form (scripts, the thesis studies), which builds the spec and runs it.
+:func:`run_spec` runs one :class:`~ilc.walker.run.spec.WalkLearnSpec` (build it with
+:meth:`~ilc.walker.run.spec.WalkLearnSpec.defaults_for`, the model's declared run, or from
+chapter 6's choices, ``WalkLearnSpec(law=..., steps=...)``).
 
 ``method="d-impulse"``: section 6.1 (impulses, eq. 6.1-6.3; walkers that declare it).
 ``method="pd"``: sections 6.2-6.3 (eq. 6.4 over the whole step), by default the headline run
@@ -69,7 +70,6 @@ __all__ = [  # the job's public names, wherever they are defined
     "WalkLearnSpec",
     "memory_estimate",
     "reference_and_gains",
-    "run",
     "run_spec",
     "true_params",
 ]
@@ -84,82 +84,6 @@ def _progress(steps: int, label: str) -> Callable[[int, float, float], None]:
     """The learning loops' ``progress(k, rms, torque_norm)`` drawn as a progress bar."""
     show = progress_bar(label)
     return lambda k, rms, torque: show(k + 1, steps, f"rms {rms:.2e}  |u| {torque:.3g}")
-
-
-def run(
-    model: WalkerModel,
-    method: str,
-    steps: int,
-    gains: str = "designed",
-    slope_deg: float | None = None,
-    kd_scale: float = 1.0,
-    mass_error: float = 0.0,
-    checkpoint=None,
-    progress: bool = False,
-    keep_run: bool = False,
-    continuation_steps: int = CONTINUATION_STEPS,
-    prepared=None,
-    max_memory: int | None = None,
-    log: Callable[[str], None] | None = None,
-    choices: WalkLearnSpec | None = None,
-    params: dict | None = None,
-) -> WalkLearnResult:
-    """Run one walk-learn job from keywords: the spec is built here, then :func:`run_spec`.
-
-    Parameters
-    ----------
-    model : WalkerModel
-        A walker with inputs.
-    method, steps, gains, slope_deg, kd_scale, mass_error, continuation_steps, params
-        The spec's fields (:class:`~ilc.walker.run.spec.WalkLearnSpec`).
-    choices : WalkLearnSpec, optional
-        pd: the law, reference, feedback and ground (its ``gains`` and ``kd_scale`` then
-        count, not the loose ones); default the model's declared run
-        (:meth:`WalkLearnSpec.defaults_for`).
-    checkpoint, progress, keep_run, prepared, max_memory, log
-        As for :func:`run_spec`.
-
-    Returns
-    -------
-    WalkLearnResult
-    """
-    _check_loose(method, steps, kd_scale, continuation_steps, gains)
-    true_params(model, mass_error, params)  # its errors first, as before
-    if method == "d-impulse" and choices is not None:
-        raise InputError(_IMPULSE_ONLY)
-    fields = dict(
-        method=method,
-        steps=steps,
-        slope_deg=slope_deg,
-        mass_error=mass_error,
-        continuation_steps=continuation_steps,
-        params=dict(params or {}),
-    )
-    if choices is None:
-        spec = WalkLearnSpec.defaults_for(model, gains=gains, kd_scale=kd_scale, **fields)
-    else:
-        spec = choices.replace(**fields)
-    return run_spec(
-        model,
-        spec,
-        checkpoint=checkpoint,
-        progress=progress,
-        keep_run=keep_run,
-        prepared=prepared,
-        max_memory=max_memory,
-        log=log,
-    )
-
-
-def _check_loose(method, steps, kd_scale, continuation_steps, gains) -> None:
-    """The keyword arguments of :func:`run`, checked as a spec's fields are."""
-    WalkLearnSpec(
-        method=method,
-        steps=steps,
-        kd_scale=kd_scale,
-        continuation_steps=continuation_steps,
-        gains=gains if method == "pd" else "designed",
-    ).check()
 
 
 def run_spec(
@@ -273,12 +197,6 @@ def _checkpoint_path(checkpoint) -> Path:
     path = output_file(checkpoint, "checkpoint")
     output_file(ckpt.history_path(path), "checkpoint history")
     return path
-
-
-def check_arguments(method, steps, kd_scale, continuation_steps, gains) -> int:
-    """Refuse bad arguments of :func:`run` (one line naming the parameter); returns ``steps``."""
-    _check_loose(method, steps, kd_scale, continuation_steps, gains)
-    return int(steps)
 
 
 def reference_and_gains(model: WalkerModel, gains: str, kd_scale: float = 1.0):  # chapter 6's

@@ -9,9 +9,9 @@ declares (:class:`generated.protocol.LearnDefaults`). The jobs
 (:mod:`ilc.walker.run.jobs`), the preparation (:mod:`ilc.walker.run.setup`), the checkpoints
 and the JSON record read it; nothing else decides a default.
 
-The dataclass' own defaults are chapter 6's choices (the former ``LearnChoices``, which is
-now this class): ``WalkLearnSpec(law="norm-optimal")`` is the compass gait's run with
-another law, as before. For any other walker, start from :meth:`~WalkLearnSpec.defaults_for`.
+The dataclass' own defaults are chapter 6's choices: ``WalkLearnSpec(law="norm-optimal")`` is
+the compass gait's run with another law, as before. For any other walker, start from
+:meth:`~WalkLearnSpec.defaults_for`.
 """
 
 from __future__ import annotations
