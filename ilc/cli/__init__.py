@@ -6,11 +6,11 @@
   and handler (``NAME``, ``SUMMARY``, ``ORDER``, ``add_arguments``, ``run``);
 * :mod:`ilc.cli.argtypes` (argument types, the one-line-error parser, help layout),
   :mod:`ilc.cli.options` (option groups several commands share, the law flags from the law
-  registry), :mod:`ilc.cli.output` (figures and closing lines);
-* the jobs commands call (:mod:`ilc.cli.jobs`, :mod:`ilc.cli.jobs_walk`) and the walker
-  commands' handlers and options (:mod:`ilc.cli.commands_walk`,
-  :mod:`ilc.cli.commands_sweep`, :mod:`ilc.cli.walk_learn_args`), which the command modules
-  delegate to.
+  registry), :mod:`ilc.cli.output` (figures, the ``--animate`` GIF and closing lines);
+* the jobs and plans commands call, one topic each: :mod:`ilc.cli.linear_ilc` (``analyse``,
+  ``learn``), :mod:`ilc.cli.walkers` (a walker by name, its parameters and initial state),
+  :mod:`ilc.cli.passive_walks` (``walk``, ``fixed-point``), :mod:`ilc.cli.walk_learn_spec`
+  (``walk-learn``'s options and spec) and :mod:`ilc.cli.sweep_plans` (``sweep``).
 
 A new command is one module in :mod:`ilc.cli.commands`; a new law is one class in
 :mod:`ilc.learn.laws` (its flags and help follow from :mod:`ilc.learn.law_registry`).

@@ -170,6 +170,39 @@ def gain_list(text: str) -> list[float]:
     return values
 
 
+def feedback_gains(text: str):
+    """``none``, ``lqr`` or ``KP,KD`` (two finite numbers >= 0)."""
+    text = str(text).strip().lower()
+    if text in ("none", "lqr"):
+        return text
+    parts = text.split(",")
+    try:
+        kp, kd = (float(v) for v in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected none, lqr or KP,KD (two numbers), got {text!r}"
+        ) from None
+    if not all(math.isfinite(v) and v >= 0 for v in (kp, kd)):
+        raise argparse.ArgumentTypeError(f"KP and KD must be finite and >= 0, got {text!r}")
+    return (kp, kd)
+
+
+def feedback_fade(text: str):
+    """``none`` or ``HOLD,FADE`` (steps at full strength, then steps to fade to zero)."""
+    text = str(text).strip().lower()
+    if text == "none":
+        return None
+    try:
+        hold, fade = (int(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected none or HOLD,FADE (two whole numbers of steps), got {text!r}"
+        ) from None
+    if hold < 0 or fade < 1:
+        raise argparse.ArgumentTypeError(f"HOLD must be >= 0 and FADE >= 1, got {text!r}")
+    return (hold, fade)
+
+
 # -- help texts ----------------------------------------------------------------------------
 
 

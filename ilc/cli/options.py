@@ -22,7 +22,7 @@ from ilc.cli.argtypes import (
 )
 
 if TYPE_CHECKING:
-    from ilc.cli.jobs import ILCProblem
+    from ilc.cli.linear_ilc import ILCProblem
     from ilc.learn.plants import PlantEntry
 
 # What each kind of law option (``ilc.learn.law_registry.LawOption.kind``) is parsed by.
@@ -172,13 +172,13 @@ def laws_text() -> str:
 
 
 def ilc_problem(args: argparse.Namespace, trials: int | None = None) -> ILCProblem:
-    """The :class:`~ilc.cli.jobs.ILCProblem` of :func:`add_ilc_options`' parsed arguments."""
-    from ilc.cli import jobs
+    """The :class:`~ilc.cli.linear_ilc.ILCProblem` of :func:`add_ilc_options`' parsed arguments."""
+    from ilc.cli import linear_ilc
     from ilc.learn.law_registry import law_options
 
     given = {option.name: getattr(args, option.dest) for option in law_options()}
     kp, kd = given.pop("kp"), given.pop("kd")
-    return jobs.ilc_problem(
+    return linear_ilc.ilc_problem(
         args.plant,
         args.law,
         kp,

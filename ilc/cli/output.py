@@ -1,13 +1,21 @@
-"""What every command does with its output: figure folders, figures, the closing lines, and
-a reader that closed the pipe early."""
+"""What every command does with its output: figure folders, figures, the ``--animate`` GIF of
+the walking commands, the closing lines, and a reader that closed the pipe early.
+
+A figure or an animation that fails never loses the printed result: the failure is returned,
+printed after the result, and ends the command with exit status 2 (:func:`finish`).
+"""
 
 from __future__ import annotations
 
 import sys
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 from ilc.core import paths
 from ilc.errors import InputError
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 
 def plot_dir(args):
@@ -24,6 +32,43 @@ def write_figures(out: dict, make: Callable[[], list]) -> str | None:
         out["figures"] = []
         return str(exc)
     return None
+
+
+def animation_path(args):
+    """The checked ``--animate`` path (a writable ``.gif``), or ``None``; before computing."""
+    if args.animate is None:
+        return None
+    path = paths.output_file(args.animate, "--animate")
+    if path.suffix.lower() != ".gif":
+        raise InputError(f"--animate must name a .gif file, got {args.animate!r}")
+    try:
+        from ilc.plots import animation  # noqa: F401
+    except ImportError as exc:
+        raise InputError(
+            f"--animate needs ilc.plots.animation, which cannot be loaded: {exc}"
+        ) from None
+    return path
+
+
+def write_animation(out, model: WalkerModel, walk, params, path, title):
+    """``out["animation"]`` = the GIF of ``walk``; a failure is returned (as for figures)."""
+    from ilc.plots import animation
+
+    if not walk.steps:
+        out["animation"] = None
+        return f"--animate: no completed step to animate, {path} not written"
+    try:
+        written = animation.animate_walk(model, walk, params, path, title=title)
+    except (InputError, OSError) as exc:
+        out["animation"] = None
+        return str(exc)
+    out["animation"] = str(written)
+    return None
+
+
+def join_errors(*errors: str | None) -> str | None:
+    """The failures that happened, joined by ``; ``, or ``None``."""
+    return "; ".join(e for e in errors if e) or None
 
 
 def finish(command: str, out: dict, figure_error: str | None, as_json: bool) -> int | None:

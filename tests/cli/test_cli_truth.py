@@ -7,7 +7,7 @@ import types
 
 import pytest
 
-from ilc.cli.commands_walk import print_walk_learn
+from ilc.cli.commands.walk_learn import print_walk_learn
 from ilc.cli.main import main
 from ilc.walker.run.result import WalkLearnResult
 
@@ -66,9 +66,9 @@ def test_bad_animation_paths_fail_before_computing(
 ):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "FILE").write_text("x")
-    from ilc.cli import jobs_walk
+    from ilc.cli import passive_walks
 
-    monkeypatch.setattr(jobs_walk, "walk_job", lambda *a, **k: pytest.fail("computed"))
+    monkeypatch.setattr(passive_walks, "walk_job", lambda *a, **k: pytest.fail("computed"))
     monkeypatch.setattr("ilc.walker.run.run_spec", lambda *a, **k: pytest.fail("computed"))
     assert main([*command, "--animate", target]) == 2
     err = capsys.readouterr().err

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from ilc.cli.main import build_parser, main
-from ilc.cli.walk_learn_args import learn_choices
+from ilc.cli.walk_learn_spec import learn_choices
 from ilc.walker.run.spec import WalkLearnSpec
 
 KNEED = ["--model", "kneed_walker", "--period", "0.56", "--step-length", "0.47"]

@@ -84,7 +84,7 @@ def test_plant_references():
 
 
 def test_the_jobs_take_samples_and_reference_from_the_registry():
-    from ilc.cli.jobs import ilc_problem
+    from ilc.cli.linear_ilc import ilc_problem
 
     assert ilc_problem("pendulum", "d", kd=[0, 0.5]).samples == 40
     assert ilc_problem("pendulum", "d", kd=[0, 0.5], cyclic=True).samples == 20

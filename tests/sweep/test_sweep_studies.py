@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from ilc.cli.jobs import analyse_job, ilc_problem
+from ilc.cli.linear_ilc import analyse_job, ilc_problem
 from ilc.cli.main import main
 from ilc.sweep.store import read_sweep
 

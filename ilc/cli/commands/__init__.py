@@ -14,8 +14,9 @@ A command module declares
 
 and, by convention, ``EXAMPLES`` (list of str): the command lines its help ends with, passed
 as ``add_subcommand(..., examples=EXAMPLES)``. Options several commands share are in
-:mod:`ilc.cli.options`; what a command computes is a job's (:mod:`ilc.cli.jobs`,
-:mod:`ilc.cli.jobs_walk`), never the module's.
+:mod:`ilc.cli.options`; what a command computes is a job's, in a module named for its topic
+(:mod:`ilc.cli.linear_ilc`, :mod:`ilc.cli.passive_walks`, :mod:`ilc.cli.sweep_plans`,
+:mod:`ilc.walker.run`), or for a job as small as ``models``', in the command's module.
 
 Adding a command is one module in this package: nothing else lists the commands.
 """

@@ -53,12 +53,12 @@ def _stage_log(label: str) -> Callable[[str], None]:
 
 
 def run(args: argparse.Namespace) -> int:
-    """``ilc analyse``: the analysis (:func:`ilc.cli.jobs.analyse_job`), as text or JSON."""
-    from ilc.cli import jobs
+    """``ilc analyse``: the analysis (:func:`ilc.cli.linear_ilc.analyse_job`), as text or JSON."""
+    from ilc.cli import linear_ilc
 
     problem = ilc_problem(args)
     large = problem.samples * problem.plant.p >= LARGE
-    result = jobs.analyse_job(
+    result = linear_ilc.analyse_job(
         problem,
         args.max_power,
         log=_stage_log(NAME) if large else None,

@@ -30,10 +30,10 @@ def add_arguments(sub) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    """``ilc fixed-point``: the fixed point (:func:`ilc.cli.jobs_walk.fixed_point_job`)."""
-    from ilc.cli import jobs_walk
+    """``ilc fixed-point``: the fixed point (:func:`ilc.cli.passive_walks.fixed_point_job`)."""
+    from ilc.cli import passive_walks
 
-    result = jobs_walk.fixed_point_job(
+    result = passive_walks.fixed_point_job(
         args.slope_deg, args.guess, args.g, model=args.model, params=dict(args.param or [])
     )
     fp = result.fixed_point

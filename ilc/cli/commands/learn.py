@@ -15,7 +15,7 @@ from ilc.core.progress import progress_bar
 if TYPE_CHECKING:
     from pathlib import Path
 
-    from ilc.cli.jobs import ILCProblem, LearnJobResult
+    from ilc.cli.linear_ilc import ILCProblem, LearnJobResult
 
 NAME = "learn"
 SUMMARY = "simulate ILC trials, with reset or cyclic"
@@ -44,16 +44,16 @@ def add_arguments(sub) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    """``ilc learn``: the run (:func:`ilc.cli.jobs.learn_job`), RMS errors, optional figures.
+    """``ilc learn``: the run (:func:`ilc.cli.linear_ilc.learn_job`), RMS errors, optional figures.
 
     Returns 1 when learning diverged (the trials up to the divergence are still printed).
     """
-    from ilc.cli import jobs
+    from ilc.cli import linear_ilc
 
     figures_dir = plot_dir(args)
     problem = ilc_problem(args, trials=args.trials)
     show = progress_bar(NAME) if args.trials >= PROGRESS_TRIALS else None
-    result = jobs.learn_job(
+    result = linear_ilc.learn_job(
         problem,
         args.trials,
         max_memory=args.max_memory,

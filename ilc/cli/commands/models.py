@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import dataclass, field
 
 from ilc.cli.argtypes import add_subcommand
 from ilc.core.jsonio import dumps
@@ -21,11 +22,63 @@ def add_arguments(sub) -> argparse.ArgumentParser:
     return p
 
 
-def run(args: argparse.Namespace) -> int:
-    """``ilc models``: every generated model (:func:`ilc.cli.jobs.models_job`), as text or JSON."""
-    from ilc.cli import jobs
+@dataclass
+class ModelsJobResult:
+    """The generated models with their state, inputs, functions and parameters."""
 
-    result = jobs.models_job()
+    models: list[dict] = field(default_factory=list)
+
+    def to_json(self) -> dict:
+        """The ``ilc models --json`` object."""
+        return {"models": self.models}
+
+
+def models_job() -> ModelsJobResult:
+    """Describe every generated model (from the manifest; nothing is compiled)."""
+    import generated
+
+    out = ModelsJobResult()
+    for name in generated.MODEL_NAMES:
+        model = generated.get(name)
+        out.models.append(
+            {
+                "name": name,
+                "description": model.description,
+                "state": list(model.state_names),
+                "inputs": list(model.input_names),
+                "walker": model.is_walker,
+                "functions": list(model.function_names)
+                + ["rollout", "rollout_sens"]
+                + (["walk_segment"] if model.is_walker and not model.multi_phase else [])
+                + (["walk_phase"] if model.multi_phase else []),
+                "phases": [
+                    {
+                        "name": ph["name"],
+                        "locks": ph["locks"],
+                        "events": [
+                            {"name": e["name"], "next_phase": e["next_phase"]} for e in ph["events"]
+                        ],
+                    }
+                    for ph in model.cycle
+                ],
+                "parameters": [
+                    {
+                        "name": p.name,
+                        "default": p.default,
+                        "unit": p.unit,
+                        "range": p.range_text(),
+                        "description": p.description,
+                    }
+                    for p in model.parameters
+                ],
+            }
+        )
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    """``ilc models``: every generated model (:func:`models_job`), as text or JSON."""
+    result = models_job()
     if args.json:
         print(dumps(result.to_json(), indent=2))
         return 0
@@ -35,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _print_model(m: dict) -> None:
-    """One model of :func:`ilc.cli.jobs.models_job`, then a blank line."""
+    """One model of :func:`models_job`, then a blank line."""
     print(f"{m['name']}: {m['description']}")
     print(f"  state  {', '.join(m['state'])}")
     print(f"  inputs {', '.join(m['inputs'])}")

@@ -93,12 +93,12 @@ def add_arguments(sub) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """``ilc optimise-gait``: targets, cost and intervals from the arguments; see above."""
-    from ilc.cli import jobs_walk
+    from ilc.cli.walkers import walker
     from ilc.gait import GaitOptions, GaitTargets, optimise_gait
 
     out_file = None if args.out is None else paths.output_file(args.out, "--out")
     figures_dir = plot_dir(args)
-    robot = jobs_walk.walker(args.model)
+    robot = walker(args.model)
     params = dict(args.param or [])
     robot.param_vector(**params)
     targets = GaitTargets(period=args.period, step_length=args.step_length, speed=args.speed)

@@ -1,14 +1,10 @@
-"""``ilc plot-sweep``: the figure of a sweep's results file, computing nothing.
-
-The parser and handler are :mod:`ilc.cli.commands_sweep`'s (through
-:func:`ilc.cli.sweep_parsers.add_sweep_parser`).
-"""
+"""``ilc plot-sweep``: the figure of a sweep's results file, computing nothing."""
 
 from __future__ import annotations
 
 import argparse
 
-from ilc.cli.sweep_parsers import add_sweep_parser
+from ilc.cli.argtypes import add_subcommand, nonempty_path
 
 NAME = "plot-sweep"
 SUMMARY = "heat map or scatter plot of a sweep's results"
@@ -17,13 +13,22 @@ ORDER = 60
 
 def add_arguments(sub) -> argparse.ArgumentParser:
     """Add ``ilc plot-sweep`` to the subparsers ``sub``."""
-    p = add_sweep_parser(sub, NAME)
+    p = add_subcommand(sub, NAME, SUMMARY)
+    p.add_argument("file", type=nonempty_path, help="a results file of ilc sweep")
+    p.add_argument("--out", type=nonempty_path, required=True, help="the figure (.png)")
+    p.add_argument("--x", default=None, help="the x column (default: the first coordinate)")
+    p.add_argument("--y", default=None, help="the y column (default: the second coordinate)")
+    p.add_argument("--z", default=None, help="the colour column (default by kind)")
     p.set_defaults(func=run)
     return p
 
 
 def run(args: argparse.Namespace) -> int:
-    """``ilc plot-sweep FILE --out PNG``: see :func:`ilc.cli.commands_sweep.cmd_plot_sweep`."""
-    from ilc.cli.commands_sweep import cmd_plot_sweep
+    """``ilc plot-sweep FILE --out PNG``: the figure of a finished (or partial) sweep."""
+    from ilc.plots.sweep import plot_sweep
+    from ilc.sweep.store import read_sweep
 
-    return cmd_plot_sweep(args)
+    settings, table = read_sweep(args.file)
+    path = plot_sweep(settings, table.to_pylist(), args.out, args.x, args.y, args.z)
+    print(f"wrote {path}")
+    return 0

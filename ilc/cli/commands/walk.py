@@ -1,9 +1,16 @@
-"""``ilc walk``: passive walking of any walker; the handler is
-:func:`ilc.cli.commands_walk.cmd_walk`."""
+"""``ilc walk``: passive walking of any walker: the parser, and the handler that checks the
+output paths, walks (:func:`ilc.cli.passive_walks.walk_job`), prints the table of steps, then
+draws the figures and the ``--animate`` GIF.
+
+The GIF re-simulates (at most) the last :data:`ANIMATE_STEPS` steps with their trajectories
+recorded (:func:`ilc.plots.animation.animate_walk`).
+"""
 
 from __future__ import annotations
 
 import argparse
+import sys
+from typing import TYPE_CHECKING
 
 from ilc.cli.argtypes import (
     add_subcommand,
@@ -15,10 +22,24 @@ from ilc.cli.argtypes import (
     state_vector,
 )
 from ilc.cli.options import animate_option, memory_option, walker_options
+from ilc.cli.output import (
+    animation_path,
+    finish,
+    join_errors,
+    plot_dir,
+    write_animation,
+    write_figures,
+)
+from ilc.core.jsonio import dumps
+from ilc.errors import InputError
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 NAME = "walk"
 SUMMARY = "passive walking of any walker (the compass gait of thesis chapter 3 by default)"
 ORDER = 20
+ANIMATE_STEPS = 10  # at most the last 10 steps go into the GIF
 EXAMPLES = [
     "ilc walk --steps 20",
     "ilc walk --slope-deg -3 --steps 10 --plot-dir figs --animate figs/walk.gif",
@@ -66,7 +87,147 @@ def add_arguments(sub) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    """``ilc walk``: see :func:`ilc.cli.commands_walk.cmd_walk`."""
-    from ilc.cli.commands_walk import cmd_walk
+    """``ilc walk``: passive walking of a walker, a table of steps, optional figures and
+    animation.
 
-    return cmd_walk(args)
+    Returns
+    -------
+    int
+        0, 2 for a failed figure or animation, 130 when interrupted.
+    """
+    from ilc.cli.walkers import walker
+
+    if args.rtol is not None and (args.plot_dir is not None or args.animate is not None):
+        raise InputError(
+            "--plot-dir and --animate record trajectories, which the fixed-step RK4 does: "
+            "drop --rtol for figures"
+        )
+    figures_dir = plot_dir(args)
+    gif = animation_path(args)
+    robot = walker(args.model)
+    result = _walk(args, robot, record=figures_dir is not None)
+    out = result.to_json()
+    figure_error = _walk_figures(out, robot, result, figures_dir, args.slope_deg)
+    if gif is not None:
+        figure_error = join_errors(figure_error, _walk_animation(out, robot, result, args, gif))
+    if args.json:
+        print(dumps(out, indent=2))
+    else:
+        _print_walk(result)
+    status = finish(NAME, out, figure_error, args.json)
+    if status is not None:
+        return status
+    if result.interrupted:
+        print(f"ilc walk: interrupted after {result.walk.steps_completed} steps", file=sys.stderr)
+        return 130
+    return 0
+
+
+def _walk(args: argparse.Namespace, robot: WalkerModel, record: bool):
+    """The walk's memory checked against ``--max-memory``, then the walk (with a progress bar
+    from 500 steps)."""
+    from ilc.cli import passive_walks
+    from ilc.core.progress import progress_bar
+    from ilc.core.resources import check_budget
+    from ilc.sim.hybrid import SimulationOptions, walk_memory_bytes
+
+    options = SimulationOptions(record_trajectory=record, rtol=args.rtol)
+    check_budget(
+        walk_memory_bytes(robot, args.steps, options, args.keep),
+        f"a walk of {args.steps} steps",
+        args.max_memory,
+        hint="use --keep last:N",
+        limit_name="--max-memory",
+    )
+    show = progress_bar("walk") if args.steps >= 500 else None
+    return passive_walks.walk_job(
+        args.slope_deg,
+        args.steps,
+        args.x0,
+        args.g,
+        model=args.model,
+        params=dict(args.param or []),
+        keep=args.keep,
+        roughness=args.terrain_roughness,
+        seed=args.seed,
+        record=record,
+        max_memory=args.max_memory,
+        rtol=args.rtol,
+        progress=None if show is None else (lambda k: show(k + 1, args.steps)),
+    )
+
+
+def _walk_figures(out, robot: WalkerModel, result, plot_dir, slope_deg: float):
+    """``ilc walk --plot-dir``: stick diagram and phase portraits; returns a failure."""
+    if plot_dir is None or not result.walk.steps:
+        return None
+    from ilc import plots
+
+    tag = f"slope {slope_deg:g} deg"
+    n = len(result.walk.steps)
+    return write_figures(
+        out,
+        lambda: [
+            plots.stick_diagram(
+                robot,
+                result.walk,
+                result.params,
+                plot_dir / "walk_stick.png",
+                f"Passive {robot.name}, {tag}, {n} steps",
+            ),
+            plots.phase_portrait(
+                result.walk, plot_dir / "walk_phase.png", f"One leg, {tag}", n_q=robot.n_q
+            ),
+            plots.joint_phase_portraits(
+                robot,
+                result.walk,
+                plot_dir / "walk_joints.png",
+                f"Passive {robot.name}, every joint, {tag}, {n} steps",
+            ),
+        ],
+    )
+
+
+def _walk_animation(out, robot: WalkerModel, result, args, gif):
+    """``ilc walk --animate``: the last steps re-walked with trajectories; returns a failure."""
+    from ilc.cli.walkers import walker_params
+    from ilc.sim.hybrid import SimulationOptions, walk
+
+    last = result.walk.steps[-ANIMATE_STEPS:]
+    recorded = last and last[0].x_start is not None
+    clip = (
+        walk(
+            robot,
+            last[0].x_start,
+            len(last),
+            params=walker_params(args.slope_deg, args.g, robot, dict(args.param or [])),
+            options=SimulationOptions(record_trajectory=True),
+        )
+        if recorded
+        else result.walk
+    )
+    return write_animation(
+        out,
+        robot,
+        clip,
+        result.params,
+        gif,
+        f"Passive {robot.name}, slope {args.slope_deg:g} deg, last {len(clip.steps)} steps",
+    )
+
+
+def _print_walk(result) -> None:
+    """The text table of a walk's steps and how it ended."""
+    print(
+        f"{'step':>4} {'t_impact (s)':>12} {'length (m)':>10} {'E lost (J)':>10}  post-impact state"
+    )
+    for s in result.walk.steps:
+        print(
+            f"{s.index:>4} {s.t_impact:>12.6f} {s.step_length:>10.5f} "
+            f"{sum(e.energy_lost for e in s.events):>10.5f}  "
+            + " ".join(f"{v:+.6f}" for v in s.x_post)
+        )
+    if result.fell:
+        print(f"fell: {result.walk.fall}")
+    else:
+        print(f"completed {result.walk.steps_completed} steps without a fall")

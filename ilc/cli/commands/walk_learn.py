@@ -1,10 +1,18 @@
 """``ilc walk-learn``: cyclic ILC teaches a walker to walk (thesis chapter 6, any walker, any
-law); the handler is :func:`ilc.cli.commands_walk.cmd_walk_learn`, the options beyond chapter
-6 are :func:`ilc.cli.walk_learn_args.add_walk_learn_options`."""
+law): the parser, and the handler that checks the output paths, runs the job
+(:func:`ilc.walker.run.jobs.run_spec` on the spec of :mod:`ilc.cli.walk_learn_spec`, whose
+options go beyond chapter 6's), prints the summary, draws the figures and the GIF.
+
+The ``--animate`` GIF walks :data:`LEARNED_STEPS` steps with the final learned torques from
+the last post-impact state (:func:`learned_walk`).
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
+import sys
+from typing import TYPE_CHECKING
 
 from ilc.cli.argtypes import (
     add_model_options,
@@ -15,11 +23,24 @@ from ilc.cli.argtypes import (
     positive_int,
 )
 from ilc.cli.options import animate_option, memory_option
-from ilc.cli.walk_learn_args import add_walk_learn_options
+from ilc.cli.output import (
+    animation_path,
+    finish,
+    join_errors,
+    plot_dir,
+    write_animation,
+    write_figures,
+)
+from ilc.cli.walk_learn_spec import add_walk_learn_options
+from ilc.core.jsonio import dumps
+
+if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
 
 NAME = "walk-learn"
 SUMMARY = "cyclic ILC teaches a walker to walk (thesis chapter 6, any walker and law)"
 ORDER = 90
+LEARNED_STEPS = 4  # steps walked with the learned torques for the GIF
 
 
 def _walkers(reference: str) -> list[str]:
@@ -121,7 +142,171 @@ def add_arguments(sub) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    """``ilc walk-learn``: see :func:`ilc.cli.commands_walk.cmd_walk_learn`."""
-    from ilc.cli.commands_walk import cmd_walk_learn
+    """``ilc walk-learn``: cyclic ILC teaches a walker to walk (thesis chapter 6).
 
-    return cmd_walk_learn(args)
+    Returns
+    -------
+    int
+        0, 1 after a fall or divergence, 2 for a failed figure, 130 when interrupted.
+    """
+    import generated
+    from ilc.cli.walk_learn_spec import walk_learn_spec
+    from ilc.core import paths
+    from ilc.walker.run import Interrupted, run_spec
+
+    model = generated.get(args.model)
+    spec = walk_learn_spec(args, model)
+    model.param_vector(**spec.params)  # names and ranges, before any computation
+    figures_dir = plot_dir(args)
+    if args.checkpoint is not None:
+        paths.output_file(args.checkpoint, "--checkpoint")
+    gif = animation_path(args)
+    try:
+        result = run_spec(
+            model,
+            spec,
+            checkpoint=args.checkpoint,
+            progress=True,
+            keep_run=figures_dir is not None or gif is not None,
+            max_memory=args.max_memory,
+            log=lambda text: print(f"ilc walk-learn: {text}", file=sys.stderr),
+        )
+    except Interrupted as exc:
+        print(f"ilc walk-learn: {exc}", file=sys.stderr)
+        return 130
+    out = result.to_json()
+    figure_error = _walk_learn_figures(out, model, result, figures_dir, spec.params)
+    if gif is not None:
+        figure_error = join_errors(figure_error, _learned_animation(out, model, result, args, gif))
+    if args.json:
+        print(dumps(out))
+    else:
+        print_walk_learn(args.method, result)
+    status = finish(NAME, out, figure_error, args.json)
+    if status is not None:
+        return status
+    return _walk_learn_status(result)
+
+
+def _walk_learn_figures(out, model: WalkerModel, result, plot_dir, params):
+    """``--plot-dir``: chapter 6's figures for a walker that declares impulse learning (the
+    compass gait), the learning figures for any other; returns a failure, if any."""
+    if plot_dir is None:
+        return None
+    if not result.steps_completed:
+        return "--plot-dir: no learning step completed, nothing to draw"
+    from ilc.experiments.chapter6.figures import plot_walk_learn
+    from ilc.experiments.learning.figures import walker_learning_figures
+
+    def figures():
+        if model.learning.impulse_learning:  # chapter 6's figures (both methods)
+            return plot_walk_learn(result, plot_dir)
+        return walker_learning_figures(model, result, plot_dir, params)
+
+    return write_figures(out, figures)
+
+
+def _learned_animation(out, model: WalkerModel, result, args, gif):
+    """``--animate``: the learned torques walked, as a GIF; returns a failure, if any."""
+    if not result.steps_completed:
+        out["animation"] = None
+        return "--animate: no learning step completed"
+    clip, walked = learned_walk(model, result, args.mass_error, params=dict(args.param or []))
+    return write_animation(
+        out,
+        model,
+        clip,
+        walked,
+        gif,
+        f"walk-learn {args.method}: learned torques, {len(clip.steps)} steps",
+    )
+
+
+def learned_walk(
+    model: WalkerModel, result, mass_error: float = 0.0, steps: int = LEARNED_STEPS, params=None
+):
+    """``steps`` steps with the final learned torques from the last post-impact state, with
+    trajectories (``result`` from ``run_spec(..., keep_run=True)``).
+
+    pd: the last step's torque samples held (``ZeroOrderHold(..., after="hold")``), with the
+    feedback the run ended with (``result.learned_input``), on flat ground; d-impulse: the
+    last impulse, on the slope it was learned on. Returns the ``WalkResult`` and the
+    parameters it was walked with.
+    """
+    from ilc.sim.hybrid import SimulationOptions, walk
+    from ilc.sim.inputs import Impulse, ZeroOrderHold
+    from ilc.walker.run.setup import true_params
+
+    run = result.run
+    params = true_params(model, mass_error, params)
+    if result.method == "pd":
+        x0, slope = run.x0[-1], 0.0
+        inputs = result.learned_input or ZeroOrderHold(
+            run.u[-1], result.reference.sample_time, after="hold"
+        )
+    else:
+        x0, slope = run.post_impact[-1], math.radians(result.slope_deg or 0.0)
+        inputs = Impulse(result.final_torque)
+    params = dict(params, slope=slope)
+    recorded = walk(
+        model, x0, steps, inputs, params, options=SimulationOptions(record_trajectory=True)
+    )
+    return recorded, model.params(**params)
+
+
+def _walk_learn_status(result) -> int:
+    """The exit status of a finished run (after a warning about an expanding loop)."""
+    radius = getattr(result, "learning_operator_spectral_radius", None)
+    if radius is not None and radius > 1:
+        print(
+            f"ilc walk-learn: warning: the linearised learning loop has spectral radius "
+            f"{radius:.5f} > 1; learning is not expected to converge",
+            file=sys.stderr,
+        )
+    if result.fell or result.diverged:
+        print(
+            f"ilc walk-learn: {result.message or 'the walker fell: ' + str(result.fall_reason)}",
+            file=sys.stderr,
+        )
+        return 1
+    return 0
+
+
+def print_walk_learn(method: str, r) -> None:
+    """The text summary of a walk-learn result, saying what ``converged`` is about."""
+    rms = r.rms_state_error
+    print(
+        f"{method}: {r.steps_completed} steps, fell: {r.fell}"
+        + (f" ({r.fall_reason})" if r.fell else "")
+    )
+    if len(rms):
+        print(f"RMS state error: first {rms[0]:.3e}, last {rms[-1]:.3e}")
+    if getattr(r, "final_torque", None) is not None:
+        print(f"final torque (impulse, N m s): {r.final_torque}")
+    if getattr(r, "final_rms_input_error", None) is not None:
+        print(
+            f"final RMS input error: {r.final_rms_input_error:.3e}; learning operator spectral "
+            f"radius {r.learning_operator_spectral_radius:.4f}"
+        )
+    if r.fixed_point_multipliers:
+        print(
+            "learned gait multipliers: "
+            + ", ".join(f"{complex(*m):.4f}" for m in r.fixed_point_multipliers)
+        )
+    if r.converged_what == "torques":
+        if not r.converged:
+            print("converged: False (torques: they have not settled)")
+        elif len(rms) and rms[-1] < 1e-8:
+            print("converged: torques (to the reference gait x*)")
+        else:
+            print("converged: torques (to a periodic gait that differs from x*)")
+            print(
+                "  the learned impulses settled and the walker repeats one gait; the RMS state "
+                "error is its distance from the reference x*, which this method does not drive "
+                "to zero"
+            )
+    elif r.converged_what:
+        test = "fell by 1e4 to below 1e-8" if r.converged else "did not fall by 1e4 to below 1e-8"
+        print(f"converged: {r.converged} ({r.converged_what}: {test})")
+    else:
+        print(f"converged: {r.converged}")

@@ -3,7 +3,7 @@
 Everything a run computes with is a field of one frozen spec: the method and its length, the
 law, the reference and its targets, the feedback, the ground, the integrator, the slope
 continuation, the gains (chapter 6) and the model's and the robot's parameters. The command
-line (:mod:`ilc.cli.walk_learn_args`), the walking sweeps and Python callers build it, the
+line (:mod:`ilc.cli.walk_learn_spec`), the walking sweeps and Python callers build it, the
 walker's defaults filled in by :meth:`WalkLearnSpec.defaults_for` from what the model
 declares (:class:`generated.protocol.LearnDefaults`). The jobs
 (:mod:`ilc.walker.run.jobs`), the preparation (:mod:`ilc.walker.run.setup`), the checkpoints

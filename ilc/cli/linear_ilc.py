@@ -1,29 +1,26 @@
-"""The jobs behind ``ilc analyse``, ``learn`` and ``models`` (the walker jobs, ``walk`` and
-``fixed-point``, are in :mod:`ilc.cli.jobs_walk`).
+"""The linear ILC studies of ``ilc analyse`` and ``ilc learn``: the problem (plant, law,
+samples, reference) and the two jobs on it.
 
 Each job validates its arguments, computes, and returns a typed result whose ``to_json()``
 is the command's JSON contract; the command line only formats it. Messages name the job's
-parameters (``slope_deg``, ``kd``), so the jobs serve Python callers as well.
+parameters (``kd``, ``max_memory``), so the jobs serve Python callers as well.
 
 Why they stay in ``ilc.cli`` and not in :mod:`ilc.learn`: a job is a command's Python face,
 not a computation. What it computes is already in the lower layers (plants, laws,
-operators, analysis and learning runs in :mod:`ilc.learn`, the manifest in
-:mod:`generated`; the plants offered by name and their default samples are the registry
-:func:`ilc.learn.plants.registry`); a job adds what only the command line decides: the
-memory check named after ``--max-memory``, and the JSON a command prints. ``models_job``
-describes the generated models, which is not learning at all. The command modules
-(:mod:`ilc.cli.commands`) compute nothing themselves: they parse, call a job and print.
+operators, analysis and learning runs in :mod:`ilc.learn`; the plants offered by name and
+their default samples are the registry :func:`ilc.learn.plants.registry`); a job adds what
+only the command line decides: the memory check named after ``--max-memory``, and the JSON a
+command prints.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-import generated
 from ilc.core.resources import check_budget
 from ilc.core.spectra import vector_json
 from ilc.errors import InputError
@@ -33,8 +30,6 @@ if TYPE_CHECKING:
     from ilc.learn.laws import UpdateLaw
     from ilc.learn.plants import LTIPlant
     from ilc.learn.runs import LearningHistory, Reference
-
-# -- ILC problems: analyse and learn ------------------------------------------------------
 
 
 @dataclass
@@ -248,58 +243,3 @@ def learn_job(
         progress=progress,
     )
     return LearnJobResult(problem, hist)
-
-
-# -- models --------------------------------------------------------------------------------
-
-
-@dataclass
-class ModelsJobResult:
-    """The generated models with their state, inputs, functions and parameters."""
-
-    models: list[dict] = field(default_factory=list)
-
-    def to_json(self) -> dict:
-        """The ``ilc models --json`` object."""
-        return {"models": self.models}
-
-
-def models_job() -> ModelsJobResult:
-    """Describe every generated model (from the manifest; nothing is compiled)."""
-    out = ModelsJobResult()
-    for name in generated.MODEL_NAMES:
-        model = generated.get(name)
-        out.models.append(
-            {
-                "name": name,
-                "description": model.description,
-                "state": list(model.state_names),
-                "inputs": list(model.input_names),
-                "walker": model.is_walker,
-                "functions": list(model.function_names)
-                + ["rollout", "rollout_sens"]
-                + (["walk_segment"] if model.is_walker and not model.multi_phase else [])
-                + (["walk_phase"] if model.multi_phase else []),
-                "phases": [
-                    {
-                        "name": ph["name"],
-                        "locks": ph["locks"],
-                        "events": [
-                            {"name": e["name"], "next_phase": e["next_phase"]} for e in ph["events"]
-                        ],
-                    }
-                    for ph in model.cycle
-                ],
-                "parameters": [
-                    {
-                        "name": p.name,
-                        "default": p.default,
-                        "unit": p.unit,
-                        "range": p.range_text(),
-                        "description": p.description,
-                    }
-                    for p in model.parameters
-                ],
-            }
-        )
-    return out

@@ -13,11 +13,15 @@ is a choice the user makes knowingly.
 
 from __future__ import annotations
 
-import argparse
-import math
 from typing import TYPE_CHECKING
 
-from ilc.cli.argtypes import add_terrain_options, add_tolerance_option, positive_float
+from ilc.cli.argtypes import (
+    add_terrain_options,
+    add_tolerance_option,
+    feedback_fade,
+    feedback_gains,
+    positive_float,
+)
 from ilc.errors import InputError
 from ilc.walker.law_design import Q_FILTER_INNERS, WALKER_LAWS
 from ilc.walker.run.spec import WalkLearnSpec
@@ -35,39 +39,6 @@ _PD_ONLY = (
     ("--feedback-fade", "feedback_fade"),
     ("--rtol", "rtol"),
 )
-
-
-def feedback_gains(text: str):
-    """``none``, ``lqr`` or ``KP,KD`` (two finite numbers >= 0)."""
-    text = str(text).strip().lower()
-    if text in ("none", "lqr"):
-        return text
-    parts = text.split(",")
-    try:
-        kp, kd = (float(v) for v in parts)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected none, lqr or KP,KD (two numbers), got {text!r}"
-        ) from None
-    if not all(math.isfinite(v) and v >= 0 for v in (kp, kd)):
-        raise argparse.ArgumentTypeError(f"KP and KD must be finite and >= 0, got {text!r}")
-    return (kp, kd)
-
-
-def feedback_fade(text: str):
-    """``none`` or ``HOLD,FADE`` (steps at full strength, then steps to fade to zero)."""
-    text = str(text).strip().lower()
-    if text == "none":
-        return None
-    try:
-        hold, fade = (int(v) for v in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected none or HOLD,FADE (two whole numbers of steps), got {text!r}"
-        ) from None
-    if hold < 0 or fade < 1:
-        raise argparse.ArgumentTypeError(f"HOLD must be >= 0 and FADE >= 1, got {text!r}")
-    return (hold, fade)
 
 
 def add_walk_learn_options(p) -> None:
