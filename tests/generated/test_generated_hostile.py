@@ -200,9 +200,14 @@ def test_no_usable_cache_at_all_falls_back_to_casadi(cache, monkeypatch):
 
 def test_build_command_survives_a_broken_cache(tmp_path):
     (tmp_path / "cache").write_text("")
+    # Every model is rebuilt into the private cache: unoptimised (the last -O wins), to keep
+    # the suite fast; what is tested is the fallback, not the optimiser.
+    fast_cc = tmp_path / "cc-O0"
+    fast_cc.write_text('#!/bin/sh\nexec cc "$@" -O0\n')
+    fast_cc.chmod(0o755)
     proc = run_python(
         "from generated.__main__ import main; raise SystemExit(main(['build']))",
-        {"ILC_CACHE_DIR": str(tmp_path / "cache")},
+        {"ILC_CACHE_DIR": str(tmp_path / "cache"), "CC": str(fast_cc)},
     )
     assert proc.returncode == 0, proc.stderr
     assert "Traceback" not in proc.stderr and proc.stderr.count("RuntimeWarning") == 1
