@@ -1,5 +1,6 @@
 """Argument types of the ``ilc`` command line, a parser whose errors take one line, and the
-help texts' shape (a subcommand's description, epilog and examples).
+help texts' shape (a subcommand's description, epilog and examples). The numeric types are in
+:mod:`ilc.cli.argnumbers` (re-exported here).
 
 Each type turns a command-line word into a value or raises ``ArgumentTypeError``, which
 argparse reports as ``ilc CMD: error: argument --flag: ...`` with exit status 2.
@@ -11,7 +12,23 @@ import argparse
 import math
 from collections.abc import Sequence
 
-from ilc.core.resources import parse_size
+# The numeric types live in ilc.cli.argnumbers; every command imports them from here.
+from ilc.cli.argnumbers import (  # noqa: F401
+    MAX_COUNT,
+    feedback_fade,
+    feedback_gains,
+    finite_float,
+    gain_list,
+    keep_spec,
+    memory_size,
+    nonnegative_float,
+    nonnegative_int,
+    param_assignment,
+    positive_float,
+    positive_int,
+    state_vector,
+    tolerance,
+)
 from ilc.errors import InputError
 
 
@@ -54,153 +71,6 @@ def nonempty_path(text: str) -> str:
     if not text.strip():
         raise argparse.ArgumentTypeError("must be a non-empty path")
     return text
-
-
-def memory_size(text: str) -> int:
-    """``4G``, ``512M``, ``1e9`` -> bytes."""
-    try:
-        return parse_size(text)
-    except InputError as exc:
-        raise argparse.ArgumentTypeError(str(exc).replace("max_memory", "must be")) from None
-
-
-def keep_spec(text: str) -> int | None:
-    """``all`` -> ``None``; ``last:N`` -> ``N``."""
-    if text == "all":
-        return None
-    head, _, tail = text.partition(":")
-    if head == "last" and tail.isdigit() and int(tail) >= 1:
-        return int(tail)
-    raise argparse.ArgumentTypeError(f"must be 'all' or 'last:N' with N >= 1, got {text!r}")
-
-
-def positive_int(text: str) -> int:
-    """A positive integer written as one (``1e3`` and ``2.5`` are refused)."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = None
-    if value is None or value < 1 or str(value) != text.strip():
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
-    return value
-
-
-def nonnegative_int(text: str) -> int:
-    """A non-negative integer written as one."""
-    if text.strip() == "0":
-        return 0
-    try:
-        return positive_int(text)
-    except argparse.ArgumentTypeError:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}") from None
-
-
-def finite_float(text: str) -> float:
-    """A finite number."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
-    return value
-
-
-def nonnegative_float(text: str) -> float:
-    """A finite number, zero or above."""
-    value = finite_float(text)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
-    return value
-
-
-def positive_float(text: str) -> float:
-    """A finite number above zero."""
-    value = finite_float(text)
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
-    return value
-
-
-def tolerance(text: str) -> float:
-    """An integration tolerance: a number in ``[1e-14, 1e-2]``."""
-    value = finite_float(text)
-    if not 1e-14 <= value <= 1e-2:
-        raise argparse.ArgumentTypeError(
-            f"a tolerance must lie in [1e-14, 1e-2] (double precision cannot deliver less), "
-            f"got {text!r}"
-        )
-    return value
-
-
-def state_vector(text: str) -> list[float]:
-    """``q1,q2,dq1,dq2`` (one number per state of the model) -> finite floats; the count is
-    checked against the model by the job."""
-    try:
-        values = [float(v) for v in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"must be comma-separated numbers, one per state (q1,q2,dq1,dq2), got {text!r}"
-        ) from None
-    if not all(math.isfinite(v) for v in values):
-        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
-    return values
-
-
-def param_assignment(text: str) -> tuple[str, float]:
-    """``NAME=VALUE`` -> ``(NAME, VALUE)``, a finite number (checked against the model later)."""
-    name, sep, value = text.partition("=")
-    try:
-        number = float(value)
-    except ValueError:
-        number = None
-    if not sep or not name.strip() or number is None or not math.isfinite(number):
-        raise argparse.ArgumentTypeError(f"must be NAME=VALUE with a finite number, got {text!r}")
-    return name.strip(), number
-
-
-def gain_list(text: str) -> list[float]:
-    """``a`` or ``a,b``: a gain row (one entry per output)."""
-    try:
-        values = [float(v) for v in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be comma-separated numbers, got {text!r}") from None
-    if not all(math.isfinite(v) for v in values):
-        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
-    return values
-
-
-def feedback_gains(text: str):
-    """``none``, ``lqr`` or ``KP,KD`` (two finite numbers >= 0)."""
-    text = str(text).strip().lower()
-    if text in ("none", "lqr"):
-        return text
-    parts = text.split(",")
-    try:
-        kp, kd = (float(v) for v in parts)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected none, lqr or KP,KD (two numbers), got {text!r}"
-        ) from None
-    if not all(math.isfinite(v) and v >= 0 for v in (kp, kd)):
-        raise argparse.ArgumentTypeError(f"KP and KD must be finite and >= 0, got {text!r}")
-    return (kp, kd)
-
-
-def feedback_fade(text: str):
-    """``none`` or ``HOLD,FADE`` (steps at full strength, then steps to fade to zero)."""
-    text = str(text).strip().lower()
-    if text == "none":
-        return None
-    try:
-        hold, fade = (int(v) for v in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected none or HOLD,FADE (two whole numbers of steps), got {text!r}"
-        ) from None
-    if hold < 0 or fade < 1:
-        raise argparse.ArgumentTypeError(f"HOLD must be >= 0 and FADE >= 1, got {text!r}")
-    return (hold, fade)
 
 
 # -- help texts ----------------------------------------------------------------------------

@@ -81,7 +81,7 @@ def ilc_problem(
 
     ``law_options`` are the law's further options (``ki``, ``gamma``, ``shift``, ``q_kernel``,
     ``inner``, ``q_weight``, ``r_weight``; see :func:`ilc.learn.laws.make_law`). The memory
-    estimate (operator and, with ``trials``, the learning history) is checked before anything
+    estimate (the error operator, or with ``trials`` the learning run) is checked before anything
     large is built.
     """
     from ilc.learn import law_registry, laws, plants
@@ -96,10 +96,8 @@ def ilc_problem(
     plants.check_samples(samples)
     need = operator_memory_bytes(lti.n, lti.p, lti.q, samples, cyclic)
     what = f"an operator for {samples} samples"
-    if trials is not None:
-        need = max(
-            need, learn_memory_bytes(lti.n, lti.p, lti.q, samples, trials, keep_every(trials))
-        )
+    if trials is not None:  # a learning run builds no error operator, only the lifted law
+        need = learn_memory_bytes(lti.n, lti.p, lti.q, samples, trials, keep_every(trials))
         what = f"learning {trials} trials of {samples} samples"
     check_budget(need, what, max_memory, limit_name=limit_name)
     law_options = {k: v for k, v in (law_options or {}).items() if v is not None}
@@ -208,6 +206,11 @@ class LearnJobResult:
 
     def to_json(self) -> dict:
         """The ``ilc learn --json`` object (RMS errors of every trial, shape (K,))."""
+        return {k: v.tolist() if isinstance(v, np.ndarray) else v for k, v in self.summary().items()}
+
+    def summary(self) -> dict:
+        """:meth:`to_json` with the RMS errors as arrays (shape (K,)), which
+        :func:`ilc.core.jsonio.write` writes in chunks, not as lists of Python floats."""
         h, pr = self.history, self.problem
         return {
             "plant": pr.plant.name,
@@ -215,9 +218,9 @@ class LearnJobResult:
             "samples": pr.samples,
             "cyclic": pr.cyclic,
             "trials_completed": h.trials,
-            "rms_input_error": h.rms_input_error.tolist(),
-            "rms_state_error": h.rms_state_error.tolist(),
-            "rms_initial_state_error": h.rms_initial_state_error.tolist(),
+            "rms_input_error": np.asarray(h.rms_input_error),
+            "rms_state_error": np.asarray(h.rms_state_error),
+            "rms_initial_state_error": np.asarray(h.rms_initial_state_error),
             "diverged": h.diverged,
             "message": h.message or None,
         }

@@ -1,5 +1,6 @@
 """What every command does with its output: figure folders, figures, the ``--animate`` GIF of
-the walking commands, the closing lines, and a reader that closed the pipe early.
+the walking commands, the closing lines, a reader that closed the pipe early, and an
+interrupt while printing (:func:`interrupts_deferred`).
 
 A figure or an animation that fails never loses the printed result: the failure is returned,
 printed after the result, and ends the command with exit status 2 (:func:`finish`).
@@ -7,8 +8,9 @@ printed after the result, and ends the command with exit status 2 (:func:`finish
 
 from __future__ import annotations
 
+import contextlib
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING
 
 from ilc.core import paths
@@ -96,3 +98,31 @@ def quiet_broken_pipe() -> int:
     except (OSError, ValueError):
         pass
     return 0
+
+
+@contextlib.contextmanager
+def interrupts_deferred() -> Iterator[Callable[[], bool]]:
+    """Within the block SIGINT and SIGTERM only set a flag; yields the function that reads it.
+
+    A command that prints its result runs the printing here, checks the flag between
+    records and, once set, closes its output validly (the records so far) and exits 130. The
+    handlers before the block come back after it. Outside the main thread (where signals
+    cannot be caught) the flag never rises.
+    """
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield lambda: False
+        return
+    caught: list[int] = []
+
+    def note(signum, frame):
+        caught.append(signum)
+
+    previous = {sig: signal.signal(sig, note) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield lambda: bool(caught)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)

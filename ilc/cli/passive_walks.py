@@ -8,7 +8,7 @@ its initial state come from :mod:`ilc.cli.walkers`.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -19,6 +19,8 @@ from ilc.core.spectra import complex_pairs
 from ilc.errors import InputError
 
 if TYPE_CHECKING:
+    from generated.protocol import WalkerModel
+    from ilc.sim.hybrid import SimulationOptions
     from ilc.sim.poincare import FixedPoint
     from ilc.sim.steps import WalkResult
 
@@ -48,27 +50,18 @@ class WalkJobResult:
 
     def to_json(self) -> dict:
         """The ``ilc walk --json`` record."""
+        return self.summary(list(self.step_records()))
+
+    def summary(self, steps) -> dict:
+        """The ``ilc walk --json`` record with ``steps`` as its ``"steps"`` (a list, or an
+        iterator that :func:`ilc.core.jsonio.write` streams)."""
         w = self.walk
         return {
             "model": self.model,
             "slope_deg": self.slope_deg,
             "params": self.params,
             "x0": self.x0,
-            "steps": [
-                {
-                    "index": s.index,
-                    "post_impact": s.x_post.tolist(),
-                    "pre_impact": s.x_pre.tolist(),
-                    "t_impact": s.t_impact,
-                    "step_length": s.step_length,
-                    "energy_pre": s.energy_pre,
-                    "energy_post": s.energy_post,
-                    "ground_height": s.ground_height,
-                    "event_times": {e.name: e.time for e in s.events},
-                    "energy_lost": {e.name: e.energy_lost for e in s.events},
-                }
-                for s in w.steps
-            ],
+            "steps": steps,
             "steps_completed": w.steps_completed,
             "interrupted": w.interrupted,
             "fell": w.fell,
@@ -78,6 +71,48 @@ class WalkJobResult:
             else {"step": w.fall.step_index, "time": w.fall.time, "reason": w.fall.reason},
             "integrator": self.integrator,
         }
+
+    def step_records(self) -> Iterator[dict]:
+        """The kept steps' JSON records, one at a time (the output need not hold them all)."""
+        for s in self.walk.steps:
+            yield {
+                "index": s.index,
+                "post_impact": s.x_post.tolist(),
+                "pre_impact": s.x_pre.tolist(),
+                "t_impact": s.t_impact,
+                "step_length": s.step_length,
+                "energy_pre": s.energy_pre,
+                "energy_post": s.energy_post,
+                "ground_height": s.ground_height,
+                "event_times": {e.name: e.time for e in s.events},
+                "energy_lost": {e.name: e.energy_lost for e in s.events},
+            }
+
+
+#: What the process holds for a kept step, over the bytes of its objects (numpy arrays of a
+#: few numbers and small dataclasses; the peak resident set measured 1.05 to 1.5 times).
+ALLOCATOR_FACTOR = 1.3
+
+
+def walk_memory_bytes(
+    model: WalkerModel, steps: int, options: SimulationOptions, keep: int | None = None
+) -> float:
+    """Bytes that a walk of ``steps`` steps holds: its kept steps, as the process measures them.
+
+    A kept :class:`~ilc.sim.steps.Step` holds its start, pre- and post-impact states, its
+    input, and per event (knee strike, heel strike) an :class:`~ilc.sim.steps.EventRecord`
+    with two more states: about 400 bytes, 900 per event and ``8 n_x`` per state vector, times
+    :data:`ALLOCATOR_FACTOR`; with ``options.record_trajectory`` also about ``3 / h`` samples
+    of the state. The output (text or ``--json``) is written one step at a time and adds no
+    more than one step's record.
+    """
+    kept = steps if keep is None else min(keep, steps)
+    events = max(1, len(getattr(model, "cycle", ()) or ()))
+    objects = 400.0 + 900.0 * events + 8.0 * model.n_x * (3 + 2 * events)
+    per_step = ALLOCATOR_FACTOR * objects
+    if options.record_trajectory:
+        per_step += ALLOCATOR_FACTOR * 8.0 * (model.n_x + 1) * 3.0 / options.h
+    return kept * per_step
 
 
 def walk_job(

@@ -8,12 +8,20 @@ limit, instead of a ``MemoryError`` traceback part-way through.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import os
 import re
+from collections.abc import Iterator
 
 from ilc.errors import InputError, MemoryBudgetError
 
 DEFAULT_FRACTION = 0.5
+#: The largest budget a caller may give (1 EiB): more is no limit, and beyond ``2**63`` it
+#: would not fit the integers the budget is compared in.
+MAX_SIZE = 1024**6
+#: How the user raises the limit, when the caller does not say (:func:`limit_named`).
+_LIMIT_NAME: contextvars.ContextVar[str] = contextvars.ContextVar("limit_name", default="max_memory")
 _UNITS = {
     "": 1,
     "b": 1,
@@ -52,14 +60,20 @@ def default_budget() -> int:
     return int(DEFAULT_FRACTION * available_bytes())
 
 
-def parse_size(text: str) -> int:
-    """``"4G"``, ``"512MiB"``, ``"1e9"`` -> bytes."""
+def parse_size(text: str, name: str = "max_memory") -> int:
+    """``"4G"``, ``"512MiB"``, ``"1e9"`` -> bytes; ``name`` is what the messages call it.
+
+    Sizes from one byte to :data:`MAX_SIZE` are accepted; ``1e400``, ``inf`` and ``nan`` are
+    refused like any other word that is not a size.
+    """
     m = re.fullmatch(r"\s*([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)\s*([a-zA-Z]*)\s*", str(text))
     if not m or m.group(2).lower() not in _UNITS:
-        raise InputError(f"max_memory must be a size such as 4G or 512M, got {text!r}")
+        raise InputError(f"{name} must be a size such as 4G or 512M, got {text!r}")
     value = float(m.group(1)) * _UNITS[m.group(2).lower()]
     if not value >= 1:
-        raise InputError(f"max_memory must be positive, got {text!r}")
+        raise InputError(f"{name} must be positive, got {text!r}")
+    if not value <= MAX_SIZE:
+        raise InputError(f"{name} must be at most {human(MAX_SIZE)}, got {text!r}")
     return int(value)
 
 
@@ -77,13 +91,15 @@ def check_budget(
     what: str,
     max_bytes: int | None = None,
     hint: str = "",
-    limit_name: str = "max_memory",
+    limit_name: str | None = None,
 ) -> None:
     """Refuse ``what`` if it needs more than ``max_bytes`` (default: :func:`default_budget`).
 
     ``limit_name`` is how the caller's user raises the limit (``--max-memory`` on the
-    command line).
+    command line); default: the name :func:`limit_named` set, else ``max_memory`` (the
+    keyword of the Python API).
     """
+    limit_name = limit_name or _LIMIT_NAME.get()
     limit = default_budget() if max_bytes is None else int(max_bytes)
     if estimate_bytes > limit:
         extra = f"; {hint}" if hint else ""
@@ -91,3 +107,17 @@ def check_budget(
             f"{what} needs about {human(estimate_bytes)} of memory, over the limit of "
             f"{human(limit)} (raise it with {limit_name}){extra}"
         )
+
+
+@contextlib.contextmanager
+def limit_named(name: str) -> Iterator[None]:
+    """Within this block, memory refusals say the limit is raised with ``name``.
+
+    The command line wraps a command in ``limit_named("--max-memory")`` so that every check
+    below it, in whatever layer, names the flag rather than the API's keyword.
+    """
+    token = _LIMIT_NAME.set(name)
+    try:
+        yield
+    finally:
+        _LIMIT_NAME.reset(token)

@@ -146,18 +146,23 @@ class ModelPlant:
 
 
 Transfer = str | Callable[[np.ndarray, int], np.ndarray]
+#: How many times the lifted plant's and law's matrices count in :func:`learn_memory_bytes`.
+LIFTED_FACTOR = 1.5
 
 
 def learn_memory_bytes(n: int, p: int, q: int, m: int, trials: int, keep_every: int = 1) -> float:
     """Peak bytes of :func:`learn`: the lifted plant and law, plus the stored history.
 
-    Dense lifted matrices grow as ``M^2``; the RMS history as ``trials``; the kept trials'
-    arrays as ``trials / keep_every`` times one trial's ``u``, ``x`` and ``e``.
+    Dense lifted matrices grow as ``M^2``; the RMS history as ``trials`` (three float64 a
+    trial); the kept trials' arrays as ``trials / keep_every`` times one trial's ``u``, ``x``
+    and ``e``. The matrices count :data:`LIFTED_FACTOR` times, for the temporaries of
+    building them (the peak resident set measured 0.6 to 1.5 times this estimate over the
+    shipped laws; ``tests/cli/test_memory_estimates.py``).
     """
     lifted = (m + 1) * n * (n + m * p) + ((m + 1) * q) * ((m + 1) * n)
     law = (m * p) ** 2 + m * p * (m + 1) * q
     kept = (trials // keep_every + 2) * (m * p + (m + 1) * (n + q))
-    return 8.0 * (2 * (lifted + law) + 3 * trials + kept)
+    return 8.0 * (LIFTED_FACTOR * (lifted + law) + 3 * trials + kept)
 
 
 def learn(

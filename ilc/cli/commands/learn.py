@@ -8,8 +8,8 @@ from typing import TYPE_CHECKING
 
 from ilc.cli.argtypes import add_subcommand, nonempty_path, positive_int
 from ilc.cli.options import add_ilc_options, example_plant, ilc_problem, laws_text
-from ilc.cli.output import finish, plot_dir, write_figures
-from ilc.core.jsonio import dumps
+from ilc.cli.output import finish, interrupts_deferred, plot_dir, write_figures
+from ilc.core import jsonio
 from ilc.core.progress import progress_bar
 
 if TYPE_CHECKING:
@@ -59,17 +59,23 @@ def run(args: argparse.Namespace) -> int:
         max_memory=args.max_memory,
         progress=None if show is None else (lambda k, _: show(k + 1, args.trials)),
     )
-    hist, out = result.history, result.to_json()
+    hist = result.history
+    out = result.summary() if args.json else {}
     figure_error = None
     if figures_dir is not None:
         figure_error = write_figures(out, lambda: _figures(result, figures_dir))
-    if args.json:
-        print(dumps(out))
-    else:
-        _print_rms(problem, result)
+    with interrupts_deferred() as stopped:
+        if args.json:  # the RMS errors in chunks, not as lists of floats (memory)
+            jsonio.write(out, sys.stdout.write)
+            sys.stdout.write("\n")
+        else:
+            _print_rms(problem, result)
     status = finish(NAME, out, figure_error, args.json)
     if status is not None:
         return status
+    if stopped():
+        print(f"ilc {NAME}: interrupted while printing (the output is complete)", file=sys.stderr)
+        return 130
     if result.diverged:
         print(f"ilc learn: {hist.message}", file=sys.stderr)
         return 1

@@ -25,12 +25,13 @@ from ilc.cli.options import animate_option, memory_option, walker_options
 from ilc.cli.output import (
     animation_path,
     finish,
+    interrupts_deferred,
     join_errors,
     plot_dir,
     write_animation,
     write_figures,
 )
-from ilc.core.jsonio import dumps
+from ilc.core import jsonio
 from ilc.errors import InputError
 
 if TYPE_CHECKING:
@@ -90,10 +91,15 @@ def run(args: argparse.Namespace) -> int:
     """``ilc walk``: passive walking of a walker, a table of steps, optional figures and
     animation.
 
+    The steps are printed (or written as JSON) one at a time, so that the output needs no
+    more memory than a step; an interrupt while they are printed ends the output validly
+    with the steps printed so far (JSON: ``"interrupted": true``), and draws no figure.
+
     Returns
     -------
     int
-        0, 2 for a failed figure or animation, 130 when interrupted.
+        0, 1 for a fall (its steps are printed), 2 for a failed figure or animation, 130 when
+        interrupted.
     """
     from ilc.cli.walkers import walker
 
@@ -106,20 +112,65 @@ def run(args: argparse.Namespace) -> int:
     gif = animation_path(args)
     robot = walker(args.model)
     result = _walk(args, robot, record=figures_dir is not None)
-    out = result.to_json()
-    figure_error = _walk_figures(out, robot, result, figures_dir, args.slope_deg)
-    if gif is not None:
-        figure_error = join_errors(figure_error, _walk_animation(out, robot, result, args, gif))
-    if args.json:
-        print(dumps(out, indent=2))
-    else:
-        _print_walk(result)
+    with interrupts_deferred() as stopped:
+        out, figure_error, printed = _output(args, robot, result, figures_dir, gif, stopped)
     status = finish(NAME, out, figure_error, args.json)
     if status is not None:
         return status
+    return _status(result, printed, stopped())
+
+
+def _output(args, robot: WalkerModel, result, figures_dir, gif, stopped):
+    """Print the steps (a table or JSON) until ``stopped()``, then draw the figures unless
+    stopped; returns the record of figures, a figure failure and the steps printed."""
+    out: dict = {}
+    failure: list[str | None] = [None]
+    printed = [0]
+
+    def figures() -> None:
+        if stopped():
+            return
+        failure[0] = _walk_figures(out, robot, result, figures_dir, args.slope_deg)
+        if gif is not None:
+            failure[0] = join_errors(failure[0], _walk_animation(out, robot, result, args, gif))
+
+    def steps(records):
+        for record in records:
+            if stopped():
+                break
+            yield record
+            printed[0] += 1
+        if stopped():
+            out["interrupted"] = True
+        figures()
+
+    if args.json:
+        out.update(result.summary(steps(result.step_records())))
+        out.update({"figures": []} if figures_dir is not None else {})
+        out.update({"animation": None} if gif is not None else {})
+        jsonio.write(out, sys.stdout.write, indent=2)
+        sys.stdout.write("\n")
+    else:
+        for _ in steps(_walk_lines(result)):
+            pass
+    return out, failure[0], printed[0]
+
+
+def _status(result, printed: int, stopped: bool) -> int:
+    """130 when interrupted (walking or printing), 1 after a fall, else 0; says which."""
+    kept = len(result.walk.steps)
+    if stopped:
+        print(
+            f"ilc walk: interrupted while printing, after {printed} of {kept} steps",
+            file=sys.stderr,
+        )
+        return 130
     if result.interrupted:
         print(f"ilc walk: interrupted after {result.walk.steps_completed} steps", file=sys.stderr)
         return 130
+    if result.fell:
+        print(f"ilc walk: the walker fell: {result.walk.fall}", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -128,8 +179,9 @@ def _walk(args: argparse.Namespace, robot: WalkerModel, record: bool):
     from 500 steps)."""
     from ilc.cli import passive_walks
     from ilc.core.progress import progress_bar
+    from ilc.cli.passive_walks import walk_memory_bytes
     from ilc.core.resources import check_budget
-    from ilc.sim.hybrid import SimulationOptions, walk_memory_bytes
+    from ilc.sim.hybrid import SimulationOptions
 
     options = SimulationOptions(record_trajectory=record, rtol=args.rtol)
     check_budget(
@@ -216,8 +268,9 @@ def _walk_animation(out, robot: WalkerModel, result, args, gif):
     )
 
 
-def _print_walk(result) -> None:
-    """The text table of a walk's steps and how it ended."""
+def _walk_lines(result):
+    """The text table of a walk's steps, printed a line a step (yields after each step), and
+    how it ended."""
     print(
         f"{'step':>4} {'t_impact (s)':>12} {'length (m)':>10} {'E lost (J)':>10}  post-impact state"
     )
@@ -227,6 +280,7 @@ def _print_walk(result) -> None:
             f"{sum(e.energy_lost for e in s.events):>10.5f}  "
             + " ".join(f"{v:+.6f}" for v in s.x_post)
         )
+        yield s
     if result.fell:
         print(f"fell: {result.walk.fall}")
     else:
