@@ -28,18 +28,27 @@ finally:
 """
 
 
-def _peak(argv: list[str], out: Path) -> int:
-    """Peak resident bytes of ``ilc ARGV`` (its stdout into ``out``)."""
-    with open(out, "w") as fh:
-        proc = subprocess.run(
-            [sys.executable, "-c", _PEAK, *argv],
-            cwd=ROOT,
-            stdout=fh,
-            stderr=subprocess.PIPE,
-            text=True,
-        )
-    assert proc.returncode == 0, (argv, proc.stderr[-500:])
-    return int(proc.stderr.strip().splitlines()[-1].split()[1]) * 1024
+def _peaks(runs: list[list[str]], tmp: Path) -> list[int]:
+    """Peak resident bytes of ``ilc ARGV`` for every ARGV of ``runs``, run side by side (the
+    stdout of run ``i`` into ``tmp / f"{i}.out"``)."""
+    procs = []
+    for i, argv in enumerate(runs):
+        with open(tmp / f"{i}.out", "w") as fh:
+            procs.append(
+                subprocess.Popen(
+                    [sys.executable, "-c", _PEAK, *argv],
+                    cwd=ROOT,
+                    stdout=fh,
+                    stderr=subprocess.PIPE,
+                    text=True,
+                )
+            )
+    peaks = []
+    for argv, proc in zip(runs, procs, strict=True):
+        err = proc.communicate(timeout=120)[1]
+        assert proc.returncode == 0, (argv, err[-500:])
+        peaks.append(int(err.strip().splitlines()[-1].split()[1]) * 1024)
+    return peaks
 
 
 def _walk_estimate(steps: int) -> float:
@@ -56,13 +65,13 @@ WALK = ["walk", "--rtol", "1e-6", "--max-memory", "8G", "--steps"]
 @pytest.mark.parametrize("as_json", [False, True])
 def test_walk_estimate_is_within_2x_of_the_measured_peak(tmp_path, as_json):
     flags = ["--json"] if as_json else []
-    base = _peak([*WALK, "1", *flags], tmp_path / "base.out")
-    for steps in (5000, 15000):
-        held = _peak([*WALK, str(steps), *flags], tmp_path / "out") - base
-        estimate = _walk_estimate(steps)
+    sizes = (5000, 15000)
+    base, *peaks = _peaks([[*WALK, str(n), *flags] for n in (1, *sizes)], tmp_path)
+    for i, (steps, peak) in enumerate(zip(sizes, peaks, strict=True)):
+        held, estimate = peak - base, _walk_estimate(steps)
         assert estimate / 2 <= held <= 2 * estimate, (steps, held, estimate)
         if as_json:
-            data = json.loads((tmp_path / "out").read_text())
+            data = json.loads((tmp_path / f"{i + 1}.out").read_text())
             assert len(data["steps"]) == steps == data["steps_completed"]
 
 
@@ -72,12 +81,14 @@ LEARN = ["learn", "--plant", "siso", "--law", "d", "--kd", "0.5", "--trials", "3
 def test_learn_estimate_is_within_2x_of_the_measured_peak(tmp_path):
     from ilc.learn.runs import learn_memory_bytes
 
-    base = _peak([*LEARN, "--samples", "20", "--json"], tmp_path / "base.out")
-    for samples in (300, 600):
-        held = _peak([*LEARN, "--samples", str(samples), "--json"], tmp_path / "out") - base
+    sizes = (300, 600)
+    runs = [[*LEARN, "--samples", str(m), "--json"] for m in (20, *sizes)]
+    base, *peaks = _peaks(runs, tmp_path)
+    for i, (samples, peak) in enumerate(zip(sizes, peaks, strict=True)):
+        held = peak - base
         estimate = learn_memory_bytes(1, 1, 1, samples, 3) - learn_memory_bytes(1, 1, 1, 20, 3)
         assert estimate / 2 <= held <= 2 * estimate, (samples, held, estimate)
-        assert len(json.loads((tmp_path / "out").read_text())["rms_state_error"]) == 3
+        assert len(json.loads((tmp_path / f"{i + 1}.out").read_text())["rms_state_error"]) == 3
 
 
 def test_learn_json_is_the_same_streamed_or_built(capsys):
