@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from ilc.core.resources import check_budget
 from ilc.errors import InputError, OutputPathError
 from ilc.walker import history_file
 from ilc.walker.history_file import HistoryError, history_path
@@ -192,6 +193,7 @@ def load(
     settings: dict[str, Any],
     shapes: dict[str, tuple[int, ...]] | None = None,
     width: int | None = None,
+    max_memory: int | None = None,
 ) -> dict[str, Any] | None:
     """The saved state, or ``None`` if there is no checkpoint yet.
 
@@ -205,6 +207,10 @@ def load(
         Expected shapes of the state's arrays, e.g. ``{"x0": (4,), "u": (8, 2)}``.
     width : int, optional
         Expected number of float64 columns of a history row.
+    max_memory : int, optional
+        The memory budget the history's rows must fit (default: half the available memory);
+        the history file must also hold the bytes its entry claims. Both are checked before
+        the rows are allocated.
 
     Returns
     -------
@@ -216,6 +222,8 @@ def load(
     ------
     CheckpointError
         One line naming the file and what is wrong with it.
+    MemoryBudgetError
+        If the history's rows would not fit ``max_memory``.
     """
     path = Path(path)
     shapes = shapes or {}
@@ -246,6 +254,12 @@ def load(
     hist = _history_entry(path, state["history"], width)
     if hist["rows"] != k:
         raise _fail(path, f"state.history covers {hist['rows']} rows but state.k is {k}")
+    check_budget(
+        8.0 * hist["rows"] * hist["width"],
+        f"checkpoint {path}, whose history claims {hist['rows']} rows,",
+        max_memory,
+        hint="is the file damaged? use another file or remove it",
+    )
     try:
         out["history"] = history_file.read(history_path(path), hist)
     except HistoryError as exc:

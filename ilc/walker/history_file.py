@@ -82,11 +82,14 @@ def validate_entry(hist, width: int | None) -> dict[str, Any]:
 
 
 def read(side: Path, hist: dict[str, Any]) -> np.ndarray:
-    """Exactly the rows of history file ``side`` that ``hist`` covers; a tail is ignored."""
+    """Exactly the rows of history file ``side`` that ``hist`` covers; a tail is ignored.
+
+    A file smaller than ``hist["bytes"]`` is refused without allocating the rows (an entry
+    edited to claim 1e15 rows allocates nothing), and no chunk is read beyond the file's end.
+    """
     width = hist["width"]
-    out = np.empty((hist["rows"], width), dtype=float)
     if not hist["rows"]:
-        return out
+        return np.empty((0, width), dtype=float)
     try:
         fh = open(side, "rb")
     except OSError as exc:
@@ -96,6 +99,10 @@ def read(side: Path, hist: dict[str, Any]) -> np.ndarray:
     done, digest = 0, ZERO_CHAIN
     truncated = f"its history file {side} is truncated (chunk {{}} of {hist['chunks']})"
     with fh:
+        size = os.fstat(fh.fileno()).st_size
+        # Rows are allocated only if the file can hold what the entry claims; otherwise the
+        # chunks are still checked, to say where the file ends.
+        out = np.empty((hist["rows"], width), dtype=float) if size >= hist["bytes"] else None
         for i in range(hist["chunks"]):
             head = fh.read(HEADER.size)
             if len(head) < HEADER.size:
@@ -103,14 +110,15 @@ def read(side: Path, hist: dict[str, Any]) -> np.ndarray:
             magic, n, w, sha = HEADER.unpack(head)
             if magic != MAGIC or w != width or not 0 < n <= hist["rows"] - done:
                 raise HistoryError(f"its history file {side} is corrupt (chunk {i} header)")
-            data = fh.read(n * width * DTYPE.itemsize)
-            if len(data) < n * width * DTYPE.itemsize:
+            if n * width * DTYPE.itemsize > size - fh.tell():  # before read() allocates it
                 raise HistoryError(truncated.format(i))
+            data = fh.read(n * width * DTYPE.itemsize)
             if hashlib.sha256(data).digest() != sha:
                 raise HistoryError(f"its history file {side} is corrupt (chunk {i} checksum)")
-            out[done : done + n] = np.frombuffer(data, dtype=DTYPE).reshape(n, width)
+            if out is not None:
+                out[done : done + n] = np.frombuffer(data, dtype=DTYPE).reshape(n, width)
             done, digest = done + n, chain(digest, sha)
-    if done != hist["rows"] or digest != hist["chain"]:
+    if out is None or done != hist["rows"] or digest != hist["chain"]:
         raise HistoryError(f"its history file {side} is corrupt (it does not match the state)")
     return out
 

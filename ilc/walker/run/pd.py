@@ -121,7 +121,7 @@ def run_pd(
     if start:
         schedule = slope_continuation(math.radians(start), spec.continuation_steps)
     settings = checkpoint_settings(model, spec, setup, start)
-    state = _resume(model, path, settings, m, steps, log)
+    state = _resume(model, path, settings, m, steps, log, max_memory)
     res = _learn(model, spec, setup, params, state, schedule, settings, path, show)
     strategy = (
         f"slope continuation from {start:g} deg to flat over {spec.continuation_steps} steps"
@@ -172,12 +172,19 @@ def checkpoint_settings(
     }
 
 
-def _resume(model: WalkerModel, path, settings, m: int, steps: int, log) -> dict[str, Any] | None:
-    """The learning state: from the checkpoint at ``path`` if it holds one, else step 0."""
+def _resume(
+    model: WalkerModel, path, settings, m: int, steps: int, log, max_memory: int | None = None
+) -> dict[str, Any] | None:
+    """The learning state: from the checkpoint at ``path`` if it holds one, else step 0 (a
+    history over ``max_memory`` is refused before it is read)."""
     state = None
     if path is not None:
         state = ckpt.load(
-            path, settings, {"x0": (model.n_x,), "u": (m, model.n_u)}, history_width(model, m)
+            path,
+            settings,
+            {"x0": (model.n_x,), "u": (m, model.n_u)},
+            history_width(model, m),
+            max_memory,
         )
     if state is not None and state["k"] > steps:
         raise ckpt.CheckpointError(
