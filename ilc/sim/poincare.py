@@ -115,6 +115,16 @@ def multipliers_of(jacobian: np.ndarray) -> np.ndarray:
     return eig[np.argsort(-np.abs(eig), kind="stable")]
 
 
+def _check_finite(state: np.ndarray, jacobian: np.ndarray, where: str) -> None:
+    """Refuse a step map or Jacobian that is not finite (parameters such as ``m=1e-300``
+    overflow the dynamics): :class:`NoGaitError` naming the parameters, not a ``LinAlgError``
+    later."""
+    if not (np.all(np.isfinite(state)) and np.all(np.isfinite(jacobian))):
+        raise NoGaitError(
+            f"the step map is not finite at these parameters ({where}): no gait can be computed"
+        )
+
+
 def fixed_point(
     model: WalkerModel,
     guess,
@@ -155,7 +165,8 @@ def fixed_point(
     Raises
     ------
     NoGaitError
-        If the walker falls from the guess, or Newton does not converge in ``max_iter``.
+        If the walker falls from the guess, Newton does not converge in ``max_iter``, or the
+        step map or its Jacobian is not finite at these parameters.
     InputError
         On bad input.
     """
@@ -165,6 +176,7 @@ def fixed_point(
 
     def evaluate(state):
         p, j = step_map(model, state, step_input, params, options, jacobian=True)
+        _check_finite(p, j, where)
         return p, j, float(np.max(np.abs(p - state)))
 
     try:
@@ -191,7 +203,7 @@ def fixed_point(
         for lam in (1.0, 0.5, 0.25, 0.125, 0.0625) if dx is not None else ():
             try:
                 trial = evaluate(x + lam * dx)
-            except WalkerFell:
+            except (WalkerFell, NoGaitError):
                 continue
             if trial[2] < err:
                 x, (px, jac, err), accepted = x + lam * dx, trial, True
@@ -204,6 +216,7 @@ def fixed_point(
                     f"no periodic gait near the guess ({where}): the walker {exc.fall}"
                 ) from None
     step = simulate_step(model, x, step_input, params, options, sensitivities=True)
+    _check_finite(step.x_post, step.sensitivity.post_x0, where)
     return FixedPoint(
         x,
         step.t_impact,

@@ -45,10 +45,13 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from ilc.core.paths import output_file
 from ilc.core.progress import progress_bar
 from ilc.core.resources import check_budget
 from ilc.errors import InputError
+from ilc.sim.poincare import NoGaitError
 from ilc.walker import checkpoint as ckpt
 from ilc.walker.learning_operator import THESIS_KD_PD, THESIS_KP_PD, design_gains
 from ilc.walker.reference import WalkerReference, make_reference
@@ -146,19 +149,34 @@ def run_spec(
     """
     steps, params, path = _checked(model, spec, checkpoint, max_memory)
     show = _progress(steps, f"walk-learn {spec.method}") if progress else None
-    if spec.method == "d-impulse":
-        return run_impulse(model, spec, params, keep_run, show)
-    return run_pd(
-        model,
-        spec,
-        params,
-        path=path,
-        keep_run=keep_run,
-        prepared=prepared,
-        max_memory=max_memory,
-        show=show,
-        log=log,
-    )
+    try:
+        if spec.method == "d-impulse":
+            return run_impulse(model, spec, params, keep_run, show)
+        return run_pd(
+            model,
+            spec,
+            params,
+            path=path,
+            keep_run=keep_run,
+            prepared=prepared,
+            max_memory=max_memory,
+            show=show,
+            log=log,
+        )
+    except (NoGaitError, np.linalg.LinAlgError) as exc:
+        raise InputError(_no_answer(model, spec, exc)) from None
+
+
+def _no_answer(model: WalkerModel, spec: WalkLearnSpec, exc: Exception) -> str:
+    """One line for a run whose parameters have no gait, or make a computation non-finite:
+    the parameters set (``params``, ``mass_error``), then what failed."""
+    given = [f"{k}={v:g}" for k, v in sorted(spec.params.items())]
+    if spec.mass_error:
+        given.append(f"mass_error={spec.mass_error:g}")
+    where = ", ".join(given) or f"the default parameters of {model.name}"
+    if isinstance(exc, NoGaitError):
+        return f"no gait to learn at params {where}: {exc}"
+    return f"params {where} make the computation non-finite ({exc}); use values nearer the defaults"
 
 
 def _checked(model: WalkerModel, spec: WalkLearnSpec, checkpoint, max_memory):
