@@ -206,7 +206,9 @@ class LearnJobResult:
 
     def to_json(self) -> dict:
         """The ``ilc learn --json`` object (RMS errors of every trial, shape (K,))."""
-        return {k: v.tolist() if isinstance(v, np.ndarray) else v for k, v in self.summary().items()}
+        return {
+            k: v.tolist() if isinstance(v, np.ndarray) else v for k, v in self.summary().items()
+        }
 
     def summary(self) -> dict:
         """:meth:`to_json` with the RMS errors as arrays (shape (K,)), which

@@ -15,7 +15,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ilc.cli.walkers import DEFAULT_MODEL, initial_state, walker, walker_params
+from ilc.core.resources import check_budget
 from ilc.core.spectra import complex_pairs
+from ilc.core.validation import positive_int
 from ilc.errors import InputError
 
 if TYPE_CHECKING:
@@ -137,24 +139,43 @@ def walk_job(
     the ground rough (:class:`ilc.sim.terrain.RoughGround`); ``rtol`` integrates with error
     control, the walk in compiled calls of many steps (``record`` then is refused).
     """
-    from ilc.sim.hybrid import SimulationOptions, walk
+    from ilc.sim.hybrid import SimulationOptions, check_state, walk
     from ilc.sim.terrain import RoughGround
 
     robot = walker(model)
     full = walker_params(slope_deg, g, robot, params)
     start = initial_state(robot, x0)
     options = SimulationOptions(record_trajectory=record, rtol=rtol)
-    result = walk(
-        robot,
-        np.array(start),
-        steps,
-        params=full,
-        options=options,
-        progress=progress,
-        keep=keep,
-        max_memory=max_memory,
-        terrain=RoughGround(roughness, seed) if roughness else None,
+    x0 = check_state(robot, np.array(start), "x0")
+    steps = positive_int(steps, "steps")
+    check_budget(
+        walk_memory_bytes(
+            robot, steps, options, None if keep is None else positive_int(keep, "keep")
+        ),
+        f"a walk of {steps} steps",
+        max_memory,
+        hint="keep only the last steps (keep=N, --keep last:N)",
     )
+    try:
+        result = walk(
+            robot,
+            x0,
+            steps,
+            params=full,
+            options=options,
+            progress=progress,
+            keep=keep,
+            max_memory=max_memory,
+            terrain=RoughGround(roughness, seed) if roughness else None,
+        )
+    except InputError as exc:  # x0 is finite: a later state is not, at these parameters
+        if "not finite" not in str(exc):
+            raise
+        given = ", ".join(f"{k}={v:g}" for k, v in sorted((params or {}).items()))
+        raise InputError(
+            f"the walk turns non-finite at params {given or 'the defaults'} ({exc}); "
+            f"use values nearer the defaults"
+        ) from None
     integrator = (
         {"method": "rk4", "h": options.h}
         if rtol is None

@@ -21,7 +21,9 @@ DEFAULT_FRACTION = 0.5
 #: would not fit the integers the budget is compared in.
 MAX_SIZE = 1024**6
 #: How the user raises the limit, when the caller does not say (:func:`limit_named`).
-_LIMIT_NAME: contextvars.ContextVar[str] = contextvars.ContextVar("limit_name", default="max_memory")
+_LIMIT_NAME: contextvars.ContextVar[str] = contextvars.ContextVar(
+    "limit_name", default="max_memory"
+)
 _UNITS = {
     "": 1,
     "b": 1,
@@ -121,3 +123,23 @@ def limit_named(name: str) -> Iterator[None]:
         yield
     finally:
         _LIMIT_NAME.reset(token)
+
+
+#: Bytes that reading a JSON file of one byte holds at its peak (the text, then the parsed
+#: numbers and lists: an 840 MB gait file took 3.9 GB).
+JSON_READ_FACTOR = 5.0
+
+
+def check_file_budget(
+    path, what: str, max_bytes: int | None = None, factor: float = JSON_READ_FACTOR
+) -> None:
+    """Refuse to read ``path`` (``what`` names it) if ``factor`` times its size is over the
+    budget: by its size on disk, before a byte is read. A missing file passes (its reader
+    says so)."""
+    try:
+        size = os.stat(path).st_size
+    except OSError:
+        return
+    check_budget(
+        factor * size, f"reading {what} ({human(size)})", max_bytes, hint="is it the right file?"
+    )

@@ -5,7 +5,6 @@ same command at a trivial size, at two sizes each, ``--json`` included (it is st
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path

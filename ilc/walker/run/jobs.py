@@ -49,7 +49,7 @@ import numpy as np
 
 from ilc.core.paths import output_file
 from ilc.core.progress import progress_bar
-from ilc.core.resources import check_budget
+from ilc.core.resources import check_budget, check_file_budget
 from ilc.errors import InputError
 from ilc.sim.poincare import NoGaitError
 from ilc.walker import checkpoint as ckpt
@@ -193,6 +193,8 @@ def _checked(model: WalkerModel, spec: WalkLearnSpec, checkpoint, max_memory):
             "checkpoint applies to method 'pd' only (a d-impulse run takes well under a second)"
         )
     path = None if checkpoint is None else _checkpoint_path(checkpoint)
+    if spec.reference not in (None, "pd", "optimised"):  # a gait file: by its size, unread
+        check_file_budget(spec.reference, f"reference file {spec.reference}", max_memory)
     # A lower bound (one torque sample per step) before the reference is even computed.
     check_budget(
         memory_estimate(model, spec.method, steps), f"walk-learn with {steps} steps", max_memory
