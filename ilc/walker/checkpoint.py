@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from ilc.core.resources import check_budget
+from ilc.core.resources import check_budget, check_file_budget
 from ilc.errors import InputError, OutputPathError
 from ilc.walker import history_file
 from ilc.walker.history_file import HistoryError, history_path
@@ -153,8 +153,10 @@ def _float_array(path: Path, name: str, value, shape: tuple[int, ...] | None) ->
     return np.array(arr.ravel().tolist(), dtype=float).reshape(arr.shape)
 
 
-def _read_outer(path: Path) -> dict[str, Any]:
-    """The checksummed payload of ``path`` as a dict (format, settings, state)."""
+def _read_outer(path: Path, max_memory: int | None = None) -> dict[str, Any]:
+    """The checksummed payload of ``path`` as a dict (format, settings, state); a file too
+    large to parse within ``max_memory`` is refused by its size, unread."""
+    check_file_budget(path, f"checkpoint {path}", max_memory)
     try:
         text = path.read_text()
     except (OSError, UnicodeDecodeError) as exc:
@@ -230,7 +232,7 @@ def load(
     if not path.exists():
         _check_stale_history(path)
         return None
-    inner = _read_outer(path)
+    inner = _read_outer(path, max_memory)
     if inner["settings"] != _canonical(settings):
         raise CheckpointError(
             f"checkpoint {path} belongs to a run with other settings; use another file"

@@ -73,3 +73,11 @@ def test_the_unedited_checkpoint_still_loads(saved):
     path, inner, shapes, width = saved
     state = ckpt.load(path, inner["settings"], shapes, width, max_memory=1024**3)
     assert state["k"] == 30 and state["history"].shape == (30, width)
+
+
+def test_a_huge_checkpoint_file_is_refused_by_its_size_before_it_is_read(saved, tmp_path):
+    path, inner, shapes, width = saved
+    big = tmp_path / "run.json"
+    big.write_text(" " * (2 * 1024**2) + path.read_text())  # valid JSON, 2 MiB of blanks
+    with pytest.raises(InputError, match=r"checkpoint .*run.json \(2.0 MiB\)"):
+        ckpt.load(big, inner["settings"], shapes, width, max_memory=5 * 1024**2)

@@ -136,7 +136,9 @@ def run_spec(
         Bad settings (one line naming the parameter), including
         :class:`~ilc.errors.OutputPathError` for an unusable ``checkpoint`` path,
         :class:`~ilc.errors.MemoryBudgetError` for too many ``steps``, and
-        :class:`~ilc.walker.checkpoint.CheckpointError` for an unusable checkpoint file.
+        :class:`~ilc.walker.checkpoint.CheckpointError` for an unusable checkpoint file, a
+        reference file too large for ``max_memory`` (by its size, unread), and parameters
+        at which no reference gait exists or the computation turns non-finite (naming them).
     ilc.walker.checkpoint.CheckpointWriteError
         A checkpoint could not be written during the run. The run stops there (it was asked to
         be resumable and no longer is); the message says how many steps were computed and how
