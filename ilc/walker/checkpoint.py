@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from ilc.core.resources import check_budget, check_file_budget
 from ilc.errors import InputError, OutputPathError
 from ilc.walker import history_file
 from ilc.walker.history_file import HistoryError, history_path
@@ -152,8 +153,10 @@ def _float_array(path: Path, name: str, value, shape: tuple[int, ...] | None) ->
     return np.array(arr.ravel().tolist(), dtype=float).reshape(arr.shape)
 
 
-def _read_outer(path: Path) -> dict[str, Any]:
-    """The checksummed payload of ``path`` as a dict (format, settings, state)."""
+def _read_outer(path: Path, max_memory: int | None = None) -> dict[str, Any]:
+    """The checksummed payload of ``path`` as a dict (format, settings, state); a file too
+    large to parse within ``max_memory`` is refused by its size, unread."""
+    check_file_budget(path, f"checkpoint {path}", max_memory)
     try:
         text = path.read_text()
     except (OSError, UnicodeDecodeError) as exc:
@@ -192,6 +195,7 @@ def load(
     settings: dict[str, Any],
     shapes: dict[str, tuple[int, ...]] | None = None,
     width: int | None = None,
+    max_memory: int | None = None,
 ) -> dict[str, Any] | None:
     """The saved state, or ``None`` if there is no checkpoint yet.
 
@@ -205,6 +209,10 @@ def load(
         Expected shapes of the state's arrays, e.g. ``{"x0": (4,), "u": (8, 2)}``.
     width : int, optional
         Expected number of float64 columns of a history row.
+    max_memory : int, optional
+        The memory budget the history's rows must fit (default: half the available memory);
+        the history file must also hold the bytes its entry claims. Both are checked before
+        the rows are allocated.
 
     Returns
     -------
@@ -216,13 +224,15 @@ def load(
     ------
     CheckpointError
         One line naming the file and what is wrong with it.
+    MemoryBudgetError
+        If the history's rows would not fit ``max_memory``.
     """
     path = Path(path)
     shapes = shapes or {}
     if not path.exists():
         _check_stale_history(path)
         return None
-    inner = _read_outer(path)
+    inner = _read_outer(path, max_memory)
     if inner["settings"] != _canonical(settings):
         raise CheckpointError(
             f"checkpoint {path} belongs to a run with other settings; use another file"
@@ -246,6 +256,12 @@ def load(
     hist = _history_entry(path, state["history"], width)
     if hist["rows"] != k:
         raise _fail(path, f"state.history covers {hist['rows']} rows but state.k is {k}")
+    check_budget(
+        8.0 * hist["rows"] * hist["width"],
+        f"checkpoint {path}, whose history claims {hist['rows']} rows,",
+        max_memory,
+        hint="is the file damaged? use another file or remove it",
+    )
     try:
         out["history"] = history_file.read(history_path(path), hist)
     except HistoryError as exc:
