@@ -46,7 +46,7 @@ def test_cli_walk_reports_a_fall(capsys):
         capsys, ["walk", "--slope-deg", "0", "--steps", "3", "--x0", "0.2,-0.4,3,0", "--json"]
     )
     data = json.loads(out)
-    assert code == 0 and data["fell"] is True and data["fall_reason"] == "hip_too_low"
+    assert code == 1 and data["fell"] is True and data["fall_reason"] == "hip_too_low"  # README
 
 
 def test_cli_fixed_point_json(capsys):
