@@ -21,8 +21,6 @@ from ilc.core.validation import positive_int
 from ilc.errors import InputError
 
 if TYPE_CHECKING:
-    from generated.protocol import WalkerModel
-    from ilc.sim.hybrid import SimulationOptions
     from ilc.sim.poincare import FixedPoint
     from ilc.sim.steps import WalkResult
 
@@ -91,32 +89,6 @@ class WalkJobResult:
             }
 
 
-#: What the process holds for a kept step, over the bytes of its objects (numpy arrays of a
-#: few numbers and small dataclasses; the peak resident set measured 1.05 to 1.5 times).
-ALLOCATOR_FACTOR = 1.3
-
-
-def walk_memory_bytes(
-    model: WalkerModel, steps: int, options: SimulationOptions, keep: int | None = None
-) -> float:
-    """Bytes that a walk of ``steps`` steps holds: its kept steps, as the process measures them.
-
-    A kept :class:`~ilc.sim.steps.Step` holds its start, pre- and post-impact states, its
-    input, and per event (knee strike, heel strike) an :class:`~ilc.sim.steps.EventRecord`
-    with two more states: about 400 bytes, 900 per event and ``8 n_x`` per state vector, times
-    :data:`ALLOCATOR_FACTOR`; with ``options.record_trajectory`` also about ``3 / h`` samples
-    of the state. The output (text or ``--json``) is written one step at a time and adds no
-    more than one step's record.
-    """
-    kept = steps if keep is None else min(keep, steps)
-    events = max(1, len(getattr(model, "cycle", ()) or ()))
-    objects = 400.0 + 900.0 * events + 8.0 * model.n_x * (3 + 2 * events)
-    per_step = ALLOCATOR_FACTOR * objects
-    if options.record_trajectory:
-        per_step += ALLOCATOR_FACTOR * 8.0 * (model.n_x + 1) * 3.0 / options.h
-    return kept * per_step
-
-
 def walk_job(
     slope_deg: float,
     steps: int,
@@ -139,7 +111,7 @@ def walk_job(
     the ground rough (:class:`ilc.sim.terrain.RoughGround`); ``rtol`` integrates with error
     control, the walk in compiled calls of many steps (``record`` then is refused).
     """
-    from ilc.sim.hybrid import SimulationOptions, check_state, walk
+    from ilc.sim.hybrid import SimulationOptions, check_state, walk, walk_memory_bytes
     from ilc.sim.terrain import RoughGround
 
     robot = walker(model)
@@ -156,26 +128,24 @@ def walk_job(
         max_memory,
         hint="keep only the last steps (keep=N, --keep last:N)",
     )
-    try:
-        result = walk(
-            robot,
-            x0,
-            steps,
-            params=full,
-            options=options,
-            progress=progress,
-            keep=keep,
-            max_memory=max_memory,
-            terrain=RoughGround(roughness, seed) if roughness else None,
-        )
-    except InputError as exc:  # x0 is finite: a later state is not, at these parameters
-        if "not finite" not in str(exc):
-            raise
+    result = walk(
+        robot,
+        x0,
+        steps,
+        params=full,
+        options=options,
+        progress=progress,
+        keep=keep,
+        max_memory=max_memory,
+        terrain=RoughGround(roughness, seed) if roughness else None,
+    )
+    if result.fall is not None and result.fall.reason == "non_finite_state":
+        # x0 is finite: the dynamics at these parameters are not; the input cannot work.
         given = ", ".join(f"{k}={v:g}" for k, v in sorted((params or {}).items()))
         raise InputError(
-            f"the walk turns non-finite at params {given or 'the defaults'} ({exc}); "
-            f"use values nearer the defaults"
-        ) from None
+            f"the walk turns non-finite at params {given or 'the defaults'} "
+            f"({result.fall}); use values nearer the defaults"
+        )
     integrator = (
         {"method": "rk4", "h": options.h}
         if rtol is None

@@ -93,15 +93,30 @@ def compiled_walk(
                 for i in range(k - out.steps, k):
                     progress(i)
             if out.status:
-                result.fall = Fall(
-                    first_index + k, out.fall_time, STATUS_REASON[out.status], out.fall_state
-                )
+                result.fall = _fall(out, kept, first_index + k)
+                if result.fall.step_index < first_index + k:  # its last step was not a step
+                    k -= 1
+                    result.steps_completed = k
                 break
             x = out.posts[-1]
     except KeyboardInterrupt:
         result.interrupted = True
     result.steps = list(kept)
     return result
+
+
+def _fall(out: WalkOutcome, kept: deque, index: int) -> Fall:
+    """The fall that ended a compiled walk at step ``index``.
+
+    The compiled loop finds a non-finite state at the start of the step after the impact
+    that made it; a step whose post-impact state is not finite is no step, so it is taken
+    off ``kept`` and the fall put at its impact, as the fixed-step walk reports it.
+    """
+    reason = STATUS_REASON[out.status]
+    if reason == "non_finite_state" and kept and not np.isfinite(kept[-1].x_post).all():
+        bad = kept.pop()
+        return Fall(bad.index, bad.t_impact, reason, bad.x_post)
+    return Fall(index, out.fall_time, reason, out.fall_state)
 
 
 CHUNK_STEPS = 500  # steps per compiled call of a walk: progress at least every 0.1 s or so

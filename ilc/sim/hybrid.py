@@ -279,6 +279,9 @@ def walk(
             except WalkerFell as exc:
                 result.fall = exc.fall
                 break
+            if not np.isfinite(step.x_post).all():  # as the compiled walk reports it
+                result.fall = Fall(k, step.t_impact, "non_finite_state", step.x_post)
+                break
             steps.append(step)
             result.steps_completed = k + 1
             x = step.x_post

@@ -372,16 +372,24 @@ def upright_hip_height(model: WalkerModel, params: dict) -> float:
     return float(model.hip_position(q, **params)[1])
 
 
+ALLOCATOR_FACTOR = 1.3
+"""What the allocator and the objects' headers add to a kept step's bytes, as measured."""
+
+
 def walk_memory_bytes(
     model: WalkerModel,
     n_steps: int,
     options: SimulationOptions = DEFAULT_OPTIONS,
     keep: int | None = None,
 ) -> float:
-    """Bytes that :func:`walk` keeps for ``n_steps`` steps (all, or the last ``keep``).
+    """Bytes that :func:`~ilc.sim.hybrid.walk` keeps for ``n_steps`` steps (all, or the last
+    ``keep``), as the process measures them.
 
-    A step holds a few state vectors and scalars (about 1 KiB with Python overhead) and,
-    with ``options.record_trajectory``, its samples: about ``3 / h`` RK4 steps of the state.
+    A kept :class:`Step` holds its start, pre- and post-impact states, its input, and per
+    event (knee strike, heel strike) an :class:`EventRecord` with two more states: about 400
+    bytes, 900 per event and ``8 n_x`` per state vector, times :data:`ALLOCATOR_FACTOR`; with
+    ``options.record_trajectory`` also about ``3 / h`` samples of the state.
+    ``tests/cli/test_memory_estimates.py`` holds it within 2x of the measured peak.
 
     Parameters
     ----------
@@ -393,7 +401,9 @@ def walk_memory_bytes(
     float
     """
     kept = n_steps if keep is None else min(keep, n_steps)
-    per_step = 1024.0
+    events = max(1, len(getattr(model, "cycle", ()) or ()))
+    objects = 400.0 + 900.0 * events + 8.0 * model.n_x * (3 + 2 * events)
+    per_step = ALLOCATOR_FACTOR * objects
     if options.record_trajectory:
-        per_step += 8.0 * (model.n_x + 1) * 3.0 / options.h
+        per_step += ALLOCATOR_FACTOR * 8.0 * (model.n_x + 1) * 3.0 / options.h
     return kept * per_step

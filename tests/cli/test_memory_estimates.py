@@ -52,8 +52,7 @@ def _peaks(runs: list[list[str]], tmp: Path) -> list[int]:
 
 def _walk_estimate(steps: int) -> float:
     import generated
-    from ilc.cli.passive_walks import walk_memory_bytes
-    from ilc.sim.hybrid import SimulationOptions
+    from ilc.sim.hybrid import SimulationOptions, walk_memory_bytes
 
     return walk_memory_bytes(generated.get("compass_gait"), steps, SimulationOptions(rtol=1e-6))
 

@@ -178,10 +178,9 @@ def _walk(args: argparse.Namespace, robot: WalkerModel, record: bool):
     """The walk's memory checked against ``--max-memory``, then the walk (with a progress bar
     from 500 steps)."""
     from ilc.cli import passive_walks
-    from ilc.cli.passive_walks import walk_memory_bytes
     from ilc.core.progress import progress_bar
     from ilc.core.resources import check_budget
-    from ilc.sim.hybrid import SimulationOptions
+    from ilc.sim.hybrid import SimulationOptions, walk_memory_bytes
 
     options = SimulationOptions(record_trajectory=record, rtol=args.rtol)
     check_budget(
