@@ -123,6 +123,17 @@ def fast_sweeps():
         executors._local = original
 
 
+def fresh_caches() -> None:
+    """Empty the runtime's per-process caches (``functools.lru_cache``), so that an
+    in-process run reads its files as a new ``ilc`` process would."""
+    for name, module in list(sys.modules.items()):
+        if not (name == "ilc" or name.startswith("ilc.")) or module is None:
+            continue
+        for value in list(vars(module).values()):
+            if callable(getattr(value, "cache_clear", None)):
+                value.cache_clear()
+
+
 def snapshot(root: Path, skip=("__pycache__",)) -> dict:
     """``{relative path: bytes or None (a folder)}`` of everything under ``root``."""
     out = {}

@@ -30,7 +30,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
-from fuzz_support import describe, fast_sweeps, isolated_env, mark_known, run_cli
+from fuzz_support import (
+    describe,
+    fast_sweeps,
+    fresh_caches,
+    isolated_env,
+    mark_known,
+    run_cli,
+)
 from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
@@ -65,7 +72,13 @@ READERS = {
     ),
     "journal": Reader("journal", "s.parquet.journal.jsonl", tuple(GAINS), recovers=("truncate",)),
     "store": Reader("store", "s.parquet", tuple(GAINS)),
-    "store-plot": Reader("store-plot", "s.parquet", ("plot-sweep", "s.parquet", "--out", "p.png")),
+    # A plot draws the columns it is asked for: odd point numbers need not stop it.
+    "store-plot": Reader(
+        "store-plot",
+        "s.parquet",
+        ("plot-sweep", "s.parquet", "--out", "p.png"),
+        recovers=("huge-point",),
+    ),
     "gait": Reader("gait", "og.json", tuple(WALK_GAINS)),
     "manifest": Reader("manifest", "manifest.json", ("walk", "--steps", "2")),
     "marker": Reader("marker", "out/.ilc-report.json", ("reproduce", "--out", "out", "--quick")),
@@ -190,8 +203,14 @@ SPECIFIC = {
         ),
     },
     "gait": {
-        "huge-number": (HUGE, lambda p, v, r: _edit_json(p, "period", v, False)),
-        "huge-x0": (HUGE, lambda p, v, r: _edit_json(p, "cost", v, False)),
+        "huge-period": (
+            st.sampled_from(["1e400", "-1", "0"]),
+            lambda p, v, r: _edit_json(p, "period", v, False),
+        ),
+        "huge-iterations": (
+            st.sampled_from(["1e400", "-1e400"]),
+            lambda p, v, r: _edit_json(p, "iterations", v, False),
+        ),
         "format": (
             st.sampled_from(['"ilc-gait/9"', "1"]),
             lambda p, v, r: _sub(p, '"ilc-gait/1"', v),
@@ -285,8 +304,16 @@ def _interrupted_sweep(folder: Path) -> None:
 
 
 @pytest.fixture(scope="module")
-def originals(tmp_path_factory, quick_reproduction):
-    """``{reader name: folder holding the real file}``."""
+def marker_folder(tmp_path_factory, quick_reproduction):
+    """A copy of the session's quick reproduction (its marker is read back)."""
+    return _made(
+        tmp_path_factory, "marker", lambda f: shutil.copytree(quick_reproduction.out, f / "out")
+    )
+
+
+@pytest.fixture(scope="module")
+def originals(tmp_path_factory):
+    """``{reader name: folder holding the real file}`` (but the marker's)."""
 
     def ok(folder, argv):
         run = _run_in(folder, argv)
@@ -300,12 +327,9 @@ def originals(tmp_path_factory, quick_reproduction):
     manifest = _made(
         tmp_path_factory, "manifest", lambda f: shutil.copy2(generated.MANIFEST_PATH, f)
     )
-    marker = _made(
-        tmp_path_factory, "marker", lambda f: shutil.copytree(quick_reproduction.out, f / "out")
-    )
     folders = {"checkpoint": checkpoint, "checkpoint-history": checkpoint, "journal": journal}
     folders |= {"store": store, "store-plot": store, "gait": gait, "manifest": manifest}
-    return folders | {"marker": marker}
+    return folders
 
 
 # -- the checks ------------------------------------------------------------------------
@@ -343,6 +367,8 @@ def _strategy_and_apply(name: str, mutation: str):
 @pytest.mark.parametrize("case, name, mutation", CASES, ids=[c for c, _, _ in CASES])
 def test_damaged_file(case, name, mutation, request, tmp_path, monkeypatch, originals):
     mark_known(request, case)
+    if name == "marker":
+        originals = {"marker": request.getfixturevalue("marker_folder")}
     reader = READERS[name]
     strategy, apply = _strategy_and_apply(name, mutation)
     isolated_env(monkeypatch, tmp_path / "home")
@@ -370,6 +396,7 @@ def test_damaged_file(case, name, mutation, request, tmp_path, monkeypatch, orig
             monkeypatch.setattr(generated, "MANIFEST_PATH", damaged)
             monkeypatch.setattr(generated, "_models", {})
         monkeypatch.chdir(folder)
+        fresh_caches()  # as a new process: nothing read before the damage is remembered
         damaged_bytes = damaged.read_bytes()
         before_user = (folder / "FILE").read_bytes()
         run = run_cli(list(reader.argv), seconds=reader.guard_s)
@@ -389,3 +416,20 @@ def _still_valid_marker_is_not_damage(folder: Path) -> None:
     except Exception:  # noqa: BLE001 - refused, as a damaged marker must be
         return
     assume(False)
+
+
+def test_a_gait_file_changed_between_two_runs_in_one_process_is_read_again(
+    request, tmp_path, monkeypatch, originals
+):
+    """A library user (or a Dask worker) running two sweeps in one process, with the gait
+    file replaced in between, gets the new file read: refused here, as it is damaged."""
+    mark_known(request, "gait changed between two runs in one process")
+    isolated_env(monkeypatch, tmp_path / "home")
+    shutil.copytree(originals["gait"], tmp_path / "run")
+    monkeypatch.chdir(tmp_path / "run")
+    with fast_sweeps():
+        first = run_cli(WALK_GAINS, seconds=60)
+        assert first.status == 0, describe(first)
+        Path("og.json").write_bytes(OTHER_KIND["json-object"])
+        second = run_cli([*WALK_GAINS[:-1], "w2.parquet"], seconds=60)
+    assert second.status == 2, describe(second)
