@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 import os
 import random
+import re
 import signal
 import subprocess
 import time
@@ -26,10 +27,12 @@ from pathlib import Path
 import pytest
 from fuzz_support import ROOT, describe, fast_sweeps, isolated_env, python, run_cli
 
-WALK_LEARN = ["walk-learn", "--method", "pd", "--gains", "thesis", "--steps", "250"]
+# 210 steps: a periodic checkpoint is saved at step 200 (CHECKPOINT_EVERY), near which the
+# kill is aimed, so that SIGKILL can land in the middle of a save.
+WALK_LEARN = ["walk-learn", "--method", "pd", "--gains", "thesis", "--steps", "210"]
 WALK_LEARN += ["--checkpoint", "ck.json", "--json"]
-SWEEP = ["sweep", "gains", "--plant", "siso", "--law", "pd", "--kp", "0:1:24", "--kd"]
-SWEEP += ["0:1:24", "--samples", "12", "--out", "s.parquet", "--workers", "1"]
+SWEEP = ["sweep", "gains", "--plant", "siso", "--law", "pd", "--kp", "0:1:14", "--kd"]
+SWEEP += ["0:1:14", "--samples", "12", "--out", "s.parquet", "--workers", "1"]
 SIGNALS = {"SIGINT": signal.SIGINT, "SIGTERM": signal.SIGTERM, "SIGKILL": signal.SIGKILL}
 SEED = 23
 
@@ -42,9 +45,25 @@ def _environment(home: Path) -> dict:
     return env
 
 
+def _learning_near_a_save(folder: Path) -> bool:
+    """walk-learn's progress bar shows step 168 or later (it moves in tenths)."""
+    counts = re.findall(rb"\] +(\d+)/", (folder / "stderr.txt").read_bytes())
+    return bool(counts) and int(counts[-1]) >= 168
+
+
+def _sweep_rows_written(folder: Path) -> bool:
+    """The sweep's journal holds its settings and at least two rows."""
+    journal = folder / "s.parquet.journal.jsonl"
+    return journal.exists() and journal.read_bytes().count(b"\n") >= 3
+
+
+STARTED = {"walk-learn": _learning_near_a_save, "sweep": _sweep_rows_written}
+
+
 def _kill_at_random(argv, folder: Path, sig, rng: random.Random, home: Path):
-    """Start ``ilc ARGV`` in ``folder``; once its progress shows, wait a random time, send
-    ``sig``; return ``(status, stderr)``."""
+    """Start ``ilc ARGV`` in ``folder``; once its work is under way (:data:`STARTED`), wait a
+    random time, send ``sig``; return ``(status, stderr)``."""
+    started = STARTED[argv[0]]
     err_path = folder / "stderr.txt"
     with open(err_path, "wb") as err, open(folder / "stdout.txt", "wb") as out:
         proc = subprocess.Popen(
@@ -55,10 +74,10 @@ def _kill_at_random(argv, folder: Path, sig, rng: random.Random, home: Path):
             env=_environment(home),
         )
         deadline = time.monotonic() + 60
-        while b"[" not in err_path.read_bytes() and proc.poll() is None:
-            assert time.monotonic() < deadline, "the run never showed progress"
-            time.sleep(0.02)
-        time.sleep(rng.uniform(0.0, 0.8))
+        while not started(folder) and proc.poll() is None:
+            assert time.monotonic() < deadline, "the run never got under way"
+            time.sleep(0.01)
+        time.sleep(rng.uniform(0.0, 0.2))
         if proc.poll() is None:
             proc.send_signal(sig)
         status = proc.wait(timeout=120)
@@ -109,12 +128,26 @@ def uninterrupted(tmp_path_factory):
     return json.loads(learn.out), _rows(folder / "s.parquet")
 
 
-def _check_status(name: str, status: int, err: str) -> None:
+def _finished(folder: Path) -> bool:
+    """The run had printed its whole result (its JSON parses) before the signal came."""
+    try:
+        json.loads((folder / "stdout.txt").read_text())
+    except ValueError:
+        return folder.joinpath("s.parquet").exists() and not any(folder.glob("*.journal.jsonl"))
+    return True
+
+
+def _check_status(name: str, status: int, err: str, folder: Path) -> None:
     assert "Traceback" not in err, err
-    if name != "SIGKILL":
-        assert status in (130, 0, 1), f"{name}: status {status}\n{err}"  # 0/1: it had finished
+    what = f"{name}: status {status}\n{err[-1500:]}"
+    if status in (0, 1) or (status == -SIGNALS[name] and name != "SIGKILL"):
+        # Done before the signal; a SIGINT or SIGTERM during the interpreter's exit (after the
+        # result is out) ends it by the signal's default action.
+        assert _finished(folder), what
+    elif name == "SIGKILL":
+        assert status == -signal.SIGKILL, what
     else:
-        assert status in (-signal.SIGKILL, 0, 1), f"status {status}\n{err}"
+        assert status == 130, what
 
 
 @pytest.mark.parametrize("name", sorted(SIGNALS))
@@ -124,7 +157,7 @@ def test_walk_learn_killed_and_resumed_gives_the_uninterrupted_result(
     isolated_env(monkeypatch, tmp_path / "home")
     rng = random.Random(f"{SEED}-walk-learn-{name}")
     status, err = _kill_at_random(WALK_LEARN, tmp_path, SIGNALS[name], rng, tmp_path / "home")
-    _check_status(name, status, err)
+    _check_status(name, status, err, tmp_path)
     _nothing_half_written(tmp_path)
     resumed = _in(tmp_path, WALK_LEARN)
     assert resumed.status in (0, 1), describe(resumed)
@@ -138,7 +171,7 @@ def test_sweep_killed_and_resumed_gives_the_uninterrupted_rows(
     isolated_env(monkeypatch, tmp_path / "home")
     rng = random.Random(f"{SEED}-sweep-{name}")
     status, err = _kill_at_random(SWEEP, tmp_path, SIGNALS[name], rng, tmp_path / "home")
-    _check_status(name, status, err)
+    _check_status(name, status, err, tmp_path)
     _nothing_half_written(tmp_path)
     resumed = _in(tmp_path, SWEEP)
     assert resumed.status == 0, describe(resumed)
