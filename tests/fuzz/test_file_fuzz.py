@@ -245,13 +245,16 @@ def _set_marker(path: Path, **fields) -> None:
     path.write_text(json.dumps(data))
 
 
-def _cases():
+def _cases(marker: bool = False):
     for name in READERS:
+        if (name == "marker") != marker:
+            continue
         for mutation in [*GENERIC, *SPECIFIC[name]]:
             yield f"{name} {mutation}", name, mutation
 
 
 CASES = list(_cases())
+MARKER_CASES = list(_cases(marker=True))
 
 
 # -- the real files --------------------------------------------------------------------
@@ -367,8 +370,17 @@ def _strategy_and_apply(name: str, mutation: str):
 @pytest.mark.parametrize("case, name, mutation", CASES, ids=[c for c, _, _ in CASES])
 def test_damaged_file(case, name, mutation, request, tmp_path, monkeypatch, originals):
     mark_known(request, case)
-    if name == "marker":
-        originals = {"marker": request.getfixturevalue("marker_folder")}
+    _damage_and_read(name, mutation, tmp_path, monkeypatch, originals)
+
+
+@pytest.mark.parametrize("case, name, mutation", MARKER_CASES, ids=[c for c, _, _ in MARKER_CASES])
+def test_damaged_report_marker(case, name, mutation, request, tmp_path, monkeypatch, marker_folder):
+    mark_known(request, case)
+    _damage_and_read(name, mutation, tmp_path, monkeypatch, {"marker": marker_folder})
+
+
+def _damage_and_read(name, mutation, tmp_path, monkeypatch, originals):
+    """Copy the real file, damage it with Hypothesis-drawn parameters, read it back."""
     reader = READERS[name]
     strategy, apply = _strategy_and_apply(name, mutation)
     isolated_env(monkeypatch, tmp_path / "home")

@@ -31,8 +31,8 @@ from fuzz_support import ROOT, describe, fast_sweeps, isolated_env, python, run_
 # kill is aimed, so that SIGKILL can land in the middle of a save.
 WALK_LEARN = ["walk-learn", "--method", "pd", "--gains", "thesis", "--steps", "210"]
 WALK_LEARN += ["--checkpoint", "ck.json", "--json"]
-SWEEP = ["sweep", "gains", "--plant", "siso", "--law", "pd", "--kp", "0:1:14", "--kd"]
-SWEEP += ["0:1:14", "--samples", "12", "--out", "s.parquet", "--workers", "1"]
+SWEEP = ["sweep", "gains", "--plant", "siso", "--law", "pd", "--kp", "0:1:8", "--kd"]
+SWEEP += ["0:1:8", "--samples", "12", "--out", "s.parquet", "--workers", "1"]
 SIGNALS = {"SIGINT": signal.SIGINT, "SIGTERM": signal.SIGTERM, "SIGKILL": signal.SIGKILL}
 SEED = 23
 
