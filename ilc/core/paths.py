@@ -3,13 +3,18 @@
 Every command that writes files calls one of the checks first, so that a bad path fails in
 one line before minutes of work, not in a traceback after them. Paths are
 :class:`pathlib.Path` throughout; an empty path is always refused (it would otherwise mean the
-current folder, or ``/`` once joined as text). :func:`replace_atomic` writes a file so that a
-kill or a power cut leaves either the old file or the new one, never a torn one.
+current folder, or ``/`` once joined as text), and so are names that are not valid UTF-8
+(they could not be printed or stored) and symbolic-link loops. Permission bits do not tell
+the whole story (``/sys``, ``/proc``, read-only mounts, root), so every check also creates and
+removes a temporary file in the folder that will be written (:func:`probe_writable`).
+:func:`replace_atomic` writes a file so that a kill or a power cut leaves either the old file
+or the new one, never a torn one.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import tempfile
 from collections.abc import Callable
@@ -21,10 +26,53 @@ PathLike = str | os.PathLike
 
 
 def _as_path(path: PathLike, what: str) -> Path:
-    """``path`` as a :class:`~pathlib.Path` (``~`` expanded), refusing an empty one."""
+    """``path`` as a :class:`~pathlib.Path` (``~`` expanded), refusing an empty one, one that
+    is not valid UTF-8 and a symbolic-link loop."""
     if path is None or (isinstance(path, str) and not path.strip()):
         raise OutputPathError(f"{what} must be a non-empty path")
-    return Path(path).expanduser()
+    text = os.fsdecode(path)
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        shown = text.encode("utf-8", "surrogateescape").decode("ascii", "backslashreplace")
+        raise OutputPathError(
+            f"{what} '{shown}' is not valid UTF-8; choose a name that is"
+        ) from None
+    p = Path(text).expanduser()
+    try:
+        os.stat(p)
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            raise OutputPathError(f"{what} {p} is a loop of symbolic links") from None
+    return p
+
+
+def output_path(path: PathLike, what: str = "output path") -> Path:
+    """``path`` checked as an output name only: non-empty, valid UTF-8, not a link loop.
+
+    For checks of their own (sweep stores) that still want these refusals.
+    """
+    return _as_path(path, what)
+
+
+def probe_writable(folder: Path, what: str, target: Path) -> None:
+    """Create and remove a temporary file in ``folder``, where ``target`` will be written.
+
+    Raises
+    ------
+    OutputPathError
+        If the file cannot be created (what permission bits do not show: ``/sys``,
+        ``/proc``, a read-only mount, a full quota).
+    """
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".ilc-probe-", dir=folder)
+    except OSError as exc:
+        raise OutputPathError(
+            f"{what} {target}: cannot write in folder {folder}: {exc.strerror or exc}"
+        ) from None
+    os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(tmp)
 
 
 def _nearest_existing(path: Path) -> Path:
@@ -42,13 +90,14 @@ def _check_creatable(path: Path, what: str) -> None:
         raise OutputPathError(f"{what} {path}: {anc} is a file, not a folder")
     if not os.access(anc, os.W_OK | os.X_OK):
         raise OutputPathError(f"{what} {path}: folder {anc} is not writable")
+    probe_writable(anc, what, path)
 
 
 def output_dir(path: PathLike, what: str = "output folder") -> Path:
     """A folder that figures or reports may be written into (created later, when writing).
 
     Raises :class:`~ilc.errors.OutputPathError` if ``path`` is empty, is a file, or cannot
-    be created or written. Nothing is created here.
+    be created or written. Nothing is left here (a probe file is created and removed).
     """
     p = _as_path(path, what)
     if p.exists():
@@ -56,6 +105,7 @@ def output_dir(path: PathLike, what: str = "output folder") -> Path:
             raise OutputPathError(f"{what} {p} is a file, not a folder")
         if not os.access(p, os.W_OK | os.X_OK):
             raise OutputPathError(f"{what} {p} is not writable")
+        probe_writable(p, what, p)
     else:
         _check_creatable(p, what)
     return p
@@ -76,6 +126,9 @@ def output_file(path: PathLike, what: str = "output file") -> Path:
             raise OutputPathError(f"{what} {p} is not writable")
         if not os.access(p.parent, os.W_OK | os.X_OK):
             raise OutputPathError(f"{what} {p}: folder {p.parent} is not writable")
+        if os.path.ismount(p):
+            raise OutputPathError(f"{what} {p} is a mount point; it cannot be replaced")
+        probe_writable(p.parent, what, p)
     else:
         _check_creatable(p, what)
     return p

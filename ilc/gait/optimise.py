@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import time
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TextIO
 
 import numpy as np
 
@@ -18,6 +18,8 @@ from ilc.core.resources import check_budget
 from ilc.errors import InputError, WalkerFell
 from ilc.gait.collocation import GaitNLP, memory_estimate
 from ilc.gait.guess import from_step, interpolated_guess, passive_guess, standing_start
+from ilc.gait.interrupts import watch_interrupts
+from ilc.gait.progress import infeasibility, iteration_reporter
 from ilc.gait.result import GaitResult
 from ilc.gait.targets import GaitOptions, GaitTargets
 from ilc.sim.hybrid import SimulationOptions, simulate_step
@@ -105,6 +107,7 @@ def optimise_gait(
     options: GaitOptions = DEFAULT_OPTIONS,
     guess=None,
     max_memory: int | None = None,
+    progress: TextIO | None = None,
 ) -> GaitResult:
     """The periodic gait of ``model`` that minimises ``options.cost`` for ``targets``.
 
@@ -120,6 +123,9 @@ def optimise_gait(
     max_memory : int, optional
         Refuse (before building it) an NLP estimated above this many bytes (default: half
         the available memory).
+    progress : file, optional
+        Where IPOPT's progress of a long solve goes (:mod:`ilc.gait.progress`; default:
+        nowhere).
 
     Returns
     -------
@@ -127,6 +133,9 @@ def optimise_gait(
 
     Raises
     ------
+    KeyboardInterrupt
+        If SIGINT or SIGTERM came during the solve (:mod:`ilc.gait.interrupts`): an
+        interrupted solve is never returned as a failed one.
     GaitInfeasible
         If IPOPT reports the targets infeasible.
     InputError
@@ -155,25 +164,37 @@ def optimise_gait(
     check_guess(model, nlp, guess, options.intervals)
     nlp.set_guess(guess)
     t0 = time.perf_counter()
-    try:
-        sol = nlp.opti.solve()
-        value = sol.value
-    except RuntimeError:
-        value = nlp.opti.debug.value
+    value, stats, status = solve(nlp, progress)
     solve_time = time.perf_counter() - t0
-    stats = nlp.opti.stats()
-    status = str(stats.get("return_status", "unknown"))
     if status in INFEASIBLE:
         raise GaitInfeasible(
             f"{model.name}: no gait meets the targets {targets.to_json()} (IPOPT: {status})"
         )
-    g, lbg, ubg = (
-        np.asarray(value(e), dtype=float).ravel() for e in (nlp.opti.g, nlp.opti.lbg, nlp.opti.ubg)
-    )
-    violation = float(max(np.max(lbg - g, initial=0.0), np.max(g - ubg, initial=0.0)))
+    violation = infeasibility(*(value(e) for e in (nlp.opti.g, nlp.opti.lbg, nlp.opti.ubg)))
     return _result(
         model, nlp, value, params, targets, options, status, violation, stats, solve_time
     )
+
+
+def solve(nlp: GaitNLP, progress: TextIO | None = None):
+    """Run IPOPT on ``nlp``: ``(value, stats, status)``, the last iterate's ``value(expr)``.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        If SIGINT or SIGTERM came during the solve, whatever IPOPT returned.
+    """
+    if progress is not None:
+        nlp.opti.callback(iteration_reporter(nlp.opti, progress))
+    with watch_interrupts() as watch:
+        try:
+            value = nlp.opti.solve().value
+        except RuntimeError:
+            value = nlp.opti.debug.value
+        stats = nlp.opti.stats()
+        status = str(stats.get("return_status", "unknown"))
+        watch.check(status)
+    return value, stats, status
 
 
 def _result(

@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ilc.errors import InputError
+from ilc.core.paths import replace_atomic
+from ilc.errors import InputError, OutputPathError
 from ilc.gait.targets import GaitTargets
 from ilc.sim.inputs import PiecewiseConstant
 
@@ -24,6 +25,32 @@ if TYPE_CHECKING:
     from generated.protocol import WalkerModel
 
 FORMAT = "ilc-gait/1"
+
+
+def is_gait_file(path) -> bool:
+    """Whether ``path`` is a JSON gait file of this program (format :data:`FORMAT`)."""
+    try:
+        with open(path, "rb") as fh:
+            data = json.load(fh)
+    except (OSError, ValueError):
+        return False
+    return isinstance(data, dict) and data.get("format") == FORMAT
+
+
+def check_overwritable(path, what: str = "gait file") -> Path:
+    """``path`` as a gait file that may be (re)written: absent, empty or a gait file.
+
+    Raises
+    ------
+    OutputPathError
+        For any other file (never overwrite a file this program did not write).
+    """
+    path = Path(path)
+    if path.is_file() and path.stat().st_size and not is_gait_file(path):
+        raise OutputPathError(
+            f"{what} {path} exists and is not a gait file; move it or choose another name"
+        )
+    return path
 
 
 @dataclass
@@ -129,9 +156,16 @@ class GaitResult:
         }
 
     def save(self, path) -> Path:
-        """Write :meth:`to_json` to ``path`` (JSON); return the path."""
-        path = Path(path)
-        path.write_text(json.dumps(self.to_json(), indent=1) + "\n")
+        """Write :meth:`to_json` to ``path`` (JSON, replaced atomically); return the path.
+
+        Raises
+        ------
+        OutputPathError
+            If ``path`` is a file that is not a gait file (:func:`check_overwritable`).
+        """
+        path = check_overwritable(path)
+        text = json.dumps(self.to_json(), indent=1) + "\n"
+        replace_atomic(path, lambda tmp: Path(tmp).write_text(text), mode=0o644)
         return path
 
     @classmethod

@@ -1,6 +1,10 @@
 """``ilc optimise-gait``: a periodic gait of any walker by collocation and IPOPT.
 
-Output paths (``--out``, ``--plot-dir``) are checked before the solve. The JSON is
+Output paths (``--out``, ``--plot-dir``) are checked before the solve, and ``--out`` must be
+new, empty or a gait file (a file of anything else is refused, never overwritten). IPOPT's
+progress goes to stderr during a solve longer than a few seconds (stdout holds only the
+gait). SIGINT or SIGTERM during the solve ends the run as interrupted (130), writing
+nothing. The JSON is
 :meth:`ilc.gait.GaitResult.to_json`; ``--out`` saves the same JSON, which
 :meth:`ilc.gait.GaitResult.load` reads back (and checks against its model). Exit status: 0
 converged and replayed, 1 not converged or falling on replay (the result is still printed),
@@ -95,15 +99,20 @@ def run(args: argparse.Namespace) -> int:
     """``ilc optimise-gait``: targets, cost and intervals from the arguments; see above."""
     from ilc.cli.walkers import walker
     from ilc.gait import GaitOptions, GaitTargets, optimise_gait
+    from ilc.gait.result import check_overwritable
 
-    out_file = None if args.out is None else paths.output_file(args.out, "--out")
+    out_file = (
+        None if args.out is None else check_overwritable(paths.output_file(args.out, "--out"))
+    )
     figures_dir = plot_dir(args)
     robot = walker(args.model)
     params = dict(args.param or [])
     robot.param_vector(**params)
     targets = GaitTargets(period=args.period, step_length=args.step_length, speed=args.speed)
     options = GaitOptions(intervals=args.intervals, cost=args.cost)
-    result = optimise_gait(robot, params, targets, options, max_memory=args.max_memory)
+    result = optimise_gait(
+        robot, params, targets, options, max_memory=args.max_memory, progress=sys.stderr
+    )
     out = result.to_json()
     if out_file is not None:
         result.save(out_file)
