@@ -9,14 +9,12 @@ computed so far printed or checkpointed. Any other exception is a bug and shows 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
 import signal
 import sys
 import threading
-
-from ilc.cli.argtypes import HelpFormatter, Parser, resolve_walker_slope
-from ilc.cli.commands import command_modules
-from ilc.cli.output import quiet_broken_pipe
-from ilc.errors import InputError
+import time
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -24,6 +22,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     Each subcommand's parser binds its handler as ``args.func``.
     """
+    from ilc.cli.argtypes import HelpFormatter, Parser
+    from ilc.cli.commands import command_modules
+
     parser = Parser(
         prog="ilc",
         description="Iterative learning control for walking robots.",
@@ -36,19 +37,93 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _sigterm_as_interrupt(signum, frame):
-    """SIGTERM ends a run as ^C does (status 130, what was computed kept)."""
-    raise KeyboardInterrupt
+GRACE_S = 1.0  # a second signal this soon after the one that raised is only recorded
+WATCHED = (signal.SIGINT, signal.SIGTERM)
+
+
+class _Interrupts:
+    """SIGINT and SIGTERM during a command, each ending it as ^C does (status 130).
+
+    The first signal raises :class:`KeyboardInterrupt`; one within :data:`GRACE_S` after
+    it, or any once the command is ending, is only recorded, so that a second signal cannot
+    cut a cleanup short or escape as a traceback. Every signal is recorded, so a run whose
+    interrupt was swallowed (by a C library, or where Python only prints it, such as a
+    ``__del__``) still ends as interrupted.
+    """
+
+    def __init__(self) -> None:
+        self.received: int | None = None
+        self.ending = False
+        self._raised_at = -float("inf")
+        self._previous: dict = {}
+        self._hook = None
+
+    def handle(self, signum, frame) -> None:
+        """The signal handler (see the class docstring)."""
+        self.received = signum
+        now = time.monotonic()
+        if self.ending or now - self._raised_at < GRACE_S:
+            return
+        self._raised_at = now
+        raise KeyboardInterrupt
+
+    def _unraisable(self, unraisable) -> None:
+        """Drop the traceback of an interrupt Python could not raise (it is recorded)."""
+        if not isinstance(unraisable.exc_value, KeyboardInterrupt):
+            self._hook(unraisable)
+
+    def install(self) -> None:
+        """Handle SIGTERM, and SIGINT unless it is ignored (a background job); main thread."""
+        for sig in WATCHED:
+            if signal.getsignal(sig) is not signal.SIG_IGN:
+                self._previous[sig] = signal.signal(sig, self.handle)
+        self._hook, sys.unraisablehook = sys.unraisablehook, self._unraisable
+
+    def restore(self) -> None:
+        """Put back the handlers (and the unraisable hook) found by :meth:`install`."""
+        self.ending = True
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        if self._hook is not None:
+            sys.unraisablehook = self._hook
+
+
+def _exit_interrupted(signum, frame) -> None:
+    """After the command, while the interpreter shuts down: end at once, as interrupted."""
+    os._exit(130)
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the ``ilc`` command line on ``argv`` (default ``sys.argv[1:]``).
 
     Returns the exit status: 0 on success, 1 when a result failed (a fall, a divergence, a
-    result not reproduced), 2 on bad input or a failed figure, 130 when interrupted.
+    result not reproduced), 2 on bad input or a failed figure, 130 when interrupted (also
+    when the interrupt came inside a library that swallowed it).
     """
-    parser = build_parser()
-    args, extra = parser.parse_known_args(argv)
+    interrupts = _Interrupts()
+    in_main = threading.current_thread() is threading.main_thread()
+    if in_main:  # first: the imports of the commands take a second
+        interrupts.install()
+    try:
+        status = _parse_and_run(argv, interrupts)
+    finally:
+        if in_main:
+            interrupts.restore()
+            if argv is None:  # the program itself: a signal from here on ends it quietly
+                with contextlib.suppress(OSError, ValueError):
+                    sys.stdout.flush()
+                for sig in WATCHED:
+                    if signal.getsignal(sig) is not signal.SIG_IGN:
+                        signal.signal(sig, _exit_interrupted)
+    return status
+
+
+def _parse_and_run(argv: list[str] | None, interrupts: _Interrupts) -> int:
+    """Parse ``argv`` and run the command; an interrupt anywhere gives 130."""
+    try:
+        args, extra = build_parser().parse_known_args(argv)
+    except KeyboardInterrupt:
+        return _interrupted("ilc")
     if extra:
         print(
             f"ilc {args.command}: error: unrecognized arguments: {' '.join(extra)} "
@@ -56,10 +131,27 @@ def main(argv: list[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 2
-    in_main = threading.current_thread() is threading.main_thread()
-    previous = (
-        signal.signal(signal.SIGTERM, _sigterm_as_interrupt) if in_main else None
-    )  # ends like ^C
+    try:
+        status = _run(args)
+    except KeyboardInterrupt:  # one that came while an error was printed
+        status = 130
+    if interrupts.received is not None and status != 130:
+        status = _interrupted(f"ilc {args.command}")
+    return status
+
+
+def _interrupted(prog: str) -> int:
+    with contextlib.suppress(OSError, ValueError):
+        print(f"{prog}: interrupted", file=sys.stderr)
+    return 130
+
+
+def _run(args: argparse.Namespace) -> int:
+    """The command's handler, its errors mapped to one line and an exit status."""
+    from ilc.cli.argtypes import resolve_walker_slope
+    from ilc.cli.output import quiet_broken_pipe
+    from ilc.errors import InputError
+
     try:
         if getattr(args, "walker_slope", False):
             resolve_walker_slope(args)
@@ -76,11 +168,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"ilc {args.command}: error:{where} {exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"ilc {args.command}: interrupted", file=sys.stderr)
-        return 130
-    finally:
-        if in_main:
-            signal.signal(signal.SIGTERM, previous)
+        return _interrupted(f"ilc {args.command}")
 
 
 if __name__ == "__main__":

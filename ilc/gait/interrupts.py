@@ -37,7 +37,7 @@ class InterruptWatch:
         """
         if self.received is not None:
             name = signal.Signals(self.received).name
-            raise KeyboardInterrupt(f"{name} during the solve (IPOPT: {status or 'stopped'})")
+            raise KeyboardInterrupt(f"{name} received" + (f" (IPOPT: {status})" if status else ""))
 
 
 def _wrapped(watch: InterruptWatch, previous):

@@ -171,15 +171,25 @@ def swap(new: Path, target: Path) -> Path | None:
     return old
 
 
+LOCK_TEXT = f"{PROGRAM} report lock\n"  # what our lock files hold: only these are removed
+
+
 @contextlib.contextmanager
 def locked(target: Path) -> Iterator[None]:
-    """Hold the lock file ``.DIR.lock`` beside ``target``; it is removed again on release."""
+    """Hold the lock file ``.DIR.lock`` beside ``target``.
+
+    A lock file this program created (it holds :data:`LOCK_TEXT`) is removed on release; a
+    file of that name with anything else in it is someone else's: it is locked (``flock``
+    leaves its contents alone) but never removed.
+    """
     if fcntl is None:
         yield
         return
     lock = target.with_name(f".{target.name}.lock")
     while True:
-        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
+        fd = _open_lock(lock)
+        if fd is None:
+            continue  # removed between our look and our open: try again
         try:
             fcntl.flock(fd, fcntl.LOCK_EX)
             # The holder before us may have unlinked the file: then our lock guards nothing.
@@ -194,8 +204,34 @@ def locked(target: Path) -> Iterator[None]:
         yield
     finally:
         with contextlib.suppress(OSError):
-            os.unlink(lock)  # while still locked, so waiters notice and retry
+            if _is_our_lock(fd):
+                os.unlink(lock)  # while still locked, so waiters notice and retry
         os.close(fd)
+
+
+def _open_lock(lock: Path) -> int | None:
+    """A descriptor of ``lock``: created holding :data:`LOCK_TEXT`, or the existing file."""
+    try:
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT | os.O_EXCL, 0o644)
+    except FileExistsError:
+        try:
+            return os.open(lock, os.O_RDONLY)
+        except FileNotFoundError:
+            return None
+    try:
+        os.write(fd, LOCK_TEXT.encode())
+    except BaseException:
+        os.close(fd)
+        with contextlib.suppress(OSError):
+            os.unlink(lock)
+        raise
+    return fd
+
+
+def _is_our_lock(fd: int) -> bool:
+    """Whether the locked file holds exactly :data:`LOCK_TEXT` (one this program made)."""
+    data = os.pread(fd, len(LOCK_TEXT) + 1, 0)
+    return data == LOCK_TEXT.encode()
 
 
 def _stat_or_none(path: Path) -> os.stat_result | None:
@@ -206,7 +242,11 @@ def _stat_or_none(path: Path) -> os.stat_result | None:
 
 
 def remove_stale(out: Path, stream: TextIO) -> None:
-    """Remove ``.DIR.tmp-*`` and ``.DIR.old-*`` left by killed runs (call locked)."""
+    """Remove ``.DIR.tmp-*`` and ``.DIR.old-*`` left by killed runs (call locked).
+
+    Only what is provably ours goes: a build folder with our in-progress marker, or an old
+    report whose marker lists everything in it. Anything else is kept, with a warning.
+    """
     pattern = re.compile(rf"\.{re.escape(out.name)}\.(tmp-.+|old-(\d+)-.+)\Z")
     for p in out.parent.iterdir():
         m = pattern.match(p.name)
@@ -219,11 +259,30 @@ def remove_stale(out: Path, stream: TextIO) -> None:
             owner = _read_tmp_marker(p)
             dead = owner is not None and not _alive(owner["pid"], owner["host"])
         if dead:
-            try:
-                remove_tree(p)
-                stream.write(f"[reproduce] removed {p}, left by a run that was killed\n")
-            except OSError as exc:
-                stream.write(f"[reproduce] warning: could not remove {p}: {exc.strerror}\n")
+            _remove_leftover(p, stream, old=m.group(2) is not None)
+
+
+def _foreign_entries(folder: Path) -> list[str]:
+    """What ``folder`` holds beyond what its report marker lists (all of it without one)."""
+    marker = _read_marker(folder)
+    listed = set(marker["files"]) if marker is not None else set()
+    return sorted(set(listing(folder)) - listed - {MARKER, TMP_MARKER})
+
+
+def _remove_leftover(p: Path, stream: TextIO, old: bool) -> None:
+    """Remove the leftover ``p``; an old report holding files it does not list is kept."""
+    try:
+        extra = _foreign_entries(p) if old and _read_marker(p) is not None else []
+        if extra:
+            stream.write(
+                f"[reproduce] warning: kept {p}, left by a run that was killed: it also "
+                f"holds {p / extra[0]}, which this program did not write\n"
+            )
+            return
+        remove_tree(p)
+        stream.write(f"[reproduce] removed {p}, left by a run that was killed\n")
+    except OSError as exc:
+        stream.write(f"[reproduce] warning: could not remove {p}: {exc.strerror}\n")
 
 
 def _read_tmp_marker(folder: Path) -> dict | None:

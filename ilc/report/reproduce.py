@@ -14,6 +14,9 @@ Leftovers of killed runs (``.DIR.tmp-*``, ``.DIR.old-*`` carrying our markers, w
 owner) are removed at the next start.
 
 An experiment that raises is recorded as failed, with its error, and the others still run.
+SIGINT or SIGTERM at any moment (also inside IPOPT or another library that swallows it)
+ends the run with :class:`KeyboardInterrupt` before the swap: the build folder is removed
+and an earlier report is left as it was.
 Results are deterministic: no timings or paths go into ``results.json``.
 
 This module is the job (running the experiments, writing the report); the folder safety
@@ -37,6 +40,7 @@ from ilc import __version__
 from ilc.core.paths import ensure_dir
 from ilc.experiments import registry
 from ilc.experiments.records import Record, record
+from ilc.gait.interrupts import watch_interrupts
 from ilc.report import report as report
 from ilc.report.folder import (
     KIND,
@@ -117,8 +121,10 @@ def run(
     try:
         # First thing: mark the build folder as ours and alive, for the stale-leftover cleanup.
         write_json(tmp / TMP_MARKER, {"pid": os.getpid(), "host": socket.gethostname()})
-        records, durations = _run_experiments(tmp / "figures", quick, experiments, stream)
-        _write_report(tmp, records, quick, durations)
+        with watch_interrupts() as interrupts:  # also one a library swallowed
+            records, durations = _run_experiments(tmp / "figures", quick, experiments, stream)
+            _write_report(tmp, records, quick, durations)
+            interrupts.check()  # an interrupted run never replaces a report
         with locked(out):
             check_replaceable(out)  # it may have changed while we computed
             old = swap(tmp, out)
