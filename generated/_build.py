@@ -26,6 +26,7 @@ import os
 import re
 import shlex
 import shutil
+import signal
 import struct
 import subprocess
 import sys
@@ -41,6 +42,7 @@ SUPPORT_C = HERE / "_support.c"
 SUPPORT_SOURCES = (SUPPORT_C, HERE / "_walk_trial.c")
 CFLAGS = ("-O2", "-fno-math-errno", "-fPIC", "-shared", "-std=c99")
 COMPILE_TIMEOUT_S = 600
+IDENTITY_TIMEOUT_S = 60  # for ``$CC --version``
 SIDECAR_FORMAT = "ilc-walking-library/2"
 LIB_MODE, SIDECAR_MODE = 0o755, 0o644  # readable by everyone: the cache may be shared
 KEY_CHARS = 24  # build-key characters in a library's file name
@@ -120,10 +122,47 @@ def _require_compiler() -> list[str]:
     return cc
 
 
+def run_group(cmd: list[str], timeout: float) -> subprocess.CompletedProcess:
+    """Run ``cmd`` in a process group of its own, its output captured, within ``timeout``.
+
+    On a timeout (or any exception, ^C included) the whole group is killed, so that a
+    compiler driver's children (``cc1``, a hanging wrapper's ``sleep``) do not outlive it.
+
+    Raises
+    ------
+    subprocess.TimeoutExpired
+        After ``timeout`` seconds (the group is killed by then).
+    OSError
+        If ``cmd`` cannot be started.
+    """
+    proc = subprocess.Popen(
+        cmd,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except BaseException:
+        _kill_group(proc)
+        raise
+    return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
+
+
+def _kill_group(proc: subprocess.Popen) -> None:
+    """SIGKILL the process group of ``proc`` (its own session), then reap ``proc``."""
+    with contextlib.suppress(OSError):
+        os.killpg(proc.pid, signal.SIGKILL)
+    with contextlib.suppress(OSError, subprocess.SubprocessError):
+        proc.communicate(timeout=5)
+
+
 @functools.cache
 def _compiler_identity(cc: tuple[str, ...]) -> str:
     try:
-        out = subprocess.run([*cc, "--version"], capture_output=True, text=True, timeout=60)
+        out = run_group([*cc, "--version"], IDENTITY_TIMEOUT_S)
     except (OSError, subprocess.SubprocessError) as exc:
         raise CompilerMissing(f"C compiler {' '.join(cc)!r} does not run: {exc}") from exc
     return out.stdout.strip() or out.stderr.strip()
@@ -304,7 +343,7 @@ def _compile(c_source: Path, lib: Path, key: str, cc: list[str]) -> None:
     ]
     try:
         try:
-            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=COMPILE_TIMEOUT_S)
+            proc = run_group(cmd, COMPILE_TIMEOUT_S)
         except subprocess.TimeoutExpired as exc:
             raise BuildError(
                 f"compiling {c_source.name} timed out after {COMPILE_TIMEOUT_S} s"
