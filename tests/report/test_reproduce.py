@@ -637,3 +637,74 @@ def test_figures_and_animations_go_into_their_chapter_with_captions(tmp_path, mo
     shown = md.index("![fig_3_3_stick_flat](figures/fig_3_3_stick_flat.png)")
     assert md[shown:].split("\n")[2] == "*fig_3_3_stick_flat*: Ten steps. Shorter each time."
     assert "  - [fig_3_3_stick_flat](#fig_3_3_stick_flat): Ten steps" in md  # contents
+
+
+# -- issue 23: foreign files beside the report, interrupts, odd paths -----------------------
+
+
+def test_a_foreign_lock_file_is_left_alone(tmp_path, fake):
+    lock = tmp_path / ".decoy1.lock"
+    lock.write_text("x\n")
+    _run(tmp_path / "decoy1")  # locks it (flock does not touch it), never deletes it
+    assert lock.read_text() == "x\n"
+    _assert_complete_report(tmp_path / "decoy1")
+    (tmp_path / "decoy1" / "user.txt").write_text("mine\n")
+    with pytest.raises(OutputPathError):
+        _run(tmp_path / "decoy1")  # refused: the lock file is still the user's
+    assert lock.read_text() == "x\n"
+
+
+def test_our_own_lock_file_is_removed_after_the_run(tmp_path, fake):
+    _run(tmp_path / "out")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_an_old_report_holding_an_unlisted_file_is_kept_with_a_warning(tmp_path, fake):
+    out = tmp_path / "out"
+    _run(out)
+    old = tmp_path / f".out.old-{_dead_pid()}-0bad"
+    shutil.copytree(out, old)
+    (old / "user_extra.txt").write_text("not yours\n")
+    stream = io.StringIO()
+    reproduce.run(out, quick=True, experiments=FAKE, stream=stream)
+    assert (old / "user_extra.txt").read_text() == "not yours\n"
+    assert (old / reproduce.MARKER).exists()
+    assert "kept" in stream.getvalue() and "user_extra.txt" in stream.getvalue()
+
+
+def test_an_interrupt_in_the_gaits_stage_keeps_the_earlier_report(tmp_path, monkeypatch, fake):
+    """SIGINT at IPOPT's third iteration of the gaits stage (CasADi swallows it): 130, and
+    the earlier report is left byte for byte, with no build folder behind."""
+    import signal
+
+    from ilc.cli import main as cli
+    from ilc.gait.collocation import GaitNLP
+
+    out = tmp_path / "report"
+    _run(out)
+    before = _snapshot(tmp_path)
+    set_solver = GaitNLP._set_solver
+
+    def patched(self):
+        set_solver(self)
+        self.opti.callback(lambda i: os.kill(os.getpid(), signal.SIGINT) if i == 2 else None)
+
+    monkeypatch.setattr(GaitNLP, "_set_solver", patched)
+    monkeypatch.setattr(registry, "names", lambda: ("gaits",))
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        assert cli.main(["reproduce", "--out", str(out), "--quick"]) == 130
+    finally:
+        signal.signal(signal.SIGINT, old)
+    assert _snapshot(tmp_path) == before
+
+
+def test_reproduce_out_on_a_symlink_loop_is_one_line(tmp_path, monkeypatch, capsys):
+    from ilc.cli import main as cli
+
+    loop = tmp_path / "loop"
+    loop.symlink_to(loop)
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["reproduce", "--out", "loop", "--quick"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "loop" in err and "Traceback" not in err
