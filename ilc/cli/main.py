@@ -3,7 +3,11 @@
 Subcommands print a human-readable table by default and one JSON object with ``--json``. Bad
 input (an :class:`~ilc.errors.InputError`, or an OS error on a named path) ends with one line
 on stderr and exit status 2; SIGINT and SIGTERM end a run cleanly (status 130) with what was
-computed so far printed or checkpointed. Any other exception is a bug and shows its traceback.
+computed so far printed or checkpointed. The handlers are installed first, before the commands
+are imported; the first signal raises ``KeyboardInterrupt``, a second one during the clean-up
+is only recorded, and one that a library swallowed (or that Python could only print, in a
+``__del__``) still ends the run as interrupted, without a traceback. Any other exception is a
+bug and shows its traceback.
 """
 
 from __future__ import annotations
@@ -79,17 +83,39 @@ class _Interrupts:
                 self._previous[sig] = signal.signal(sig, self.handle)
         self._hook, sys.unraisablehook = sys.unraisablehook, self._unraisable
 
-    def restore(self) -> None:
-        """Put back the handlers (and the unraisable hook) found by :meth:`install`."""
+    def restore(self, then=None) -> None:
+        """Put back the handlers (and the unraisable hook) found by :meth:`install`, or
+        ``then`` in their place (no moment without a handler between the two)."""
         self.ending = True
         for sig, handler in self._previous.items():
-            signal.signal(sig, handler)
+            signal.signal(sig, handler if then is None else then)
         if self._hook is not None:
             sys.unraisablehook = self._hook
 
 
+def _forget_caught_interrupt() -> None:
+    """Let a handled interrupt exit with its status, 130.
+
+    CPython ends the process by SIGINT, whatever ``main`` returned, once a
+    ``KeyboardInterrupt`` passed through code run by ``PyRun_String`` (Cython module inits
+    do, so a signal during an import sets it) even if the interrupt was caught later; one
+    more successful ``PyRun_String`` clears that flag. Nothing happens off CPython.
+    """
+    with contextlib.suppress(Exception):
+        import ctypes
+
+        run = ctypes.pythonapi.PyRun_StringFlags
+        run.restype = ctypes.py_object
+        run.argtypes = [ctypes.c_char_p, ctypes.c_int, ctypes.py_object, ctypes.py_object]
+        run.argtypes += [ctypes.c_void_p]
+        scope: dict = {}
+        run(b"None", 258, scope, scope, None)  # 258: Py_eval_input
+
+
 def _exit_interrupted(signum, frame) -> None:
     """After the command, while the interpreter shuts down: end at once, as interrupted."""
+    with contextlib.suppress(OSError, ValueError):
+        sys.stdout.flush()
     os._exit(130)
 
 
@@ -98,7 +124,10 @@ def main(argv: list[str] | None = None) -> int:
 
     Returns the exit status: 0 on success, 1 when a result failed (a fall, a divergence, a
     result not reproduced), 2 on bad input or a failed figure, 130 when interrupted (also
-    when the interrupt came inside a library that swallowed it).
+    when the interrupt came inside a library that swallowed it). As the program
+    (``argv`` ``None``), a signal after the command ends the process at once with 130; one
+    that lands while the interpreter finalises (its signal handling already gone) meets the
+    signal's default action (SIGTERM: killed, shell status 143).
     """
     interrupts = _Interrupts()
     in_main = threading.current_thread() is threading.main_thread()
@@ -106,15 +135,11 @@ def main(argv: list[str] | None = None) -> int:
         interrupts.install()
     try:
         status = _parse_and_run(argv, interrupts)
+        if status == 130 and argv is None:
+            _forget_caught_interrupt()
     finally:
-        if in_main:
-            interrupts.restore()
-            if argv is None:  # the program itself: a signal from here on ends it quietly
-                with contextlib.suppress(OSError, ValueError):
-                    sys.stdout.flush()
-                for sig in WATCHED:
-                    if signal.getsignal(sig) is not signal.SIG_IGN:
-                        signal.signal(sig, _exit_interrupted)
+        if in_main:  # the program itself: a signal from here on ends it at once, quietly
+            interrupts.restore(then=_exit_interrupted if argv is None else None)
     return status
 
 
