@@ -4,7 +4,6 @@ A signal Python could not raise where it came (a ``__del__``, a library that swa
 still ends the run as interrupted; a second signal during the clean-up is only recorded.
 """
 
-import os
 import random
 import signal
 import subprocess
