@@ -26,7 +26,6 @@ import os
 import re
 import shlex
 import shutil
-import signal
 import struct
 import subprocess
 import sys
@@ -36,13 +35,14 @@ import warnings
 from collections.abc import Iterable
 from pathlib import Path
 
+from generated._process import run_group
+
 HERE = Path(__file__).resolve().parent
 SUPPORT_C = HERE / "_support.c"
 #: Every support source compiled with each model (the build key covers them all).
 SUPPORT_SOURCES = (SUPPORT_C, HERE / "_walk_trial.c")
 CFLAGS = ("-O2", "-fno-math-errno", "-fPIC", "-shared", "-std=c99")
 COMPILE_TIMEOUT_S = 600
-IDENTITY_TIMEOUT_S = 60  # for ``$CC --version``
 SIDECAR_FORMAT = "ilc-walking-library/2"
 LIB_MODE, SIDECAR_MODE = 0o755, 0o644  # readable by everyone: the cache may be shared
 KEY_CHARS = 24  # build-key characters in a library's file name
@@ -122,47 +122,10 @@ def _require_compiler() -> list[str]:
     return cc
 
 
-def run_group(cmd: list[str], timeout: float) -> subprocess.CompletedProcess:
-    """Run ``cmd`` in a process group of its own, its output captured, within ``timeout``.
-
-    On a timeout (or any exception, ^C included) the whole group is killed, so that a
-    compiler driver's children (``cc1``, a hanging wrapper's ``sleep``) do not outlive it.
-
-    Raises
-    ------
-    subprocess.TimeoutExpired
-        After ``timeout`` seconds (the group is killed by then).
-    OSError
-        If ``cmd`` cannot be started.
-    """
-    proc = subprocess.Popen(
-        cmd,
-        stdin=subprocess.DEVNULL,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        start_new_session=True,
-    )
-    try:
-        out, err = proc.communicate(timeout=timeout)
-    except BaseException:
-        _kill_group(proc)
-        raise
-    return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
-
-
-def _kill_group(proc: subprocess.Popen) -> None:
-    """SIGKILL the process group of ``proc`` (its own session), then reap ``proc``."""
-    with contextlib.suppress(OSError):
-        os.killpg(proc.pid, signal.SIGKILL)
-    with contextlib.suppress(OSError, subprocess.SubprocessError):
-        proc.communicate(timeout=5)
-
-
 @functools.cache
 def _compiler_identity(cc: tuple[str, ...]) -> str:
     try:
-        out = run_group([*cc, "--version"], IDENTITY_TIMEOUT_S)
+        out = run_group([*cc, "--version"], 60)
     except (OSError, subprocess.SubprocessError) as exc:
         raise CompilerMissing(f"C compiler {' '.join(cc)!r} does not run: {exc}") from exc
     return out.stdout.strip() or out.stderr.strip()
