@@ -18,7 +18,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import TextIO
 
-from ilc.core.paths import output_dir
+from ilc.core.paths import output_dir, output_path
 from ilc.errors import OutputPathError
 
 try:
@@ -57,13 +57,18 @@ def check_target(out_dir: str | os.PathLike | None) -> Path:
     """The resolved report folder, after every check that needs no lock; nothing is created."""
     if out_dir is None or not str(out_dir).strip():
         output_dir(out_dir, "report folder")  # raises: an empty path
-    out = Path(out_dir).expanduser().resolve()
+    try:  # not UTF-8, a symbolic-link loop: one line
+        out = output_path(out_dir, "report folder").resolve()
+    except (OSError, RuntimeError) as exc:
+        raise OutputPathError(f"report folder {out_dir}: cannot resolve it ({exc})") from None
     why = _never_replaced(out)
     if why:
         raise OutputPathError(
             f"refusing to use {out} as the report folder: {why}; "
             f"give a new folder instead, e.g. {out / 'ilc-report'}"
         )
+    if out.exists() and os.path.ismount(out):
+        raise OutputPathError(f"report folder {out} is a mount point; it cannot be replaced")
     if out.is_dir():
         output_dir(out.parent, "folder")  # the old report itself is replaced, not written into
     else:

@@ -708,3 +708,17 @@ def test_reproduce_out_on_a_symlink_loop_is_one_line(tmp_path, monkeypatch, caps
     assert cli.main(["reproduce", "--out", "loop", "--quick"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "loop" in err and "Traceback" not in err
+
+
+def test_the_api_refuses_a_symlink_loop_and_a_mount_point(tmp_path, monkeypatch, fake):
+    loop = tmp_path / "loop"
+    loop.symlink_to(loop)
+    with pytest.raises(OutputPathError, match="loop"):
+        _run(loop)
+    mounted = tmp_path / "mnt"
+    mounted.mkdir()
+    real = os.path.ismount
+    monkeypatch.setattr(os.path, "ismount", lambda p: Path(p) == mounted or real(p))
+    with pytest.raises(OutputPathError, match="mount point"):
+        _run(mounted)
+    assert fake.calls == 0 and list(mounted.iterdir()) == []
