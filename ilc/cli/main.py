@@ -13,6 +13,7 @@ bug and shows its traceback.
 from __future__ import annotations
 
 import argparse
+import atexit
 import contextlib
 import os
 import signal
@@ -112,6 +113,21 @@ def _forget_caught_interrupt() -> None:
         run(b"None", 258, scope, scope, None)  # 258: Py_eval_input
 
 
+_PROGRAM = {"ended": False}  # main() as the program has returned: the interpreter ends
+
+
+def _ignore_signals_at_exit() -> None:
+    """The last exit handler (registered first): ignore SIGINT and SIGTERM, so that one that
+    lands once CPython has turned its own handling off (restoring the defaults) cannot kill
+    the ended program; what is left is the interpreter's own teardown."""
+    if _PROGRAM["ended"]:
+        for sig in WATCHED:
+            signal.signal(sig, signal.SIG_IGN)
+
+
+atexit.register(_ignore_signals_at_exit)
+
+
 def _exit_interrupted(signum, frame) -> None:
     """After the command, while the interpreter shuts down: end at once, as interrupted."""
     with contextlib.suppress(OSError, ValueError):
@@ -125,9 +141,9 @@ def main(argv: list[str] | None = None) -> int:
     Returns the exit status: 0 on success, 1 when a result failed (a fall, a divergence, a
     result not reproduced), 2 on bad input or a failed figure, 130 when interrupted (also
     when the interrupt came inside a library that swallowed it). As the program
-    (``argv`` ``None``), a signal after the command ends the process at once with 130; one
-    that lands while the interpreter finalises (its signal handling already gone) meets the
-    signal's default action (SIGTERM: killed, shell status 143).
+    (``argv`` ``None``), a signal after the command ends the process at once with 130, and
+    one that lands once the interpreter has run its exit handlers is ignored: the process
+    exits with its status.
     """
     interrupts = _Interrupts()
     in_main = threading.current_thread() is threading.main_thread()
@@ -140,6 +156,7 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         if in_main:  # the program itself: a signal from here on ends it at once, quietly
             interrupts.restore(then=_exit_interrupted if argv is None else None)
+            _PROGRAM["ended"] = argv is None
     return status
 
 

@@ -99,10 +99,25 @@ COMMANDS = {
 }
 
 
+def _wait_for_handler(pid: int, sig=signal.SIGTERM, timeout: float = 30.0) -> None:
+    """Wait until ``pid`` catches ``sig`` (``SigCgt`` in /proc): before, while the
+    interpreter itself starts, a signal meets its default action (ilc.cli.main)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            status = open(f"/proc/{pid}/status").read()
+        except FileNotFoundError:
+            return  # already gone
+        caught = int(status.split("SigCgt:")[1].split()[0], 16)
+        if caught >> (sig - 1) & 1:
+            return
+        time.sleep(0.005)
+
+
 @pytest.mark.parametrize("name", sorted(COMMANDS))
 def test_sigterm_at_a_random_moment_ends_130_without_a_traceback(name, tmp_path):
     rng = random.Random(f"issue23-{name}")
-    delay, burst = rng.uniform(0.2, 2.5), rng.choice([1, 2])
+    delay, burst = rng.uniform(0.0, 2.5), rng.choice([1, 2])
     proc = subprocess.Popen(
         [sys.executable, "-m", "ilc", *COMMANDS[name]],
         cwd=ROOT,
@@ -111,6 +126,7 @@ def test_sigterm_at_a_random_moment_ends_130_without_a_traceback(name, tmp_path)
         text=True,
     )
     try:
+        _wait_for_handler(proc.pid)
         time.sleep(delay)
         for _ in range(burst):  # sometimes a second one, as during the clean-up
             proc.send_signal(signal.SIGTERM)
@@ -120,11 +136,8 @@ def test_sigterm_at_a_random_moment_ends_130_without_a_traceback(name, tmp_path)
         proc.kill()
     assert "Traceback" not in err and "Exception ignored" not in err, err
     if proc.returncode != 0:  # 0: it had finished before the signal
-        assert err.strip().splitlines()[-1].endswith("interrupted"), err
-        # A second signal that lands while the interpreter finalises (after the run ended as
-        # interrupted) meets the default action, as documented in ilc.cli.main.
-        late = burst == 2 and proc.returncode == -signal.SIGTERM
-        assert proc.returncode == 130 or late, (delay, burst, err)
+        assert "interrupted" in (err.strip().splitlines() or [""])[-1], (proc.returncode, err)
+        assert proc.returncode == 130, (delay, burst, err)
 
 
 def test_sigterm_while_the_interpreter_starts_the_command_ends_130(tmp_path):
@@ -136,7 +149,7 @@ def test_sigterm_while_the_interpreter_starts_the_command_ends_130(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
     )
-    time.sleep(0.6)
+    _wait_for_handler(proc.pid)  # at once: the commands' imports are still running
     proc.send_signal(signal.SIGTERM)
     err = proc.communicate(timeout=60)[1]
-    assert proc.returncode in (130, 0) and "Traceback" not in err, err
+    assert proc.returncode == 130 and "Traceback" not in err, err
