@@ -35,6 +35,8 @@ import warnings
 from collections.abc import Iterable
 from pathlib import Path
 
+from generated._process import run_group
+
 HERE = Path(__file__).resolve().parent
 SUPPORT_C = HERE / "_support.c"
 #: Every support source compiled with each model (the build key covers them all).
@@ -123,7 +125,7 @@ def _require_compiler() -> list[str]:
 @functools.cache
 def _compiler_identity(cc: tuple[str, ...]) -> str:
     try:
-        out = subprocess.run([*cc, "--version"], capture_output=True, text=True, timeout=60)
+        out = run_group([*cc, "--version"], 60)
     except (OSError, subprocess.SubprocessError) as exc:
         raise CompilerMissing(f"C compiler {' '.join(cc)!r} does not run: {exc}") from exc
     return out.stdout.strip() or out.stderr.strip()
@@ -304,7 +306,7 @@ def _compile(c_source: Path, lib: Path, key: str, cc: list[str]) -> None:
     ]
     try:
         try:
-            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=COMPILE_TIMEOUT_S)
+            proc = run_group(cmd, COMPILE_TIMEOUT_S)
         except subprocess.TimeoutExpired as exc:
             raise BuildError(
                 f"compiling {c_source.name} timed out after {COMPILE_TIMEOUT_S} s"
