@@ -192,12 +192,14 @@ def _run(args: argparse.Namespace) -> int:
     """The command's handler, its errors mapped to one line and an exit status."""
     from ilc.cli.argtypes import resolve_walker_slope
     from ilc.cli.output import quiet_broken_pipe
+    from ilc.core.resources import limit_named
     from ilc.errors import InputError
 
     try:
         if getattr(args, "walker_slope", False):
             resolve_walker_slope(args)
-        status = args.func(args)
+        with limit_named("--max-memory"):  # every memory refusal names the flag
+            status = args.func(args)
         sys.stdout.flush()  # inside the try: a closed pipe is handled here, not at exit
         return status
     except InputError as exc:

@@ -152,7 +152,6 @@ def run(args: argparse.Namespace) -> int:
     import generated
     from ilc.cli.walk_learn_spec import walk_learn_spec
     from ilc.core import paths
-    from ilc.core.resources import limit_named
     from ilc.walker.run import Interrupted, run_spec
 
     model = generated.get(args.model)
@@ -163,16 +162,15 @@ def run(args: argparse.Namespace) -> int:
         paths.output_file(args.checkpoint, "--checkpoint")
     gif = animation_path(args)
     try:
-        with limit_named("--max-memory"):  # memory refusals name the flag
-            result = run_spec(
-                model,
-                spec,
-                checkpoint=args.checkpoint,
-                progress=True,
-                keep_run=figures_dir is not None or gif is not None,
-                max_memory=args.max_memory,
-                log=lambda text: print(f"ilc walk-learn: {text}", file=sys.stderr),
-            )
+        result = run_spec(
+            model,
+            spec,
+            checkpoint=args.checkpoint,
+            progress=True,
+            keep_run=figures_dir is not None or gif is not None,
+            max_memory=args.max_memory,
+            log=lambda text: print(f"ilc walk-learn: {text}", file=sys.stderr),
+        )
     except Interrupted as exc:
         print(f"ilc walk-learn: {exc}", file=sys.stderr)
         return 130
