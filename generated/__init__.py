@@ -26,10 +26,42 @@ MANIFEST_PATH = HERE / "manifest.json"
 _models: dict = {}
 
 
+MANIFEST_FORMAT = 1  # symbolic/codegen.py writes it
+
+
 def manifest() -> dict:
-    """The parsed ``manifest.json``: ``{"format", "default_model", "models": {name: entry}}``."""
-    with open(MANIFEST_PATH) as fh:
-        return json.load(fh)
+    """The parsed ``manifest.json``: ``{"format", "default_model", "models": {name: entry}}``.
+
+    Raises
+    ------
+    InputError
+        One line naming the file, if it cannot be read or is not a manifest of this format
+        (a damaged installation: reinstall, or ``make regenerate`` in a checkout).
+    """
+    try:
+        data = json.loads(MANIFEST_PATH.read_bytes().decode("utf-8"))
+    except OSError as exc:
+        raise _damaged(f"cannot be read ({exc.strerror or exc})") from None
+    except (UnicodeDecodeError, ValueError) as exc:  # JSONDecodeError is a ValueError
+        raise _damaged(f"is not JSON ({exc})") from None
+    if not isinstance(data, dict) or data.get("format") != MANIFEST_FORMAT:
+        found = data.get("format") if isinstance(data, dict) else type(data).__name__
+        raise _damaged(f"is not a manifest of format {MANIFEST_FORMAT} (found {found!r})")
+    models = data.get("models")
+    if (
+        not isinstance(models, dict)
+        or not models
+        or not all(isinstance(v, dict) for v in models.values())
+    ):
+        raise _damaged("has no table of models")
+    return data
+
+
+def _damaged(why: str) -> InputError:
+    return InputError(
+        f"the generated models' manifest {MANIFEST_PATH} {why}; reinstall the package, "
+        f"or run `make regenerate` in a checkout"
+    )
 
 
 MODEL_NAMES = tuple(manifest()["models"])
@@ -46,7 +78,14 @@ def get(name: str) -> Model:
         entries = manifest()["models"]
         if name not in entries:
             raise InputError(f"unknown model {name!r}; generated models: {', '.join(entries)}")
-        _models[name] = Model(name, entries[name], HERE)
+        try:
+            _models[name] = Model(name, entries[name], HERE)
+        except InputError:
+            raise
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+            raise _damaged(
+                f"has a damaged entry for {name!r} ({type(exc).__name__}: {exc})"
+            ) from None
     return _models[name]
 
 

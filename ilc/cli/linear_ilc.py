@@ -15,7 +15,8 @@ command prints.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import contextlib
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -47,6 +48,8 @@ class ILCProblem:
         ``x*`` of shape (M + 1, n) and ``u*`` of shape (M, p).
     cyclic : bool
         Errors carry over between trials (eq. 5.34) instead of a reset.
+    gain_flags : str
+        The gain flags as given (``"--kp 0.5 --kd 2"``), for the messages.
     """
 
     plant: LTIPlant
@@ -54,6 +57,7 @@ class ILCProblem:
     samples: int
     reference: Reference
     cyclic: bool
+    gain_flags: str = ""
 
 
 def keep_every(trials: int) -> int:
@@ -111,7 +115,12 @@ def ilc_problem(
             )
     rule = laws.make_law(law, kp=kp, kd=kd, **law_options)
     reference = plant_reference(entry.reference, lti, samples)
-    return ILCProblem(lti, rule, samples, reference, cyclic)
+    flags = " ".join(
+        f"{o.flag} {','.join(f'{v:g}' for v in gains[o.name])}"
+        for o in law_registry.GAIN_OPTIONS
+        if gains.get(o.name) is not None
+    )
+    return ILCProblem(lti, rule, samples, reference, cyclic, flags)
 
 
 @dataclass
@@ -165,12 +174,32 @@ def analyse_job(
     ``log`` reports the stages of a large analysis; ``progress(done, total)`` the powers of
     the transient growth.
     """
+    log = log or (lambda text: None)
+    cyclic = "cyclic" if problem.cyclic else "reset"
+    log(f"building the {cyclic} operator for M = {problem.samples}")
+    with _gains_named(problem):
+        return _analysed(problem, max_power, log, progress)
+
+
+@contextlib.contextmanager
+def _gains_named(problem: ILCProblem) -> Iterator[None]:
+    """An operator that is not finite is refused naming the gain flags that made it."""
+    from ilc.learn.analysis import OperatorNotFinite
+
+    try:
+        yield
+    except OperatorNotFinite as exc:
+        if not problem.gain_flags:
+            raise
+        raise InputError(f"{exc} ({problem.gain_flags})") from None
+
+
+def _analysed(problem, max_power, log, progress) -> AnalysisJobResult:
+    """:func:`analyse_job`'s work."""
     from ilc.learn import analysis
     from ilc.learn.operators import input_error_operator, theorem_5_1_eigenvector
 
     plant, samples, cyclic = problem.plant, problem.samples, problem.cyclic
-    log = log or (lambda text: None)
-    log(f"building the {'cyclic' if cyclic else 'reset'} operator for M = {samples}")
     t = input_error_operator(plant, problem.law, samples, cyclic=cyclic)
     slow = " (the longest stage: minutes at this size)" if t.shape[0] >= 2000 else ""
     log(f"eigen-decomposition of a {t.shape[0]} x {t.shape[1]} operator{slow}")

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ilc.core.paths import replace_atomic
+from ilc.core.resources import check_file_budget
 from ilc.errors import InputError, OutputPathError
 from ilc.gait.targets import GaitTargets
 from ilc.sim.inputs import PiecewiseConstant
@@ -179,6 +180,7 @@ class GaitResult:
             For a file that is not a saved gait, or one of another model or parameters.
         """
         path = Path(path)
+        check_file_budget(path, f"the gait file {path}")  # sized before it is read
         try:
             data = json.loads(path.read_text())
         except (OSError, ValueError) as exc:
@@ -210,7 +212,7 @@ class GaitResult:
                 float(data["solve_time_s"]),
                 int(data.get("intervals", 0)),
             )
-        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        except (KeyError, TypeError, ValueError, AttributeError, OverflowError) as exc:
             raise InputError(f"{path}: malformed gait file ({exc})") from None
         out._validate(path)
         if model is not None:

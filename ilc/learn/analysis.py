@@ -33,11 +33,15 @@ from ilc.errors import InputError
 MAX_OPERATOR_ENTRY = 1e150
 
 
+class OperatorNotFinite(InputError):
+    """The error operator is not finite, or too large for its products: the gains are."""
+
+
 def check_finite_operator(t: np.ndarray) -> None:
     """Refuse an operator that is not finite, or so large that its products overflow."""
     largest = float(np.max(np.abs(t))) if t.size else 0.0
     if not math.isfinite(largest) or largest > MAX_OPERATOR_ENTRY:
-        raise InputError(
+        raise OperatorNotFinite(
             f"the error operator is not finite (largest entry {largest:.3g}); "
             "are the gains too large?"
         )

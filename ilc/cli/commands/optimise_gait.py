@@ -98,7 +98,7 @@ def add_arguments(sub) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """``ilc optimise-gait``: targets, cost and intervals from the arguments; see above."""
     from ilc.cli.walkers import walker
-    from ilc.gait import GaitOptions, GaitTargets, optimise_gait
+    from ilc.gait import GaitOptions, GaitTargets
     from ilc.gait.result import check_overwritable
 
     out_file = (
@@ -110,9 +110,7 @@ def run(args: argparse.Namespace) -> int:
     robot.param_vector(**params)
     targets = GaitTargets(period=args.period, step_length=args.step_length, speed=args.speed)
     options = GaitOptions(intervals=args.intervals, cost=args.cost)
-    result = optimise_gait(
-        robot, params, targets, options, max_memory=args.max_memory, progress=sys.stderr
-    )
+    result = _optimised(robot, params, targets, options, args.max_memory)
     out = result.to_json()
     if out_file is not None:
         result.save(out_file)
@@ -138,6 +136,28 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     return 0 if result.converged and result.replays else 1
+
+
+def _optimised(robot, params: dict, targets, options, max_memory) -> GaitResult:
+    """:func:`~ilc.gait.optimise_gait` with its progress on stderr; a solve that finds no
+    gait, or whose dynamics turn singular, ends in one line naming the ``--param`` values
+    set (the usual cause when the defaults solve)."""
+    import numpy as np
+
+    from ilc.errors import InputError
+    from ilc.gait import optimise_gait
+    from ilc.gait.optimise import GaitInfeasible
+    from ilc.sim.poincare import NoGaitError
+
+    try:
+        return optimise_gait(
+            robot, params, targets, options, max_memory=max_memory, progress=sys.stderr
+        )
+    except (GaitInfeasible, NoGaitError, np.linalg.LinAlgError) as exc:
+        if not params:
+            raise InputError(str(exc)) from None
+        given = " ".join(f"{k}={v:g}" for k, v in sorted(params.items()))
+        raise InputError(f"{exc}, at --param {given}: try values nearer the defaults") from None
 
 
 def _print_gait(name: str, result: GaitResult, out_file: Path | None) -> None:
