@@ -35,13 +35,14 @@ from typing import Any
 import numpy as np
 
 from ilc.errors import InputError
+from ilc.sweep.dask_cluster import WORKER_WAIT_S
 
 EXECUTORS = ("local", "dask")
 STATUSES = ("ok", "fell", "diverged", "error")
 RESERVED = ("point", "status", "error", "wall_time_s")  # columns no point or result may name
 IN_FLIGHT_PER_WORKER = 2
-CONNECT_TIMEOUT_S = 30
-WORKER_WAIT_S = 120
+MAX_WORKERS_PER_CORE = 4
+WORKER_BYTES = 256 * 1024**2  # a worker process: the interpreter, numpy, a model, its run
 ORPHAN_POLL_S = 1.0
 DIED = "WorkerDied: the worker process died running this point (crash or out of memory?)"
 
@@ -132,20 +133,54 @@ def _worker_setup(parent: int) -> None:
     threading.Thread(target=_orphan_watch, args=(parent,), daemon=True).start()
 
 
+def check_workers(
+    workers: Any, name: str = "workers", max_bytes: int | None = None, limit_name: str = ""
+) -> int:
+    """``workers`` as a count of worker processes this machine can run.
+
+    The limit is ``MAX_WORKERS_PER_CORE * os.cpu_count()``: a point is computation, so
+    processes beyond the cores only share them; a few times more is allowed (points that wait,
+    a container whose CPU count under-reports), more is a typo. Each process is estimated at
+    :data:`WORKER_BYTES` and all of them must fit the memory budget
+    (:func:`ilc.core.resources.check_budget`, ``max_bytes``, raised with ``limit_name``).
+
+    Raises
+    ------
+    InputError
+        Naming ``name``: not a positive integer, too many for the cores, or for the memory.
+    """
+    from ilc.core.resources import check_budget
+
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise InputError(f"{name} must be a positive integer, got {workers!r}")
+    cores = os.cpu_count() or 1
+    if workers > MAX_WORKERS_PER_CORE * cores:
+        raise InputError(
+            f"{name} {workers} is more than {MAX_WORKERS_PER_CORE} per core on this machine "
+            f"({cores} cores, at most {MAX_WORKERS_PER_CORE * cores})"
+        )
+    check_budget(
+        int(workers) * WORKER_BYTES,
+        f"{name} {workers} (about {WORKER_BYTES // 1024**2} MiB per worker process)",
+        max_bytes,
+        limit_name=limit_name or "max_memory",
+    )
+    return int(workers)
+
+
 def check_executor(
     executor: str, workers: int | None, scheduler: str | None
 ) -> tuple[str, int | None]:
     """Validate the execution choices; returns the executor and the worker count (``None``
     for a cluster joined through its scheduler). Raises :class:`InputError`."""
+    from ilc.sweep.dask_cluster import check_address
+
     if executor not in EXECUTORS:
         raise InputError(f"executor must be one of {', '.join(EXECUTORS)}, got {executor!r}")
     if scheduler is not None:
         if executor != "dask":
             raise InputError("a scheduler address needs executor 'dask'")
-        if not isinstance(scheduler, str) or "://" not in scheduler:
-            raise InputError(
-                f"scheduler must be an address like tcp://HOST:PORT, got {scheduler!r}"
-            )
+        check_address(scheduler)
         if workers is not None:
             raise InputError(
                 "workers applies to local processes and a LocalCluster, not to a "
@@ -154,9 +189,7 @@ def check_executor(
         return executor, None
     if workers is None:
         return executor, os.cpu_count() or 1
-    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-        raise InputError(f"workers must be a positive integer, got {workers!r}")
-    return executor, int(workers)
+    return executor, check_workers(workers)
 
 
 def function_blob(fn: Callable) -> bytes:
@@ -185,6 +218,8 @@ def run_points(
     scheduler: str | None = None,
     done=(),
     started: Callable[[int], None] | None = None,
+    worker_wait: float = WORKER_WAIT_S,
+    notify: Callable[[str], None] | None = None,
 ) -> Iterator[Outcome]:
     """Run ``fn(settings, point)`` for the points not in ``done``, in parallel.
 
@@ -206,6 +241,11 @@ def run_points(
         Indices not to run.
     started : callable, optional
         ``started(slots)`` once the workers are up, with the number of points they run at once.
+    worker_wait : float
+        ``dask``: seconds a cluster may have no worker before the run ends with
+        :class:`ilc.sweep.dask_cluster.ClusterLost` (``math.inf``: wait for ever).
+    notify : callable, optional
+        ``dask``: ``notify(text)`` when the cluster loses or regains all its workers.
 
     Yields
     ------
@@ -218,6 +258,8 @@ def run_points(
     ------
     InputError
         For bad choices, an unreachable scheduler, or a function the workers cannot load.
+    ClusterLost
+        ``dask``: the scheduler went away, or no worker came for ``worker_wait`` seconds.
     """
     executor, workers = check_executor(executor, workers, scheduler)
     done = set(done)
@@ -229,7 +271,9 @@ def run_points(
     if executor == "local":
         yield from _local(fn, blob, settings, points, todo, workers, started)
     else:
-        yield from _dask(fn, blob, settings, points, todo, workers, scheduler, started)
+        yield from _dask(
+            fn, blob, settings, points, todo, workers, scheduler, started, worker_wait, notify
+        )
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:
@@ -322,68 +366,37 @@ def _local_pool(fn, blob, settings, points, todo, workers, started) -> Iterator[
         _stop(pool, running, clean)
 
 
-def _connect(distributed, scheduler: str):
-    try:
-        client = distributed.Client(scheduler, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
-    except (OSError, TimeoutError, ValueError) as exc:
-        why = error_text(exc)
-        raise InputError(f"cannot reach the dask scheduler at {scheduler}: {why}") from None
-    try:
-        client.wait_for_workers(1, timeout=WORKER_WAIT_S)
-    except (TimeoutError, OSError) as exc:
-        client.close()
-        raise InputError(
-            f"no dask worker joined the scheduler at {scheduler} within {WORKER_WAIT_S} s"
-        ) from exc
-    return client
-
-
-def _dask(fn, blob, settings, points, todo, workers, scheduler, started) -> Iterator[Outcome]:
+def _dask(fn, blob, settings, points, todo, workers, scheduler, started, worker_wait, notify):
     import distributed  # a second to import: only for dask sweeps
 
+    from ilc.sweep import dask_cluster as dc
+
     cluster = client = None
-    running: dict[str, tuple[Any, int]] = {}  # future key -> (future, point)
     try:
         if scheduler is None:
             cluster = distributed.LocalCluster(
                 n_workers=workers, threads_per_worker=1, processes=True
             )
             client = distributed.Client(cluster, set_as_default=False)
+            scheduler = cluster.scheduler_address
         else:
-            client = _connect(distributed, scheduler)
+            client = dc.connect(distributed, scheduler, worker_wait)
         _check_loads(client.submit(_load, blob, pure=False).result(), fn)
-        slots, checked = _slots(client), time.monotonic()
+        watch = dc.WorkerWatch(client, scheduler, worker_wait, notify)
         if started:
-            started(slots)
-        queue = distributed.as_completed(loop=client.loop)
+            started(watch.slots)
 
-        def refill():
-            while todo and len(running) < IN_FLIGHT_PER_WORKER * slots:
-                i = todo.popleft()
-                future = client.submit(call_point, fn, settings, points[i], pure=False)
-                running[future.key] = (future, i)
-                queue.add(future)
+        def submit(i):
+            return client.submit(call_point, fn, settings, points[i], pure=False)
 
-        refill()
-        for future in queue:
-            _, i = running.pop(future.key)
-            try:
-                outcome = _outcome(i, *future.result())
-            except distributed.KilledWorker:
-                outcome = (i, DIED, math.nan)
-            yield outcome
-            if time.monotonic() - checked > 5.0:  # a cluster may grow or shrink
-                slots, checked = _slots(client), time.monotonic()
-            refill()
+        def outcome(future, i):
+            return dc.result_of(future, i, distributed.KilledWorker, scheduler, DIED)
+
+        yield from dc.collect(client, submit, todo, watch, outcome, IN_FLIGHT_PER_WORKER)
     finally:
         if client is not None:
-            if running:
-                client.cancel([f for f, _ in running.values()])
-            client.close()
+            with contextlib.suppress(Exception):
+                client.close(timeout=dc.CLOSE_TIMEOUT_S)
         if cluster is not None:
-            cluster.close()
-
-
-def _slots(client) -> int:
-    """The points a cluster runs at once: its worker threads (at least one)."""
-    return max(1, sum(client.nthreads().values()))
+            with contextlib.suppress(Exception):
+                cluster.close()

@@ -10,13 +10,78 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
 from ilc.errors import InputError
 
 MAX_POINTS = 1_000_000  # a sweep is one row per point, held in memory: refuse typos like 1:2:1e9
+
+
+def check_count(count: int, what: str) -> int:
+    """``count`` points, or :class:`InputError` naming ``what`` if more than ``MAX_POINTS``.
+
+    Counts are Python integers, so ``10**12 ** 3`` is compared, never allocated.
+    """
+    if count > MAX_POINTS:
+        raise InputError(
+            f"{what} make {count} points, more than the limit of {MAX_POINTS}; sweep fewer values"
+        )
+    return int(count)
+
+
+class LazyPoints(Sequence):
+    """Points made one at a time from their index: a sweep of a million points holds none.
+
+    Parameters
+    ----------
+    count : int
+        The number of points.
+    make : callable
+        ``make(i) -> dict``, the point of index ``i`` in ``0 .. count - 1``.
+    """
+
+    def __init__(self, count: int, make: Callable[[int], dict[str, float]]):
+        self._count, self._make = int(count), make
+
+    def __len__(self) -> int:
+        return self._count
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(self._count))]
+        i = int(index) + (self._count if int(index) < 0 else 0)
+        if not 0 <= i < self._count:
+            raise IndexError(f"point {index} is out of range (0 to {self._count - 1})")
+        return self._make(i)
+
+    def __iter__(self):
+        return (self._make(i) for i in range(self._count))
+
+
+def lazy_grid(axes: Mapping[str, Sequence[float]], what: str = "the axes") -> LazyPoints:
+    """:func:`grid_points` made on demand: the same points in the same order, none built.
+
+    ``what`` names the flags in the error for too many points.
+    """
+    if not axes:
+        raise InputError("a grid needs at least one axis")
+    names = list(axes)
+    values = [[float(v) for v in axes[name]] for name in names]
+    for name, axis in zip(names, values, strict=True):
+        if not axis:
+            raise InputError(f"{name}: the axis has no values")
+    count = check_count(math.prod(len(v) for v in values), what)
+
+    def make(i: int) -> dict[str, float]:
+        point = {}
+        for name, axis in zip(reversed(names), reversed(values), strict=True):
+            i, j = divmod(i, len(axis))
+            point[name] = axis[j]
+        return {name: point[name] for name in names}
+
+    return LazyPoints(count, make)
 
 
 def _number(text: str, name: str, what: str) -> float:
@@ -186,6 +251,22 @@ def monte_carlo_points(
     list of dict
         ``{name: value}`` per point, in the variations' order.
     """
+    names, draws = _draws(variations, n, seed)
+    return [dict(zip(names, (float(v) for v in row), strict=True)) for row in draws]
+
+
+def lazy_monte_carlo(
+    variations: Sequence[tuple[str, float, float]], n: int, seed: int
+) -> LazyPoints:
+    """:func:`monte_carlo_points` made on demand from one ``(n, k)`` array of draws."""
+    names, draws = _draws(variations, n, seed)
+    return LazyPoints(
+        len(draws), lambda i: dict(zip(names, (float(v) for v in draws[i]), strict=True))
+    )
+
+
+def _draws(variations, n, seed) -> tuple[list[str], np.ndarray]:
+    """The names and the ``(n, k)`` uniform draws of :func:`monte_carlo_points`."""
     if not variations:
         raise InputError("a Monte Carlo study needs at least one varied parameter")
     names = [v[0] for v in variations]
@@ -200,4 +281,4 @@ def monte_carlo_points(
     if not (np.isfinite(low).all() and np.isfinite(high).all()) or (low > high).any():
         raise InputError("every variation needs finite bounds with low <= high")
     draws = np.random.default_rng(int(seed)).uniform(low, high, size=(int(n), len(names)))
-    return [dict(zip(names, (float(v) for v in row), strict=True)) for row in draws]
+    return names, draws

@@ -21,11 +21,22 @@ import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from ilc.core.resources import check_budget
 from ilc.errors import InputError
-from ilc.sweep.executors import RESERVED, STATUSES, check_executor, function_blob, run_points
+from ilc.sweep.dask_cluster import ClusterLost
+from ilc.sweep.executors import (
+    RESERVED,
+    STATUSES,
+    WORKER_BYTES,
+    WORKER_WAIT_S,
+    check_executor,
+    function_blob,
+    run_points,
+)
 from ilc.sweep.store import SweepStore, canonical
 
 Progress = Callable[[int, int, int, float], None]
+ROW_BYTES = 4096  # a finished row in memory: its dict, the Parquet rewrite's copy, its journal line
 
 
 @dataclasses.dataclass
@@ -50,13 +61,17 @@ class SweepResult:
         return dataclasses.asdict(self)
 
 
-def check_points(points: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
-    """The points as a list of dicts with the same coordinate names, each a finite number,
-    none named like a column of the sweep (``point``, ``status``, ``error``, ``wall_time_s``)."""
-    points = list(points)
-    if not points:
+def check_points(points: Sequence[dict[str, Any]]) -> Sequence[dict[str, Any]]:
+    """The points, checked one at a time: dicts with the same coordinate names, each a finite
+    number, none named like a column of the sweep (``point``, ``status``, ``error``,
+    ``wall_time_s``). A sequence (such as :class:`ilc.sweep.grid.LazyPoints`) is returned as
+    it is, never copied; anything else is made a list."""
+    if not isinstance(points, Sequence):
+        points = list(points)
+    if len(points) == 0:
         raise InputError("a sweep needs at least one point")
-    names = list(points[0]) if isinstance(points[0], dict) else []
+    first = points[0]
+    names = list(first) if isinstance(first, dict) else []
     clash = [n for n in names if n in RESERVED]
     if clash:
         raise InputError(f"a coordinate may not be named {clash[0]!r}: it is a column of the sweep")
@@ -71,7 +86,18 @@ def check_points(points: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     return points
 
 
-def sweep_settings(kind: str, settings: dict[str, Any], points: list[dict]) -> dict[str, Any]:
+def points_digest(points: Sequence[dict]) -> str:
+    """SHA-256 of the points as one compact JSON list, hashed a point at a time (the digest
+    of ``json.dumps(list(points), separators=(",", ":"))``, without building that text)."""
+    digest = hashlib.sha256(b"[")
+    for index, point in enumerate(points):
+        text = json.dumps(point, allow_nan=False, separators=(",", ":"))
+        digest.update((b"," if index else b"") + text.encode())
+    digest.update(b"]")
+    return digest.hexdigest()
+
+
+def sweep_settings(kind: str, settings: dict[str, Any], points: Sequence[dict]) -> dict[str, Any]:
     """The stored identity of a sweep: ``kind``, the settings, the number of points and a
     SHA-256 of them (so a file of other points is refused even if the settings agree)."""
     if not isinstance(kind, str) or not kind:
@@ -84,8 +110,7 @@ def sweep_settings(kind: str, settings: dict[str, Any], points: list[dict]) -> d
         raise InputError(
             f"sweep settings may not hold the key {taken[0]!r}: it is set by the sweep"
         )
-    text = json.dumps(points, allow_nan=False, separators=(",", ":"))
-    digest = hashlib.sha256(text.encode()).hexdigest()
+    digest = points_digest(points)
     return canonical({**settings, "kind": kind, "points": len(points), "points_sha256": digest})
 
 
@@ -106,6 +131,9 @@ def run_sweep(
     scheduler: str | None = None,
     progress: Progress | None = None,
     flush_every: float = 5.0,
+    max_memory: int | None = None,
+    worker_wait: float = WORKER_WAIT_S,
+    notify: Callable[[str], None] | None = None,
 ) -> SweepResult:
     """Run a sweep (or finish one killed or interrupted), streaming its rows to ``out``.
 
@@ -130,6 +158,12 @@ def run_sweep(
         points, and this run's points per second.
     flush_every : float
         Seconds between rewrites of ``out``.
+    max_memory : int, optional
+        Bytes the sweep may hold (default :func:`ilc.core.resources.default_budget`): its rows
+        (:func:`check_memory`) and its worker processes.
+    worker_wait, notify
+        ``dask``: how long a cluster may have no worker, and where to say it has none
+        (:func:`ilc.sweep.executors.run_points`).
 
     Returns
     -------
@@ -138,7 +172,11 @@ def run_sweep(
     Raises
     ------
     InputError
-        Before any work, for bad arguments, a bad output path or another sweep's file.
+        Before any work, for bad arguments, a bad output path, another sweep's file, a
+        damaged journal or file (naming its line or row), or a sweep over the memory budget.
+    ClusterLost
+        ``dask``: the cluster stopped running points; the message says where the finished
+        rows are kept and that the same call resumes.
     KeyboardInterrupt
         Re-raised after the workers are stopped and ``out`` holds every finished row; the
         journal stays, and the same call resumes the sweep.
@@ -146,6 +184,7 @@ def run_sweep(
     start = time.monotonic()
     executor, workers = check_executor(executor, workers, scheduler)
     points = check_points(points)
+    check_memory(len(points), workers or 0, max_memory)
     function_blob(fn)
     store = SweepStore.open(out, sweep_settings(kind, settings, points), flush_every)
     total, skipped = len(points), len(store)
@@ -155,8 +194,9 @@ def run_sweep(
         if progress:
             progress(skipped, failed, total, 0.0)
         outcomes = run_points(
-            fn, settings, points, executor, workers, scheduler, store.done, slots.append
-        )
+            fn, settings, points, executor, workers, scheduler, store.done, slots.append,
+            worker_wait, notify,
+        )  # fmt: skip
         with contextlib.closing(outcomes):  # stops the workers however the loop ends
             for i, outcome, wall in outcomes:
                 row = _row(i, points[i], outcome, wall)
@@ -165,12 +205,33 @@ def run_sweep(
                 if progress:
                     rate = (len(store) - skipped) / (time.monotonic() - start)
                     progress(len(store), failed, total, rate)
+    except ClusterLost as exc:
+        with contextlib.suppress(Exception):  # the journal keeps the rows if this fails
+            store.close(complete=False)
+        raise ClusterLost(
+            f"{exc}; the {len(store)} finished rows are kept in {store.journal}: "
+            "run the same command again to resume"
+        ) from None
     except BaseException:
         with contextlib.suppress(Exception):  # the journal keeps the rows if this fails
             store.close(complete=False)
         raise
     store.close(complete=len(store) == total)
     return _summary(kind, store, total, skipped, start, executor, slots[0] if slots else workers)
+
+
+def check_memory(
+    points: int, workers: int, max_bytes: int | None = None, what: str = "a sweep of", **names
+) -> None:
+    """Refuse a sweep whose rows and worker processes would not fit in memory.
+
+    A sweep holds every finished row (about :data:`ROW_BYTES` each, with the Parquet rewrite's
+    copy and the journal read on resume), and each worker process about
+    :data:`ilc.sweep.executors.WORKER_BYTES`. ``names`` may give ``limit_name`` (the flag
+    that raises the budget) for the message.
+    """
+    need = points * ROW_BYTES + workers * WORKER_BYTES
+    check_budget(need, f"{what} {points} points with {workers} workers", max_bytes, **names)
 
 
 def _summary(kind, store, total: int, skipped: int, start: float, executor, workers):

@@ -41,16 +41,22 @@ def uncertainty_settings(
     guess=None,
     continuation_steps: int | None = None,
     rtol: float | None = None,
+    params: dict | None = None,
 ) -> dict:
     """The JSON settings of a study; ``steps = 0`` studies the passive gait alone.
 
     ``guess`` is the nominal passive gait's start for Newton (default the model's declared
     initial state); ``rtol`` integrates the learning trials with error control. Learning is
-    the walker's declared run with the eq. 6.4 law.
+    the walker's declared run with the eq. 6.4 law. ``params`` (not ``slope``: that is
+    ``slope_deg``) set the model's parameters for the nominal gait, the learning's design and
+    every point; a point's varied parameters override them.
     """
     import generated
 
     robot = generated.get(model)
+    params = {k: float(v) for k, v in (params or {}).items()}
+    if "slope" in params:
+        raise InputError("give the study's slope as slope_deg, not as the parameter slope")
     if guess is None:
         guess = robot.default_state
     if len(guess) != robot.n_x:
@@ -58,16 +64,30 @@ def uncertainty_settings(
     learning = None
     if steps:
         choices = WalkLearnSpec.defaults_for(robot, law="pdm", rtol=rtol)
-        learning = walk_settings(model, steps, choices, continuation_steps=continuation_steps)
+        learning = walk_settings(
+            model, steps, choices, params, continuation_steps=continuation_steps
+        )
     settings = {
         "model": model,
         "slope_deg": float(slope_deg),
         "seed": int(seed),
         "guess": [float(v) for v in guess],
         "learning": learning,
+        "params": params,
     }
     settings["nominal_gait"] = _nominal_gait(json.dumps(settings, sort_keys=True))
     return settings
+
+
+def learning_start_slope(settings: dict, robot: WalkerModel) -> float | None:
+    """The slope (degrees) the study's learning starts from and flattens to 0 (the walker's
+    declared continuation), or ``None`` without learning or continuation: with one, the
+    learning's slope is the continuation's, whatever a point's ``slope``."""
+    learning = settings.get("learning")
+    if not learning or not learning["continuation_steps"]:
+        return None
+    start = spec_from_choices(learning["choices"]).start_slope(robot)
+    return float(start) if start else None
 
 
 @functools.lru_cache(maxsize=4)
@@ -77,9 +97,9 @@ def _nominal_gait(key: str):
 
     settings = json.loads(key)
     robot = generated.get(settings["model"])
-    slope = {"slope": math.radians(settings["slope_deg"])}
+    params = dict(settings.get("params") or {}, slope=math.radians(settings["slope_deg"]))
     try:
-        return fixed_point(robot, np.array(settings["guess"]), params=slope).state.tolist()
+        return fixed_point(robot, np.array(settings["guess"]), params=params).state.tolist()
     except (NoGaitError, WalkerFell):
         return None
 
@@ -115,8 +135,10 @@ def uncertainty_point(settings: dict, point: dict) -> dict:
 
 
 def _passive(robot: WalkerModel, settings: dict, varied: dict) -> dict:
-    """The perturbed robot's passive gait on the study's slope (``nan`` without one)."""
-    params = dict(varied, slope=math.radians(settings["slope_deg"]))
+    """The perturbed robot's passive gait on the study's slope, or on the point's own
+    ``slope`` (rad) if it varies it (``nan`` without a gait)."""
+    slope = {"slope": math.radians(settings["slope_deg"])}
+    params = {**(settings.get("params") or {}), **slope, **varied}
     start = settings["nominal_gait"] or settings["guess"]
     try:
         gait = fixed_point(robot, np.array(start), params=params)
@@ -142,9 +164,9 @@ def _learning(
     """Nominal learning on the perturbed robot (the model's reference and law)."""
     setup = _prepared(json.dumps(learning, sort_keys=True))
     choices = spec_from_choices(learning["choices"])
-    start = choices.start_slope(robot)
+    start = learning_start_slope(settings, robot)
     schedule = None
-    if start and learning["continuation_steps"]:
+    if start is not None:
         schedule = slope_continuation(math.radians(start), learning["continuation_steps"])
     terrain = RoughGround(float(roughness), settings["seed"]) if roughness else None
     run = pd_ilc(

@@ -17,7 +17,7 @@ import pytest
 import sweep_points
 
 from ilc.errors import InputError, OutputPathError
-from ilc.sweep import executors, grid_points, read_sweep, run_sweep
+from ilc.sweep import dask_cluster, executors, grid_points, read_sweep, run_sweep
 from ilc.sweep.store import journal_path
 
 HERE = Path(__file__).resolve().parent
@@ -256,7 +256,7 @@ def test_bad_requests_are_refused_in_one_line(tmp_path, kwargs, match):
 
 
 def test_an_unreachable_scheduler_is_refused_in_one_line(tmp_path, monkeypatch):
-    monkeypatch.setattr(executors, "CONNECT_TIMEOUT_S", 1)
+    monkeypatch.setattr(dask_cluster, "CONNECT_TIMEOUT_S", 1)
     with pytest.raises(InputError, match="cannot reach the dask scheduler at tcp://127.0.0.1:1"):
         run_sweep("k", {}, [{"x": 1.0}], sweep_points.slow, tmp_path / "s.parquet", "dask",
                   scheduler="tcp://127.0.0.1:1")  # fmt: skip

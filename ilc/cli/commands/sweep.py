@@ -9,6 +9,7 @@ rows to a Parquet file that a restart of the same command resumes.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from ilc.cli.argtypes import (
@@ -19,12 +20,25 @@ from ilc.cli.argtypes import (
     positive_int,
     tolerance,
 )
+from ilc.cli.options import memory_option
 from ilc.core.jsonio import dumps
+from ilc.sweep.dask_cluster import WORKER_WAIT_S
 
 NAME = "sweep"
 SUMMARY = "many independent runs on local processes or a Dask cluster, streamed to Parquet"
 ORDER = 50
 EXECUTORS = ("local", "dask")
+
+
+def seconds(text: str) -> float:
+    """A duration in seconds: a positive number, or ``inf`` (no limit)."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not value > 0:  # NaN too
+        raise argparse.ArgumentTypeError(f"must be positive seconds or inf, got {text!r}")
+    return value
 
 
 def _grid(text):
@@ -111,45 +125,59 @@ def _add_uncertainty(kinds, model: str) -> argparse.ArgumentParser:
     u.add_argument("--seed", type=int, default=0, help="Monte Carlo and rough-ground seed")
     u.add_argument("--terrain-roughness", type=_grid, default="0", help="roughness values (m)")
     u.add_argument("--steps", type=int, default=400, help="learning steps (0: passive only)")
-    u.add_argument("--slope-deg", type=float, default=-3.0, help="the passive gait's slope")
+    u.add_argument(
+        "--slope-deg",
+        type=float,
+        default=None,
+        help="the passive gait's slope (default -3; or --param slope=RAD)",
+    )
     return u
 
 
 def _add_run_options(q: argparse.ArgumentParser, params: bool) -> None:
     """Where every kind writes and runs (and, walkers, the model's parameters)."""
+    from ilc.sweep.executors import MAX_WORKERS_PER_CORE
+
     q.add_argument("--out", type=nonempty_path, required=True, help="results (.parquet)")
     q.add_argument("--executor", choices=EXECUTORS, default="local")
     q.add_argument("--scheduler", default=None, help="dask: join tcp://HOST:PORT")
-    q.add_argument("--workers", type=positive_int, default=None, help="processes")
+    q.add_argument(
+        "--workers",
+        type=positive_int,
+        default=None,
+        help=f"processes (default the cores; at most {MAX_WORKERS_PER_CORE} per core)",
+    )
+    q.add_argument(
+        "--worker-wait",
+        type=seconds,
+        default=WORKER_WAIT_S,
+        metavar="SECONDS",
+        help="dask: end the run (rows kept) after this long without a worker; inf: wait",
+    )
+    memory_option(q, "sweeps")
     q.add_argument("--json", action="store_true", help="print the summary as JSON")
     if params:
         q.add_argument("--param", type=param_assignment, action="append", default=None)
 
 
 def run(args: argparse.Namespace) -> int:
-    """``ilc sweep KIND``: run (or resume) the sweep; 0 when it finished, 130 if interrupted."""
-    from ilc.cli.sweep_plans import sweep_plan
-    from ilc.core.progress import progress_bar
-    from ilc.sweep.run import run_sweep
+    """``ilc sweep KIND``: run (or resume) the sweep.
 
-    kind, settings, points, fn = sweep_plan(args)
-    show = progress_bar(f"sweep {kind}")
-
-    def progress(done, failed, total, rate):
-        show(done, total, f"failed {failed}  {rate:.2f} points/s")
+    Returns 0 when it finished; 1 when it could not finish with valid input (no gait at the
+    given parameters, or the dask cluster lost: its scheduler went away or it had no worker
+    for ``--worker-wait`` seconds; the finished rows are kept and the same command resumes);
+    130 if interrupted (the rows kept likewise). Bad input raises
+    :class:`~ilc.errors.InputError` (exit 2).
+    """
+    from ilc.cli.sweep_plans import NoGaitForParameters, sweep_plan
+    from ilc.sweep.dask_cluster import ClusterLost
 
     try:
-        result = run_sweep(
-            kind,
-            settings,
-            points,
-            fn,
-            args.out,
-            executor=args.executor,
-            workers=args.workers,
-            scheduler=args.scheduler,
-            progress=progress,
-        )
+        kind, settings, points, fn = sweep_plan(args)
+        result = _run(args, kind, settings, points, fn)
+    except (NoGaitForParameters, ClusterLost) as exc:
+        print(f"ilc sweep: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"ilc sweep: interrupted; run the same command to resume {args.out}", file=sys.stderr)
         return 130
@@ -162,3 +190,32 @@ def run(args: argparse.Namespace) -> int:
             f"({out.get('skipped', 0)} resumed, {out['failed']} failed)"
         )
     return 0
+
+
+def _run(args, kind, settings, points, fn):
+    """The sweep of the plan, with a progress bar and the cluster's notices on stderr."""
+    from ilc.core.progress import progress_bar
+    from ilc.sweep.run import run_sweep
+
+    show = progress_bar(f"sweep {kind}")
+
+    def progress(done, failed, total, rate):
+        show(done, total, f"failed {failed}  {rate:.2f} points/s")
+
+    def notify(text):
+        print(f"\nilc sweep: {text}", file=sys.stderr, flush=True)
+
+    return run_sweep(
+        kind,
+        settings,
+        points,
+        fn,
+        args.out,
+        executor=args.executor,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        progress=progress,
+        max_memory=getattr(args, "max_memory", None),
+        worker_wait=args.worker_wait,
+        notify=notify,
+    )
