@@ -207,7 +207,7 @@ def _uncertainty_plan(args, params):
     from ilc.sweep import grid
     from ilc.sweep.uncertainty import (
         ROUGHNESS,
-        learning_start_slope,
+        continuation_start,
         uncertainty_point,
         uncertainty_settings,
     )
@@ -232,12 +232,12 @@ def _uncertainty_plan(args, params):
     points = grid.LazyPoints(
         count, lambda i: dict(robots[i % per_ground], **{ROUGHNESS: roughness[i // per_ground]})
     )
-    with model_faults(params):
-        settings = uncertainty_settings(args.model, args.steps, slope_deg, args.seed, params=params)
-    start = learning_start_slope(settings, robot)
+    start = continuation_start(robot, args.steps)
     if start is not None and any(name == "slope" for name, _, _ in variations):
         raise InputError(
             f"--vary slope and --steps {args.steps}: learning follows the walker's slope "
             f"continuation from {start:g} degrees, not the varied slope; use --steps 0"
         )
+    with model_faults(params):
+        settings = uncertainty_settings(args.model, args.steps, slope_deg, args.seed, params=params)
     return "uncertainty", settings, points, uncertainty_point

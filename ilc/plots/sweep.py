@@ -15,9 +15,12 @@ becomes a heat map of ``z``; anything else (Monte Carlo points) a scatter plot c
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import numpy as np
 
-from ilc.errors import InputError
+from ilc.errors import InputError, OutputPathError
 from ilc.plots._common import plt, save
 
 DEFAULTS = {
@@ -27,11 +30,66 @@ DEFAULTS = {
 RESERVED = {"point", "status", "error", "wall_time_s"}
 
 
+def figure_formats() -> list[str]:
+    """The file extensions matplotlib can write a figure as (``png``, ``pdf``, ``svg``...)."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    return sorted(FigureCanvasBase.get_supported_filetypes())
+
+
+def figure_path(path, source=None, name: str = "path") -> Path:
+    """The file a figure drawn to ``path`` will be: ``path`` itself, or ``path.png`` for a
+    name without extension (as matplotlib saves it).
+
+    Raises
+    ------
+    OutputPathError
+        Naming ``name``: an empty path, a folder, an extension matplotlib cannot write, or
+        the results file ``source`` itself (never overwritten).
+    """
+    text = os.fspath(path) if path is not None else ""
+    if not text.strip():
+        raise OutputPathError(f"{name} must be a non-empty file name")
+    out = Path(text).expanduser()
+    if text.endswith(("/", os.sep)) or out.is_dir():
+        raise OutputPathError(
+            f"{name} {text!r} names a folder; give a file name such as {out / 'sweep.png'}"
+        )
+    ext = out.suffix[1:].lower()
+    if not ext:
+        out = out.with_name(out.name + ".png")
+    elif ext not in figure_formats():
+        raise OutputPathError(
+            f"{name} {text!r}: a figure cannot be written as .{ext}; "
+            f"use one of {', '.join('.' + e for e in figure_formats())}"
+        )
+    if source is not None and _same_file(out, Path(source)):
+        raise OutputPathError(f"{name} {text!r} is the results file itself; choose another name")
+    return out
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return a.resolve() == b.resolve() or (a.exists() and os.path.samefile(a, b))
+    except OSError:
+        return False
+
+
 def _column(rows: list[dict], name: str) -> np.ndarray:
     if not rows or name not in rows[0]:
         known = ", ".join(sorted(rows[0])) if rows else "none"
         raise InputError(f"the results have no column {name!r}; they have: {known}")
-    return np.array([np.nan if r[name] is None else float(r[name]) for r in rows])
+    try:
+        values = np.array(
+            [np.nan if r[name] is None else float(r[name]) for r in rows], dtype=float
+        )
+    except (TypeError, ValueError):
+        shown = next(repr(r[name]) for r in rows if r[name] is not None)[:40]
+        raise InputError(
+            f"column {name!r} holds values that are not numbers (such as {shown}); "
+            "plot a numeric column"
+        ) from None
+    return values
 
 
 def default_axes(settings: dict, rows: list[dict]):
@@ -41,19 +99,25 @@ def default_axes(settings: dict, rows: list[dict]):
         return DEFAULTS[kind]
     coords = [k for k in rows[0] if k not in RESERVED and not k.startswith(("gait_", "learning"))]
     coords = [k for k in coords if k not in ("fall_step", "final_rms_state_error", "roughness")]
+    coords = coords + [k for k in ("roughness", "point") if k in rows[0] and k not in coords]
     if len(coords) < 2:
-        coords = coords + ["roughness"]
+        coords = coords + ["point"]
     return coords[0], coords[1], None
 
 
-def plot_sweep(settings: dict, rows: list[dict], path, x=None, y=None, z=None):
-    """Draw ``rows`` to ``path``; returns the path.
+def plot_sweep(settings: dict, rows: list[dict], path, x=None, y=None, z=None, source=None):
+    """Draw ``rows`` to ``path``; returns the file written (:func:`figure_path`).
+
+    A sweep of one point, or of one value along an axis, is drawn as a scatter plot.
 
     Raises
     ------
     InputError
-        If the file has no rows or lacks a named column.
+        Before drawing: if the file has no rows, lacks a named column or names one that
+        does not hold numbers, or ``path`` cannot be written (:func:`figure_path`; ``source``
+        is the results file, never overwritten).
     """
+    path = figure_path(path, source)
     if not rows:
         raise InputError("the results file holds no points yet")
     dx, dy, dz = default_axes(settings, rows)

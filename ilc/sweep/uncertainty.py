@@ -24,7 +24,7 @@ from ilc.sim.poincare import NoGaitError, fixed_point
 from ilc.sim.terrain import RoughGround
 from ilc.sweep.walking import CONVERGED_RMS, _prepared, walk_settings
 from ilc.walker.pd_ilc import pd_ilc, slope_continuation
-from ilc.walker.run.spec import WalkLearnSpec, spec_from_choices
+from ilc.walker.run.spec import CONTINUATION_STEPS, WalkLearnSpec, spec_from_choices
 
 if TYPE_CHECKING:
     from generated.protocol import WalkerModel
@@ -77,6 +77,16 @@ def uncertainty_settings(
     }
     settings["nominal_gait"] = _nominal_gait(json.dumps(settings, sort_keys=True))
     return settings
+
+
+def continuation_start(robot: WalkerModel, steps: int) -> float | None:
+    """The slope (degrees) from which a study of ``steps`` learning steps would flatten the
+    ground (the walker's declared continuation, as :func:`uncertainty_settings` sets it), or
+    ``None``; known before the learning is prepared."""
+    if not steps or not min(CONTINUATION_STEPS, steps // 2):
+        return None
+    start = WalkLearnSpec.defaults_for(robot, law="pdm").start_slope(robot)
+    return float(start) if start else None
 
 
 def learning_start_slope(settings: dict, robot: WalkerModel) -> float | None:

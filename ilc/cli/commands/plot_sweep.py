@@ -25,10 +25,11 @@ def add_arguments(sub) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """``ilc plot-sweep FILE --out PNG``: the figure of a finished (or partial) sweep."""
-    from ilc.plots.sweep import plot_sweep
+    from ilc.plots.sweep import figure_path, plot_sweep
     from ilc.sweep.store import read_sweep
 
+    out = figure_path(args.out, args.file, "--out")  # before reading: nothing is drawn
     settings, table = read_sweep(args.file)
-    path = plot_sweep(settings, table.to_pylist(), args.out, args.x, args.y, args.z)
+    path = plot_sweep(settings, table.to_pylist(), out, args.x, args.y, args.z, args.file)
     print(f"wrote {path}")
     return 0
