@@ -47,13 +47,13 @@ def _check_running(args) -> int:
     and the memory); returns the number of worker processes this machine will run."""
     import os
 
-    from ilc.sweep.dask_cluster import check_address
+    from ilc.sweep.dask_cluster import check_address, probe
     from ilc.sweep.executors import check_workers
 
     if args.executor == "local" and args.scheduler is not None:
         raise InputError("--scheduler goes with --executor dask")
     if args.scheduler is not None:
-        check_address(args.scheduler, "--scheduler")
+        probe(check_address(args.scheduler, "--scheduler"))  # before any work: seconds at most
         return 0
     if args.workers is None:
         return os.cpu_count() or 1

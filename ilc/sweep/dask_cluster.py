@@ -20,6 +20,8 @@ computes:
 
 from __future__ import annotations
 
+import asyncio
+import concurrent.futures
 import contextlib
 import math
 import re
@@ -27,7 +29,6 @@ import signal
 import socket
 import threading
 import time
-from asyncio import CancelledError
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -40,6 +41,9 @@ POLL_S = 1.0
 TICK_S = 0.02
 WORKERS_CHECK_S = 2.0
 CLOSE_TIMEOUT_S = 5.0
+#: What a future raises once its scheduler is gone (distributed's FutureCancelledError is a
+#: concurrent.futures one; its event loop's is asyncio's, a BaseException).
+CANCELLED = (asyncio.CancelledError, concurrent.futures.CancelledError)
 _ADDRESS = re.compile(
     r"(?P<proto>[a-z]+)://(?P<host>\[[0-9a-fA-F:.]+\]|[A-Za-z0-9_.\-]+):(?P<port>\d{1,5})"
 )
@@ -66,7 +70,7 @@ def check_address(scheduler: Any, name: str = "scheduler") -> str:
     return text
 
 
-def _probe(scheduler: str, timeout: float) -> None:
+def probe(scheduler: str, timeout: float = CONNECT_TIMEOUT_S) -> None:
     """Open and close a TCP connection to the scheduler: one line at once if none listens."""
     match = _ADDRESS.fullmatch(scheduler)
     if match is None or match["proto"] == "ucx":
@@ -91,7 +95,7 @@ def connect(distributed, scheduler: str, worker_wait: float = WORKER_WAIT_S):
         If no worker joins within ``worker_wait`` seconds.
     """
     check_address(scheduler)
-    _probe(scheduler, CONNECT_TIMEOUT_S)
+    probe(scheduler, CONNECT_TIMEOUT_S)
     try:
         client = distributed.Client(scheduler, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
     except (OSError, TimeoutError, ValueError) as exc:
@@ -145,7 +149,7 @@ class WorkerWatch:
     def _threads(self) -> int:
         try:
             return sum(self.client.nthreads(callback_timeout=CONNECT_TIMEOUT_S).values())
-        except (OSError, TimeoutError, CancelledError) as exc:
+        except (OSError, TimeoutError, *CANCELLED) as exc:
             raise ClusterLost(
                 f"lost the dask scheduler at {self.scheduler} ({type(exc).__name__})"
             ) from None
@@ -220,7 +224,7 @@ def result_of(future, i: int, killed_worker: type, scheduler: str, died: str) ->
         result, error, wall = future.result()
     except killed_worker:
         return i, died, math.nan
-    except (CancelledError, OSError) as exc:
+    except (*CANCELLED, OSError) as exc:
         raise ClusterLost(
             f"the dask scheduler at {scheduler} went away ({type(exc).__name__})"
         ) from None
