@@ -183,20 +183,26 @@ def _variations(args, nominal: dict, params: dict, slope_flag: str | None) -> li
     return variations
 
 
-def _robots(args, variations: list):
+def _robots(args, variations: list, grounds: int):
     """The perturbed robots: ``--points`` Monte Carlo draws or a ``--grid`` per parameter,
-    counted before they are made."""
+    counted (times the ``grounds`` roughness values) before any is made."""
     import numpy as np
 
     from ilc.sweep import grid
 
     if not variations:
+        count, what = 1, "1 robot"
+    elif args.points is not None:
+        count, what = args.points, f"--points {args.points}"
+    else:
+        k = len(variations)
+        count, what = args.grid**k, f"--grid {args.grid} over {k} varied parameter{'s' * (k > 1)}"
+    grid.check_count(count, what)
+    grid.check_count(count * grounds, f"{what} times --terrain-roughness's {grounds} values")
+    if not variations:
         return [{}]
     if args.points is not None:
-        grid.check_count(args.points, f"--points {args.points}")
         return grid.lazy_monte_carlo(variations, args.points, args.seed)
-    k = len(variations)
-    grid.check_count(args.grid**k, f"--grid {args.grid} over {k} varied parameters")
     axes = {name: np.linspace(lo, hi, args.grid) for name, lo, hi in variations}
     return grid.lazy_grid(axes)
 
@@ -223,15 +229,13 @@ def _uncertainty_plan(args, params):
     roughness = grid.parse_values(args.terrain_roughness, "--terrain-roughness")
     if any(h < 0 for h in roughness):
         raise InputError("--terrain-roughness values must be >= 0")
-    robots = _robots(args, variations)
-    count = grid.check_count(
-        len(robots) * len(roughness),
-        f"{len(robots)} robots times --terrain-roughness's {len(roughness)} values",
-    )
+    robots = _robots(args, variations, len(roughness))
     per_ground = len(robots)
-    points = grid.LazyPoints(
-        count, lambda i: dict(robots[i % per_ground], **{ROUGHNESS: roughness[i // per_ground]})
-    )
+
+    def make(i: int) -> dict:
+        return dict(robots[i % per_ground], **{ROUGHNESS: roughness[i // per_ground]})
+
+    points = grid.LazyPoints(per_ground * len(roughness), make)
     start = continuation_start(robot, args.steps)
     if start is not None and any(name == "slope" for name, _, _ in variations):
         raise InputError(
