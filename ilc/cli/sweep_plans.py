@@ -23,7 +23,7 @@ from ilc.errors import InputError
 
 def sweep_plan(args):
     """``(kind, settings, points, fn)`` of the parsed arguments, checked."""
-    from ilc.sweep.run import check_memory
+    from ilc.sweep.capacity import check_memory
 
     workers = _check_running(args)
     kind = args.sweep_kind
@@ -47,8 +47,8 @@ def _check_running(args) -> int:
     and the memory); returns the number of worker processes this machine will run."""
     import os
 
+    from ilc.sweep.capacity import check_workers
     from ilc.sweep.dask_cluster import check_address, probe
-    from ilc.sweep.executors import check_workers
 
     if args.executor == "local" and args.scheduler is not None:
         raise InputError("--scheduler goes with --executor dask")

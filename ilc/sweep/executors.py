@@ -35,14 +35,13 @@ from typing import Any
 import numpy as np
 
 from ilc.errors import InputError
+from ilc.sweep.capacity import check_workers
 from ilc.sweep.dask_cluster import WORKER_WAIT_S
 
 EXECUTORS = ("local", "dask")
 STATUSES = ("ok", "fell", "diverged", "error")
 RESERVED = ("point", "status", "error", "wall_time_s")  # columns no point or result may name
 IN_FLIGHT_PER_WORKER = 2
-MAX_WORKERS_PER_CORE = 4
-WORKER_BYTES = 256 * 1024**2  # a worker process: the interpreter, numpy, a model, its run
 ORPHAN_POLL_S = 1.0
 DIED = "WorkerDied: the worker process died running this point (crash or out of memory?)"
 
@@ -131,41 +130,6 @@ def _worker_setup(parent: int) -> None:
     if os.getppid() != parent:  # killed while we started
         os._exit(1)
     threading.Thread(target=_orphan_watch, args=(parent,), daemon=True).start()
-
-
-def check_workers(
-    workers: Any, name: str = "workers", max_bytes: int | None = None, limit_name: str = ""
-) -> int:
-    """``workers`` as a count of worker processes this machine can run.
-
-    The limit is ``MAX_WORKERS_PER_CORE * os.cpu_count()``: a point is computation, so
-    processes beyond the cores only share them; a few times more is allowed (points that wait,
-    a container whose CPU count under-reports), more is a typo. Each process is estimated at
-    :data:`WORKER_BYTES` and all of them must fit the memory budget
-    (:func:`ilc.core.resources.check_budget`, ``max_bytes``, raised with ``limit_name``).
-
-    Raises
-    ------
-    InputError
-        Naming ``name``: not a positive integer, too many for the cores, or for the memory.
-    """
-    from ilc.core.resources import check_budget
-
-    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-        raise InputError(f"{name} must be a positive integer, got {workers!r}")
-    cores = os.cpu_count() or 1
-    if workers > MAX_WORKERS_PER_CORE * cores:
-        raise InputError(
-            f"{name} {workers} is more than {MAX_WORKERS_PER_CORE} per core on this machine "
-            f"({cores} cores, at most {MAX_WORKERS_PER_CORE * cores})"
-        )
-    check_budget(
-        int(workers) * WORKER_BYTES,
-        f"{name} {workers} (about {WORKER_BYTES // 1024**2} MiB per worker process)",
-        max_bytes,
-        limit_name=limit_name or "max_memory",
-    )
-    return int(workers)
 
 
 def check_executor(

@@ -21,13 +21,12 @@ import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from ilc.core.resources import check_budget
 from ilc.errors import InputError
+from ilc.sweep.capacity import check_memory
 from ilc.sweep.dask_cluster import ClusterLost
 from ilc.sweep.executors import (
     RESERVED,
     STATUSES,
-    WORKER_BYTES,
     WORKER_WAIT_S,
     check_executor,
     function_blob,
@@ -36,7 +35,6 @@ from ilc.sweep.executors import (
 from ilc.sweep.store import SweepStore, canonical
 
 Progress = Callable[[int, int, int, float], None]
-ROW_BYTES = 4096  # a finished row in memory: its dict, the Parquet rewrite's copy, its journal line
 
 
 @dataclasses.dataclass
@@ -218,20 +216,6 @@ def run_sweep(
         raise
     store.close(complete=len(store) == total)
     return _summary(kind, store, total, skipped, start, executor, slots[0] if slots else workers)
-
-
-def check_memory(
-    points: int, workers: int, max_bytes: int | None = None, what: str = "a sweep of", **names
-) -> None:
-    """Refuse a sweep whose rows and worker processes would not fit in memory.
-
-    A sweep holds every finished row (about :data:`ROW_BYTES` each, with the Parquet rewrite's
-    copy and the journal read on resume), and each worker process about
-    :data:`ilc.sweep.executors.WORKER_BYTES`. ``names`` may give ``limit_name`` (the flag
-    that raises the budget) for the message.
-    """
-    need = points * ROW_BYTES + workers * WORKER_BYTES
-    check_budget(need, f"{what} {points} points with {workers} workers", max_bytes, **names)
 
 
 def _summary(kind, store, total: int, skipped: int, start: float, executor, workers):

@@ -30,6 +30,7 @@ import pyarrow.parquet as pq
 from ilc.core.jsonio import finite_or_none
 from ilc.core.paths import fsync_dir, replace_atomic
 from ilc.errors import InputError, OutputPathError
+from ilc.sweep.readback import REMEDY_FILE, journal_rows, one_line, point_count, table_rows
 
 try:
     import fcntl
@@ -125,89 +126,20 @@ def rows_table(rows: list[dict[str, Any]], meta: dict[str, Any]) -> pa.Table:
 
 def _file_rows(path: Path, meta: dict[str, Any]) -> dict[int, dict]:
     """The rows of a sweep file by point, with JSON-text columns decoded; a damaged file or
-    row is refused (:func:`check_row`)."""
-    encoded = list(meta.get("json_columns", []))
+    row is refused in one line (:func:`ilc.sweep.readback.table_rows`)."""
     try:
         table = pq.read_table(path).to_pylist()
     except (OSError, ValueError, pa.ArrowException) as exc:
-        raise InputError(
-            f"sweep file {path} is damaged ({' '.join(str(exc).split())[:200]}); {_REMEDY_FILE}"
-        ) from None
-    total = _point_count(meta["settings"])
-    rows: dict[int, dict] = {}
-    for number, row in enumerate(table, start=1):
-        try:
-            for name in encoded:
-                if row.get(name) is not None:
-                    row[name] = json.loads(row[name])
-            point = check_row(row, total)
-        except (ValueError, TypeError) as exc:
-            raise InputError(
-                f"sweep file {path} is damaged at row {number}: {exc}; {_REMEDY_FILE}"
-            ) from None
-        if point in rows:
-            raise InputError(
-                f"sweep file {path} is damaged at row {number}: point {point} "
-                f"appears twice; {_REMEDY_FILE}"
-            )
-        rows[point] = row
-    return rows
-
-
-_REMEDY_FILE = "move or remove it to run the sweep again, or choose another output"
-_REMEDY_JOURNAL = (
-    "fix or delete that line (the lines before it are intact), or move the journal away "
-    "to start those points again"
-)
-ROW_STATUSES = ("ok", "fell", "diverged", "error")
-
-
-def _point_count(settings: Any) -> int | None:
-    """The number of points a sweep's settings declare (``None`` if they do not)."""
-    total = settings.get("points") if isinstance(settings, dict) else None
-    return total if isinstance(total, int) and not isinstance(total, bool) else None
-
-
-def check_row(row: Any, total: int | None) -> int:
-    """The point index of a row read back from a journal or a sweep file.
-
-    Parameters
-    ----------
-    row : any
-        The decoded row.
-    total : int or None
-        The sweep's number of points (its indices are ``0 .. total - 1``), if known.
-
-    Returns
-    -------
-    int
-        ``row["point"]``.
-
-    Raises
-    ------
-    ValueError
-        Saying what is wrong: not an object, a ``point`` that is not an integer or is out of
-        the sweep's range, a missing or unknown ``status``.
-    """
-    if not isinstance(row, dict):
-        raise ValueError(f"a row is a JSON object, got {type(row).__name__}")
-    point = row.get("point")
-    if isinstance(point, bool) or not isinstance(point, int):
-        raise ValueError(f"'point' must be an integer index, got {json.dumps(point)[:40]}")
-    if point < 0 or (total is not None and point >= total):
-        span = f"0 to {total - 1}" if total is not None else "0 or more"
-        raise ValueError(f"point {point} is outside the sweep's points ({span})")
-    status = row.get("status")
-    if status not in ROW_STATUSES:
-        shown = "missing" if "status" not in row else json.dumps(status)[:40]
-        raise ValueError(f"status {shown} is not one of {', '.join(ROW_STATUSES)}")
-    return point
+        raise InputError(f"sweep file {path} is damaged ({one_line(exc)}); {REMEDY_FILE}") from None
+    encoded = list(meta.get("json_columns", []))
+    return table_rows(path, table, encoded, point_count(meta["settings"]))
 
 
 def _meta(path: Path) -> dict[str, Any]:
     """The ``ilc_sweep`` metadata of ``path``, or :class:`OutputPathError` if it has none."""
     foreign = OutputPathError(
-        f"{path} exists and is not a sweep file; move it or choose another output name"
+        f"{path} exists and is not a sweep file (or a damaged one); move it or choose "
+        "another output name"
     )
     try:
         raw = (pq.read_schema(path).metadata or {}).get(META_KEY)
@@ -273,22 +205,8 @@ def _read_journal(path: Path, fd: int, settings: dict[str, Any]) -> tuple[dict[i
     if not isinstance(head, dict) or head.get(JOURNAL_KEY) != FORMAT or "settings" not in head:
         raise OutputPathError(f"{path} exists and is not a sweep journal; move it or delete it")
     _check_settings(path, head["settings"], settings)
-    rows, end = {}, len(lines[0]) + 1
-    total = _point_count(settings)
-    for number, line in enumerate(lines[1:-1], start=2):
-        try:
-            row = json.loads(line)
-            point = check_row(row, total)
-            if point in rows:
-                raise ValueError(f"point {point} appears twice")
-        except (ValueError, TypeError, RecursionError) as exc:
-            why = "not JSON" if isinstance(exc, json.JSONDecodeError) else str(exc)
-            raise InputError(
-                f"sweep journal {path} is corrupt at line {number} ({why}); {_REMEDY_JOURNAL}"
-            ) from None
-        rows[point] = row
-        end += len(line) + 1
-    return rows, end
+    rows = journal_rows(path, lines[1:-1], point_count(settings))
+    return rows, sum(len(line) + 1 for line in lines[:-1])
 
 
 def _check_settings(path: Path, stored: Any, settings: dict[str, Any]) -> None:

@@ -136,7 +136,7 @@ def _add_uncertainty(kinds, model: str) -> argparse.ArgumentParser:
 
 def _add_run_options(q: argparse.ArgumentParser, params: bool) -> None:
     """Where every kind writes and runs (and, walkers, the model's parameters)."""
-    from ilc.sweep.executors import MAX_WORKERS_PER_CORE
+    from ilc.sweep.capacity import MAX_WORKERS_PER_CORE
 
     q.add_argument("--out", type=nonempty_path, required=True, help="results (.parquet)")
     q.add_argument("--executor", choices=EXECUTORS, default="local")
