@@ -19,7 +19,7 @@ from ilc.errors import InputError
 
 MAX_WORKERS_PER_CORE = 4
 WORKER_BYTES = 256 * 1024**2
-ROW_BYTES = 4096
+ROW_BYTES = 6 * 1024
 
 
 def check_workers(

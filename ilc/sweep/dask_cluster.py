@@ -38,7 +38,7 @@ PROTOCOLS = ("tcp", "tls", "ws", "wss", "ucx")
 CONNECT_TIMEOUT_S = 5.0
 WORKER_WAIT_S = 120.0
 POLL_S = 1.0
-TICK_S = 0.02
+TICK_S = 0.05  # without completion callbacks: how often the futures are looked at
 WORKERS_CHECK_S = 2.0
 CLOSE_TIMEOUT_S = 5.0
 #: What a future raises once its scheduler is gone (distributed's FutureCancelledError is a
@@ -174,14 +174,23 @@ class WorkerWatch:
             raise ClusterLost(f"no dask workers at {self.scheduler} for {self.worker_wait:g} s")
 
 
-def _finished(futures: list) -> list:
-    """The futures done (finished, failed or cancelled) within :data:`POLL_S` seconds."""
+def _finished(futures: list, ready: threading.Event) -> list:
+    """The futures done (finished, failed or cancelled) within :data:`POLL_S` seconds; a
+    future's completion sets ``ready``, which wakes the wait at once."""
     end = time.monotonic() + POLL_S
     while True:
+        ready.clear()
         done = [f for f in futures if f.done()]
         if done or time.monotonic() > end:
             return done
-        time.sleep(TICK_S)
+        ready.wait(TICK_S)
+
+
+def _on_done(future, ready: threading.Event) -> None:
+    """Set ``ready`` when ``future`` completes (if it can say so)."""
+    add = getattr(future, "add_done_callback", None)
+    if add is not None:
+        add(lambda _future: ready.set())
 
 
 def collect(
@@ -198,13 +207,15 @@ def collect(
     ``submit(i)`` makes point ``i``'s future (a :class:`distributed.Future`).
     """
     running: dict[Any, tuple[Any, int]] = {}
+    ready = threading.Event()
     try:
         while todo or running:
             while todo and len(running) < in_flight * watch.slots:
                 with deferred_interrupt():
                     future = submit(todo[0])
                     running[future.key] = (future, todo.popleft())
-            for future in _finished([f for f, _ in running.values()]):
+                _on_done(future, ready)
+            for future in _finished([f for f, _ in running.values()], ready):
                 _, i = running.pop(future.key)
                 yield outcome(future, i)
             watch.check()
