@@ -152,7 +152,10 @@ def _study_slope(args, params: dict) -> tuple[float, str | None]:
     if "slope" in params:
         if args.slope_deg is not None:
             raise InputError("give the slope once: --slope-deg DEG or --param slope=RAD")
-        return math.degrees(params.pop("slope")), "--param slope"
+        slope = params.pop("slope")
+        if not -math.pi / 4 < slope < math.pi / 4:
+            raise InputError(f"--param slope must lie strictly in (-pi/4, pi/4), got {slope:g}")
+        return math.degrees(slope), "--param slope"
     if args.slope_deg is None:
         return PASSIVE_SLOPE_DEG, None
     if not math.isfinite(args.slope_deg):

@@ -106,8 +106,9 @@ def test_varied_parameters_and_roughness_reach_the_learning(tmp_path, monkeypatc
 
 def test_the_gain_scales_reach_the_walking_run(tmp_path, monkeypatch):
     kind, settings, points, fn = plan(
-        tmp_path, "walk-gains", "--kp-scale", "0.5,2", "--kd-scale", "0.25,3", "--steps", "2"
-    )
+        tmp_path, "walk-gains", "--kp-scale", "0.5,2", "--kd-scale", "0.25,3", "--steps", "2",
+        "--param", "m_h=10.2",
+    )  # fmt: skip
     spy = Spy(_learned)
     monkeypatch.setattr(walking, "pd_ilc", spy)
     for point in points:
@@ -116,6 +117,7 @@ def test_the_gain_scales_reach_the_walking_run(tmp_path, monkeypatch):
     for point, (args, _) in zip(points, spy.calls, strict=True):
         np.testing.assert_allclose(args[3], point["kp_scale"] * kp0, rtol=1e-15)
         np.testing.assert_allclose(args[4], point["kd_scale"] * kd0, rtol=1e-15)
+        assert args[5]["m_h"] == 10.2  # --param reaches every point's run
 
 
 def test_the_gains_reach_the_linear_law(tmp_path, monkeypatch):
