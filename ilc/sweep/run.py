@@ -32,6 +32,7 @@ from ilc.sweep.executors import (
     function_blob,
     run_points,
 )
+from ilc.sweep.readback import REMEDY_FILE
 from ilc.sweep.store import SweepStore, canonical
 
 Progress = Callable[[int, int, int, float], None]
@@ -185,6 +186,11 @@ def run_sweep(
     check_memory(len(points), workers or 0, max_memory)
     function_blob(fn)
     store = SweepStore.open(out, sweep_settings(kind, settings, points), flush_every)
+    try:
+        _check_resumed(store, points)
+    except InputError:
+        store.release()
+        raise
     total, skipped = len(points), len(store)
     slots: list[int] = []
     try:
@@ -216,6 +222,19 @@ def run_sweep(
         raise
     store.close(complete=len(store) == total)
     return _summary(kind, store, total, skipped, start, executor, slots[0] if slots else workers)
+
+
+def _check_resumed(store: SweepStore, points: Sequence[dict]) -> None:
+    """Refuse rows read back whose coordinates are not their points' (an edited row)."""
+    for row in store.rows():
+        i = row["point"]
+        for name, value in points[i].items():
+            if row.get(name) != value:
+                raise InputError(
+                    f"{store.path} (or its journal) is damaged: the row of point {i} has "
+                    f"{name} = {row.get(name)!r}, the sweep's point {i} has {value!r}; "
+                    f"{REMEDY_FILE}"
+                )
 
 
 def _summary(kind, store, total: int, skipped: int, start: float, executor, workers):

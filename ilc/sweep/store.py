@@ -343,6 +343,12 @@ class SweepStore:
         spent = time.monotonic() - start  # big sweeps: rewrite at most a tenth of the time
         self._next_flush = time.monotonic() + max(self.flush_every, 10.0 * spent)
 
+    def release(self) -> None:
+        """Close the journal without writing anything (after a refusal to resume)."""
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
+
     def close(self, complete: bool) -> None:
         """Rewrite the Parquet file a last time; if ``complete``, remove the journal.
 

@@ -4,29 +4,30 @@ file, the line or row and what to do; the journal left as it was, its rows not l
 from __future__ import annotations
 
 import json
+import os
 
 import pytest
 import sweep_points
 
 from ilc.errors import InputError
-from ilc.sweep import grid_points, read_sweep, run_sweep
+from ilc.sweep import SweepStore, grid_points, read_sweep, run_sweep
 from ilc.sweep import run as run_module
+from ilc.sweep.run import sweep_settings
 from ilc.sweep.store import journal_path
 
 POINTS = grid_points({"x": [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]})
 
 
 def _killed_sweep(tmp_path, done=3):
-    """A sweep of ``POINTS`` stopped after ``done`` points: its journal holds them."""
+    """A sweep of ``POINTS`` killed after ``done`` points, before its file's first rewrite:
+    only its journal is left (written as :func:`run_sweep` writes it, without workers)."""
     out = tmp_path / "s.parquet"
-
-    def stop(count, failed, total, rate):
-        if count == done:
-            raise KeyboardInterrupt
-
-    with pytest.raises(KeyboardInterrupt):
-        run_sweep("sq", {}, POINTS, sweep_points.slow, out, workers=1, progress=stop)
-    out.unlink()  # only the journal is left, as after a kill before the first rewrite
+    store = SweepStore.open(out, sweep_settings("sq", {}, POINTS))
+    for i in range(done):
+        x = POINTS[i]["x"]
+        store.add({"point": i, "x": x, "value": x * x, "y": 0.0, "status": "ok", "error": "",
+                   "wall_time_s": 0.1})  # fmt: skip
+    os.close(store._fd)  # killed: no close()
     return out
 
 
@@ -135,4 +136,17 @@ def test_a_sweep_file_row_out_of_range_is_refused_naming_the_row(tmp_path):
         run_sweep("sq", {}, POINTS[:2], sweep_points.slow, out, workers=1)
     message = str(info.value)
     assert f"sweep file {out} is damaged at row 2" in message and "point 7 is outside" in message
+    assert "\n" not in message
+
+
+def test_a_row_at_other_coordinates_than_its_point_is_refused(tmp_path):
+    out = _killed_sweep(tmp_path)
+    journal = journal_path(out)
+    text = journal.read_text().replace('"x":1.0', '"x":1.5')
+    journal.write_text(text)
+    with pytest.raises(InputError) as info:
+        run_sweep("sq", {}, POINTS, sweep_points.slow, out, workers=1)
+    message = str(info.value)
+    assert "the row of point 1 has x = 1.5, the sweep's point 1 has 1.0" in message
+    assert journal.read_text() == text and not out.exists()
     assert "\n" not in message
