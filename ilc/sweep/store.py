@@ -30,6 +30,7 @@ import pyarrow.parquet as pq
 from ilc.core.jsonio import finite_or_none
 from ilc.core.paths import fsync_dir, replace_atomic
 from ilc.errors import InputError, OutputPathError
+from ilc.sweep.readback import REMEDY_FILE, journal_rows, one_line, point_count, table_rows
 
 try:
     import fcntl
@@ -124,21 +125,21 @@ def rows_table(rows: list[dict[str, Any]], meta: dict[str, Any]) -> pa.Table:
 
 
 def _file_rows(path: Path, meta: dict[str, Any]) -> dict[int, dict]:
-    """The rows of a sweep file by point, with JSON-text columns decoded."""
+    """The rows of a sweep file by point, with JSON-text columns decoded; a damaged file or
+    row is refused in one line (:func:`ilc.sweep.readback.table_rows`)."""
+    try:
+        table = pq.read_table(path).to_pylist()
+    except (OSError, ValueError, pa.ArrowException) as exc:
+        raise InputError(f"sweep file {path} is damaged ({one_line(exc)}); {REMEDY_FILE}") from None
     encoded = list(meta.get("json_columns", []))
-    rows = {}
-    for row in pq.read_table(path).to_pylist():
-        for name in encoded:
-            if row.get(name) is not None:
-                row[name] = json.loads(row[name])
-        rows[int(row["point"])] = row
-    return rows
+    return table_rows(path, table, encoded, point_count(meta["settings"]))
 
 
 def _meta(path: Path) -> dict[str, Any]:
     """The ``ilc_sweep`` metadata of ``path``, or :class:`OutputPathError` if it has none."""
     foreign = OutputPathError(
-        f"{path} exists and is not a sweep file; move it or choose another output name"
+        f"{path} exists and is not a sweep file (or a damaged one); move it or choose "
+        "another output name"
     )
     try:
         raw = (pq.read_schema(path).metadata or {}).get(META_KEY)
@@ -204,15 +205,8 @@ def _read_journal(path: Path, fd: int, settings: dict[str, Any]) -> tuple[dict[i
     if not isinstance(head, dict) or head.get(JOURNAL_KEY) != FORMAT or "settings" not in head:
         raise OutputPathError(f"{path} exists and is not a sweep journal; move it or delete it")
     _check_settings(path, head["settings"], settings)
-    rows, end = {}, len(lines[0]) + 1
-    for number, line in enumerate(lines[1:-1], start=2):
-        try:
-            row = json.loads(line)
-            rows[int(row["point"])] = row
-        except (ValueError, TypeError, KeyError):
-            raise InputError(f"sweep journal {path} is corrupt at line {number}") from None
-        end += len(line) + 1
-    return rows, end
+    rows = journal_rows(path, lines[1:-1], point_count(settings))
+    return rows, sum(len(line) + 1 for line in lines[:-1])
 
 
 def _check_settings(path: Path, stored: Any, settings: dict[str, Any]) -> None:
@@ -348,6 +342,12 @@ class SweepStore:
         self._dirty, self._complete_on_disk = False, bool(complete)
         spent = time.monotonic() - start  # big sweeps: rewrite at most a tenth of the time
         self._next_flush = time.monotonic() + max(self.flush_every, 10.0 * spent)
+
+    def release(self) -> None:
+        """Close the journal without writing anything (after a refusal to resume)."""
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
 
     def close(self, complete: bool) -> None:
         """Rewrite the Parquet file a last time; if ``complete``, remove the journal.
