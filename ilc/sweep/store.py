@@ -28,7 +28,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ilc.core.jsonio import finite_or_none
-from ilc.core.paths import fsync_dir, replace_atomic
+from ilc.core.paths import fsync_dir, output_path, probe_writable, replace_atomic
 from ilc.errors import InputError, OutputPathError
 from ilc.sweep.readback import REMEDY_FILE, journal_rows, one_line, point_count, table_rows
 
@@ -169,7 +169,7 @@ def check_output(path) -> Path:
     text = os.fspath(path) if path is not None else ""
     if not text.strip():
         raise OutputPathError("the sweep's output must be a non-empty path")
-    p = Path(text).expanduser()
+    p = output_path(text, "sweep output").expanduser()  # non-UTF-8 names, link loops
     if text.endswith(("/", os.sep)) or p.is_dir():
         raise OutputPathError(f"sweep output {text!r} names a folder; give a file name")
     folder = p.absolute().parent
@@ -177,6 +177,7 @@ def check_output(path) -> Path:
         raise OutputPathError(f"sweep output {p}: folder {folder} does not exist")
     if not os.access(folder, os.W_OK | os.X_OK):
         raise OutputPathError(f"sweep output {p}: folder {folder} is not writable")
+    probe_writable(folder, "sweep output", p)  # what the permission bits do not show
     for f in (p, journal_path(p)):
         if f.exists() and not f.is_file():
             raise OutputPathError(f"{f} exists and is not a regular file")
