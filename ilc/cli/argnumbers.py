@@ -100,6 +100,16 @@ def positive_float(text: str) -> float:
     return value
 
 
+def duration(text: str) -> float:
+    """A time in seconds: a finite number above zero, or the word ``inf`` (no limit)."""
+    if str(text).strip().lower() == "inf":
+        return math.inf
+    value = finite_float(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be positive seconds or inf, got {text!r}")
+    return value
+
+
 def tolerance(text: str) -> float:
     """An integration tolerance: a number in ``[1e-14, 1e-2]``."""
     value = finite_float(text)

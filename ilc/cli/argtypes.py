@@ -15,6 +15,7 @@ from collections.abc import Sequence
 # The numeric types live in ilc.cli.argnumbers; every command imports them from here.
 from ilc.cli.argnumbers import (  # noqa: F401
     MAX_COUNT,
+    duration,
     feedback_fade,
     feedback_gains,
     finite_float,

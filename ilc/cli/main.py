@@ -162,10 +162,15 @@ def main(argv: list[str] | None = None) -> int:
 
 def _parse_and_run(argv: list[str] | None, interrupts: _Interrupts) -> int:
     """Parse ``argv`` and run the command; an interrupt anywhere gives 130."""
+    from ilc.errors import InputError
+
     try:
         args, extra = build_parser().parse_known_args(argv)
     except KeyboardInterrupt:
         return _interrupted("ilc")
+    except InputError as exc:  # the parser reads the manifest (a damaged installation)
+        print(f"ilc: error: {exc}", file=sys.stderr)
+        return 2
     if extra:
         print(
             f"ilc {args.command}: error: unrecognized arguments: {' '.join(extra)} "

@@ -141,9 +141,10 @@ def walk_job(
     )
     if result.fall is not None and result.fall.reason == "non_finite_state":
         # x0 is finite: the dynamics at these parameters are not; the input cannot work.
-        given = ", ".join(f"{k}={v:g}" for k, v in sorted((params or {}).items()))
+        given = [f"--param {k}={v:g}" for k, v in sorted((params or {}).items())]
+        given += [] if g is None else [f"--g {g:g}"]
         raise InputError(
-            f"the walk turns non-finite at params {given or 'the defaults'} "
+            f"the walk turns non-finite at {' '.join(given) or 'the default parameters'} "
             f"({result.fall}); use values nearer the defaults"
         )
     integrator = (

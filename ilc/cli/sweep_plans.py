@@ -100,7 +100,8 @@ def _walk_gains_plan(args, params):
     robot = generated.get(args.model)
     if not robot.is_walker or not robot.n_u:
         raise InputError(f"walk-gains needs a walker with inputs; {args.model} is not one")
-    with model_faults(params):
+    feedback = getattr(args, "feedback_gains", None)
+    with model_faults(params, {"--feedback-gains": feedback} if feedback is not None else {}):
         spec = WalkLearnSpec.defaults_for(  # walk-learn's defaults, with eq. 6.4's law
             robot,
             law="pdm",
@@ -121,18 +122,23 @@ class NoGaitForParameters(RuntimeError):
 
 
 @contextlib.contextmanager
-def model_faults(params: dict):
-    """Turn what preparing a walker's run raises at odd parameters into one line naming them:
-    no gait (:class:`NoGaitForParameters`, exit 1) or numbers that are not finite
+def model_faults(params: dict, flags: dict | None = None):
+    """Turn what preparing a walker's run raises at odd parameters into one line naming them
+    (and the other ``flags`` given, ``{"--feedback-gains": value}``): no gait
+    (:class:`NoGaitForParameters`, exit 1) or numbers that are not finite
     (:class:`~ilc.errors.InputError`, exit 2)."""
     import numpy as np
 
     from ilc.sim.poincare import NoGaitError
 
-    shown = " ".join(f"--param {k}={v:g}" for k, v in params.items())
+    shown = " ".join(
+        [f"--param {k}={v:g}" for k, v in params.items()]
+        + [f"{flag} {_shown(value)}" for flag, value in (flags or {}).items()]
+    )
     shown = shown or "the model's default parameters"
     try:
-        yield
+        with np.errstate(over="ignore", invalid="ignore"):  # what overflows is reported below
+            yield
     except NoGaitError as exc:
         why = " ".join(str(exc).split())[:300]
         raise NoGaitForParameters(f"no gait to learn on with {shown}: {why}") from None
@@ -142,6 +148,13 @@ def model_faults(params: dict):
             f"{shown}: the model's numbers are not finite at these parameters "
             f"({type(exc).__name__}: {why})"
         ) from None
+
+
+def _shown(value) -> str:
+    """A flag's parsed value as the user wrote it, near enough (``1e+300,1``)."""
+    if isinstance(value, (list, tuple)):
+        return ",".join(_shown(v) for v in value)
+    return f"{value:g}" if isinstance(value, float) else str(value)
 
 
 def _study_slope(args, params: dict) -> tuple[float, str | None]:

@@ -386,6 +386,12 @@ def make_plant(name: str, convention: str | None = None, sample_time=None) -> LT
 
 def __getattr__(name: str):
     """A declared plant's builder by its name (``from ilc.learn.plants import NAME``)."""
-    if not name.startswith("_") and name in registry() and name != SISO.name:
+    if name.startswith("_") or name == SISO.name:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    try:  # getattr(module, name, default) must see an AttributeError, never another error
+        known = registry()
+    except InputError as exc:
+        raise AttributeError(f"module {__name__!r}: no plant {name!r} ({exc})") from None
+    if name in known:
         return functools.partial(declared, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -163,24 +163,25 @@ def read_sweep(path) -> tuple[dict[str, Any], pa.Table]:
     return meta["settings"], pq.read_table(path)
 
 
-def check_output(path) -> Path:
+def check_output(path, what: str = "sweep output") -> Path:
     """``path`` as a sweep file that may be written: in an existing, writable folder, absent
-    or a regular file (which :meth:`SweepStore.open` checks is a sweep). Nothing is created."""
+    or a regular file (which :meth:`SweepStore.open` checks is a sweep). ``what`` names it in
+    the messages (the command line passes ``--out``). Nothing is left behind."""
     text = os.fspath(path) if path is not None else ""
     if not text.strip():
-        raise OutputPathError("the sweep's output must be a non-empty path")
-    p = output_path(text, "sweep output").expanduser()  # non-UTF-8 names, link loops
+        raise OutputPathError(f"{what}: the sweep's output must be a non-empty path")
+    p = output_path(text, what).expanduser()  # non-UTF-8 names, link loops
     if text.endswith(("/", os.sep)) or p.is_dir():
-        raise OutputPathError(f"sweep output {text!r} names a folder; give a file name")
+        raise OutputPathError(f"{what} {text!r} names a folder; give a file name")
     folder = p.absolute().parent
     if not folder.is_dir():
-        raise OutputPathError(f"sweep output {p}: folder {folder} does not exist")
+        raise OutputPathError(f"{what} {p}: folder {folder} does not exist")
     if not os.access(folder, os.W_OK | os.X_OK):
-        raise OutputPathError(f"sweep output {p}: folder {folder} is not writable")
-    probe_writable(folder, "sweep output", p)  # what the permission bits do not show
+        raise OutputPathError(f"{what} {p}: folder {folder} is not writable")
+    probe_writable(folder, what, p)  # what the permission bits do not show
     for f in (p, journal_path(p)):
         if f.exists() and not f.is_file():
-            raise OutputPathError(f"{f} exists and is not a regular file")
+            raise OutputPathError(f"{what}: {f} exists and is not a regular file")
     return p
 
 

@@ -12,10 +12,12 @@ linear prediction and the nonlinear outcome are compared.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import functools
 import json
 import math
+import os
 
 import numpy as np
 
@@ -65,10 +67,23 @@ def walk_settings(
         "params": dict(params or {}),
         "continuation_steps": int(continuation_steps),
     }
-    setup = _prepared(json.dumps(settings, sort_keys=True))
+    setup = _prepared(_key(settings))
     settings["kp"] = np.asarray(setup.kp).tolist()
     settings["kd"] = np.asarray(setup.kd).tolist()
     return settings
+
+
+def _key(settings: dict) -> str:
+    """The cache key of a run's preparation: its settings and, for a reference read from a
+    file, the file's size and time of change, so that a file changed between two runs in
+    one process (a library user, a Dask worker) is read again."""
+    reference = settings["choices"].get("reference")
+    stamp = None
+    if isinstance(reference, str) and reference not in ("pd", "optimised"):
+        with contextlib.suppress(OSError):
+            info = os.stat(reference)
+            stamp = [info.st_size, info.st_mtime_ns, info.st_ino]
+    return json.dumps({**settings, "_reference_file": stamp}, sort_keys=True)
 
 
 @functools.lru_cache(maxsize=4)
@@ -110,7 +125,7 @@ def walk_gains_point(settings: dict, point: dict) -> dict:
     """
     import generated
 
-    setup = _prepared(json.dumps(settings, sort_keys=True))
+    setup = _prepared(_key(settings))
     model = generated.get(settings["model"])
     kp = np.asarray(setup.kp) * float(point["kp_scale"])
     kd = np.asarray(setup.kd) * float(point["kd_scale"])

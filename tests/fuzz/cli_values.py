@@ -26,6 +26,7 @@ NUMBER_KINDS = {
     "tolerance": "tol",
     "float": "raw-float",
     "memory_size": "size",
+    "duration": "duration",
 }
 # Converters of several numbers: the template puts the fuzzed number in one slot.
 LIST_TEMPLATES = {
@@ -151,6 +152,8 @@ _ALWAYS = {"empty", "non-finite", "wrong-type", "surrogate", "missing-value"}
 
 
 def _numeric_refuses(kind: str, cls: str) -> bool:
+    if kind == "duration":  # seconds, or the word inf
+        return cls in (_ALWAYS - {"non-finite"}) | {"wrong-count", "negative", "zero"}
     if cls in _ALWAYS | {"wrong-count"}:
         return True
     if kind in _INT_KINDS:

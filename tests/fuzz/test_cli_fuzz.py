@@ -109,6 +109,11 @@ LONG = {("reproduce",), ("experiment",), ("bench",)}
 # learning): likewise.
 SLOW_FLAGS = {"--plot-dir", "--animate"}
 GUARD_S = {True: 6.0, False: 1.5}  # must refuse / may be valid
+# Cases a class would refuse that a command documents as valid, with the reason.
+VALID_HERE = {
+    "plot-sweep --out user-file": "a name without an extension writes NAME.png beside it",
+    "plot-sweep --out symlink-loop": "likewise: LOOP.png, the link itself untouched",
+}
 
 
 @dataclass(frozen=True)
@@ -124,7 +129,7 @@ class Case:
 
     @property
     def refuse(self) -> bool:
-        return cv.must_refuse(self.kind, self.cls)
+        return self.id not in VALID_HERE and cv.must_refuse(self.kind, self.cls)
 
 
 def commands(parser=None, prefix=()):

@@ -9,14 +9,17 @@ rows to a Parquet file that a restart of the same command resumes.
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 
 from ilc.cli.argtypes import (
     add_subcommand,
+    duration,
     feedback_gains,
+    finite_float,
     nonempty_path,
+    nonnegative_int,
     param_assignment,
+    positive_float,
     positive_int,
     tolerance,
 )
@@ -28,17 +31,6 @@ NAME = "sweep"
 SUMMARY = "many independent runs on local processes or a Dask cluster, streamed to Parquet"
 ORDER = 50
 EXECUTORS = ("local", "dask")
-
-
-def seconds(text: str) -> float:
-    """A duration in seconds: a positive number, or ``inf`` (no limit)."""
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not value > 0:  # NaN too
-        raise argparse.ArgumentTypeError(f"must be positive seconds or inf, got {text!r}")
-    return value
 
 
 def _grid(text):
@@ -77,7 +69,9 @@ def _add_gains(kinds) -> argparse.ArgumentParser:
         required=True,
         help=f"{', '.join(plant_names())}, or {MODEL_PREFIX}NAME (linearised)",
     )
-    g.add_argument("--sample-time", type=float, default=None, help="model:NAME: its Ts (s)")
+    g.add_argument(
+        "--sample-time", type=positive_float, default=None, help="model:NAME: its Ts (s)"
+    )
     g.add_argument("--law", default="pd", help="the update law (ilc laws)")
     g.add_argument("--kp", type=_grid, required=True, help="kp scales: the gain k [1, ..., 1]")
     g.add_argument("--kd", type=_grid, required=True, help="kd scales, likewise")
@@ -97,8 +91,10 @@ def _add_walk_gains(kinds, model: str) -> argparse.ArgumentParser:
     w.add_argument("--steps", type=positive_int, required=True, help="learning steps per point")
     w.add_argument("--rtol", type=tolerance, default=None, help="error-controlled trials")
     w.add_argument("--reference", default=None, help="pd (compass gait), optimised or FILE")
-    w.add_argument("--period", type=float, default=None, help="--reference optimised: T (s)")
-    w.add_argument("--step-length", type=float, default=None, help="... and L (m)")
+    w.add_argument(
+        "--period", type=positive_float, default=None, help="--reference optimised: T (s)"
+    )
+    w.add_argument("--step-length", type=positive_float, default=None, help="... and L (m)")
     w.add_argument(
         "--feedback-gains",
         type=feedback_gains,
@@ -122,12 +118,16 @@ def _add_uncertainty(kinds, model: str) -> argparse.ArgumentParser:
     )
     u.add_argument("--points", type=positive_int, default=None, help="Monte Carlo points")
     u.add_argument("--grid", type=positive_int, default=None, help="grid points per parameter")
-    u.add_argument("--seed", type=int, default=0, help="Monte Carlo and rough-ground seed")
+    u.add_argument(
+        "--seed", type=nonnegative_int, default=0, help="Monte Carlo and rough-ground seed"
+    )
     u.add_argument("--terrain-roughness", type=_grid, default="0", help="roughness values (m)")
-    u.add_argument("--steps", type=int, default=400, help="learning steps (0: passive only)")
+    u.add_argument(
+        "--steps", type=nonnegative_int, default=400, help="learning steps (0: passive only)"
+    )
     u.add_argument(
         "--slope-deg",
-        type=float,
+        type=finite_float,
         default=None,
         help="the passive gait's slope (default -3; or --param slope=RAD)",
     )
@@ -149,7 +149,7 @@ def _add_run_options(q: argparse.ArgumentParser, params: bool) -> None:
     )
     q.add_argument(
         "--worker-wait",
-        type=seconds,
+        type=duration,
         default=WORKER_WAIT_S,
         metavar="SECONDS",
         help="dask: end the run (rows kept) after this long without a worker; inf: wait",
@@ -171,7 +171,9 @@ def run(args: argparse.Namespace) -> int:
     """
     from ilc.cli.sweep_plans import NoGaitForParameters, sweep_plan
     from ilc.sweep.dask_cluster import ClusterLost
+    from ilc.sweep.store import check_output
 
+    check_output(args.out, "--out")  # before any work, naming the flag
     try:
         kind, settings, points, fn = sweep_plan(args)
         result = _run(args, kind, settings, points, fn)
