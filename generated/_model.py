@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import hashlib
 import math
-import os
 import threading
 from pathlib import Path
 
@@ -22,6 +21,7 @@ import numpy as np
 from . import _build, _phase_loop
 from ._backends import CasadiFunction, CFunction, CLibrary
 from ._function import ModelFunction, ParameterInfo, _as_real
+from ._limits import check_trajectory_bytes
 from .errors import InputError
 from .protocol import LearnDefaults, LinearPlant
 
@@ -223,7 +223,7 @@ class Model:
                 f"{self.name}.{name}: n_steps must be a positive integer, got {n_steps!r}"
             )
         where = f"{self.name}.{name}"
-        _check_trajectory_bytes(8 * (int(n_steps) + 1) * (self.n_x + 3), where)
+        check_trajectory_bytes(8 * (int(n_steps) + 1) * (self.n_x + 3), where)
         x0 = np.asarray(_as_real(x0, where, "x0"), dtype=float)
         if x0.shape != (self.n_x,):
             raise InputError(
@@ -393,24 +393,3 @@ def _finite_scalar(value, where: str, name: str) -> float:
     if arr.size != 1 or not np.isfinite(arr).all():
         raise InputError(f"{where}: {name} must be one finite number")
     return float(arr.reshape(()))
-
-
-def _physical_memory() -> int | None:
-    """The machine's physical memory in bytes, or ``None`` where the OS does not say."""
-    try:
-        return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-    except (AttributeError, OSError, ValueError):
-        return None
-
-
-def _check_trajectory_bytes(nbytes: int, where: str) -> None:
-    """Refuse a rollout whose arrays (trajectory and monitor values, ``nbytes`` in all) would
-    take more than half the machine's memory: an :class:`InputError` naming ``n_steps``, not
-    numpy's ``MemoryError`` after a failed allocation. (``generated`` sits below ``ilc``, so
-    this is a plain bound, not ``ilc``'s ``--max-memory`` budget.)"""
-    memory = _physical_memory()
-    if memory is not None and nbytes > memory // 2:
-        raise InputError(
-            f"{where}: n_steps too large: its trajectory would take {nbytes / 2**30:.3g} GiB, "
-            f"more than half of this machine's {memory / 2**30:.3g} GiB; roll out in segments"
-        )

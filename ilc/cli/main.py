@@ -162,13 +162,14 @@ def main(argv: list[str] | None = None) -> int:
 
 def _parse_and_run(argv: list[str] | None, interrupts: _Interrupts) -> int:
     """Parse ``argv`` and run the command; an interrupt anywhere gives 130."""
-    from ilc.errors import InputError
-
     try:
         args, extra = build_parser().parse_known_args(argv)
     except KeyboardInterrupt:
         return _interrupted("ilc")
-    except InputError as exc:  # the parser reads the manifest (a damaged installation)
+    except ValueError as exc:  # InputError: the parser reads the manifest (a damaged install)
+        errors = sys.modules.get("generated.errors")  # not imported here: it loads numpy
+        if errors is None or not isinstance(exc, errors.InputError):
+            raise
         print(f"ilc: error: {exc}", file=sys.stderr)
         return 2
     if extra:

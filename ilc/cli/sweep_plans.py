@@ -129,7 +129,7 @@ def model_faults(params: dict, flags: dict | None = None):
     (:class:`~ilc.errors.InputError`, exit 2)."""
     import numpy as np
 
-    from ilc.sim.poincare import NoGaitError
+    from ilc.sim.poincare import NoGaitError, NonFiniteStepMap
 
     shown = " ".join(
         [f"--param {k}={v:g}" for k, v in params.items()]
@@ -139,6 +139,8 @@ def model_faults(params: dict, flags: dict | None = None):
     try:
         with np.errstate(over="ignore", invalid="ignore"):  # what overflows is reported below
             yield
+    except NonFiniteStepMap as exc:
+        raise InputError(f"{shown}: {' '.join(str(exc).split())[:300]}") from None
     except NoGaitError as exc:
         why = " ".join(str(exc).split())[:300]
         raise NoGaitForParameters(f"no gait to learn on with {shown}: {why}") from None

@@ -42,6 +42,7 @@ from ilc.errors import InputError, WalkerFell
 from ilc.sim.compiled_step import compiled_simulate_step
 from ilc.sim.compiled_walk import compiled_walk
 from ilc.sim.inputs import Passive, StepInput
+from ilc.sim.memory import walk_memory_bytes
 from ilc.sim.multiphase import multi_phase_step
 from ilc.sim.one_phase import one_phase_step
 from ilc.sim.steps import (
@@ -54,7 +55,6 @@ from ilc.sim.steps import (
     StepSensitivity,
     WalkResult,
     upright_hip_height,
-    walk_memory_bytes,
 )
 
 if TYPE_CHECKING:

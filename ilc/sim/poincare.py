@@ -26,6 +26,11 @@ class NoGaitError(RuntimeError):
     """Newton found no periodic gait (the walker fell, or the iteration did not converge)."""
 
 
+class NonFiniteStepMap(NoGaitError):
+    """The step map or its Jacobian is not finite at these parameters: the input cannot
+    work (not a gait that happens not to exist)."""
+
+
 def step_map(
     model: WalkerModel,
     x,
@@ -120,7 +125,7 @@ def _check_finite(state: np.ndarray, jacobian: np.ndarray, where: str) -> None:
     overflow the dynamics): :class:`NoGaitError` naming the parameters, not a ``LinAlgError``
     later."""
     if not (np.all(np.isfinite(state)) and np.all(np.isfinite(jacobian))):
-        raise NoGaitError(
+        raise NonFiniteStepMap(
             f"the step map is not finite at these parameters ({where}): no gait can be computed"
         )
 

@@ -97,7 +97,8 @@ def test_real_signal_inside_a_long_ipopt_solve_exits_130_and_writes_nothing(tmp_
     earlier = tmp_path / "og.json"
     optimise_gait(cg, {"slope": 0.0}, FLAT, GaitOptions(intervals=10)).save(earlier)
     before = _digest(earlier)
-    cmd = [sys.executable, "-m", "ilc", "optimise-gait", *TARGETS, "--intervals", "100"]
+    # Long enough (about 10 s idle) that the first progress line, after 2 s, comes mid-solve.
+    cmd = [sys.executable, "-m", "ilc", "optimise-gait", *TARGETS, "--intervals", "600"]
     proc = subprocess.Popen(
         [*cmd, "--out", str(earlier)],
         cwd=ROOT,
