@@ -19,7 +19,7 @@ from ilc.errors import InputError
 
 MAX_WORKERS_PER_CORE = 4
 WORKER_BYTES = 256 * 1024**2
-ROW_BYTES = 6 * 1024
+ROW_BYTES = 8 * 1024  # a resume of 40000 widest rows peaks at 7.2 KB a row (VmHWM)
 
 
 def check_workers(

@@ -722,3 +722,73 @@ def test_the_api_refuses_a_symlink_loop_and_a_mount_point(tmp_path, monkeypatch,
     with pytest.raises(OutputPathError, match="mount point"):
         _run(mounted)
     assert fake.calls == 0 and list(mounted.iterdir()) == []
+
+
+def _stand_in_run(stage: str, act):
+    """``registry.run`` with every experiment a fast stand-in, and ``act()`` inside ``stage``."""
+    from ilc.experiments.records import record
+
+    def run(name, fig_dir, quick=False):
+        if name == stage:
+            act()
+        (fig_dir / f"fig_{name}_stand_in.png").write_bytes(b"\x89PNG\r\n\x1a\nfake")
+        return [record(f"{name} quantity", "3.1", 1.0, 1.0, 0.0)]
+
+    return run
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+@pytest.mark.parametrize("stage", registry.names())
+def test_a_signal_in_any_stage_exits_130_and_keeps_the_earlier_report(
+    tmp_path, monkeypatch, fake, stage, sig
+):
+    """A real signal, delivered while one stage runs (each stage in turn, with stand-ins for
+    the work): exit 130, the earlier report byte for byte, nothing half-written beside it."""
+    import signal
+
+    from ilc.cli import main as cli
+
+    out = tmp_path / "report"
+    _run(out)
+    before = _snapshot(tmp_path)
+
+    def deliver():
+        os.kill(os.getpid(), getattr(signal, sig))
+        time.sleep(5)  # the handler raises in here
+
+    monkeypatch.setattr(registry, "run", _stand_in_run(stage, deliver))
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        assert cli.main(["reproduce", "--out", str(out), "--quick"]) == 130
+    finally:
+        signal.signal(signal.SIGINT, old)
+    assert _snapshot(tmp_path) == before
+
+
+KILL_SCRIPT = """
+import os, signal, sys
+sys.path[:0] = [{tests!r}, {tests!r} + "/.."]
+import test_reproduce as t
+from ilc.experiments import registry
+from ilc.cli.main import main
+registry.run = t._stand_in_run({stage!r}, lambda: os.kill(os.getpid(), signal.SIGKILL))
+main(["reproduce", "--out", {out!r}, "--quick"])
+"""
+
+
+@pytest.mark.parametrize("stage", registry.names()[::3])  # every third stage: a process each
+def test_sigkill_in_a_stage_leaves_the_earlier_report_and_the_next_run_completes(
+    tmp_path, fake, stage
+):
+    out = tmp_path / "report"
+    _run(out)
+    before = _snapshot(out)
+    script = KILL_SCRIPT.format(tests=str(ROOT / "tests" / "report"), stage=stage, out=str(out))
+    proc = subprocess.run(
+        [sys.executable, "-c", script], cwd=ROOT, capture_output=True, timeout=120
+    )
+    assert proc.returncode == -9, proc.stderr
+    assert _snapshot(out) == before  # the swap never began
+    _run(out)  # the next run removes the killed run's build folder and completes
+    _assert_complete_report(out)
+    assert [p.name for p in tmp_path.iterdir()] == ["report"]

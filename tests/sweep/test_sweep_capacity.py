@@ -14,7 +14,7 @@ from ilc.sweep.capacity import ROW_BYTES
 
 MEASURE = textwrap.dedent(
     """
-    import json, os, resource, sys
+    import json, os, sys
     from ilc.sweep.store import JOURNAL_KEY, FORMAT, SweepStore, canonical
     path, n = sys.argv[1], int(sys.argv[2])
     settings = canonical({"kind": "uncertainty", "points": n})
@@ -23,8 +23,10 @@ MEASURE = textwrap.dedent(
         fh.write(json.dumps({JOURNAL_KEY: FORMAT, "settings": settings}) + "\\n")
         for i in range(n):
             fh.write(json.dumps({**row, "point": i, "m": 5.0 + i * 1e-6}) + "\\n")
-    def rss():
-        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    def rss():  # this image's peak: ru_maxrss would carry the forking worker's peak over exec
+        for line in open("/proc/self/status"):
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) * 1024
     base = rss()
     store = SweepStore.open(path, settings, flush_every=1e9)  # a resume: the journal read
     store.flush()  # and the Parquet rewrite
