@@ -6,6 +6,17 @@ Data flow: ``models/`` (declarations) -> :mod:`.derivation` (Lagrangian mechanic
 """
 
 from .derivation import Derivation, derive
+from .joints import Damper, Spring
 from .mechanism import Link, Mechanism, Parameter, PointMass, Walking
 
-__all__ = ["Derivation", "derive", "Link", "Mechanism", "Parameter", "PointMass", "Walking"]
+__all__ = [
+    "Damper",
+    "Derivation",
+    "derive",
+    "Link",
+    "Mechanism",
+    "Parameter",
+    "PointMass",
+    "Spring",
+    "Walking",
+]

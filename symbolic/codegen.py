@@ -34,6 +34,7 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 # Files whose content determines the generated output of every model.
 GENERATOR_FILES = (
     "mechanism.py",
+    "joints.py",
     "derivation.py",
     "to_casadi.py",
     "codegen.py",

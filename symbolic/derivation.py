@@ -5,8 +5,9 @@ Everything here is SymPy. The equations of motion are
     M(q) ddq + C(q, dq) dq + G(q) + D dq = B(q) u,
 
 with ``M`` the Hessian of the kinetic energy in ``dq``, ``C`` built from the Christoffel
-symbols of ``M`` (so ``dM/dt - 2C`` is skew-symmetric) and ``G`` the gradient of the
-potential energy.
+symbols of ``M`` (so ``dM/dt - 2C`` is skew-symmetric), ``G`` the gradient of the
+potential energy (gravity, the declared springs and the extra ``potential`` term) and ``D``
+the declared damping matrix plus the joint dampers' ``c a a^T``.
 
 Heel strike (walkers only) uses the floating-base impulse equations: the coordinates are
 extended with the stance-foot position ``(xs, ys)``; the swing foot makes a plastic, no-slip
@@ -34,6 +35,7 @@ import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 from sympy.simplify.fu import TR8
 
+from .joints import damper_matrix, spring_potential
 from .mechanism import Link, Mechanism, PointMass
 
 # Above this many coordinates the linearisation is not passed through ``sp.simplify`` (which
@@ -131,12 +133,17 @@ class Derivation:
 
     @cached_property
     def potential_energy(self) -> sp.Expr:
-        """The potential energy ``V(q)``."""
-        gx, gy = self.mechanism.gravity
+        """The potential energy ``V(q)``: gravity, springs and the declared extra term."""
+        mech = self.mechanism
+        gx, gy = mech.gravity
         pe = sp.Integer(0)
-        for body in self.mechanism.bodies:
+        for body in mech.bodies:
             px, py = body.position if isinstance(body, PointMass) else body.com
             pe -= body.mass * (gx * px + gy * py)
+        for spring in mech.springs:
+            pe += spring_potential(spring, mech.coordinates, mech.parameters, mech.name)
+        if mech.potential is not None:
+            pe += mech.potential
         return tidy(reduce_trig(pe))
 
     @cached_property
@@ -194,9 +201,12 @@ class Derivation:
 
     @property
     def damping_matrix(self) -> sp.Matrix:
-        """The ``(n, n)`` viscous damping matrix (zero if none is declared)."""
-        d = self.mechanism.damping
-        return d if d is not None else sp.zeros(self.n, self.n)
+        """The ``(n, n)`` viscous damping matrix: the declared one plus the joint dampers'."""
+        mech = self.mechanism
+        d = mech.damping if mech.damping is not None else sp.zeros(self.n, self.n)
+        for damper in mech.dampers:
+            d = d + damper_matrix(damper, mech.coordinates, mech.parameters, mech.name)
+        return d
 
     @cached_property
     def generalised_force(self) -> sp.Matrix:

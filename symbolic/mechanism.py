@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from .joints import Damper, Spring, check_elements
 from .learning import Learning, Plant
 
 Vector2 = tuple[sp.Expr, sp.Expr]
@@ -252,6 +253,14 @@ class Mechanism:
         ``q*`` about which :func:`symbolic.derivation.derive` linearises (``dq* = 0, u* = 0``).
     damping
         Optional ``n x n`` viscous damping matrix: generalised force ``-D dq``.
+    springs
+        Torsional springs across joint angles (:class:`~symbolic.joints.Spring`): each adds
+        ``k/2 (angle - rest)^2`` to the potential energy.
+    dampers
+        Viscous dampers across joint angles (:class:`~symbolic.joints.Damper`): each adds
+        ``c a a^T`` to the damping matrix (``a`` the angle's gradient in ``q``).
+    potential
+        An extra potential-energy term, an expression of the coordinates and parameters.
     walking
         Contact data for walkers; ``None`` for fixed-base mechanisms.
     plant
@@ -271,6 +280,9 @@ class Mechanism:
     walking: Walking | None = None
     coordinate_descriptions: tuple[str, ...] = field(default=())
     plant: Plant | None = None
+    springs: tuple[Spring, ...] = ()
+    dampers: tuple[Damper, ...] = ()
+    potential: sp.Expr | None = None
 
     def __post_init__(self):
         n = len(self.coordinates)
@@ -302,6 +314,14 @@ class Mechanism:
             self.walking.learning.check(self.name, len(self.input_names))
         if self.plant is not None:
             self.plant.check(self.name, 2 * n, len(self.input_names))
+        check_elements(
+            self.name,
+            self.coordinates,
+            self.parameters,
+            self.springs,
+            self.dampers,
+            self.potential,
+        )
         known = set(self.coordinates) | {p.symbol for p in self.parameters}
         for expr in self._all_expressions():
             unknown = sp.sympify(expr).free_symbols - known
