@@ -103,6 +103,14 @@ def test_gravity_vector_is_the_gradient_of_the_hand_written_potential():
     assert (d.gravity_vector - grad).applyfunc(sp.simplify) == sp.zeros(2, 1)
 
 
+def test_a_spring_across_a_linear_combination_pushes_along_its_gradient():
+    spring = Spring(2 * q1 - q2 + 1, "k_hip", rest="rest_ankle", name="hip")
+    d = derive(mechanism(springs=(spring,), potential=None, bodies=()))
+    stretch = 2 * q1 - q2 + 1 - rest_ankle
+    expected = k_hip * stretch * sp.Matrix([2, -1])
+    assert (d.gravity_vector - expected).applyfunc(sp.expand) == sp.zeros(2, 1)
+
+
 def test_joint_dampers_add_c_a_a_transpose_to_the_declared_matrix():
     extra = sp.Matrix([[1, 0], [0, 0]]) * sp.Integer(3)
     d = derive(mechanism(damping=extra))
