@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from . import _workspace
 from ._build import BuildError, CacheUnavailable, CompilerMissing
 from ._model import Model, ModelFunction, ParameterInfo, StaleGeneratedCode
 from .errors import InputError
@@ -73,11 +74,20 @@ def default_model() -> str:
 
 
 def get(name: str) -> Model:
-    """The generated model ``name`` (one shared instance per process)."""
+    """The generated model ``name`` (one shared instance per process).
+
+    Besides a shipped model's name, ``name`` may be a user's model file: ``FILE.py``,
+    ``FILE.py:NAME`` or a bare name on ``$ILC_MODEL_PATH`` (see :mod:`generated._workspace`).
+    """
     if name not in _models:
         entries = manifest()["models"]
         if name not in entries:
-            raise InputError(f"unknown model {name!r}; generated models: {', '.join(entries)}")
+            if _workspace.is_spec(name):
+                return _workspace.load(name)
+            raise InputError(
+                f"unknown model {name!r}; generated models: {', '.join(entries)} "
+                f"(or a model file FILE.py[:NAME], or NAME.py on ${_workspace.ENV_PATH})"
+            )
         try:
             _models[name] = Model(name, entries[name], HERE)
         except InputError:

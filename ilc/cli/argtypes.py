@@ -208,15 +208,16 @@ def add_terrain_options(p) -> None:
 
 
 def add_model_options(p) -> None:
-    """``--model`` (any generated walker) and ``--param NAME=VALUE`` (repeatable)."""
+    """``--model`` (any generated walker or model file) and ``--param NAME=VALUE`` (repeatable)."""
     import generated
 
     walkers = [n for n in generated.MODEL_NAMES if generated.get(n).is_walker]
     p.add_argument(
         "--model",
-        choices=walkers,
         default=generated.default_model(),
-        help=f"the walker (default {generated.default_model()})",
+        metavar="MODEL",
+        help=f"the walker: {', '.join(walkers)}, a model file FILE.py[:NAME], or NAME.py on "
+        f"$ILC_MODEL_PATH (default {generated.default_model()})",
     )
     p.add_argument(
         "--param",

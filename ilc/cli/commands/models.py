@@ -39,41 +39,43 @@ def models_job() -> ModelsJobResult:
 
     out = ModelsJobResult()
     for name in generated.MODEL_NAMES:
-        model = generated.get(name)
-        out.models.append(
+        out.models.append(describe(name, generated.get(name)))
+    return out
+
+
+def describe(name: str, model) -> dict:
+    """One model's entry of ``ilc models --json`` (also ``ilc model show``'s)."""
+    return {
+        "name": name,
+        "description": model.description,
+        "state": list(model.state_names),
+        "inputs": list(model.input_names),
+        "walker": model.is_walker,
+        "functions": list(model.function_names)
+        + ["rollout", "rollout_sens"]
+        + (["walk_segment"] if model.is_walker and not model.multi_phase else [])
+        + (["walk_phase"] if model.multi_phase else []),
+        "phases": [
             {
-                "name": name,
-                "description": model.description,
-                "state": list(model.state_names),
-                "inputs": list(model.input_names),
-                "walker": model.is_walker,
-                "functions": list(model.function_names)
-                + ["rollout", "rollout_sens"]
-                + (["walk_segment"] if model.is_walker and not model.multi_phase else [])
-                + (["walk_phase"] if model.multi_phase else []),
-                "phases": [
-                    {
-                        "name": ph["name"],
-                        "locks": ph["locks"],
-                        "events": [
-                            {"name": e["name"], "next_phase": e["next_phase"]} for e in ph["events"]
-                        ],
-                    }
-                    for ph in model.cycle
-                ],
-                "parameters": [
-                    {
-                        "name": p.name,
-                        "default": p.default,
-                        "unit": p.unit,
-                        "range": p.range_text(),
-                        "description": p.description,
-                    }
-                    for p in model.parameters
+                "name": ph["name"],
+                "locks": ph["locks"],
+                "events": [
+                    {"name": e["name"], "next_phase": e["next_phase"]} for e in ph["events"]
                 ],
             }
-        )
-    return out
+            for ph in model.cycle
+        ],
+        "parameters": [
+            {
+                "name": p.name,
+                "default": p.default,
+                "unit": p.unit,
+                "range": p.range_text(),
+                "description": p.description,
+            }
+            for p in model.parameters
+        ],
+    }
 
 
 def run(args: argparse.Namespace) -> int:
@@ -83,11 +85,11 @@ def run(args: argparse.Namespace) -> int:
         print(dumps(result.to_json(), indent=2))
         return 0
     for m in result.models:
-        _print_model(m)
+        print_model(m)
     return 0
 
 
-def _print_model(m: dict) -> None:
+def print_model(m: dict) -> None:
     """One model of :func:`models_job`, then a blank line."""
     print(f"{m['name']}: {m['description']}")
     print(f"  state  {', '.join(m['state'])}")
