@@ -14,7 +14,7 @@ SUBCOMMANDS = next(a for a in PARSER._actions if isinstance(a, argparse._SubPars
 def test_every_subcommand_is_covered():
     assert set(SUBCOMMANDS) == {
         "models", "walk", "fixed-point", "analyse", "learn", "walk-learn", "reproduce",
-        "experiment", "bench", "optimise-gait", "sweep", "plot-sweep",
+        "experiment", "bench", "optimise-gait", "sweep", "plot-sweep", "model",
     }  # fmt: skip
 
 

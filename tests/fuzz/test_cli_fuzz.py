@@ -49,6 +49,8 @@ from ilc.cli.main import build_parser
 # A fast, valid invocation of each command: (positionals, {flag: value}).
 BASE = {
     ("models",): ([], {}),
+    ("model", "build"): (["compass_gait"], {}),
+    ("model", "show"): (["compass_gait"], {}),
     ("walk",): ([], {"--steps": "2"}),
     ("fixed-point",): ([], {}),
     ("optimise-gait",): ([], {"--period": "0.7", "--step-length": "0.4", "--intervals": "5"}),

@@ -55,7 +55,8 @@ def run(args: argparse.Namespace) -> int:
     """``ilc model build``: build and load; ``ilc model show``: describe (building if needed)."""
     if args.model_action == "build":
         model = models.build(args.spec)
-        print(f"{model.name}: built from {model.spec} ({model.backend} backend)")
+        where = getattr(model, "spec", "the shipped declaration")
+        print(f"{model.name}: built from {where} ({model.backend} backend)")
         return 0
     model = models.load(args.spec)
     entry = describe(model.name, model)
