@@ -139,16 +139,16 @@ def load(spec: str, log: Callable[[str], None] | None = None, build: bool = True
         key = workspace_key(path, attr)
     except OSError as exc:
         raise InputError(f"model file {path} cannot be read ({exc.strerror or exc})") from None
-    if key in _loaded:
-        return _loaded[key]
     folder = workspace_dir(key)
+    if str(folder) in _loaded:
+        return _loaded[str(folder)]
     model = _read(folder)
     if model is None:
         if not build or _builder is None:
             raise InputError(f"model file {path} is not built; run `ilc model build {spec}`")
         model = _build_locked(path, attr, folder, log)
     model.spec = f"{path}:{attr}"
-    _loaded[key] = model
+    _loaded[str(folder)] = model
     return model
 
 

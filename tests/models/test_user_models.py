@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy as sp
-from conftest import ROOT
+from user_model_support import EXAMPLE, PENDULUMS, ROOT, cache_env
 
 import generated
 from generated import _workspace
@@ -22,28 +22,19 @@ from ilc.errors import InputError
 from symbolic import derive
 from symbolic.workspace import mechanism
 
-EXAMPLE = ROOT / "examples" / "long_leg_compass.py"
-
 
 @pytest.fixture(scope="module")
 def cache(tmp_path_factory):
-    """A private cache for this module's builds (``$ILC_CACHE_DIR``)."""
-    folder = tmp_path_factory.mktemp("ilc-cache")
-    old = os.environ.get("ILC_CACHE_DIR")
-    os.environ["ILC_CACHE_DIR"] = str(folder)
-    yield folder
-    if old is None:
-        os.environ.pop("ILC_CACHE_DIR", None)
-    else:
-        os.environ["ILC_CACHE_DIR"] = old
+    """A cache for this module's builds, shared by the test processes (they race to build)."""
+    with cache_env(tmp_path_factory.getbasetemp().parent / "user-models-cache") as folder:
+        yield folder
 
 
 @pytest.fixture(scope="module")
 def example(cache):
     lines = []
     model = models.build(EXAMPLE, log=lines.append)
-    assert any(line.startswith("deriving") for line in lines)
-    assert any(line.startswith("compiling") for line in lines)
+    assert any(line.startswith("compiling") for line in lines)  # deriving: if not yet built
     return model
 
 
@@ -56,7 +47,6 @@ def test_the_workspace_holds_what_regenerate_writes(example, cache):
     manifest = json.loads((folder / "manifest.json").read_text())
     assert list(manifest["models"]) == ["long_leg_compass"]
     assert example.backend == "c"
-    assert not [p for p in (cache / "models").iterdir() if p.name.startswith(".")]
 
 
 def test_the_interface_is_a_shipped_models(example):
@@ -133,30 +123,8 @@ def _write(folder: Path, name: str, body: str) -> Path:
     return path
 
 
-PENDULUMS = """
-    import sympy as sp
-    from symbolic.mechanism import Mechanism, PointMass, positive
-
-    th = sp.Symbol("th", real=True)
-    P = (positive("m", 1.0, "kg", "bob"), positive("L", {L}, "m", "rod"))
-    m, L = (p.symbol for p in P)
-
-    def pendulum(name):
-        return Mechanism(
-            name=name, description="a pendulum", coordinates=(th,),
-            coordinate_descriptions=("angle",), parameters=P,
-            bodies=(PointMass("bob", m, (L * sp.sin(th), -L * sp.cos(th))),),
-            gravity=(sp.Integer(0), -sp.Float(9.81)), input_matrix=sp.Matrix([[1]]),
-            input_names=("u",), equilibrium=(sp.Integer(0),),
-        )
-
-    SHORT = pendulum("short_pendulum")
-    LONG = pendulum("long_pendulum")
-"""
-
-
 def test_a_file_with_several_models_is_named_file_colon_name(cache, tmp_path):
-    path = _write(tmp_path, "pendulums.py", PENDULUMS.format(L=1.0))
+    path = _write(tmp_path, "pendulums.py", PENDULUMS)
     model = models.load(f"{path}:LONG", log=lambda _line: None)
     assert model.name == "long_pendulum" and model.n_x == 2
     assert generated.get(f"{path}:LONG") is model  # every --model resolves the same way
