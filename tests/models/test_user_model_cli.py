@@ -50,13 +50,16 @@ def test_show_prints_what_models_prints(built, capsys):
     assert shown.keys() == shipped.keys() and shown["functions"] == shipped["functions"]
 
 
-def test_walk_and_fixed_point_take_a_model_file(built, capsys):
+def test_walk_fixed_point_and_optimise_gait_take_a_model_file(built, capsys):
     assert main(["walk", "--model", str(EXAMPLE), "--steps", "3", "--json"]) == 0
     walk = json.loads(capsys.readouterr().out)
     assert len(walk["steps"]) == 3
     assert main(["fixed-point", "--model", str(EXAMPLE), "--json"]) == 0
     fixed = json.loads(capsys.readouterr().out)
     assert fixed["stable"] is True
+    gait = ["--period", "0.8", "--step-length", "0.6", "--intervals", "8", "--json"]
+    assert main(["optimise-gait", "--model", str(EXAMPLE), *gait]) == 0
+    assert json.loads(capsys.readouterr().out)["converged"] is True
 
 
 def test_a_bare_name_on_ilc_model_path(built, capsys, monkeypatch):
