@@ -7,5 +7,7 @@ Data flow: ``models/`` (declarations) -> :mod:`.derivation` (Lagrangian mechanic
 
 from .derivation import Derivation, derive
 from .mechanism import Link, Mechanism, Parameter, PointMass, Walking
+from .urdf import URDFError, from_urdf
 
 __all__ = ["Derivation", "derive", "Link", "Mechanism", "Parameter", "PointMass", "Walking"]
+__all__ += ["URDFError", "from_urdf"]

@@ -1,0 +1,257 @@
+"""``symbolic.from_urdf`` on the shipped URDF files (examples/), checked two ways.
+
+* The derivation from the URDF equals the shipped declaration's (``M``, ``C``, ``G``, ``B``,
+  the swing foot, the heel-strike impact and relabelling) at random states and random values
+  of the exposed parameters, to 1e-12 relative. The kneed walker's URDF joints are the
+  shipped coordinates; RABBIT's are ``p = T q`` (``T`` = ``RABBIT_FROM_SHIPPED``), so
+  ``M_q = T^T M_p T``, ``C_q = T^T C_p T``, ``G_q = T^T G_p``, ``B_q = T^T B_p`` and the
+  velocity maps ``D_q = T^-1 D_p T``.
+* Pinocchio, loading the same files (``pin.buildModelFromUrdf``), agrees with the forward
+  dynamics ``M^-1 (tau - C dq - G)`` at random states and joint torques.
+
+And the refusals: one line naming the joint, link or file.
+"""
+
+from __future__ import annotations
+
+import functools
+import runpy
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from symbolic import URDFError, derive, from_urdf
+from symbolic.models import five_link, kneed_walker
+from tools.write_urdf import FILES, RABBIT_FROM_SHIPPED
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+TOL = 1e-12
+N_SAMPLES = 10
+CASES = {
+    "kneed_walker": (kneed_walker, "kneed_walker_urdf.py", np.eye(3)),
+    "rabbit": (five_link, "rabbit_urdf.py", np.array(RABBIT_FROM_SHIPPED, dtype=float)),
+}
+
+
+def test_committed_files_equal_a_fresh_write():
+    for name, write in FILES.items():
+        assert (EXAMPLES / name).read_text() == write(), f"run tools/write_urdf.py ({name})"
+
+
+class Evaluated:
+    """A derivation's quantities as NumPy functions of ``(q, dq, params)``."""
+
+    def __init__(self, mechanism):
+        d = self.derivation = derive(mechanism)
+        self.args = (list(d.q), list(d.dq), list(d.params))
+        self.names = [p.name for p in mechanism.parameters]
+        self.relabel = np.array(d.relabel.tolist(), dtype=float)
+        self.funcs = {}
+
+    EXPRESSIONS = {
+        "M": lambda d: d.mass_matrix,
+        "C": lambda d: d.coriolis_matrix,
+        "G": lambda d: d.gravity_vector,
+        "B": lambda d: d.input_matrix,
+        "foot": lambda d: d.foot_position,
+        # the impact's blocks (Derivation.impact_matrices composes them, then tidies)
+        "Me": lambda d: d.extended_mass_matrix,
+        "Jq": lambda d: d.extended_foot_jacobian[:, : d.n],
+    }
+
+    def __call__(self, key, q, dq, values):
+        if key not in self.funcs:  # derived and compiled on first use
+            expr = self.EXPRESSIONS[key](self.derivation)
+            self.funcs[key] = sp.lambdify(self.args, expr, "numpy")
+        p = [values[n] for n in self.names]
+        return np.array(self.funcs[key](list(q), list(dq), p), dtype=float)
+
+    def impact(self, q, values):
+        """The heel strike's velocity map ``dq+ = (T^T Me T)^-1 T^T Me [I; 0] dq-``."""
+        n = len(q)
+        me, jq = self("Me", q, q, values), self("Jq", q, q, values)
+        t = np.vstack([np.eye(n), -jq])
+        return np.linalg.solve(t.T @ me @ t, t.T @ me[:, :n])
+
+    def forward(self, q, dq, tau, values):
+        m, c, g = (self(k, q, dq, values) for k in ("M", "C", "G"))
+        return np.linalg.solve(m, tau - c @ dq - g.ravel())
+
+
+@functools.cache
+def _evaluated(name: str, shipped: bool) -> Evaluated:
+    module, example, _ = CASES[name]
+    return Evaluated(module.MODEL if shipped else _urdf_model(name))
+
+
+@functools.cache
+def _urdf_model(name: str):
+    return runpy.run_path(str(EXAMPLES / CASES[name][1]))["MODEL"]
+
+
+@pytest.fixture(params=list(CASES))
+def case(request):
+    module, _, t = CASES[request.param]
+    return request.param, module, _urdf_model(request.param), t
+
+
+def _close(a, b, what):
+    scale = max(1.0, float(np.max(np.abs(b))))
+    assert np.max(np.abs(a - b)) <= TOL * scale, f"{what}: {np.max(np.abs(a - b))}"
+
+
+def test_derivation_equals_the_shipped_declaration(case):
+    name, module, urdf_model, t = case
+    shipped, ours = _evaluated(name, True), _evaluated(name, False)
+    t_inv = np.linalg.inv(t)
+    rng = np.random.default_rng(24)
+    defaults = {p.name: p.default for p in module.PARAMETERS}
+    for _ in range(N_SAMPLES):
+        values = dict(defaults)
+        for p in urdf_model.parameters:  # the exposed ones, within ranges; slope up to 0.2
+            values[p.name] = (
+                p.default * rng.uniform(0.5, 2.0) if p.default else rng.uniform(-0.2, 0.2)
+            )
+        q, dq = rng.uniform(-1, 1, t.shape[0]), rng.uniform(-2, 2, t.shape[0])
+        p, dp = t @ q, t @ dq
+        for key in ("M", "C"):
+            _close(t.T @ ours(key, p, dp, values) @ t, shipped(key, q, dq, values), f"{name} {key}")
+        _close(t.T @ ours("G", p, dp, values), shipped("G", q, dq, values), f"{name} G")
+        _close(t.T @ ours("B", p, dp, values), shipped("B", q, dq, values), f"{name} B")
+        _close(ours("foot", p, dp, values), shipped("foot", q, dq, values), f"{name} foot")
+        _close(t_inv @ ours.impact(p, values) @ t, shipped.impact(q, values), f"{name} impact")
+    _close(t_inv @ ours.relabel @ t, shipped.relabel, f"{name} relabel")
+
+
+def test_pinocchio_forward_dynamics_agree(case):
+    pin = pytest.importorskip("pinocchio")
+    name, _, urdf_model, _ = case
+    ours = _evaluated(name, False)
+    model = pin.buildModelFromUrdf(str(EXAMPLES / f"{name}.urdf"))
+    data = model.createData()
+    # Pinocchio's q index of each of our coordinates (joint names are the coordinates).
+    index = [model.joints[model.getJointId(str(c))].idx_q for c in urdf_model.coordinates]
+    values = {p.name: p.default for p in urdf_model.parameters}
+    assert np.allclose(model.gravity.linear, [0, 0, -values["g"]])
+    rng = np.random.default_rng(7)
+    n = len(index)
+    for _ in range(N_SAMPLES):
+        q, dq, tau = rng.uniform(-1, 1, n), rng.uniform(-2, 2, n), rng.uniform(-5, 5, n)
+        qp, vp, tp = np.zeros(model.nq), np.zeros(model.nv), np.zeros(model.nv)
+        qp[index], vp[index], tp[index] = q, dq, tau
+        ddq_pin = pin.aba(model, data, qp, vp, tp)[index]
+        ddq = ours.forward(q, dq, tau, values)
+        m_pin = pin.crba(model, data, qp)[np.ix_(index, index)]
+        m = ours("M", q, dq, values)
+        assert np.max(np.abs(m - m_pin)) <= 1e-10 * float(np.max(np.abs(m))), name
+        scale = max(1.0, float(np.max(np.abs(ddq))))
+        assert np.max(np.abs(ddq - ddq_pin)) <= 1e-10 * scale, name
+
+
+# -- the exposed parameters ------------------------------------------------------------------
+
+
+def test_a_length_and_a_com_can_be_parameters():
+    model = from_urdf(
+        EXAMPLES / "kneed_walker.urdf",
+        stance_contact=("stance_leg", (0, 0, 0)),
+        swing_contact=("swing_shank", (0, 0, -0.5)),
+        relabel=sp.eye(3),
+        params={"leg": "pelvis_mass.length", "c": "stance_leg.com"},
+    )
+    leg, c = sp.symbols("leg c", real=True)
+    zero = dict.fromkeys(model.coordinates, 0)
+    assert sp.simplify(model.walking.hip[1].subs(zero) - leg) == 0
+    assert model.bodies[0].com[1].subs(zero) == c
+    assert [p.default for p in model.parameters[:2]] == [1.0, 0.375]
+
+
+# -- refusals: one line naming the joint, link or file ---------------------------------------
+
+BASE = """<?xml version="1.0"?>
+<robot name="r">
+  <link name="ground"/>
+  <joint name="ankle" type="revolute">
+    <parent link="ground"/><child link="leg"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+  </joint>
+  <link name="leg">
+    <inertial><origin xyz="0 0 0.5"/><mass value="1"/>
+      <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+  </link>
+  <joint name="{name}" type="{kind}">
+    <parent link="leg"/><child link="shank"/>
+    <origin xyz="0 0 1" rpy="0 0 0"/><axis xyz="{axis}"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="shank">
+    <inertial><origin xyz="0 0 -0.5"/><mass value="1"/>
+      <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+  </link>
+</robot>
+"""
+
+
+def _load(tmp_path, text, swing="shank"):
+    path = tmp_path / "robot.urdf"
+    path.write_text(text)
+    return from_urdf(
+        path,
+        stance_contact=("leg", (0, 0, 0)),
+        swing_contact=(swing, (0, 0, -1)),
+        relabel=[[1, 1], [0, -1]],
+    )
+
+
+def _refused(tmp_path, text, *words, swing="shank"):
+    with pytest.raises(URDFError) as err:
+        _load(tmp_path, text, swing)
+    message = str(err.value)
+    assert "\n" not in message
+    for word in words:
+        assert word in message, message
+
+
+def test_a_planar_two_link_urdf_loads(tmp_path):
+    model = _load(tmp_path, BASE.format(name="hip", kind="revolute", axis="0 1 0"))
+    assert [str(c) for c in model.coordinates] == ["ankle", "hip"]
+    assert model.bodies[0].inertia == sp.Rational(1, 10)
+    # axis +y is clockwise in the x-z picture: the hip's angle enters with a minus sign
+    assert model.bodies[1].angle == sp.Symbol("ankle", real=True) - sp.Symbol("hip", real=True)
+
+
+def test_a_prismatic_joint_is_refused(tmp_path):
+    _refused(tmp_path, BASE.format(name="slider", kind="prismatic", axis="0 0 1"), "'slider'")
+
+
+def test_a_joint_about_another_axis_is_refused(tmp_path):
+    _refused(tmp_path, BASE.format(name="twist", kind="revolute", axis="1 0 0"), "'twist'", "axis")
+
+
+def test_an_origin_out_of_the_plane_is_refused(tmp_path):
+    text = BASE.format(name="tilt", kind="revolute", axis="0 -1 0").replace(
+        'xyz="0 0 1" rpy="0 0 0"', 'xyz="0 0 1" rpy="0.3 0 0"'
+    )
+    _refused(tmp_path, text, "'tilt'", "plane")
+
+
+def test_a_missing_contact_link_is_refused(tmp_path):
+    text = BASE.format(name="hip", kind="revolute", axis="0 -1 0")
+    _refused(tmp_path, text, "'swing_foot'", "swing contact", swing="swing_foot")
+
+
+def test_a_file_that_is_not_urdf_is_refused(tmp_path):
+    path = tmp_path / "robot.urdf"
+    for text in ("this is not XML at all", "<html><body/></html>"):
+        path.write_text(text)
+        with pytest.raises(URDFError) as err:
+            from_urdf(path, stance_contact=("a", (0, 0, 0)), swing_contact=("b", (0, 0, 0)),
+                      relabel=[[1]])  # fmt: skip
+        assert str(path) in str(err.value) and "\n" not in str(err.value)
+
+
+def test_entities_are_not_expanded(tmp_path):
+    text = '<?xml version="1.0"?><!DOCTYPE r [<!ENTITY e "1">]>' + BASE.split("?>", 1)[1]
+    _refused(tmp_path, text.format(name="hip", kind="revolute", axis="0 -1 0"), "DOCTYPE")
