@@ -99,7 +99,12 @@ def _safe_xml(path: Path) -> None:
 
 def load_robot(path: str | Path):
     """The ``yourdfpy`` robot description of the URDF at ``path`` (nothing evaluated)."""
-    import yourdfpy
+    try:
+        import yourdfpy
+    except ImportError:
+        raise URDFError(
+            "reading a URDF needs the urdf extra: pip install 'ilc-walking[urdf]'"
+        ) from None
 
     path = Path(path)
     if not path.is_file():
