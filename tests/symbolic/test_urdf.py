@@ -24,9 +24,11 @@ import sympy as sp
 
 from symbolic import URDFError, derive, from_urdf
 from symbolic.models import five_link, kneed_walker
-from tools.write_urdf import FILES, RABBIT_FROM_SHIPPED
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLES = ROOT / "examples"
+WRITER = runpy.run_path(str(ROOT / "tools" / "write_urdf.py"))  # tools/ is not a package
+FILES, RABBIT_FROM_SHIPPED = WRITER["FILES"], WRITER["RABBIT_FROM_SHIPPED"]
 TOL = 1e-12
 N_SAMPLES = 10
 CASES = {
@@ -240,6 +242,25 @@ def test_an_origin_out_of_the_plane_is_refused(tmp_path):
 def test_a_missing_contact_link_is_refused(tmp_path):
     text = BASE.format(name="hip", kind="revolute", axis="0 -1 0")
     _refused(tmp_path, text, "'swing_foot'", "swing contact", swing="swing_foot")
+
+
+def test_a_stance_contact_that_moves_is_refused(tmp_path):
+    path = tmp_path / "robot.urdf"
+    path.write_text(BASE.format(name="hip", kind="revolute", axis="0 -1 0"))
+    with pytest.raises(URDFError, match="'shank' moves with the joints"):
+        from_urdf(path, stance_contact=("shank", (0, 0, -1)), swing_contact=("leg", (0, 0, 1)),
+                  relabel=[[1, 1], [0, -1]])  # fmt: skip
+
+
+def test_an_unknown_unactuated_joint_or_parameter_site_is_refused(tmp_path):
+    path = tmp_path / "robot.urdf"
+    path.write_text(BASE.format(name="hip", kind="revolute", axis="0 -1 0"))
+    common = dict(stance_contact=("leg", (0, 0, 0)), swing_contact=("shank", (0, 0, -1)),
+                  relabel=[[1, 1], [0, -1]])  # fmt: skip
+    with pytest.raises(URDFError, match="joint 'elbow'"):
+        from_urdf(path, unactuated=("elbow",), **common)
+    with pytest.raises(URDFError, match="'arm.mass' names no link"):
+        from_urdf(path, params={"m": "arm.mass"}, **common)
 
 
 def test_a_file_that_is_not_urdf_is_refused(tmp_path):
