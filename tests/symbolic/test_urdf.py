@@ -224,6 +224,22 @@ def test_a_planar_two_link_urdf_loads(tmp_path):
     assert model.bodies[1].angle == sp.Symbol("ankle", real=True) - sp.Symbol("hip", real=True)
 
 
+def test_a_lateral_offset_is_dropped_and_the_inertia_is_about_the_normal(tmp_path):
+    plain = _load(tmp_path, BASE.format(name="hip", kind="revolute", axis="0 -1 0"))
+    text = BASE.format(name="hip", kind="revolute", axis="0 -1 0")
+    text = text.replace('xyz="0 0 1" rpy="0 0 0"', 'xyz="0 0.2 1" rpy="0 0 0"')  # a hip's width
+    text = text.replace(
+        '<origin xyz="0 0 -0.5"/>', '<origin xyz="0 0 -0.5" rpy="1.5707963267948966 0 0"/>'
+    )
+    tail = "</inertial>\n  </link>\n</robot>"
+    text = text.replace(
+        f'iyy="0.1" iyz="0" izz="0.1"/>{tail}', f'iyy="0.2" iyz="0" izz="0.3"/>{tail}'
+    )
+    wide = _load(tmp_path, text)
+    assert wide.bodies[1].com == plain.bodies[1].com
+    assert float(wide.bodies[1].inertia) == pytest.approx(0.3, abs=1e-15)  # izz turned to -y
+
+
 def test_a_prismatic_joint_is_refused(tmp_path):
     _refused(tmp_path, BASE.format(name="slider", kind="prismatic", axis="0 0 1"), "'slider'")
 
