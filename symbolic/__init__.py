@@ -8,15 +8,18 @@ Data flow: ``models/`` (declarations) -> :mod:`.derivation` (Lagrangian mechanic
 from .derivation import Derivation, derive
 from .joints import Damper, Spring
 from .mechanism import Link, Mechanism, Parameter, PointMass, Walking
+from .urdf import URDFError, from_urdf
 
 __all__ = [
     "Damper",
     "Derivation",
     "derive",
+    "from_urdf",
     "Link",
     "Mechanism",
     "Parameter",
     "PointMass",
     "Spring",
+    "URDFError",
     "Walking",
 ]
