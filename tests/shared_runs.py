@@ -28,6 +28,7 @@ from filelock import FileLock
 # Fixture names whose tests are scheduled early, so the run is ready when the rest ask.
 REPRODUCTION_FIXTURE = "quick_reproduction"
 CHAPTER_FIXTURE = "chapter_run"
+REGENERATION_FIXTURE = "regenerated"  # tests/symbolic/test_regeneration.py
 
 
 def _session_root(factory: pytest.TempPathFactory) -> Path:
@@ -127,7 +128,8 @@ def chapter(factory: pytest.TempPathFactory, name: str) -> ChapterRun:
 
 
 def schedule_shared_runs_first(items: list[pytest.Item]) -> None:
-    """Reorder ``items`` in place: reproduction users first, chapter-run users from the middle.
+    """Reorder ``items`` in place: reproduction users first, then the regeneration's, and
+    chapter-run users from the middle.
 
     xdist's ``worksteal`` hands each of two workers one contiguous half of the collection, so
     the two expensive runs start at once, one per worker, instead of one waiting on the
@@ -137,8 +139,11 @@ def schedule_shared_runs_first(items: list[pytest.Item]) -> None:
     def uses(item: pytest.Item, fixture: str) -> bool:
         return fixture in getattr(item, "fixturenames", ())
 
-    first = [i for i in items if uses(i, REPRODUCTION_FIXTURE)]
-    middle = [i for i in items if uses(i, CHAPTER_FIXTURE) and not uses(i, REPRODUCTION_FIXTURE)]
-    rest = [i for i in items if not uses(i, REPRODUCTION_FIXTURE) and not uses(i, CHAPTER_FIXTURE)]
+    def early(item: pytest.Item) -> bool:
+        return uses(item, REPRODUCTION_FIXTURE) or uses(item, REGENERATION_FIXTURE)
+
+    first = sorted((i for i in items if early(i)), key=lambda i: not uses(i, REPRODUCTION_FIXTURE))
+    middle = [i for i in items if uses(i, CHAPTER_FIXTURE) and not early(i)]
+    rest = [i for i in items if not early(i) and not uses(i, CHAPTER_FIXTURE)]
     half = max(0, len(items) // 2 - len(first))
     items[:] = first + rest[:half] + middle + rest[half:]

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import shared_runs
 from conftest import MODELS, ROOT
 
 import generated
@@ -25,21 +26,25 @@ def test_manifest_records_current_model_sources():
         )
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def regenerated(tmp_path_factory):
-    out = tmp_path_factory.mktemp("regen")
-    # A different hash seed guards against set/dict ordering leaking into the output.
-    env = dict(os.environ, PYTHONHASHSEED="4242")
-    proc = subprocess.run(
-        [sys.executable, "-m", "symbolic", "regenerate", "--out", str(out)],
-        cwd=ROOT,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert proc.returncode == 0, proc.stderr
-    return out
+    """``python -m symbolic regenerate`` into a fresh folder, once per session (shared by
+    the xdist workers, ``tests/shared_runs.py``)."""
+
+    def compute(folder):
+        # A different hash seed guards against set/dict ordering leaking into the output.
+        env = dict(os.environ, PYTHONHASHSEED="4242")
+        proc = subprocess.run(
+            [sys.executable, "-m", "symbolic", "regenerate", "--out", str(folder / "out")],
+            cwd=ROOT,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+        assert proc.returncode == 0, proc.stderr
+
+    return shared_runs.computed_once(tmp_path_factory, "regenerated", compute) / "out"
 
 
 def test_regeneration_is_byte_identical(regenerated):
