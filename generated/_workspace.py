@@ -39,6 +39,7 @@ _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 Builder = Callable[[Path, str, Path, "Callable[[str], None] | None"], None]
 _builder: Builder | None = None
 _loaded: dict[str, Model] = {}
+_aliases: dict[str, str] = {}  # spec -> key of a workspace installed without its file
 
 
 def set_builder(builder: Builder) -> None:
@@ -55,6 +56,8 @@ def is_spec(name: str) -> bool:
     """True if ``name`` names a model file (``FILE.py[:NAME]``) or a ``NAME.py`` on the path."""
     if not isinstance(name, str) or not name:
         return False
+    if name in _aliases:
+        return True
     if _split(name)[0].endswith(".py"):
         return True
     return bool(_IDENT.fullmatch(name)) and any(
@@ -134,6 +137,8 @@ def load(spec: str, log: Callable[[str], None] | None = None, build: bool = True
     build
         Build a missing workspace (``False``: an ``InputError`` instead).
     """
+    if spec in _aliases:  # installed from a shipment (:mod:`generated._shipping`)
+        return _installed(spec, _aliases[spec])
     path, attr = resolve(spec)
     try:
         key = workspace_key(path, attr)
@@ -146,13 +151,34 @@ def load(spec: str, log: Callable[[str], None] | None = None, build: bool = True
     if model is None:
         if not build or _builder is None:
             raise InputError(f"model file {path} is not built; run `ilc model build {spec}`")
-        model = _build_locked(path, attr, folder, log)
+        model = publish(folder, lambda tmp: _builder(path, attr, tmp, log))
+        if model is None:
+            raise InputError(f"model file {path}: the build wrote no usable manifest into {folder}")
     model.spec = f"{path}:{attr}"
     _loaded[str(folder)] = model
     return model
 
 
-def _build_locked(path: Path, attr: str, folder: Path, log) -> Model:
+def _installed(spec: str, key: str) -> Model:
+    folder = workspace_dir(key)
+    if str(folder) not in _loaded:
+        model = _read(folder)
+        if model is None:
+            raise InputError(f"model {spec!r}: its installed workspace {folder} is unusable")
+        model.spec = spec
+        _loaded[str(folder)] = model
+    return _loaded[str(folder)]
+
+
+def alias(spec: str, key: str) -> None:
+    """Let ``spec`` name the workspace ``key`` without its file (a worker given a shipment)."""
+    _aliases[spec] = key
+
+
+def publish(folder: Path, write: Callable[[Path], None]) -> Model | None:
+    """The workspace ``folder``, written by ``write(tmp)`` into a temporary folder beside it
+    and renamed into place under a per-key lock, unless another process did it first;
+    ``None`` if what is there has no usable manifest."""
     folder.parent.mkdir(parents=True, exist_ok=True)
     with _build._locked(folder.with_name(folder.name + ".lock")):
         model = _read(folder)  # another process built it while we waited
@@ -160,12 +186,9 @@ def _build_locked(path: Path, attr: str, folder: Path, log) -> Model:
             return model
         tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}-", dir=folder.parent))
         try:
-            _builder(path, attr, tmp, log)
+            write(tmp)
             os.chmod(tmp, 0o755)
             os.replace(tmp, folder)
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
-    model = _read(folder)
-    if model is None:
-        raise InputError(f"model file {path}: the build wrote no usable manifest into {folder}")
-    return model
+    return _read(folder)

@@ -346,6 +346,9 @@ def _dask(fn, blob, settings, points, todo, workers, scheduler, started, worker_
         else:
             client = dc.connect(distributed, scheduler, worker_wait)
         _check_loads(client.submit(_load, blob, pure=False).result(), fn)
+        from ilc.sweep.model_shipment import ship
+
+        ship(client, settings)  # a user's model file, to workers that lack it
         watch = dc.WorkerWatch(client, scheduler, worker_wait, notify)
         if started:
             started(watch.slots)
