@@ -1,4 +1,4 @@
-"""The README's Python examples run as written."""
+"""The Python examples of the README and of docs/*.md run as written."""
 
 from __future__ import annotations
 
@@ -7,7 +7,12 @@ import re
 import pytest
 from conftest import ROOT
 
-BLOCKS = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), flags=re.S)
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+BLOCKS = [
+    (page.relative_to(ROOT), block)
+    for page in PAGES
+    for block in re.findall(r"```python\n(.*?)```", page.read_text(), flags=re.S)
+]
 
 
 def test_the_readme_has_python_examples():
@@ -16,4 +21,5 @@ def test_the_readme_has_python_examples():
 
 @pytest.mark.parametrize("index", range(len(BLOCKS)))
 def test_readme_example_runs(index):
-    exec(compile(BLOCKS[index], f"README.md python block {index + 1}", "exec"), {})
+    page, block = BLOCKS[index]
+    exec(compile(block, f"{page} python block {index + 1}", "exec"), {})
