@@ -4,9 +4,10 @@ A module (or package) directly under :mod:`ilc.experiments` is an experiment whe
 
 * ``EXPERIMENT``: an :class:`Experiment`, its name (as ``ilc experiment NAME`` takes it),
   section title, prose, place in the report (``order``), figure tag and captions;
-* ``run(fig_dir, quick=False) -> list[Record]``: writes its figures into ``fig_dir`` and
-  returns its records. The registry looks ``run`` up on the module each time it runs the
-  experiment (so a test may replace it).
+* how it runs: the ``studies`` of its declaration (``"module.function"`` names, imported
+  when it runs), or a ``run(fig_dir, quick=False) -> list[Record]`` of its own that writes
+  its figures into ``fig_dir`` and returns its records. The registry looks ``run`` up on the
+  module each time it runs the experiment (so a test may set one).
 
 Discovery (:func:`experiments`) imports every module of the package for every ``ilc``
 command, so an experiment keeps its top level light: the declaration and its captions;
@@ -51,6 +52,11 @@ class Experiment:
     captions : Mapping[str, str]
         The caption of every figure the experiment writes, keyed by file stem
         (``fig_3_6_stick_slope``): what it shows and what to look for.
+    studies : tuple of str
+        The studies the section runs, in order, as ``"module.function"`` under the declaring
+        package (``"passive.flat_ground_study"``), imported when it runs; each is a
+        ``study(fig_dir, quick)``. A section that needs more than that defines its own
+        ``run(fig_dir, quick=False)``, which takes precedence.
     module : str
         The declaring module, filled in by :func:`experiments` (empty in a declaration).
     """
@@ -61,6 +67,7 @@ class Experiment:
     order: int
     tag: str
     captions: Mapping[str, str] = field(default_factory=dict)
+    studies: tuple[str, ...] = ()
     module: str = ""
 
     def run(self, fig_dir: Path, quick: bool = False) -> list[Record]:
@@ -127,7 +134,28 @@ def run(name: str, fig_dir: Path, quick: bool = False) -> list[Record]:
     module = found.module if found is not None else name
     if "." not in module:
         module = f"{PACKAGE}.{module}"
-    return as_records(importlib.import_module(module).run(Path(fig_dir), quick=quick))
+    return as_records(_runner(importlib.import_module(module))(Path(fig_dir), quick=quick))
+
+
+def _runner(module: ModuleType) -> Callable[..., Sequence]:
+    """The module's ``run``, or one that runs its declared ``studies`` in order."""
+    if hasattr(module, "run"):
+        return module.run
+    declared = getattr(module, "EXPERIMENT", None)
+    if not isinstance(declared, Experiment) or not declared.studies:
+        raise AttributeError(f"{module.__name__} defines no run and declares no studies")
+
+    def run(fig_dir: Path, quick: bool = False) -> list[Record]:
+        studies = [_study(module.__name__, path) for path in declared.studies]
+        return run_studies(studies, fig_dir, quick)
+
+    return run
+
+
+def _study(package: str, path: str) -> Study:
+    """The study ``"module.function"`` of ``package``, imported now."""
+    name, _, function = path.rpartition(".")
+    return getattr(importlib.import_module(f"{package}.{name}"), function)
 
 
 def run_studies(studies: Iterable[Study], fig_dir: Path, quick: bool = False) -> list[Record]:

@@ -157,3 +157,12 @@ def test_discovery_imports_the_declarations_only():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout  # the studies load when they run
+
+
+def test_every_declared_study_resolves_to_a_function():
+    """A section's ``studies`` name functions that exist (a typo fails here, not mid-report)."""
+    for experiment in registry.experiments():
+        for path in experiment.studies:
+            study = registry._study(experiment.module, path)
+            assert callable(study), (experiment.name, path)
+    assert sum(len(e.studies) for e in registry.experiments()) >= 20

@@ -166,7 +166,7 @@ def test_an_experiment_that_raises_midway_is_reported(tmp_path, monkeypatch):
         (fig_dir / "fig_3_3_partial.png").write_bytes(b"")
         raise ArithmeticError("step size underflow")
 
-    monkeypatch.setattr(chapter3, "run", half_done)
+    monkeypatch.setattr(chapter3, "run", half_done, raising=False)  # its own run, over the studies
     records = reproduce.run(
         tmp_path / "out", quick=True, experiments=("chapter3", "chapter5"), stream=io.StringIO()
     )

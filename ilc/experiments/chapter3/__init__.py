@@ -9,11 +9,8 @@ the captions are in :mod:`.captions`.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from ilc.experiments.chapter3.captions import CAPTIONS
-from ilc.experiments.records import Record
-from ilc.experiments.registry import Experiment, run_studies
+from ilc.experiments.registry import Experiment
 
 EXPERIMENT = Experiment(
     name="chapter3",
@@ -28,31 +25,11 @@ EXPERIMENT = Experiment(
     order=30,
     tag="3",
     captions=CAPTIONS,
+    studies=(
+        "passive.flat_ground_study",
+        "passive.slope_limit_cycle_study",
+        "linearised.linearisation_study",
+        "masses.hip_mass_study",
+        "masses.leg_mass_study",
+    ),
 )
-
-
-def run(fig_dir: Path, quick: bool = False) -> list[Record]:
-    """Run every chapter 3 study in order.
-
-    Parameters
-    ----------
-    fig_dir : Path
-        Directory for the figures (must exist).
-    quick : bool
-        Fewer steps, for tests.
-
-    Returns
-    -------
-    list of Record
-        The records of all studies, concatenated in order.
-    """
-    from ilc.experiments.chapter3 import linearised, masses, passive
-
-    studies = (
-        passive.flat_ground_study,
-        passive.slope_limit_cycle_study,
-        linearised.linearisation_study,
-        masses.hip_mass_study,
-        masses.leg_mass_study,
-    )
-    return run_studies(studies, fig_dir, quick)

@@ -8,11 +8,8 @@ Table 4-2, figs 4.10-4.22); the figures are drawn in :mod:`.figures`, the captio
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from ilc.experiments.chapter4.captions import CAPTIONS
-from ilc.experiments.records import Record
-from ilc.experiments.registry import Experiment, run_studies
+from ilc.experiments.registry import Experiment
 
 EXPERIMENT = Experiment(
     name="chapter4",
@@ -28,31 +25,11 @@ EXPERIMENT = Experiment(
     order=40,
     tag="4",
     captions=CAPTIONS,
+    studies=(
+        "siso.siso_study",
+        "pendulum.pendulum_case1_study",
+        "pendulum.pendulum_case2_study",
+        "pendulum.pendulum_case3_study",
+        "pendulum.pendulum_comparison_study",
+    ),
 )
-
-
-def run(fig_dir: Path, quick: bool = False) -> list[Record]:
-    """Run every chapter 4 study in order.
-
-    Parameters
-    ----------
-    fig_dir : Path
-        Directory for the figures (must exist).
-    quick : bool
-        Fewer trials, for tests.
-
-    Returns
-    -------
-    list of Record
-        The records of all studies, concatenated in order.
-    """
-    from ilc.experiments.chapter4 import pendulum, siso
-
-    studies = (
-        siso.siso_study,
-        pendulum.pendulum_case1_study,
-        pendulum.pendulum_case2_study,
-        pendulum.pendulum_case3_study,
-        pendulum.pendulum_comparison_study,
-    )
-    return run_studies(studies, fig_dir, quick)

@@ -8,11 +8,8 @@ stability map of (Kp, Kd)); the figures are drawn in :mod:`.figures`, the captio
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from ilc.experiments.chapter5.captions import CAPTIONS
-from ilc.experiments.records import Record
-from ilc.experiments.registry import Experiment, run_studies
+from ilc.experiments.registry import Experiment
 
 EXPERIMENT = Experiment(
     name="chapter5",
@@ -27,30 +24,10 @@ EXPERIMENT = Experiment(
     order=50,
     tag="5",
     captions=CAPTIONS,
+    studies=(
+        "cyclic.cyclic_d_study",
+        "cyclic.cyclic_pd_study",
+        "cyclic.cyclic_pd_small_kp_study",
+        "stability.stability_map_study",
+    ),
 )
-
-
-def run(fig_dir: Path, quick: bool = False) -> list[Record]:
-    """Run every chapter 5 study in order.
-
-    Parameters
-    ----------
-    fig_dir : Path
-        Directory for the figures (must exist).
-    quick : bool
-        Fewer swings and a coarser stability map, for tests.
-
-    Returns
-    -------
-    list of Record
-        The records of all studies, concatenated in order.
-    """
-    from ilc.experiments.chapter5 import cyclic, stability
-
-    studies = (
-        cyclic.cyclic_d_study,
-        cyclic.cyclic_pd_study,
-        cyclic.cyclic_pd_small_kp_study,
-        stability.stability_map_study,
-    )
-    return run_studies(studies, fig_dir, quick)

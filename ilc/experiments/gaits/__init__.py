@@ -6,11 +6,8 @@ the cost of transport against speed); the captions are in :mod:`.captions`.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from ilc.experiments.gaits.captions import CAPTIONS
-from ilc.experiments.records import Record
-from ilc.experiments.registry import Experiment, run_studies
+from ilc.experiments.registry import Experiment
 
 EXPERIMENT = Experiment(
     name="gaits",
@@ -25,25 +22,8 @@ EXPERIMENT = Experiment(
     order=80,
     tag="gaits",
     captions=CAPTIONS,
+    studies=(
+        "optimised.reference_comparison_study",
+        "optimised.cost_of_transport_study",
+    ),
 )
-
-
-def run(fig_dir: Path, quick: bool = False) -> list[Record]:
-    """Run every study of this section in order.
-
-    Parameters
-    ----------
-    fig_dir : Path
-        Directory for the figures (must exist).
-    quick : bool
-        Fewer speeds, for tests.
-
-    Returns
-    -------
-    list of Record
-        The records of all studies, concatenated in order.
-    """
-    from ilc.experiments.gaits import optimised
-
-    studies = (optimised.reference_comparison_study, optimised.cost_of_transport_study)
-    return run_studies(studies, fig_dir, quick)

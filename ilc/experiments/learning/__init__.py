@@ -8,11 +8,8 @@ beside eq. 6.4; the compass gait on rough ground). :mod:`.figures` draws a walke
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from ilc.experiments.learning.captions import CAPTIONS
-from ilc.experiments.records import Record
-from ilc.experiments.registry import Experiment, run_studies
+from ilc.experiments.registry import Experiment
 
 EXPERIMENT = Experiment(
     name="learning",
@@ -30,30 +27,10 @@ EXPERIMENT = Experiment(
     order=90,
     tag="learning",
     captions=CAPTIONS,
+    studies=(
+        "walkers.walkers_learning_study",
+        "walkers.mass_mismatch_study",
+        "ground.norm_optimal_study",
+        "ground.rough_ground_study",
+    ),
 )
-
-
-def run(fig_dir: Path, quick: bool = False) -> list[Record]:
-    """Run every study of this section in order.
-
-    Parameters
-    ----------
-    fig_dir : Path
-        Directory for the figures (must exist).
-    quick : bool
-        Fewer steps, for tests.
-
-    Returns
-    -------
-    list of Record
-        The records of all studies, concatenated in order.
-    """
-    from ilc.experiments.learning import ground, walkers
-
-    studies = (
-        walkers.walkers_learning_study,
-        walkers.mass_mismatch_study,
-        ground.norm_optimal_study,
-        ground.rough_ground_study,
-    )
-    return run_studies(studies, fig_dir, quick)

@@ -10,10 +10,7 @@ periodic gait with the controller in the loop (:mod:`.five_link`; the controller
 
 from __future__ import annotations
 
-from pathlib import Path
-
-from ilc.experiments.records import Record
-from ilc.experiments.registry import Experiment, run_studies
+from ilc.experiments.registry import Experiment
 from ilc.experiments.walkers.captions import CAPTIONS
 
 EXPERIMENT = Experiment(
@@ -34,24 +31,8 @@ EXPERIMENT = Experiment(
     order=70,
     tag="walkers",
     captions=CAPTIONS,
+    studies=(
+        "kneed.kneed_gait_study",
+        "five_link.five_link_gait_study",
+    ),
 )
-
-
-def run(fig_dir: Path, quick: bool = False) -> list[Record]:
-    """Run every study of this section in order.
-
-    Parameters
-    ----------
-    fig_dir : Path
-        Directory for the figures (must exist).
-    quick : bool
-        Fewer steps, for tests.
-
-    Returns
-    -------
-    list of Record
-        The records of all studies, concatenated in order.
-    """
-    from ilc.experiments.walkers import five_link, kneed
-
-    return run_studies((kneed.kneed_gait_study, five_link.five_link_gait_study), fig_dir, quick)
