@@ -151,7 +151,7 @@ def fake_chapter(monkeypatch):
         (fig_dir / "fig_1.png").write_bytes(b"png")
         return _fake_records()
 
-    monkeypatch.setattr(chapter3, "run", run)
+    monkeypatch.setattr(chapter3, "run", run, raising=False)  # its own run, over the studies
     return seen
 
 
@@ -177,7 +177,7 @@ def test_experiment_falls_back_without_status(capsys, monkeypatch):
     from ilc.experiments import chapter3
 
     old = [{"quantity": "q", "section": "3.1", "thesis": None, "reproduced": 1, "ok": False}]
-    monkeypatch.setattr(chapter3, "run", lambda fig_dir, quick=False: old)
+    monkeypatch.setattr(chapter3, "run", lambda fig_dir, quick=False: old, raising=False)
     assert main(["experiment", "chapter3"]) == 1
     out = capsys.readouterr().out
     assert "[FAIL]    3.1  q" in out and "temporary folder" in out
